@@ -1,0 +1,11 @@
+# Engine libraries, one per module; dependencies point one way (core first).
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(io)
+add_subdirectory(perception)
+add_subdirectory(saliency)
+add_subdirectory(relevance)
+add_subdirectory(hammer)
+add_subdirectory(task)
+add_subdirectory(pipeline)
+add_subdirectory(eval)

@@ -1,0 +1,1 @@
+# heed_eval: see the module's sources.

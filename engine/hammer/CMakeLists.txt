@@ -1,0 +1,1 @@
+# heed_hammer: see the module's sources.

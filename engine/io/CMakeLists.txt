@@ -1,0 +1,1 @@
+# heed_io: see the module's sources.

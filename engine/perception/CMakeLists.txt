@@ -1,0 +1,1 @@
+# heed_perception: see the module's sources.

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace heed {
+
+// A block as perception tracks it: estimated from the pixels, never from
+// simulator truth.
+struct TrackedBlock {
+  int id = -1;
+  double size_m = 0;
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // centre
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  int seen_by = 0;  // cameras that saw one of its tags this frame: 0, 1, 2
+  bool stale = false;  // not seen this frame: position is the last known
+  bool ever_seen = false;
+  // The projected 3-D box in each camera (convex hull, pixels) and its
+  // bounding rectangle; empty when the camera's pose is unknown.
+  std::array<std::vector<cv::Point2f>, 2> image_hull;
+  std::array<cv::Rect, 2> image_rect;
+};
+
+struct WorldState {
+  int frame = 0;
+  double t_s = 0;
+  std::array<bool, 2> camera_pose_valid{false, false};
+  std::vector<TrackedBlock> blocks;  // layout order
+  const TrackedBlock* Find(int id) const {
+    for (const auto& b : blocks) {
+      if (b.id == id) return &b;
+    }
+    return nullptr;
+  }
+};
+
+}  // namespace heed

@@ -1,0 +1,1 @@
+# heed_pipeline: see the module's sources.

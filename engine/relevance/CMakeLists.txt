@@ -1,0 +1,1 @@
+# heed_relevance: see the module's sources.

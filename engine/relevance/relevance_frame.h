@@ -1,0 +1,29 @@
+#pragma once
+
+#include <map>
+#include <vector>
+
+namespace heed {
+
+// A block became registered (always relevant) because the demonstrator shook
+// it (paper, section III-C). The teacher can undo it later.
+struct RegistrationEvent {
+  int block = -1;
+  int frame = 0;  // frame where the shake was recognised
+  double t_s = 0;
+};
+
+// What the relevance stage says about one frame.
+struct RelevanceFrame {
+  int frame = 0;
+  double t_s = 0;
+  std::map<int, double> trv;  // eq. (1), per block id
+  std::vector<int> relevant;  // sorted ids: TRV over threshold, or registered
+  std::vector<int> registered;  // sorted ids registered so far
+  std::vector<RegistrationEvent> new_registrations;  // happened this frame
+  // Blocks inside a shake episode this frame: their motion is a
+  // registration gesture, not an action, so recognition ignores it.
+  std::vector<int> shaking;
+};
+
+}  // namespace heed

@@ -1,0 +1,1 @@
+# heed_saliency: see the module's sources.

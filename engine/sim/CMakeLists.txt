@@ -1,0 +1,15 @@
+# Scenario loading and the simulated demonstrator (no GL).
+add_library(heed_sim
+  scenario.cc
+  scenario_loader.cc
+  demonstrator.cc
+)
+target_link_libraries(heed_sim PUBLIC heed_core nlohmann_json::nlohmann_json)
+
+# The EGL offscreen renderer of the simulated desk.
+add_library(heed_render
+  egl_context.cc
+  desk_renderer.cc
+)
+target_link_libraries(heed_render PUBLIC heed_sim ${OpenCV_LIBS} PRIVATE OpenGL::OpenGL OpenGL::EGL apriltag::apriltag)
+target_compile_definitions(heed_render PRIVATE GL_GLEXT_PROTOTYPES)

@@ -1,0 +1,122 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/sim/desk_state.h"
+#include "engine/sim/scenario.h"
+
+namespace heed {
+
+// Tunables of the simulated person that are not part of a scenario's persona
+// (DemonstratorSpec): timing around the script, reach geometry and the
+// ranges the persona's randomness draws from. Defaults give the unhurried,
+// human-looking motion the examples in resources/scenarios expect.
+struct DemonstratorOptions {
+  // Still time before the first step, arm out of view (s, default 0.6).
+  double lead_in_s = 0.6;
+  // Still time after the arm has withdrawn at the end (s, default 1.0).
+  double tail_s = 1.0;
+  // Shortest duration of any minimum-jerk segment (s, default 0.25).
+  double min_segment_s = 0.25;
+  // Per-move speed jitter: speed is scaled by 1 +- this, uniform (default 0.15).
+  double speed_jitter = 0.15;
+  // Per-step pause jitter: pause is scaled by 1 +- this, uniform (default 0.3).
+  double pause_jitter = 0.3;
+  // An empty hand moves this many times faster than the persona speed
+  // (reaching, withdrawing) (default 1.6).
+  double empty_hand_speed_factor = 1.6;
+  // Entering from and leaving to the out-of-view pose is this many times
+  // faster than the persona speed (default 2.4).
+  double entry_speed_factor = 2.4;
+  // Palm centre above the top face of a grasped block (m, default 0.02).
+  double palm_above_top_m = 0.02;
+  // The hand arrives this far above its grasp pose and descends (m, default 0.06).
+  double approach_height_m = 0.06;
+  // Time to close the hand on a block (s, default 0.3).
+  double grip_close_s = 0.3;
+  // Time to open the hand (s, default 0.2).
+  double grip_open_s = 0.2;
+  // Rise of the open hand after a release (m, default 0.05).
+  double release_rise_m = 0.05;
+  // Height of the palm when resting at the teacher's table edge (m, default 0.22).
+  double rest_height_m = 0.22;
+  // How far beyond the teacher's (-y) table edge the hand rests (m, default 0.02).
+  double rest_beyond_edge_m = 0.02;
+  // Out-of-view pose of the palm before the first and after the last step,
+  // world frame (m, default (0.2, -0.75, 0.4)).
+  Eigen::Vector3d out_of_view_palm_in_world{0.2, -0.75, 0.4};
+  // Wrist relative to the palm centre: behind it towards the teacher and a
+  // little higher (m, default (0, -0.07, 0.03)).
+  Eigen::Vector3d wrist_from_palm_m{0.0, -0.07, 0.03};
+  // Elbow relative to the wrist: the forearm runs back towards the teacher
+  // and upwards (m, default (0.03, -0.30, 0.15)).
+  Eigen::Vector3d elbow_from_wrist_m{0.03, -0.30, 0.15};
+  // Hesitation (a mid-way stop) lasts uniformly between these (s, default 0.2 .. 0.8).
+  double hesitation_min_s = 0.2;
+  double hesitation_max_s = 0.8;
+  // While hesitating the hand drifts horizontally this far (m, default 0.001 .. 0.002).
+  double hesitation_drift_min_m = 0.001;
+  double hesitation_drift_max_m = 0.002;
+  // Share of a lift's height taken slowly over the persona's linger time
+  // (default 0.25; Fig. 5(c) of the paper).
+  double linger_fraction = 0.25;
+  // Align nudges after a release move the block by this much on the table
+  // (m, default 0.002 .. 0.008; Table I, "aligned blocks after the placement").
+  double align_min_m = 0.002;
+  double align_max_m = 0.008;
+  // Grip used to push a block while aligning it (0..1, default 0.6).
+  double align_grip = 0.6;
+  // Ratio of the shake's vertical to horizontal (x) amplitude (default 0.3).
+  double shake_z_ratio = 0.3;
+  // Smooth envelope ramp at each end of a shake (s, default 0.25, at most a
+  // quarter of the shake).
+  double shake_ramp_s = 0.25;
+
+  bool Check(std::string* error) const;
+};
+
+// The simulated person: turns a scenario's script into a continuous motion of
+// hand, forearm and blocks, with the persona's speed, pauses, hesitation,
+// wobble, overshoot, lingering, nudges and shakes. Deterministic from the
+// scenario seed. Time is continuous so the renderer can sample inside a
+// frame's exposure for motion blur.
+class Demonstrator {
+ public:
+  // The scenario is expected to have passed LoadScenarioFile's validation
+  // (a block is held for every step that moves one); persona values out of
+  // range are clamped to sane ones. Throws std::invalid_argument when the
+  // options fail Check().
+  explicit Demonstrator(const Scenario& scenario,
+                        const DemonstratorOptions& options = DemonstratorOptions());
+  ~Demonstrator();
+  Demonstrator(const Demonstrator&) = delete;
+  Demonstrator& operator=(const Demonstrator&) = delete;
+
+  // Whole demonstration length, including a short still lead-in and tail.
+  double duration_s() const;
+  int frame_count() const;  // frames at the scenario's fps covering duration
+  // The desk at time t (clamped to [0, duration]).
+  DeskState StateAt(double t_s) const;
+  // Frame i is at t = i / fps.
+  double FrameTime(int frame) const;
+
+  // When each script step happens (truth side only, for tests and
+  // evaluation): begin_s is when the step's first motion starts, end_s when
+  // its last motion ends, not counting the persona pause that follows.
+  struct StepTiming {
+    int step = -1;  // index into Scenario::script
+    double begin_s = 0.0;
+    double end_s = 0.0;
+  };
+  const std::vector<StepTiming>& step_timings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace heed

@@ -1,0 +1,148 @@
+#pragma once
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/camera_model.h"
+#include "engine/core/status.h"
+
+namespace heed {
+
+// A demonstration scenario, format "heed-scenario/1"
+// (shared/spec/scenario.md). Units: metres, seconds, pixels. World frame:
+// origin at the centre of the four table markers on the table top, +x to the
+// teacher's right, +y away from the teacher, +z up.
+
+// Faces of a block; front = -y, right = +x, back = +y, left = -x.
+enum class BlockFace { kTop, kFront, kRight, kBack, kLeft };
+const char* BlockFaceName(BlockFace face);
+// Outward unit normal of a face in the block's own frame (axis-aligned with
+// the world when the block is not rotated).
+Eigen::Vector3d BlockFaceNormal(BlockFace face);
+constexpr std::array<BlockFace, 5> kAllBlockFaces = {
+    BlockFace::kTop, BlockFace::kFront, BlockFace::kRight, BlockFace::kBack,
+    BlockFace::kLeft};
+
+struct TableMarkerSpec {
+  int tag = -1;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();  // on the table, metres
+  double size_m = 0;  // edge of the tag's black square
+};
+
+struct TableSpec {
+  Eigen::Vector2d size_m{1.2, 0.8};  // width (x), depth (y)
+  Eigen::Vector3d color{0.85, 0.81, 0.75};  // linear 0..1 RGB from #rrggbb
+  std::vector<TableMarkerSpec> markers;  // exactly 4
+};
+
+struct BlockSpec {
+  int id = -1;
+  double size_m = 0;  // cube edge
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // centre on the table
+  Eigen::Vector3d color{0.5, 0.5, 0.5};
+  double tag_fraction = 0.8;  // black square edge / face edge
+  std::map<BlockFace, int> tags;  // faces without a tag are absent
+  double TagSize() const { return size_m * tag_fraction; }
+};
+
+struct ObstacleSpec {
+  std::string name;
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  Eigen::Vector3d color{0.54, 0.54, 0.54};
+};
+
+struct CameraSpec {
+  std::string name;
+  CameraIntrinsics intrinsics;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d look_at = Eigen::Vector3d::Zero();
+  Eigen::Vector3d up{0, 0, 1};
+  Rigid3d CameraFromWorld() const {
+    return CameraFromWorldLookAt(position, look_at, up);
+  }
+};
+
+struct ImagingSpec {
+  double noise_sigma = 2.0;  // gray levels, Gaussian sensor noise
+  bool motion_blur = true;
+  double exposure = 0.5;  // fraction of the frame period the shutter is open
+  double ambient = 0.35;  // 0..1
+  Eigen::Vector3d light_dir{0.3, -0.5, 1.0};  // towards the light, world frame
+};
+
+// How the person demonstrates. Every field but name is optional in the
+// file; the defaults here are what an unhurried, tidy person does.
+struct DemonstratorSpec {
+  std::string name = "demonstrator";
+  double speed_mps = 0.25;  // peak hand speed along a path
+  double pause_s = 0.3;  // still time between steps
+  double hesitation = 0.0;  // probability per motion step of a mid-way stop
+  double path_noise_m = 0.0;  // amplitude of slow lateral wobble
+  double overshoot_m = 0.0;  // past the target before settling back
+  double linger_s = 0.0;  // slow start of a lift, next to neighbours
+  double align = 0.0;  // probability of small nudges right after a release
+  double shake_hz = 3.0;
+  double shake_amp_m = 0.03;
+};
+
+// Where a carry or slide ends.
+struct TargetSpec {
+  enum class Kind { kRightOf, kLeftOf, kTo };
+  Kind kind = Kind::kTo;
+  int block = -1;  // for kRightOf / kLeftOf
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();  // for kTo
+  double gap_m = 0.02;  // space between the two blocks' faces
+};
+
+struct StepSpec {
+  enum class Kind { kGrasp, kLift, kCarry, kSlide, kLower, kRelease, kShake, kPause, kNudge };
+  Kind kind = Kind::kPause;
+  int block = -1;  // grasp
+  double value = 0;  // lift height (m), shake/pause duration (s)
+  TargetSpec target;  // carry, slide
+  Eigen::Vector2d nudge = Eigen::Vector2d::Zero();  // nudge, metres
+};
+const char* StepKindName(StepSpec::Kind kind);
+
+struct ExpectedSpec {
+  std::vector<std::string> actions;  // e.g. "moveUp(1)", "placeRightOf(1,4)"
+  std::vector<int> registered;
+};
+
+struct Scenario {
+  std::string source;  // file path it was loaded from, for messages
+  std::string name;
+  long long seed = 0;
+  double fps = 30;
+  TableSpec table;
+  std::vector<BlockSpec> blocks;
+  std::vector<ObstacleSpec> obstacles;
+  std::array<CameraSpec, 2> cameras;
+  ImagingSpec imaging;
+  DemonstratorSpec demonstrator;
+  std::vector<StepSpec> script;
+  ExpectedSpec expected;
+
+  const BlockSpec* FindBlock(int id) const;
+};
+
+struct ScenarioLoadResult {
+  Status status;
+  Scenario scenario;
+  std::vector<std::string> warnings;  // unknown top-level keys, etc.
+};
+
+// Loads and validates a scenario file. On failure status names the file, the
+// JSON path (e.g. `script[3].carry.rightOf`) and what was expected; nothing
+// of a file that does not validate is returned.
+ScenarioLoadResult LoadScenarioFile(const std::string& path);
+// Same, from text already in memory; `source` names it in messages.
+ScenarioLoadResult ParseScenario(const std::string& text, const std::string& source);
+
+}  // namespace heed

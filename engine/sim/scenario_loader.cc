@@ -1,0 +1,576 @@
+// Loading and validation of scenario files, format "heed-scenario/1"
+// (shared/spec/scenario.md). Every refusal names the file, the JSON path and
+// what was expected; nothing of a file that does not validate is returned.
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/sim/scenario.h"
+
+namespace heed {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormat = "heed-scenario/1";
+
+// Thrown inside the loader only; turned into a Status at the boundary.
+struct ScenarioError : std::runtime_error {
+  ScenarioError(const std::string& path, const std::string& what)
+      : std::runtime_error(path.empty() ? what : path + ": " + what) {}
+};
+
+const char* TypeName(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned: return "an integer";
+    case json::value_t::number_float: return "a number";
+    default: return "an unsupported value";
+  }
+}
+
+// A JSON value together with its path in the document, so every error can
+// say where it is (`script[3].carry.rightOf`).
+class Node {
+ public:
+  Node(const json& value, std::string path, std::vector<std::string>* warnings)
+      : value_(value), path_(std::move(path)), warnings_(warnings) {}
+
+  const std::string& path() const { return path_; }
+  const json& value() const { return value_; }
+
+  [[noreturn]] void Fail(const std::string& expected) const {
+    throw ScenarioError(path_, "expected " + expected + ", got " + Describe());
+  }
+  [[noreturn]] void Refuse(const std::string& reason) const {
+    throw ScenarioError(path_, reason);
+  }
+
+  bool Has(const std::string& key) const {
+    return value_.is_object() && value_.contains(key);
+  }
+  Node Child(const std::string& key) const {
+    RequireObject();
+    if (!value_.contains(key)) {
+      throw ScenarioError(ChildPath(key), "missing required key");
+    }
+    return Node(value_.at(key), ChildPath(key), warnings_);
+  }
+  Node At(size_t i) const {
+    return Node(value_.at(i), path_ + "[" + std::to_string(i) + "]", warnings_);
+  }
+
+  void RequireObject() const {
+    if (!value_.is_object()) Fail("an object");
+  }
+  // Warns about keys of an object that the format does not define.
+  void WarnUnknownKeys(const std::set<std::string>& known) const {
+    RequireObject();
+    for (const auto& item : value_.items()) {
+      if (!known.count(item.key())) {
+        warnings_->push_back(ChildPath(item.key()) + ": unknown key ignored");
+      }
+    }
+  }
+
+  double Number() const {
+    if (!value_.is_number()) Fail("a number");
+    const double v = value_.get<double>();
+    if (!std::isfinite(v)) Fail("a finite number");
+    return v;
+  }
+  double Positive() const {
+    const double v = Number();
+    if (!(v > 0)) Fail("a positive number");
+    return v;
+  }
+  double NonNegative() const {
+    const double v = Number();
+    if (v < 0) Fail("a number >= 0");
+    return v;
+  }
+  double Fraction() const {
+    const double v = Number();
+    if (v < 0 || v > 1) Fail("a number from 0 to 1");
+    return v;
+  }
+  long long Integer() const {
+    if (value_.is_number_integer() || value_.is_number_unsigned()) {
+      return value_.get<long long>();
+    }
+    if (value_.is_number_float()) {
+      const double v = value_.get<double>();
+      if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9e15) {
+        return static_cast<long long>(v);
+      }
+    }
+    Fail("an integer");
+  }
+  int Id() const {
+    const long long v = Integer();
+    if (v < 0 || v > 1000000) Fail("an id from 0 to 1000000");
+    return static_cast<int>(v);
+  }
+  bool Bool() const {
+    if (!value_.is_boolean()) Fail("true or false");
+    return value_.get<bool>();
+  }
+  std::string String() const {
+    if (!value_.is_string()) Fail("a string");
+    return value_.get<std::string>();
+  }
+  std::vector<double> Numbers(size_t count) const {
+    if (!value_.is_array() || value_.size() != count) {
+      Fail("an array of " + std::to_string(count) + " numbers");
+    }
+    std::vector<double> out;
+    for (size_t i = 0; i < count; ++i) out.push_back(At(i).Number());
+    return out;
+  }
+  Eigen::Vector2d Vec2() const {
+    const auto v = Numbers(2);
+    return {v[0], v[1]};
+  }
+  Eigen::Vector3d Vec3() const {
+    const auto v = Numbers(3);
+    return {v[0], v[1], v[2]};
+  }
+  Eigen::Vector3d Color() const {
+    const std::string s = String();
+    static const std::regex kHex("^#[0-9a-fA-F]{6}$");
+    if (!std::regex_match(s, kHex)) Fail("a colour \"#rrggbb\"");
+    Eigen::Vector3d c;
+    for (int i = 0; i < 3; ++i) {
+      c[i] = std::stoi(s.substr(1 + 2 * i, 2), nullptr, 16) / 255.0;
+    }
+    return c;
+  }
+  size_t ArraySize(const std::string& expected) const {
+    if (!value_.is_array()) Fail(expected);
+    return value_.size();
+  }
+
+ private:
+  std::string ChildPath(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  std::string Describe() const {
+    std::string dump = value_.dump();
+    if (dump.size() > 40) dump = dump.substr(0, 37) + "...";
+    return std::string(TypeName(value_)) + " (" + dump + ")";
+  }
+
+  const json& value_;
+  std::string path_;
+  std::vector<std::string>* warnings_;
+};
+
+// Reads an optional key with a reader lambda, keeping the default otherwise.
+template <typename T, typename Read>
+void Optional(const Node& parent, const std::string& key, T* out, Read read) {
+  if (parent.Has(key)) *out = read(parent.Child(key));
+}
+
+TableSpec ReadTable(const Node& n) {
+  n.WarnUnknownKeys({"size", "color", "markers"});
+  TableSpec table;
+  Optional(n, "size", &table.size_m, [](const Node& s) {
+    const Eigen::Vector2d v = s.Vec2();
+    if (v.x() <= 0 || v.y() <= 0) s.Fail("two positive numbers [w, d]");
+    return v;
+  });
+  Optional(n, "color", &table.color, [](const Node& c) { return c.Color(); });
+  const Node markers = n.Child("markers");
+  if (markers.ArraySize("an array of 4 markers") != 4) {
+    markers.Fail("exactly 4 markers");
+  }
+  for (size_t i = 0; i < 4; ++i) {
+    const Node m = markers.At(i);
+    m.WarnUnknownKeys({"tag", "center", "size"});
+    TableMarkerSpec spec;
+    spec.tag = m.Child("tag").Id();
+    spec.center = m.Child("center").Vec2();
+    spec.size_m = m.Child("size").Positive();
+    table.markers.push_back(spec);
+  }
+  return table;
+}
+
+BlockSpec ReadBlock(const Node& n) {
+  n.WarnUnknownKeys({"id", "size", "position", "color", "tag_fraction", "tags"});
+  BlockSpec b;
+  b.id = n.Child("id").Id();
+  b.size_m = n.Child("size").Positive();
+  b.position = n.Child("position").Vec2();
+  Optional(n, "color", &b.color, [](const Node& c) { return c.Color(); });
+  Optional(n, "tag_fraction", &b.tag_fraction, [](const Node& f) {
+    const double v = f.Number();
+    if (!(v > 0 && v <= 1)) f.Fail("a fraction in (0, 1]");
+    return v;
+  });
+  const Node tags = n.Child("tags");
+  tags.RequireObject();
+  for (const auto& item : tags.value().items()) {
+    bool known = false;
+    for (BlockFace face : kAllBlockFaces) {
+      if (item.key() == BlockFaceName(face)) {
+        b.tags[face] = tags.Child(item.key()).Id();
+        known = true;
+      }
+    }
+    if (!known) {
+      tags.Child(item.key()).Refuse("unknown face (expected top, front, right, back or left)");
+    }
+  }
+  return b;
+}
+
+ObstacleSpec ReadObstacle(const Node& n) {
+  n.WarnUnknownKeys({"name", "min", "max", "color"});
+  ObstacleSpec o;
+  Optional(n, "name", &o.name, [](const Node& s) { return s.String(); });
+  o.min = n.Child("min").Vec3();
+  const Node max = n.Child("max");
+  o.max = max.Vec3();
+  if ((o.max.array() <= o.min.array()).any()) max.Fail("a corner above min on every axis");
+  Optional(n, "color", &o.color, [](const Node& c) { return c.Color(); });
+  return o;
+}
+
+CameraSpec ReadCamera(const Node& n) {
+  n.WarnUnknownKeys({"name", "size", "fx", "fy", "cx", "cy", "distortion", "position", "look_at", "up"});
+  CameraSpec c;
+  Optional(n, "name", &c.name, [](const Node& s) { return s.String(); });
+  const Node size = n.Child("size");
+  const auto wh = size.Numbers(2);
+  if (wh[0] < 16 || wh[1] < 16 || wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]) ||
+      wh[0] > 8192 || wh[1] > 8192) {
+    size.Fail("two whole pixel counts [w, h] from 16 to 8192");
+  }
+  c.intrinsics.width_px = static_cast<int>(wh[0]);
+  c.intrinsics.height_px = static_cast<int>(wh[1]);
+  c.intrinsics.fx = n.Child("fx").Positive();
+  c.intrinsics.fy = n.Child("fy").Positive();
+  c.intrinsics.cx = n.Child("cx").Number();
+  c.intrinsics.cy = n.Child("cy").Number();
+  if (n.Has("distortion")) {
+    const auto d = n.Child("distortion").Numbers(5);
+    for (int i = 0; i < 5; ++i) c.intrinsics.distortion[i] = d[i];
+  }
+  c.position = n.Child("position").Vec3();
+  const Node look_at = n.Child("look_at");
+  c.look_at = look_at.Vec3();
+  if ((c.look_at - c.position).norm() < 1e-6) look_at.Fail("a point away from position");
+  if (n.Has("up")) {
+    const Node up = n.Child("up");
+    c.up = up.Vec3();
+    if (c.up.norm() < 1e-9) up.Fail("a non-zero direction");
+  }
+  if ((c.look_at - c.position).normalized().cross(c.up.normalized()).norm() < 1e-6) {
+    n.Refuse("up is parallel to the viewing direction");
+  }
+  return c;
+}
+
+ImagingSpec ReadImaging(const Node& n) {
+  n.WarnUnknownKeys({"noise_sigma", "motion_blur", "exposure", "ambient", "light_dir"});
+  ImagingSpec im;
+  Optional(n, "noise_sigma", &im.noise_sigma, [](const Node& v) { return v.NonNegative(); });
+  Optional(n, "motion_blur", &im.motion_blur, [](const Node& v) { return v.Bool(); });
+  Optional(n, "exposure", &im.exposure, [](const Node& v) {
+    const double e = v.Number();
+    if (!(e > 0 && e <= 1)) v.Fail("a fraction of the frame period in (0, 1]");
+    return e;
+  });
+  Optional(n, "ambient", &im.ambient, [](const Node& v) { return v.Fraction(); });
+  Optional(n, "light_dir", &im.light_dir, [](const Node& v) {
+    const Eigen::Vector3d d = v.Vec3();
+    if (d.norm() < 1e-9) v.Fail("a non-zero direction");
+    return d;
+  });
+  return im;
+}
+
+DemonstratorSpec ReadDemonstrator(const Node& n) {
+  n.WarnUnknownKeys({"name", "speed", "pause", "hesitation", "path_noise", "overshoot", "linger",
+                     "align", "shake_hz", "shake_amp"});
+  DemonstratorSpec d;
+  d.name = n.Child("name").String();
+  auto positive = [](const Node& v) { return v.Positive(); };
+  auto non_negative = [](const Node& v) { return v.NonNegative(); };
+  auto fraction = [](const Node& v) { return v.Fraction(); };
+  Optional(n, "speed", &d.speed_mps, positive);
+  Optional(n, "pause", &d.pause_s, non_negative);
+  Optional(n, "hesitation", &d.hesitation, fraction);
+  Optional(n, "path_noise", &d.path_noise_m, non_negative);
+  Optional(n, "overshoot", &d.overshoot_m, non_negative);
+  Optional(n, "linger", &d.linger_s, non_negative);
+  Optional(n, "align", &d.align, fraction);
+  Optional(n, "shake_hz", &d.shake_hz, positive);
+  Optional(n, "shake_amp", &d.shake_amp_m, positive);
+  return d;
+}
+
+// Carry/slide targets name a block by id; ids are checked against the desk.
+TargetSpec ReadTarget(const Node& n, const Scenario& s, int held) {
+  n.RequireObject();
+  if (n.value().size() != 1) n.Fail("one of {\"rightOf\": id}, {\"leftOf\": id}, {\"to\": [x, y]}");
+  TargetSpec t;
+  if (n.Has("rightOf") || n.Has("leftOf")) {
+    const bool right = n.Has("rightOf");
+    const Node id = n.Child(right ? "rightOf" : "leftOf");
+    t.kind = right ? TargetSpec::Kind::kRightOf : TargetSpec::Kind::kLeftOf;
+    t.block = id.Id();
+    if (!s.FindBlock(t.block)) id.Refuse("unknown block id " + std::to_string(t.block));
+    if (t.block == held) id.Refuse("a block cannot be placed beside itself");
+  } else if (n.Has("to")) {
+    t.kind = TargetSpec::Kind::kTo;
+    t.to = n.Child("to").Vec2();
+  } else {
+    n.Fail("one of {\"rightOf\": id}, {\"leftOf\": id}, {\"to\": [x, y]}");
+  }
+  return t;
+}
+
+// Reads the script and checks it can be carried out: a block is held for
+// every step that moves one, and released before the next grasp.
+std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
+  const size_t count = n.ArraySize("an array of steps");
+  if (count == 0) n.Fail("at least one step");
+  std::vector<StepSpec> steps;
+  int held = -1;
+  for (size_t i = 0; i < count; ++i) {
+    const Node step = n.At(i);
+    step.RequireObject();
+    if (step.value().size() != 1) {
+      step.Fail("an object with one key: grasp, lift, carry, slide, lower, release, shake, pause or nudge");
+    }
+    const std::string key = step.value().begin().key();
+    const Node arg = step.Child(key);
+    StepSpec st;
+    auto require_held = [&]() {
+      if (held < 0) arg.Refuse("no block is held here (a grasp must come first)");
+    };
+    if (key == "grasp") {
+      st.kind = StepSpec::Kind::kGrasp;
+      st.block = arg.Id();
+      if (!s.FindBlock(st.block)) arg.Refuse("unknown block id " + std::to_string(st.block));
+      if (held >= 0) arg.Refuse("block " + std::to_string(held) + " is still held (release it first)");
+      held = st.block;
+    } else if (key == "lift") {
+      st.kind = StepSpec::Kind::kLift;
+      require_held();
+      st.value = arg.Positive();
+    } else if (key == "carry" || key == "slide") {
+      st.kind = key == "carry" ? StepSpec::Kind::kCarry : StepSpec::Kind::kSlide;
+      require_held();
+      st.target = ReadTarget(arg, s, held);
+    } else if (key == "lower" || key == "release") {
+      st.kind = key == "lower" ? StepSpec::Kind::kLower : StepSpec::Kind::kRelease;
+      if (!arg.Bool()) arg.Fail("true");
+      require_held();
+      if (st.kind == StepSpec::Kind::kRelease) held = -1;
+    } else if (key == "shake") {
+      st.kind = StepSpec::Kind::kShake;
+      require_held();
+      st.value = arg.Positive();
+    } else if (key == "pause") {
+      st.kind = StepSpec::Kind::kPause;
+      st.value = arg.NonNegative();
+    } else if (key == "nudge") {
+      st.kind = StepSpec::Kind::kNudge;
+      require_held();
+      st.nudge = arg.Vec2();
+    } else {
+      step.Child(key).Refuse(
+          "unknown step (expected grasp, lift, carry, slide, lower, release, shake, pause or nudge)");
+    }
+    steps.push_back(st);
+  }
+  return steps;
+}
+
+// Expected actions are "name(a)" or "name(a,b)" over the six primitives,
+// naming blocks that exist.
+void CheckExpectedAction(const Node& n, const Scenario& s) {
+  static const std::regex kAction(
+      R"(^\s*(moveUp|moveDown|moveLeft|moveRight|placeLeftOf|placeRightOf)\s*\(\s*(\d+)\s*(?:,\s*(\d+)\s*)?\)\s*$)");
+  const std::string text = n.String();
+  std::smatch m;
+  if (!std::regex_match(text, m, kAction)) {
+    n.Fail("an action like \"moveUp(1)\" or \"placeRightOf(1,4)\"");
+  }
+  const bool place = m[1].str().rfind("place", 0) == 0;
+  if (place != m[3].matched) {
+    n.Fail(place ? "two block ids for a place action" : "one block id for a move action");
+  }
+  for (int g : {2, 3}) {
+    if (m[g].matched && !s.FindBlock(std::stoi(m[g].str()))) {
+      n.Refuse("unknown block id " + m[g].str());
+    }
+  }
+}
+
+ExpectedSpec ReadExpected(const Node& n, const Scenario& s) {
+  n.WarnUnknownKeys({"actions", "registered"});
+  ExpectedSpec e;
+  const Node actions = n.Child("actions");
+  const size_t count = actions.ArraySize("an array of action strings");
+  for (size_t i = 0; i < count; ++i) {
+    CheckExpectedAction(actions.At(i), s);
+    std::string text = actions.At(i).String();
+    text.erase(std::remove_if(text.begin(), text.end(), ::isspace), text.end());
+    e.actions.push_back(text);
+  }
+  if (n.Has("registered")) {
+    const Node reg = n.Child("registered");
+    const size_t rc = reg.ArraySize("an array of block ids");
+    for (size_t i = 0; i < rc; ++i) {
+      const int id = reg.At(i).Id();
+      if (!s.FindBlock(id)) reg.At(i).Refuse("unknown block id " + std::to_string(id));
+      e.registered.push_back(id);
+    }
+  }
+  return e;
+}
+
+// Ids must be unique: blocks among blocks, tags across the whole scene.
+void CheckUniqueIds(const Node& root, const Scenario& s) {
+  std::set<int> block_ids;
+  std::map<int, std::string> tag_owner;
+  auto claim_tag = [&](int tag, const std::string& where) {
+    auto [it, fresh] = tag_owner.emplace(tag, where);
+    if (!fresh) {
+      throw ScenarioError(where, "tag id " + std::to_string(tag) + " is already used by " + it->second +
+                                     " (tag ids are unique across the scene)");
+    }
+  };
+  for (size_t i = 0; i < s.table.markers.size(); ++i) {
+    claim_tag(s.table.markers[i].tag, "table.markers[" + std::to_string(i) + "].tag");
+  }
+  for (size_t i = 0; i < s.blocks.size(); ++i) {
+    const std::string at = "blocks[" + std::to_string(i) + "]";
+    if (!block_ids.insert(s.blocks[i].id).second) {
+      throw ScenarioError(at + ".id", "block id " + std::to_string(s.blocks[i].id) + " appears twice");
+    }
+    for (const auto& [face, tag] : s.blocks[i].tags) {
+      claim_tag(tag, at + ".tags." + BlockFaceName(face));
+    }
+  }
+  (void)root;
+}
+
+Scenario ReadScenario(const json& doc, const std::string& source, std::vector<std::string>* warnings) {
+  const Node root(doc, "", warnings);
+  if (!doc.is_object()) throw ScenarioError("(document)", std::string("expected an object, got ") + TypeName(doc));
+  static const std::set<std::string> kTopKeys = {"format", "name", "seed", "fps", "table", "blocks",
+                                                 "obstacles", "cameras", "imaging", "demonstrator",
+                                                 "script", "expected"};
+  for (const auto& item : doc.items()) {
+    if (!kTopKeys.count(item.key())) warnings->push_back(item.key() + ": unknown top-level key ignored");
+  }
+  Scenario s;
+  s.source = source;
+  const Node format = root.Child("format");
+  if (format.String() != kFormat) format.Fail(std::string("\"") + kFormat + "\"");
+  s.name = root.Child("name").String();
+  if (s.name.empty()) root.Child("name").Fail("a non-empty name");
+  s.seed = root.Child("seed").Integer();
+  if (root.Has("fps")) {
+    const Node fps = root.Child("fps");
+    s.fps = fps.Number();
+    if (!(s.fps >= 1 && s.fps <= 240)) fps.Fail("frames per second from 1 to 240");
+  }
+  s.table = ReadTable(root.Child("table"));
+  const Node blocks = root.Child("blocks");
+  const size_t block_count = blocks.ArraySize("an array of blocks");
+  if (block_count == 0) blocks.Fail("at least one block");
+  for (size_t i = 0; i < block_count; ++i) s.blocks.push_back(ReadBlock(blocks.At(i)));
+  if (root.Has("obstacles")) {
+    const Node obstacles = root.Child("obstacles");
+    const size_t oc = obstacles.ArraySize("an array of obstacles");
+    for (size_t i = 0; i < oc; ++i) s.obstacles.push_back(ReadObstacle(obstacles.At(i)));
+  }
+  const Node cameras = root.Child("cameras");
+  if (cameras.ArraySize("an array of 2 cameras") != 2) cameras.Fail("exactly 2 cameras");
+  for (size_t i = 0; i < 2; ++i) s.cameras[i] = ReadCamera(cameras.At(i));
+  if (root.Has("imaging")) s.imaging = ReadImaging(root.Child("imaging"));
+  s.demonstrator = ReadDemonstrator(root.Child("demonstrator"));
+  CheckUniqueIds(root, s);
+  s.script = ReadScript(root.Child("script"), s);
+  s.expected = ReadExpected(root.Child("expected"), s);
+  return s;
+}
+
+// Line and column of a byte offset, for parse errors a person can find.
+std::string LineColumn(const std::string& text, size_t byte) {
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+}  // namespace
+
+ScenarioLoadResult ParseScenario(const std::string& text, const std::string& source) {
+  ScenarioLoadResult result;
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const auto colon = what.rfind(": ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    result.status = Status::Error(source + ": not valid JSON at " + LineColumn(text, e.byte) + ": " + what);
+    return result;
+  }
+  try {
+    result.scenario = ReadScenario(doc, source, &result.warnings);
+    for (auto& w : result.warnings) w = source + ": " + w;
+  } catch (const ScenarioError& e) {
+    result.status = Status::Error(source + ": " + e.what());
+    result.scenario = Scenario();
+    result.warnings.clear();
+  }
+  return result;
+}
+
+ScenarioLoadResult LoadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    ScenarioLoadResult result;
+    result.status = Status::Error(path + ": cannot open the scenario file");
+    return result;
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) {
+    ScenarioLoadResult result;
+    result.status = Status::Error(path + ": read error");
+    return result;
+  }
+  return ParseScenario(buffer.str(), path);
+}
+
+}  // namespace heed

@@ -1,0 +1,1 @@
+# heed_task: see the module's sources.
