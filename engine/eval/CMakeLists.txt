@@ -1,1 +1,4 @@
-# heed_eval: see the module's sources.
+add_library(heed_eval
+  devset.cc
+)
+target_link_libraries(heed_eval PUBLIC heed_core nlohmann_json::nlohmann_json)

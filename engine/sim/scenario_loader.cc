@@ -329,9 +329,14 @@ DemonstratorSpec ReadDemonstrator(const Node& n) {
 // Carry/slide targets name a block by id; ids are checked against the desk.
 TargetSpec ReadTarget(const Node& n, const Scenario& s, int held) {
   n.RequireObject();
-  if (n.value().size() != 1) n.Fail("one of {\"rightOf\": id}, {\"leftOf\": id}, {\"to\": [x, y]}");
+  const size_t keys = n.value().size() - (n.Has("gap") ? 1 : 0);
+  const bool beside = n.Has("rightOf") || n.Has("leftOf");
+  if (keys != 1 || (n.Has("gap") && !beside)) {
+    n.Fail("one of {\"rightOf\": id, \"gap\": m (optional)}, {\"leftOf\": id, \"gap\": m (optional)}, {\"to\": [x, y]}");
+  }
   TargetSpec t;
-  if (n.Has("rightOf") || n.Has("leftOf")) {
+  if (n.Has("gap")) t.gap_m = n.Child("gap").NonNegative();
+  if (beside) {
     const bool right = n.Has("rightOf");
     const Node id = n.Child(right ? "rightOf" : "leftOf");
     t.kind = right ? TargetSpec::Kind::kRightOf : TargetSpec::Kind::kLeftOf;

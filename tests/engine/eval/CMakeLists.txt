@@ -1,1 +1,1 @@
-# Tests of engine/eval.
+heed_add_test(devset_test SOURCES devset_test.cc LIBS heed_eval heed_sim)

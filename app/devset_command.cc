@@ -1,0 +1,54 @@
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/command_list.h"
+#include "engine/eval/devset.h"
+
+namespace heed::app {
+
+int RunDevset(const std::vector<std::string>& args) {
+  std::string out;
+  DevsetOptions options;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: heed devset --out DIR [--seed N] [--repetitions N]\n\n"
+          "Writes the development set: both tasks of the paper, five demonstrator\n"
+          "personas (%s), N repetitions each (default 5), on varied desks with\n"
+          "mirrored layouts and untouched extra blocks. Deterministic from --seed\n"
+          "(default 2009); resources/devset holds the default set.\n",
+          "fast, slow, hesitant, sloppy, careful");
+      return 0;
+    }
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--out") {
+      out = value();
+    } else if (a == "--seed") {
+      options.seed = std::stoll(value());
+    } else if (a == "--repetitions") {
+      options.repetitions = std::stoi(value());
+    } else {
+      std::fprintf(stderr, "heed devset: unknown argument '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  if (out.empty()) {
+    std::fprintf(stderr, "heed devset: --out DIR is required\n");
+    return 2;
+  }
+  const auto set = GenerateDevset(options);
+  const Status st = WriteDevset(set, out);
+  if (!st.ok()) {
+    std::fprintf(stderr, "heed devset: %s\n", st.message().c_str());
+    return 1;
+  }
+  std::printf("wrote %zu scenarios to %s\n", set.size(), out.c_str());
+  return 0;
+}
+
+}  // namespace heed::app

@@ -1,0 +1,326 @@
+#include "engine/eval/devset.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <random>
+
+#include <unistd.h>
+
+namespace heed {
+namespace {
+
+using nlohmann::json;
+
+// A demonstrator persona: the mean of each spec key; every repetition draws
+// its own values around these (people are not identical twice).
+struct Persona {
+  const char* name;
+  double speed, pause, hesitation, path_noise, overshoot, linger, align, shake_hz, shake_amp;
+};
+
+// Five ways people demonstrate, from the paper's discussion of speed and
+// imprecision (section V) and Table I (hesitation, aligning after placing).
+constexpr Persona kPersonas[] = {
+    {"fast", 0.42, 0.15, 0.05, 0.004, 0.018, 0.0, 0.05, 5.0, 0.025},
+    {"slow", 0.14, 0.9, 0.10, 0.003, 0.005, 0.7, 0.10, 2.5, 0.040},
+    {"hesitant", 0.22, 0.6, 0.7, 0.006, 0.010, 0.3, 0.20, 3.0, 0.030},
+    {"sloppy", 0.32, 0.25, 0.20, 0.012, 0.025, 0.1, 0.70, 4.0, 0.035},
+    {"careful", 0.19, 0.5, 0.05, 0.002, 0.003, 0.25, 0.35, 3.5, 0.030},
+};
+
+constexpr int kTagIdsInFamily = 587;  // tag36h11
+
+class Draw {
+ public:
+  explicit Draw(unsigned long long seed) : rng_(seed) {}
+  double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double Around(double value, double rel) { return value * Uniform(1 - rel, 1 + rel); }
+  bool Chance(double p) { return Uniform(0, 1) < p; }
+  std::mt19937_64& rng() { return rng_; }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+std::string HexColor(double r, double g, double b) {
+  char buf[8];
+  auto c = [](double v) { return static_cast<int>(std::clamp(v, 0.0, 1.0) * 255 + 0.5); };
+  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", c(r), c(g), c(b));
+  return buf;
+}
+
+// Rounds to a multiple of step, dividing by the whole reciprocal so the JSON
+// shows 3.3 rather than 3.3000000000000003.
+double Round(double v, double step = 1e-4) { return std::round(v / step) / std::round(1 / step); }
+
+// The layout of one desk before mirroring: block id -> centre on the table,
+// the obstacles, and the script, written in the unmirrored frame.
+struct Desk {
+  std::vector<std::pair<int, std::array<double, 2>>> blocks;
+  json obstacles = json::array();
+  json script = json::array();
+  std::vector<std::string> actions;
+  std::vector<int> registered;
+};
+
+// Task 1 (paper, section IV-A): block 1 up, left, down to the right of
+// block 4; then block 4 up, right, down to the right of block 1. Block 1
+// starts right next to block 3 (the Fig. 5(c) trap) and block 2 waits just
+// past where block 4 comes to rest (the placeLeftOf(4,2) ambiguity).
+Desk Task1Desk(Draw& d, double size, double gap) {
+  Desk desk;
+  const double y = d.Uniform(0.0, 0.09);
+  const double x4 = d.Uniform(-0.33, -0.27);
+  const double x2 = x4 + 2 * (size + gap) + size + d.Uniform(0.015, 0.03);
+  const double x3 = x2 + d.Uniform(0.13, 0.17);
+  const double x1 = x3 + size + d.Uniform(0.008, 0.02);
+  auto jitter = [&]() { return d.Uniform(-0.006, 0.006); };
+  desk.blocks = {{4, {x4, y + jitter()}}, {2, {x2, y + jitter()}}, {3, {x3, y + jitter()}}, {1, {x1, y + jitter()}}};
+  const double lift1 = Round(d.Uniform(0.08, 0.12), 0.001), lift4 = Round(d.Uniform(0.08, 0.12), 0.001);
+  desk.script = json::array({{{"grasp", 1}}, {{"lift", lift1}}, {{"carry", {{"rightOf", 4}, {"gap", gap}}}},
+                             {{"lower", true}}, {{"release", true}}, {{"grasp", 4}}, {{"lift", lift4}},
+                             {{"carry", {{"rightOf", 1}, {"gap", gap}}}}, {{"lower", true}}, {{"release", true}}});
+  desk.actions = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
+                  "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
+  return desk;
+}
+
+// Task 2 (paper, section IV-A): shake block 4 to register it; block 3 left
+// to the gray wall; block 1 to the left of block 4, then to its right, where
+// it comes to rest between blocks 4 and 3 (the Fig. 5(d) trap).
+Desk Task2Desk(Draw& d, double size, double gap) {
+  Desk desk;
+  const double y = d.Uniform(0.02, 0.08);
+  const double x4 = d.Uniform(-0.13, -0.07);
+  const double x3_rest = x4 + 2 * size + gap + d.Uniform(0.008, 0.02);
+  const double x3 = x3_rest + d.Uniform(0.2, 0.26);
+  const double x1 = d.Uniform(0.17, 0.25), y1 = y - d.Uniform(0.13, 0.17);
+  const double x2 = d.Uniform(-0.34, -0.26), y2 = y - d.Uniform(0.15, 0.19);
+  desk.blocks = {{4, {x4, y}}, {2, {x2, y2}}, {3, {x3, y + d.Uniform(-0.005, 0.005)}}, {1, {x1, y1}}};
+  const double wall_x = x3_rest - d.Uniform(0.03, 0.05);
+  desk.obstacles.push_back({{"name", "gray wall"},
+                            {"min", {Round(wall_x), Round(y + 0.07), 0.0}},
+                            {"max", {Round(wall_x + 0.12), Round(y + 0.09), 0.08}},
+                            {"color", "#8a8a8a"}});
+  const double shake = Round(d.Uniform(1.2, 2.0), 0.01);
+  desk.script = json::array({{{"grasp", 4}}, {{"shake", shake}}, {{"release", true}},
+                             {{"grasp", 3}}, {{"lift", Round(d.Uniform(0.04, 0.07), 0.001)}},
+                             {{"carry", {{"to", {Round(x3_rest), Round(y)}}}}}, {{"lower", true}}, {{"release", true}},
+                             {{"grasp", 1}}, {{"lift", Round(d.Uniform(0.08, 0.12), 0.001)}},
+                             {{"carry", {{"leftOf", 4}, {"gap", gap}}}}, {{"lower", true}}, {{"release", true}},
+                             {{"grasp", 1}}, {{"lift", Round(d.Uniform(0.08, 0.12), 0.001)}},
+                             {{"carry", {{"rightOf", 4}, {"gap", gap}}}}, {{"lower", true}}, {{"release", true}}});
+  desk.actions = {"moveUp(3)", "moveLeft(3)", "moveDown(3)", "moveUp(1)", "moveLeft(1)", "moveDown(1)",
+                  "placeLeftOf(1,4)", "moveUp(1)", "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
+  desk.registered = {4};
+  return desk;
+}
+
+// Mirrors a desk left-right: x -> -x, and every left in the task becomes a
+// right (scenario.md's action names are in the world frame).
+void Mirror(Desk* desk) {
+  for (auto& [id, p] : desk->blocks) p[0] = -p[0];
+  for (auto& o : desk->obstacles) {
+    const double min_x = o["min"][0], max_x = o["max"][0];
+    o["min"][0] = -max_x;
+    o["max"][0] = -min_x;
+  }
+  for (auto& step : desk->script) {
+    for (const char* key : {"carry", "slide"}) {
+      if (!step.contains(key)) continue;
+      json& t = step[key];
+      if (t.contains("rightOf")) {
+        t["leftOf"] = t["rightOf"];
+        t.erase("rightOf");
+      } else if (t.contains("leftOf")) {
+        t["rightOf"] = t["leftOf"];
+        t.erase("leftOf");
+      } else if (t.contains("to")) {
+        t["to"][0] = -t["to"][0].get<double>();
+      }
+    }
+    if (step.contains("nudge")) step["nudge"][0] = -step["nudge"][0].get<double>();
+  }
+  for (auto& a : desk->actions) {
+    const std::string name = a.substr(0, a.find('('));
+    const std::string rest = a.substr(a.find('('));
+    static const std::map<std::string, std::string> kSwap = {{"moveLeft", "moveRight"}, {"moveRight", "moveLeft"},
+                                                            {"placeLeftOf", "placeRightOf"},
+                                                            {"placeRightOf", "placeLeftOf"}};
+    auto it = kSwap.find(name);
+    if (it != kSwap.end()) a = it->second + rest;
+  }
+}
+
+// Untouched blocks, in front of the row (the forearm passes over them) or
+// behind it, clear of every block already on the desk.
+void AddExtraBlocks(Draw& d, double size, int count, Desk* desk) {
+  int next_id = 5;
+  for (int tries = 0; count > 0 && tries < 200; ++tries) {
+    const double x = d.Uniform(-0.4, 0.4);
+    const double y = d.Chance(0.5) ? d.Uniform(-0.2, -0.12) : d.Uniform(0.17, 0.24);
+    bool clear = std::abs(x) < 0.5;
+    for (const auto& [id, p] : desk->blocks) {
+      if (std::hypot(p[0] - x, p[1] - y) < 2.2 * size) clear = false;
+    }
+    for (const auto& o : desk->obstacles) {
+      if (x > o["min"][0].get<double>() - size && x < o["max"][0].get<double>() + size &&
+          y > o["min"][1].get<double>() - size && y < o["max"][1].get<double>() + size) {
+        clear = false;
+      }
+    }
+    if (!clear) continue;
+    desk->blocks.push_back({next_id++, {x, y}});
+    --count;
+  }
+}
+
+json Camera(Draw& d, const char* name, double side) {
+  const double f = d.Uniform(455, 505);
+  json cam = {{"name", name},
+              {"size", {640, 480}},
+              {"fx", Round(f, 0.1)},
+              {"fy", Round(f * d.Uniform(0.995, 1.005), 0.1)},
+              {"cx", Round(320 + d.Uniform(-6, 6), 0.1)},
+              {"cy", Round(240 + d.Uniform(-6, 6), 0.1)},
+              {"position", {Round(side * d.Uniform(0.3, 0.4)), Round(d.Uniform(-0.66, -0.54)), Round(d.Uniform(0.9, 1.0))}},
+              {"look_at", {Round(d.Uniform(-0.03, 0.03)), Round(d.Uniform(-0.06, 0.0)), 0.0}}};
+  if (d.Chance(0.4)) {
+    cam["distortion"] = {Round(d.Uniform(-0.06, 0.04), 1e-4), Round(d.Uniform(-0.01, 0.01), 1e-4), 0.0, 0.0, 0.0};
+  }
+  return cam;
+}
+
+json Demonstrator(Draw& d, const Persona& p) {
+  return {{"name", p.name},
+          {"speed", Round(d.Around(p.speed, 0.15), 0.001)},
+          {"pause", Round(d.Around(p.pause, 0.2), 0.01)},
+          {"hesitation", Round(std::min(1.0, d.Around(p.hesitation, 0.2)), 0.01)},
+          {"path_noise", Round(d.Around(p.path_noise, 0.2), 0.0005)},
+          {"overshoot", Round(d.Around(p.overshoot, 0.2), 0.0005)},
+          {"linger", Round(d.Around(p.linger, 0.2), 0.01)},
+          {"align", Round(std::min(1.0, d.Around(p.align, 0.2)), 0.01)},
+          {"shake_hz", Round(d.Around(p.shake_hz, 0.1), 0.1)},
+          {"shake_amp", Round(d.Around(p.shake_amp, 0.1), 0.001)}};
+}
+
+json Scenario(int task, const Persona& persona, int rep, long long seed) {
+  Draw d(static_cast<unsigned long long>(seed));
+  const bool mirrored = rep % 2 == 0;  // r2, r4
+  const int extra_blocks = rep >= 3 ? 1 + (rep % 2) : 0;  // r3: 2, r4: 1, r5: 2
+  const double size = Round(d.Uniform(0.05, 0.07), 0.001);
+  const double gap = Round(d.Uniform(0.015, 0.025), 0.001);
+  Desk desk = task == 1 ? Task1Desk(d, size, gap) : Task2Desk(d, size, gap);
+  AddExtraBlocks(d, size, extra_blocks, &desk);
+  if (mirrored) Mirror(&desk);
+
+  std::vector<int> tag_pool(kTagIdsInFamily);
+  std::iota(tag_pool.begin(), tag_pool.end(), 0);
+  std::shuffle(tag_pool.begin(), tag_pool.end(), d.rng());
+  size_t next_tag = 0;
+
+  std::string name = "task" + std::to_string(task) + "-" + persona.name + "-r" + std::to_string(rep);
+  json doc = {{"format", "heed-scenario/1"}, {"name", name}, {"seed", seed}, {"fps", 30}};
+  const double marker = Round(d.Uniform(0.05, 0.07), 0.001);
+  const double mx = Round(d.Uniform(0.43, 0.47)), my = Round(d.Uniform(0.26, 0.30));
+  json markers = json::array();
+  for (auto [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+    markers.push_back({{"tag", tag_pool[next_tag++]}, {"center", {sx * mx, sy * my}}, {"size", marker}});
+  }
+  const double shade = d.Uniform(0.78, 0.9);
+  doc["table"] = {{"size", {1.2, 0.8}}, {"color", HexColor(shade, shade * 0.96, shade * 0.88)}, {"markers", markers}};
+
+  json blocks = json::array();
+  for (const auto& [id, p] : desk.blocks) {
+    json tags;
+    for (const char* face : {"top", "front", "right", "back", "left"}) tags[face] = tag_pool[next_tag++];
+    const double h = d.Uniform(0, 1);
+    blocks.push_back({{"id", id},
+                      {"size", Round(size * d.Uniform(0.97, 1.03), 0.001)},
+                      {"position", {Round(p[0]), Round(p[1])}},
+                      {"color", HexColor(0.3 + 0.6 * h, 0.3 + 0.5 * (1 - h), d.Uniform(0.2, 0.8))},
+                      {"tags", tags}});
+  }
+  doc["blocks"] = blocks;
+  if (!desk.obstacles.empty()) doc["obstacles"] = desk.obstacles;
+  json left = Camera(d, "left", -1), right = Camera(d, "right", 1);
+  doc["cameras"] = {left, right};
+  doc["imaging"] = {{"noise_sigma", Round(d.Uniform(1.0, 3.5), 0.1)},
+                    {"motion_blur", true},
+                    {"exposure", Round(d.Uniform(0.3, 0.6), 0.01)},
+                    {"ambient", Round(d.Uniform(0.3, 0.45), 0.01)},
+                    {"light_dir", {Round(d.Uniform(-0.5, 0.5), 0.01), Round(d.Uniform(-0.6, -0.2), 0.01), 1.0}}};
+  doc["demonstrator"] = Demonstrator(d, persona);
+  doc["script"] = desk.script;
+  doc["expected"] = {{"actions", desk.actions}, {"registered", desk.registered}};
+  return doc;
+}
+
+}  // namespace
+
+bool DevsetOptions::Check(std::string* error) const {
+  if (repetitions < 1 || repetitions > 100) {
+    *error = "repetitions must be from 1 to 100";
+    return false;
+  }
+  return true;
+}
+
+const std::vector<std::string>& DevsetPersonaNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& p : kPersonas) n.emplace_back(p.name);
+    return n;
+  }();
+  return names;
+}
+
+std::vector<DevsetScenario> GenerateDevset(const DevsetOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument("DevsetOptions: " + error);
+  std::vector<DevsetScenario> set;
+  long long index = 0;
+  for (int task : {1, 2}) {
+    for (const auto& persona : kPersonas) {
+      for (int rep = 1; rep <= options.repetitions; ++rep) {
+        const long long seed = options.seed * 1000 + (++index);
+        json doc = Scenario(task, persona, rep, seed);
+        set.push_back({doc["name"].get<std::string>() + ".json", std::move(doc)});
+      }
+    }
+  }
+  return set;
+}
+
+Status WriteDevset(const std::vector<DevsetScenario>& set, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return Status::Error(dir + ": cannot create the folder: " + ec.message());
+  for (const auto& s : set) {
+    const std::string path = (fs::path(dir) / s.file_name).string();
+    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      out << s.scenario.dump(2) << "\n";
+      if (!out) {
+        fs::remove(tmp, ec);
+        return Status::Error(tmp + ": cannot write");
+      }
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) {
+      fs::remove(tmp, ec);
+      return Status::Error(path + ": cannot move the written file into place: " + ec.message());
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace heed
