@@ -1,1 +1,2 @@
 heed_add_test(devset_test SOURCES devset_test.cc LIBS heed_eval heed_sim)
+heed_add_test(score_test SOURCES score_test.cc LIBS heed_eval)
