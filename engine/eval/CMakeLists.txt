@@ -1,5 +1,7 @@
 add_library(heed_eval
   devset.cc
   score.cc
+  report.cc
+  evaluator.cc
 )
-target_link_libraries(heed_eval PUBLIC heed_core nlohmann_json::nlohmann_json)
+target_link_libraries(heed_eval PUBLIC heed_core heed_sim nlohmann_json::nlohmann_json Threads::Threads)

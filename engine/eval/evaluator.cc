@@ -1,0 +1,82 @@
+#include "engine/eval/evaluator.h"
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "engine/core/options_check.h"
+#include "engine/sim/scenario.h"
+
+namespace heed {
+
+bool EvaluatorOptions::Check(std::string* error) const {
+  if (jobs < 1 || jobs > 64) {
+    *error = "jobs must be from 1 to 64";
+    return false;
+  }
+  if (!ablation.empty() && ablation != "trv" && ablation != "registration") {
+    *error = "ablation must be empty, \"trv\" or \"registration\"";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {
+  ScenarioOutcome o;
+  o.file = file;
+  const ScenarioLoadResult loaded = LoadScenarioFile(file);
+  if (!loaded.status.ok()) {
+    o.name = file;
+    o.failure = loaded.status.message();
+    ScoreOutcome(&o);
+    return o;
+  }
+  o.name = loaded.scenario.name;
+  o.expected = loaded.scenario.expected.actions;
+  o.expected_registered = loaded.scenario.expected.registered;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const RecognitionRun run = runner(file);
+    o.recognized = run.script;
+    o.registered = run.registered;
+    o.frames = run.frames;
+  } catch (const std::exception& e) {
+    o.failure = e.what();
+  }
+  o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ScoreOutcome(&o);
+  return o;
+}
+
+}  // namespace
+
+EvalReport Evaluate(const std::vector<std::string>& files, const ScenarioRunner& runner,
+                    const EvaluatorOptions& options,
+                    const std::function<void(const ScenarioOutcome&, int, int)>& progress) {
+  CheckOptionsOrThrow(options, "EvaluatorOptions");
+  EvalReport report;
+  report.ablation = options.ablation;
+  report.scenarios.resize(files.size());
+  std::atomic<size_t> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  auto worker = [&]() {
+    for (size_t i = next++; i < files.size(); i = next++) {
+      report.scenarios[i] = RunOne(files[i], runner);
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++done;
+      if (progress) progress(report.scenarios[i], done, static_cast<int>(files.size()));
+    }
+  };
+  std::vector<std::thread> threads;
+  const int n = std::min<int>(options.jobs, std::max<size_t>(1, files.size()));
+  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  return report;
+}
+
+}  // namespace heed

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/eval/score.h"
+
+namespace heed {
+
+// One demonstration, run from pixels and scored against its `expected`.
+struct ScenarioOutcome {
+  std::string name;
+  std::string file;
+  std::vector<std::string> expected;
+  std::vector<std::string> recognized;
+  std::vector<int> expected_registered;
+  std::vector<int> registered;
+  ScriptErrors errors;
+  int registration_errors = 0;
+  // Correct when the script equals expected.actions exactly and the
+  // registered set equals expected.registered.
+  bool correct = false;
+  // Empty when the run finished; otherwise why it did not (the scenario
+  // then counts as incorrect, with every expected action missing).
+  std::string failure;
+  double wall_s = 0;
+  int frames = 0;
+};
+
+// Scores a finished run; fills errors, registration_errors and correct.
+void ScoreOutcome(ScenarioOutcome* outcome);
+
+// Per task (the scenario name's part before the first '-'), the paper's
+// Table I counts.
+struct TaskSummary {
+  int correct = 0;
+  int total = 0;
+  int additional = 0;
+  int confusing = 0;
+  int missing = 0;
+  int registration_errors = 0;
+  int failed_runs = 0;
+};
+
+struct EvalReport {
+  std::string ablation;  // "", "trv" or "registration"
+  std::vector<ScenarioOutcome> scenarios;
+  std::map<std::string, TaskSummary> Summary() const;
+  nlohmann::json ToJson() const;
+  // A table like the paper's Table I, one block per task.
+  std::string FormatTable() const;
+};
+
+std::string TaskOfScenario(const std::string& name);
+
+}  // namespace heed
