@@ -3,6 +3,7 @@ add_library(heed_sim
   scenario.cc
   scenario_loader.cc
   demonstrator.cc
+  truth_writer.cc
 )
 target_link_libraries(heed_sim PUBLIC heed_core nlohmann_json::nlohmann_json)
 
@@ -10,6 +11,7 @@ target_link_libraries(heed_sim PUBLIC heed_core nlohmann_json::nlohmann_json)
 add_library(heed_render
   egl_context.cc
   desk_renderer.cc
+  render_scene.cc
 )
-target_link_libraries(heed_render PUBLIC heed_sim ${OpenCV_LIBS} PRIVATE OpenGL::OpenGL OpenGL::EGL apriltag::apriltag)
+target_link_libraries(heed_render PUBLIC heed_sim ${OpenCV_LIBS} PRIVATE OpenGL::OpenGL OpenGL::EGL apriltag::apriltag apriltag::apriltag-utils)
 target_compile_definitions(heed_render PRIVATE GL_GLEXT_PROTOTYPES)

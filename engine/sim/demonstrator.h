@@ -27,11 +27,11 @@ struct DemonstratorOptions {
   // Per-step pause jitter: pause is scaled by 1 +- this, uniform (default 0.3).
   double pause_jitter = 0.3;
   // An empty hand moves this many times faster than the persona speed
-  // (reaching, withdrawing) (default 1.6).
-  double empty_hand_speed_factor = 1.6;
+  // (reaching, withdrawing) (default 2.0).
+  double empty_hand_speed_factor = 2.0;
   // Entering from and leaving to the out-of-view pose is this many times
-  // faster than the persona speed (default 2.4).
-  double entry_speed_factor = 2.4;
+  // faster than the persona speed (default 3.0).
+  double entry_speed_factor = 3.0;
   // Palm centre above the top face of a grasped block (m, default 0.02).
   double palm_above_top_m = 0.02;
   // The hand arrives this far above its grasp pose and descends (m, default 0.06).
