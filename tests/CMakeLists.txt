@@ -15,3 +15,4 @@ function(heed_add_test name)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(bench)

@@ -1,1 +1,10 @@
-# heed_hammer: see the module's sources.
+# heed_hammer: HAMMER inverse/forward models, confidences (eq. 2) and task
+# generation (eq. 3) over the relevant blocks (paper, section III-B).
+add_library(heed_hammer
+  primitive.cc
+  confidence.cc
+  block_motion.cc
+  forward_models.cc
+  hammer.cc
+)
+target_link_libraries(heed_hammer PUBLIC heed_core Eigen3::Eigen opencv_core)

@@ -1,0 +1,202 @@
+// `heed simulate`: renders a scenario into the two camera streams and the
+// simulator truth, as a folder a FrameSource or a test can read.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/command.h"
+#include "app/command_list.h"
+#include "engine/sim/demonstrator.h"
+#include "engine/sim/desk_renderer.h"
+#include "engine/sim/scenario.h"
+#include "engine/sim/truth_writer.h"
+
+namespace heed::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Camera 0 always goes to left/, camera 1 to right/, whatever the scenario
+// names them, so readers need no scenario to find the streams.
+constexpr const char* kCameraFolders[2] = {"left", "right"};
+constexpr int kProgressEveryFrames = 100;
+
+void PrintUsage(FILE* out) {
+  std::fprintf(out,
+               "usage: heed simulate [SCENARIO] --out DIR [--frames N] [--overwrite]\n\n"
+               "Renders the scenario's demonstration as its two cameras record it:\n"
+               "  DIR/left/000000.png ...   camera 0\n"
+               "  DIR/right/000000.png ...  camera 1\n"
+               "  DIR/truth.json            simulator ground truth per frame\n\n"
+               "  SCENARIO     a heed-scenario/1 JSON file (default: %s)\n"
+               "  --out DIR    output folder; written as DIR.partial-<pid> and renamed\n"
+               "               when complete\n"
+               "  --frames N   render only the first N frames (default: the whole\n"
+               "               demonstration)\n"
+               "  --overwrite  replace DIR if it exists and is not empty\n"
+               "  --help       this text\n",
+               DefaultScenarioPath().c_str());
+}
+
+struct SimulateArgs {
+  std::string scenario_path;
+  std::string out_dir;
+  int frames = -1;  // -1: all
+  bool overwrite = false;
+  bool help = false;
+};
+
+// Returns an empty string on success, else what is wrong with the arguments.
+std::string ParseArgs(const std::vector<std::string>& args, SimulateArgs* out) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      out->help = true;
+    } else if (a == "--out" || a == "--frames") {
+      if (i + 1 >= args.size()) return a + " needs a value";
+      const std::string& value = args[++i];
+      if (a == "--out") {
+        out->out_dir = value;
+      } else {
+        size_t used = 0;
+        try {
+          out->frames = std::stoi(value, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != value.size() || out->frames < 1) {
+          return "--frames needs a positive whole number, got '" + value + "'";
+        }
+      }
+    } else if (a == "--overwrite") {
+      out->overwrite = true;
+    } else if (!a.empty() && a[0] == '-') {
+      return "unknown option '" + a + "'";
+    } else if (out->scenario_path.empty()) {
+      out->scenario_path = a;
+    } else {
+      return "more than one scenario given ('" + out->scenario_path + "', '" + a + "')";
+    }
+  }
+  if (!out->help && out->out_dir.empty()) return "--out DIR is required";
+  return "";
+}
+
+std::string FramePath(const fs::path& dir, int camera, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", frame);
+  return (dir / kCameraFolders[camera] / name).string();
+}
+
+}  // namespace
+
+int RunSimulate(const std::vector<std::string>& argv) {
+  SimulateArgs args;
+  const std::string arg_error = ParseArgs(argv, &args);
+  if (args.help) {
+    PrintUsage(stdout);
+    return 0;
+  }
+  if (!arg_error.empty()) {
+    std::fprintf(stderr, "heed simulate: %s\n\n", arg_error.c_str());
+    PrintUsage(stderr);
+    return 2;
+  }
+  if (args.scenario_path.empty()) args.scenario_path = DefaultScenarioPath();
+
+  const ScenarioLoadResult loaded = LoadScenarioFile(args.scenario_path);
+  for (const auto& warning : loaded.warnings) {
+    std::fprintf(stderr, "heed simulate: warning: %s\n", warning.c_str());
+  }
+  if (!loaded.status.ok()) {
+    std::fprintf(stderr, "heed simulate: %s\n", loaded.status.message().c_str());
+    return 1;
+  }
+  const Scenario& scenario = loaded.scenario;
+
+  // Refuse to clobber results unless asked; an empty folder is fair game.
+  const fs::path out_dir = fs::path(args.out_dir);
+  std::error_code ec;
+  const bool exists = fs::exists(out_dir, ec);
+  if (exists) {
+    if (!fs::is_directory(out_dir, ec)) {
+      std::fprintf(stderr, "heed simulate: %s exists and is not a folder\n", out_dir.c_str());
+      return 1;
+    }
+    if (!fs::is_empty(out_dir, ec) && !args.overwrite) {
+      std::fprintf(stderr,
+                   "heed simulate: %s exists and is not empty; pass --overwrite to replace it\n",
+                   out_dir.c_str());
+      return 1;
+    }
+  }
+
+  // Everything is written under DIR.partial-<pid> and renamed at the end, so
+  // DIR never holds a half-written demonstration.
+  const fs::path partial = fs::path(out_dir.string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(partial, ec);
+  for (const char* folder : kCameraFolders) {
+    fs::create_directories(partial / folder, ec);
+    if (ec) {
+      std::fprintf(stderr, "heed simulate: cannot create %s: %s\n", (partial / folder).c_str(),
+                   ec.message().c_str());
+      return 1;
+    }
+  }
+  auto fail = [&](const std::string& message) {
+    std::fprintf(stderr, "heed simulate: %s\n", message.c_str());
+    std::error_code ignored;
+    fs::remove_all(partial, ignored);
+    return 1;
+  };
+
+  try {
+    const Demonstrator demonstrator(scenario);
+    DeskRenderer renderer(scenario);
+    const int total = demonstrator.frame_count();
+    const int frames = args.frames > 0 ? std::min(args.frames, total) : total;
+    std::fprintf(stderr, "heed simulate: %s, %d frames at %g fps, renderer %s\n",
+                 scenario.name.c_str(), frames, scenario.fps, renderer.gl_renderer().c_str());
+    const std::vector<int> png_options = {cv::IMWRITE_PNG_COMPRESSION, 3};
+    for (int frame = 0; frame < frames; ++frame) {
+      for (int camera = 0; camera < 2; ++camera) {
+        const cv::Mat image = renderer.RenderFrame(camera, frame, demonstrator);
+        const std::string path = FramePath(partial, camera, frame);
+        if (!cv::imwrite(path, image, png_options)) return fail("cannot write " + path);
+      }
+      if ((frame + 1) % kProgressEveryFrames == 0 || frame + 1 == frames) {
+        std::fprintf(stderr, "heed simulate: frame %d / %d\n", frame + 1, frames);
+      }
+    }
+    // The truth covers exactly the frames written.
+    Truth truth = MakeTruth(scenario, demonstrator);
+    if (static_cast<int>(truth.frames.size()) > frames) truth.frames.resize(static_cast<size_t>(frames));
+    const Status written = WriteTruthJson(truth, (partial / "truth.json").string());
+    if (!written.ok()) return fail(written.message());
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+
+  if (exists) {
+    fs::remove_all(out_dir, ec);
+    if (ec) return fail("cannot replace " + out_dir.string() + ": " + ec.message());
+  }
+  fs::rename(partial, out_dir, ec);
+  if (ec) {
+    return fail("cannot rename " + partial.string() + " to " + out_dir.string() + ": " +
+                ec.message());
+  }
+  std::fprintf(stderr, "heed simulate: wrote %s\n", out_dir.c_str());
+  return 0;
+}
+
+}  // namespace heed::app

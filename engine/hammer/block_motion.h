@@ -1,0 +1,93 @@
+#pragma once
+
+#include <deque>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/perception/world_state.h"
+
+namespace heed {
+
+// How a block's recent motion is estimated from perception's positions.
+// Positions carry ~1-3 mm of noise when two cameras see the block and up
+// to ~1 cm with one, so motion is judged from a weighted straight-line fit
+// over a short window rather than from frame-to-frame differences.
+struct MotionOptions {
+  // Length of the fit window (s, default 0.2 = 6 frame intervals at 30 fps).
+  // Longer is steadier and slower to notice a change of direction.
+  double window_s = 0.2;
+  // Fewest fresh (not stale) samples in the window for an estimate
+  // (default 4); with fewer the block's motion is unknown this frame and its
+  // models are not updated.
+  int min_fit_samples = 4;
+  // Position noise (1 sigma, per axis) of a block seen by two cameras
+  // (m, default 0.002).
+  double noise_two_cameras_m = 0.002;
+  // Position noise (1 sigma, per axis) of a block seen by one camera
+  // (m, default 0.008).
+  double noise_one_camera_m = 0.008;
+  // A displacement over the window counts as motion when it exceeds this
+  // many standard deviations of the fitted displacement (default 3).
+  double noise_sigmas = 3.0;
+  // Floor of the motion margin (m over the window, default 0.004).
+  double min_margin_m = 0.004;
+  // How many past estimates a tracker keeps (frames, default 30).
+  int history_frames = 30;
+
+  bool Check(std::string* error) const;
+};
+
+// One block's motion at one frame, from the fit over the last window.
+struct BlockMotion {
+  bool valid = false;  // false: too few fresh samples, motion unknown
+  int frame = 0;
+  double t_s = 0;
+  double size_m = 0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();      // fitted, at t
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();    // fitted slope
+  Eigen::Vector3d displacement_m = Eigen::Vector3d::Zero();  // velocity * window
+  Eigen::Vector3d window_start_m = Eigen::Vector3d::Zero();  // fitted, at t - window
+  // Noise margin on any axis of displacement_m (m): noise_sigmas standard
+  // deviations of the fitted displacement, at least min_margin_m.
+  double margin_m = 0;
+  // Some axis of displacement_m exceeds margin_m.
+  bool moving = false;
+};
+
+// Keeps a block's recent positions and fits its motion each frame. The
+// velocity perception reports is not used: it is a finite difference that
+// stops (reads 0) while the block is stale.
+class BlockMotionTracker {
+ public:
+  // Throws std::invalid_argument when the options fail Check().
+  explicit BlockMotionTracker(const MotionOptions& options = MotionOptions());
+
+  // Adds this frame's observation and returns the new estimate. Stale
+  // samples (position frozen while the block is hidden) are left out of the
+  // fit; a stale current sample makes the estimate invalid.
+  const BlockMotion& Update(const TrackedBlock& block, int frame, double t_s);
+
+  const BlockMotion& current() const { return estimates_.back(); }
+  // The estimate `frames_back` updates ago (0 = current); an invalid
+  // estimate when the tracker has not seen that many frames.
+  const BlockMotion& Past(int frames_back) const;
+  // The newest estimate made at or before t_s; an invalid estimate when
+  // there is none in the history.
+  const BlockMotion& AtOrBefore(double t_s) const;
+
+ private:
+  struct Sample {
+    double t_s = 0;
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+    double sigma_m = 0;
+    bool stale = false;
+  };
+
+  MotionOptions options_;
+  std::deque<Sample> samples_;
+  std::deque<BlockMotion> estimates_;
+  BlockMotion invalid_;
+};
+
+}  // namespace heed

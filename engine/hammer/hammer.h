@@ -1,0 +1,149 @@
+#pragma once
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/hammer/block_motion.h"
+#include "engine/hammer/confidence.h"
+#include "engine/hammer/forward_models.h"
+#include "engine/hammer/primitive.h"
+#include "engine/perception/world_state.h"
+#include "engine/relevance/relevance_frame.h"
+
+namespace heed {
+
+// Options of the HAMMER recogniser (paper, section III-B). The paper's
+// constants are the defaults of epsilon (eq. 2) and lead_factor (eq. 3);
+// the rest are Heed's readings, documented in docs/recognition.md.
+struct HammerOptions {
+  MotionOptions motion;
+  ForwardModelOptions forward;
+  // Eq. (2): a confidence under this reads as 0 (default 10).
+  double epsilon = 10.0;
+  // Eq. (3): conf_ratio = conf_max / (lead_factor * mu); an action is
+  // recorded when its model leads with conf_ratio > 1 (default 2).
+  double lead_factor = 2.0;
+  // Ablation: treat every tracked block as relevant, ignoring the TRV and
+  // registrations in RelevanceFrame (shakes are still not actions)
+  // (default false).
+  bool ignore_relevance = false;
+  // A block that has stayed within rest_radius_m of one position (or the
+  // motion noise margin, when larger), not in the air, this long is no
+  // longer being manipulated: its manipulation episode ends (s, default
+  // 0.8). It must be long enough for a place model to take over from the
+  // moveDown after a set-down.
+  double rest_s = 0.8;
+  // Radius of "staying at one position" for rest_s (m, default 0.01).
+  double rest_radius_m = 0.01;
+  // A block whose centre is more than this above its resting height on the
+  // table (half its size) is in the air, hence held (m, default 0.01).
+  double elevated_margin_m = 0.01;
+  // Place models of a block are updated only once it has travelled this far
+  // from where it started (or last came to rest beside a block): a place
+  // action belongs to where a block comes to rest, not where it starts
+  // (Fig. 5(c)) (m, default 0.04).
+  double place_min_travel_m = 0.04;
+  // A move action is recorded only when the block went at least this far
+  // along the move's direction while its model was rising and leading;
+  // shorter motions (nudges, aligning, settling after an overshoot) are
+  // adjustments (Table I) (m, default 0.02).
+  double min_move_m = 0.02;
+  // A place action needs the block to have been still, at the spot, on at
+  // least this many frames (default 3).
+  int place_min_rest_frames = 3;
+  // Place models of the same block whose confidence is at least this
+  // fraction of the leading place model's, and that are also correct, tie
+  // with it; the tie goes to the preferred reference: registered first,
+  // then the closer spot, then the higher TRV (Fig. 5(d)) (default 0.5).
+  double place_tie_fraction = 0.5;
+  // Spot distances closer than this are equal for the tie-break
+  // (m, default 0.005).
+  double place_distance_tie_m = 0.005;
+  // A recognised action waits this long after its model took the lead
+  // before it is recorded (unless its block's episode has ended), so a
+  // shake that the relevance stage flags a little late still cancels the
+  // motions that began it (s, default 0.7).
+  double shake_grace_s = 0.7;
+
+  bool Check(std::string* error) const;
+};
+
+// One action of the task demo representation (paper, section III-B.3).
+struct RecognizedAction {
+  std::string name;       // "moveUp", ..., "placeRightOf"
+  std::vector<int> args;  // block ids: {b} for moves, {a, b} for places
+  int begin_frame = 0;    // the model's confidence started rising
+  int end_frame = 0;      // its last correct prediction
+  int lead_frame = 0;     // it took the lead (eq. 3)
+  double peak_confidence = 0;  // eq. (2), running value
+  double conf_ratio = 0;       // eq. (3), highest while leading
+  // "moveUp(1)", "placeRightOf(1,4)".
+  std::string ToString() const;
+};
+
+// What the recogniser says about one frame.
+struct HammerFrame {
+  int frame = 0;
+  double t_s = 0;
+  // Reported confidence (eq. 2, 0 under epsilon) of every model that
+  // exists, by name ("placeRightOf(1,4)" -> 57).
+  std::map<std::string, double> confidence;
+  // Models updated this frame (their blocks relevant, their actor being
+  // manipulated), and those of them whose prediction was correct.
+  std::vector<std::string> updated;
+  std::vector<std::string> correct;
+  // Blocks being manipulated this frame.
+  std::vector<int> manipulated;
+  // The leader of eq. (3) with the highest reported confidence this frame
+  // (empty when no updated model has a reported confidence), its
+  // confidence and its conf_ratio.
+  std::string leader;
+  double leader_confidence = 0;
+  double leader_conf_ratio = 0;
+  // Actions appended to actions() this frame, and indices of earlier
+  // actions extended by a continuation (a hesitation inside one move).
+  std::vector<RecognizedAction> recorded;
+  std::vector<int> extended;
+};
+
+// HAMMER inverse/forward models over the relevant blocks (paper, section
+// III-B): moveUp/Down/Left/Right(b) for each relevant block b and
+// placeLeftOf/RightOf(a, b) for each ordered pair. Each frame, the models
+// whose blocks are all relevant and whose actor is being manipulated
+// (moving, held in the air, or just set down; not shaking) are verified
+// against the observed motion and updated by eq. (2); per actor, the model
+// with the highest confidence that leads by eq. (3) becomes a candidate
+// action, recorded once per episode of lead. Never reads simulator truth.
+class Hammer {
+ public:
+  // Throws std::invalid_argument when the options fail Check().
+  explicit Hammer(const HammerOptions& options = HammerOptions());
+  ~Hammer();
+  Hammer(const Hammer&) = delete;
+  Hammer& operator=(const Hammer&) = delete;
+
+  // Processes one frame. `relevance` is the relevance stage's output for
+  // the same frame.
+  HammerFrame Update(const WorldState& world, const RelevanceFrame& relevance);
+
+  // Ends the stream: finishes every open lead episode and records what is
+  // still pending. Returns the actions recorded by it.
+  std::vector<RecognizedAction> Finish();
+
+  // The task demo representation so far, in the order the actions took
+  // the lead.
+  const std::vector<RecognizedAction>& actions() const;
+
+  const HammerOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  HammerOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace heed

@@ -1,0 +1,718 @@
+#include "engine/sim/desk_renderer.h"
+
+#include <GL/glcorearb.h>
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/options_check.h"
+#include "engine/sim/egl_context.h"
+#include "engine/sim/render_scene.h"
+
+namespace heed {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kTagImageSize = 10;  // apriltag_to_image of tag36h11
+// The tag36h11 image is 10 cells across, its black square 8.
+constexpr double kTagImageCells = 10.0;
+constexpr double kTagBlackCells = 8.0;
+const Eigen::Vector3f kBackground(0.22f, 0.22f, 0.24f);  // floor beyond the table
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 color;
+layout(location = 3) in vec2 face_uv;
+layout(location = 4) in float tag_layer;
+layout(location = 5) in float cells;
+layout(location = 6) in float object_id;
+uniform mat4 clip_from_world;
+out vec3 v_normal;
+out vec3 v_color;
+out vec2 v_face_uv;
+flat out float v_tag_layer;
+flat out float v_cells;
+flat out float v_object_id;
+void main() {
+  gl_Position = clip_from_world * vec4(position, 1.0);
+  v_normal = normal;
+  v_color = color;
+  v_face_uv = face_uv;
+  v_tag_layer = tag_layer;
+  v_cells = cells;
+  v_object_id = object_id;
+}
+)";
+
+// Lambert shading with ambient; tagged faces look their cell up in the
+// tag36h11 image with nearest-neighbour sampling (texelFetch), white
+// outside the 10 x 10 image (the label around it). MSAA anti-aliases the
+// triangles' edges only, and the black square's outline lies inside a
+// face, so the lookup itself is taken at the four sample positions of the
+// standard 4x MSAA pattern (rotated grid, pixel units) and averaged: the
+// same box filter the geometry gets, at a quarter of the cost of shading
+// every sample.
+const char* kColorFragmentShader = R"(#version 330 core
+in vec3 v_normal;
+in vec3 v_color;
+in vec2 v_face_uv;
+flat in float v_tag_layer;
+flat in float v_cells;
+flat in float v_object_id;
+uniform sampler2DArray tag_images;
+uniform vec3 light_dir;
+uniform float ambient;
+out vec4 frag_color;
+float TagValue(vec2 face_uv, int layer) {
+  ivec2 cell = ivec2(floor(face_uv * v_cells + vec2(5.0)));
+  if (cell.x < 0 || cell.y < 0 || cell.x >= 10 || cell.y >= 10) return 1.0;
+  return texelFetch(tag_images, ivec3(cell, layer), 0).r;
+}
+void main() {
+  vec3 albedo = v_color;
+  if (v_tag_layer >= 0.0) {
+    int layer = int(v_tag_layer + 0.5);
+    vec2 du = dFdx(v_face_uv);
+    vec2 dv = dFdy(v_face_uv);
+    float value = TagValue(v_face_uv - 0.125 * du - 0.375 * dv, layer) +
+                  TagValue(v_face_uv + 0.375 * du - 0.125 * dv, layer) +
+                  TagValue(v_face_uv - 0.375 * du + 0.125 * dv, layer) +
+                  TagValue(v_face_uv + 0.125 * du + 0.375 * dv, layer);
+    albedo = vec3(0.25 * value);
+  }
+  float lambert = max(dot(normalize(v_normal), light_dir), 0.0);
+  frag_color = vec4(albedo * (ambient + (1.0 - ambient) * lambert), 1.0);
+}
+)";
+
+const char* kIdFragmentShader = R"(#version 330 core
+in vec3 v_normal;
+in vec3 v_color;
+in vec2 v_face_uv;
+flat in float v_tag_layer;
+flat in float v_cells;
+flat in float v_object_id;
+out uint frag_id;
+void main() {
+  frag_id = uint(v_object_id + 0.5);
+}
+)";
+
+GLuint CompileShader(GLenum type, const char* source, const char* name) {
+  GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
+    glDeleteShader(shader);
+    throw std::runtime_error(std::string("GL: glCompileShader(") + name + ") failed: " + log);
+  }
+  return shader;
+}
+
+GLuint LinkProgram(const char* fragment_source, const char* name) {
+  GLuint vertex = CompileShader(GL_VERTEX_SHADER, kVertexShader, "vertex");
+  GLuint fragment = CompileShader(GL_FRAGMENT_SHADER, fragment_source, name);
+  GLuint program = glCreateProgram();
+  glAttachShader(program, vertex);
+  glAttachShader(program, fragment);
+  glLinkProgram(program);
+  glDeleteShader(vertex);
+  glDeleteShader(fragment);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
+    glDeleteProgram(program);
+    throw std::runtime_error(std::string("GL: glLinkProgram(") + name + ") failed: " + log);
+  }
+  return program;
+}
+
+void CheckFramebuffer(const char* what) {
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    char code[16];
+    std::snprintf(code, sizeof(code), "0x%04X", status);
+    throw std::runtime_error(std::string("GL: glCheckFramebufferStatus(") + what +
+                             ") returned " + code);
+  }
+}
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+bool SameVector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a == b; }
+
+// Two desk states that draw the same picture (then one render serves all
+// the exposure's samples, and the average is that render exactly).
+bool SameScene(const DeskState& a, const DeskState& b) {
+  if (a.blocks.size() != b.blocks.size() || a.held_block != b.held_block) return false;
+  for (size_t i = 0; i < a.blocks.size(); ++i) {
+    if (a.blocks[i].id != b.blocks[i].id ||
+        !SameVector(a.blocks[i].center_in_world, b.blocks[i].center_in_world) ||
+        a.blocks[i].world_from_block_rotation.coeffs() != b.blocks[i].world_from_block_rotation.coeffs()) {
+      return false;
+    }
+  }
+  if (a.arm.present != b.arm.present) return false;
+  if (!a.arm.present) return true;
+  return SameVector(a.arm.palm_in_world, b.arm.palm_in_world) &&
+         SameVector(a.arm.wrist_in_world, b.arm.wrist_in_world) &&
+         SameVector(a.arm.elbow_in_world, b.arm.elbow_in_world) && a.arm.grip == b.arm.grip &&
+         a.arm.hand_width_m == b.arm.hand_width_m;
+}
+
+// Point-in-convex-polygon for a quad given in either winding.
+bool InsideQuad(const std::array<Eigen::Vector2d, 4>& q, const Eigen::Vector2d& p) {
+  int sign = 0;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d e = q[(k + 1) % 4] - q[k];
+    const Eigen::Vector2d d = p - q[k];
+    const double cross = e.x() * d.y() - e.y() * d.x();
+    const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
+    if (s == 0) continue;
+    if (sign == 0) sign = s;
+    if (s != sign) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool DeskRendererOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (blur_samples < 1) return fail("blur_samples must be >= 1, got " + std::to_string(blur_samples));
+  if (msaa_samples < 1 || msaa_samples > 16) {
+    return fail("msaa_samples must be in 1..16, got " + std::to_string(msaa_samples));
+  }
+  if (!(facing_max_angle_deg > 0 && facing_max_angle_deg <= 90)) {
+    return fail("facing_max_angle_deg must be in (0, 90], got " + std::to_string(facing_max_angle_deg));
+  }
+  if (!(min_visible_fraction > 0 && min_visible_fraction <= 1)) {
+    return fail("min_visible_fraction must be in (0, 1], got " + std::to_string(min_visible_fraction));
+  }
+  if (!(min_detectable_edge_px > 0)) {
+    return fail("min_detectable_edge_px must be > 0, got " + std::to_string(min_detectable_edge_px));
+  }
+  if (!(max_canvas_scale >= 1)) {
+    return fail("max_canvas_scale must be >= 1, got " + std::to_string(max_canvas_scale));
+  }
+  if (!(near_m > 0 && far_m > near_m)) {
+    return fail("near_m and far_m must satisfy 0 < near_m < far_m, got " + std::to_string(near_m) +
+                " and " + std::to_string(far_m));
+  }
+  return true;
+}
+
+// Per camera: the pinhole canvas the GL draws into and its framebuffers,
+// and the remap from canvas to the distorted output image.
+struct CameraTarget {
+  CameraSpec spec;
+  Rigid3d camera_from_world;
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
+  // The canvas is a pinhole camera with the same focal lengths whose
+  // principal point is shifted by the canvas margin.
+  int canvas_width_px = 0;
+  int canvas_height_px = 0;
+  double canvas_cx = 0;
+  double canvas_cy = 0;
+  Eigen::Matrix4f clip_from_world = Eigen::Matrix4f::Identity();
+  // Canvas coordinates of every output pixel; empty without distortion.
+  cv::Mat map_x;
+  cv::Mat map_y;
+
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+  GLuint resolve_fbo = 0, resolve_color = 0;
+  GLuint id_fbo = 0, id_color = 0, id_depth = 0;
+};
+
+struct DeskRenderer::Impl {
+  Scenario scenario;
+  DeskRendererOptions options;
+  EglContext context;
+  RenderScene scene;
+  std::array<CameraTarget, 2> cameras;
+  GLuint color_program = 0;
+  GLuint id_program = 0;
+  GLuint vertex_array = 0;
+  GLuint vertex_buffer = 0;
+  GLuint tag_texture = 0;
+  GLint color_clip_location = -1;
+  GLint id_clip_location = -1;
+
+  Impl(const Scenario& s, const DeskRendererOptions& o) : scenario(s), options(o), scene(s) {}
+  ~Impl();
+
+  void Setup();
+  void SetupCamera(CameraTarget* target, const CameraSpec& spec);
+  const CameraTarget& Camera(int camera) const;
+  void Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices, bool ids);
+  cv::Mat RenderCanvas(const CameraTarget& target, const DeskState& state);
+  cv::Mat RenderIds(const CameraTarget& target, const DeskState& state);
+};
+
+DeskRenderer::Impl::~Impl() {
+  try {
+    context.MakeCurrent();
+  } catch (const std::exception&) {
+    return;  // nothing can be freed without the context; EGL frees it with the context
+  }
+  for (auto& c : cameras) {
+    const GLuint fbos[3] = {c.msaa_fbo, c.resolve_fbo, c.id_fbo};
+    glDeleteFramebuffers(3, fbos);
+    const GLuint rbs[5] = {c.msaa_color, c.msaa_depth, c.resolve_color, c.id_color, c.id_depth};
+    glDeleteRenderbuffers(5, rbs);
+  }
+  glDeleteTextures(1, &tag_texture);
+  glDeleteBuffers(1, &vertex_buffer);
+  glDeleteVertexArrays(1, &vertex_array);
+  glDeleteProgram(color_program);
+  glDeleteProgram(id_program);
+}
+
+void DeskRenderer::Impl::Setup() {
+  color_program = LinkProgram(kColorFragmentShader, "color fragment");
+  id_program = LinkProgram(kIdFragmentShader, "id fragment");
+  color_clip_location = glGetUniformLocation(color_program, "clip_from_world");
+  id_clip_location = glGetUniformLocation(id_program, "clip_from_world");
+
+  glGenVertexArrays(1, &vertex_array);
+  glBindVertexArray(vertex_array);
+  glGenBuffers(1, &vertex_buffer);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
+  const GLsizei stride = sizeof(RenderVertex);
+  auto attribute = [&](GLuint index, GLint size, size_t offset) {
+    glEnableVertexAttribArray(index);
+    glVertexAttribPointer(index, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
+  };
+  attribute(0, 3, offsetof(RenderVertex, position));
+  attribute(1, 3, offsetof(RenderVertex, normal));
+  attribute(2, 3, offsetof(RenderVertex, color));
+  attribute(3, 2, offsetof(RenderVertex, face_uv));
+  attribute(4, 1, offsetof(RenderVertex, tag_layer));
+  attribute(5, 1, offsetof(RenderVertex, cells));
+  attribute(6, 1, offsetof(RenderVertex, object_id));
+  ThrowOnGlError("vertex array setup");
+
+  // The tag images, one layer each, straight from the AprilTag library so
+  // the bit patterns are the detector's own.
+  const std::vector<int>& tag_ids = scene.tag_ids();
+  apriltag_family_t* family = tag36h11_create();
+  std::vector<uint8_t> texels(static_cast<size_t>(kTagImageSize * kTagImageSize) *
+                              std::max<size_t>(tag_ids.size(), 1), 255);
+  for (size_t layer = 0; layer < tag_ids.size(); ++layer) {
+    const int id = tag_ids[layer];
+    if (id < 0 || id >= static_cast<int>(family->ncodes)) {
+      tag36h11_destroy(family);
+      throw std::invalid_argument("DeskRenderer: tag id " + std::to_string(id) +
+                                  " is not in tag36h11 (0.." + std::to_string(family->ncodes - 1) + ")");
+    }
+    image_u8_t* image = apriltag_to_image(family, id);
+    for (int y = 0; y < kTagImageSize; ++y) {
+      for (int x = 0; x < kTagImageSize; ++x) {
+        texels[(layer * kTagImageSize + y) * kTagImageSize + x] = image->buf[y * image->stride + x];
+      }
+    }
+    image_u8_destroy(image);
+  }
+  tag36h11_destroy(family);
+  glGenTextures(1, &tag_texture);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_R8, kTagImageSize, kTagImageSize,
+               static_cast<GLsizei>(std::max<size_t>(tag_ids.size(), 1)), 0, GL_RED,
+               GL_UNSIGNED_BYTE, texels.data());
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+  ThrowOnGlError("glTexImage3D(tag images)");
+
+  const Eigen::Vector3d light = scenario.imaging.light_dir.normalized();
+  glUseProgram(color_program);
+  glUniform1i(glGetUniformLocation(color_program, "tag_images"), 0);
+  glUniform3f(glGetUniformLocation(color_program, "light_dir"), static_cast<float>(light.x()),
+              static_cast<float>(light.y()), static_cast<float>(light.z()));
+  glUniform1f(glGetUniformLocation(color_program, "ambient"),
+              static_cast<float>(scenario.imaging.ambient));
+  ThrowOnGlError("shader uniforms");
+
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (max_samples < options.msaa_samples) {
+    throw std::runtime_error("GL: GL_MAX_SAMPLES is " + std::to_string(max_samples) +
+                             ", below DeskRendererOptions::msaa_samples = " +
+                             std::to_string(options.msaa_samples));
+  }
+  for (int i = 0; i < 2; ++i) SetupCamera(&cameras[i], scenario.cameras[i]);
+}
+
+void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spec) {
+  const CameraIntrinsics& in = spec.intrinsics;
+  if (in.width_px <= 0 || in.height_px <= 0 || !(in.fx > 0) || !(in.fy > 0)) {
+    throw std::invalid_argument("DeskRenderer: camera '" + spec.name +
+                                "' needs a positive size and focal lengths");
+  }
+  target->spec = spec;
+  target->camera_from_world = spec.CameraFromWorld();
+  target->position_in_world = spec.position;
+  target->canvas_width_px = in.width_px;
+  target->canvas_height_px = in.height_px;
+  target->canvas_cx = in.cx;
+  target->canvas_cy = in.cy;
+
+  if (in.HasDistortion()) {
+    // Where each output pixel's ray meets the pinhole image: the inverse of
+    // the distortion, by cv::undistortPoints iterated to convergence.
+    std::vector<cv::Point2f> distorted;
+    distorted.reserve(static_cast<size_t>(in.width_px) * in.height_px);
+    for (int v = 0; v < in.height_px; ++v) {
+      for (int u = 0; u < in.width_px; ++u) distorted.emplace_back(static_cast<float>(u), static_cast<float>(v));
+    }
+    const cv::Matx33d k(in.fx, 0, in.cx, 0, in.fy, in.cy, 0, 0, 1);
+    const std::vector<double> d(in.distortion.begin(), in.distortion.end());
+    std::vector<cv::Point2f> normalised;
+    cv::undistortPoints(distorted, normalised, k, d, cv::noArray(), cv::noArray(),
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-9));
+    double min_u = 1e300, min_v = 1e300, max_u = -1e300, max_v = -1e300;
+    for (const auto& p : normalised) {
+      min_u = std::min(min_u, in.fx * p.x + in.cx);
+      max_u = std::max(max_u, in.fx * p.x + in.cx);
+      min_v = std::min(min_v, in.fy * p.y + in.cy);
+      max_v = std::max(max_v, in.fy * p.y + in.cy);
+    }
+    // A margin of 3 px for the bilinear remap, then the cap on canvas size.
+    const double limit_u = 0.5 * (options.max_canvas_scale - 1.0) * in.width_px;
+    const double limit_v = 0.5 * (options.max_canvas_scale - 1.0) * in.height_px;
+    min_u = std::max(min_u - 3.0, -limit_u);
+    min_v = std::max(min_v - 3.0, -limit_v);
+    max_u = std::min(max_u + 3.0, in.width_px - 1 + limit_u);
+    max_v = std::min(max_v + 3.0, in.height_px - 1 + limit_v);
+    const int offset_u = -static_cast<int>(std::floor(min_u));
+    const int offset_v = -static_cast<int>(std::floor(min_v));
+    target->canvas_cx = in.cx + offset_u;
+    target->canvas_cy = in.cy + offset_v;
+    target->canvas_width_px = static_cast<int>(std::ceil(max_u)) + offset_u + 1;
+    target->canvas_height_px = static_cast<int>(std::ceil(max_v)) + offset_v + 1;
+    target->map_x.create(in.height_px, in.width_px, CV_32F);
+    target->map_y.create(in.height_px, in.width_px, CV_32F);
+    size_t i = 0;
+    for (int v = 0; v < in.height_px; ++v) {
+      for (int u = 0; u < in.width_px; ++u, ++i) {
+        target->map_x.at<float>(v, u) = static_cast<float>(in.fx * normalised[i].x + target->canvas_cx);
+        target->map_y.at<float>(v, u) = static_cast<float>(in.fy * normalised[i].y + target->canvas_cy);
+      }
+    }
+  }
+
+  // Projection from K: OpenCV puts pixel centres at integer coordinates, GL
+  // at +0.5, so u_gl = u_cv + 0.5. The rows are laid out top-down (image
+  // row v is GL row v counting from the framebuffer's bottom), so
+  // glReadPixels returns the image the right way up without a flip; the
+  // mirrored winding does not matter because nothing is culled.
+  const double w = target->canvas_width_px;
+  const double h = target->canvas_height_px;
+  const double n = options.near_m;
+  const double f = options.far_m;
+  Eigen::Matrix4d clip_from_camera = Eigen::Matrix4d::Zero();
+  clip_from_camera(0, 0) = 2.0 * in.fx / w;
+  clip_from_camera(0, 2) = 2.0 * (target->canvas_cx + 0.5) / w - 1.0;
+  clip_from_camera(1, 1) = 2.0 * in.fy / h;
+  clip_from_camera(1, 2) = 2.0 * (target->canvas_cy + 0.5) / h - 1.0;
+  clip_from_camera(2, 2) = (f + n) / (f - n);
+  clip_from_camera(2, 3) = -2.0 * f * n / (f - n);
+  clip_from_camera(3, 2) = 1.0;
+  target->clip_from_world = (clip_from_camera * target->camera_from_world.matrix()).cast<float>();
+
+  const GLsizei cw = target->canvas_width_px;
+  const GLsizei ch = target->canvas_height_px;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  if (cw > max_size || ch > max_size) {
+    throw std::runtime_error("GL: camera '" + spec.name + "' canvas " + std::to_string(cw) + "x" +
+                             std::to_string(ch) + " exceeds GL_MAX_RENDERBUFFER_SIZE " +
+                             std::to_string(max_size));
+  }
+  auto renderbuffer = [&](GLuint* rb, GLenum format, int samples) {
+    glGenRenderbuffers(1, rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, *rb);
+    if (samples > 1) {
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, cw, ch);
+    } else {
+      glRenderbufferStorage(GL_RENDERBUFFER, format, cw, ch);
+    }
+  };
+  const int samples = options.msaa_samples;
+  glGenFramebuffers(1, &target->msaa_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, target->msaa_fbo);
+  renderbuffer(&target->msaa_color, GL_RGBA8, samples);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, target->msaa_color);
+  renderbuffer(&target->msaa_depth, GL_DEPTH_COMPONENT24, samples);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target->msaa_depth);
+  CheckFramebuffer("multisampled colour");
+
+  glGenFramebuffers(1, &target->resolve_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, target->resolve_fbo);
+  renderbuffer(&target->resolve_color, GL_RGBA8, 1);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, target->resolve_color);
+  CheckFramebuffer("resolved colour");
+
+  glGenFramebuffers(1, &target->id_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, target->id_fbo);
+  renderbuffer(&target->id_color, GL_R32UI, 1);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, target->id_color);
+  renderbuffer(&target->id_depth, GL_DEPTH_COMPONENT24, 1);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target->id_depth);
+  CheckFramebuffer("object ids");
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  ThrowOnGlError("camera framebuffers");
+}
+
+const CameraTarget& DeskRenderer::Impl::Camera(int camera) const {
+  if (camera < 0 || camera > 1) {
+    throw std::invalid_argument("DeskRenderer: camera index " + std::to_string(camera) +
+                                " does not exist; a scenario has cameras 0 (" +
+                                scenario.cameras[0].name + ") and 1 (" + scenario.cameras[1].name + ")");
+  }
+  return cameras[static_cast<size_t>(camera)];
+}
+
+void DeskRenderer::Impl::Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices,
+                              bool ids) {
+  glBindVertexArray(vertex_array);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(RenderVertex)),
+               vertices.data(), GL_STREAM_DRAW);
+  glViewport(0, 0, target.canvas_width_px, target.canvas_height_px);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  if (ids) {
+    glBindFramebuffer(GL_FRAMEBUFFER, target.id_fbo);
+    glDisable(GL_MULTISAMPLE);
+    const GLuint zero[4] = {0, 0, 0, 0};
+    glClearBufferuiv(GL_COLOR, 0, zero);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(id_program);
+    glUniformMatrix4fv(id_clip_location, 1, GL_FALSE, target.clip_from_world.data());
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, target.msaa_fbo);
+    glEnable(GL_MULTISAMPLE);
+    glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glUseProgram(color_program);
+    glUniformMatrix4fv(color_clip_location, 1, GL_FALSE, target.clip_from_world.data());
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
+  }
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+  ThrowOnGlError(ids ? "glDrawArrays(object ids)" : "glDrawArrays(colour)");
+}
+
+cv::Mat DeskRenderer::Impl::RenderCanvas(const CameraTarget& target, const DeskState& state) {
+  Draw(target, scene.Triangles(state), false);
+  const GLsizei w = target.canvas_width_px;
+  const GLsizei h = target.canvas_height_px;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target.msaa_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.resolve_fbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target.resolve_fbo);
+  cv::Mat canvas(h, w, CV_8UC3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, canvas.data);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  ThrowOnGlError("glReadPixels(colour)");
+  return canvas;
+}
+
+cv::Mat DeskRenderer::Impl::RenderIds(const CameraTarget& target, const DeskState& state) {
+  Draw(target, scene.Triangles(state), true);
+  cv::Mat ids(target.canvas_height_px, target.canvas_width_px, CV_32SC1);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target.id_fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, target.canvas_width_px, target.canvas_height_px, GL_RED_INTEGER,
+               GL_UNSIGNED_INT, ids.data);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  ThrowOnGlError("glReadPixels(object ids)");
+  return ids;
+}
+
+DeskRenderer::DeskRenderer(const Scenario& scenario, DeskRendererOptions options) {
+  CheckOptionsOrThrow(options, "DeskRendererOptions");
+  impl_ = std::make_unique<Impl>(scenario, options);
+  impl_->Setup();
+}
+
+DeskRenderer::~DeskRenderer() = default;
+
+const std::string& DeskRenderer::gl_renderer() const { return impl_->context.renderer(); }
+
+cv::Mat DeskRenderer::RenderState(int camera, const DeskState& state) {
+  const CameraTarget& target = impl_->Camera(camera);
+  impl_->context.MakeCurrent();
+  cv::Mat canvas = impl_->RenderCanvas(target, state);
+  if (target.map_x.empty()) return canvas;
+  cv::Mat image;
+  cv::remap(canvas, image, target.map_x, target.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(0, 0, 0));
+  return image;
+}
+
+cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& demonstrator) {
+  const CameraTarget& target = impl_->Camera(camera);
+  if (frame < 0) throw std::invalid_argument("DeskRenderer: frame must be >= 0, got " + std::to_string(frame));
+  impl_->context.MakeCurrent();
+  const Scenario& scenario = impl_->scenario;
+  const ImagingSpec& imaging = scenario.imaging;
+  const double t_s = frame / scenario.fps;
+
+  // The shutter is open for `exposure` of the frame period, centred on the
+  // frame time; each sample sits at the centre of its share of the window.
+  std::vector<DeskState> states;
+  const int samples = imaging.motion_blur && imaging.exposure > 0 ? impl_->options.blur_samples : 1;
+  const double window_s = imaging.exposure / scenario.fps;
+  for (int i = 0; i < samples; ++i) {
+    const double offset_s = samples == 1 ? 0.0 : window_s * ((i + 0.5) / samples - 0.5);
+    states.push_back(demonstrator.StateAt(t_s + offset_s));
+  }
+  const bool still = std::all_of(states.begin(), states.end(),
+                                 [&](const DeskState& s) { return SameScene(s, states.front()); });
+
+  cv::Mat sum;
+  if (still) {
+    impl_->RenderCanvas(target, states.front()).convertTo(sum, CV_32FC3);
+  } else {
+    sum = cv::Mat::zeros(target.canvas_height_px, target.canvas_width_px, CV_32FC3);
+    for (const auto& s : states) cv::accumulate(impl_->RenderCanvas(target, s), sum);
+    sum *= 1.0 / samples;
+  }
+  cv::Mat image;
+  if (target.map_x.empty()) {
+    image = sum;
+  } else {
+    cv::remap(sum, image, target.map_x, target.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0, 0, 0));
+  }
+
+  // Sensor noise, from a generator seeded by (scenario seed, camera, frame)
+  // so that any frame can be rendered alone and always looks the same.
+  if (imaging.noise_sigma > 0) {
+    const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(scenario.seed)) ^
+                                     SplitMix64((static_cast<uint64_t>(camera) << 40) ^
+                                                static_cast<uint64_t>(frame)));
+    cv::RNG rng(seed == 0 ? 1 : seed);
+    cv::Mat noise(image.size(), CV_32FC3);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, imaging.noise_sigma);
+    image += noise;
+  }
+  cv::Mat out;
+  image.convertTo(out, CV_8UC3);
+  return out;
+}
+
+std::vector<TagView> DeskRenderer::TagViews(int camera, const DeskState& state) {
+  const CameraTarget& target = impl_->Camera(camera);
+  impl_->context.MakeCurrent();
+  const cv::Mat ids = impl_->RenderIds(target, state);
+  const std::vector<SceneTag> tags = impl_->scene.Tags(state);
+  const CameraIntrinsics& in = target.spec.intrinsics;
+  const DeskRendererOptions& options = impl_->options;
+  const double cos_facing = std::cos(options.facing_max_angle_deg * kPi / 180.0);
+
+  std::vector<TagView> views;
+  views.reserve(tags.size());
+  for (size_t i = 0; i < tags.size(); ++i) {
+    const SceneTag& t = tags[i];
+    TagView view;
+    view.tag = t.tag;
+    view.block = t.block;
+    const std::array<Eigen::Vector3d, 4> corners = t.CornersInWorld();
+    bool in_front = true;
+    // The occlusion test covers the tag image with its one-cell white
+    // border, 10 of the 8 black cells across: the detector needs that
+    // border as much as the black square.
+    std::array<Eigen::Vector2d, 4> canvas_corners;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p = target.camera_from_world * corners[k];
+      const Eigen::Vector3d border_in_world =
+          t.center_in_world + kTagImageCells / kTagBlackCells * (corners[k] - t.center_in_world);
+      const Eigen::Vector3d q = target.camera_from_world * border_in_world;
+      if (!ProjectToPixel(in, p, &view.corners_px[k]) || q.z() <= 1e-9) {
+        in_front = false;
+        continue;
+      }
+      canvas_corners[k] = Eigen::Vector2d(in.fx * q.x() / q.z() + target.canvas_cx,
+                                          in.fy * q.y() / q.z() + target.canvas_cy);
+    }
+    Eigen::Vector3d center_in_camera = target.camera_from_world * t.center_in_world;
+    if (in_front) ProjectToPixel(in, center_in_camera, &view.center_px);
+    const Eigen::Vector3d to_camera = (target.position_in_world - t.center_in_world).normalized();
+    view.facing = t.normal_in_world.dot(to_camera) > cos_facing;
+    view.in_image = in_front;
+    if (in_front) {
+      view.min_edge_px = 1e300;
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d& c = view.corners_px[k];
+        if (c.x() < 0 || c.y() < 0 || c.x() > in.width_px - 1 || c.y() > in.height_px - 1) {
+          view.in_image = false;
+        }
+        view.min_edge_px = std::min(view.min_edge_px, (view.corners_px[(k + 1) % 4] - c).norm());
+      }
+    }
+    if (in_front && view.facing) {
+      // Pixel centres inside the projected tag image; the share of them
+      // where the ID buffer shows this tag's own face.
+      double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+      for (const auto& c : canvas_corners) {
+        lo_x = std::min(lo_x, c.x());
+        hi_x = std::max(hi_x, c.x());
+        lo_y = std::min(lo_y, c.y());
+        hi_y = std::max(hi_y, c.y());
+      }
+      const int x0 = std::max(0, static_cast<int>(std::ceil(lo_x)));
+      const int y0 = std::max(0, static_cast<int>(std::ceil(lo_y)));
+      const int x1 = std::min(ids.cols - 1, static_cast<int>(std::floor(hi_x)));
+      const int y1 = std::min(ids.rows - 1, static_cast<int>(std::floor(hi_y)));
+      long own = 0;
+      long total = 0;
+      const int own_id = TagObjectId(i);
+      for (int y = y0; y <= y1; ++y) {
+        const int* row = ids.ptr<int>(y);
+        for (int x = x0; x <= x1; ++x) {
+          if (!InsideQuad(canvas_corners, Eigen::Vector2d(x, y))) continue;
+          ++total;
+          if (row[x] == own_id) ++own;
+        }
+      }
+      view.visible_fraction = total > 0 ? static_cast<double>(own) / total : 0.0;
+    }
+    view.unoccluded = view.in_image && view.visible_fraction >= options.min_visible_fraction;
+    view.detectable = view.facing && view.unoccluded && view.min_edge_px >= options.min_detectable_edge_px;
+    views.push_back(view);
+  }
+  return views;
+}
+
+}  // namespace heed

@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark); speed is measured here, never in tests.
+if(NOT TARGET benchmark::benchmark)
+  find_package(benchmark REQUIRED)
+endif()
+add_executable(saliency_bench saliency_bench.cc)
+target_link_libraries(saliency_bench PRIVATE heed_saliency ${OpenCV_LIBS} benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(render_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

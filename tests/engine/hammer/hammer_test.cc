@@ -1,0 +1,324 @@
+#include "engine/hammer/hammer.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/engine/hammer/synthetic_demo.h"
+
+namespace heed {
+namespace {
+
+using synthetic::SyntheticDemo;
+
+std::vector<std::string> Recognize(const SyntheticDemo& demo, unsigned seed, double noise_m = 0.002,
+                             const HammerOptions& options = HammerOptions()) {
+  Hammer hammer(options);
+  for (const auto& frame : demo.Render(seed, noise_m)) hammer.Update(frame.world, frame.relevance);
+  hammer.Finish();
+  std::vector<std::string> names;
+  for (const RecognizedAction& a : hammer.actions()) names.push_back(a.ToString());
+  return names;
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += n + " ";
+  return s;
+}
+
+const std::vector<std::string> kTask1 = {"moveUp(1)",   "moveLeft(1)",  "moveDown(1)",
+                                         "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
+                                         "moveDown(4)", "placeRightOf(4,1)"};
+
+// The desk of the paper's task 1 (resources/scenarios/task1-example.json).
+SyntheticDemo Task1Desk() {
+  return SyntheticDemo({{4, {-0.3, 0.05}}, {2, {-0.09, 0.05}}, {3, {0.08, 0.05}}, {1, {0.15, 0.05}}});
+}
+
+struct Task1Style {
+  double hesitate_at = 0;
+  double hesitate_s = 0;
+  double overshoot_m = 0;
+  double linger_s = 0;
+  std::vector<Eigen::Vector2d> nudges;
+};
+
+void ScriptTask1(SyntheticDemo& demo, const Task1Style& style) {
+  demo.Grasp(1);
+  demo.Lift(0.1, style.linger_s);
+  demo.CarryRightOf(4, 0.02, style.hesitate_at, style.hesitate_s, style.overshoot_m);
+  demo.Lower();
+  demo.Release(style.nudges);
+  demo.Grasp(4);
+  demo.Lift(0.1, style.linger_s);
+  demo.CarryRightOf(1, 0.02, style.hesitate_at, style.hesitate_s, style.overshoot_m);
+  demo.Lower();
+  demo.Release(style.nudges);
+  demo.Still(1.0);
+}
+
+TEST(Hammer, Task1GivesTheEightExpectedActions) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SyntheticDemo demo = Task1Desk();
+    ScriptTask1(demo, {});
+    EXPECT_EQ(Recognize(demo, seed), kTask1) << "seed " << seed << ": " << Join(Recognize(demo, seed));
+  }
+}
+
+// Table I, "the instructor hesitated while moving the block": a stop
+// mid-carry, then on in the same direction, is one moveLeft / moveRight.
+TEST(Hammer, HesitationMidCarryAddsNoAction) {
+  for (double hesitate_s : {0.2, 0.5, 0.8}) {
+    for (unsigned seed : {4u, 5u}) {
+      SyntheticDemo demo = Task1Desk();
+      Task1Style style;
+      style.hesitate_at = 0.45;
+      style.hesitate_s = hesitate_s;
+      ScriptTask1(demo, style);
+      const auto got = Recognize(demo, seed);
+      EXPECT_EQ(got, kTask1) << "hesitation " << hesitate_s << " s, seed " << seed << ": "
+                             << Join(got);
+    }
+  }
+}
+
+// Table I, "the instructor aligned blocks after the placement": nudges of a
+// few mm after the release are adjustments.
+TEST(Hammer, NudgesAfterReleaseAreAdjustments) {
+  for (unsigned seed : {6u, 7u}) {
+    SyntheticDemo demo = Task1Desk();
+    Task1Style style;
+    style.nudges = {{0.006, 0.0}, {-0.004, 0.003}, {0.0, -0.008}};
+    ScriptTask1(demo, style);
+    const auto got = Recognize(demo, seed);
+    EXPECT_EQ(got, kTask1) << "seed " << seed << ": " << Join(got);
+  }
+}
+
+// Overshooting the target by a centimetre and settling back is not a move
+// the other way.
+TEST(Hammer, OvershootAndSettleIsNotAMoveBack) {
+  for (double overshoot_m : {0.01, 0.015}) {
+    SyntheticDemo demo = Task1Desk();
+    Task1Style style;
+    style.overshoot_m = overshoot_m;
+    ScriptTask1(demo, style);
+    const auto got = Recognize(demo, 8);
+    EXPECT_EQ(got, kTask1) << "overshoot " << overshoot_m << " m: " << Join(got);
+  }
+}
+
+// Fig. 5(c): block 1 starts 1 cm from block 3 (relevant: its TRV is up from
+// spill) and is lifted slowly, staying beside it for a while. A place
+// action belongs to where a block comes to rest: no placeRightOf(1,3).
+TEST(Hammer, SlowLiftNextToNeighbourIsNotAPlace) {
+  for (double linger_s : {0.6, 1.2, 2.0}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.SetAlwaysRelevant({3});
+    Task1Style style;
+    style.linger_s = linger_s;
+    ScriptTask1(demo, style);
+    const auto got = Recognize(demo, 9);
+    EXPECT_EQ(got, kTask1) << "linger " << linger_s << " s: " << Join(got);
+  }
+}
+
+// With no pause between steps the next move must still take the lead from
+// the previous one before it ends.
+TEST(Hammer, Task1WithoutPausesBetweenSteps) {
+  for (double pause_s : {0.0, 0.15}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.persona().pause_s = pause_s;
+    ScriptTask1(demo, {});
+    const auto got = Recognize(demo, 10);
+    EXPECT_EQ(got, kTask1) << "pause " << pause_s << " s: " << Join(got);
+  }
+}
+
+TEST(Hammer, Task1AtDifferentSpeeds) {
+  for (double speed : {0.12, 0.4, 0.6}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.persona().speed_mps = speed;
+    ScriptTask1(demo, {});
+    const auto got = Recognize(demo, 11);
+    EXPECT_EQ(got, kTask1) << "speed " << speed << " m/s: " << Join(got);
+  }
+}
+
+// The ablation of the relevance filter: every block relevant. Blocks 2 and
+// 3 must still not appear (they are never placed beside).
+TEST(Hammer, Task1WithoutRelevanceFilter) {
+  SyntheticDemo demo = Task1Desk();
+  ScriptTask1(demo, {});
+  HammerOptions options;
+  options.ignore_relevance = true;
+  const auto got = Recognize(demo, 12, 0.002, options);
+  EXPECT_EQ(got, kTask1) << Join(got);
+}
+
+const std::vector<std::string> kTask2 = {
+    "moveUp(3)",   "moveLeft(3)",       "moveDown(3)", "moveUp(1)",    "moveLeft(1)", "moveDown(1)",
+    "placeLeftOf(1,4)", "moveUp(1)", "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
+
+// The paper's task 2 (resources/scenarios/task2-example.json): block 4 is
+// registered by a shake, block 3 is moved (its TRV stays high), block 1 is
+// set down left of 4, then right of 4, between 4 and 3 (Fig. 5(d)).
+void ScriptTask2(SyntheticDemo& demo, double last_gap_m = 0.02) {
+  demo.Grasp(4);
+  demo.Shake(1.5);
+  demo.Release();
+  demo.Grasp(3);
+  demo.Lift(0.06);
+  demo.Carry(0.05, 0.05);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryLeftOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4, last_gap_m);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+}
+
+SyntheticDemo Task2Desk() {
+  return SyntheticDemo({{4, {-0.1, 0.05}}, {2, {-0.3, -0.12}}, {3, {0.3, 0.05}}, {1, {0.22, -0.1}}});
+}
+
+TEST(Hammer, Task2RegisteredBlockWinsTheTieBetweenTwoNeighbours) {
+  for (unsigned seed : {13u, 14u, 15u}) {
+    SyntheticDemo demo = Task2Desk();
+    // Block 3's TRV, from its own move, stays higher than block 4's.
+    demo.SetAlwaysRelevant({3});
+    demo.SetTrv(3, 80);
+    demo.SetTrv(4, 15);
+    ScriptTask2(demo);
+    const auto got = Recognize(demo, seed);
+    EXPECT_EQ(got, kTask2) << "seed " << seed << ": " << Join(got);
+  }
+}
+
+// Fig. 5(d) made harder: block 1 comes to rest 1.2 cm from block 4, i.e.
+// nearer the spot left of block 3 than the spot right of block 4. Both
+// place models are correct; the registered block still wins, and there is
+// exactly one place action.
+TEST(Hammer, Task2RegisteredBlockWinsEvenWhenTheOtherSpotIsCloser) {
+  SyntheticDemo demo = Task2Desk();
+  demo.SetAlwaysRelevant({3});
+  demo.SetTrv(3, 80);
+  demo.SetTrv(4, 15);
+  ScriptTask2(demo, 0.012);
+  const auto got = Recognize(demo, 16);
+  EXPECT_EQ(got, kTask2) << Join(got);
+}
+
+// What a frame reports: every model's confidence, the updated ones, and
+// the recorded actions with their provenance.
+TEST(Hammer, FramesReportConfidencesAndProvenance) {
+  SyntheticDemo demo = Task1Desk();
+  ScriptTask1(demo, {});
+  Hammer hammer;
+  double best_move_up = 0;
+  int recorded = 0;
+  for (const auto& frame : demo.Render(17)) {
+    const HammerFrame h = hammer.Update(frame.world, frame.relevance);
+    for (const auto& [name, value] : h.confidence) {
+      EXPECT_TRUE(value == 0 || value >= 10) << name << " reported under epsilon";
+    }
+    if (h.confidence.count("moveUp(1)")) best_move_up = std::max(best_move_up, h.confidence.at("moveUp(1)"));
+    if (!h.leader.empty()) {
+      EXPECT_GT(h.leader_confidence, 0);
+    }
+    recorded += static_cast<int>(h.recorded.size());
+    for (const auto& a : h.recorded) {
+      EXPECT_LE(a.begin_frame, a.lead_frame) << a.ToString();
+      EXPECT_LE(a.lead_frame, a.end_frame) << a.ToString();
+      EXPECT_GE(a.peak_confidence, 10) << a.ToString();
+      EXPECT_GT(a.conf_ratio, 1.0) << a.ToString();
+    }
+  }
+  recorded += static_cast<int>(hammer.Finish().size());
+  EXPECT_EQ(recorded, 8);
+  EXPECT_GT(best_move_up, 100);
+  EXPECT_EQ(hammer.actions().size(), 8u);
+}
+
+TEST(Hammer, OptionsCheckNamesTheField) {
+  HammerOptions options;
+  options.lead_factor = 0;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("lead_factor"), std::string::npos);
+  EXPECT_THROW(Hammer{options}, std::invalid_argument);
+}
+
+// Randomised personas (fixed seeds): speed, pauses, hesitation, overshoot,
+// lingering lifts, nudges, spill relevance of blocks 2 and 3, and noise
+// three times the two-camera figure.
+TEST(Hammer, Task1UnderRandomPersonas) {
+  int fails = 0, total = 0;
+  for (unsigned seed = 100; seed < 200; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    SyntheticDemo demo = Task1Desk();
+    demo.persona().speed_mps = 0.15 + 0.35 * u(rng);
+    demo.persona().pause_s = 0.4 * u(rng);
+    Task1Style style;
+    if (u(rng) < 0.5) { style.hesitate_at = 0.2 + 0.6 * u(rng); style.hesitate_s = 0.2 + 0.6 * u(rng); }
+    if (u(rng) < 0.5) style.overshoot_m = 0.015 * u(rng);
+    if (u(rng) < 0.5) style.linger_s = 1.5 * u(rng);
+    if (u(rng) < 0.5) style.nudges = {{0.008 * (u(rng) - 0.5), 0.008 * (u(rng) - 0.5)}};
+    if (u(rng) < 0.3) demo.SetAlwaysRelevant({2, 3});
+    ScriptTask1(demo, style);
+    const double noise = u(rng) < 0.3 ? 0.006 : 0.002;
+    HammerOptions options;
+    options.motion.noise_two_cameras_m = noise;
+    const auto got = Recognize(demo, seed, noise, options);
+    ++total;
+    if (got != kTask1) {
+      ++fails;
+      std::printf("seed %u speed %.2f pause %.2f hes %.2f/%.2f over %.3f linger %.2f noise %.3f: %s\n", seed,
+                  demo.persona().speed_mps, demo.persona().pause_s, style.hesitate_at, style.hesitate_s,
+                  style.overshoot_m, style.linger_s, noise, Join(got).c_str());
+    }
+  }
+  EXPECT_EQ(fails, 0) << "of " << total;
+}
+
+TEST(Hammer, Task2UnderRandomPersonas) {
+  int fails = 0, total = 0;
+  for (unsigned seed = 300; seed < 360; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    SyntheticDemo demo = Task2Desk();
+    demo.persona().speed_mps = 0.15 + 0.35 * u(rng);
+    demo.persona().pause_s = 0.4 * u(rng);
+    demo.SetAlwaysRelevant({3});
+    demo.SetTrv(3, 80);
+    demo.SetTrv(4, 15);
+    ScriptTask2(demo);
+    const double noise = u(rng) < 0.3 ? 0.006 : 0.002;
+    HammerOptions options;
+    options.motion.noise_two_cameras_m = noise;
+    const auto got = Recognize(demo, seed, noise, options);
+    ++total;
+    if (got != kTask2) {
+      ++fails;
+      std::printf("seed %u speed %.2f pause %.2f noise %.3f: %s\n", seed, demo.persona().speed_mps,
+                  demo.persona().pause_s, noise, Join(got).c_str());
+    }
+  }
+  EXPECT_EQ(fails, 0) << "of " << total;
+}
+}  // namespace
+}  // namespace heed

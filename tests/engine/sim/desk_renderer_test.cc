@@ -1,0 +1,315 @@
+#include "engine/sim/desk_renderer.h"
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/sim/demonstrator.h"
+#include "engine/sim/scenario.h"
+
+namespace heed {
+namespace {
+
+std::string ScenarioPath(const std::string& name) {
+  return std::string(HEED_SOURCE_DIR) + "/resources/scenarios/" + name;
+}
+
+Scenario LoadOrFail(const std::string& name) {
+  ScenarioLoadResult result = LoadScenarioFile(ScenarioPath(name));
+  if (!result.status.ok()) throw std::runtime_error(result.status.message());
+  return result.scenario;
+}
+
+// The desk before anything moves: blocks on the table where the scenario
+// puts them, no arm.
+DeskState InitialState(const Scenario& scenario) {
+  DeskState state;
+  for (const auto& block : scenario.blocks) {
+    BlockState b;
+    b.id = block.id;
+    b.center_in_world = Eigen::Vector3d(block.position.x(), block.position.y(), 0.5 * block.size_m);
+    state.blocks.push_back(b);
+  }
+  return state;
+}
+
+struct Detection {
+  int id = -1;
+  std::array<Eigen::Vector2d, 4> corners;
+};
+
+// The AprilTag library as perception will run it: tag36h11, full
+// resolution, edge refinement, one thread.
+class Detector {
+ public:
+  Detector() : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
+    apriltag_detector_add_family(detector_, family_);
+    detector_->quad_decimate = 1.0f;
+    detector_->refine_edges = true;
+    detector_->nthreads = 1;
+  }
+  ~Detector() {
+    apriltag_detector_destroy(detector_);
+    tag36h11_destroy(family_);
+  }
+  Detector(const Detector&) = delete;
+  Detector& operator=(const Detector&) = delete;
+
+  std::map<int, Detection> Detect(const cv::Mat& bgr) {
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    image_u8_t image{gray.cols, gray.rows, static_cast<int32_t>(gray.step), gray.data};
+    zarray_t* detections = apriltag_detector_detect(detector_, &image);
+    std::map<int, Detection> out;
+    for (int i = 0; i < zarray_size(detections); ++i) {
+      apriltag_detection_t* d = nullptr;
+      zarray_get(detections, i, &d);
+      Detection det;
+      det.id = d->id;
+      // The library puts pixel centres at +0.5 (its image origin is the
+      // top-left corner of the first pixel; AprilRobotics/apriltag#121),
+      // OpenCV and the renderer's truth at integers.
+      for (int k = 0; k < 4; ++k) det.corners[k] = Eigen::Vector2d(d->p[k][0] - 0.5, d->p[k][1] - 0.5);
+      out[d->id] = det;
+    }
+    apriltag_detections_destroy(detections);
+    return out;
+  }
+
+ private:
+  apriltag_family_t* family_;
+  apriltag_detector_t* detector_;
+};
+
+// Every tag the truth says is in plain view and large enough is found, with
+// each corner within `tolerance_px` of the true corner; `also_clear` (if
+// given) must agree the tag is unoccluded (views of the same camera at
+// other instants). Returns how many were checked.
+int ExpectVisibleTagsDetected(const std::vector<TagView>& views, const cv::Mat& image,
+                              Detector* detector, double tolerance_px, const std::string& where,
+                              const std::vector<std::vector<TagView>>& also_clear = {}) {
+  const std::map<int, Detection> detections = detector->Detect(image);
+  int checked = 0;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const TagView& view = views[i];
+    if (!view.detectable) continue;
+    bool clear = true;
+    for (const auto& other : also_clear) clear = clear && other[i].unoccluded;
+    if (!clear) continue;
+    ++checked;
+    auto it = detections.find(view.tag);
+    EXPECT_NE(it, detections.end()) << where << ": tag " << view.tag << " (block " << view.block
+                                    << ", min edge " << view.min_edge_px << " px) not detected";
+    if (it == detections.end()) continue;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_LT((it->second.corners[k] - view.corners_px[k]).norm(), tolerance_px)
+          << where << ": tag " << view.tag << " corner " << k << " detected at "
+          << it->second.corners[k].transpose() << ", true " << view.corners_px[k].transpose();
+    }
+  }
+  // Nothing the detector finds may be a tag the truth places elsewhere.
+  for (const auto& [id, det] : detections) {
+    bool known = false;
+    for (const TagView& view : views) known = known || view.tag == id;
+    EXPECT_TRUE(known) << where << ": detected tag " << id << " is not in the scene";
+  }
+  return checked;
+}
+
+TEST(DeskRenderer, SameScenarioAndFrameRenderByteIdentical) {
+  const Scenario scenario = LoadOrFail("task1-example.json");
+  const Demonstrator demonstrator(scenario);
+  const int frame = demonstrator.frame_count() / 3;
+  cv::Mat first[2], second[2];
+  {
+    DeskRenderer renderer(scenario);
+    for (int camera = 0; camera < 2; ++camera) first[camera] = renderer.RenderFrame(camera, frame, demonstrator);
+  }
+  {
+    DeskRenderer renderer(scenario);
+    for (int camera = 0; camera < 2; ++camera) second[camera] = renderer.RenderFrame(camera, frame, demonstrator);
+  }
+  for (int camera = 0; camera < 2; ++camera) {
+    ASSERT_EQ(first[camera].type(), CV_8UC3);
+    ASSERT_EQ(first[camera].size(), cv::Size(640, 480));
+    ASSERT_EQ(second[camera].size(), first[camera].size());
+    EXPECT_EQ(cv::norm(first[camera], second[camera], cv::NORM_INF), 0.0) << "camera " << camera;
+  }
+  // And the two cameras see different pictures (each its own pose).
+  EXPECT_GT(cv::norm(first[0], first[1], cv::NORM_L1), 0.0);
+}
+
+TEST(DeskRenderer, InitialTagsAreDetectedAtTheirTrueCorners) {
+  Detector detector;
+  for (const char* name : {"task1-example.json", "task2-example.json"}) {
+    const Scenario scenario = LoadOrFail(name);
+    DeskRenderer renderer(scenario);
+    const DeskState state = InitialState(scenario);
+    for (int camera = 0; camera < 2; ++camera) {
+      const cv::Mat image = renderer.RenderState(camera, state);
+      const std::vector<TagView> views = renderer.TagViews(camera, state);
+      const int checked = ExpectVisibleTagsDetected(views, image, &detector, 1.0,
+                                                    std::string(name) + " camera " + std::to_string(camera));
+      // The four table markers and at least every block's top tag.
+      EXPECT_GE(checked, 4 + static_cast<int>(scenario.blocks.size())) << name << " camera " << camera;
+    }
+  }
+}
+
+TEST(DeskRenderer, TagsInRecordedFramesAreDetectedAtTheirTrueCorners) {
+  Detector detector;
+  for (const char* name : {"task1-example.json", "task2-example.json"}) {
+    const Scenario scenario = LoadOrFail(name);
+    const Demonstrator demonstrator(scenario);
+    DeskRenderer renderer(scenario);
+    const int frames = demonstrator.frame_count();
+    int arm_frames = 0;
+    int checked = 0;
+    for (int i = 0; i < 8; ++i) {
+      const int frame = i * (frames - 1) / 7;
+      // The truth at the frame time; the detector sees the exposure's
+      // average, so a tag counts only if it is clear at the exposure's start
+      // and end too (the arm may sweep over it meanwhile).
+      const double t_s = frame / scenario.fps;
+      const double half_exposure_s = 0.5 * scenario.imaging.exposure / scenario.fps;
+      const DeskState state = demonstrator.StateAt(t_s);
+      arm_frames += state.arm.present ? 1 : 0;
+      for (int camera = 0; camera < 2; ++camera) {
+        const cv::Mat image = renderer.RenderFrame(camera, frame, demonstrator);
+        const std::vector<TagView> views = renderer.TagViews(camera, state);
+        const std::vector<std::vector<TagView>> edges = {
+            renderer.TagViews(camera, demonstrator.StateAt(t_s - half_exposure_s)),
+            renderer.TagViews(camera, demonstrator.StateAt(t_s + half_exposure_s))};
+        checked += ExpectVisibleTagsDetected(views, image, &detector, 1.0,
+                                             std::string(name) + " frame " + std::to_string(frame) +
+                                                 " camera " + std::to_string(camera),
+                                             edges);
+      }
+    }
+    EXPECT_GT(arm_frames, 2) << name << ": too few sampled frames show the arm";
+    EXPECT_GE(checked, 8 * 2 * 5) << name;
+  }
+}
+
+TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
+  Scenario scenario = LoadOrFail("task1-example.json");
+  for (auto& camera : scenario.cameras) camera.intrinsics.distortion = {-0.18, 0.05, 0.001, -0.0015, 0.0};
+  DeskRenderer renderer(scenario);
+  Detector detector;
+  const DeskState state = InitialState(scenario);
+  for (int camera = 0; camera < 2; ++camera) {
+    const CameraSpec& spec = scenario.cameras[camera];
+    const cv::Mat image = renderer.RenderState(camera, state);
+    const std::vector<TagView> views = renderer.TagViews(camera, state);
+    // The truth's corners are cv::projectPoints' answer for the markers.
+    const Rigid3d camera_from_world = spec.CameraFromWorld();
+    const Eigen::AngleAxisd rotation(camera_from_world.linear());
+    const Eigen::Vector3d rvec_eigen = rotation.angle() * rotation.axis();
+    const cv::Vec3d rvec(rvec_eigen.x(), rvec_eigen.y(), rvec_eigen.z());
+    const cv::Vec3d tvec(camera_from_world.translation().x(), camera_from_world.translation().y(),
+                         camera_from_world.translation().z());
+    const CameraIntrinsics& in = spec.intrinsics;
+    const cv::Matx33d k(in.fx, 0, in.cx, 0, in.fy, in.cy, 0, 0, 1);
+    const std::vector<double> d(in.distortion.begin(), in.distortion.end());
+    for (const auto& marker : scenario.table.markers) {
+      const double h = 0.5 * marker.size_m;
+      // Detection order: tag (-1, 1), (1, 1), (1, -1), (-1, -1), tag x = +x
+      // and tag y (down the image of the tag) = -y on the table.
+      const std::vector<cv::Point3d> corners_in_world = {
+          {marker.center.x() - h, marker.center.y() - h, 0}, {marker.center.x() + h, marker.center.y() - h, 0},
+          {marker.center.x() + h, marker.center.y() + h, 0}, {marker.center.x() - h, marker.center.y() + h, 0}};
+      std::vector<cv::Point2d> projected;
+      cv::projectPoints(corners_in_world, rvec, tvec, k, d, projected);
+      const TagView* view = nullptr;
+      for (const auto& v : views) {
+        if (v.tag == marker.tag) view = &v;
+      }
+      ASSERT_NE(view, nullptr);
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_NEAR(view->corners_px[c].x(), projected[c].x, 1e-6);
+        EXPECT_NEAR(view->corners_px[c].y(), projected[c].y, 1e-6);
+      }
+    }
+    // The distortion is strong enough to matter: some marker corner moves
+    // by more than 2 px against the pinhole projection.
+    double largest_shift_px = 0;
+    for (const auto& marker : scenario.table.markers) {
+      const Eigen::Vector3d p = camera_from_world * Eigen::Vector3d(marker.center.x(), marker.center.y(), 0);
+      const Eigen::Vector2d pinhole(in.fx * p.x() / p.z() + in.cx, in.fy * p.y() / p.z() + in.cy);
+      Eigen::Vector2d distorted;
+      ASSERT_TRUE(ProjectToPixel(in, p, &distorted));
+      largest_shift_px = std::max(largest_shift_px, (distorted - pinhole).norm());
+    }
+    EXPECT_GT(largest_shift_px, 2.0);
+    // And the rendered pixels agree: the detector finds the tags there.
+    const int checked = ExpectVisibleTagsDetected(views, image, &detector, 1.0,
+                                                  "distorted camera " + std::to_string(camera));
+    EXPECT_GE(checked, 4);
+  }
+}
+
+TEST(DeskRenderer, BadCameraIndexIsAClearError) {
+  const Scenario scenario = LoadOrFail("task1-example.json");
+  DeskRenderer renderer(scenario);
+  const DeskState state = InitialState(scenario);
+  try {
+    renderer.RenderState(2, state);
+    FAIL() << "camera 2 rendered";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("camera index 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(renderer.TagViews(-1, state), std::invalid_argument);
+}
+
+TEST(DeskRenderer, NoiseSigmaOnAFlatRegionMatchesTheScenario) {
+  Scenario scenario = LoadOrFail("task1-example.json");
+  scenario.imaging.noise_sigma = 3.0;
+  const Demonstrator demonstrator(scenario);
+  DeskRenderer renderer(scenario);
+  // Frame 0: the arm is out of view and nothing moves. The clean render's
+  // flat table area is the reference; the difference is the noise.
+  const cv::Mat frame = renderer.RenderFrame(0, 0, demonstrator);
+  const cv::Mat clean = renderer.RenderState(0, demonstrator.StateAt(0.0));
+  // A patch of bare table near the teacher's edge, between the markers.
+  const cv::Rect patch(230, 320, 80, 40);
+  cv::Mat clean_patch = clean(patch);
+  cv::Scalar clean_mean, clean_stddev;
+  cv::meanStdDev(clean_patch, clean_mean, clean_stddev);
+  for (int c = 0; c < 3; ++c) ASSERT_LT(clean_stddev[c], 0.5) << "the reference patch is not flat";
+  cv::Mat difference;
+  cv::subtract(frame(patch), clean_patch, difference, cv::noArray(), CV_32F);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(difference.reshape(1), mean, stddev);
+  // Rounding to 8 bits adds 1/12 gray level^2 of variance.
+  EXPECT_NEAR(stddev[0], std::sqrt(9.0 + 1.0 / 12.0), 0.15);
+  EXPECT_NEAR(mean[0], 0.0, 0.2);
+  // Different frames get different noise.
+  const cv::Mat next = renderer.RenderFrame(0, 1, demonstrator);
+  EXPECT_GT(cv::norm(frame, next, cv::NORM_L1), 0.0);
+}
+
+TEST(DeskRendererOptions, CheckNamesTheOffendingField) {
+  DeskRendererOptions options;
+  std::string error;
+  EXPECT_TRUE(options.Check(&error));
+  options.blur_samples = 0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("blur_samples"), std::string::npos);
+  options = DeskRendererOptions();
+  options.facing_max_angle_deg = 120;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("facing_max_angle_deg"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace heed
