@@ -7,5 +7,10 @@
 namespace heed::app {
 
 int RunSimulate(const std::vector<std::string>& args);
+int RunTrack(const std::vector<std::string>& args);
+int RunDevset(const std::vector<std::string>& args);
+int RunRecognize(const std::vector<std::string>& args);
+int RunRun(const std::vector<std::string>& args);
+int RunEval(const std::vector<std::string>& args);
 
 }  // namespace heed::app

@@ -8,6 +8,11 @@ namespace heed::app {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"simulate", "render a scenario into two camera streams and truth.json", RunSimulate},
+      {"track", "track the blocks' 3-D positions from two camera streams (JSON)", RunTrack},
+      {"recognize", "recognise the demonstrated task from two camera streams (JSON)", RunRecognize},
+      {"run", "the main job: recognise the default simulated demonstration, headless", RunRun},
+      {"eval", "run scenarios from pixels and score them against their expected task (Table I)", RunEval},
+      {"devset", "write the development set of scenarios (both tasks, five personas)", RunDevset},
   };
   return commands;
 }

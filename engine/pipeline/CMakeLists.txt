@@ -1,1 +1,7 @@
-# heed_pipeline: see the module's sources.
+add_library(heed_pipeline
+  pipeline.cc
+  recognize_source.cc
+  recognition_json.cc
+)
+target_link_libraries(heed_pipeline PUBLIC heed_perception heed_saliency heed_relevance heed_hammer heed_io Threads::Threads)
+target_link_libraries(heed_pipeline PUBLIC nlohmann_json::nlohmann_json)

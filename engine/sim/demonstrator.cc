@@ -22,6 +22,7 @@ bool DemonstratorOptions::Check(std::string* error) const {
   if (!(empty_hand_speed_factor > 0)) return fail("empty_hand_speed_factor must be > 0");
   if (!(entry_speed_factor > 0)) return fail("entry_speed_factor must be > 0");
   if (!(palm_above_top_m >= 0)) return fail("palm_above_top_m must be >= 0 m");
+  if (!(palm_behind_fraction >= 0 && palm_behind_fraction <= 0.5)) return fail("palm_behind_fraction must be in [0, 0.5]");
   if (!(approach_height_m >= 0)) return fail("approach_height_m must be >= 0 m");
   if (!(grip_close_s > 0)) return fail("grip_close_s must be > 0 s");
   if (!(grip_open_s > 0)) return fail("grip_open_s must be > 0 s");
@@ -335,11 +336,13 @@ class Builder {
     block_from_palm_ = blocks_[index] - palm_;
   }
 
-  // Palm centre over the block's top face, fingers on its left and right
-  // faces: the top tag is covered, the front (-y) face stays in view.
+  // Palm centre high over the block's top face and a little behind it,
+  // fingertips on the back half of its left and right faces: the cameras
+  // (in front, above) keep seeing the top tag while the block is held.
   Eigen::Vector3d GraspPalm(int index) const {
     const double size_m = scenario_.blocks[index].size_m;
-    return blocks_[index] + Eigen::Vector3d(0, 0, size_m / 2.0 + options_.palm_above_top_m);
+    return blocks_[index] + Eigen::Vector3d(0, options_.palm_behind_fraction * size_m,
+                                            size_m / 2.0 + options_.palm_above_top_m);
   }
 
   void Lift(double height_m) {

@@ -32,8 +32,15 @@ struct DemonstratorOptions {
   // Entering from and leaving to the out-of-view pose is this many times
   // faster than the persona speed (default 3.0).
   double entry_speed_factor = 3.0;
-  // Palm centre above the top face of a grasped block (m, default 0.02).
-  double palm_above_top_m = 0.02;
+  // Palm centre above the top face of a grasped block (m, default 0.07):
+  // the hand holds the block by its sides with the fingertips, the way a
+  // person shows a marked block to a camera, so the top tag stays in view.
+  double palm_above_top_m = 0.07;
+  // Palm centre behind the block's centre (+y, away from the teacher and
+  // the cameras), as a fraction of the block's size (default 0.3): the
+  // fingers then hold the back half of the side faces, and the cameras'
+  // lines of sight to the top tag pass in front of them.
+  double palm_behind_fraction = 0.3;
   // The hand arrives this far above its grasp pose and descends (m, default 0.06).
   double approach_height_m = 0.06;
   // Time to close the hand on a block (s, default 0.3).
@@ -49,12 +56,13 @@ struct DemonstratorOptions {
   // Out-of-view pose of the palm before the first and after the last step,
   // world frame (m, default (0.2, -0.75, 0.4)).
   Eigen::Vector3d out_of_view_palm_in_world{0.2, -0.75, 0.4};
-  // Wrist relative to the palm centre: behind it towards the teacher and a
-  // little higher (m, default (0, -0.07, 0.03)).
-  Eigen::Vector3d wrist_from_palm_m{0.0, -0.07, 0.03};
+  // Wrist relative to the palm centre: above it and a little towards the
+  // teacher, so the hand stands over the block rather than between it and
+  // the cameras (m, default (0, -0.01, 0.08)).
+  Eigen::Vector3d wrist_from_palm_m{0.0, -0.01, 0.08};
   // Elbow relative to the wrist: the forearm runs back towards the teacher
-  // and upwards (m, default (0.03, -0.30, 0.15)).
-  Eigen::Vector3d elbow_from_wrist_m{0.03, -0.30, 0.15};
+  // and upwards (m, default (0.04, -0.28, 0.10)).
+  Eigen::Vector3d elbow_from_wrist_m{0.04, -0.28, 0.10};
   // Hesitation (a mid-way stop) lasts uniformly between these (s, default 0.2 .. 0.8).
   double hesitation_min_s = 0.2;
   double hesitation_max_s = 0.8;

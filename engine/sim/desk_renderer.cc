@@ -204,6 +204,7 @@ bool DeskRendererOptions::Check(std::string* error) const {
     return false;
   };
   if (blur_samples < 1) return fail("blur_samples must be >= 1, got " + std::to_string(blur_samples));
+  if (!(max_blur_step_px > 0)) return fail("max_blur_step_px must be > 0");
   if (msaa_samples < 1 || msaa_samples > 16) {
     return fail("msaa_samples must be in 1..16, got " + std::to_string(msaa_samples));
   }
@@ -247,6 +248,32 @@ struct CameraTarget {
   GLuint resolve_fbo = 0, resolve_color = 0;
   GLuint id_fbo = 0, id_color = 0, id_depth = 0;
 };
+
+// How far the fastest of the moving points (palm, wrist, elbow, every block
+// centre) moves in the camera's image between two states, in pixels; a
+// point behind the camera counts as a large move.
+double MaxImageTravelPx(const CameraTarget& target, const DeskState& a, const DeskState& b) {
+  const CameraIntrinsics& in = target.spec.intrinsics;
+  double travel = 0;
+  auto track = [&](const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
+    Eigen::Vector2d ua, ub;
+    if (!ProjectToPixel(in, target.camera_from_world * pa, &ua) ||
+        !ProjectToPixel(in, target.camera_from_world * pb, &ub)) {
+      travel = std::max(travel, 1e6);
+      return;
+    }
+    travel = std::max(travel, (ua - ub).norm());
+  };
+  if (a.arm.present || b.arm.present) {
+    track(a.arm.palm_in_world, b.arm.palm_in_world);
+    track(a.arm.wrist_in_world, b.arm.wrist_in_world);
+    track(a.arm.elbow_in_world, b.arm.elbow_in_world);
+  }
+  for (size_t i = 0; i < a.blocks.size() && i < b.blocks.size(); ++i) {
+    track(a.blocks[i].center_in_world, b.blocks[i].center_in_world);
+  }
+  return travel;
+}
 
 struct DeskRenderer::Impl {
   Scenario scenario;
@@ -591,8 +618,14 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
   // The shutter is open for `exposure` of the frame period, centred on the
   // frame time; each sample sits at the centre of its share of the window.
   std::vector<DeskState> states;
-  const int samples = imaging.motion_blur && imaging.exposure > 0 ? impl_->options.blur_samples : 1;
   const double window_s = imaging.exposure / scenario.fps;
+  int samples = 1;
+  if (imaging.motion_blur && imaging.exposure > 0 && impl_->options.blur_samples > 1) {
+    const double travel_px = MaxImageTravelPx(target, demonstrator.StateAt(t_s - window_s / 2),
+                                              demonstrator.StateAt(t_s + window_s / 2));
+    samples = std::clamp(static_cast<int>(std::ceil(travel_px / impl_->options.max_blur_step_px)), 1,
+                         impl_->options.blur_samples);
+  }
   for (int i = 0; i < samples; ++i) {
     const double offset_s = samples == 1 ? 0.0 : window_s * ((i + 0.5) / samples - 0.5);
     states.push_back(demonstrator.StateAt(t_s + offset_s));

@@ -19,6 +19,11 @@ struct DeskRendererOptions {
   // Sub-frame samples accumulated over the exposure when motion blur is on;
   // at least 1, default 6.
   int blur_samples = 6;
+  // Motion blur takes only as many of those samples as the exposure needs:
+  // enough that the fastest moving point (hand, forearm, held block) moves
+  // at most this far in the image between two samples. Pixels, > 0,
+  // default 1.5. Frames where little moves then cost one or two renders.
+  double max_blur_step_px = 1.5;
   // Multisample anti-aliasing samples per pixel (resolved before readback,
   // so tag edges land with sub-pixel accuracy); 1..16, default 4.
   int msaa_samples = 4;

@@ -31,7 +31,7 @@ constexpr double kForearmThicknessAtWristM = 0.045;
 constexpr double kUpperArmWidthM = 0.095;
 constexpr double kHandThicknessM = 0.028;
 constexpr double kHandBeyondPalmM = 0.03;
-constexpr double kFingerWidthM = 0.04;
+constexpr double kFingerWidthM = 0.02;
 constexpr double kFingerThicknessM = 0.016;
 constexpr double kFingerOpenGapM = 0.03;
 constexpr double kFingerReachM = 0.07;
@@ -322,7 +322,9 @@ std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
         if (block_x.dot(side) < 0) block_x = -block_x;
         const double reach = 0.5 * held->size_m + 0.5 * kFingerThicknessM + 0.001 +
                              (1.0 - grip) * kFingerOpenGapM;
-        tip = b.center_in_world + sign * reach * block_x;
+        // Fingertips at the palm's depth: the back half of the side faces.
+        tip = b.center_in_world + sign * reach * block_x +
+              Eigen::Vector3d(0, arm.palm_in_world.y() - b.center_in_world.y(), 0);
       } else {
         tip = arm.palm_in_world - kFingerReachM * hand_up +
               sign * (0.5 * arm.hand_width_m - 0.5 * kFingerThicknessM) * (1.0 - 0.6 * grip) * side;

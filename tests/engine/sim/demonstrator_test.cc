@@ -292,11 +292,16 @@ TEST(Demonstrator, GraspHoldsTheBlockFromAboveWithTheForearmTowardsTheTeacher) {
   EXPECT_NEAR(s.arm.grip, 1.0, 1e-9);
   const Eigen::Vector3d block = BlockOf(s, 3).center_in_world;
   EXPECT_NEAR(s.arm.palm_in_world.x(), block.x(), 1e-9);
-  EXPECT_NEAR(s.arm.palm_in_world.y(), block.y(), 1e-9);
-  EXPECT_NEAR(s.arm.palm_in_world.z(), block.z() + kSize / 2 + 0.02, 1e-9);
+  // Palm high over the block and a little behind its centre, so the
+  // fingertips hold the back half of the side faces.
+  const DemonstratorOptions defaults;
+  EXPECT_NEAR(s.arm.palm_in_world.y(), block.y() + defaults.palm_behind_fraction * kSize, 1e-9);
+  EXPECT_GT(s.arm.palm_in_world.y(), block.y());
+  EXPECT_NEAR(s.arm.palm_in_world.z(), block.z() + kSize / 2 + defaults.palm_above_top_m, 1e-9);
   EXPECT_LT(s.arm.wrist_in_world.y(), s.arm.palm_in_world.y());
-  EXPECT_NEAR(s.arm.elbow_in_world.y() - s.arm.wrist_in_world.y(), -0.3, 0.05);
-  EXPECT_NEAR(s.arm.elbow_in_world.z() - s.arm.wrist_in_world.z(), 0.15, 0.05);
+  EXPECT_GT(s.arm.wrist_in_world.z(), s.arm.palm_in_world.z());
+  EXPECT_NEAR(s.arm.elbow_in_world.y() - s.arm.wrist_in_world.y(), -0.28, 0.05);
+  EXPECT_NEAR(s.arm.elbow_in_world.z() - s.arm.wrist_in_world.z(), 0.10, 0.05);
   EXPECT_TRUE(s.arm.present);
   // Out of view during the lead-in and the tail, the hand open.
   EXPECT_FALSE(demo.StateAt(0.0).arm.present);
@@ -466,7 +471,9 @@ TEST(Demonstrator, AlignNudgesTheBlockAfterTheRelease) {
     const Eigen::Vector3d c = BlockOf(s, 1).center_in_world;
     if ((c - previous).norm() > 0) {
       EXPECT_TRUE(BlockOf(s, 1).held);
-      EXPECT_LT((s.arm.palm_in_world - c).norm(), kSize);
+      // The hand holds it: the palm is where the grasp puts it over the block.
+      const DemonstratorOptions defaults;
+      EXPECT_LT((s.arm.palm_in_world - c).norm(), kSize / 2 + defaults.palm_above_top_m + kSize / 2);
       hand_on_block = true;
     }
     previous = c;

@@ -1,0 +1,95 @@
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "app/command_list.h"
+#include "app/scenario_args.h"
+#include "engine/eval/evaluator.h"
+#include "engine/perception/world_state_json.h"
+#include "engine/pipeline/recognize_source.h"
+#include "engine/sim/scenario.h"
+
+namespace heed::app {
+namespace {
+
+void PrintEvalHelp() {
+  std::printf(
+      "usage: heed eval SCENARIO... [--json REPORT] [--jobs N] [--ablate trv|registration]\n\n"
+      "Runs each scenario from pixels (simulate, track, relevance, recognition)\n"
+      "and scores it against its `expected`: a demonstration is correct when the\n"
+      "recognized script equals expected.actions exactly and the registered set\n"
+      "equals expected.registered. Prints a table like the paper's Table I per\n"
+      "task (the scenario name's part before the first '-').\n\n"
+      "  --json REPORT   also write the report as JSON\n"
+      "  --jobs N        scenarios run at once (default 1)\n"
+      "  --ablate X      rerun with a mechanism off: trv (every block relevant)\n"
+      "                  or registration (shaking registers nothing)\n"
+      "A folder among the SCENARIO arguments stands for every .json file in it.\n");
+}
+
+}  // namespace
+
+int RunEval(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  std::string report_path;
+  EvaluatorOptions options;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      PrintEvalHelp();
+      return 0;
+    } else if (a == "--json") {
+      report_path = value();
+    } else if (a == "--jobs") {
+      options.jobs = std::stoi(value());
+    } else if (a == "--ablate") {
+      options.ablation = value();
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "heed eval: unknown option '%s' (see --help)\n", a.c_str());
+      return 2;
+    } else {
+      for (const auto& f : ExpandScenarioArgument(a)) files.push_back(f);
+    }
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "heed eval: no scenario files given (see --help)\n");
+    return 2;
+  }
+  PipelineOptions pipeline_options;
+  pipeline_options.keep_saliency = false;
+  if (!ApplyAblation(options.ablation, &pipeline_options)) {
+    std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv or registration)\n", options.ablation.c_str());
+    return 2;
+  }
+  const ScenarioRunner runner = [&](const std::string& file) {
+    const ScenarioLoadResult loaded = LoadScenarioFile(file);
+    if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
+    const RecognitionSummary summary = RecognizeScenario(loaded.scenario, pipeline_options);
+    return RecognitionRun{summary.script, summary.registered, summary.frames};
+  };
+  const EvalReport report = Evaluate(files, runner, options, [](const ScenarioOutcome& o, int done, int total) {
+    std::fprintf(stderr, "[%d/%d] %-28s %s (%d frames, %.0f s)%s%s\n", done, total, o.name.c_str(),
+                 o.correct ? "correct" : "WRONG", o.frames, o.wall_s, o.failure.empty() ? "" : ": ",
+                 o.failure.c_str());
+  });
+  std::printf("%s", report.FormatTable().c_str());
+  if (!report_path.empty()) {
+    const Status st = WriteJsonFileAtomically(report.ToJson(), report_path);
+    if (!st.ok()) {
+      std::fprintf(stderr, "heed eval: %s\n", st.message().c_str());
+      return 1;
+    }
+  }
+  for (const auto& s : report.scenarios) {
+    if (!s.failure.empty()) return 1;
+  }
+  return 0;
+}
+
+}  // namespace heed::app

@@ -1,0 +1,142 @@
+// `heed recognize`: the whole pipeline (perception, saliency, relevance,
+// HAMMER) from a frame source to the recognised task as JSON.
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/command_list.h"
+#include "app/source_spec.h"
+#include "engine/perception/world_state_json.h"
+#include "engine/pipeline/recognition_json.h"
+#include "engine/pipeline/recognize_source.h"
+#include "engine/relevance/relevance_json.h"
+
+namespace heed::app {
+namespace {
+
+void PrintRecognizeHelp() {
+  std::printf(
+      "usage: heed recognize SOURCE --json OUT [options]\n\n"
+      "Recognises the demonstration in SOURCE from its pixels: blocks tracked from\n"
+      "their AprilTags, motion saliency and Task Relevance Values (eq. 1),\n"
+      "registration by shaking, HAMMER's inverse/forward models (eq. 2-3). Writes\n"
+      "  {\"script\": [\"moveUp(1)\", ...], \"actions\": [{\"name\": \"moveUp\", \"args\": [1],\n"
+      "   \"begin\": 12, \"end\": 40, \"confidence\": 57, \"conf_ratio\": 1.6}], \"registered\": [4]}\n\n"
+      "%s\n"
+      "options:\n"
+      "  --json OUT             output file (required)\n"
+      "  --trace FILE           also write every frame's stages (tracked blocks,\n"
+      "                         relevance, HAMMER confidences) as JSON\n"
+      "  --ablate X             run with a mechanism off: trv or registration\n"
+      "  --quiet                no progress on stderr\n",
+      kSourceHelp);
+}
+
+nlohmann::json HammerFrameToJson(const HammerFrame& h) {
+  nlohmann::json confidence = nlohmann::json::object();
+  for (const auto& [name, value] : h.confidence) {
+    if (value > 0) confidence[name] = value;
+  }
+  nlohmann::json recorded = nlohmann::json::array();
+  for (const auto& a : h.recorded) recorded.push_back(a.ToString());
+  return {{"manipulated", h.manipulated},   {"leader", h.leader},
+          {"leader_confidence", h.leader_confidence}, {"conf_ratio", h.leader_conf_ratio},
+          {"confidence", confidence},       {"recorded", recorded}};
+}
+
+}  // namespace
+
+int RunRecognize(const std::vector<std::string>& args) {
+  SourceArguments source_args;
+  std::string json_path, trace_path, ablation;
+  bool quiet = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      PrintRecognizeHelp();
+      return 0;
+    } else if (a == "--json") {
+      json_path = value();
+    } else if (a == "--trace") {
+      trace_path = value();
+    } else if (a == "--ablate") {
+      ablation = value();
+    } else if (a == "--scenario") {
+      source_args.scenario_path = value();
+    } else if (a == "--calibration") {
+      source_args.calibration_spec = value();
+    } else if (a == "--layout") {
+      source_args.layout_path = value();
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "heed recognize: unknown option '%s' (see --help)\n", a.c_str());
+      return 2;
+    } else if (source_args.spec.empty()) {
+      source_args.spec = a;
+    } else {
+      std::fprintf(stderr, "heed recognize: more than one SOURCE ('%s' and '%s')\n", source_args.spec.c_str(),
+                   a.c_str());
+      return 2;
+    }
+  }
+  if (source_args.spec.empty() || json_path.empty()) {
+    std::fprintf(stderr, "heed recognize: needs SOURCE and --json OUT (see --help)\n");
+    return 2;
+  }
+  PipelineOptions options;
+  options.keep_saliency = false;
+  if (!ApplyAblation(ablation, &options)) {
+    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (trv or registration)\n", ablation.c_str());
+    return 2;
+  }
+  OpenedSource opened;
+  bool usage_error = false;
+  if (Status s = OpenSource(source_args, &opened, &usage_error); !s.ok()) {
+    std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
+    return usage_error ? 2 : 1;
+  }
+  nlohmann::json trace = nlohmann::json::array();
+  const int total = opened.source->frame_count();
+  const RecognitionSummary summary =
+      RecognizeSource(opened.source.get(), opened.layout, options, [&](const FrameResult& r) {
+        if (!trace_path.empty()) {
+          nlohmann::json f = WorldStateToJson(r.world);
+          f["relevance"] = RelevanceFrameToJson(r.relevance);
+          f["hammer"] = HammerFrameToJson(r.hammer);
+          trace.push_back(std::move(f));
+        }
+        if (!quiet) {
+          for (const auto& a : r.hammer.recorded) {
+            std::fprintf(stderr, "heed recognize: frame %d: %s\n", r.frame, a.ToString().c_str());
+          }
+          if (r.frame % 100 == 0) std::fprintf(stderr, "heed recognize: frame %d of %d\n", r.frame, total);
+        }
+        return true;
+      });
+  if (Status s = WriteJsonFileAtomically(RecognitionSummaryToJson(summary), json_path); !s.ok()) {
+    std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
+    return 1;
+  }
+  if (!trace_path.empty()) {
+    if (Status s = WriteJsonFileAtomically({{"frames", trace}}, trace_path); !s.ok()) {
+      std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
+      return 1;
+    }
+  }
+  if (!quiet) {
+    std::fprintf(stderr, "heed recognize: %d frames:", summary.frames);
+    for (const auto& s : summary.script) std::fprintf(stderr, " %s", s.c_str());
+    std::fprintf(stderr, "\n");
+  }
+  return 0;
+}
+
+}  // namespace heed::app

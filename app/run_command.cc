@@ -1,0 +1,100 @@
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/command.h"
+#include "app/command_list.h"
+#include "engine/perception/world_state_json.h"
+#include "engine/pipeline/recognition_json.h"
+#include "engine/pipeline/recognize_source.h"
+#include "engine/sim/scenario.h"
+#include "engine/task/task_draft.h"
+#include "engine/task/task_script.h"
+
+namespace heed::app {
+namespace {
+
+void PrintRunHelp() {
+  std::printf(
+      "usage: heed run [SCENARIO] [--out DIR]\n\n"
+      "The main job, headless: renders the simulated demonstration (default: the\n"
+      "paper's first task, %s), recognises it from the\n"
+      "pixels alone and prints the task it saw beside the task the teacher meant.\n"
+      "Writes DIR/recognition.json (every recorded action with its frames and\n"
+      "confidence) and DIR/task-draft.txt, the draft task script awaiting the\n"
+      "teacher's review (default DIR: heed-run).\n",
+      DefaultScenarioPath().c_str());
+}
+
+}  // namespace
+
+int RunRun(const std::vector<std::string>& args) {
+  std::string scenario_path = DefaultScenarioPath();
+  std::string out = "heed-run";
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      PrintRunHelp();
+      return 0;
+    } else if (a == "--out" && i + 1 < args.size()) {
+      out = args[++i];
+    } else if (!a.empty() && a[0] != '-') {
+      scenario_path = a;
+    } else {
+      std::fprintf(stderr, "heed run: unknown argument '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  const ScenarioLoadResult loaded = LoadScenarioFile(scenario_path);
+  for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (!loaded.status.ok()) {
+    std::fprintf(stderr, "heed run: %s\n", loaded.status.message().c_str());
+    return 1;
+  }
+  const Scenario& scenario = loaded.scenario;
+  std::printf("heed: recognising '%s' from two simulated cameras (headless)\n", scenario.name.c_str());
+  PipelineOptions options;
+  options.keep_saliency = false;
+  const RecognitionSummary summary = RecognizeScenario(scenario, options, [](const FrameResult& r) {
+    for (const auto& e : r.relevance.new_registrations) {
+      std::printf("  frame %5d  registered block %d (shaken)\n", e.frame, e.block);
+    }
+    for (const auto& a : r.hammer.recorded) {
+      std::printf("  frame %5d  %-20s confidence %4.0f, conf_ratio %.2f\n", r.frame, a.ToString().c_str(),
+                  a.peak_confidence, a.conf_ratio);
+    }
+    return true;
+  });
+
+  std::printf("\nrecognised (%d frames):", summary.frames);
+  for (const auto& s : summary.script) std::printf(" %s", s.c_str());
+  std::printf("\nthe teacher meant:     ");
+  for (const auto& s : scenario.expected.actions) std::printf(" %s", s.c_str());
+  const bool same = summary.script == scenario.expected.actions &&
+                    summary.registered == scenario.expected.registered;
+  std::printf("\n%s\n", same ? "the recognised task is the intended one"
+                             : "the recognised task differs: review it before it goes to the robot");
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "heed run: %s: cannot create the folder: %s\n", out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const Status written = WriteJsonFileAtomically(RecognitionSummaryToJson(summary), out + "/recognition.json");
+  const TaskDraft draft = TaskDraft::FromRecognition(scenario.name, summary.actions, summary.registrations);
+  std::string text = "# draft: recognised, not yet reviewed by the teacher\n# task: " + scenario.name + "\n";
+  for (const auto& step : draft.steps()) text += step.action.ToString() + "\n";
+  const Status draft_written = WriteFileAtomically(out + "/task-draft.txt", text);
+  for (const Status& st : {written, draft_written}) {
+    if (!st.ok()) {
+      std::fprintf(stderr, "heed run: %s\n", st.message().c_str());
+      return 1;
+    }
+  }
+  std::printf("wrote %s/recognition.json and %s/task-draft.txt\n", out.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace heed::app

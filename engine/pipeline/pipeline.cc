@@ -1,0 +1,110 @@
+#include "engine/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <future>
+#include <stdexcept>
+
+#include "engine/core/options_check.h"
+
+namespace heed {
+
+bool PipelineOptions::Check(std::string* error) const {
+  std::string inner;
+  if (!perception.Check(&inner)) {
+    *error = "perception." + inner;
+    return false;
+  }
+  if (!saliency.Check(&inner)) {
+    *error = "saliency." + inner;
+    return false;
+  }
+  if (!relevance.Check(&inner)) {
+    *error = "relevance." + inner;
+    return false;
+  }
+  if (!hammer.Check(&inner)) {
+    *error = "hammer." + inner;
+    return false;
+  }
+  return true;
+}
+
+bool ApplyAblation(const std::string& name, PipelineOptions* options) {
+  if (name == "trv") {
+    options->relevance.use_trv = false;
+    return true;
+  }
+  if (name == "registration") {
+    options->relevance.use_registration = false;
+    return true;
+  }
+  return name.empty();
+}
+
+namespace {
+const PipelineOptions& Checked(const PipelineOptions& options) {
+  CheckOptionsOrThrow(options, "PipelineOptions");
+  return options;
+}
+}  // namespace
+
+Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
+    : options_(Checked(options)),
+      perception_(layout, options_.perception),
+      saliency_{std::make_unique<MotionSaliency>(options_.saliency),
+                std::make_unique<MotionSaliency>(options_.saliency)},
+      relevance_(options_.relevance),
+      hammer_(options_.hammer) {}
+
+FrameResult Pipeline::Process(const StereoFrame& frame) {
+  if (finished_) throw std::logic_error("Pipeline::Process after Finish");
+  FrameResult result;
+  result.frame = frame.index;
+  result.t_s = frame.t_s[0];
+  // Saliency needs only the images, so both cameras' flow runs beside
+  // perception; relevance then needs both.
+  std::array<SaliencyResult, 2> saliency;
+  if (options_.parallel) {
+    auto left = std::async(std::launch::async, [&] { return saliency_[0]->Process(frame.image[0]); });
+    auto right = std::async(std::launch::async, [&] { return saliency_[1]->Process(frame.image[1]); });
+    result.world = perception_.Process(frame);
+    saliency[0] = left.get();
+    saliency[1] = right.get();
+  } else {
+    saliency[0] = saliency_[0]->Process(frame.image[0]);
+    saliency[1] = saliency_[1]->Process(frame.image[1]);
+    result.world = perception_.Process(frame);
+  }
+  std::array<cv::Mat, 2> maps;
+  for (int c = 0; c < 2; ++c) {
+    if (!saliency[c].status.ok()) {
+      throw std::runtime_error("saliency of camera " + std::to_string(c) + ", frame " +
+                               std::to_string(frame.index) + ": " + saliency[c].status.message());
+    }
+    maps[c] = saliency[c].saliency;
+  }
+  result.relevance = relevance_.Update(result.world, maps);
+  result.hammer = hammer_.Update(result.world, result.relevance);
+  if (options_.keep_saliency) result.saliency = maps;
+  ++frames_;
+  return result;
+}
+
+RecognitionSummary Pipeline::Finish() {
+  RecognitionSummary summary;
+  if (!finished_) {
+    hammer_.Finish();
+    finished_ = true;
+  }
+  summary.actions = hammer_.actions();
+  for (const auto& a : summary.actions) summary.script.push_back(a.ToString());
+  summary.registrations = relevance_.registrations();
+  for (const auto& r : summary.registrations) summary.registered.push_back(r.block);
+  std::sort(summary.registered.begin(), summary.registered.end());
+  summary.registered.erase(std::unique(summary.registered.begin(), summary.registered.end()),
+                           summary.registered.end());
+  summary.frames = frames_;
+  return summary;
+}
+
+}  // namespace heed

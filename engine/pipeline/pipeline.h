@@ -1,0 +1,87 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/hammer/hammer.h"
+#include "engine/io/stereo_frame.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/perception/perception.h"
+#include "engine/perception/world_state.h"
+#include "engine/relevance/relevance_frame.h"
+#include "engine/relevance/relevance_tracker.h"
+#include "engine/saliency/motion_saliency.h"
+
+namespace heed {
+
+// Options of every stage, in data-flow order (architecture.md).
+struct PipelineOptions {
+  PerceptionOptions perception;
+  MotionSaliencyOptions saliency;
+  RelevanceOptions relevance;
+  HammerOptions hammer;
+  // Compute each camera's saliency on its own thread, beside perception
+  // (architecture.md, Threads). Default true; false runs everything on the
+  // calling thread.
+  bool parallel = true;
+  // Keep the saliency maps in FrameResult (the GUI shows them; batch
+  // evaluation does not need them). Default true.
+  bool keep_saliency = true;
+  bool Check(std::string* error) const;
+};
+
+// Turns an ablation name of `heed eval --ablate` ("trv", "registration") into
+// the option change; false for an unknown name.
+bool ApplyAblation(const std::string& name, PipelineOptions* options);
+
+// Everything the stages produced for one frame pair.
+struct FrameResult {
+  int frame = 0;
+  double t_s = 0;
+  WorldState world;
+  std::array<cv::Mat, 2> saliency;  // CV_32F [0, 1]; empty unless kept
+  RelevanceFrame relevance;
+  HammerFrame hammer;
+};
+
+// The recognised demonstration.
+struct RecognitionSummary {
+  std::vector<RecognizedAction> actions;
+  std::vector<std::string> script;  // actions as "moveUp(1)", in order
+  std::vector<int> registered;  // sorted
+  std::vector<RegistrationEvent> registrations;
+  int frames = 0;
+};
+
+// One frame pair through every stage: perception, motion saliency,
+// relevance (eq. 1, registration), HAMMER (eq. 2-3). The one place that
+// knows the order. The GUI, the recorder and the evaluator all drive this
+// same object, so they see the same task for the same frames.
+class Pipeline {
+ public:
+  Pipeline(const DeskLayout& layout, PipelineOptions options = {});
+
+  FrameResult Process(const StereoFrame& frame);
+  // Ends the stream: flushes the recogniser's open episodes.
+  RecognitionSummary Finish();
+
+  const PipelineOptions& options() const { return options_; }
+  const Perception& perception() const { return perception_; }
+
+ private:
+  PipelineOptions options_;
+  Perception perception_;
+  // One instance per camera: each keeps its own previous frame and flow
+  // state and is used from one thread at a time.
+  std::array<std::unique_ptr<MotionSaliency>, 2> saliency_;
+  RelevanceTracker relevance_;
+  Hammer hammer_;
+  int frames_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace heed

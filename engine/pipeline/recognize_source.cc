@@ -1,0 +1,32 @@
+#include "engine/pipeline/recognize_source.h"
+
+#include <stdexcept>
+
+#include "engine/io/simulator_source.h"
+
+namespace heed {
+
+RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
+                                   const PipelineOptions& options, const FrameCallback& on_frame) {
+  if (source->status().failed()) {
+    throw std::runtime_error(source->description() + ": " + source->status().message);
+  }
+  Pipeline pipeline(layout, options);
+  StereoFrame frame;
+  while (source->Next(&frame)) {
+    const FrameResult result = pipeline.Process(frame);
+    if (on_frame && !on_frame(result)) break;
+  }
+  if (source->status().failed()) {
+    throw std::runtime_error(source->description() + ": " + source->status().message);
+  }
+  return pipeline.Finish();
+}
+
+RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
+                                     const FrameCallback& on_frame) {
+  SimulatorSource source(scenario);
+  return RecognizeSource(&source, DeskLayoutFromScenario(scenario), options, on_frame);
+}
+
+}  // namespace heed

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "engine/io/frame_source.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/sim/scenario.h"
+
+namespace heed {
+
+// Called after every frame with everything the stages produced; return
+// false to stop early (the summary then covers the frames seen).
+using FrameCallback = std::function<bool(const FrameResult&)>;
+
+// Drives a pipeline over a whole frame source and returns the recognised
+// demonstration. Throws std::runtime_error with the source's message when
+// it fails (a camera gone, a file that does not decode); a clean end of
+// stream just ends the run.
+RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
+                                   const PipelineOptions& options, const FrameCallback& on_frame = {});
+
+// The same for a scenario: renders it with the simulator (the recognizer
+// sees only the pixels and the desk layout, never the simulator's truth).
+RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
+                                     const FrameCallback& on_frame = {});
+
+}  // namespace heed
