@@ -1,1 +1,15 @@
-# heed_perception: see the module's sources.
+# heed_perception: AprilTag detection, table-frame registration (PnP), ray
+# fusion, block estimation and tracking (paper, section II-B).
+add_library(heed_perception
+  desk_layout.cc
+  tag_detector.cc
+  ray_fusion.cc
+  table_registration.cc
+  block_estimator.cc
+  block_tracker.cc
+  perception.cc
+  world_state_json.cc
+)
+target_link_libraries(heed_perception
+  PUBLIC heed_core heed_sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE apriltag::apriltag)

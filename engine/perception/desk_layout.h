@@ -42,8 +42,36 @@ struct DeskLayout {
   std::array<std::string, 2> camera_names{"left", "right"};
 
   // Checks ids are unique across markers and block faces; names the offender.
+  // Also refuses fewer than 3 table markers, non-positive sizes, a tag larger
+  // than its face, a block id named twice and intrinsics without a focal
+  // length or image size.
   Status Validate() const;
+
+  const BlockLayout* FindBlock(int id) const;
 };
+
+// The four corners of a tag's black square in the frame it sits in, in the
+// order the AprilTag detector reports them (apriltag_detection_t::p): seen
+// from the front with the tag's top edge up, bottom-left, bottom-right,
+// top-right, top-left. Table markers lie flat on the table (world frame,
+// z = 0) with their top edge towards +y; block tags sit on the block's faces
+// (block frame: origin at the centre, axes along the edges) with their top
+// edge towards +y on the top face and +z on the side faces
+// (shared/spec/scenario.md, "Conventions").
+std::array<Eigen::Vector3d, 4> MarkerCornersInWorld(const TableMarker& marker);
+std::array<Eigen::Vector3d, 4> TagCornersInBlock(const BlockTag& tag, double block_size_m);
+
+// Reads a desk layout file (docs/desk-layout.md), for real cameras. The
+// intrinsics come from the calibration files, not the layout. Validates;
+// every failure names the file and the JSON path.
+struct DeskLayoutLoadResult {
+  Status status;
+  DeskLayout layout;
+};
+DeskLayoutLoadResult ParseDeskLayout(const std::string& text, const std::string& source,
+                                     const std::array<CameraIntrinsics, 2>& intrinsics);
+DeskLayoutLoadResult LoadDeskLayoutFile(const std::string& path,
+                                        const std::array<CameraIntrinsics, 2>& intrinsics);
 
 // The layout a scenario file describes (everything but the camera poses and
 // the script).

@@ -8,3 +8,7 @@ target_link_libraries(saliency_bench PRIVATE heed_saliency ${OpenCV_LIBS} benchm
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(render_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_executable(track_bench track_bench.cc)
+target_link_libraries(track_bench PRIVATE heed_perception heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(track_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,1 +1,11 @@
 # Tests of engine/perception.
+heed_add_test(ray_fusion_test SOURCES ray_fusion_test.cc LIBS heed_perception)
+heed_add_test(desk_layout_test SOURCES desk_layout_test.cc LIBS heed_perception heed_sim)
+heed_add_test(tag_detector_test SOURCES tag_detector_test.cc LIBS heed_perception apriltag::apriltag apriltag::apriltag-utils)
+heed_add_test(table_registration_test SOURCES table_registration_test.cc
+  LIBS heed_perception heed_io heed_render heed_sim)
+heed_add_test(block_tracker_test SOURCES block_tracker_test.cc LIBS heed_perception)
+# The whole example demonstrations against truth: a few minutes each, mostly
+# rendering (one test per scenario so each renders once).
+heed_add_test(perception_scenario_test SOURCES perception_scenario_test.cc
+  LIBS heed_perception heed_io heed_render heed_sim)

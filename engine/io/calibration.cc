@@ -1,0 +1,108 @@
+#include "engine/io/calibration.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/persistence.hpp>
+
+namespace heed {
+
+namespace {
+
+Status ReadInt(const cv::FileStorage& fs, const std::string& path, const char* key, int* value) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) return Status::Error(path + ": missing field '" + key + "'");
+  if (!node.isInt() && !node.isReal()) {
+    return Status::Error(path + ": field '" + key + "' must be a number");
+  }
+  *value = static_cast<int>(node.real());
+  if (*value <= 0) return Status::Error(path + ": field '" + key + "' must be positive");
+  return Status::Ok();
+}
+
+Status ReadMat(const cv::FileStorage& fs, const std::string& path, const char* key, cv::Mat* m) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) return Status::Error(path + ": missing field '" + key + "'");
+  try {
+    node >> *m;
+  } catch (const cv::Exception&) {
+    return Status::Error(path + ": field '" + key + "' is not an OpenCV matrix (!!opencv-matrix)");
+  }
+  if (m->empty()) {
+    return Status::Error(path + ": field '" + key + "' is not an OpenCV matrix (!!opencv-matrix)");
+  }
+  m->convertTo(*m, CV_64F);
+  return Status::Ok();
+}
+
+}  // namespace
+
+CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
+  CalibrationLoadResult result;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    result.status = Status::Error(path + ": calibration file not found");
+    return result;
+  }
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file (" +
+                                  std::string(e.err) + ")");
+    return result;
+  }
+  if (!fs.isOpened()) {
+    result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file");
+    return result;
+  }
+  CameraIntrinsics in;
+  cv::Mat k, d;
+  Status s = ReadInt(fs, path, "image_width", &in.width_px);
+  if (s.ok()) s = ReadInt(fs, path, "image_height", &in.height_px);
+  if (s.ok()) s = ReadMat(fs, path, "camera_matrix", &k);
+  if (s.ok() && (k.rows != 3 || k.cols != 3)) {
+    s = Status::Error(path + ": field 'camera_matrix' must be 3x3, is " + std::to_string(k.rows) +
+                      "x" + std::to_string(k.cols));
+  }
+  if (s.ok()) s = ReadMat(fs, path, "distortion_coefficients", &d);
+  if (!s.ok()) {
+    result.status = s;
+    return result;
+  }
+  in.fx = k.at<double>(0, 0);
+  in.fy = k.at<double>(1, 1);
+  in.cx = k.at<double>(0, 2);
+  in.cy = k.at<double>(1, 2);
+  if (!(in.fx > 0) || !(in.fy > 0) || !std::isfinite(in.cx) || !std::isfinite(in.cy)) {
+    result.status = Status::Error(path + ": field 'camera_matrix' needs positive fx, fy and finite cx, cy");
+    return result;
+  }
+  const int n = static_cast<int>(d.total());
+  if (n < 4) {
+    result.status = Status::Error(path + ": field 'distortion_coefficients' needs at least 4 values (k1 k2 p1 p2), has " +
+                                  std::to_string(n));
+    return result;
+  }
+  const cv::Mat flat = d.reshape(1, 1);
+  for (int i = 0; i < n; ++i) {
+    const double v = flat.at<double>(0, i);
+    if (!std::isfinite(v)) {
+      result.status = Status::Error(path + ": field 'distortion_coefficients' has a non-finite value");
+      return result;
+    }
+    if (i < 5) {
+      in.distortion[i] = v;
+    } else if (v != 0.0) {
+      result.status = Status::Error(path + ": field 'distortion_coefficients' uses terms beyond k3 (rational/thin-prism "
+                                           "model), which Heed's camera model does not support");
+      return result;
+    }
+  }
+  result.intrinsics = in;
+  result.status = Status::Ok();
+  return result;
+}
+
+}  // namespace heed

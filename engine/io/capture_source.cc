@@ -1,0 +1,172 @@
+#include "engine/io/capture_source.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/core/options_check.h"
+
+namespace heed {
+
+namespace {
+
+const char* SideName(int c) { return c == 0 ? "left" : "right"; }
+
+bool IsAllDigits(const std::string& s) {
+  if (s.empty()) return false;
+  for (char ch : s) {
+    if (ch < '0' || ch > '9') return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void CapturePairSource::Open(const std::array<std::string, 2>& labels) {
+  label_ = labels;
+  description_ = label_[0] + ", " + label_[1];
+  for (int c = 0; c < 2; ++c) {
+    if (!capture_[c].isOpened()) {
+      status_ = {SourceState::kError, "cannot open " + label_[c]};
+      return;
+    }
+  }
+  fps_ = capture_[0].get(cv::CAP_PROP_FPS);
+  if (!(fps_ > 0) || !std::isfinite(fps_)) fps_ = 0;
+}
+
+bool CapturePairSource::Next(StereoFrame* frame) {
+  if (!status_.streaming()) return false;
+  std::array<bool, 2> grabbed{};
+  std::array<double, 2> t_s{};
+  for (int c = 0; c < 2; ++c) {
+    grabbed[c] = capture_[c].grab();
+    if (grabbed[c]) t_s[c] = GrabTime(c);
+  }
+  if (!grabbed[0] || !grabbed[1]) {
+    const int stopped = grabbed[0] ? 1 : 0;
+    std::string what;
+    if (!grabbed[0] && !grabbed[1]) {
+      what = "both sides end after " + std::to_string(next_index_) + " frames";
+    } else {
+      what = label_[stopped] + " ends after " + std::to_string(next_index_) + " frames while " +
+             label_[1 - stopped] + " still has frames";
+    }
+    status_ = SideStopped(grabbed[0] || grabbed[1] ? stopped : -1, what);
+    return false;
+  }
+  std::array<cv::Mat, 2> images;
+  for (int c = 0; c < 2; ++c) {
+    if (!capture_[c].retrieve(images[c]) || images[c].empty()) {
+      status_ = {SourceState::kError,
+                 label_[c] + ": frame " + std::to_string(next_index_) + " does not decode"};
+      return false;
+    }
+    if (images[c].type() != CV_8UC3) {
+      status_ = {SourceState::kError, label_[c] + ": frames are not 8-bit 3-channel colour"};
+      return false;
+    }
+  }
+  frame->index = next_index_;
+  frame->t_s = t_s;
+  frame->image = images;
+  ++next_index_;
+  return true;
+}
+
+VideoFileSource::VideoFileSource(const std::string& left_path, const std::string& right_path) {
+  const std::array<std::string, 2> paths{left_path, right_path};
+  for (int c = 0; c < 2; ++c) {
+    std::error_code ec;
+    if (!std::filesystem::exists(paths[c], ec)) {
+      label_ = {"left video " + left_path, "right video " + right_path};
+      description_ = "video files " + left_path + ", " + right_path;
+      status_ = {SourceState::kError,
+                 std::string(SideName(c)) + " video " + paths[c] + ": no such file"};
+      return;
+    }
+    capture_[c].open(paths[c], cv::CAP_ANY);
+  }
+  Open({"left video " + left_path, "right video " + right_path});
+  description_ = "video files " + left_path + ", " + right_path;
+  if (!status_.streaming()) {
+    status_.message += " (not a video the installed OpenCV backends can decode)";
+    return;
+  }
+  const double n0 = capture_[0].get(cv::CAP_PROP_FRAME_COUNT);
+  const double n1 = capture_[1].get(cv::CAP_PROP_FRAME_COUNT);
+  if (n0 > 0 && n1 > 0) frame_count_ = static_cast<int>(std::min(n0, n1));
+  if (fps_ <= 0) fps_ = 30;
+}
+
+double VideoFileSource::GrabTime(int c) {
+  // POS_MSEC is the time of the frame just grabbed; a file without
+  // timestamps reports 0 for every frame, so fall back to the nominal rate.
+  const double ms = capture_[c].get(cv::CAP_PROP_POS_MSEC);
+  if (next_index_ > 0 && !(ms > 0)) return next_index_ / fps_;
+  return ms / 1000.0;
+}
+
+SourceStatus VideoFileSource::SideStopped(int c, const std::string& what) const {
+  if (next_index_ == 0) {
+    return {SourceState::kError,
+            (c < 0 ? std::string("video files ") + label_[0] + ", " + label_[1]
+                   : label_[c]) + ": no frame could be read"};
+  }
+  return {SourceState::kEndOfStream, "video files: " + what};
+}
+
+bool CameraSourceOptions::Check(std::string* error) const {
+  if (width_px < 0) return *error = "width_px must be >= 0", false;
+  if (height_px < 0) return *error = "height_px must be >= 0", false;
+  if (!(fps >= 0)) return *error = "fps must be >= 0", false;
+  return true;
+}
+
+CameraSource::CameraSource(const std::string& left_device, const std::string& right_device,
+                           CameraSourceOptions options) {
+  CheckOptionsOrThrow(options, "CameraSourceOptions");
+  const std::array<std::string, 2> devices{left_device, right_device};
+  std::array<std::string, 2> labels;
+  for (int c = 0; c < 2; ++c) labels[c] = std::string(SideName(c)) + " camera " + devices[c];
+  description_ = "cameras " + left_device + ", " + right_device;
+  for (int c = 0; c < 2; ++c) {
+    if (IsAllDigits(devices[c])) {
+      capture_[c].open(std::stoi(devices[c]), cv::CAP_V4L2);
+    } else {
+      std::error_code ec;
+      if (!std::filesystem::exists(devices[c], ec)) {
+        label_ = labels;
+        status_ = {SourceState::kError, "cannot open " + labels[c] + ": no such device"};
+        return;
+      }
+      capture_[c].open(devices[c], cv::CAP_V4L2);
+    }
+    if (!capture_[c].isOpened()) {
+      label_ = labels;
+      status_ = {SourceState::kError,
+                 "cannot open " + labels[c] +
+                     ": V4L2 refused it (not a capture device, busy, or no permission)"};
+      return;
+    }
+    if (options.width_px > 0) capture_[c].set(cv::CAP_PROP_FRAME_WIDTH, options.width_px);
+    if (options.height_px > 0) capture_[c].set(cv::CAP_PROP_FRAME_HEIGHT, options.height_px);
+    if (options.fps > 0) capture_[c].set(cv::CAP_PROP_FPS, options.fps);
+  }
+  Open(labels);
+  description_ = "cameras " + left_device + ", " + right_device;
+  start_ = std::chrono::steady_clock::now();
+}
+
+double CameraSource::GrabTime(int) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+SourceStatus CameraSource::SideStopped(int c, const std::string& what) const {
+  if (next_index_ == 0) {
+    return {SourceState::kError,
+            (c < 0 ? label_[0] + " and " + label_[1] : label_[c]) + " gives no frames"};
+  }
+  return {SourceState::kError, "cameras stopped: " + what};
+}
+
+}  // namespace heed

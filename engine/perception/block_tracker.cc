@@ -1,0 +1,141 @@
+#include "engine/perception/block_tracker.h"
+
+#include <algorithm>
+
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/options_check.h"
+
+namespace heed {
+
+bool BlockTrackerOptions::Check(std::string* error) const {
+  if (!(velocity_smoothing > 0 && velocity_smoothing <= 1)) {
+    return *error = "velocity_smoothing must be in (0, 1]", false;
+  }
+  if (!(max_speed_mps > 0)) return *error = "max_speed_mps must be positive", false;
+  if (!(gate_margin_m >= 0)) return *error = "gate_margin_m must be >= 0", false;
+  if (max_rejections < 0) return *error = "max_rejections must be >= 0", false;
+  if (!(depth_prior_max_age_s >= 0)) return *error = "depth_prior_max_age_s must be >= 0", false;
+  if (!(single_camera_depth_weight >= 0 && single_camera_depth_weight <= 1)) {
+    return *error = "single_camera_depth_weight must be in [0, 1]", false;
+  }
+  return true;
+}
+
+BlockTracker::BlockTracker(const DeskLayout& layout, BlockTrackerOptions options)
+    : options_(options) {
+  CheckOptionsOrThrow(options_, "BlockTrackerOptions");
+  for (const BlockLayout& b : layout.blocks) {
+    TrackedBlock tb;
+    tb.id = b.id;
+    tb.size_m = b.size_m;
+    tb.stale = true;
+    blocks_.push_back(tb);
+    tracks_.push_back({});
+  }
+}
+
+std::optional<Eigen::Vector3d> BlockTracker::LastPosition(int id) const {
+  for (const auto& b : blocks_) {
+    if (b.id == id && b.ever_seen) return b.position_in_world;
+  }
+  return std::nullopt;
+}
+
+void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measurements) {
+  for (size_t i = 0; i < blocks_.size(); ++i) {
+    TrackedBlock& b = blocks_[i];
+    Track& track = tracks_[i];
+    const BlockMeasurement* m = nullptr;
+    for (const auto& candidate : measurements) {
+      if (candidate.id == b.id && candidate.seen_by > 0) m = &candidate;
+    }
+    bool accept = m != nullptr;
+    Eigen::Vector3d measured = accept ? m->position_in_world : Eigen::Vector3d::Zero();
+    const double elapsed = b.ever_seen ? std::max(0.0, t_s - track.last_seen_t_s) : 0.0;
+    const bool fresh = b.ever_seen && elapsed <= options_.depth_prior_max_age_s;
+    if (accept && b.ever_seen && m->seen_by == 1) {
+      // Where the camera's line passes the last position: the two
+      // well-measured directions from the camera, the depth from the track.
+      Eigen::Vector3d on_line = m->position_in_world;
+      if (m->ray_in_world) {
+        const Eigen::Vector3d d = m->ray_in_world->direction.normalized();
+        const Eigen::Vector3d& o = m->ray_in_world->origin;
+        on_line = o + d * d.dot(b.position_in_world - o);
+      }
+      const double allowed = options_.gate_margin_m + (fresh ? options_.max_speed_mps * elapsed : 0.0);
+      if ((on_line - b.position_in_world).norm() <= allowed) {
+        measured = on_line + options_.single_camera_depth_weight * (m->position_in_world - on_line);
+      } else if (fresh && track.rejections_in_a_row < options_.max_rejections) {
+        // Seen a moment ago somewhere else: an implausible jump.
+        accept = false;
+        ++track.rejections_in_a_row;
+        ++rejected_total_;
+      }
+      // Otherwise the block moved while unseen (carried under the hand):
+      // the camera's own estimate is all there is.
+    }
+    if (!accept) {
+      b.seen_by = 0;
+      b.stale = true;
+      b.velocity_mps.setZero();
+      continue;
+    }
+    track.rejections_in_a_row = 0;
+    if (b.ever_seen) {
+      const double dt = t_s - track.last_seen_t_s;
+      if (dt > 1e-9) {
+        const Eigen::Vector3d sample = (measured - b.position_in_world) / dt;
+        const double w = b.stale ? 1.0 : options_.velocity_smoothing;
+        b.velocity_mps = (1 - w) * b.velocity_mps + w * sample;
+      }
+    }
+    b.position_in_world = measured;
+    b.seen_by = m->seen_by;
+    b.stale = false;
+    b.ever_seen = true;
+    track.last_seen_t_s = t_s;
+  }
+  last_t_s_ = t_s;
+  has_frame_ = true;
+}
+
+void BlockTracker::UpdateRegions(const std::array<CameraIntrinsics, 2>& intrinsics,
+                                 const std::array<std::optional<Rigid3d>, 2>& camera_from_world) {
+  for (TrackedBlock& b : blocks_) {
+    for (int c = 0; c < 2; ++c) {
+      b.image_hull[c].clear();
+      b.image_rect[c] = cv::Rect();
+      if (!b.ever_seen || !camera_from_world[c]) continue;
+      BlockImageRegion(intrinsics[c], *camera_from_world[c], b.position_in_world, b.size_m,
+                       &b.image_hull[c], &b.image_rect[c]);
+    }
+  }
+}
+
+bool BlockImageRegion(const CameraIntrinsics& intrinsics, const Rigid3d& camera_from_world,
+                      const Eigen::Vector3d& center_in_world, double size_m,
+                      std::vector<cv::Point2f>* hull, cv::Rect* rect) {
+  hull->clear();
+  *rect = cv::Rect();
+  std::vector<cv::Point2f> corners;
+  const double h = size_m / 2;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner =
+        center_in_world + Eigen::Vector3d(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
+    Eigen::Vector2d pixel;
+    if (!ProjectToPixel(intrinsics, camera_from_world * corner, &pixel)) return false;
+    corners.emplace_back(static_cast<float>(pixel.x()), static_cast<float>(pixel.y()));
+  }
+  cv::convexHull(corners, *hull);
+  const cv::Rect image_rect(0, 0, intrinsics.width_px, intrinsics.height_px);
+  *rect = cv::boundingRect(*hull) & image_rect;
+  if (rect->area() == 0) {
+    hull->clear();
+    *rect = cv::Rect();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace heed

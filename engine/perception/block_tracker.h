@@ -1,0 +1,101 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/camera_model.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/perception/ray_fusion.h"
+#include "engine/perception/world_state.h"
+
+namespace heed {
+
+// This frame's estimate of one block's centre, as perception measured it.
+struct BlockMeasurement {
+  int id = -1;
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
+  int seen_by = 0;  // 2 = fused from both cameras, 1 = one camera's estimate
+  // For a one-camera estimate: the line on which the true centre lies up to
+  // that camera's depth error (BlockObservation::ray_in_world).
+  std::optional<Ray3d> ray_in_world;
+};
+
+struct BlockTrackerOptions {
+  // Weight of the newest velocity sample in the smoothed velocity (0..1].
+  // Default 0.3 (about a 3-frame time constant at 30 fps).
+  double velocity_smoothing = 0.3;
+  // A one-camera estimate whose line passes within gate_margin_m of the
+  // last known position (plus max_speed_mps * elapsed while the track is
+  // fresh, see depth_prior_max_age_s) takes its depth from the track. One
+  // that passes farther from a fresh track is an outlier (a flipped pose, a
+  // misread tag) and is ignored; from a track older than that, the block
+  // moved while unseen and the estimate is taken as it is. Defaults 1.5 m/s
+  // (faster than a hand carries a block) and 0.02 m.
+  double max_speed_mps = 1.5;
+  double gate_margin_m = 0.02;
+  // After this many one-camera outliers in a row the estimate is accepted
+  // anyway, so a block moved while unseen is picked up again. Default 8.
+  int max_rejections = 8;
+  // A single camera's depth is its weak part (paper, section II-B: it comes
+  // from the tag's apparent size; 2-3 cm errors at 1 m, up to 8 cm seen on
+  // the examples). For a tracked block whose line passes the last position
+  // (see gate_margin_m), the point of the line nearest the last position is
+  // moved this fraction of the way along the line towards the camera's own
+  // depth. 0 = depth from the track alone, 1 = the camera's depth.
+  // Default 0.02.
+  double single_camera_depth_weight = 0.02;
+  // A track seen within this many seconds is fresh: a one-camera estimate
+  // may differ from it by max_speed_mps * elapsed before it counts as an
+  // outlier. Older tracks (the hand covers a held block while carrying it)
+  // allow only gate_margin_m. Default 0.2 s.
+  double depth_prior_max_age_s = 0.2;
+  bool Check(std::string* error) const;
+};
+
+// Keeps every block of the layout with its id for the whole stream: its
+// position (held when unseen, flagged stale), smoothed velocity, how many
+// cameras saw it, and its image region in each camera through hand
+// occlusion and motion blur. Ids never change: each block's tags name it.
+class BlockTracker {
+ public:
+  BlockTracker(const DeskLayout& layout, BlockTrackerOptions options = {});
+
+  // Feeds one frame's measurements (at most one per block id; unknown ids
+  // are ignored). Blocks without one keep their last position and go stale.
+  void Update(double t_s, const std::vector<BlockMeasurement>& measurements);
+
+  // Recomputes each block's projected box in each camera with a known pose
+  // (std::nullopt = pose unknown: the region is left empty).
+  void UpdateRegions(const std::array<CameraIntrinsics, 2>& intrinsics,
+                     const std::array<std::optional<Rigid3d>, 2>& camera_from_world);
+
+  const std::vector<TrackedBlock>& blocks() const { return blocks_; }
+  // The last position of a block, or nullopt if it was never seen.
+  std::optional<Eigen::Vector3d> LastPosition(int id) const;
+  // One-camera estimates refused as outliers since the start.
+  int rejected_count() const { return rejected_total_; }
+
+ private:
+  struct Track {
+    double last_seen_t_s = 0;
+    int rejections_in_a_row = 0;
+  };
+  BlockTrackerOptions options_;
+  std::vector<TrackedBlock> blocks_;
+  std::vector<Track> tracks_;
+  double last_t_s_ = 0;
+  bool has_frame_ = false;
+  int rejected_total_ = 0;
+};
+
+// The image region of an axis-aligned cube of edge size_m centred at
+// center_in_world: the convex hull of its 8 projected corners and the hull's
+// bounding rectangle clipped to the image. False (and both empty) when a
+// corner is behind the camera or the box is wholly outside the image.
+bool BlockImageRegion(const CameraIntrinsics& intrinsics, const Rigid3d& camera_from_world,
+                      const Eigen::Vector3d& center_in_world, double size_m,
+                      std::vector<cv::Point2f>* hull, cv::Rect* rect);
+
+}  // namespace heed

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/io/stereo_frame.h"
+#include "engine/perception/block_estimator.h"
+#include "engine/perception/block_tracker.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/perception/ray_fusion.h"
+#include "engine/perception/table_registration.h"
+#include "engine/perception/tag_detector.h"
+#include "engine/perception/world_state.h"
+
+namespace heed {
+
+struct PerceptionOptions {
+  TagDetectorOptions detector;
+  TableRegistrationOptions registration;
+  BlockEstimatorOptions block;
+  RayFusionOptions fusion;
+  BlockTrackerOptions tracker;
+  // Detect tags in the two images at once, one thread and one detector per
+  // camera (architecture.md, Threads). Default true; false runs both on the
+  // calling thread (the benchmark's one-core figure).
+  bool parallel_cameras = true;
+  // When the two cameras' lines pass farther apart than this (metres; twice
+  // the fused point's distance to each), they disagree (one pose flipped or
+  // a tag misread) and the estimate nearer the block's last position is
+  // used alone. Default 0.015 m.
+  double max_ray_gap_m = 0.015;
+  bool Check(std::string* error) const;
+};
+
+// What perception saw in one frame, for overlays, logs and tests.
+struct PerceptionDiagnostics {
+  std::array<std::vector<TagDetection>, 2> detections;
+  std::array<Status, 2> registration;  // this frame's table-marker estimate
+  std::array<std::vector<BlockObservation>, 2> observations;
+  // Blocks whose two camera lines disagreed this frame.
+  std::vector<int> fusion_disagreements;
+};
+
+// Section II-B of the paper with AprilTag: tags in both images, camera poses
+// from the four table markers, each block's centre per camera from its
+// tags and the cube geometry, the two cameras fused by the point closest to
+// their two lines, and the blocks tracked through occlusion.
+// Process() is a deterministic function of the frames seen so far.
+class Perception {
+ public:
+  Perception(const DeskLayout& layout, PerceptionOptions options = {});
+  ~Perception();
+
+  WorldState Process(const StereoFrame& frame);
+
+  const DeskLayout& layout() const { return layout_; }
+  // The held pose of camera c, or nullopt before the first registration.
+  std::optional<Rigid3d> camera_from_world(int camera) const;
+  const PerceptionDiagnostics& diagnostics() const { return diagnostics_; }
+  const BlockTracker& tracker() const { return tracker_; }
+
+ private:
+  DeskLayout layout_;
+  PerceptionOptions options_;
+  std::array<std::unique_ptr<TagDetector>, 2> detectors_;
+  std::vector<TableRegistration> registrations_;
+  BlockEstimator estimator_;
+  BlockTracker tracker_;
+  PerceptionDiagnostics diagnostics_;
+};
+
+}  // namespace heed

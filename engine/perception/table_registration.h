@@ -1,0 +1,81 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/core/camera_model.h"
+#include "engine/core/status.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/perception/tag_detector.h"
+
+namespace heed {
+
+struct TableRegistrationOptions {
+  // Table markers that must be visible for a new pose estimate; with fewer
+  // (the arm covers them) the last pose is held. Default 3 of the 4.
+  int min_markers = 3;
+  // A new estimate whose root mean square reprojection error over all used
+  // marker corners exceeds this (pixels) is refused and the pose held: a
+  // marker half covered by the hand gives bad corners. Default 1.5 px.
+  double max_reprojection_rms_px = 1.5;
+  // Weight of a new accepted estimate in the running pose (0 < w <= 1): the
+  // cameras are static, so averaging lowers noise. 1 = always the newest.
+  // Default 0.2.
+  double smoothing = 0.2;
+  // A new estimate farther than this from the held pose (metres of camera
+  // centre) counts as the camera having moved; after relocate_frames such
+  // estimates in a row the pose jumps to the new one. Default 0.02 m.
+  double jump_m = 0.02;
+  // Consecutive jumped estimates before the pose is replaced. Default 5.
+  int relocate_frames = 5;
+  bool Check(std::string* error) const;
+};
+
+// The camera pose of one camera (camera_from_world) from the four table
+// markers that define the world frame (paper, section II-B: "with the help of
+// ARToolKitPlus we register the 6-DOF poses of cameras"). A PnP over every
+// visible marker corner at once (IPPE for the planar start, then
+// Levenberg-Marquardt refinement), refreshed while the markers are visible
+// and held while the arm covers some.
+class TableRegistration {
+ public:
+  TableRegistration(const std::vector<TableMarker>& markers, const CameraIntrinsics& intrinsics,
+                    TableRegistrationOptions options = {});
+
+  // Updates the pose from this frame's detections. Returns the status of this
+  // frame's estimate (an error says why it was not used: too few markers,
+  // reprojection error too large); the held pose stays valid either way.
+  Status Update(const std::vector<TagDetection>& detections);
+
+  bool valid() const { return valid_; }
+  const Rigid3d& camera_from_world() const { return camera_from_world_; }
+  Eigen::Vector3d camera_center_in_world() const {
+    return camera_from_world_.inverse().translation();
+  }
+  // Markers and reprojection error of the last accepted estimate.
+  int markers_used() const { return markers_used_; }
+  double reprojection_rms_px() const { return rms_px_; }
+
+  // One-shot estimate from detections, without any held state. On success
+  // fills *camera_from_world, the markers used and the rms error.
+  Status Estimate(const std::vector<TagDetection>& detections, Rigid3d* camera_from_world,
+                  int* markers_used, double* rms_px) const;
+
+ private:
+  std::vector<TableMarker> markers_;
+  CameraIntrinsics intrinsics_;
+  TableRegistrationOptions options_;
+  bool valid_ = false;
+  Rigid3d camera_from_world_ = Rigid3d::Identity();
+  int markers_used_ = 0;
+  double rms_px_ = 0;
+  int jumped_in_a_row_ = 0;
+};
+
+// Conversions between Rigid3d and OpenCV's rvec/tvec.
+void RigidToRvecTvec(const Rigid3d& pose, cv::Mat* rvec, cv::Mat* tvec);
+Rigid3d RvecTvecToRigid(const cv::Mat& rvec, const cv::Mat& tvec);
+cv::Mat CameraMatrix(const CameraIntrinsics& intrinsics);
+cv::Mat DistortionVector(const CameraIntrinsics& intrinsics);
+
+}  // namespace heed

@@ -1,0 +1,86 @@
+#include "engine/perception/tag_detector.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/options_check.h"
+
+namespace heed {
+
+bool TagDetectorOptions::Check(std::string* error) const {
+  if (!(quad_decimate >= 1.0)) return *error = "quad_decimate must be >= 1", false;
+  if (!(quad_sigma > -10 && quad_sigma < 10)) return *error = "quad_sigma must be in (-10, 10)", false;
+  if (nthreads < 1) return *error = "nthreads must be >= 1", false;
+  if (!(min_decision_margin >= 0)) return *error = "min_decision_margin must be >= 0", false;
+  if (max_hamming < 0 || max_hamming > 3) return *error = "max_hamming must be in 0..3", false;
+  return true;
+}
+
+TagDetector::TagDetector(TagDetectorOptions options) : options_(options) {
+  CheckOptionsOrThrow(options_, "TagDetectorOptions");
+  family_ = tag36h11_create();
+  detector_ = apriltag_detector_create();
+  if (!family_ || !detector_) {
+    if (detector_) apriltag_detector_destroy(detector_);
+    if (family_) tag36h11_destroy(family_);
+    throw std::runtime_error("TagDetector: the AprilTag library could not allocate a detector");
+  }
+  apriltag_detector_add_family_bits(detector_, family_, options_.max_hamming);
+  detector_->quad_decimate = static_cast<float>(options_.quad_decimate);
+  detector_->quad_sigma = static_cast<float>(options_.quad_sigma);
+  detector_->nthreads = options_.nthreads;
+  detector_->refine_edges = options_.refine_edges;
+}
+
+TagDetector::~TagDetector() {
+  apriltag_detector_destroy(detector_);
+  tag36h11_destroy(family_);
+}
+
+std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image) {
+  std::vector<TagDetection> out;
+  if (image.empty()) return out;
+  if (image.type() == CV_8UC1) {
+    gray_ = image;
+  } else if (image.type() == CV_8UC3) {
+    cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
+  } else if (image.type() == CV_8UC4) {
+    cv::cvtColor(image, gray_, cv::COLOR_BGRA2GRAY);
+  } else {
+    throw std::invalid_argument("TagDetector::Detect: image must be 8-bit gray, BGR or BGRA");
+  }
+  if (!gray_.isContinuous()) gray_ = gray_.clone();
+  image_u8_t im{gray_.cols, gray_.rows, static_cast<int32_t>(gray_.step), gray_.data};
+  zarray_t* detections = apriltag_detector_detect(detector_, &im);
+  for (int i = 0; i < zarray_size(detections); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(detections, i, &det);
+    if (det->decision_margin < options_.min_decision_margin) continue;
+    TagDetection d;
+    d.id = det->id;
+    // The AprilTag library puts pixel centres at (0.5, 0.5) (apriltag #121);
+    // OpenCV, the calibration and the renderer put them at integers.
+    constexpr double kApriltagPixelCentre = 0.5;
+    for (int k = 0; k < 4; ++k) {
+      d.corners_px[k] = Eigen::Vector2d(det->p[k][0] - kApriltagPixelCentre, det->p[k][1] - kApriltagPixelCentre);
+    }
+    d.center_px = Eigen::Vector2d(det->c[0] - kApriltagPixelCentre, det->c[1] - kApriltagPixelCentre);
+    d.decision_margin = det->decision_margin;
+    d.hamming = det->hamming;
+    out.push_back(d);
+  }
+  apriltag_detections_destroy(detections);
+  std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
+    return a.id != b.id ? a.id < b.id : a.decision_margin > b.decision_margin;
+  });
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const TagDetection& a, const TagDetection& b) { return a.id == b.id; }),
+            out.end());
+  return out;
+}
+
+}  // namespace heed

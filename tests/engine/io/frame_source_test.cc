@@ -1,0 +1,149 @@
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "engine/io/capture_source.h"
+#include "engine/io/image_folder_source.h"
+
+namespace heed {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempPath(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("heed_io_" + name);
+  return p.string();
+}
+
+cv::Mat Numbered(int i) {
+  cv::Mat m(96, 128, CV_8UC3, cv::Scalar(30, 30, 30));
+  cv::rectangle(m, cv::Rect(8 + 4 * i, 20, 20, 20), cv::Scalar(255, 255, 255), cv::FILLED);
+  return m;
+}
+
+// A tiny MJPG .avi of `frames` frames (Debian's OpenCV writes this).
+std::string WriteVideo(const std::string& name, int frames) {
+  const std::string path = TempPath(name);
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(128, 96));
+  EXPECT_TRUE(writer.isOpened()) << "cannot write " << path;
+  for (int i = 0; i < frames; ++i) writer.write(Numbered(i));
+  return path;
+}
+
+TEST(VideoFileSource, ReadsPairsWithTimestampsUntilACleanEnd) {
+  VideoFileSource source(WriteVideo("a.avi", 5), WriteVideo("b.avi", 5));
+  ASSERT_TRUE(source.status().streaming()) << source.status().message;
+  EXPECT_NEAR(source.fps(), 30, 1e-6);
+  StereoFrame frame;
+  int n = 0;
+  while (source.Next(&frame)) {
+    EXPECT_EQ(frame.index, n);
+    EXPECT_EQ(frame.image[0].size(), cv::Size(128, 96));
+    EXPECT_EQ(frame.image[1].type(), CV_8UC3);
+    EXPECT_NEAR(frame.t_s[0], n / 30.0, 1e-3);
+    EXPECT_NEAR(frame.t_s[1], n / 30.0, 1e-3);
+    ++n;
+  }
+  EXPECT_EQ(n, 5);
+  EXPECT_TRUE(source.status().ended()) << source.status().message;
+}
+
+TEST(VideoFileSource, OneSideEndingEarlyIsAClearEndOfStream) {
+  const std::string right = WriteVideo("short.avi", 3);
+  VideoFileSource source(WriteVideo("long.avi", 6), right);
+  StereoFrame frame;
+  int n = 0;
+  while (source.Next(&frame)) ++n;
+  EXPECT_EQ(n, 3);
+  ASSERT_TRUE(source.status().ended()) << source.status().message;
+  EXPECT_NE(source.status().message.find("right video " + right), std::string::npos) << source.status().message;
+  EXPECT_NE(source.status().message.find("ends after 3 frames"), std::string::npos) << source.status().message;
+  EXPECT_FALSE(source.Next(&frame));  // stays ended
+}
+
+TEST(VideoFileSource, AMissingOrUndecodableFileIsAnErrorNamingIt) {
+  VideoFileSource missing(WriteVideo("ok.avi", 2), TempPath("nope.avi"));
+  ASSERT_TRUE(missing.status().failed());
+  EXPECT_NE(missing.status().message.find("right video"), std::string::npos) << missing.status().message;
+  const std::string junk = TempPath("junk.avi");
+  std::ofstream(junk) << "not a video";
+  VideoFileSource bad(junk, WriteVideo("ok2.avi", 2));
+  StereoFrame frame;
+  EXPECT_FALSE(bad.Next(&frame));
+  ASSERT_TRUE(bad.status().failed()) << bad.status().message;
+  EXPECT_NE(bad.status().message.find(junk), std::string::npos) << bad.status().message;
+}
+
+TEST(CameraSource, ANonexistentDeviceIsAnErrorNamingTheCamera) {
+  CameraSource source("/dev/video-heed-test-none", "/dev/video-heed-test-none2");
+  ASSERT_TRUE(source.status().failed());
+  EXPECT_NE(source.status().message.find("left camera /dev/video-heed-test-none"), std::string::npos)
+      << source.status().message;
+  StereoFrame frame;
+  EXPECT_FALSE(source.Next(&frame));
+}
+
+TEST(CameraSource, AnIndexWithNoCameraGivesNoFramesAndAnError) {
+  CameraSource source("63", "62");
+  StereoFrame frame;
+  EXPECT_FALSE(source.Next(&frame));
+  ASSERT_TRUE(source.status().failed());
+  EXPECT_NE(source.status().message.find("camera 6"), std::string::npos) << source.status().message;
+}
+
+void WriteFolder(const std::string& dir, int left, int right, const std::string& truth) {
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/left");
+  fs::create_directories(dir + "/right");
+  for (int i = 0; i < left; ++i) cv::imwrite(ImageFolderFramePath(dir, "left", i), Numbered(i));
+  for (int i = 0; i < right; ++i) cv::imwrite(ImageFolderFramePath(dir, "right", i), Numbered(i));
+  if (!truth.empty()) std::ofstream(dir + "/truth.json") << truth;
+}
+
+TEST(ImageFolderSource, ReadsTheFramesAndOnlyTheFpsOfTruthJson) {
+  const std::string dir = TempPath("folder");
+  // Truth's frames are nonsense on purpose: the source must not read them.
+  WriteFolder(dir, 4, 4, R"({"fps": 25, "frames": "not read"})");
+  ImageFolderSource source(dir);
+  ASSERT_TRUE(source.status().streaming()) << source.status().message;
+  EXPECT_DOUBLE_EQ(source.fps(), 25);
+  EXPECT_EQ(source.frame_count(), 4);
+  StereoFrame frame;
+  int n = 0;
+  while (source.Next(&frame)) {
+    EXPECT_DOUBLE_EQ(frame.t_s[1], n / 25.0);
+    ++n;
+  }
+  EXPECT_EQ(n, 4);
+  EXPECT_TRUE(source.status().ended());
+}
+
+TEST(ImageFolderSource, DefaultsTo30FpsAndEndsCleanlyWhenOneSideIsShort) {
+  const std::string dir = TempPath("short_folder");
+  WriteFolder(dir, 3, 2, "");
+  ImageFolderSource source(dir);
+  EXPECT_DOUBLE_EQ(source.fps(), 30);
+  StereoFrame frame;
+  int n = 0;
+  while (source.Next(&frame)) ++n;
+  EXPECT_EQ(n, 2);
+  ASSERT_TRUE(source.status().ended());
+  EXPECT_NE(source.status().message.find("right side ends at frame 2"), std::string::npos) << source.status().message;
+}
+
+TEST(ImageFolderSource, AFolderWithoutFramesIsAnError) {
+  ImageFolderSource none(TempPath("does_not_exist"));
+  ASSERT_TRUE(none.status().failed());
+  EXPECT_NE(none.status().message.find("left"), std::string::npos);
+  const std::string dir = TempPath("empty_folder");
+  WriteFolder(dir, 0, 0, "");
+  ImageFolderSource empty(dir);
+  EXPECT_TRUE(empty.status().failed());
+}
+
+}  // namespace
+}  // namespace heed

@@ -1,0 +1,161 @@
+#include "engine/perception/block_tracker.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/perception/world_state_json.h"
+
+namespace heed {
+namespace {
+
+DeskLayout TwoBlocks() {
+  DeskLayout layout;
+  layout.blocks = {{1, 0.06, {{10, BlockFace::kTop, 0.048}}}, {2, 0.06, {{20, BlockFace::kTop, 0.048}}}};
+  return layout;
+}
+
+BlockMeasurement M(int id, const Eigen::Vector3d& position, int seen_by) {
+  BlockMeasurement m;
+  m.id = id;
+  m.position_in_world = position;
+  m.seen_by = seen_by;
+  return m;
+}
+
+const TrackedBlock& Block(const BlockTracker& t, int id) {
+  for (const auto& b : t.blocks()) {
+    if (b.id == id) return b;
+  }
+  throw std::out_of_range("no block");
+}
+
+TEST(BlockTracker, KeepsTheLastPositionAndFlagsStaleWhenUnseen) {
+  BlockTracker tracker(TwoBlocks());
+  EXPECT_TRUE(Block(tracker, 1).stale);
+  EXPECT_FALSE(Block(tracker, 1).ever_seen);
+  tracker.Update(0.0, {M(1, {0.1, 0.05, 0.03}, 2)});
+  EXPECT_FALSE(Block(tracker, 1).stale);
+  EXPECT_EQ(Block(tracker, 1).seen_by, 2);
+  EXPECT_FALSE(Block(tracker, 2).ever_seen);
+  tracker.Update(1.0 / 30, {});
+  const TrackedBlock& b = Block(tracker, 1);
+  EXPECT_TRUE(b.stale);
+  EXPECT_EQ(b.seen_by, 0);
+  EXPECT_TRUE(b.position_in_world.isApprox(Eigen::Vector3d(0.1, 0.05, 0.03)));
+  ASSERT_EQ(tracker.blocks().size(), 2u);  // ids are kept, never dropped
+}
+
+TEST(BlockTracker, SmoothsVelocityInMetresPerSecond) {
+  BlockTracker tracker(TwoBlocks());
+  for (int i = 0; i < 30; ++i) tracker.Update(i / 30.0, {M(1, {0.1 * i / 30.0, 0, 0.03}, 2)});
+  EXPECT_NEAR(Block(tracker, 1).velocity_mps.x(), 0.1, 1e-3);
+  EXPECT_NEAR(Block(tracker, 1).velocity_mps.z(), 0.0, 1e-9);
+}
+
+TEST(BlockTracker, RejectsAnImplausibleOneCameraJumpButNotAFusedOne) {
+  BlockTracker tracker(TwoBlocks());
+  tracker.Update(0.0, {M(1, {0, 0, 0.03}, 2)});
+  tracker.Update(1.0 / 30, {M(1, {0.3, 0, 0.03}, 1)});  // 9 m/s: a flipped pose
+  EXPECT_TRUE(Block(tracker, 1).stale);
+  EXPECT_TRUE(Block(tracker, 1).position_in_world.isApprox(Eigen::Vector3d(0, 0, 0.03)));
+  EXPECT_EQ(tracker.rejected_count(), 1);
+  tracker.Update(2.0 / 30, {M(1, {0.01, 0, 0.03}, 1)});  // plausible
+  EXPECT_FALSE(Block(tracker, 1).stale);
+  EXPECT_EQ(Block(tracker, 1).seen_by, 1);
+  tracker.Update(3.0 / 30, {M(1, {0.3, 0, 0.03}, 2)});  // both cameras agree: trusted
+  EXPECT_NEAR(Block(tracker, 1).position_in_world.x(), 0.3, 1e-12);
+}
+
+TEST(BlockTracker, OneCameraEstimateTakesItsDepthFromTheTrack) {
+  BlockTracker tracker(TwoBlocks());
+  const Eigen::Vector3d truth(0.1, 0.05, 0.03);
+  tracker.Update(0.0, {M(1, truth, 2)});
+  // The camera's depth is 5 cm off along its line of sight, which still
+  // passes through the block.
+  const Eigen::Vector3d camera(0.35, -0.6, 0.95);
+  const Eigen::Vector3d view = (truth - camera).normalized();
+  BlockMeasurement m{1, truth - 0.05 * view, 1, Ray3d{truth - 0.05 * view, view}};
+  tracker.Update(1.0 / 30, {m});
+  EXPECT_EQ(Block(tracker, 1).seen_by, 1);
+  EXPECT_LT((Block(tracker, 1).position_in_world - truth).norm(), 0.0015);
+}
+
+TEST(BlockTracker, AcceptsAPersistentOneCameraEstimateAfterMaxRejections) {
+  BlockTrackerOptions options;
+  options.max_rejections = 3;
+  BlockTracker tracker(TwoBlocks(), options);
+  tracker.Update(0.0, {M(1, {0, 0, 0.03}, 2)});
+  for (int i = 1; i <= 3; ++i) tracker.Update(i * 0.001, {M(1, {0.5, 0, 0.03}, 1)});
+  EXPECT_TRUE(Block(tracker, 1).stale);
+  tracker.Update(0.004, {M(1, {0.5, 0, 0.03}, 1)});
+  EXPECT_FALSE(Block(tracker, 1).stale);
+  EXPECT_NEAR(Block(tracker, 1).position_in_world.x(), 0.5, 1e-12);
+}
+
+TEST(BlockTracker, ImageRegionIsTheProjectedCube) {
+  CameraIntrinsics in;
+  in.width_px = 640;
+  in.height_px = 480;
+  in.fx = in.fy = 500;
+  in.cx = 320;
+  in.cy = 240;
+  // Looking straight down from 1 m above the origin.
+  const Rigid3d camera_from_world = CameraFromWorldLookAt({0, 0, 1}, {0, 0, 0}, {0, 1, 0});
+  std::vector<cv::Point2f> hull;
+  cv::Rect rect;
+  ASSERT_TRUE(BlockImageRegion(in, camera_from_world, {0, 0, 0.03}, 0.06, &hull, &rect));
+  // The top face (0.94 m away) spans 0.06 * 500 / 0.94 = 31.9 px.
+  EXPECT_NEAR(rect.width, 32, 1.5);
+  EXPECT_NEAR(rect.x + rect.width / 2.0, 320, 1.0);
+  EXPECT_GE(hull.size(), 4u);
+  EXPECT_FALSE(BlockImageRegion(in, camera_from_world, {0, 0, 2.0}, 0.06, &hull, &rect));  // behind
+  EXPECT_TRUE(hull.empty());
+
+  BlockTracker tracker(TwoBlocks());
+  tracker.Update(0.0, {M(1, {0, 0, 0.03}, 2)});
+  tracker.UpdateRegions({in, in}, {camera_from_world, std::nullopt});
+  EXPECT_GT(Block(tracker, 1).image_rect[0].area(), 0);
+  EXPECT_EQ(Block(tracker, 1).image_rect[1].area(), 0);  // pose unknown
+  EXPECT_EQ(Block(tracker, 2).image_rect[0].area(), 0);  // never seen
+}
+
+TEST(WorldStateJson, WritesTheTrackFormat) {
+  WorldState state;
+  state.frame = 3;
+  state.t_s = 0.1;
+  TrackedBlock b;
+  b.id = 4;
+  b.position_in_world = {0.1, 0.2, 0.03};
+  b.seen_by = 1;
+  b.ever_seen = true;
+  state.blocks.push_back(b);
+  TrackedBlock never;
+  never.id = 5;
+  never.stale = true;
+  state.blocks.push_back(never);
+  const nlohmann::json j = WorldStateToJson(state);
+  EXPECT_EQ(j["frame"], 3);
+  EXPECT_DOUBLE_EQ(j["t"].get<double>(), 0.1);
+  EXPECT_EQ(j["blocks"][0]["id"], 4);
+  EXPECT_DOUBLE_EQ(j["blocks"][0]["position"][1].get<double>(), 0.2);
+  EXPECT_EQ(j["blocks"][0]["seen_by"], 1);
+  EXPECT_EQ(j["blocks"][0]["stale"], false);
+  EXPECT_TRUE(j["blocks"][1]["position"].is_null());
+  EXPECT_EQ(j["blocks"][1]["stale"], true);
+}
+
+TEST(WorldStateJson, WritesAtomicallyAndReportsAnUnwritablePath) {
+  const std::string path = ::testing::TempDir() + "/track_test.json";
+  ASSERT_TRUE(WriteJsonFileAtomically({{"frames", nlohmann::json::array()}}, path).ok());
+  std::ifstream in(path);
+  EXPECT_EQ(nlohmann::json::parse(in)["frames"].size(), 0u);
+  std::ifstream tmp(path + ".tmp");
+  EXPECT_FALSE(tmp.good());
+  const Status s = WriteJsonFileAtomically({}, "/nonexistent-dir/x.json");
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/nonexistent-dir/x.json"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace heed

@@ -1,0 +1,80 @@
+#include "engine/perception/tag_detector.h"
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace heed {
+namespace {
+
+// A tag36h11 image warped so that its black square's corners (bottom-left,
+// bottom-right, top-right, top-left as drawn) land on `corners` in a gray
+// 640x480 view.
+cv::Mat SyntheticTagView(int id, const std::array<cv::Point2f, 4>& corners) {
+  apriltag_family_t* family = tag36h11_create();
+  image_u8_t* tag = apriltag_to_image(family, id);
+  cv::Mat small(tag->height, tag->width, CV_8U, tag->buf, tag->stride);
+  cv::Mat tag_image = small.clone();  // 10x10 cells: 1-cell white border around the 8x8 black square
+  image_u8_destroy(tag);
+  tag36h11_destroy(family);
+  // The black square's corners in the tag image's pixel coordinates (pixel
+  // centres at integers, so cell 1's outer edge is at 0.5).
+  const std::array<cv::Point2f, 4> source = {cv::Point2f(0.5, 8.5), cv::Point2f(8.5, 8.5),
+                                             cv::Point2f(8.5, 0.5), cv::Point2f(0.5, 0.5)};
+  const cv::Mat h = cv::getPerspectiveTransform(source.data(), corners.data());
+  cv::Mat view(480, 640, CV_8U, cv::Scalar(200));
+  cv::warpPerspective(tag_image, view, h, view.size(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
+  return view;
+}
+
+TEST(TagDetector, FindsAWarpedTagWithItsIdAndCornersInOrder) {
+  const std::array<cv::Point2f, 4> corners = {cv::Point2f(210, 330), cv::Point2f(390, 310),
+                                              cv::Point2f(400, 140), cv::Point2f(230, 150)};
+  TagDetector detector;
+  const std::vector<TagDetection> found = detector.Detect(SyntheticTagView(42, corners));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, 42);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(found[0].corners_px[k].x(), corners[k].x, 1.5) << "corner " << k;
+    EXPECT_NEAR(found[0].corners_px[k].y(), corners[k].y, 1.5) << "corner " << k;
+  }
+  EXPECT_GT(found[0].decision_margin, 20);
+}
+
+TEST(TagDetector, AcceptsBgrAndReturnsNothingForAnEmptyImage) {
+  const std::array<cv::Point2f, 4> corners = {cv::Point2f(100, 200), cv::Point2f(200, 200),
+                                              cv::Point2f(200, 100), cv::Point2f(100, 100)};
+  cv::Mat bgr;
+  cv::cvtColor(SyntheticTagView(7, corners), bgr, cv::COLOR_GRAY2BGR);
+  TagDetector detector;
+  const auto found = detector.Detect(bgr);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, 7);
+  EXPECT_TRUE(detector.Detect(cv::Mat()).empty());
+  EXPECT_TRUE(detector.Detect(cv::Mat(480, 640, CV_8U, cv::Scalar(128))).empty());
+}
+
+TEST(TagDetector, DecisionMarginThresholdDropsWeakDetections) {
+  const std::array<cv::Point2f, 4> corners = {cv::Point2f(100, 200), cv::Point2f(200, 200),
+                                              cv::Point2f(200, 100), cv::Point2f(100, 100)};
+  TagDetectorOptions options;
+  options.min_decision_margin = 1e9;
+  TagDetector strict(options);
+  EXPECT_TRUE(strict.Detect(SyntheticTagView(3, corners)).empty());
+}
+
+TEST(TagDetector, OptionsOutOfRangeThrowNamingTheField) {
+  TagDetectorOptions options;
+  options.quad_decimate = 0.5;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("quad_decimate"), std::string::npos);
+  EXPECT_THROW(TagDetector{options}, std::invalid_argument);
+  options = {};
+  options.nthreads = 0;
+  EXPECT_THROW(TagDetector{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heed
