@@ -26,6 +26,7 @@ void PrintEvalHelp() {
       "  --jobs N        scenarios run at once (default 1)\n"
       "  --ablate X      rerun with a mechanism off: trv (every block relevant)\n"
       "                  or registration (shaking registers nothing)\n"
+      "  --require-correct exit with status 3 unless every scenario is correct\n"
       "A folder among the SCENARIO arguments stands for every .json file in it.\n");
 }
 
@@ -35,6 +36,7 @@ int RunEval(const std::vector<std::string>& args) {
   std::vector<std::string> files;
   std::string report_path;
   EvaluatorOptions options;
+  bool require_correct = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -48,6 +50,8 @@ int RunEval(const std::vector<std::string>& args) {
       report_path = value();
     } else if (a == "--jobs") {
       options.jobs = std::stoi(value());
+    } else if (a == "--require-correct") {
+      require_correct = true;
     } else if (a == "--ablate") {
       options.ablation = value();
     } else if (!a.empty() && a[0] == '-') {
@@ -86,10 +90,12 @@ int RunEval(const std::vector<std::string>& args) {
       return 1;
     }
   }
+  bool all_correct = true;
   for (const auto& s : report.scenarios) {
     if (!s.failure.empty()) return 1;
+    all_correct = all_correct && s.correct;
   }
-  return 0;
+  return require_correct && !all_correct ? 3 : 0;
 }
 
 }  // namespace heed::app

@@ -15,4 +15,5 @@ function(heed_add_test name)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(app)
 add_subdirectory(bench)

@@ -1,1 +1,11 @@
-# Tests of engine/pipeline.
+# End to end: `heed eval` on the two shared example demonstrations, from
+# pixels, must recognise both exactly (issue 5).
+if(EXISTS "${HEED_SHARED_DIR}/scenarios/task1-example.json")
+  set(HEED_EXAMPLES_DIR "${HEED_SHARED_DIR}/scenarios")
+else()
+  set(HEED_EXAMPLES_DIR "${CMAKE_SOURCE_DIR}/resources/scenarios")
+endif()
+add_test(NAME eval_shared_examples
+  COMMAND heed eval --require-correct --jobs 2 --json ${CMAKE_CURRENT_BINARY_DIR}/eval_shared_examples.json
+          ${HEED_EXAMPLES_DIR}/task1-example.json ${HEED_EXAMPLES_DIR}/task2-example.json)
+set_tests_properties(eval_shared_examples PROPERTIES TIMEOUT 1800 PROCESSORS 2)

@@ -1,0 +1,10 @@
+# The executable's own contract: `heed --help` lists every subcommand and
+# needs no display; a bad scenario is refused with file, path and reason.
+add_test(NAME heed_help COMMAND heed --help)
+set_tests_properties(heed_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "simulate.*track.*recognize.*run.*eval.*devset"
+  ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY=;QT_QPA_PLATFORM=")
+add_test(NAME heed_simulate_refuses_bad_scenario
+  COMMAND heed simulate ${CMAKE_SOURCE_DIR}/tests/data/sim/bad-unknown-step.json --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(heed_simulate_refuses_bad_scenario PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad-unknown-step.json: script\\[2\\].fly: unknown step")
