@@ -1,4 +1,5 @@
 add_library(heed_core
+  atomic_file.cc
   camera_model.cc
 )
 target_link_libraries(heed_core PUBLIC Eigen3::Eigen)

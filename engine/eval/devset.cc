@@ -1,16 +1,16 @@
 #include "engine/eval/devset.h"
 
+#include "engine/core/atomic_file.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numeric>
 #include <random>
 
-#include <unistd.h>
 
 namespace heed {
 namespace {
@@ -305,20 +305,8 @@ Status WriteDevset(const std::vector<DevsetScenario>& set, const std::string& di
   if (ec) return Status::Error(dir + ": cannot create the folder: " + ec.message());
   for (const auto& s : set) {
     const std::string path = (fs::path(dir) / s.file_name).string();
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      out << s.scenario.dump(2) << "\n";
-      if (!out) {
-        fs::remove(tmp, ec);
-        return Status::Error(tmp + ": cannot write");
-      }
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-      fs::remove(tmp, ec);
-      return Status::Error(path + ": cannot move the written file into place: " + ec.message());
-    }
+    const Status written = WriteFileAtomically(path, s.scenario.dump(2) + "\n");
+    if (!written.ok()) return written;
   }
   return Status::Ok();
 }

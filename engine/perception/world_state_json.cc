@@ -1,7 +1,8 @@
 #include "engine/perception/world_state_json.h"
 
+#include "engine/core/atomic_file.h"
+
 #include <cstdio>
-#include <fstream>
 
 namespace heed {
 
@@ -24,22 +25,7 @@ nlohmann::json WorldStateToJson(const WorldState& state) {
 }
 
 Status WriteJsonFileAtomically(const nlohmann::json& document, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::Error(tmp + ": cannot open for writing");
-    out << document.dump() << "\n";
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Status::Error(tmp + ": write failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::Error(path + ": cannot rename " + tmp + " over it");
-  }
-  return Status::Ok();
+  return WriteFileAtomically(path, document.dump() + "\n");
 }
 
 }  // namespace heed

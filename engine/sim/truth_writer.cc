@@ -1,5 +1,7 @@
 #include "engine/sim/truth_writer.h"
 
+#include "engine/core/atomic_file.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -99,26 +101,8 @@ Status WriteTruthJson(const Truth& truth, const std::string& path) {
   }
   root["frames"] = std::move(frames);
 
-  const std::string tmp_path = path + ".tmp";
-  {
-    std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return Status::Error("cannot write truth file " + tmp_path + ": " + std::strerror(errno));
-    }
-    out << root.dump() << '\n';
-    out.flush();
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      out.close();
-      std::remove(tmp_path.c_str());
-      return Status::Error("writing truth file " + tmp_path + " failed: " + reason);
-    }
-  }
-  if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp_path.c_str());
-    return Status::Error("cannot move " + tmp_path + " to " + path + ": " + reason);
-  }
+  const Status written = WriteFileAtomically(path, root.dump() + "\n");
+  if (!written.ok()) return Status::Error("cannot write truth file: " + written.message());
   return Status::Ok();
 }
 

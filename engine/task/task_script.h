@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/status.h"
 #include "engine/task/task_action.h"
 
@@ -47,9 +48,6 @@ TaskScriptResult ReadTaskScriptFile(const std::string& path);
 // Writes a task script file (JSON for ".json", text otherwise) atomically.
 Status WriteTaskScriptFile(const std::string& path, const ApprovedTask& task);
 
-// Writes `contents` to `path` atomically: to a temporary file beside it,
-// flushed to disk, then renamed over the target, so a reader never sees a
-// half-written file.
-Status WriteFileAtomically(const std::string& path, const std::string& contents);
+
 
 }  // namespace heed
