@@ -83,7 +83,9 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
     }
     maps[c] = saliency[c].saliency;
   }
-  result.relevance = relevance_.Update(result.world, maps);
+  // The flow goes along: a block shaken in the hand is often hidden from
+  // the tag detector, and its shake shows in the flow inside its outline.
+  result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
   result.hammer = hammer_.Update(result.world, result.relevance);
   if (options_.keep_saliency) result.saliency = maps;
   ++frames_;

@@ -1,1 +1,9 @@
-# heed_relevance: see the module's sources.
+# heed_relevance: Task Relevance Values (paper, eq. (1)) and registration by
+# shaking (section III-C).
+add_library(heed_relevance
+  relevance_json.cc
+  relevance_tracker.cc
+  shake_detector.cc
+)
+target_link_libraries(heed_relevance PUBLIC heed_core Eigen3::Eigen ${OpenCV_LIBS}
+  nlohmann_json::nlohmann_json)

@@ -24,6 +24,10 @@ struct RelevanceFrame {
   // Blocks inside a shake episode this frame: their motion is a
   // registration gesture, not an action, so recognition ignores it.
   std::vector<int> shaking;
+  // For each block in `shaking`: the frame where its shake episode's first
+  // swing began (the episode is recognised a few swings later), so
+  // recognition can discard the motion it saw since then.
+  std::map<int, int> shake_start_frame;
 };
 
 }  // namespace heed

@@ -1,0 +1,294 @@
+#include "engine/saliency/motion_saliency.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/options_check.h"
+
+namespace heed {
+
+bool NormalizationOptions::Check(std::string* error) const {
+  if (!(range_max > 0)) {
+    *error = "NormalizationOptions.range_max must be > 0";
+    return false;
+  }
+  if (!(local_max_min_fraction >= 0 && local_max_min_fraction < 1)) {
+    *error = "NormalizationOptions.local_max_min_fraction must be in [0, 1)";
+    return false;
+  }
+  return true;
+}
+
+bool MotionSaliencyOptions::Check(std::string* error) const {
+  if (!(noise_floor_px >= 0)) {
+    *error = "MotionSaliencyOptions.noise_floor_px must be >= 0";
+    return false;
+  }
+  if (!(preblur_sigma_px >= 0)) {
+    *error = "MotionSaliencyOptions.preblur_sigma_px must be >= 0";
+    return false;
+  }
+  if (!(change_threshold_gray >= 0)) {
+    *error = "MotionSaliencyOptions.change_threshold_gray must be >= 0";
+    return false;
+  }
+  if (change_window_px < 1 || change_window_px % 2 == 0) {
+    *error = "MotionSaliencyOptions.change_window_px must be odd and >= 1";
+    return false;
+  }
+  if (change_dilate_px < 0) {
+    *error = "MotionSaliencyOptions.change_dilate_px must be >= 0";
+    return false;
+  }
+  if (centre_level_min < 0 || centre_level_max < centre_level_min) {
+    *error = "MotionSaliencyOptions.centre_level_min/centre_level_max must satisfy 0 <= min <= max";
+    return false;
+  }
+  if (delta_min < 1 || delta_max < delta_min) {
+    *error = "MotionSaliencyOptions.delta_min/delta_max must satisfy 1 <= min <= max";
+    return false;
+  }
+  if (pyramid_levels < centre_level_max + delta_max || pyramid_levels > 12) {
+    *error = "MotionSaliencyOptions.pyramid_levels must be in [centre_level_max + delta_max, 12]";
+    return false;
+  }
+  if (sum_level < 0 || sum_level > pyramid_levels) {
+    *error = "MotionSaliencyOptions.sum_level must be in [0, pyramid_levels]";
+    return false;
+  }
+  if (!(reference_motion_px > 0)) {
+    *error = "MotionSaliencyOptions.reference_motion_px must be > 0";
+    return false;
+  }
+  if (!(reference_region_fraction > 0 && reference_region_fraction <= 1)) {
+    *error = "MotionSaliencyOptions.reference_region_fraction must be in (0, 1]";
+    return false;
+  }
+  std::string sub;
+  if (!normalization.Check(&sub)) {
+    *error = "MotionSaliencyOptions.normalization: " + sub;
+    return false;
+  }
+  return true;
+}
+
+cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
+                      double reference_max) {
+  CV_Assert(map.type() == CV_32FC1);
+  double map_max = 0;
+  cv::minMaxLoc(map, nullptr, &map_max);
+  const double m_range = options.range_max;
+  const double denominator = std::max(map_max, reference_max);
+  if (!(denominator > 0)) return cv::Mat::zeros(map.size(), CV_32F);
+  cv::Mat scaled = map * (m_range / denominator);
+
+  // Local maxima: one per 8-connected region above local_max_min_fraction
+  // of M, valued at the region's maximum. Counting every pixel that tops its
+  // 3x3 neighbours would count the noise bumps on one moving object (the
+  // flow magnitude is never smooth) as competing peaks and suppress the
+  // object itself; a region is one object's response (docs/saliency.md).
+  const double min_peak = options.local_max_min_fraction * m_range;
+  const cv::Mat above = scaled > min_peak;
+  cv::Mat labels;
+  const int count = cv::connectedComponents(above, labels, 8, CV_32S);
+  std::vector<float> peak(static_cast<size_t>(std::max(count, 1)), 0.0f);
+  for (int y = 0; y < scaled.rows; ++y) {
+    const float* value = scaled.ptr<float>(y);
+    const int* label = labels.ptr<int>(y);
+    for (int x = 0; x < scaled.cols; ++x) {
+      if (label[x] > 0) peak[label[x]] = std::max(peak[label[x]], value[x]);
+    }
+  }
+  // Average of the local maxima other than the global one (one instance of
+  // the global value is left out; equal peaks elsewhere still count).
+  std::vector<float> peaks(peak.begin() + 1, peak.end());
+  double m_mean = 0;
+  if (peaks.size() > 1) {
+    std::sort(peaks.begin(), peaks.end());
+    peaks.pop_back();
+    double sum = 0;
+    for (float p : peaks) sum += p;
+    m_mean = sum / static_cast<double>(peaks.size());
+  }
+  const double weight = (m_range - m_mean) * (m_range - m_mean);
+  return scaled * weight;
+}
+
+cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
+                      double channel_reference_max, double* sum_max) {
+  CV_Assert(feature.type() == CV_32FC1);
+  std::vector<cv::Mat> pyramid(static_cast<size_t>(options.pyramid_levels) + 1);
+  pyramid[0] = feature;
+  for (int level = 1; level <= options.pyramid_levels; ++level) {
+    const cv::Mat& above = pyramid[level - 1];
+    if (above.cols < 2 || above.rows < 2) {
+      pyramid[level] = above;  // a tiny image: the pyramid bottoms out
+    } else {
+      cv::pyrDown(above, pyramid[level]);
+    }
+  }
+  const cv::Size sum_size = pyramid[options.sum_level].size();
+  cv::Mat sum = cv::Mat::zeros(sum_size, CV_32F);
+  cv::Mat surround, difference, at_sum;
+  for (int c = options.centre_level_min; c <= options.centre_level_max; ++c) {
+    for (int delta = options.delta_min; delta <= options.delta_max; ++delta) {
+      const int s = c + delta;
+      // Across-scale difference: the surround is interpolated to the
+      // centre's resolution (Itti 1998, section 2.1).
+      cv::resize(pyramid[s], surround, pyramid[c].size(), 0, 0, cv::INTER_LINEAR);
+      cv::absdiff(pyramid[c], surround, difference);
+      const cv::Mat normalized =
+          NormalizeItti(difference, options.normalization, options.reference_motion_px);
+      const int interpolation =
+          normalized.cols > sum_size.width ? cv::INTER_AREA : cv::INTER_LINEAR;
+      cv::resize(normalized, at_sum, sum_size, 0, 0, interpolation);
+      sum += at_sum;
+    }
+  }
+  if (sum_max != nullptr) cv::minMaxLoc(sum, nullptr, sum_max);
+  if (!options.normalize_channel) return sum;
+  return NormalizeItti(sum, options.normalization, channel_reference_max);
+}
+
+MotionSaliency::MotionSaliency(const MotionSaliencyOptions& options) : options_(options) {
+  CheckOptionsOrThrow(options_, "MotionSaliency");
+  if (options_.flow_method != FlowMethod::kFarneback) {
+    dis_ = cv::DISOpticalFlow::create(options_.flow_method == FlowMethod::kDisUltrafast
+                                          ? cv::DISOpticalFlow::PRESET_ULTRAFAST
+                                          : cv::DISOpticalFlow::PRESET_FAST);
+  }
+}
+
+void MotionSaliency::Reset() {
+  previous_gray_.release();
+  flow_.release();
+}
+
+double MotionSaliency::ReferenceMax(const cv::Size& image_size) {
+  if (image_size == reference_size_ && reference_max_ > 0) return reference_max_;
+  // The reference: a square patch moving at reference_motion_px on a still
+  // background, after the same noise floor as real frames.
+  cv::Mat feature = cv::Mat::zeros(image_size, CV_32F);
+  const int side = std::max(
+      1, static_cast<int>(std::lround(options_.reference_region_fraction * image_size.width)));
+  const cv::Rect patch((image_size.width - side) / 2, (image_size.height - side) / 2,
+                       std::min(side, image_size.width), std::min(side, image_size.height));
+  feature(patch).setTo(std::max(0.0, options_.reference_motion_px - options_.noise_floor_px));
+  const cv::Mat channel = MotionChannel(feature, options_, 0.0, &reference_sum_max_);
+  // Measured after the same upsampling as real maps, so a frame with exactly
+  // the reference motion scales to a maximum of 1.
+  cv::Mat upsampled;
+  cv::resize(channel, upsampled, image_size, 0, 0, cv::INTER_LINEAR);
+  double channel_max = 0;
+  cv::minMaxLoc(upsampled, nullptr, &channel_max);
+  reference_size_ = image_size;
+  // A degenerate option set (reference below the noise floor) still needs a
+  // positive scale; the smallest float keeps every map at zero.
+  reference_max_ = std::max(channel_max, 1e-12);
+  reference_sum_max_ = std::max(reference_sum_max_, 1e-12);
+  return reference_max_;
+}
+
+cv::Mat MotionSaliency::ToGray(const cv::Mat& frame) const {
+  cv::Mat gray;
+  if (frame.channels() == 3) {
+    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+  } else if (frame.channels() == 4) {
+    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+  } else {
+    gray = frame.clone();
+  }
+  if (options_.preblur_sigma_px > 0) {
+    cv::GaussianBlur(gray, gray, cv::Size(0, 0), options_.preblur_sigma_px);
+  }
+  return gray;
+}
+
+void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current,
+                                 cv::Mat* flow) {
+  if (dis_) {
+    dis_->calc(previous, current, *flow);
+  } else {
+    cv::calcOpticalFlowFarneback(previous, current, *flow, 0.5, 3, 15, 3, 5, 1.2, 0);
+  }
+}
+
+SaliencyResult MotionSaliency::Process(const cv::Mat& frame) {
+  SaliencyResult result;
+  if (frame.empty()) {
+    result.status = Status::Error("MotionSaliency::Process: the frame is empty");
+    return result;
+  }
+  if (frame.depth() != CV_8U ||
+      (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4)) {
+    result.status = Status::Error(
+        "MotionSaliency::Process: expected an 8-bit gray or BGR frame, got type " +
+        std::to_string(frame.type()));
+    return result;
+  }
+  result.saliency = cv::Mat::zeros(frame.size(), CV_32F);
+  cv::Mat gray = ToGray(frame);
+  if (!previous_gray_.empty() && previous_gray_.size() != gray.size()) {
+    result.status = Status::Error(
+        "MotionSaliency::Process: frame size changed from " +
+        std::to_string(previous_gray_.cols) + "x" + std::to_string(previous_gray_.rows) +
+        " to " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+        "; the motion estimate restarts from this frame");
+    previous_gray_ = gray;
+    flow_.release();
+    return result;
+  }
+  if (previous_gray_.empty()) {
+    previous_gray_ = gray;
+    return result;
+  }
+
+  cv::Mat flow;
+  ComputeFlow(previous_gray_, gray, &flow);
+  cv::Mat changed;
+  if (options_.change_threshold_gray > 0) {
+    cv::Mat difference;
+    cv::absdiff(previous_gray_, gray, difference);
+    cv::blur(difference, difference, cv::Size(options_.change_window_px, options_.change_window_px));
+    changed = difference > options_.change_threshold_gray;
+    if (options_.change_dilate_px > 0) {
+      const int side = 2 * options_.change_dilate_px + 1;
+      cv::dilate(changed, changed, cv::Mat::ones(side, side, CV_8U));
+    }
+  }
+  previous_gray_ = gray;
+
+  // Feature map: flow magnitude minus the noise floor (px/frame), so noise
+  // alone contributes nothing (soft threshold keeps the map continuous).
+  cv::Mat components[2];
+  cv::split(flow, components);
+  cv::Mat magnitude;
+  cv::magnitude(components[0], components[1], magnitude);
+  magnitude -= options_.noise_floor_px;
+  cv::max(magnitude, 0.0, magnitude);
+  if (!changed.empty()) {
+    magnitude.setTo(0.0f, ~changed);
+    flow.setTo(cv::Scalar(0.0f, 0.0f), ~changed);
+  }
+  if (options_.keep_flow) flow_ = flow;
+
+  const double reference_max = ReferenceMax(frame.size());
+  const cv::Mat channel = MotionChannel(magnitude, options_, reference_sum_max_);
+  cv::resize(channel, result.saliency, frame.size(), 0, 0, cv::INTER_LINEAR);
+  double channel_max = 0;
+  cv::minMaxLoc(result.saliency, nullptr, &channel_max);
+  result.relative_max = channel_max / reference_max;
+  result.has_motion_estimate = true;
+
+  // Absolute scale: divide by max(map max, reference max), so a frame with
+  // less motion than the reference is not stretched to 1.
+  result.saliency *= 1.0 / std::max(channel_max, reference_max);
+  cv::min(result.saliency, 1.0, result.saliency);
+  cv::max(result.saliency, 0.0, result.saliency);
+  return result;
+}
+
+}  // namespace heed

@@ -1,0 +1,165 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "engine/core/status.h"
+
+namespace heed {
+
+// Dense optical flow algorithm behind the motion channel.
+enum class FlowMethod {
+  kDisUltrafast,  // cv::DISOpticalFlow, PRESET_ULTRAFAST
+  kDisFast,       // cv::DISOpticalFlow, PRESET_FAST
+  kFarneback,     // cv::calcOpticalFlowFarneback, OpenCV's usual settings
+};
+
+// Parameters of Itti's map normalisation operator N(.) (Itti, Koch & Niebur
+// 1998, section 2.1, cited by the paper's section III-A as [7]).
+struct NormalizationOptions {
+  // M, the fixed range [0, M] a map is brought to before weighting.
+  // Unitless. Default 1.
+  double range_max = 1.0;
+  // Regions of the map above this fraction of M are the peaks whose maxima
+  // enter the average m; below it, a residue does not count as a competing
+  // peak. Unitless, default 0.1.
+  double local_max_min_fraction = 0.1;
+  bool Check(std::string* error) const;
+};
+
+// Options of the motion saliency map (paper, section III-A: the motion
+// channel of Itti, Koch & Niebur 1998 built on optical flow).
+struct MotionSaliencyOptions {
+  // Optical flow algorithm; see docs/saliency.md for the measurements behind
+  // the default. Default kDisFast.
+  FlowMethod flow_method = FlowMethod::kDisFast;
+  // Flow magnitude that sensor noise alone produces, in pixels per frame at
+  // the input resolution; it is subtracted (soft threshold) so a still scene
+  // contributes nothing. Default 0.4 px/frame (measured, docs/saliency.md).
+  double noise_floor_px = 0.4;
+  // Standard deviation of the Gaussian blur applied to the gray frames
+  // before the flow, in pixels; 0 disables it. It takes the edge off sensor
+  // noise in textureless areas. Default 1.0 px.
+  double preblur_sigma_px = 1.0;
+  // Change gate. DIS flow on textureless, noisy areas (a plain desk) runs
+  // away to tens of px/frame (measured, docs/saliency.md), so the flow counts
+  // only where the blurred frames changed: the mean absolute frame difference
+  // over a change_window_px square must exceed change_threshold_gray (gray
+  // levels; 0 disables the gate). Default 3 (sensor noise of sigma 2 gives
+  // under 1 after the window average).
+  double change_threshold_gray = 3.0;
+  // Side of the averaging window of the change gate, pixels, odd. Default 7.
+  int change_window_px = 7;
+  // The gate is dilated by this radius, pixels, so the flow inside a moving
+  // uniform object (whose interior does not change) next to its changing
+  // edges still counts. Default 8.
+  int change_dilate_px = 8;
+  // Centre levels c of the dyadic pyramid (Itti 1998: c in {2, 3, 4}).
+  int centre_level_min = 2;
+  int centre_level_max = 4;
+  // Centre-surround offsets delta, s = c + delta (Itti 1998: {3, 4}).
+  int delta_min = 3;
+  int delta_max = 4;
+  // Deepest pyramid level built (Itti 1998: 8). Must be >= centre_level_max
+  // + delta_max.
+  int pyramid_levels = 8;
+  // Level at which the centre-surround maps are summed (Itti 1998: 4).
+  int sum_level = 4;
+  // N(.) parameters for each centre-surround map and for the channel.
+  NormalizationOptions normalization;
+  // Apply N(.) once more to the summed channel, as Itti does per channel.
+  // Default true.
+  bool normalize_channel = true;
+  // Reference motion used for the absolute scale: a square patch of
+  // `reference_region_fraction` of the image width moving at
+  // `reference_motion_px` per frame maps to saliency 1. Slower motion gives
+  // proportionally less; the per-frame scale is max(map max, reference map
+  // max). Default 2 px/frame (a block at 0.25 m/s, about 1 m away, seen with
+  // fx = 480 px at 30 fps moves 4 px/frame; half of that already counts).
+  double reference_motion_px = 2.0;
+  // Side of the reference patch as a fraction of the image width. Default
+  // 0.1 (64 px at 640 px width, about the hand and a block together).
+  double reference_region_fraction = 0.1;
+  // Keep the last flow field so callers (overlays, shake aid) can read it.
+  // Default true.
+  bool keep_flow = true;
+
+  bool Check(std::string* error) const;
+};
+
+// One frame's motion saliency.
+struct SaliencyResult {
+  Status status;
+  // CV_32F, image size, values in [0, 1]; all zeros on the first frame of a
+  // stream (there is no motion to measure yet).
+  cv::Mat saliency;
+  // Map maximum before the final scaling, in units of the reference map's
+  // maximum: below 1 the frame was scaled by the reference, not by itself.
+  double relative_max = 0;
+  bool has_motion_estimate = false;  // false on the first frame
+};
+
+// N(.) of Itti, Koch & Niebur 1998: brings `map` (CV_32F, non-negative) to
+// [0, M], finds the average m of its local maxima other than the global one
+// and multiplies by (M - m)^2. One strong peak is promoted; many comparable
+// peaks are suppressed. A local maximum is the top of one 8-connected region
+// above local_max_min_fraction * M (so the noise bumps on one object count
+// once).
+// `reference_max` is an absolute reference in the map's unit: a map whose
+// maximum is below it is scaled as if its maximum were reference_max, so a
+// weak map stays weak instead of being stretched to M (a still scene must
+// not have its noise amplified). 0 gives Itti's operator exactly.
+cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
+                      double reference_max = 0.0);
+
+// The motion channel from a non-negative feature map (flow magnitude after
+// the noise floor, CV_32F, at the input resolution): Gaussian pyramid,
+// centre-surround differences |C(c) - S(s)|, N(.) of each, sum at
+// `sum_level`, N(.) of the sum. Returns the map at `sum_level` resolution,
+// unscaled. Each centre-surround map is normalised with reference
+// options.reference_motion_px, the channel with `channel_reference_max`
+// (0: Itti's operator). `sum_max`, when given, receives the maximum of the sum
+// before the channel's N(.). Options are assumed checked.
+cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
+                      double channel_reference_max, double* sum_max = nullptr);
+
+// Motion saliency for one camera stream. Keeps the previous frame; one
+// instance per camera, each used from a single thread.
+class MotionSaliency {
+ public:
+  explicit MotionSaliency(const MotionSaliencyOptions& options = {});
+
+  // Takes the next frame (8-bit BGR or gray) and returns the saliency of the
+  // motion between the previous frame and this one.
+  SaliencyResult Process(const cv::Mat& frame);
+
+  // Forgets the previous frame; the next Process starts a new stream.
+  void Reset();
+
+  // The flow of the last processed pair (CV_32FC2, pixels per frame, input
+  // resolution), zero outside the change gate (where DIS output is not
+  // motion); empty before the second frame or when keep_flow is off.
+  const cv::Mat& flow() const { return flow_; }
+  const MotionSaliencyOptions& options() const { return options_; }
+
+  // The maximum of the unscaled channel for the reference motion at this
+  // image size (the absolute scale of the map; see the options).
+  double ReferenceMax(const cv::Size& image_size);
+
+ private:
+  cv::Mat ToGray(const cv::Mat& frame) const;
+  void ComputeFlow(const cv::Mat& previous, const cv::Mat& current, cv::Mat* flow);
+
+  MotionSaliencyOptions options_;
+  cv::Ptr<cv::DISOpticalFlow> dis_;
+  cv::Mat previous_gray_;
+  cv::Mat flow_;
+  cv::Size reference_size_;
+  double reference_sum_max_ = 0;  // sum before the channel N(.), reference motion
+  double reference_max_ = 0;      // final channel maximum, reference motion
+};
+
+}  // namespace heed

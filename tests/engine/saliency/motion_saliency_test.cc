@@ -1,0 +1,221 @@
+#include "engine/saliency/motion_saliency.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace heed {
+namespace {
+
+// A smooth random texture: uniform noise blurred, stretched to [40, 215].
+cv::Mat Texture(cv::Size size, uint64_t seed, double blur_sigma_px) {
+  cv::RNG rng(seed);
+  cv::Mat noise(size, CV_32F);
+  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), blur_sigma_px);
+  cv::normalize(noise, noise, 40, 215, cv::NORM_MINMAX);
+  cv::Mat out;
+  noise.convertTo(out, CV_8U);
+  return out;
+}
+
+// Adds Gaussian sensor noise of `sigma` gray levels, as the simulator does.
+cv::Mat AddNoise(const cv::Mat& image, double sigma, cv::RNG* rng) {
+  cv::Mat noise(image.size(), CV_32F);
+  rng->fill(noise, cv::RNG::NORMAL, 0.0, sigma);
+  cv::Mat sum;
+  image.convertTo(sum, CV_32F);
+  sum += noise;
+  cv::Mat out;
+  sum.convertTo(out, CV_8U);
+  cv::Mat bgr;
+  cv::cvtColor(out, bgr, cv::COLOR_GRAY2BGR);
+  return bgr;
+}
+
+// A still textured background with a textured square pasted at `top_left`.
+cv::Mat SceneWithSquare(const cv::Mat& background, const cv::Mat& square, cv::Point top_left) {
+  cv::Mat out = background.clone();
+  square.copyTo(out(cv::Rect(top_left, square.size())));
+  return out;
+}
+
+double MeanIn(const cv::Mat& map, const cv::Rect& rect) { return cv::mean(map(rect))[0]; }
+
+TEST(MotionSaliency, MovingSquarePeaksInTheSquare) {
+  const cv::Size size(320, 240);
+  const cv::Mat background = Texture(size, 1, 2.0);
+  const cv::Mat square = Texture(cv::Size(40, 40), 2, 1.5);
+  cv::RNG rng(7);
+  MotionSaliency saliency;
+  SaliencyResult result;
+  cv::Point top_left(120, 100);
+  for (int frame = 0; frame < 6; ++frame) {
+    result = saliency.Process(AddNoise(SceneWithSquare(background, square, top_left), 2.0, &rng));
+    ASSERT_TRUE(result.status.ok()) << result.status.message();
+    top_left.x += 3;  // 3 px/frame to the right
+  }
+  ASSERT_TRUE(result.has_motion_estimate);
+  ASSERT_EQ(result.saliency.type(), CV_32F);
+  ASSERT_EQ(result.saliency.size(), size);
+  double max_value = 0;
+  cv::Point max_at;
+  cv::minMaxLoc(result.saliency, nullptr, &max_value, nullptr, &max_at);
+  // The last square sits at top_left - (3, 0); allow the map's coarse (level
+  // 4, 16 px) resolution around it.
+  const cv::Rect last(top_left.x - 3, top_left.y, 40, 40);
+  const cv::Rect around(last.x - 16, last.y - 16, last.width + 32, last.height + 32);
+  EXPECT_TRUE(around.contains(max_at)) << "peak at " << max_at;
+  EXPECT_NEAR(max_value, 1.0, 1e-6);  // faster than the reference: scaled by itself
+  EXPECT_GT(MeanIn(result.saliency, last), 0.5);
+  // Far from the square the map is near zero.
+  EXPECT_LT(MeanIn(result.saliency, cv::Rect(0, 0, 60, 60)), 0.05);
+  EXPECT_LT(MeanIn(result.saliency, cv::Rect(260, 180, 60, 60)), 0.05);
+}
+
+TEST(MotionSaliency, PlainSquareOnPlainDeskPeaksInTheSquare) {
+  // The simulator's case: a uniformly coloured block and hand on a plain
+  // desk, where the flow is only measurable at the moving edges.
+  const cv::Size size(320, 240);
+  const cv::Mat desk(size, CV_8U, cv::Scalar(180));
+  const cv::Mat square(40, 40, CV_8U, cv::Scalar(90));
+  cv::RNG rng(9);
+  MotionSaliency saliency;
+  SaliencyResult result;
+  cv::Point top_left(100, 100);
+  for (int frame = 0; frame < 6; ++frame) {
+    result = saliency.Process(AddNoise(SceneWithSquare(desk, square, top_left), 2.0, &rng));
+    top_left += cv::Point(3, 2);
+  }
+  const cv::Rect last(top_left.x - 3, top_left.y - 2, 40, 40);
+  double max_value = 0;
+  cv::Point max_at;
+  cv::minMaxLoc(result.saliency, nullptr, &max_value, nullptr, &max_at);
+  const cv::Rect around(last.x - 16, last.y - 16, last.width + 32, last.height + 32);
+  EXPECT_TRUE(around.contains(max_at)) << "peak at " << max_at;
+  EXPECT_GT(MeanIn(result.saliency, last), 0.4);
+  EXPECT_LT(MeanIn(result.saliency, cv::Rect(0, 0, 60, 60)), 0.05);
+  EXPECT_LT(MeanIn(result.saliency, cv::Rect(260, 180, 60, 60)), 0.05);
+}
+
+TEST(MotionSaliency, StillNoisySceneIsFlatAndNearZero) {
+  const cv::Size size(320, 240);
+  for (int kind = 0; kind < 2; ++kind) {
+    // kind 0: textured desk; kind 1: a plain desk (no texture, noise only).
+    const cv::Mat background =
+        kind == 0 ? Texture(size, 3, 2.0) : cv::Mat(size, CV_8U, cv::Scalar(180));
+    cv::RNG rng(11);
+    MotionSaliency saliency;
+    double worst = 0;
+    for (int frame = 0; frame < 8; ++frame) {
+      const SaliencyResult result = saliency.Process(AddNoise(background, 2.0, &rng));
+      ASSERT_TRUE(result.status.ok());
+      double max_value = 0;
+      cv::minMaxLoc(result.saliency, nullptr, &max_value);
+      worst = std::max(worst, max_value);
+    }
+    EXPECT_LT(worst, 0.05) << "kind " << kind;
+  }
+}
+
+TEST(MotionSaliency, FirstFrameGivesZeroMap) {
+  MotionSaliency saliency;
+  const SaliencyResult result = saliency.Process(cv::Mat(120, 160, CV_8UC3, cv::Scalar(9, 9, 9)));
+  ASSERT_TRUE(result.status.ok());
+  EXPECT_FALSE(result.has_motion_estimate);
+  EXPECT_EQ(cv::countNonZero(result.saliency), 0);
+}
+
+TEST(MotionSaliency, RejectsBadFrames) {
+  MotionSaliency saliency;
+  EXPECT_FALSE(saliency.Process(cv::Mat()).status.ok());
+  EXPECT_FALSE(saliency.Process(cv::Mat(10, 10, CV_32F, cv::Scalar(0))).status.ok());
+  ASSERT_TRUE(saliency.Process(cv::Mat(120, 160, CV_8U, cv::Scalar(9))).status.ok());
+  const SaliencyResult changed = saliency.Process(cv::Mat(240, 320, CV_8U, cv::Scalar(9)));
+  EXPECT_FALSE(changed.status.ok());
+  EXPECT_NE(changed.status.message().find("size changed"), std::string::npos);
+}
+
+TEST(MotionSaliency, SlowMotionIsWeakerThanReferenceMotion) {
+  // The absolute scale: a square moving at a quarter of the reference speed
+  // (above the noise floor) is not stretched to saliency 1.
+  const cv::Size size(320, 240);
+  const cv::Mat background = Texture(size, 4, 2.0);
+  const cv::Mat square = Texture(cv::Size(40, 40), 5, 1.5);
+  MotionSaliencyOptions options;
+  options.reference_motion_px = 6.0;
+  MotionSaliency saliency(options);
+  SaliencyResult result;
+  for (int frame = 0; frame < 5; ++frame) {
+    result = saliency.Process(SceneWithSquare(background, square, cv::Point(100 + 2 * frame, 90)));
+  }
+  double max_value = 0;
+  cv::minMaxLoc(result.saliency, nullptr, &max_value);
+  EXPECT_GT(max_value, 0.05);
+  EXPECT_LT(max_value, 0.8);
+  EXPECT_LT(result.relative_max, 1.0);
+}
+
+// Gaussian bumps of equal height at the given centres.
+cv::Mat Bumps(cv::Size size, const std::vector<cv::Point>& centres, double height) {
+  cv::Mat map = cv::Mat::zeros(size, CV_32F);
+  for (const auto& c : centres) {
+    for (int y = 0; y < size.height; ++y) {
+      for (int x = 0; x < size.width; ++x) {
+        const double r2 = (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y);
+        map.at<float>(y, x) += static_cast<float>(height * std::exp(-r2 / (2 * 2.0 * 2.0)));
+      }
+    }
+  }
+  return map;
+}
+
+TEST(NormalizeItti, PromotesOnePeakOverManyEqualPeaks) {
+  const cv::Size size(64, 64);
+  const cv::Mat one = Bumps(size, {{32, 32}}, 1.0);
+  std::vector<cv::Point> many;
+  for (int y = 8; y < 64; y += 16) {
+    for (int x = 8; x < 64; x += 16) many.push_back({x, y});
+  }
+  const cv::Mat several = Bumps(size, many, 1.0);
+  NormalizationOptions options;
+  double one_max = 0, many_max = 0;
+  cv::minMaxLoc(NormalizeItti(one, options), nullptr, &one_max);
+  cv::minMaxLoc(NormalizeItti(several, options), nullptr, &many_max);
+  EXPECT_NEAR(one_max, 1.0, 1e-5);  // M * (M - 0)^2 with M = 1
+  EXPECT_LT(many_max, 0.01);        // m = M: (M - m)^2 = 0
+  // One strong peak among weak ones keeps most of its weight.
+  cv::Mat mixed = Bumps(size, {{32, 32}}, 1.0) + Bumps(size, {{8, 8}, {56, 56}}, 0.3);
+  double mixed_max = 0;
+  cv::minMaxLoc(NormalizeItti(mixed, options), nullptr, &mixed_max);
+  EXPECT_NEAR(mixed_max, (1.0 - 0.3) * (1.0 - 0.3), 0.02);
+}
+
+TEST(NormalizeItti, ReferenceKeepsWeakMapsWeak) {
+  const cv::Mat weak = Bumps(cv::Size(32, 32), {{16, 16}}, 0.1);
+  NormalizationOptions options;
+  double plain = 0, referenced = 0;
+  cv::minMaxLoc(NormalizeItti(weak, options), nullptr, &plain);
+  cv::minMaxLoc(NormalizeItti(weak, options, 1.0), nullptr, &referenced);
+  EXPECT_NEAR(plain, 1.0, 1e-5);
+  EXPECT_NEAR(referenced, 0.1, 1e-5);
+  EXPECT_EQ(cv::countNonZero(NormalizeItti(cv::Mat::zeros(8, 8, CV_32F), options)), 0);
+}
+
+TEST(MotionSaliencyOptions, CheckNamesTheField) {
+  MotionSaliencyOptions options;
+  options.delta_max = 9;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("pyramid_levels"), std::string::npos);
+  options = MotionSaliencyOptions();
+  options.noise_floor_px = -1;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("noise_floor_px"), std::string::npos);
+  EXPECT_THROW(MotionSaliency{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heed
