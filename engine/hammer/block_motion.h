@@ -10,9 +10,11 @@
 namespace heed {
 
 // How a block's recent motion is estimated from perception's positions.
-// Positions carry ~1-3 mm of noise when two cameras see the block and up
-// to ~1 cm with one, so motion is judged from a weighted straight-line fit
-// over a short window rather than from frame-to-frame differences.
+// Positions carry ~1-3 mm of noise when two cameras see the block; with
+// one camera they jitter as little but can be biased by 1-3 cm, a bias that
+// changes slowly while the block is held and jumps when the second camera
+// picks it up. Motion is judged from a weighted straight-line fit over a
+// short window rather than from frame-to-frame differences.
 struct MotionOptions {
   // Length of the fit window (s, default 0.2 = 6 frame intervals at 30 fps).
   // Longer is steadier and slower to notice a change of direction.
@@ -25,8 +27,13 @@ struct MotionOptions {
   // (m, default 0.002).
   double noise_two_cameras_m = 0.002;
   // Position noise (1 sigma, per axis) of a block seen by one camera
-  // (m, default 0.008).
-  double noise_one_camera_m = 0.008;
+  // (m, default 0.002). Measured on the task-1/task-2 examples' pipeline
+  // traces: under 1 mm frame to frame, plus a slowly changing bias that the
+  // fit window does not see. Larger values widen the motion margin (about
+  // 14 mm over the window at 0.004) until the lift of a block seen by one
+  // camera is too slow to count as motion: moveUp(3) and moveDown(3) of
+  // task 2 were lost at 0.003, moveUp(1) of task 1 at 0.008.
+  double noise_one_camera_m = 0.002;
   // A displacement over the window counts as motion when it exceeds this
   // many standard deviations of the fitted displacement (default 3).
   double noise_sigmas = 3.0;

@@ -28,6 +28,7 @@ bool HammerOptions::Check(std::string* error) const {
   }
   if (!(place_distance_tie_m >= 0)) return fail("HammerOptions.place_distance_tie_m must be >= 0 m");
   if (!(shake_grace_s >= 0)) return fail("HammerOptions.shake_grace_s must be >= 0 s");
+  if (!(relevance_grace_s >= 0)) return fail("HammerOptions.relevance_grace_s must be >= 0 s");
   return true;
 }
 
@@ -36,13 +37,14 @@ std::string RecognizedAction::ToString() const { return FormatAction(name, args)
 namespace {
 
 constexpr double kNever = -std::numeric_limits<double>::infinity();
+constexpr double kOpen = std::numeric_limits<double>::infinity();
 
 // One inverse model and its bookkeeping.
 struct ModelState {
   ModelKey key;
   Confidence confidence;
-  // Armed: may start a new episode of lead. Disarmed when it is recorded,
-  // armed again once its reported confidence is back at 0.
+  // Armed: may start a new episode of lead. Disarmed when it becomes a
+  // candidate, armed again once its reported confidence is back at 0.
   bool armed = true;
   bool correct = false;  // last verdict
   int last_update_frame = -1;
@@ -53,12 +55,19 @@ struct ModelState {
   double spot_distance_m = 0;
 };
 
-// A model that took the lead, waiting to be recorded.
-struct Candidate {
-  int serial = 0;
+// A place model that tied with a place candidate (Fig. 5(d)): one of the
+// references the set-down may have meant.
+struct PlaceAlternative {
   ModelKey key;
-  ModelKey resolved;  // after the place tie-break
-  int episode = 0;    // the actor's manipulation episode
+  double spot_distance_m = 0;  // at the last frame it tied
+  double peak = 0;             // eq. (2), running value
+};
+
+// A model that took the lead, waiting until it is finished.
+struct Candidate {
+  int serial = 0;  // lead order
+  ModelKey key;
+  int episode = 0;  // the actor's manipulation episode
   int lead_frame = 0;
   double lead_t_s = 0;
   int begin_frame = 0;
@@ -69,8 +78,32 @@ struct Candidate {
   double max_along_m = 0;  // moves: furthest travel along the direction
   int rest_frames = 0;     // places: still frames at the spot
   Eigen::Vector3d rest_position_m = Eigen::Vector3d::Zero();
+  // Places: the tied references, the candidate's own included.
+  std::map<ModelKey, PlaceAlternative> alternatives;
   bool finished = false;
   bool dropped = false;
+};
+
+// A recognised action: pending until its blocks' relevance is settled,
+// then recorded (in actions()) or dropped.
+struct Entry {
+  int serial = 0;  // lead order (the candidate's)
+  RecognizedAction action;
+  int actor = -1;
+  int episode = 0;
+  bool place = false;
+  std::map<ModelKey, PlaceAlternative> alternatives;  // places
+  int set_down_frame = 0;  // places: the frame the place took the lead
+  bool recorded = false;
+  bool dropped = false;
+};
+
+// One manipulation episode of a block.
+struct Episode {
+  int start_frame = 0;
+  double end_t_s = kOpen;  // +inf while open
+  bool departed = false;   // travelled place_min_travel_m
+  bool shaken = false;
 };
 
 // What the recogniser keeps about one block.
@@ -78,7 +111,8 @@ struct BlockTrack {
   explicit BlockTrack(const MotionOptions& options) : tracker(options) {}
   BlockMotionTracker tracker;
   bool in_episode = false;
-  int episode = 0;
+  int episode = 0;  // 1-based index into episodes, 0 before the first
+  std::vector<Episode> episodes;
   // Where the block has stayed within rest_radius_m of since settled_t_s.
   Eigen::Vector3d settled_position_m = Eigen::Vector3d::Zero();
   double settled_t_s = kNever;
@@ -90,10 +124,17 @@ struct BlockTrack {
   Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();
   bool departed = false;
   int candidate = -1;  // serial of the open candidate, -1 when none
-  int last_action = -1;  // index into actions_ of its last recorded action
-  int last_action_episode = -1;
-  bool place_lock = false;  // a place was recorded where it rests
+  int last_entry = -1;  // serial of its last accepted action, -1 when none
+  int place_lock = -1;  // serial of the place accepted where it rests, or -1
   Eigen::Vector3d place_lock_position_m = Eigen::Vector3d::Zero();
+  // Relevance history: runs [first, last] of frames where the block was in
+  // RelevanceFrame::relevant (TRV over threshold or registered).
+  std::vector<std::pair<int, int>> relevant_runs;
+
+  // True when the block was relevant at some frame >= `from_frame`.
+  bool RelevantSince(int from_frame) const {
+    return !relevant_runs.empty() && relevant_runs.back().second >= from_frame;
+  }
 };
 
 }  // namespace
@@ -105,7 +146,9 @@ struct Hammer::Impl {
   std::map<int, BlockTrack> tracks;
   std::map<ModelKey, ModelState> models;
   std::deque<Candidate> queue;
+  std::map<int, Entry> entries;  // by serial: accepted actions, pending or settled
   std::vector<RecognizedAction> actions;
+  std::vector<int> action_serials;  // serial of each of actions
   int next_serial = 0;
   int frame = 0;
   double t_s = 0;
@@ -127,6 +170,11 @@ struct Hammer::Impl {
     return nullptr;
   }
 
+  Entry* FindEntry(int serial) {
+    auto it = entries.find(serial);
+    return it == entries.end() ? nullptr : &it->second;
+  }
+
   double Reported(const ModelState& m) const { return m.confidence.Reported(options.epsilon); }
 
   double Trv(int id) const {
@@ -134,19 +182,23 @@ struct Hammer::Impl {
     return it == trv.end() ? 0.0 : it->second;
   }
 
-  // Place tie-break (Fig. 5(d)): true when a's reference is preferred to
-  // b's: a registered reference first, then the closer spot, then the
-  // more task-relevant (higher TRV) reference, then the lower id.
-  bool PreferPlace(const ModelState& a, const ModelState& b) const {
-    const bool ra = registered.count(a.key.reference) > 0;
-    const bool rb = registered.count(b.key.reference) > 0;
+  // Place tie-break (Fig. 5(d)): true when reference a is preferred to b:
+  // a registered reference first, then the closer spot, then the more
+  // task-relevant (higher TRV) reference, then the lower id.
+  bool PreferReference(const ModelKey& a, double a_distance_m, const ModelKey& b,
+                       double b_distance_m) const {
+    const bool ra = registered.count(a.reference) > 0;
+    const bool rb = registered.count(b.reference) > 0;
     if (ra != rb) return ra;
-    if (std::abs(a.spot_distance_m - b.spot_distance_m) > options.place_distance_tie_m) {
-      return a.spot_distance_m < b.spot_distance_m;
+    if (std::abs(a_distance_m - b_distance_m) > options.place_distance_tie_m) {
+      return a_distance_m < b_distance_m;
     }
-    const double ta = Trv(a.key.reference), tb = Trv(b.key.reference);
+    const double ta = Trv(a.reference), tb = Trv(b.reference);
     if (ta != tb) return ta > tb;
-    return a.key < b.key;
+    return a < b;
+  }
+  bool PreferPlace(const ModelState& a, const ModelState& b) const {
+    return PreferReference(a.key, a.spot_distance_m, b.key, b.spot_distance_m);
   }
 
   // Leader order within an actor's group: higher reported confidence;
@@ -163,10 +215,13 @@ struct Hammer::Impl {
   void StartEpisode(BlockTrack& track, const Eigen::Vector3d& rest_position_m) {
     track.in_episode = true;
     ++track.episode;
+    Episode e;
+    e.start_frame = frame;
+    track.episodes.push_back(e);
     track.shaken = false;
     track.anchor_m = rest_position_m;
     track.departed = false;
-    track.place_lock = false;
+    track.place_lock = -1;
   }
 
   void FinishCandidate(BlockTrack& track) {
@@ -175,6 +230,7 @@ struct Hammer::Impl {
     track.candidate = -1;
   }
 
+  // A shake: the episode's candidates and its still pending actions go.
   void DropCandidates(int actor, int episode) {
     for (Candidate& c : queue) {
       if (c.key.actor == actor && c.episode == episode) {
@@ -182,7 +238,22 @@ struct Hammer::Impl {
         c.finished = true;
       }
     }
+    for (auto& [serial, e] : entries) {
+      if (e.actor == actor && e.episode == episode && !e.recorded) e.dropped = true;
+    }
     tracks.at(actor).candidate = -1;
+  }
+
+  // The relevance history of every block.
+  void UpdateRelevance() {
+    for (int id : relevant) {
+      BlockTrack& track = Track(id);
+      if (!track.relevant_runs.empty() && track.relevant_runs.back().second == frame - 1) {
+        track.relevant_runs.back().second = frame;
+      } else if (track.relevant_runs.empty() || track.relevant_runs.back().second < frame) {
+        track.relevant_runs.emplace_back(frame, frame);
+      }
+    }
   }
 
   // Motion, manipulation episodes and the place anchor of every block.
@@ -211,17 +282,20 @@ struct Hammer::Impl {
         if (!track.in_episode) StartEpisode(track, track.settled_position_m);
         if (!track.shaken) {
           track.shaken = true;
+          track.episodes.back().shaken = true;
           DropCandidates(block.id, track.episode);
         }
       } else if (m.moving && !settled) {
         if (!track.in_episode) StartEpisode(track, track.settled_position_m);
       } else if (track.in_episode && !elevated && settled) {
         track.in_episode = false;
+        track.episodes.back().end_t_s = world.t_s;
         FinishCandidate(track);
       }
       if (track.in_episode && !track.departed &&
           (m.position_m - track.anchor_m).norm() >= options.place_min_travel_m) {
         track.departed = true;
+        track.episodes.back().departed = true;
       }
       track.manipulated = track.in_episode && !track.shaken && !track.shaking_now;
     }
@@ -240,8 +314,10 @@ struct Hammer::Impl {
       keys.push_back(ModelKey{p, actor, -1});
     }
     if (track.departed) {
+      // Every other block may be the reference, relevant now or not: its
+      // relevance is judged over the episode when the action is settled.
       for (auto& [ref, ref_track] : tracks) {
-        if (ref == actor || !relevant.count(ref)) continue;
+        if (ref == actor) continue;
         const BlockMotion& r = ref_track.tracker.current();
         // A reference must be at rest where it is now, and known this frame.
         if (!r.valid || r.frame != now.frame || r.moving) continue;
@@ -278,8 +354,8 @@ struct Hammer::Impl {
     }
 
     // Eq. (3) over the models compared for this actor this frame: those
-    // updated, except the ones already recorded whose prediction has just
-    // failed. Such a model is the action that has ended; its leftover
+    // updated, except the ones that already led and whose prediction has
+    // just failed. Such a model is the action that has ended; its leftover
     // confidence falls by 1 + N_r a frame but, after a long carry, would
     // otherwise outlast the short lowering that follows (docs/recognition.md).
     double sum = 0;
@@ -304,7 +380,6 @@ struct Hammer::Impl {
       Candidate c;
       c.serial = next_serial++;
       c.key = leader->key;
-      c.resolved = leader->key;
       c.episode = track.episode;
       c.lead_frame = now.frame;
       c.lead_t_s = now.t_s;
@@ -330,16 +405,18 @@ struct Hammer::Impl {
             ++current->rest_frames;
             current->rest_position_m = now.position_m;
           }
-          // Near-ties with other place models of the same block go to the
-          // preferred reference (Fig. 5(d)).
-          const ModelState* best = &model;
+          // Near-ties with other place models of the same block (Fig.
+          // 5(d)): every tied reference is kept; the preferred one among
+          // those that turn out relevant is chosen when the action is
+          // settled.
           for (const ModelState* m : group) {
             if (!IsPlace(m->key.primitive) || !m->correct || Reported(*m) <= 0) continue;
-            if (Reported(*m) < options.place_tie_fraction * Reported(model)) continue;
-            if (PreferPlace(*m, *best)) best = m;
+            if (m != &model && Reported(*m) < options.place_tie_fraction * Reported(model)) continue;
+            PlaceAlternative& alt = current->alternatives[m->key];
+            alt.key = m->key;
+            alt.spot_distance_m = m->spot_distance_m;
+            alt.peak = std::max(alt.peak, m->confidence.running());
           }
-          current->resolved = best->key;
-          current->peak = std::max(current->peak, best->confidence.running());
         }
         if (Reported(model) <= 0) FinishCandidate(track);
       }
@@ -352,8 +429,8 @@ struct Hammer::Impl {
     return leader;
   }
 
-  // Records (or drops) candidates from the front of the queue, keeping the
-  // order in which they took the lead.
+  // Accepts (or drops) finished candidates from the front of the queue,
+  // keeping the order in which they took the lead.
   void Commit(bool force, HammerFrame* out) {
     while (!queue.empty()) {
       Candidate& c = queue.front();
@@ -366,52 +443,186 @@ struct Hammer::Impl {
       const bool ready = force || !track.in_episode || track.episode != c.episode ||
                          t_s - c.lead_t_s >= options.shake_grace_s;
       if (!ready) break;
-      Record(c, track, out);
+      Accept(c, track, out);
       queue.pop_front();
     }
   }
 
-  void Record(const Candidate& c, BlockTrack& track, HammerFrame* out) {
+  // The Table I checks; a candidate that passes becomes a pending entry
+  // (or extends / joins an earlier one).
+  void Accept(const Candidate& c, BlockTrack& track, HammerFrame* out) {
     const bool place = IsPlace(c.key.primitive);
     if (!place && c.max_along_m < options.min_move_m) return;  // an adjustment
     if (place) {
       if (c.rest_frames < options.place_min_rest_frames) return;  // never rested there
-      if (track.place_lock &&
+      if (track.place_lock >= 0 &&
           (c.rest_position_m - track.place_lock_position_m).norm() < options.place_min_travel_m) {
-        return;  // one place action per set-down
-      }
-    }
-    const ModelKey key = place ? c.resolved : c.key;
-    if (!place && track.last_action >= 0 && track.last_action_episode == c.episode) {
-      RecognizedAction& last = actions[track.last_action];
-      if (last.name == PrimitiveName(key.primitive) && last.args == key.Args()) {
-        // The same move resumed after a hesitation: one action.
-        last.end_frame = std::max(last.end_frame, c.end_frame);
-        last.peak_confidence = std::max(last.peak_confidence, c.peak);
-        last.conf_ratio = std::max(last.conf_ratio, c.ratio);
-        if (out) out->extended.push_back(track.last_action);
+        // One place action per set-down. While the first is pending, the
+        // references of this one are more it may have meant.
+        Entry* first = FindEntry(track.place_lock);
+        if (first && !first->recorded && !first->dropped) {
+          for (const auto& [key, alt] : c.alternatives) {
+            if (!first->alternatives.count(key)) first->alternatives[key] = alt;
+          }
+        }
         return;
       }
     }
-    RecognizedAction action;
-    action.name = PrimitiveName(key.primitive);
-    action.args = key.Args();
-    action.begin_frame = c.begin_frame;
-    action.end_frame = c.end_frame;
-    action.lead_frame = c.lead_frame;
-    action.peak_confidence = c.peak;
-    action.conf_ratio = c.ratio;
-    actions.push_back(action);
-    if (out) out->recorded.push_back(action);
-    track.last_action = static_cast<int>(actions.size()) - 1;
-    track.last_action_episode = c.episode;
+    if (!place && track.last_entry >= 0) {
+      Entry* last = FindEntry(track.last_entry);
+      if (last && !last->dropped && last->episode == c.episode && !last->place &&
+          last->action.name == PrimitiveName(c.key.primitive) && last->action.args == c.key.Args()) {
+        // The same move resumed after a hesitation: one action.
+        RecognizedAction grown = last->action;
+        grown.end_frame = std::max(grown.end_frame, c.end_frame);
+        grown.peak_confidence = std::max(grown.peak_confidence, c.peak);
+        grown.conf_ratio = std::max(grown.conf_ratio, c.ratio);
+        last->action = grown;
+        if (last->recorded) {
+          const int index = ActionIndex(last->serial);
+          actions[index] = grown;
+          if (out) out->extended.push_back(index);
+        }
+        return;
+      }
+    }
+    Entry e;
+    e.serial = c.serial;
+    e.actor = c.key.actor;
+    e.episode = c.episode;
+    e.place = place;
+    e.action.name = PrimitiveName(c.key.primitive);
+    e.action.args = c.key.Args();
+    e.action.begin_frame = c.begin_frame;
+    e.action.end_frame = c.end_frame;
+    e.action.lead_frame = c.lead_frame;
+    e.action.peak_confidence = c.peak;
+    e.action.conf_ratio = c.ratio;
     if (place) {
-      track.place_lock = true;
+      e.alternatives = c.alternatives;
+      if (e.alternatives.empty()) e.alternatives[c.key] = PlaceAlternative{c.key, 0, c.peak};
+      e.set_down_frame = c.lead_frame;
+    }
+    entries[e.serial] = e;
+    track.last_entry = e.serial;
+    if (place) {
+      track.place_lock = e.serial;
       track.place_lock_position_m = c.rest_position_m;
       // Place models wait until the block leaves this spot again.
       track.anchor_m = c.rest_position_m;
       track.departed = (track.tracker.current().position_m - c.rest_position_m).norm() >=
                        options.place_min_travel_m;
+    }
+  }
+
+  int ActionIndex(int serial) const {
+    auto it = std::lower_bound(action_serials.begin(), action_serials.end(), serial);
+    return static_cast<int>(it - action_serials.begin());
+  }
+
+  // The end of the actor's episode `episode`, +inf while it is open.
+  double EpisodeEnd(int actor, int episode) const {
+    const BlockTrack& track = tracks.at(actor);
+    if (episode < 1 || episode > static_cast<int>(track.episodes.size())) return kOpen;
+    return track.episodes[episode - 1].end_t_s;
+  }
+  int EpisodeStart(int actor, int episode) const {
+    const BlockTrack& track = tracks.at(actor);
+    if (episode < 1 || episode > static_cast<int>(track.episodes.size())) return 0;
+    return track.episodes[episode - 1].start_frame;
+  }
+
+  // When the relevance of a place's reference is settled: the end of the
+  // next manipulation of another block (one that travelled, not a shake)
+  // starting after the set-down; +inf until then.
+  double PlaceDeadline(const Entry& e) const {
+    double deadline = kOpen;
+    for (const auto& [id, track] : tracks) {
+      if (id == e.actor) continue;
+      for (const Episode& ep : track.episodes) {
+        if (ep.start_frame > e.set_down_frame && ep.departed && !ep.shaken) {
+          deadline = std::min(deadline, ep.end_t_s);
+        }
+      }
+    }
+    return deadline;
+  }
+
+  bool Relevant(int id, int from_frame) const {
+    auto it = tracks.find(id);
+    return it != tracks.end() && it->second.RelevantSince(from_frame);
+  }
+
+  // The preferred alternative among those whose reference has been
+  // relevant since `from_frame` (or among all, with `any`); nullptr when
+  // none qualifies.
+  const PlaceAlternative* BestAlternative(const Entry& e, int from_frame, bool any) const {
+    const PlaceAlternative* best = nullptr;
+    for (const auto& [key, alt] : e.alternatives) {
+      if (!any && !Relevant(key.reference, from_frame)) continue;
+      if (!best || PreferReference(alt.key, alt.spot_distance_m, best->key, best->spot_distance_m)) {
+        best = &alt;
+      }
+    }
+    return best;
+  }
+
+  // Records or drops the pending entries whose relevance is settled
+  // (all of them with `force`, at the end of the stream).
+  void Resolve(bool force, HammerFrame* out) {
+    for (auto& [serial, e] : entries) {
+      if (e.recorded || e.dropped) continue;
+      const int start = EpisodeStart(e.actor, e.episode);
+      const bool actor_relevant = Relevant(e.actor, start);
+      const bool actor_expired = force || t_s - EpisodeEnd(e.actor, e.episode) >= options.relevance_grace_s;
+      if (!actor_relevant) {
+        if (actor_expired) e.dropped = true;
+        continue;
+      }
+      if (e.place) {
+        bool all_relevant = true;
+        for (const auto& [key, alt] : e.alternatives) all_relevant &= Relevant(key.reference, start);
+        const bool expired = force || t_s - PlaceDeadline(e) >= options.relevance_grace_s;
+        if (!all_relevant && !expired) continue;
+        const PlaceAlternative* best = BestAlternative(e, start, false);
+        if (!best) {
+          e.dropped = true;
+          continue;
+        }
+        e.action.args = best->key.Args();
+        e.action.name = PrimitiveName(best->key.primitive);
+        e.action.peak_confidence = best->peak;
+      }
+      e.recorded = true;
+      const int index = ActionIndex(serial);
+      actions.insert(actions.begin() + index, e.action);
+      action_serials.insert(action_serials.begin() + index, serial);
+      if (out) out->recorded.push_back(e.action);
+    }
+    // Settled entries are kept for the hesitation and set-down rules until
+    // their block has moved on; drop the ones no rule can reach any more.
+    for (auto it = entries.begin(); it != entries.end();) {
+      const Entry& e = it->second;
+      const BlockTrack& track = tracks.at(e.actor);
+      const bool reachable = track.last_entry == e.serial || track.place_lock == e.serial;
+      if ((e.recorded || e.dropped) && !reachable) {
+        it = entries.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (!out) return;
+    for (const auto& [serial, e] : entries) {
+      if (e.recorded || e.dropped) continue;
+      RecognizedAction shown = e.action;
+      if (e.place) {
+        const int start = EpisodeStart(e.actor, e.episode);
+        const PlaceAlternative* best = BestAlternative(e, start, false);
+        if (!best) best = BestAlternative(e, start, true);
+        shown.name = PrimitiveName(best->key.primitive);
+        shown.args = best->key.Args();
+      }
+      out->pending.push_back(shown);
     }
   }
 };
@@ -441,10 +652,13 @@ HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& releva
   s.registered = std::set<int>(relevance.registered.begin(), relevance.registered.end());
   s.trv = relevance.trv;
 
+  s.UpdateRelevance();
   s.UpdateBlocks(world, relevance);
 
+  // Every manipulated block's models are verified and updated, relevant at
+  // this frame or not (docs/recognition.md, "Relevance over an episode").
   for (auto& [id, track] : s.tracks) {
-    if (!track.manipulated || !s.relevant.count(id)) continue;
+    if (!track.manipulated) continue;
     out.manipulated.push_back(id);
     double ratio = 0;
     const ModelState* leader = s.UpdateActor(id, track, &out, &ratio);
@@ -456,6 +670,7 @@ HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& releva
   }
 
   s.Commit(false, &out);
+  s.Resolve(false, &out);
   for (const auto& [key, model] : s.models) out.confidence[key.ToString()] = s.Reported(model);
   return out;
 }
@@ -465,6 +680,7 @@ std::vector<RecognizedAction> Hammer::Finish() {
   for (auto& [id, track] : s.tracks) s.FinishCandidate(track);
   HammerFrame out;
   s.Commit(true, &out);
+  s.Resolve(true, &out);
   return out.recorded;
 }
 

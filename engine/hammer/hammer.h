@@ -68,6 +68,14 @@ struct HammerOptions {
   // shake that the relevance stage flags a little late still cancels the
   // motions that began it (s, default 0.7).
   double shake_grace_s = 0.7;
+  // Relevance is judged over an action's episode, not frame by frame
+  // (docs/recognition.md): a recognised action whose block has not been
+  // relevant yet is pending, and is dropped once the block's manipulation
+  // episode has ended this long ago without it ever being relevant in it;
+  // the same grace follows the end of the manipulation that settles a
+  // place's reference. It covers the relevance stage's lag (eq. 1's TRV
+  // rises over a few hundred ms) (s, default 1.0).
+  double relevance_grace_s = 1.0;
 
   bool Check(std::string* error) const;
 };
@@ -92,8 +100,8 @@ struct HammerFrame {
   // Reported confidence (eq. 2, 0 under epsilon) of every model that
   // exists, by name ("placeRightOf(1,4)" -> 57).
   std::map<std::string, double> confidence;
-  // Models updated this frame (their blocks relevant, their actor being
-  // manipulated), and those of them whose prediction was correct.
+  // Models updated this frame (their actor being manipulated, relevant at
+  // this frame or not), and those of them whose prediction was correct.
   std::vector<std::string> updated;
   std::vector<std::string> correct;
   // Blocks being manipulated this frame.
@@ -104,20 +112,29 @@ struct HammerFrame {
   std::string leader;
   double leader_confidence = 0;
   double leader_conf_ratio = 0;
-  // Actions appended to actions() this frame, and indices of earlier
-  // actions extended by a continuation (a hesitation inside one move).
+  // Actions added to actions() this frame (resolved pending actions are
+  // inserted at their place in lead order, so they need not be the last
+  // ones), and indices (at this frame) of earlier actions extended by a
+  // continuation (a hesitation inside one move).
   std::vector<RecognizedAction> recorded;
   std::vector<int> extended;
+  // Actions recognised but pending, after this frame, in lead order: their
+  // blocks' relevance is not settled yet (docs/recognition.md). A pending
+  // place shows its currently preferred reference. For display (greyed);
+  // each ends up in `recorded` of a later frame or is dropped.
+  std::vector<RecognizedAction> pending;
 };
 
-// HAMMER inverse/forward models over the relevant blocks (paper, section
-// III-B): moveUp/Down/Left/Right(b) for each relevant block b and
-// placeLeftOf/RightOf(a, b) for each ordered pair. Each frame, the models
-// whose blocks are all relevant and whose actor is being manipulated
-// (moving, held in the air, or just set down; not shaking) are verified
-// against the observed motion and updated by eq. (2); per actor, the model
-// with the highest confidence that leads by eq. (3) becomes a candidate
-// action, recorded once per episode of lead. Never reads simulator truth.
+// HAMMER inverse/forward models (paper, section III-B):
+// moveUp/Down/Left/Right(b) for each block b and placeLeftOf/RightOf(a, b)
+// for each ordered pair. Each frame, the models whose actor is being
+// manipulated (moving, held in the air, or just set down; not shaking) are
+// verified against the observed motion and updated by eq. (2); per actor,
+// the model with the highest confidence that leads by eq. (3) becomes a
+// candidate action, once per episode of lead. Relevance (TRV or
+// registration) is judged over the action's episode: an action is recorded
+// once its blocks have been relevant in it, and dropped if they never were
+// (docs/recognition.md). Never reads simulator truth.
 class Hammer {
  public:
   // Throws std::invalid_argument when the options fail Check().
@@ -130,12 +147,13 @@ class Hammer {
   // the same frame.
   HammerFrame Update(const WorldState& world, const RelevanceFrame& relevance);
 
-  // Ends the stream: finishes every open lead episode and records what is
-  // still pending. Returns the actions recorded by it.
+  // Ends the stream: finishes every open lead episode, then records each
+  // pending action whose blocks have been relevant and drops the others.
+  // Returns the actions recorded by it.
   std::vector<RecognizedAction> Finish();
 
-  // The task demo representation so far, in the order the actions took
-  // the lead.
+  // The task demo representation so far (recorded actions, not pending
+  // ones), in the order the actions took the lead.
   const std::vector<RecognizedAction>& actions() const;
 
   const HammerOptions& options() const { return options_; }

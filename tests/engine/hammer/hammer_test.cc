@@ -320,5 +320,173 @@ TEST(Hammer, Task2UnderRandomPersonas) {
   }
   EXPECT_EQ(fails, 0) << "of " << total;
 }
+
+// Relevance over an episode (docs/recognition.md). With no saliency spill,
+// block 4 becomes relevant only when the teacher grasps it, some seconds
+// after block 1 was set down beside it: placeRightOf(1,4) waits for it and
+// is still recorded, before moveUp(4).
+TEST(Hammer, PlaceWaitsForItsReferenceToBecomeRelevant) {
+  for (unsigned seed : {40u, 41u}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.SetSpill(0, 0);
+    ScriptTask1(demo, {});
+    Hammer hammer;
+    bool place_was_pending = false;
+    for (const auto& frame : demo.Render(seed)) {
+      const HammerFrame h = hammer.Update(frame.world, frame.relevance);
+      for (const auto& a : h.pending) place_was_pending |= a.ToString() == "placeRightOf(1,4)";
+    }
+    hammer.Finish();
+    std::vector<std::string> got;
+    for (const auto& a : hammer.actions()) got.push_back(a.ToString());
+    EXPECT_EQ(got, kTask1) << "seed " << seed << ": " << Join(got);
+    EXPECT_TRUE(place_was_pending) << "seed " << seed;
+  }
+}
+
+// The TRV of a grasped block rises slowly: block 1 (and later block 4)
+// becomes relevant only mid-carry, after its lift is over. Its models were
+// updated all along, so its moveUp is still recorded.
+TEST(Hammer, ActorRelevantOnlyMidCarryKeepsItsMoveUp) {
+  for (double delay_s : {1.0, 2.0}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.SetRelevanceDelay(1, delay_s);
+    demo.SetRelevanceDelay(4, delay_s);
+    ScriptTask1(demo, {});
+    const auto got = Recognize(demo, 42);
+    EXPECT_EQ(got, kTask1) << "delay " << delay_s << " s: " << Join(got);
+  }
+}
+
+// A block never relevant in its episode records nothing, however clearly
+// its models led.
+TEST(Hammer, MovesOfABlockNeverRelevantAreDropped) {
+  SyntheticDemo demo = Task1Desk();
+  demo.SetRelevanceDelay(1, 1000);
+  demo.SetSpill(0, 0);
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.Carry(0.3, 0.05);
+  demo.Lower();
+  demo.Release();
+  demo.Still(2.0);
+  Hammer hammer;
+  bool was_pending = false;
+  for (const auto& frame : demo.Render(43)) {
+    was_pending |= !hammer.Update(frame.world, frame.relevance).pending.empty();
+  }
+  EXPECT_TRUE(was_pending);
+  EXPECT_TRUE(hammer.Finish().empty());
+  EXPECT_TRUE(hammer.actions().empty()) << hammer.actions().front().ToString();
+}
+
+// Block 1 is set down right of block 4, which nobody touches (no spill);
+// then block 3 is moved. The demonstrator's next move settles it: block 2
+// did not matter, the place is dropped (before the end of the stream).
+TEST(Hammer, PlaceWhoseReferenceNeverBecomesRelevantIsDropped) {
+  SyntheticDemo demo = Task1Desk();
+  demo.SetSpill(0, 0);
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(3);
+  demo.Lift(0.08);
+  demo.Carry(0.3, 0.05);
+  demo.Lower();
+  demo.Release();
+  demo.Still(2.0);
+  Hammer hammer;
+  bool place_was_pending = false;
+  std::vector<std::string> last_pending;
+  for (const auto& frame : demo.Render(44)) {
+    const HammerFrame h = hammer.Update(frame.world, frame.relevance);
+    last_pending.clear();
+    for (const auto& a : h.pending) {
+      place_was_pending |= a.ToString() == "placeRightOf(1,4)";
+      last_pending.push_back(a.ToString());
+    }
+  }
+  EXPECT_TRUE(place_was_pending);
+  EXPECT_TRUE(last_pending.empty()) << Join(last_pending);
+  hammer.Finish();
+  std::vector<std::string> got;
+  for (const auto& a : hammer.actions()) got.push_back(a.ToString());
+  const std::vector<std::string> expected = {"moveUp(1)", "moveLeft(1)", "moveDown(1)",
+                                             "moveUp(3)", "moveRight(3)", "moveDown(3)"};
+  EXPECT_EQ(got, expected) << Join(got);
+}
+
+// Task 1's last set-down, made ambiguous: block 2 stands so that block 4
+// comes to rest nearer the spot left of block 2 than the spot right of
+// block 1. Block 1 was moved (relevant); block 2 never is: the tie goes to
+// placeRightOf(4,1). With block 2 relevant too, the closer spot wins.
+SyntheticDemo AmbiguousTask1(bool block2_relevant) {
+  SyntheticDemo demo({{4, {-0.3, 0.05}}, {2, {-0.052, 0.05}}, {3, {0.08, 0.05}}, {1, {0.15, 0.05}}});
+  demo.SetSpill(0, 0);
+  if (block2_relevant) demo.SetAlwaysRelevant({2});
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(4);
+  demo.Lift(0.1);
+  demo.CarryRightOf(1, 0.028);
+  demo.Lower();
+  demo.Release();
+  return demo;
+}
+
+TEST(Hammer, FinalSetDownBetweenRelevantAndNeverRelevantBlock) {
+  for (unsigned seed : {45u, 46u}) {
+    SyntheticDemo demo = AmbiguousTask1(false);
+    demo.Still(1.0);
+    const auto got = Recognize(demo, seed);
+    EXPECT_EQ(got, kTask1) << "seed " << seed << ": " << Join(got);
+    SyntheticDemo control = AmbiguousTask1(true);
+    control.Still(1.0);
+    const auto with_2 = Recognize(control, seed);
+    ASSERT_FALSE(with_2.empty());
+    EXPECT_EQ(with_2.back(), "placeLeftOf(4,2)") << "seed " << seed << ": " << Join(with_2);
+  }
+}
+
+// A pending action resolved late is inserted where it took the lead: the
+// ambiguous last place of task 1 waits for the next move (block 3's); the
+// actions of that move are recorded first, yet actions() keeps lead order.
+TEST(Hammer, ResolvedPendingActionKeepsLeadOrder) {
+  SyntheticDemo demo = AmbiguousTask1(false);
+  demo.SetAlwaysRelevant({3});
+  demo.Grasp(3);
+  demo.Lift(0.08);
+  demo.Carry(0.3, 0.05);
+  demo.Lower();
+  demo.Release();
+  demo.Still(2.0);
+  Hammer hammer;
+  std::vector<std::string> recorded_order;
+  for (const auto& frame : demo.Render(47)) {
+    for (const auto& a : hammer.Update(frame.world, frame.relevance).recorded) {
+      recorded_order.push_back(a.ToString());
+    }
+  }
+  for (const auto& a : hammer.Finish()) recorded_order.push_back(a.ToString());
+  std::vector<std::string> got;
+  for (const auto& a : hammer.actions()) got.push_back(a.ToString());
+  std::vector<std::string> expected = kTask1;
+  expected.insert(expected.end(), {"moveUp(3)", "moveRight(3)", "moveDown(3)"});
+  EXPECT_EQ(got, expected) << Join(got);
+  // The place was settled by block 3's move, after moveUp(3) was recorded.
+  const auto place = std::find(recorded_order.begin(), recorded_order.end(), "placeRightOf(4,1)");
+  const auto up3 = std::find(recorded_order.begin(), recorded_order.end(), "moveUp(3)");
+  ASSERT_NE(place, recorded_order.end()) << Join(recorded_order);
+  ASSERT_NE(up3, recorded_order.end()) << Join(recorded_order);
+  EXPECT_LT(up3 - recorded_order.begin(), place - recorded_order.begin()) << Join(recorded_order);
+  for (size_t i = 1; i < hammer.actions().size(); ++i) {
+    EXPECT_LE(hammer.actions()[i - 1].lead_frame, hammer.actions()[i].lead_frame) << i;
+  }
+}
 }  // namespace
 }  // namespace heed

@@ -55,6 +55,10 @@ class SyntheticDemo {
   // A block's TRV as the fake relevance stage reports it once touched
   // (default 50) or when always relevant.
   void SetTrv(int id, double trv) { trv_override_[id] = trv; }
+  // The relevance stage's lag: block `id` is relevant (and has its TRV)
+  // only from `delay_s` after the hand began to reach for it (eq. 1's TRV
+  // rises slowly while the hand takes most of the saliency).
+  void SetRelevanceDelay(int id, double delay_s) { relevance_delay_s_[id] = delay_s; }
   // Saliency spill: a block the held block passes within `radius_m`
   // (horizontally) of is relevant for `memory_s` afterwards, with TRV 20
   // (default 0.09 m, 4 s; radius 0 turns spill off).
@@ -186,8 +190,10 @@ class SyntheticDemo {
     std::map<int, Eigen::Vector3d> last_seen;
     std::map<int, Eigen::Vector3d> previous;
     std::map<int, double> spill_until;
+    std::map<int, size_t> first_touched;
     for (size_t f = 0; f < frames_.size(); ++f) {
       const RawFrame& raw = frames_[f];
+      for (int id : raw.touched) first_touched.emplace(id, f);
       DemoFrame frame;
       frame.world.frame = static_cast<int>(f);
       frame.world.t_s = f / persona_.fps;
@@ -217,7 +223,14 @@ class SyntheticDemo {
       RelevanceFrame& r = frame.relevance;
       r.frame = frame.world.frame;
       r.t_s = frame.world.t_s;
-      std::set<int> relevant(raw.touched.begin(), raw.touched.end());
+      std::set<int> relevant;
+      for (int id : raw.touched) {
+        auto delay = relevance_delay_s_.find(id);
+        if (delay == relevance_delay_s_.end() ||
+            f >= first_touched.at(id) + delay->second * persona_.fps) {
+          relevant.insert(id);
+        }
+      }
       relevant.insert(always_relevant_.begin(), always_relevant_.end());
       relevant.insert(raw.registered.begin(), raw.registered.end());
       if (raw.held >= 0) {
@@ -300,6 +313,7 @@ class SyntheticDemo {
   std::vector<int> order_;
   std::vector<int> always_relevant_;
   std::map<int, double> trv_override_;
+  std::map<int, double> relevance_delay_s_;
   int held_ = -1;
   double wobble_m_ = 0;
   double spill_radius_m_ = 0.09;
