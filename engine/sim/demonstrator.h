@@ -60,9 +60,10 @@ struct DemonstratorOptions {
   // teacher, so the hand stands over the block rather than between it and
   // the cameras (m, default (0, -0.01, 0.08)).
   Eigen::Vector3d wrist_from_palm_m{0.0, -0.01, 0.08};
-  // Elbow relative to the wrist: the forearm runs back towards the teacher
-  // and upwards (m, default (0.04, -0.28, 0.10)).
-  Eigen::Vector3d elbow_from_wrist_m{0.04, -0.28, 0.10};
+  // Elbow relative to the wrist: the forearm rises steeply back towards the
+  // teacher, above the cameras' lines of sight to the held block (they rise
+  // about 1.4 m per metre towards the teacher) (m, default (0.06, -0.10, 0.28)).
+  Eigen::Vector3d elbow_from_wrist_m{0.06, -0.10, 0.28};
   // Hesitation (a mid-way stop) lasts uniformly between these (s, default 0.2 .. 0.8).
   double hesitation_min_s = 0.2;
   double hesitation_max_s = 0.8;

@@ -300,8 +300,8 @@ TEST(Demonstrator, GraspHoldsTheBlockFromAboveWithTheForearmTowardsTheTeacher) {
   EXPECT_NEAR(s.arm.palm_in_world.z(), block.z() + kSize / 2 + defaults.palm_above_top_m, 1e-9);
   EXPECT_LT(s.arm.wrist_in_world.y(), s.arm.palm_in_world.y());
   EXPECT_GT(s.arm.wrist_in_world.z(), s.arm.palm_in_world.z());
-  EXPECT_NEAR(s.arm.elbow_in_world.y() - s.arm.wrist_in_world.y(), -0.28, 0.05);
-  EXPECT_NEAR(s.arm.elbow_in_world.z() - s.arm.wrist_in_world.z(), 0.10, 0.05);
+  EXPECT_NEAR(s.arm.elbow_in_world.y() - s.arm.wrist_in_world.y(), -0.10, 0.05);
+  EXPECT_NEAR(s.arm.elbow_in_world.z() - s.arm.wrist_in_world.z(), 0.28, 0.05);
   EXPECT_TRUE(s.arm.present);
   // Out of view during the lead-in and the tail, the hand open.
   EXPECT_FALSE(demo.StateAt(0.0).arm.present);
