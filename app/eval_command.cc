@@ -78,9 +78,16 @@ int RunEval(const std::vector<std::string>& args) {
     return RecognitionRun{summary.script, summary.registered, summary.frames};
   };
   const EvalReport report = Evaluate(files, runner, options, [](const ScenarioOutcome& o, int done, int total) {
-    std::fprintf(stderr, "[%d/%d] %-28s %s (%d frames, %.0f s)%s%s\n", done, total, o.name.c_str(),
+    std::string seen;
+    if (!o.correct && o.failure.empty()) {
+      seen = ":";
+      for (const auto& a : o.recognized) seen += " " + a;
+      seen += " | registered:";
+      for (int b : o.registered) seen += " " + std::to_string(b);
+    }
+    std::fprintf(stderr, "[%d/%d] %-28s %s (%d frames, %.0f s)%s%s%s\n", done, total, o.name.c_str(),
                  o.correct ? "correct" : "WRONG", o.frames, o.wall_s, o.failure.empty() ? "" : ": ",
-                 o.failure.c_str());
+                 o.failure.c_str(), seen.c_str());
   });
   std::printf("%s", report.FormatTable().c_str());
   if (!report_path.empty()) {

@@ -44,7 +44,8 @@ nlohmann::json HammerFrameToJson(const HammerFrame& h) {
   for (const auto& a : h.recorded) recorded.push_back(a.ToString());
   nlohmann::json pending = nlohmann::json::array();
   for (const auto& a : h.pending) pending.push_back(a.ToString());
-  return {{"manipulated", h.manipulated},   {"leader", h.leader},
+  // HAMMER runs behind perception (the stale-gap bridge's lag): its frame.
+  return {{"frame", h.frame},               {"manipulated", h.manipulated},   {"leader", h.leader},
           {"leader_confidence", h.leader_confidence}, {"conf_ratio", h.leader_conf_ratio},
           {"confidence", confidence},       {"recorded", recorded}, {"pending", pending}};
 }

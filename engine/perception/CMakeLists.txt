@@ -9,6 +9,7 @@ add_library(heed_perception
   block_tracker.cc
   perception.cc
   world_state_json.cc
+  stale_gap_bridge.cc
 )
 target_link_libraries(heed_perception
   PUBLIC heed_core heed_sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads

@@ -17,6 +17,10 @@ struct TrackedBlock {
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
   int seen_by = 0;  // cameras that saw one of its tags this frame: 0, 1, 2
   bool stale = false;  // not seen this frame: position is the last known
+  // Not seen this frame, but seen again within StaleGapBridge's lag: the
+  // position is interpolated between the sightings on either side of the
+  // gap (stale is then false and seen_by 0).
+  bool interpolated = false;
   bool ever_seen = false;
   // The projected 3-D box in each camera (convex hull, pixels) and its
   // bounding rectangle; empty when the camera's pose is unknown.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <future>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/core/options_check.h"
@@ -20,6 +21,10 @@ bool PipelineOptions::Check(std::string* error) const {
   }
   if (!relevance.Check(&inner)) {
     *error = "relevance." + inner;
+    return false;
+  }
+  if (!gap_bridge.Check(&inner)) {
+    *error = "gap_bridge." + inner;
     return false;
   }
   if (!hammer.Check(&inner)) {
@@ -54,6 +59,7 @@ Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
       saliency_{std::make_unique<MotionSaliency>(options_.saliency),
                 std::make_unique<MotionSaliency>(options_.saliency)},
       relevance_(options_.relevance),
+      gap_bridge_(options_.gap_bridge),
       hammer_(options_.hammer) {}
 
 FrameResult Pipeline::Process(const StereoFrame& frame) {
@@ -86,7 +92,13 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   // The flow goes along: a block shaken in the hand is often hidden from
   // the tag detector, and its shake shows in the flow inside its outline.
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
-  result.hammer = hammer_.Update(result.world, result.relevance);
+  lagged_relevance_.push_back(result.relevance);
+  if (std::optional<WorldState> lagged = gap_bridge_.Push(result.world)) {
+    result.hammer = hammer_.Update(*lagged, lagged_relevance_.front());
+    lagged_relevance_.pop_front();
+  } else {
+    result.hammer.frame = -1;
+  }
   if (options_.keep_saliency) result.saliency = maps;
   ++frames_;
   return result;
@@ -95,6 +107,10 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
 RecognitionSummary Pipeline::Finish() {
   RecognitionSummary summary;
   if (!finished_) {
+    for (const WorldState& lagged : gap_bridge_.Flush()) {
+      hammer_.Update(lagged, lagged_relevance_.front());
+      lagged_relevance_.pop_front();
+    }
     hammer_.Finish();
     finished_ = true;
   }

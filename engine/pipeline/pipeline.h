@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/desk_layout.h"
 #include "engine/perception/perception.h"
+#include "engine/perception/stale_gap_bridge.h"
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/relevance/relevance_tracker.h"
@@ -23,6 +25,10 @@ struct PipelineOptions {
   PerceptionOptions perception;
   MotionSaliencyOptions saliency;
   RelevanceOptions relevance;
+  // Recognition runs this many frames behind perception, so that a block
+  // hidden while it moved (under the hand, or its tags blurred) has the
+  // hidden part of its track filled in before HAMMER judges it.
+  StaleGapBridgeOptions gap_bridge;
   HammerOptions hammer;
   // Compute each camera's saliency on its own thread, beside perception
   // (architecture.md, Threads). Default true; false runs everything on the
@@ -45,6 +51,8 @@ struct FrameResult {
   WorldState world;
   std::array<cv::Mat, 2> saliency;  // CV_32F [0, 1]; empty unless kept
   RelevanceFrame relevance;
+  // HAMMER's view runs options.gap_bridge.lag_frames behind: this is its
+  // frame hammer.frame (hammer.frame is -1 while the lag fills).
   HammerFrame hammer;
 };
 
@@ -79,6 +87,8 @@ class Pipeline {
   // state and is used from one thread at a time.
   std::array<std::unique_ptr<MotionSaliency>, 2> saliency_;
   RelevanceTracker relevance_;
+  StaleGapBridge gap_bridge_;
+  std::deque<RelevanceFrame> lagged_relevance_;  // in step with gap_bridge_
   Hammer hammer_;
   int frames_ = 0;
   bool finished_ = false;

@@ -9,3 +9,4 @@ heed_add_test(block_tracker_test SOURCES block_tracker_test.cc LIBS heed_percept
 # rendering (one test per scenario so each renders once).
 heed_add_test(perception_scenario_test SOURCES perception_scenario_test.cc
   LIBS heed_perception heed_io heed_render heed_sim)
+heed_add_test(stale_gap_bridge_test SOURCES stale_gap_bridge_test.cc LIBS heed_perception)

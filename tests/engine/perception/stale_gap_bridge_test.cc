@@ -1,0 +1,105 @@
+#include "engine/perception/stale_gap_bridge.h"
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace heed {
+namespace {
+
+// One block, frame i at t = i / 30 s; `z` its tracked height, stale where
+// `seen` is false (the tracker then holds the last position).
+std::vector<WorldState> Track(const std::vector<double>& z, const std::vector<bool>& seen) {
+  std::vector<WorldState> states;
+  double held = z.front();
+  for (size_t i = 0; i < z.size(); ++i) {
+    WorldState w;
+    w.frame = static_cast<int>(i);
+    w.t_s = i / 30.0;
+    TrackedBlock b;
+    b.id = 1;
+    b.ever_seen = true;
+    b.stale = !seen[i];
+    b.seen_by = seen[i] ? 2 : 0;
+    if (seen[i]) held = z[i];
+    b.position_in_world = Eigen::Vector3d(0.1, 0.05, held);
+    w.blocks.push_back(b);
+    states.push_back(w);
+  }
+  return states;
+}
+
+std::vector<WorldState> RunThrough(StaleGapBridge* bridge, const std::vector<WorldState>& in) {
+  std::vector<WorldState> out;
+  for (const auto& w : in) {
+    if (auto lagged = bridge->Push(w)) out.push_back(*lagged);
+  }
+  for (auto& w : bridge->Flush()) out.push_back(w);
+  return out;
+}
+
+TEST(StaleGapBridge, FillsALiftHiddenUnderTheHandWithAStraightLine) {
+  // Seen on the table (z = 0.03), hidden for frames 5..14 while lifted,
+  // seen again at z = 0.13.
+  std::vector<double> z(25, 0.03);
+  std::vector<bool> seen(25, true);
+  for (int i = 5; i < 15; ++i) seen[i] = false;
+  for (int i = 15; i < 25; ++i) z[i] = 0.13;
+  StaleGapBridgeOptions options;
+  options.lag_frames = 12;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, Track(z, seen));
+  ASSERT_EQ(out.size(), 25u);
+  for (int i = 0; i < 25; ++i) EXPECT_EQ(out[i].frame, i);
+  for (int i = 5; i < 15; ++i) {
+    const TrackedBlock& b = out[i].blocks[0];
+    EXPECT_FALSE(b.stale) << i;
+    EXPECT_TRUE(b.interpolated) << i;
+    // Straight line from frame 4 (0.03) to frame 15 (0.13).
+    EXPECT_NEAR(b.position_in_world.z(), 0.03 + 0.1 * (i - 4) / 11.0, 1e-9) << i;
+    EXPECT_NEAR(b.velocity_mps.z(), 0.1 / (11 / 30.0), 1e-9);
+  }
+  EXPECT_FALSE(out[4].blocks[0].interpolated);
+  EXPECT_FALSE(out[15].blocks[0].interpolated);
+}
+
+TEST(StaleGapBridge, LeavesAGapLongerThanTheLagStale) {
+  std::vector<double> z(40, 0.03);
+  std::vector<bool> seen(40, true);
+  for (int i = 5; i < 30; ++i) seen[i] = false;
+  for (int i = 30; i < 40; ++i) z[i] = 0.13;
+  StaleGapBridgeOptions options;
+  options.lag_frames = 10;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, Track(z, seen));
+  ASSERT_EQ(out.size(), 40u);
+  // The first frames of the gap left the window before the block was seen
+  // again: they stay stale at the last position.
+  EXPECT_TRUE(out[6].blocks[0].stale);
+  EXPECT_DOUBLE_EQ(out[6].blocks[0].position_in_world.z(), 0.03);
+}
+
+TEST(StaleGapBridge, KeepsAHiddenBlockThatDidNotMoveAsItWas) {
+  std::vector<double> z(20, 0.03);
+  std::vector<bool> seen(20, true);
+  for (int i = 5; i < 10; ++i) seen[i] = false;
+  StaleGapBridge bridge;
+  const auto out = RunThrough(&bridge, Track(z, seen));
+  ASSERT_EQ(out.size(), 20u);
+  for (int i = 5; i < 10; ++i) {
+    EXPECT_TRUE(out[i].blocks[0].stale);
+    EXPECT_FALSE(out[i].blocks[0].interpolated);
+  }
+}
+
+TEST(StaleGapBridge, RefusesBadOptionsNamingTheField) {
+  StaleGapBridgeOptions options;
+  options.lag_frames = 1;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("lag_frames"), std::string::npos);
+  EXPECT_THROW(StaleGapBridge{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heed
