@@ -1,8 +1,8 @@
-// `heed track`: perception alone (paper, section II-B) from a frame source to
-// a JSON file of tracked block positions per frame.
+// `heed track`: tracked block positions (paper, section II-B) and each
+// block's relevance (section III-A, III-C) per frame, from a frame source to
+// a JSON file.
 
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,14 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_list.h"
-#include "engine/io/calibration.h"
-#include "engine/io/capture_source.h"
-#include "engine/io/image_folder_source.h"
-#include "engine/io/simulator_source.h"
-#include "engine/perception/desk_layout.h"
-#include "engine/perception/perception.h"
+#include "app/source_spec.h"
 #include "engine/perception/world_state_json.h"
-#include "engine/sim/scenario.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/relevance/relevance_json.h"
 
 namespace heed::app {
 
@@ -35,37 +31,15 @@ void PrintTrackHelp() {
       "in metres, world frame (origin at the centre of the table markers, +z up).\n"
       "seen_by is 2 (both cameras), 1 (one camera) or 0 (unseen: stale, last\n"
       "position kept; position is null until a block is first seen).\n\n"
-      "SOURCE is one of\n"
-      "  SCENARIO.json          render the scenario in memory (simulator); the desk\n"
-      "                         layout and intrinsics come from the scenario\n"
-      "  FOLDER                 frames written by 'heed simulate' (FOLDER/left/%%06d.png,\n"
-      "                         FOLDER/right/...); only \"fps\" is read from truth.json.\n"
-      "                         The folder has no layout: give --scenario FILE (the\n"
-      "                         scenario it was rendered from) or --calibration and --layout\n"
-      "  video:LEFT,RIGHT       two video files; needs --calibration and --layout\n"
-      "  camera:L,R             two V4L2 cameras by index (0) or path (/dev/video2);\n"
-      "                         needs --calibration and --layout\n\n"
+      "Each frame also carries \"relevance\": {\"trv\": {\"1\": 0.7, ...}, \"relevant\": [1, 4],\n"
+      "\"registered\": [4]} (Task Relevance Values, eq. 1, and registration by shaking).\n\n"
+      "%s\n"
       "options:\n"
       "  --json OUT             output file (required)\n"
-      "  --scenario FILE        layout and intrinsics from this scenario (never its\n"
-      "                         camera poses: those come from the table markers)\n"
-      "  --calibration L,R      OpenCV calibration YAML of the left and right camera\n"
-      "  --layout FILE          desk layout JSON (docs/desk-layout.md)\n"
       "  --max-frames N         stop after N frame pairs\n"
       "  --serial               detect the two cameras one after the other (one thread)\n"
-      "  --quiet                no progress on stderr\n");
-}
-
-bool SplitPair(const std::string& text, std::string* a, std::string* b) {
-  const size_t comma = text.find(',');
-  if (comma == std::string::npos || comma == 0 || comma + 1 >= text.size()) return false;
-  *a = text.substr(0, comma);
-  *b = text.substr(comma + 1);
-  return true;
-}
-
-bool StartsWith(const std::string& s, const std::string& prefix) {
-  return s.rfind(prefix, 0) == 0;
+      "  --quiet                no progress on stderr\n",
+      kSourceHelp);
 }
 
 }  // namespace
@@ -111,7 +85,7 @@ int RunTrack(const std::vector<std::string>& args) {
       quiet = true;
     } else if (a == "--serial") {
       serial = true;
-    } else if (StartsWith(a, "--")) {
+    } else if (a.rfind("--", 0) == 0) {
       std::fprintf(stderr, "heed track: unknown option '%s' (see 'heed track --help')\n", a.c_str());
       return 2;
     } else if (source_spec.empty()) {
@@ -127,98 +101,34 @@ int RunTrack(const std::vector<std::string>& args) {
     return 2;
   }
 
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const bool is_scenario_source = !StartsWith(source_spec, "video:") &&
-                                  !StartsWith(source_spec, "camera:") &&
-                                  fs::is_regular_file(source_spec, ec);
-  if (is_scenario_source && scenario_path.empty()) scenario_path = source_spec;
+  OpenedSource opened;
+  bool usage_error = false;
+  const SourceArguments source_args{source_spec, scenario_path, calibration_spec, layout_path};
+  if (Status s = OpenSource(source_args, &opened, &usage_error); !s.ok()) {
+    std::fprintf(stderr, "heed track: %s\n", s.message().c_str());
+    return usage_error ? 2 : 1;
+  }
+  FrameSource* source = opened.source.get();
 
-  // The desk layout: from a scenario, or from calibration files + a layout file.
-  DeskLayout layout;
-  Scenario scenario;
-  if (!scenario_path.empty()) {
-    ScenarioLoadResult loaded = LoadScenarioFile(scenario_path);
-    if (!loaded.status.ok()) {
-      std::fprintf(stderr, "heed track: %s\n", loaded.status.message().c_str());
-      return 1;
-    }
-    scenario = loaded.scenario;
-    layout = DeskLayoutFromScenario(scenario);
-  } else {
-    std::string left_cal, right_cal;
-    if (calibration_spec.empty() || layout_path.empty() ||
-        !SplitPair(calibration_spec, &left_cal, &right_cal)) {
-      std::fprintf(stderr,
-                   "heed track: %s has no desk layout; give --scenario FILE, or "
-                   "--calibration LEFT.yaml,RIGHT.yaml and --layout desk.json\n",
-                   source_spec.c_str());
-      return 2;
-    }
-    std::array<CameraIntrinsics, 2> intrinsics;
-    const std::array<std::string, 2> cal_paths{left_cal, right_cal};
-    for (int c = 0; c < 2; ++c) {
-      CalibrationLoadResult cal = LoadCalibrationFile(cal_paths[c]);
-      if (!cal.status.ok()) {
-        std::fprintf(stderr, "heed track: %s calibration: %s\n", c == 0 ? "left" : "right",
-                     cal.status.message().c_str());
-        return 1;
-      }
-      intrinsics[c] = cal.intrinsics;
-    }
-    DeskLayoutLoadResult loaded = LoadDeskLayoutFile(layout_path, intrinsics);
-    if (!loaded.status.ok()) {
-      std::fprintf(stderr, "heed track: %s\n", loaded.status.message().c_str());
-      return 1;
-    }
-    layout = loaded.layout;
-  }
-  if (Status s = layout.Validate(); !s.ok()) {
-    std::fprintf(stderr, "heed track: desk layout: %s\n", s.message().c_str());
-    return 1;
-  }
-
-  std::unique_ptr<FrameSource> source;
-  std::string left, right;
-  if (StartsWith(source_spec, "video:")) {
-    if (!SplitPair(source_spec.substr(6), &left, &right)) {
-      std::fprintf(stderr, "heed track: expected video:LEFT,RIGHT, got '%s'\n", source_spec.c_str());
-      return 2;
-    }
-    source = std::make_unique<VideoFileSource>(left, right);
-  } else if (StartsWith(source_spec, "camera:")) {
-    if (!SplitPair(source_spec.substr(7), &left, &right)) {
-      std::fprintf(stderr, "heed track: expected camera:L,R, got '%s'\n", source_spec.c_str());
-      return 2;
-    }
-    source = std::make_unique<CameraSource>(left, right);
-  } else if (fs::is_directory(source_spec, ec)) {
-    source = std::make_unique<ImageFolderSource>(source_spec);
-  } else if (is_scenario_source) {
-    source = std::make_unique<SimulatorSource>(scenario);
-  } else {
-    std::fprintf(stderr, "heed track: SOURCE '%s' is not a scenario file, a folder, video:... or camera:...\n",
-                 source_spec.c_str());
-    return 2;
-  }
-  if (source->status().failed()) {
-    std::fprintf(stderr, "heed track: %s\n", source->status().message.c_str());
-    return 1;
-  }
-
-  PerceptionOptions options;
-  options.parallel_cameras = !serial;
-  Perception perception(layout, options);
+  // The pipeline's perception and relevance stages; its recognition stage
+  // runs too but is not written here (that is `heed recognize`).
+  PipelineOptions options;
+  options.perception.parallel_cameras = !serial;
+  options.parallel = !serial;
+  options.keep_saliency = false;
+  Pipeline pipeline(opened.layout, options);
   nlohmann::json frames = nlohmann::json::array();
   StereoFrame frame;
   long count = 0;
   while ((max_frames < 0 || count < max_frames) && source->Next(&frame)) {
-    const WorldState state = perception.Process(frame);
-    frames.push_back(WorldStateToJson(state));
+    const FrameResult result = pipeline.Process(frame);
+    nlohmann::json f = WorldStateToJson(result.world);
+    f["relevance"] = RelevanceFrameToJson(result.relevance);
+    frames.push_back(std::move(f));
     ++count;
-    if (!quiet && count % 150 == 0) {
+    if (!quiet && count % 30 == 0) {
       const int total = source->frame_count();
-      std::fprintf(stderr, "heed track: frame %ld%s%s\n", count, total > 0 ? " of " : "",
+      std::fprintf(stderr, "heed track: frame %ld%s%s\r", count, total > 0 ? " of " : "",
                    total > 0 ? std::to_string(total).c_str() : "");
     }
   }
