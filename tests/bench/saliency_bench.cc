@@ -11,31 +11,10 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "engine/saliency/motion_saliency.h"
+#include "tests/engine/saliency/synthetic_images.h"
 
 namespace heed {
 namespace {
-
-cv::Mat Texture(cv::Size size, uint64_t seed, double blur_sigma_px) {
-  cv::RNG rng(seed);
-  cv::Mat noise(size, CV_32F);
-  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
-  cv::GaussianBlur(noise, noise, cv::Size(0, 0), blur_sigma_px);
-  cv::normalize(noise, noise, 40, 215, cv::NORM_MINMAX);
-  cv::Mat out;
-  noise.convertTo(out, CV_8U);
-  return out;
-}
-
-cv::Mat WithNoise(const cv::Mat& gray, double sigma, cv::RNG* rng) {
-  cv::Mat noise(gray.size(), CV_32F);
-  rng->fill(noise, cv::RNG::NORMAL, 0.0, sigma);
-  cv::Mat sum;
-  gray.convertTo(sum, CV_32F);
-  sum += noise;
-  cv::Mat out;
-  sum.convertTo(out, CV_8U);
-  return out;
-}
 
 // A plain desk (uniform gray, like the simulator's) with a few still
 // textured patches (tags), and a textured square of 1/8 of the width moving
@@ -60,8 +39,7 @@ std::vector<cv::Mat> Sequence(cv::Size size, int frames, double speed_px) {
     cv::warpAffine(square_mask, mask, shift, size, cv::INTER_NEAREST);
     cv::Mat frame = desk.clone();
     warped.copyTo(frame, mask);
-    cv::Mat bgr;
-    cv::cvtColor(WithNoise(frame, 2.0, &rng), bgr, cv::COLOR_GRAY2BGR);
+    cv::Mat bgr = AddNoise(frame, 2.0, &rng);
     out.push_back(bgr);
   }
   return out;

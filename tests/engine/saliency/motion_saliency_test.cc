@@ -6,34 +6,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/engine/saliency/synthetic_images.h"
+
 namespace heed {
 namespace {
-
-// A smooth random texture: uniform noise blurred, stretched to [40, 215].
-cv::Mat Texture(cv::Size size, uint64_t seed, double blur_sigma_px) {
-  cv::RNG rng(seed);
-  cv::Mat noise(size, CV_32F);
-  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
-  cv::GaussianBlur(noise, noise, cv::Size(0, 0), blur_sigma_px);
-  cv::normalize(noise, noise, 40, 215, cv::NORM_MINMAX);
-  cv::Mat out;
-  noise.convertTo(out, CV_8U);
-  return out;
-}
-
-// Adds Gaussian sensor noise of `sigma` gray levels, as the simulator does.
-cv::Mat AddNoise(const cv::Mat& image, double sigma, cv::RNG* rng) {
-  cv::Mat noise(image.size(), CV_32F);
-  rng->fill(noise, cv::RNG::NORMAL, 0.0, sigma);
-  cv::Mat sum;
-  image.convertTo(sum, CV_32F);
-  sum += noise;
-  cv::Mat out;
-  sum.convertTo(out, CV_8U);
-  cv::Mat bgr;
-  cv::cvtColor(out, bgr, cv::COLOR_GRAY2BGR);
-  return bgr;
-}
 
 // A still textured background with a textured square pasted at `top_left`.
 cv::Mat SceneWithSquare(const cv::Mat& background, const cv::Mat& square, cv::Point top_left) {
