@@ -41,6 +41,9 @@ struct RunSummary {
   std::vector<RegistrationEvent> registrations;
   std::set<int> ever_relevant;
   std::map<int, std::pair<int, int>> held_span;  // first and last held frame
+  // Per block, (TRV, the frame's combined mean saliency I_m / S) of every
+  // frame: the tail shows the decay after the last put-down.
+  std::map<int, std::vector<std::pair<double, double>>> trv_and_saliency;
 };
 
 RunSummary RunScenario(const std::string& name) {
@@ -79,6 +82,9 @@ RunSummary RunScenario(const std::string& name) {
     for (int id : out.relevant) {
       summary.ever_relevant.insert(id);
       summary.first_relevant_frame.emplace(id, frame.index);
+    }
+    for (const auto& [id, trv] : out.trv) {
+      summary.trv_and_saliency[id].emplace_back(trv, relevance.last_mean_saliency().at(id));
     }
     const DeskState desk = truth.StateAt(frame.index / scenario.fps);
     if (frame.index == 0) initial = desk;
@@ -140,10 +146,33 @@ void CheckGraspedRelevantUntouchedNot(const RunSummary& run, const std::set<int>
   }
 }
 
+// After its last put-down a block's TRV falls by gamma a frame (eq. 1): in
+// the demonstration's still tail (the hand gone), every frame whose region
+// got no saliency lowers the TRV of each grasped block by exactly gamma.
+void ExpectTrvDecaysAtGammaInTheTail(const RunSummary& run, const std::vector<int>& grasped) {
+  const double gamma = RelevanceOptions().gamma;
+  constexpr size_t kTailFrames = 20;
+  for (int id : grasped) {
+    ASSERT_TRUE(run.trv_and_saliency.count(id));
+    const auto& series = run.trv_and_saliency.at(id);
+    ASSERT_GT(series.size(), kTailFrames);
+    int decaying_steps = 0;
+    for (size_t k = series.size() - kTailFrames; k < series.size(); ++k) {
+      const double drop = series[k - 1].first - series[k].first;
+      if (series[k].second == 0.0 && series[k - 1].first > gamma) {
+        EXPECT_NEAR(drop, gamma, 1e-9) << "block " << id << ", frame " << k;
+        ++decaying_steps;
+      }
+    }
+    EXPECT_GE(decaying_steps, 15) << "block " << id << ": the tail is not still";
+  }
+}
+
 TEST(RelevanceOnScenario, Task1GraspedBlocksRelevantUntouchedNotNothingRegistered) {
   const RunSummary run = RunScenario("task1-example");
   CheckGraspedRelevantUntouchedNot(run, {});
   EXPECT_TRUE(run.registrations.empty());
+  ExpectTrvDecaysAtGammaInTheTail(run, {1, 4});
 }
 
 TEST(RelevanceOnScenario, Task2RegistersBlock4Only) {
@@ -155,6 +184,7 @@ TEST(RelevanceOnScenario, Task2RegistersBlock4Only) {
   ASSERT_TRUE(run.held_span.count(4));
   EXPECT_GE(run.registrations[0].frame, run.held_span.at(4).first);
   EXPECT_LE(run.registrations[0].frame, run.held_span.at(4).second);
+  ExpectTrvDecaysAtGammaInTheTail(run, {1, 3, 4});
 }
 
 }  // namespace
