@@ -27,13 +27,15 @@ struct MotionOptions {
   // (m, default 0.002).
   double noise_two_cameras_m = 0.002;
   // Position noise (1 sigma, per axis) of a block seen by one camera
-  // (m, default 0.002). Measured on the task-1/task-2 examples' pipeline
-  // traces: under 1 mm frame to frame, plus a slowly changing bias that the
-  // fit window does not see. Larger values widen the motion margin (about
-  // 14 mm over the window at 0.004) until the lift of a block seen by one
-  // camera is too slow to count as motion: moveUp(3) and moveDown(3) of
-  // task 2 were lost at 0.003, moveUp(1) of task 1 at 0.008.
-  double noise_one_camera_m = 0.002;
+  // (m, default 0.004). Measured on pipeline traces: under 1 mm frame to
+  // frame, but a single camera's depth can jump by 2-5 cm when the tags it
+  // sees change, which at 0.002 made a spurious moveRight(1) in
+  // task1-sloppy-r1. Larger values widen the motion margin (about 14 mm over
+  // the window at 0.004) until a lift seen by one camera is too slow to
+  // count as motion: with the stale-gap bridge (pipeline), 0.004 keeps both
+  // examples and fixes task1-sloppy-r1; 0.006 loses task 2's first
+  // moveUp(1), 0.008 task 1's moveUp(1).
+  double noise_one_camera_m = 0.004;
   // A displacement over the window counts as motion when it exceeds this
   // many standard deviations of the fitted displacement (default 3).
   double noise_sigmas = 3.0;
