@@ -8,6 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "tests/bench/bench_scenario.h"
+
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/desk_renderer.h"
 #include "engine/sim/scenario.h"
@@ -16,20 +18,8 @@ namespace heed {
 namespace {
 
 Scenario BenchScenario(int width_px, int height_px, bool motion_blur) {
-  const std::string path = std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json";
-  ScenarioLoadResult loaded = LoadScenarioFile(path);
-  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
-  Scenario scenario = loaded.scenario;
-  for (auto& camera : scenario.cameras) {
-    // Same horizontal field of view as the example's 640 px cameras.
-    const double scale = width_px / static_cast<double>(camera.intrinsics.width_px);
-    camera.intrinsics.fx *= scale;
-    camera.intrinsics.fy *= scale;
-    camera.intrinsics.width_px = width_px;
-    camera.intrinsics.height_px = height_px;
-    camera.intrinsics.cx = 0.5 * width_px;
-    camera.intrinsics.cy = 0.5 * height_px;
-  }
+  // Same horizontal field of view as the example's 640 px cameras.
+  Scenario scenario = ResizedExampleScenario(width_px, height_px, KeepFieldOfView::kHorizontal);
   scenario.imaging.motion_blur = motion_blur;
   return scenario;
 }

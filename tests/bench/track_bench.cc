@@ -12,6 +12,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "tests/bench/bench_scenario.h"
+
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/perception.h"
 #include "engine/sim/demonstrator.h"
@@ -24,22 +26,9 @@ namespace {
 constexpr int kFrames = 16;
 
 Scenario BenchScenario(int width_px, int height_px) {
-  const std::string path = std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json";
-  ScenarioLoadResult loaded = LoadScenarioFile(path);
-  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
-  Scenario scenario = loaded.scenario;
-  for (auto& camera : scenario.cameras) {
-    // Same vertical field of view as the example's 640x480 cameras, so all
-    // four table markers stay in view at 16:9 too.
-    const double scale = height_px / static_cast<double>(camera.intrinsics.height_px);
-    camera.intrinsics.fx *= scale;
-    camera.intrinsics.fy *= scale;
-    camera.intrinsics.width_px = width_px;
-    camera.intrinsics.height_px = height_px;
-    camera.intrinsics.cx = 0.5 * width_px;
-    camera.intrinsics.cy = 0.5 * height_px;
-  }
-  return scenario;
+  // Same vertical field of view as the example's 640x480 cameras, so all
+  // four table markers stay in view at 16:9 too.
+  return ResizedExampleScenario(width_px, height_px, KeepFieldOfView::kVertical);
 }
 
 struct BenchInput {
