@@ -9,6 +9,8 @@
 #include "engine/eval/evaluator.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognize_source.h"
+#include "engine/pipeline/recorded_replay.h"
+#include "engine/pipeline/session_trace.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::app {
@@ -16,7 +18,8 @@ namespace {
 
 void PrintEvalHelp() {
   std::printf(
-      "usage: heed eval SCENARIO... [--json REPORT] [--jobs N] [--ablate trv|registration]\n\n"
+      "usage: heed eval SCENARIO... [--json REPORT] [--jobs N] [--ablate trv|registration]\n"
+      "                 [--trace-dir DIR | --replay-dir DIR]\n\n"
       "Runs each scenario from pixels (simulate, track, relevance, recognition)\n"
       "and scores it against its `expected`: a demonstration is correct when the\n"
       "recognized script equals expected.actions exactly and the registered set\n"
@@ -27,6 +30,13 @@ void PrintEvalHelp() {
       "  --ablate X      rerun with a mechanism off: trv (every block relevant)\n"
       "                  or registration (shaking registers nothing)\n"
       "  --require-correct exit with status 3 unless every scenario is correct\n"
+      "  --trace-dir DIR also write each scenario's session trace (every frame's\n"
+      "                  perception, relevance and HAMMER state) to DIR/NAME.trace.json\n"
+      "  --replay-dir DIR instead of rendering, recognise each scenario again from\n"
+      "                  DIR/NAME.trace.json (written by --trace-dir): the recorded\n"
+      "                  perception and relevance go through the stale-gap bridge\n"
+      "                  and HAMMER of this build; --ablate applies to the recorded\n"
+      "                  TRV and registrations\n"
       "A folder among the SCENARIO arguments stands for every .json file in it.\n");
 }
 
@@ -34,7 +44,7 @@ void PrintEvalHelp() {
 
 int RunEval(const std::vector<std::string>& args) {
   std::vector<std::string> files;
-  std::string report_path;
+  std::string report_path, trace_dir, replay_dir;
   EvaluatorOptions options;
   bool require_correct = false;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -52,6 +62,10 @@ int RunEval(const std::vector<std::string>& args) {
       options.jobs = std::stoi(value());
     } else if (a == "--require-correct") {
       require_correct = true;
+    } else if (a == "--trace-dir") {
+      trace_dir = value();
+    } else if (a == "--replay-dir") {
+      replay_dir = value();
     } else if (a == "--ablate") {
       options.ablation = value();
     } else if (!a.empty() && a[0] == '-') {
@@ -60,6 +74,10 @@ int RunEval(const std::vector<std::string>& args) {
     } else {
       for (const auto& f : ExpandScenarioArgument(a)) files.push_back(f);
     }
+  }
+  if (!trace_dir.empty() && !replay_dir.empty()) {
+    std::fprintf(stderr, "heed eval: --trace-dir and --replay-dir exclude each other\n");
+    return 2;
   }
   if (files.empty()) {
     std::fprintf(stderr, "heed eval: no scenario files given (see --help)\n");
@@ -74,7 +92,26 @@ int RunEval(const std::vector<std::string>& args) {
   const ScenarioRunner runner = [&](const std::string& file) {
     const ScenarioLoadResult loaded = LoadScenarioFile(file);
     if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
-    const RecognitionSummary summary = RecognizeScenario(loaded.scenario, pipeline_options);
+    if (!replay_dir.empty()) {
+      std::vector<RecordedFrame> recorded;
+      const std::string path = replay_dir + "/" + loaded.scenario.name + ".trace.json";
+      if (Status st = ReadSessionTrace(path, &recorded); !st.ok()) throw std::runtime_error(st.message());
+      const RecognitionSummary summary = RecognizeRecorded(recorded, pipeline_options);
+      return RecognitionRun{summary.script, summary.registered, summary.frames};
+    }
+    std::vector<nlohmann::json> trace;
+    FrameCallback on_frame;
+    if (!trace_dir.empty()) {
+      on_frame = [&trace](const FrameResult& r) {
+        trace.push_back(FrameResultToTraceJson(r));
+        return true;
+      };
+    }
+    const RecognitionSummary summary = RecognizeScenario(loaded.scenario, pipeline_options, on_frame);
+    if (!trace_dir.empty()) {
+      const std::string path = trace_dir + "/" + loaded.scenario.name + ".trace.json";
+      if (Status st = WriteSessionTrace(trace, path); !st.ok()) throw std::runtime_error(st.message());
+    }
     return RecognitionRun{summary.script, summary.registered, summary.frames};
   };
   const EvalReport report = Evaluate(files, runner, options, [](const ScenarioOutcome& o, int done, int total) {

@@ -12,7 +12,7 @@
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/recognize_source.h"
-#include "engine/relevance/relevance_json.h"
+#include "engine/pipeline/session_trace.h"
 
 namespace heed::app {
 namespace {
@@ -33,21 +33,6 @@ void PrintRecognizeHelp() {
       "  --ablate X             run with a mechanism off: trv or registration\n"
       "  --quiet                no progress on stderr\n",
       kSourceHelp);
-}
-
-nlohmann::json HammerFrameToJson(const HammerFrame& h) {
-  nlohmann::json confidence = nlohmann::json::object();
-  for (const auto& [name, value] : h.confidence) {
-    if (value > 0) confidence[name] = value;
-  }
-  nlohmann::json recorded = nlohmann::json::array();
-  for (const auto& a : h.recorded) recorded.push_back(a.ToString());
-  nlohmann::json pending = nlohmann::json::array();
-  for (const auto& a : h.pending) pending.push_back(a.ToString());
-  // HAMMER runs behind perception (the stale-gap bridge's lag): its frame.
-  return {{"frame", h.frame},               {"manipulated", h.manipulated},   {"leader", h.leader},
-          {"leader_confidence", h.leader_confidence}, {"conf_ratio", h.leader_conf_ratio},
-          {"confidence", confidence},       {"recorded", recorded}, {"pending", pending}};
 }
 
 }  // namespace
@@ -106,16 +91,11 @@ int RunRecognize(const std::vector<std::string>& args) {
     std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
     return usage_error ? 2 : 1;
   }
-  nlohmann::json trace = nlohmann::json::array();
+  std::vector<nlohmann::json> trace;
   const int total = opened.source->frame_count();
   const RecognitionSummary summary =
       RecognizeSource(opened.source.get(), opened.layout, options, [&](const FrameResult& r) {
-        if (!trace_path.empty()) {
-          nlohmann::json f = WorldStateToJson(r.world);
-          f["relevance"] = RelevanceFrameToJson(r.relevance);
-          f["hammer"] = HammerFrameToJson(r.hammer);
-          trace.push_back(std::move(f));
-        }
+        if (!trace_path.empty()) trace.push_back(FrameResultToTraceJson(r));
         if (!quiet) {
           for (const auto& a : r.hammer.recorded) {
             std::fprintf(stderr, "heed recognize: frame %d: %s\n", r.frame, a.ToString().c_str());
@@ -129,7 +109,7 @@ int RunRecognize(const std::vector<std::string>& args) {
     return 1;
   }
   if (!trace_path.empty()) {
-    if (Status s = WriteJsonFileAtomically({{"frames", trace}}, trace_path); !s.ok()) {
+    if (Status s = WriteSessionTrace(trace, trace_path); !s.ok()) {
       std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
       return 1;
     }

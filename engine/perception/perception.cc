@@ -115,6 +115,7 @@ WorldState Perception::Process(const StereoFrame& frame) {
     measurements.push_back(m);
   }
   tracker_.Update(frame.t_s[0], measurements);
+  diag.measurements = std::move(measurements);
   tracker_.UpdateRegions(layout_.intrinsics, poses);
 
   WorldState state;

@@ -42,6 +42,8 @@ struct PerceptionDiagnostics {
   std::array<std::vector<BlockObservation>, 2> observations;
   // Blocks whose two camera lines disagreed this frame.
   std::vector<int> fusion_disagreements;
+  // What the tracker was given this frame: one estimate per block seen.
+  std::vector<BlockMeasurement> measurements;
 };
 
 // Section II-B of the paper with AprilTag: tags in both images, camera poses

@@ -11,7 +11,7 @@ nlohmann::json WorldStateToJson(const WorldState& state) {
   for (const TrackedBlock& b : state.blocks) {
     const Eigen::Vector3d& p = b.position_in_world;
     const Eigen::Vector3d& v = b.velocity_mps;
-    nlohmann::json jb = {{"id", b.id}, {"seen_by", b.seen_by}, {"stale", b.stale}};
+    nlohmann::json jb = {{"id", b.id}, {"size", b.size_m}, {"seen_by", b.seen_by}, {"stale", b.stale}};
     if (b.ever_seen) {
       jb["position"] = {p.x(), p.y(), p.z()};
       jb["velocity"] = {v.x(), v.y(), v.z()};

@@ -10,8 +10,9 @@
 
 namespace heed {
 
-// One frame of `heed track --json`: {"frame", "t", "blocks": [{"id",
-// "position": [x, y, z], "seen_by", "stale"}]} plus "velocity" per block.
+// One frame of `heed track --json`: {"frame", "t", "blocks": [{"id", "size",
+// "position": [x, y, z], "seen_by", "stale"}]} plus "velocity" per block
+// (position and velocity null while the block was never seen).
 // Later stages add their own keys to the returned object (e.g. "relevance").
 nlohmann::json WorldStateToJson(const WorldState& state);
 

@@ -1,7 +1,10 @@
 add_library(heed_pipeline
+  lagged_recognizer.cc
   pipeline.cc
+  recorded_replay.cc
   recognize_source.cc
   recognition_json.cc
+  session_trace.cc
 )
 target_link_libraries(heed_pipeline PUBLIC heed_perception heed_saliency heed_relevance heed_hammer heed_io Threads::Threads)
 target_link_libraries(heed_pipeline PUBLIC nlohmann_json::nlohmann_json)

@@ -59,8 +59,7 @@ Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
       saliency_{std::make_unique<MotionSaliency>(options_.saliency),
                 std::make_unique<MotionSaliency>(options_.saliency)},
       relevance_(options_.relevance),
-      gap_bridge_(options_.gap_bridge),
-      hammer_(options_.hammer) {}
+      recognizer_(options_.gap_bridge, options_.hammer) {}
 
 FrameResult Pipeline::Process(const StereoFrame& frame) {
   if (finished_) throw std::logic_error("Pipeline::Process after Finish");
@@ -81,6 +80,7 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
     saliency[1] = saliency_[1]->Process(frame.image[1]);
     result.world = perception_.Process(frame);
   }
+  result.measurements = perception_.diagnostics().measurements;
   std::array<cv::Mat, 2> maps;
   for (int c = 0; c < 2; ++c) {
     if (!saliency[c].status.ok()) {
@@ -92,37 +92,30 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   // The flow goes along: a block shaken in the hand is often hidden from
   // the tag detector, and its shake shows in the flow inside its outline.
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
-  lagged_relevance_.push_back(result.relevance);
-  if (std::optional<WorldState> lagged = gap_bridge_.Push(result.world)) {
-    result.hammer = hammer_.Update(*lagged, lagged_relevance_.front());
-    lagged_relevance_.pop_front();
-  } else {
-    result.hammer.frame = -1;
-  }
+  result.hammer = recognizer_.Push(result.world, result.relevance);
   if (options_.keep_saliency) result.saliency = maps;
   ++frames_;
   return result;
 }
 
-RecognitionSummary Pipeline::Finish() {
+RecognitionSummary SummarizeRecognition(const std::vector<RecognizedAction>& actions,
+                                        const std::vector<RegistrationEvent>& registrations, int frames) {
   RecognitionSummary summary;
-  if (!finished_) {
-    for (const WorldState& lagged : gap_bridge_.Flush()) {
-      hammer_.Update(lagged, lagged_relevance_.front());
-      lagged_relevance_.pop_front();
-    }
-    hammer_.Finish();
-    finished_ = true;
-  }
-  summary.actions = hammer_.actions();
+  summary.actions = actions;
   for (const auto& a : summary.actions) summary.script.push_back(a.ToString());
-  summary.registrations = relevance_.registrations();
+  summary.registrations = registrations;
   for (const auto& r : summary.registrations) summary.registered.push_back(r.block);
   std::sort(summary.registered.begin(), summary.registered.end());
   summary.registered.erase(std::unique(summary.registered.begin(), summary.registered.end()),
                            summary.registered.end());
-  summary.frames = frames_;
+  summary.frames = frames;
   return summary;
+}
+
+RecognitionSummary Pipeline::Finish() {
+  recognizer_.Finish();
+  finished_ = true;
+  return SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
 }
 
 }  // namespace heed

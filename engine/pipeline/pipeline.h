@@ -1,7 +1,6 @@
 #pragma once
 
 #include <array>
-#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "engine/perception/desk_layout.h"
 #include "engine/perception/perception.h"
 #include "engine/perception/stale_gap_bridge.h"
+#include "engine/pipeline/lagged_recognizer.h"
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/relevance/relevance_tracker.h"
@@ -49,6 +49,8 @@ struct FrameResult {
   int frame = 0;
   double t_s = 0;
   WorldState world;
+  // Perception's per-block estimates of this frame, before tracking.
+  std::vector<BlockMeasurement> measurements;
   std::array<cv::Mat, 2> saliency;  // CV_32F [0, 1]; empty unless kept
   RelevanceFrame relevance;
   // HAMMER's view runs options.gap_bridge.lag_frames behind: this is its
@@ -64,6 +66,10 @@ struct RecognitionSummary {
   std::vector<RegistrationEvent> registrations;
   int frames = 0;
 };
+
+// The summary of a run: the actions' scripts and the registered set.
+RecognitionSummary SummarizeRecognition(const std::vector<RecognizedAction>& actions,
+                                        const std::vector<RegistrationEvent>& registrations, int frames);
 
 // One frame pair through every stage: perception, motion saliency,
 // relevance (eq. 1, registration), HAMMER (eq. 2-3). The one place that
@@ -87,9 +93,7 @@ class Pipeline {
   // state and is used from one thread at a time.
   std::array<std::unique_ptr<MotionSaliency>, 2> saliency_;
   RelevanceTracker relevance_;
-  StaleGapBridge gap_bridge_;
-  std::deque<RelevanceFrame> lagged_relevance_;  // in step with gap_bridge_
-  Hammer hammer_;
+  LaggedRecognizer recognizer_;
   int frames_ = 0;
   bool finished_ = false;
 };

@@ -1,3 +1,5 @@
+# Session traces and the replay of a recorded session (no rendering).
+heed_add_test(session_trace_test SOURCES session_trace_test.cc LIBS heed_pipeline)
 # End to end: `heed eval` on the two shared example demonstrations, from
 # pixels, must recognise both exactly (issue 5).
 if(EXISTS "${HEED_SHARED_DIR}/scenarios/task1-example.json")

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <deque>
+#include <vector>
+
+#include "engine/hammer/hammer.h"
+#include "engine/perception/stale_gap_bridge.h"
+#include "engine/perception/world_state.h"
+#include "engine/relevance/relevance_frame.h"
+
+namespace heed {
+
+// The recognition half of the pipeline: HAMMER (eq. 2-3) running
+// gap_bridge.lag_frames behind perception, so that a block hidden while it
+// moved has the hidden part of its track filled in before it is judged.
+// The live pipeline and the replay of a recorded session both use this one
+// object, so a replay recognises exactly what the live run did.
+class LaggedRecognizer {
+ public:
+  LaggedRecognizer(const StaleGapBridgeOptions& gap_bridge, const HammerOptions& hammer);
+
+  // Takes the newest frame's world and relevance; returns HAMMER's view of
+  // the frame lag_frames older (frame -1 while the lag fills).
+  HammerFrame Push(const WorldState& world, const RelevanceFrame& relevance);
+  // Ends the stream: the lagged frames go through and HAMMER's open
+  // episodes are closed. Later calls do nothing.
+  void Finish();
+
+  const std::vector<RecognizedAction>& actions() const { return hammer_.actions(); }
+
+ private:
+  StaleGapBridge gap_bridge_;
+  std::deque<RelevanceFrame> lagged_relevance_;  // in step with gap_bridge_
+  Hammer hammer_;
+  bool finished_ = false;
+};
+
+}  // namespace heed

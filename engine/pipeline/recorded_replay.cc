@@ -1,0 +1,38 @@
+#include "engine/pipeline/recorded_replay.h"
+
+#include <set>
+
+#include "engine/core/options_check.h"
+
+namespace heed {
+
+RelevanceFrame ReapplyRelevanceOptions(const RelevanceFrame& recorded, const RelevanceOptions& options) {
+  RelevanceFrame out = recorded;
+  if (!options.use_registration) {
+    out.registered.clear();
+    out.new_registrations.clear();
+  }
+  // The rule of RelevanceTracker: TRV over the threshold (every block with
+  // use_trv off), or registered.
+  std::set<int> relevant(out.registered.begin(), out.registered.end());
+  for (const auto& [id, trv] : out.trv) {
+    if (!options.use_trv || trv > options.threshold) relevant.insert(id);
+  }
+  out.relevant.assign(relevant.begin(), relevant.end());
+  return out;
+}
+
+RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, const PipelineOptions& options) {
+  CheckOptionsOrThrow(options, "PipelineOptions");
+  LaggedRecognizer recognizer(options.gap_bridge, options.hammer);
+  std::vector<RegistrationEvent> registrations;
+  for (const RecordedFrame& f : frames) {
+    const RelevanceFrame relevance = ReapplyRelevanceOptions(f.relevance, options.relevance);
+    for (const RegistrationEvent& e : relevance.new_registrations) registrations.push_back(e);
+    recognizer.Push(f.world, relevance);
+  }
+  recognizer.Finish();
+  return SummarizeRecognition(recognizer.actions(), registrations, static_cast<int>(frames.size()));
+}
+
+}  // namespace heed

@@ -1,0 +1,205 @@
+#include "engine/pipeline/session_trace.h"
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/pipeline/lagged_recognizer.h"
+#include "engine/pipeline/recorded_replay.h"
+#include "tests/engine/hammer/synthetic_demo.h"
+
+namespace heed {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/" + name;
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+// Frames of the paper's task 2 from the recogniser tests' hand-made
+// demonstration (a shake registers block 4; block 1 goes left of it, then
+// right of it).
+std::vector<synthetic::DemoFrame> Task2Frames() {
+  synthetic::SyntheticDemo demo({{4, {-0.1, 0.05}}, {2, {-0.3, -0.12}}, {3, {0.3, 0.05}}, {1, {0.22, -0.1}}});
+  demo.Grasp(4);
+  demo.Shake(1.5);
+  demo.Release();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryLeftOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+  return demo.Render(7);
+}
+
+FrameResult ToFrameResult(const synthetic::DemoFrame& f) {
+  FrameResult r;
+  r.frame = f.world.frame;
+  r.t_s = f.world.t_s;
+  r.world = f.world;
+  r.relevance = f.relevance;
+  return r;
+}
+
+TEST(SessionTrace, RoundTripKeepsEverythingRecognitionReads) {
+  FrameResult r;
+  r.frame = 12;
+  r.t_s = 0.4;
+  r.world.frame = 12;
+  r.world.t_s = 0.4;
+  r.world.camera_pose_valid = {true, false};
+  TrackedBlock a;
+  a.id = 1;
+  a.size_m = 0.054;
+  a.position_in_world = {0.1 / 3, 0.2, 0.03};  // not a short decimal: round-trip precision
+  a.velocity_mps = {0.01, 0, -0.02};
+  a.seen_by = 1;
+  a.ever_seen = true;
+  TrackedBlock never;
+  never.id = 2;
+  never.size_m = 0.06;
+  never.stale = true;
+  r.world.blocks = {a, never};
+  const Eigen::Vector3d line = Eigen::Vector3d(0.3, 0.4, -0.8).normalized();
+  r.measurements.push_back(BlockMeasurement{1, a.position_in_world, 1, Ray3d{a.position_in_world, line}});
+  r.relevance.frame = 12;
+  r.relevance.t_s = 0.4;
+  r.relevance.trv = {{1, 37.5}, {2, 0.0}};
+  r.relevance.relevant = {1};
+  r.relevance.registered = {1};
+  r.relevance.new_registrations = {{1, 12, 0.4}};
+  r.relevance.shaking = {1};
+  r.relevance.shake_start_frame = {{1, 3}};
+  r.relevance.shakes_recognised = {1};
+  const std::string path = TempPath("round_trip.trace.json");
+  ASSERT_TRUE(WriteSessionTrace({FrameResultToTraceJson(r)}, path).ok());
+
+  std::vector<RecordedFrame> frames;
+  const Status st = ReadSessionTrace(path, &frames);
+  ASSERT_TRUE(st.ok()) << st.message();
+  ASSERT_EQ(frames.size(), 1u);
+  const RecordedFrame& f = frames[0];
+  EXPECT_EQ(f.world.frame, 12);
+  EXPECT_EQ(f.world.t_s, 0.4);
+  EXPECT_TRUE(f.world.camera_pose_valid[0]);
+  EXPECT_FALSE(f.world.camera_pose_valid[1]);
+  ASSERT_EQ(f.world.blocks.size(), 2u);
+  const TrackedBlock& b = f.world.blocks[0];
+  EXPECT_EQ(b.position_in_world, a.position_in_world);  // exactly
+  EXPECT_EQ(b.velocity_mps, a.velocity_mps);
+  EXPECT_EQ(b.size_m, 0.054);
+  EXPECT_EQ(b.seen_by, 1);
+  EXPECT_TRUE(b.ever_seen);
+  EXPECT_TRUE(b.single_camera_line.isApprox(line));  // from the measurement
+  EXPECT_FALSE(f.world.blocks[1].ever_seen);
+  EXPECT_TRUE(f.world.blocks[1].stale);
+  ASSERT_EQ(f.measurements.size(), 1u);
+  ASSERT_TRUE(f.measurements[0].ray_in_world.has_value());
+  EXPECT_EQ(f.relevance.trv.at(1), 37.5);
+  EXPECT_EQ(f.relevance.relevant, std::vector<int>{1});
+  EXPECT_EQ(f.relevance.registered, std::vector<int>{1});
+  ASSERT_EQ(f.relevance.new_registrations.size(), 1u);
+  EXPECT_EQ(f.relevance.new_registrations[0].frame, 12);
+  EXPECT_EQ(f.relevance.shaking, std::vector<int>{1});
+  EXPECT_EQ(f.relevance.shake_start_frame.at(1), 3);
+  EXPECT_EQ(f.relevance.shakes_recognised, std::vector<int>{1});
+}
+
+TEST(SessionTrace, RefusesFilesThatAreNotTracesNamingWhereTheyAreWrong) {
+  std::vector<RecordedFrame> frames;
+  const std::string missing = TempPath("no_such.trace.json");
+  std::remove(missing.c_str());
+  Status st = ReadSessionTrace(missing, &frames);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("no_such.trace.json"), std::string::npos);
+
+  const std::string not_json = TempPath("not_json.trace.json");
+  WriteText(not_json, "{\"format\": ");
+  st = ReadSessionTrace(not_json, &frames);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("not JSON"), std::string::npos) << st.message();
+
+  const std::string other = TempPath("other.trace.json");
+  WriteText(other, "{\"frames\": [{}]}");
+  st = ReadSessionTrace(other, &frames);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("not a session trace"), std::string::npos) << st.message();
+
+  FrameResult r = ToFrameResult(Task2Frames().front());
+  nlohmann::json frame = FrameResultToTraceJson(r);
+  frame.erase("t");
+  const std::string broken = TempPath("broken.trace.json");
+  ASSERT_TRUE(WriteSessionTrace({FrameResultToTraceJson(r), frame}, broken).ok());
+  st = ReadSessionTrace(broken, &frames);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("frames[1]"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("\"t\""), std::string::npos) << st.message();
+}
+
+TEST(RecordedReplay, RecognisesWhatTheLiveRecognizerDid) {
+  const auto demo = Task2Frames();
+  PipelineOptions options;
+  LaggedRecognizer live(options.gap_bridge, options.hammer);
+  std::vector<nlohmann::json> trace;
+  for (const auto& f : demo) {
+    live.Push(f.world, f.relevance);
+    trace.push_back(FrameResultToTraceJson(ToFrameResult(f)));
+  }
+  live.Finish();
+  const std::string path = TempPath("task2.trace.json");
+  ASSERT_TRUE(WriteSessionTrace(trace, path).ok());
+  std::vector<RecordedFrame> recorded;
+  ASSERT_TRUE(ReadSessionTrace(path, &recorded).ok());
+
+  const RecognitionSummary replayed = RecognizeRecorded(recorded, options);
+  std::vector<std::string> live_script;
+  for (const auto& a : live.actions()) live_script.push_back(a.ToString());
+  ASSERT_FALSE(live_script.empty());
+  EXPECT_EQ(replayed.script, live_script);
+  EXPECT_EQ(replayed.registered, std::vector<int>{4});
+  EXPECT_EQ(replayed.frames, static_cast<int>(demo.size()));
+}
+
+TEST(RecordedReplay, AblationsApplyToTheRecordedRelevance) {
+  RelevanceFrame r;
+  r.trv = {{1, 40.0}, {3, 2.0}, {4, 0.5}};
+  r.relevant = {1, 4};
+  r.registered = {4};
+  r.new_registrations = {{4, 10, 0.33}};
+  r.shaking = {4};
+  r.shakes_recognised = {4};
+  PipelineOptions options;
+  RelevanceFrame same = ReapplyRelevanceOptions(r, options.relevance);
+  EXPECT_EQ(same.relevant, (std::vector<int>{1, 4}));
+  EXPECT_EQ(same.registered, std::vector<int>{4});
+
+  ASSERT_TRUE(ApplyAblation("trv", &options));
+  const RelevanceFrame no_trv = ReapplyRelevanceOptions(r, options.relevance);
+  EXPECT_EQ(no_trv.relevant, (std::vector<int>{1, 3, 4}));  // every block
+
+  PipelineOptions no_registration_options;
+  ASSERT_TRUE(ApplyAblation("registration", &no_registration_options));
+  const RelevanceFrame no_registration = ReapplyRelevanceOptions(r, no_registration_options.relevance);
+  EXPECT_EQ(no_registration.relevant, std::vector<int>{1});
+  EXPECT_TRUE(no_registration.registered.empty());
+  EXPECT_TRUE(no_registration.new_registrations.empty());
+  // The shake is still a gesture, not an action.
+  EXPECT_EQ(no_registration.shakes_recognised, std::vector<int>{4});
+  EXPECT_EQ(no_registration.shaking, std::vector<int>{4});
+}
+
+}  // namespace
+}  // namespace heed
