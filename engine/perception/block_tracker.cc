@@ -16,6 +16,7 @@ bool BlockTrackerOptions::Check(std::string* error) const {
   if (!(gate_margin_m >= 0)) return *error = "gate_margin_m must be >= 0", false;
   if (max_rejections < 0) return *error = "max_rejections must be >= 0", false;
   if (!(depth_prior_max_age_s >= 0)) return *error = "depth_prior_max_age_s must be >= 0", false;
+  if (!(max_depth_jump_m >= 0)) return *error = "max_depth_jump_m must be >= 0", false;
   if (!(single_camera_depth_weight >= 0 && single_camera_depth_weight <= 1)) {
     return *error = "single_camera_depth_weight must be in [0, 1]", false;
   }
@@ -65,7 +66,9 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
       }
       const double allowed = options_.gate_margin_m + (fresh ? options_.max_speed_mps * elapsed : 0.0);
       if ((on_line - b.position_in_world).norm() <= allowed) {
-        measured = on_line + options_.single_camera_depth_weight * (m->position_in_world - on_line);
+        const bool depth_jump = (m->position_in_world - on_line).norm() > options_.max_depth_jump_m;
+        measured = depth_jump ? on_line + options_.single_camera_depth_weight * (m->position_in_world - on_line)
+                              : m->position_in_world;
       } else if (fresh && track.rejections_in_a_row < options_.max_rejections) {
         // Seen a moment ago somewhere else: an implausible jump.
         accept = false;
@@ -77,6 +80,7 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
     }
     if (!accept) {
       b.seen_by = 0;
+      b.single_camera_line.setZero();
       b.stale = true;
       b.velocity_mps.setZero();
       continue;
@@ -92,6 +96,8 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
     }
     b.position_in_world = measured;
     b.seen_by = m->seen_by;
+    b.single_camera_line = m->seen_by == 1 && m->ray_in_world ? m->ray_in_world->direction.normalized()
+                                                               : Eigen::Vector3d::Zero();
     b.stale = false;
     b.ever_seen = true;
     track.last_seen_t_s = t_s;

@@ -39,12 +39,17 @@ struct BlockTrackerOptions {
   // anyway, so a block moved while unseen is picked up again. Default 8.
   int max_rejections = 8;
   // A single camera's depth is its weak part (paper, section II-B: it comes
-  // from the tag's apparent size; 2-3 cm errors at 1 m, up to 8 cm seen on
-  // the examples). For a tracked block whose line passes the last position
-  // (see gate_margin_m), the point of the line nearest the last position is
-  // moved this fraction of the way along the line towards the camera's own
-  // depth. 0 = depth from the track alone, 1 = the camera's depth.
-  // Default 0.02.
+  // from the tag's apparent size). Mostly it is good to a millimetre or two,
+  // but while the hand covers part of a block's tags it can be off by 2-4 cm
+  // for many frames, and it jumps when a tag comes into or out of view. For
+  // a tracked block whose line passes the last position (see gate_margin_m):
+  // when the camera's depth lies within max_depth_jump_m of the point of the
+  // line nearest the last position, it is taken as it is (the block moves
+  // along the camera's line: lowered or lifted in its line of sight);
+  // farther, it is a jump, and that nearest point is moved only
+  // single_camera_depth_weight of the way towards it (0 = depth from the
+  // track alone, 1 = the camera's depth). Defaults 0.015 m and 0.02.
+  double max_depth_jump_m = 0.015;
   double single_camera_depth_weight = 0.02;
   // A track seen within this many seconds is fresh: a one-camera estimate
   // may differ from it by max_speed_mps * elapsed before it counts as an

@@ -2,6 +2,9 @@
 
 #include "engine/core/options_check.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace heed {
 
 bool StaleGapBridgeOptions::Check(std::string* error) const {
@@ -11,6 +14,14 @@ bool StaleGapBridgeOptions::Check(std::string* error) const {
   }
   if (!(min_gap_motion_m >= 0)) {
     *error = "StaleGapBridgeOptions.min_gap_motion_m must be >= 0";
+    return false;
+  }
+  if (!(min_depth_correction_m >= 0)) {
+    *error = "StaleGapBridgeOptions.min_depth_correction_m must be >= 0";
+    return false;
+  }
+  if (!(max_line_distance_m >= 0)) {
+    *error = "StaleGapBridgeOptions.max_line_distance_m must be >= 0";
     return false;
   }
   return true;
@@ -64,8 +75,62 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
   }
 }
 
+void StaleGapBridge::CorrectOneCameraDepthEndingAtNewest() {
+  if (window_.size() < 2) return;
+  const size_t last = window_.size() - 1;
+  const WorldState& newest = window_.back();
+  for (const TrackedBlock& now : newest.blocks) {
+    if (!Seen(now) || now.seen_by < 2) continue;
+    // Back over the frames without a fused sighting, to the previous one
+    // (or the start of the window).
+    size_t first = last;
+    while (first > 0) {
+      const TrackedBlock* b = FindBlock(window_[first - 1], now.id);
+      if (b == nullptr || !b->ever_seen || (Seen(*b) && b->seen_by >= 2)) break;
+      --first;
+    }
+    if (first == last) continue;
+    size_t line_end = last;  // the last one-camera sighting of the stretch
+    for (size_t i = last; i-- > first;) {
+      const TrackedBlock* b = FindBlock(window_[i], now.id);
+      if (Seen(*b) && b->seen_by == 1 && !b->single_camera_line.isZero()) {
+        line_end = i;
+        break;
+      }
+    }
+    if (line_end == last) continue;  // hidden, not seen by one camera: a stale gap
+    const TrackedBlock& end = *FindBlock(window_[line_end], now.id);
+    const Eigen::Vector3d& d_end = end.single_camera_line;
+    const Eigen::Vector3d offset = now.position_in_world - end.position_in_world;
+    const double along_m = d_end.dot(offset);
+    if (std::abs(along_m) < options_.min_depth_correction_m) continue;
+    if ((offset - along_m * d_end).norm() > options_.max_line_distance_m) continue;
+    // The ramp runs over the one-camera sightings (and the frames bridged
+    // between them) that lead up to the last one; frames held while the
+    // block was hidden before them are left as they are. It starts at the
+    // frame before that run, where the depth was last taken as right.
+    size_t run_begin = line_end;
+    while (run_begin > first) {
+      const TrackedBlock* b = FindBlock(window_[run_begin - 1], now.id);
+      const bool one_camera = Seen(*b) && b->seen_by == 1;
+      if (!one_camera && !b->interpolated) break;
+      --run_begin;
+    }
+    const double t0 = run_begin > 0 ? window_[run_begin - 1].t_s : window_[0].t_s;
+    const double t1 = window_[line_end].t_s;
+    Eigen::Vector3d line = d_end;
+    for (size_t i = run_begin; i < last; ++i) {
+      TrackedBlock* b = FindBlock(window_[i], now.id);
+      if (Seen(*b) && b->seen_by == 1 && !b->single_camera_line.isZero()) line = b->single_camera_line;
+      const double a = i >= line_end || t1 <= t0 ? 1.0 : std::clamp((window_[i].t_s - t0) / (t1 - t0), 0.0, 1.0);
+      b->position_in_world += a * along_m * line;
+    }
+  }
+}
+
 std::optional<WorldState> StaleGapBridge::Push(const WorldState& state) {
   window_.push_back(state);
+  CorrectOneCameraDepthEndingAtNewest();
   BridgeGapsEndingAtNewest();
   if (static_cast<int>(window_.size()) <= options_.lag_frames) return std::nullopt;
   WorldState oldest = std::move(window_.front());

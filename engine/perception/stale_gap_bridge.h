@@ -11,13 +11,27 @@ namespace heed {
 
 struct StaleGapBridgeOptions {
   // How many frames the bridge holds back. A block hidden for fewer frames
-  // than this and seen again gets its hidden frames filled in. Default 60
-  // (2 s at 30 fps): a fast lift or set-down under the hand, with motion
-  // blur on the tags, hides a block for up to about a second.
-  int lag_frames = 60;
+  // than this and seen again gets its hidden frames filled in. Default 90
+  // (3 s at 30 fps): a fast lift or set-down under the hand, with motion
+  // blur on the tags, hides a block for up to about a second, and a
+  // hesitant demonstrator holds a block hidden in the hand for 2-3 s.
+  int lag_frames = 90;
   // A gap is filled only when the block moved at least this far across it
   // (metres, default 0.005); otherwise the frozen position is as good.
   double min_gap_motion_m = 0.005;
+  // One-camera depth: while only one camera sees a block, the tracker keeps
+  // the depth along that camera's line from the track, so a block that
+  // moves along the line (set down or lifted in the line of sight) looks
+  // still in depth until both cameras see it again. When they do within the
+  // window, the offset along the line between the last one-camera position
+  // and the fused one is spread back over the one-camera frames since the
+  // previous fused sighting (a linear ramp in time). Only offsets of at
+  // least min_depth_correction_m are corrected, and only when the fused
+  // position lies within max_line_distance_m of the last one-camera line
+  // (otherwise the block moved across the line too, and the offset is not
+  // the depth's). Defaults 0.005 m and 0.02 m.
+  double min_depth_correction_m = 0.005;
+  double max_line_distance_m = 0.02;
   bool Check(std::string* error) const;
 };
 
@@ -29,7 +43,9 @@ struct StaleGapBridgeOptions {
 // The bridge delays the world states by lag_frames and, when a block is
 // seen again within that window, replaces its frozen positions in the gap
 // with a straight line between the sightings on either side (marked
-// interpolated). Deterministic; needs only the frames seen so far.
+// interpolated). It corrects the depth of one-camera stretches the same way
+// when both cameras see the block again (see min_depth_correction_m).
+// Deterministic; needs only the frames seen so far.
 class StaleGapBridge {
  public:
   explicit StaleGapBridge(StaleGapBridgeOptions options = {});
@@ -42,6 +58,7 @@ class StaleGapBridge {
 
  private:
   void BridgeGapsEndingAtNewest();
+  void CorrectOneCameraDepthEndingAtNewest();
 
   StaleGapBridgeOptions options_;
   std::deque<WorldState> window_;

@@ -22,6 +22,10 @@ struct TrackedBlock {
   // gap (stale is then false and seen_by 0).
   bool interpolated = false;
   bool ever_seen = false;
+  // Seen by one camera: the unit direction of that camera's line through
+  // the block. The position is sure across the line and unsure along it
+  // (the depth of a single camera); zero otherwise.
+  Eigen::Vector3d single_camera_line = Eigen::Vector3d::Zero();
   // The projected 3-D box in each camera (convex hull, pixels) and its
   // bounding rectangle; empty when the camera's pose is unknown.
   std::array<std::vector<cv::Point2f>, 2> image_hull;

@@ -102,4 +102,71 @@ TEST(StaleGapBridge, RefusesBadOptionsNamingTheField) {
 }
 
 }  // namespace
+TEST(StaleGapBridge, SpreadsTheOneCameraDepthErrorBackWhenBothCamerasSeeTheBlockAgain) {
+  // Seen by both cameras on the table at frame 0..4, then by one camera for
+  // frames 5..14 whose depth the tracker held too near the camera (the
+  // block was really set 3 cm farther along the line), then by both again.
+  const Eigen::Vector3d truth(0.1, 0.05, 0.03);
+  const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
+  std::vector<WorldState> in;
+  for (int i = 0; i < 20; ++i) {
+    WorldState w;
+    w.frame = i;
+    w.t_s = i / 30.0;
+    TrackedBlock b;
+    b.id = 1;
+    b.ever_seen = true;
+    const bool one_camera = i >= 5 && i < 15;
+    b.seen_by = one_camera ? 1 : 2;
+    b.position_in_world = one_camera ? Eigen::Vector3d(truth - 0.03 * line) : truth;
+    if (one_camera) b.single_camera_line = line;
+    w.blocks.push_back(b);
+    in.push_back(w);
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 16;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  ASSERT_EQ(out.size(), 20u);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
+    if (i < 5 || i >= 15) {
+      EXPECT_TRUE(p.isApprox(truth)) << i;  // fused frames are left alone
+      continue;
+    }
+    // Corrected along the line only, by a ramp from the fused frame 4 to
+    // the last one-camera frame 14, which gets the whole 3 cm.
+    const double moved = (p - (truth - 0.03 * line)).dot(line);
+    EXPECT_NEAR(moved, 0.03 * (i - 4) / 10.0, 1e-9) << i;
+    EXPECT_NEAR((p - (truth - 0.03 * line) - moved * line).norm(), 0.0, 1e-12) << i;
+  }
+}
+
+TEST(StaleGapBridge, LeavesOneCameraDepthAloneWhenTheBlockMovedAcrossTheLine) {
+  // The fused sighting is 5 cm across the last one-camera line: the block
+  // moved, and the offset says nothing about the camera's depth.
+  const Eigen::Vector3d line = Eigen::Vector3d::UnitY();
+  std::vector<WorldState> in;
+  for (int i = 0; i < 12; ++i) {
+    WorldState w;
+    w.frame = i;
+    w.t_s = i / 30.0;
+    TrackedBlock b;
+    b.id = 1;
+    b.ever_seen = true;
+    b.seen_by = i >= 3 && i < 11 ? 1 : 2;
+    if (b.seen_by == 1) b.single_camera_line = line;
+    b.position_in_world = i < 11 ? Eigen::Vector3d(0.1, 0.05, 0.03) : Eigen::Vector3d(0.15, 0.08, 0.03);
+    w.blocks.push_back(b);
+    in.push_back(w);
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 14;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  for (int i = 3; i < 11; ++i) {
+    EXPECT_TRUE(out[i].blocks[0].position_in_world.isApprox(Eigen::Vector3d(0.1, 0.05, 0.03))) << i;
+  }
+}
+
 }  // namespace heed
