@@ -28,6 +28,12 @@ struct RelevanceFrame {
   // swing began (the episode is recognised a few swings later), so
   // recognition can discard the motion it saw since then.
   std::map<int, int> shake_start_frame;
+  // Blocks whose shake was recognised this frame (the gesture is complete),
+  // whether or not registration is in use: recognition drops the motions
+  // of the manipulation the shake belonged to. A block in `shaking` that
+  // never appears here was not shaken after all (a few quick reversals of
+  // a jittery track), and its motions stand.
+  std::vector<int> shakes_recognised;
 };
 
 }  // namespace heed

@@ -18,6 +18,7 @@ nlohmann::json RelevanceFrameToJson(const RelevanceFrame& frame) {
   nlohmann::json starts = nlohmann::json::object();
   for (const auto& [id, start] : frame.shake_start_frame) starts[std::to_string(id)] = start;
   out["shake_start_frame"] = starts;
+  out["shakes_recognised"] = frame.shakes_recognised;
   nlohmann::json events = nlohmann::json::array();
   for (const RegistrationEvent& e : frame.new_registrations) {
     events.push_back({{"block", e.block}, {"frame", e.frame}, {"t_s", e.t_s}});

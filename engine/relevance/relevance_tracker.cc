@@ -230,6 +230,7 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     }
     if (recognised && !shake.recognised_in_episode) {
       shake.recognised_in_episode = true;
+      out.shakes_recognised.push_back(block.id);
       if (options_.use_registration && !IsRegistered(block.id)) {
         const RegistrationEvent event{block.id, world.frame, world.t_s};
         registrations_.push_back(event);

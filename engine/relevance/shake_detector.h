@@ -25,8 +25,11 @@ struct ShakeOptions {
   int candidate_reversals = 2;
   // Smallest swing between two reversals, metres, along the dominant
   // direction: above the tracker's noise, above the overshoot and nudges of
-  // ordinary placing. Default 0.015 m.
-  double min_swing_m = 0.015;
+  // ordinary placing. Default 0.02 m: a shake swings 5-8 cm from end to
+  // end, while a block seen by one camera whose depth flips between two
+  // tag poses wobbles by up to 1.5-2 cm (at 0.015 m that registered an
+  // untouched or a carried block in 5 of 11 task 2 development scenarios).
+  double min_swing_m = 0.02;
   // Time between successive reversals (a half period), seconds: shorter than
   // min is a tracker glitch, longer than max is not "a few hertz". Defaults
   // 0.05 s and 0.4 s (about 1.25 to 10 Hz).
