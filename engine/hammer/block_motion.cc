@@ -16,6 +16,7 @@ bool MotionOptions::Check(std::string* error) const {
   if (min_fit_samples < 2) return fail("MotionOptions.min_fit_samples must be >= 2");
   if (!(noise_two_cameras_m > 0)) return fail("MotionOptions.noise_two_cameras_m must be > 0 m");
   if (!(noise_one_camera_m > 0)) return fail("MotionOptions.noise_one_camera_m must be > 0 m");
+  if (!(noise_interpolated_m > 0)) return fail("MotionOptions.noise_interpolated_m must be > 0 m");
   if (!(noise_sigmas > 0)) return fail("MotionOptions.noise_sigmas must be > 0");
   if (!(min_margin_m >= 0)) return fail("MotionOptions.min_margin_m must be >= 0 m");
   if (history_frames < 2) return fail("MotionOptions.history_frames must be >= 2");
@@ -43,7 +44,9 @@ const BlockMotion& BlockMotionTracker::Update(const TrackedBlock& block, int fra
   Sample sample;
   sample.t_s = t_s;
   sample.position_m = block.position_in_world;
-  sample.sigma_m = block.seen_by >= 2 ? options_.noise_two_cameras_m : options_.noise_one_camera_m;
+  sample.sigma_m = block.interpolated   ? options_.noise_interpolated_m
+                   : block.seen_by >= 2 ? options_.noise_two_cameras_m
+                                        : options_.noise_one_camera_m;
   sample.stale = block.stale || !block.ever_seen;
   samples_.push_back(sample);
   // Keep a little more than the window so a late frame does not starve it.

@@ -36,6 +36,11 @@ struct MotionOptions {
   // examples and fixes task1-sloppy-r1; 0.006 loses task 2's first
   // moveUp(1), 0.008 task 1's moveUp(1).
   double noise_one_camera_m = 0.004;
+  // Position noise of a block the stale-gap bridge interpolated while it
+  // was hidden (m, default 0.001): a straight line between two sightings
+  // has their offset but no frame-to-frame jitter, so a slow motion
+  // hidden under the hand (a hesitant set-down) still counts as motion.
+  double noise_interpolated_m = 0.001;
   // A displacement over the window counts as motion when it exceeds this
   // many standard deviations of the fitted displacement (default 3).
   double noise_sigmas = 3.0;

@@ -69,6 +69,11 @@ Eigen::Vector3d PlaceSpot(Primitive primitive, const BlockMotion& actor,
   const double offset_m = 0.5 * actor.size_m + 0.5 * reference.size_m + options.place_gap_m;
   Eigen::Vector3d spot = reference.position_m;
   spot.x() += side * offset_m;
+  // The placed block rests on the table beside the reference: its own
+  // resting height, not the reference's measured one (a one-camera
+  // reference can be off by centimetres in height, and a block hovering
+  // over the spot has not been placed yet).
+  spot.z() = 0.5 * actor.size_m;
   return spot;
 }
 

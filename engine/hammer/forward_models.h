@@ -74,7 +74,8 @@ ForwardVerdict PredictMove(Primitive primitive, const BlockMotion& before, const
 
 // The spot beside `reference` where placeLeftOf/RightOf(actor, reference)
 // puts the actor: one half-width of each block plus the gap on that side
-// along x, at the reference's y and z.
+// along x, at the reference's y, at the actor's resting height on the table
+// (half its size).
 Eigen::Vector3d PlaceSpot(Primitive primitive, const BlockMotion& actor,
                           const BlockMotion& reference, const ForwardModelOptions& options);
 

@@ -22,6 +22,9 @@ bool HammerOptions::Check(std::string* error) const {
   if (!(elevated_margin_m >= 0)) return fail("HammerOptions.elevated_margin_m must be >= 0 m");
   if (!(place_min_travel_m >= 0)) return fail("HammerOptions.place_min_travel_m must be >= 0 m");
   if (!(min_move_m >= 0)) return fail("HammerOptions.min_move_m must be >= 0 m");
+  if (!(settle_fraction >= 0 && settle_fraction <= 1)) {
+    return fail("HammerOptions.settle_fraction must be in [0, 1]");
+  }
   if (place_min_rest_frames < 0) return fail("HammerOptions.place_min_rest_frames must be >= 0");
   if (!(place_tie_fraction > 0 && place_tie_fraction <= 1)) {
     return fail("HammerOptions.place_tie_fraction must be in (0, 1]");
@@ -94,6 +97,8 @@ struct Entry {
   bool place = false;
   std::map<ModelKey, PlaceAlternative> alternatives;  // places
   int set_down_frame = 0;  // places: the frame the place took the lead
+  Primitive primitive = Primitive::kMoveUp;
+  double travel_m = 0;  // moves: how far the block went along the move
   bool recorded = false;
   bool dropped = false;
 };
@@ -116,6 +121,9 @@ struct BlockTrack {
   // Where the block has stayed within rest_radius_m of since settled_t_s.
   Eigen::Vector3d settled_position_m = Eigen::Vector3d::Zero();
   double settled_t_s = kNever;
+  // Its last motion estimate while seen at rest (invalid once it was seen
+  // moving since): where it stands while the hand hides it.
+  BlockMotion last_still;
   bool shaken = false;  // the current episode contained a shake
   bool shaking_now = false;
   bool manipulated = false;
@@ -259,9 +267,14 @@ struct Hammer::Impl {
   // Motion, manipulation episodes and the place anchor of every block.
   void UpdateBlocks(const WorldState& world, const RelevanceFrame& relevance) {
     const std::set<int> shaking(relevance.shaking.begin(), relevance.shaking.end());
+    const std::set<int> recognised_shakes(relevance.shakes_recognised.begin(), relevance.shakes_recognised.end());
     for (const TrackedBlock& block : world.blocks) {
       BlockTrack& track = Track(block.id);
       const BlockMotion& m = track.tracker.Update(block, world.frame, world.t_s);
+      if (m.valid) {
+        track.last_still = m;
+        track.last_still.valid = !m.moving;
+      }
       track.shaking_now = shaking.count(block.id) > 0;
       track.manipulated = false;
       if (!m.valid) continue;  // hidden: no evidence this frame
@@ -276,11 +289,12 @@ struct Hammer::Impl {
         track.settled_t_s = world.t_s;
       }
       const bool settled = world.t_s - track.settled_t_s > options.rest_s;
-      if (track.shaking_now) {
-        // A shake is a registration, not an action (section III-C): the
-        // whole episode it belongs to records nothing.
+      if (track.shaking_now || recognised_shakes.count(block.id) > 0) {
+        // A shake is a registration, not an action (section III-C): once it
+        // is recognised, the whole episode it belongs to records nothing.
+        // While it is flagged the manipulation goes on (no rest ends it).
         if (!track.in_episode) StartEpisode(track, track.settled_position_m);
-        if (!track.shaken) {
+        if (!track.shaken && recognised_shakes.count(block.id) > 0) {
           track.shaken = true;
           track.episodes.back().shaken = true;
           DropCandidates(block.id, track.episode);
@@ -297,8 +311,23 @@ struct Hammer::Impl {
         track.departed = true;
         track.episodes.back().departed = true;
       }
-      track.manipulated = track.in_episode && !track.shaken && !track.shaking_now;
+      // Frames the relevance stage flags as shaking stay evidence until the
+      // shake is recognised: a quick wobble of a jittery track is flagged
+      // too, and the actions of a real shake are still waiting out
+      // shake_grace_s when it is recognised, so they are dropped then.
+      track.manipulated = track.in_episode && !track.shaken;
     }
+  }
+
+  // Where a place model's reference is: at rest where it is seen this
+  // frame; or, while it is hidden (the hand setting a block down beside it
+  // often covers its tags) and not being manipulated, where it was last
+  // seen at rest. Nullptr when it cannot be a reference now.
+  static const BlockMotion* ReferenceMotion(const BlockTrack& ref_track, const BlockMotion& now) {
+    const BlockMotion& r = ref_track.tracker.current();
+    if (r.valid && r.frame == now.frame) return r.moving ? nullptr : &r;
+    if (ref_track.in_episode || !ref_track.last_still.valid) return nullptr;
+    return &ref_track.last_still;
   }
 
   // Eq. (2) for the models of one manipulated actor, then eq. (3) within
@@ -317,10 +346,7 @@ struct Hammer::Impl {
       // Every other block may be the reference, relevant now or not: its
       // relevance is judged over the episode when the action is settled.
       for (auto& [ref, ref_track] : tracks) {
-        if (ref == actor) continue;
-        const BlockMotion& r = ref_track.tracker.current();
-        // A reference must be at rest where it is now, and known this frame.
-        if (!r.valid || r.frame != now.frame || r.moving) continue;
+        if (ref == actor || ReferenceMotion(ref_track, now) == nullptr) continue;
         keys.push_back(ModelKey{Primitive::kPlaceLeftOf, actor, ref});
         keys.push_back(ModelKey{Primitive::kPlaceRightOf, actor, ref});
       }
@@ -332,8 +358,8 @@ struct Hammer::Impl {
       model.key = key;
       ForwardVerdict verdict;
       if (IsPlace(key.primitive)) {
-        verdict = PredictPlace(key.primitive, before, now,
-                               tracks.at(key.reference).tracker.current(), options.forward);
+        verdict = PredictPlace(key.primitive, before, now, *ReferenceMotion(tracks.at(key.reference), now),
+                               options.forward);
       } else {
         verdict = PredictMove(key.primitive, before, now, options.forward);
       }
@@ -421,8 +447,14 @@ struct Hammer::Impl {
         if (Reported(model) <= 0) FinishCandidate(track);
       }
       if (!IsPlace(current->key.primitive)) {
-        const double along = (now.position_m - current->rise_position_m).dot(
-            MoveDirection(current->key.primitive));
+        double along = (now.position_m - current->rise_position_m).dot(MoveDirection(current->key.primitive));
+        const Entry* last = FindEntry(track.last_entry);
+        if (current->key.primitive == Primitive::kMoveUp && (!last || last->episode != track.episode)) {
+          // The first lift of a manipulation is as high as the block got
+          // above the table it rested on: most of a short, quick lift is
+          // over before its model rises.
+          along = std::max(along, now.position_m.z() - 0.5 * now.size_m);
+        }
         current->max_along_m = std::max(current->max_along_m, along);
       }
     }
@@ -471,8 +503,16 @@ struct Hammer::Impl {
     if (!place && track.last_entry >= 0) {
       Entry* last = FindEntry(track.last_entry);
       if (last && !last->dropped && last->episode == c.episode && !last->place &&
+          MoveDirection(last->primitive).dot(MoveDirection(c.key.primitive)) < -0.5 &&
+          c.max_along_m < options.settle_fraction * last->travel_m) {
+        // Straight back a short way after a move: settling after an
+        // overshoot or a bob at the top of a lift, an adjustment (Table I).
+        return;
+      }
+      if (last && !last->dropped && last->episode == c.episode && !last->place &&
           last->action.name == PrimitiveName(c.key.primitive) && last->action.args == c.key.Args()) {
         // The same move resumed after a hesitation: one action.
+        last->travel_m += c.max_along_m;
         RecognizedAction grown = last->action;
         grown.end_frame = std::max(grown.end_frame, c.end_frame);
         grown.peak_confidence = std::max(grown.peak_confidence, c.peak);
@@ -491,6 +531,8 @@ struct Hammer::Impl {
     e.actor = c.key.actor;
     e.episode = c.episode;
     e.place = place;
+    e.primitive = c.key.primitive;
+    e.travel_m = c.max_along_m;
     e.action.name = PrimitiveName(c.key.primitive);
     e.action.args = c.key.Args();
     e.action.begin_frame = c.begin_frame;

@@ -52,6 +52,11 @@ struct HammerOptions {
   // shorter motions (nudges, aligning, settling after an overshoot) are
   // adjustments (Table I) (m, default 0.02).
   double min_move_m = 0.02;
+  // A move straight back the way the block's previous move of the same
+  // manipulation went, shorter than this fraction of that move, is settling
+  // after an overshoot (or a bob at the top of a lift): an adjustment, not
+  // an action (Table I) (default 0.35).
+  double settle_fraction = 0.35;
   // A place action needs the block to have been still, at the spot, on at
   // least this many frames (default 3).
   int place_min_rest_frames = 3;
@@ -65,9 +70,10 @@ struct HammerOptions {
   double place_distance_tie_m = 0.005;
   // A recognised action waits this long after its model took the lead
   // before it is recorded (unless its block's episode has ended), so a
-  // shake that the relevance stage flags a little late still cancels the
-  // motions that began it (s, default 0.7).
-  double shake_grace_s = 0.7;
+  // shake that the relevance stage recognises a little late still cancels
+  // the motions that began it: the lift before a registration shake leads
+  // 1-2 s before the shake is recognised (s, default 2.0).
+  double shake_grace_s = 2.0;
   // Relevance is judged over an action's episode, not frame by frame
   // (docs/recognition.md): a recognised action whose block has not been
   // relevant yet is pending, and is dropped once the block's manipulation

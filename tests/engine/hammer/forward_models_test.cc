@@ -133,7 +133,7 @@ TEST(ForwardModels, PlaceCorrectWhileApproachingAndResting) {
   const BlockMotion ref = Reference({-0.3, 0.05, 0.03});
   const Eigen::Vector3d spot(-0.22, 0.05, 0.03);
   Track t;
-  t.Feed(Line(spot + Eigen::Vector3d(0, 0, 0.1), {0, 0, -0.2}, 12));  // 7.3 cm above
+  t.Feed(Line(spot + Eigen::Vector3d(0, 0, 0.15), {0, 0, -0.2}, 12));  // 7.7 cm above
   EXPECT_FALSE(Place(Primitive::kPlaceRightOf, t, ref).correct);      // far: outside the band
   t.Feed(Line(spot + Eigen::Vector3d(0, 0, 0.02), {0, 0, -0.2}, 3));   // 1 cm above, coming down
   EXPECT_TRUE(Place(Primitive::kPlaceRightOf, t, ref).correct);

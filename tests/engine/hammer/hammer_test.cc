@@ -114,6 +114,74 @@ TEST(Hammer, OvershootAndSettleIsNotAMoveBack) {
   }
 }
 
+std::vector<std::string> RecognizeFrames(const std::vector<synthetic::DemoFrame>& frames,
+                                        const HammerOptions& options = HammerOptions()) {
+  Hammer hammer(options);
+  for (const auto& frame : frames) hammer.Update(frame.world, frame.relevance);
+  hammer.Finish();
+  std::vector<std::string> names;
+  for (const RecognizedAction& a : hammer.actions()) names.push_back(a.ToString());
+  return names;
+}
+
+// The hand setting block 1 down beside block 4 hides block 4's tags: it is
+// stale (held at its last position) from before the set-down until after
+// the release. A block at rest that is only hidden is still a reference.
+TEST(Hammer, PlaceBesideAReferenceTheHandHides) {
+  SyntheticDemo demo = Task1Desk();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  const int lower_begin = demo.frame_count();
+  demo.Lower();
+  demo.Release();
+  const int release_end = demo.frame_count();
+  demo.Still(1.5);
+  auto frames = demo.Render(21);
+  for (int f = lower_begin - 10; f < release_end + 10; ++f) {
+    for (TrackedBlock& b : frames[f].world.blocks) {
+      if (b.id != 4) continue;
+      b.stale = true;
+      b.seen_by = 0;
+      b.position_in_world = frames[lower_begin - 11].world.Find(4)->position_in_world;
+    }
+  }
+  const std::vector<std::string> expected = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"};
+  EXPECT_EQ(RecognizeFrames(frames), expected) << Join(RecognizeFrames(frames));
+}
+
+// The relevance stage flags a carried block as shaking for a few frames (a
+// jittery one-camera track wobbles) but never recognises a shake: the
+// flagged frames are no evidence, and the carry is still recognised.
+TEST(Hammer, ShakeFlagThatIsNeverRecognisedKeepsTheCarry) {
+  SyntheticDemo demo = Task1Desk();
+  ScriptTask1(demo, {});
+  auto frames = demo.Render(22);
+  // Mid-carry of block 1 (it is in the air, moving left).
+  int flagged = 0;
+  for (auto& f : frames) {
+    const TrackedBlock* b = f.world.Find(1);
+    if (flagged < 8 && b->position_in_world.z() > 0.1 && b->position_in_world.x() < 0.0) {
+      f.relevance.shaking = {1};
+      f.relevance.shake_start_frame = {{1, f.world.frame - 5}};
+      ++flagged;
+    }
+  }
+  ASSERT_EQ(flagged, 8);
+  EXPECT_EQ(RecognizeFrames(frames), kTask1) << Join(RecognizeFrames(frames));
+  // Once the shake is recognised there, the whole manipulation is a
+  // registration gesture and records nothing.
+  for (auto& f : frames) {
+    if (!f.relevance.shaking.empty()) {
+      f.relevance.shakes_recognised = {1};
+      break;
+    }
+  }
+  const auto got = RecognizeFrames(frames);
+  EXPECT_EQ(std::count(got.begin(), got.end(), "moveLeft(1)"), 0) << Join(got);
+  EXPECT_EQ(std::count(got.begin(), got.end(), "moveUp(4)"), 1) << Join(got);
+}
+
 // Fig. 5(c): block 1 starts 1 cm from block 3 (relevant: its TRV is up from
 // spill) and is lifted slowly, staying beside it for a while. A place
 // action belongs to where a block comes to rest: no placeRightOf(1,3).

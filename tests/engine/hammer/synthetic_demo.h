@@ -191,6 +191,7 @@ class SyntheticDemo {
     std::map<int, Eigen::Vector3d> previous;
     std::map<int, double> spill_until;
     std::map<int, size_t> first_touched;
+    std::set<int> registered_before;
     for (size_t f = 0; f < frames_.size(); ++f) {
       const RawFrame& raw = frames_[f];
       for (int id : raw.touched) first_touched.emplace(id, f);
@@ -253,6 +254,13 @@ class SyntheticDemo {
       r.relevant.assign(relevant.begin(), relevant.end());
       r.registered.assign(raw.registered.begin(), raw.registered.end());
       r.shaking.assign(raw.shaking.begin(), raw.shaking.end());
+      // The shake is recognised where the block first counts as registered.
+      for (int id : raw.registered) {
+        if (registered_before.count(id)) continue;
+        r.shakes_recognised.push_back(id);
+        r.new_registrations.push_back({id, r.frame, r.t_s});
+      }
+      registered_before = raw.registered;
       out.push_back(frame);
     }
     return out;
