@@ -20,6 +20,10 @@ bool StaleGapBridgeOptions::Check(std::string* error) const {
     *error = "StaleGapBridgeOptions.min_depth_correction_m must be >= 0";
     return false;
   }
+  if (!(min_line_slope > 0 && min_line_slope <= 1)) {
+    *error = "StaleGapBridgeOptions.min_line_slope must be in (0, 1]";
+    return false;
+  }
   if (!(max_line_distance_m >= 0)) {
     *error = "StaleGapBridgeOptions.max_line_distance_m must be >= 0";
     return false;
@@ -128,8 +132,18 @@ void StaleGapBridge::CorrectOneCameraDepthEndingAtNewest() {
   }
 }
 
+void StaleGapBridge::LiftOutOfTheTable(WorldState* state) const {
+  for (TrackedBlock& b : state->blocks) {
+    const Eigen::Vector3d& line = b.single_camera_line;
+    const double below_m = 0.5 * b.size_m - b.position_in_world.z();
+    if (!Seen(b) || b.seen_by != 1 || below_m <= 0 || std::abs(line.z()) < options_.min_line_slope) continue;
+    b.position_in_world += (below_m / line.z()) * line;
+  }
+}
+
 std::optional<WorldState> StaleGapBridge::Push(const WorldState& state) {
   window_.push_back(state);
+  LiftOutOfTheTable(&window_.back());
   CorrectOneCameraDepthEndingAtNewest();
   BridgeGapsEndingAtNewest();
   if (static_cast<int>(window_.size()) <= options_.lag_frames) return std::nullopt;

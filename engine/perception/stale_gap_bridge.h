@@ -17,8 +17,12 @@ struct StaleGapBridgeOptions {
   // hesitant demonstrator holds a block hidden in the hand for 2-3 s.
   int lag_frames = 90;
   // A gap is filled only when the block moved at least this far across it
-  // (metres, default 0.005); otherwise the frozen position is as good.
-  double min_gap_motion_m = 0.005;
+  // (metres, default 0: every gap within the window). A frozen (stale)
+  // position is no evidence to recognition, so filling even a gap where the
+  // block stayed put lets a block hidden by the hand that sets it down, or
+  // a reference hidden by the hand beside it, still count as at rest
+  // (task1-sloppy-r2 lost its placeLeftOf(1,4) at 0.005 m).
+  double min_gap_motion_m = 0.0;
   // One-camera depth: while only one camera sees a block, the tracker keeps
   // the depth along that camera's line from the track, so a block that
   // moves along the line (set down or lifted in the line of sight) looks
@@ -32,6 +36,12 @@ struct StaleGapBridgeOptions {
   // the depth's). Defaults 0.005 m and 0.02 m.
   double min_depth_correction_m = 0.005;
   double max_line_distance_m = 0.02;
+  // A block cannot be inside the table: a one-camera position lower than
+  // resting on it (centre below half the block's size) is moved along the
+  // camera's line up to that height, unless the line is flatter than this
+  // slope (the z component of its unit direction; default 0.2), where the
+  // move would be long and uncertain.
+  double min_line_slope = 0.2;
   bool Check(std::string* error) const;
 };
 
@@ -59,6 +69,7 @@ class StaleGapBridge {
  private:
   void BridgeGapsEndingAtNewest();
   void CorrectOneCameraDepthEndingAtNewest();
+  void LiftOutOfTheTable(WorldState* state) const;
 
   StaleGapBridgeOptions options_;
   std::deque<WorldState> window_;

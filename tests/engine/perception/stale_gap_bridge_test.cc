@@ -79,7 +79,9 @@ TEST(StaleGapBridge, LeavesAGapLongerThanTheLagStale) {
   EXPECT_DOUBLE_EQ(out[6].blocks[0].position_in_world.z(), 0.03);
 }
 
-TEST(StaleGapBridge, KeepsAHiddenBlockThatDidNotMoveAsItWas) {
+TEST(StaleGapBridge, AHiddenBlockThatDidNotMoveIsAtRestThroughTheGap) {
+  // Hidden for frames 5..9 and seen again where it was: by default the gap
+  // is filled (recognition then sees a block at rest, not a hidden one).
   std::vector<double> z(20, 0.03);
   std::vector<bool> seen(20, true);
   for (int i = 5; i < 10; ++i) seen[i] = false;
@@ -87,8 +89,18 @@ TEST(StaleGapBridge, KeepsAHiddenBlockThatDidNotMoveAsItWas) {
   const auto out = RunThrough(&bridge, Track(z, seen));
   ASSERT_EQ(out.size(), 20u);
   for (int i = 5; i < 10; ++i) {
-    EXPECT_TRUE(out[i].blocks[0].stale);
-    EXPECT_FALSE(out[i].blocks[0].interpolated);
+    EXPECT_FALSE(out[i].blocks[0].stale) << i;
+    EXPECT_TRUE(out[i].blocks[0].interpolated) << i;
+    EXPECT_DOUBLE_EQ(out[i].blocks[0].position_in_world.z(), 0.03) << i;
+  }
+  // With a minimum motion the frozen position is kept as it was.
+  StaleGapBridgeOptions options;
+  options.min_gap_motion_m = 0.005;
+  StaleGapBridge keeping(options);
+  const auto kept = RunThrough(&keeping, Track(z, seen));
+  for (int i = 5; i < 10; ++i) {
+    EXPECT_TRUE(kept[i].blocks[0].stale) << i;
+    EXPECT_FALSE(kept[i].blocks[0].interpolated) << i;
   }
 }
 
@@ -167,6 +179,36 @@ TEST(StaleGapBridge, LeavesOneCameraDepthAloneWhenTheBlockMovedAcrossTheLine) {
   for (int i = 3; i < 11; ++i) {
     EXPECT_TRUE(out[i].blocks[0].position_in_world.isApprox(Eigen::Vector3d(0.1, 0.05, 0.03))) << i;
   }
+}
+
+TEST(StaleGapBridge, LiftsAOneCameraPositionOutOfTheTableAlongItsLine) {
+  // One camera puts a 6 cm block 1.5 cm into the table: it is moved along
+  // that camera's line until it rests on the table.
+  const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
+  std::vector<WorldState> in;
+  for (int i = 0; i < 5; ++i) {
+    WorldState w;
+    w.frame = i;
+    w.t_s = i / 30.0;
+    TrackedBlock b;
+    b.id = 1;
+    b.size_m = 0.06;
+    b.ever_seen = true;
+    b.seen_by = 1;
+    b.single_camera_line = line;
+    b.position_in_world = Eigen::Vector3d(0.1, 0.05, i == 2 ? 0.015 : 0.03);
+    w.blocks.push_back(b);
+    in.push_back(w);
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 3;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  const Eigen::Vector3d p = out[2].blocks[0].position_in_world;
+  EXPECT_NEAR(p.z(), 0.03, 1e-12);
+  const Eigen::Vector3d moved = p - Eigen::Vector3d(0.1, 0.05, 0.015);
+  EXPECT_NEAR(moved.cross(line).norm(), 0.0, 1e-12);  // along the line
+  EXPECT_TRUE(out[1].blocks[0].position_in_world.isApprox(Eigen::Vector3d(0.1, 0.05, 0.03)));
 }
 
 }  // namespace heed
