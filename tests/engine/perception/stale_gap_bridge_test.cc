@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 namespace heed {
