@@ -12,3 +12,7 @@ target_compile_definitions(render_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_
 add_executable(track_bench track_bench.cc)
 target_link_libraries(track_bench PRIVATE heed_perception heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(track_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_executable(pipeline_bench pipeline_bench.cc)
+target_link_libraries(pipeline_bench PRIVATE heed_pipeline heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(pipeline_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
