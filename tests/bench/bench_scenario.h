@@ -5,7 +5,11 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "engine/io/stereo_frame.h"
+#include "engine/sim/demonstrator.h"
+#include "engine/sim/desk_renderer.h"
 #include "engine/sim/scenario.h"
 
 namespace heed {
@@ -29,6 +33,27 @@ inline Scenario ResizedExampleScenario(int width_px, int height_px, KeepFieldOfV
     camera.intrinsics.cy = 0.5 * height_px;
   }
   return scenario;
+}
+
+// `count` consecutive frame pairs of the scenario from frame `first`,
+// rendered once before timing.
+inline std::vector<StereoFrame> RenderClip(const Scenario& scenario, int first, int count) {
+  Demonstrator demonstrator(scenario);
+  DeskRenderer renderer(scenario);
+  std::vector<StereoFrame> frames;
+  for (int i = 0; i < count; ++i) {
+    StereoFrame f;
+    f.index = first + i;
+    f.t_s = {f.index / scenario.fps, f.index / scenario.fps};
+    for (int c = 0; c < 2; ++c) f.image[c] = renderer.RenderFrame(c, f.index, demonstrator);
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+// The frame `fraction` of the way through the demonstration.
+inline int FrameAtFraction(const Scenario& scenario, double fraction) {
+  return static_cast<int>(Demonstrator(scenario).frame_count() * fraction);
 }
 
 }  // namespace heed

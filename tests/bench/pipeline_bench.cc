@@ -17,8 +17,6 @@
 
 #include "engine/io/stereo_frame.h"
 #include "engine/pipeline/pipeline.h"
-#include "engine/sim/demonstrator.h"
-#include "engine/sim/desk_renderer.h"
 
 namespace heed {
 namespace {
@@ -35,16 +33,7 @@ const BenchInput& Input() {
   if (input) return *input;
   input = std::make_unique<BenchInput>();
   input->scenario = ResizedExampleScenario(640, 480, KeepFieldOfView::kHorizontal);
-  Demonstrator demonstrator(input->scenario);
-  DeskRenderer renderer(input->scenario);
-  const int first = demonstrator.frame_count() / 8;
-  for (int i = 0; i < kFrames; ++i) {
-    StereoFrame f;
-    f.index = first + i;
-    f.t_s = {f.index / input->scenario.fps, f.index / input->scenario.fps};
-    for (int c = 0; c < 2; ++c) f.image[c] = renderer.RenderFrame(c, f.index, demonstrator);
-    input->frames.push_back(f);
-  }
+  input->frames = RenderClip(input->scenario, FrameAtFraction(input->scenario, 0.125), kFrames);
   return *input;
 }
 

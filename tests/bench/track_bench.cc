@@ -43,16 +43,7 @@ const BenchInput& Input(int width_px, int height_px) {
   }
   auto input = std::make_unique<BenchInput>();
   input->scenario = BenchScenario(width_px, height_px);
-  Demonstrator demonstrator(input->scenario);
-  DeskRenderer renderer(input->scenario);
-  const int first = demonstrator.frame_count() / 4;
-  for (int i = 0; i < kFrames; ++i) {
-    StereoFrame f;
-    f.index = first + i;
-    f.t_s = {f.index / input->scenario.fps, f.index / input->scenario.fps};
-    for (int c = 0; c < 2; ++c) f.image[c] = renderer.RenderFrame(c, f.index, demonstrator);
-    input->frames.push_back(f);
-  }
+  input->frames = RenderClip(input->scenario, FrameAtFraction(input->scenario, 0.25), kFrames);
   cache.push_back(std::move(input));
   return *cache.back();
 }

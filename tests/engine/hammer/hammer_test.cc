@@ -14,7 +14,9 @@
 namespace heed {
 namespace {
 
+using synthetic::ScriptTask2;
 using synthetic::SyntheticDemo;
+using synthetic::Task2Desk;
 
 std::vector<std::string> Recognize(const SyntheticDemo& demo, unsigned seed, double noise_m = 0.002,
                              const HammerOptions& options = HammerOptions()) {
@@ -233,35 +235,6 @@ TEST(Hammer, Task1WithoutRelevanceFilter) {
 const std::vector<std::string> kTask2 = {
     "moveUp(3)",   "moveLeft(3)",       "moveDown(3)", "moveUp(1)",    "moveLeft(1)", "moveDown(1)",
     "placeLeftOf(1,4)", "moveUp(1)", "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
-
-// The paper's task 2 (resources/scenarios/task2-example.json): block 4 is
-// registered by a shake, block 3 is moved (its TRV stays high), block 1 is
-// set down left of 4, then right of 4, between 4 and 3 (Fig. 5(d)).
-void ScriptTask2(SyntheticDemo& demo, double last_gap_m = 0.02) {
-  demo.Grasp(4);
-  demo.Shake(1.5);
-  demo.Release();
-  demo.Grasp(3);
-  demo.Lift(0.06);
-  demo.Carry(0.05, 0.05);
-  demo.Lower();
-  demo.Release();
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryLeftOf(4);
-  demo.Lower();
-  demo.Release();
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4, last_gap_m);
-  demo.Lower();
-  demo.Release();
-  demo.Still(1.0);
-}
-
-SyntheticDemo Task2Desk() {
-  return SyntheticDemo({{4, {-0.1, 0.05}}, {2, {-0.3, -0.12}}, {3, {0.3, 0.05}}, {1, {0.22, -0.1}}});
-}
 
 TEST(Hammer, Task2RegisteredBlockWinsTheTieBetweenTwoNeighbours) {
   for (unsigned seed : {13u, 14u, 15u}) {

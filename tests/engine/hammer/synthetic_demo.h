@@ -330,5 +330,34 @@ class SyntheticDemo {
   std::vector<RawFrame> frames_;
 };
 
+// The paper's task 2 (resources/scenarios/task2-example.json): block 4 is
+// registered by a shake, block 3 is moved (its TRV stays high), block 1 is
+// set down left of 4, then right of 4, between 4 and 3 (Fig. 5(d)).
+inline void ScriptTask2(SyntheticDemo& demo, double last_gap_m = 0.02) {
+  demo.Grasp(4);
+  demo.Shake(1.5);
+  demo.Release();
+  demo.Grasp(3);
+  demo.Lift(0.06);
+  demo.Carry(0.05, 0.05);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryLeftOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4, last_gap_m);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+}
+
+inline SyntheticDemo Task2Desk() {
+  return SyntheticDemo({{4, {-0.1, 0.05}}, {2, {-0.3, -0.12}}, {3, {0.3, 0.05}}, {1, {0.22, -0.1}}});
+}
+
 }  // namespace synthetic
 }  // namespace heed

@@ -39,6 +39,23 @@ std::vector<WorldState> RunThrough(StaleGapBridge* bridge, const std::vector<Wor
   return out;
 }
 
+// Frame i (t = i / 30 s) of one 6 cm block seen at `position`: by both
+// cameras, or with `line` non-zero by one camera along that line.
+WorldState Sighting(int i, const Eigen::Vector3d& position, const Eigen::Vector3d& line) {
+  WorldState w;
+  w.frame = i;
+  w.t_s = i / 30.0;
+  TrackedBlock b;
+  b.id = 1;
+  b.size_m = 0.06;
+  b.ever_seen = true;
+  b.seen_by = line.isZero() ? 2 : 1;
+  b.single_camera_line = line;
+  b.position_in_world = position;
+  w.blocks.push_back(b);
+  return w;
+}
+
 TEST(StaleGapBridge, FillsALiftHiddenUnderTheHandWithAStraightLine) {
   // Seen on the table (z = 0.03), hidden for frames 5..14 while lifted,
   // seen again at z = 0.13.
@@ -123,18 +140,8 @@ TEST(StaleGapBridge, SpreadsTheOneCameraDepthErrorBackWhenBothCamerasSeeTheBlock
   const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
   std::vector<WorldState> in;
   for (int i = 0; i < 20; ++i) {
-    WorldState w;
-    w.frame = i;
-    w.t_s = i / 30.0;
-    TrackedBlock b;
-    b.id = 1;
-    b.ever_seen = true;
     const bool one_camera = i >= 5 && i < 15;
-    b.seen_by = one_camera ? 1 : 2;
-    b.position_in_world = one_camera ? Eigen::Vector3d(truth - 0.03 * line) : truth;
-    if (one_camera) b.single_camera_line = line;
-    w.blocks.push_back(b);
-    in.push_back(w);
+    in.push_back(one_camera ? Sighting(i, truth - 0.03 * line, line) : Sighting(i, truth, Eigen::Vector3d::Zero()));
   }
   StaleGapBridgeOptions options;
   options.lag_frames = 16;
@@ -161,17 +168,9 @@ TEST(StaleGapBridge, LeavesOneCameraDepthAloneWhenTheBlockMovedAcrossTheLine) {
   const Eigen::Vector3d line = Eigen::Vector3d::UnitY();
   std::vector<WorldState> in;
   for (int i = 0; i < 12; ++i) {
-    WorldState w;
-    w.frame = i;
-    w.t_s = i / 30.0;
-    TrackedBlock b;
-    b.id = 1;
-    b.ever_seen = true;
-    b.seen_by = i >= 3 && i < 11 ? 1 : 2;
-    if (b.seen_by == 1) b.single_camera_line = line;
-    b.position_in_world = i < 11 ? Eigen::Vector3d(0.1, 0.05, 0.03) : Eigen::Vector3d(0.15, 0.08, 0.03);
-    w.blocks.push_back(b);
-    in.push_back(w);
+    const bool one_camera = i >= 3 && i < 11;
+    in.push_back(Sighting(i, i < 11 ? Eigen::Vector3d(0.1, 0.05, 0.03) : Eigen::Vector3d(0.15, 0.08, 0.03),
+                          one_camera ? line : Eigen::Vector3d::Zero()));
   }
   StaleGapBridgeOptions options;
   options.lag_frames = 14;
@@ -187,20 +186,7 @@ TEST(StaleGapBridge, LiftsAOneCameraPositionOutOfTheTableAlongItsLine) {
   // that camera's line until it rests on the table.
   const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
   std::vector<WorldState> in;
-  for (int i = 0; i < 5; ++i) {
-    WorldState w;
-    w.frame = i;
-    w.t_s = i / 30.0;
-    TrackedBlock b;
-    b.id = 1;
-    b.size_m = 0.06;
-    b.ever_seen = true;
-    b.seen_by = 1;
-    b.single_camera_line = line;
-    b.position_in_world = Eigen::Vector3d(0.1, 0.05, i == 2 ? 0.015 : 0.03);
-    w.blocks.push_back(b);
-    in.push_back(w);
-  }
+  for (int i = 0; i < 5; ++i) in.push_back(Sighting(i, Eigen::Vector3d(0.1, 0.05, i == 2 ? 0.015 : 0.03), line));
   StaleGapBridgeOptions options;
   options.lag_frames = 3;
   StaleGapBridge bridge(options);

@@ -24,24 +24,11 @@ void WriteText(const std::string& path, const std::string& text) {
 }
 
 // Frames of the paper's task 2 from the recogniser tests' hand-made
-// demonstration (a shake registers block 4; block 1 goes left of it, then
-// right of it).
+// demonstration (a shake registers block 4; block 3 is moved; block 1 goes
+// left of 4, then right of it).
 std::vector<synthetic::DemoFrame> Task2Frames() {
-  synthetic::SyntheticDemo demo({{4, {-0.1, 0.05}}, {2, {-0.3, -0.12}}, {3, {0.3, 0.05}}, {1, {0.22, -0.1}}});
-  demo.Grasp(4);
-  demo.Shake(1.5);
-  demo.Release();
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryLeftOf(4);
-  demo.Lower();
-  demo.Release();
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4);
-  demo.Lower();
-  demo.Release();
-  demo.Still(1.0);
+  synthetic::SyntheticDemo demo = synthetic::Task2Desk();
+  synthetic::ScriptTask2(demo);
   return demo.Render(7);
 }
 
