@@ -11,11 +11,13 @@ namespace heed {
 
 struct StaleGapBridgeOptions {
   // How many frames the bridge holds back. A block hidden for fewer frames
-  // than this and seen again gets its hidden frames filled in. Default 90
-  // (3 s at 30 fps): a fast lift or set-down under the hand, with motion
-  // blur on the tags, hides a block for up to about a second, and a
-  // hesitant demonstrator holds a block hidden in the hand for 2-3 s.
-  int lag_frames = 90;
+  // than this and seen again gets its hidden frames filled in. Default 150
+  // (5 s at 30 fps): a fast lift or set-down under the hand, with motion
+  // blur on the tags, hides a block for up to about a second, and hesitant
+  // and slow demonstrators hold a block hidden in the hand for 3-8 s (on
+  // the development set 150 recovers task2-hesitant-r1 over 90 and loses
+  // nothing).
+  int lag_frames = 150;
   // A gap is filled only when the block moved at least this far across it
   // (metres, default 0: every gap within the window). A frozen (stale)
   // position is no evidence to recognition, so filling even a gap where the
