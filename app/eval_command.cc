@@ -40,6 +40,11 @@ void PrintEvalHelp() {
       "A folder among the SCENARIO arguments stands for every .json file in it.\n");
 }
 
+// Where --trace-dir writes, and --replay-dir reads, a scenario's trace.
+std::string TracePath(const std::string& dir, const std::string& scenario_name) {
+  return dir + "/" + scenario_name + ".trace.json";
+}
+
 }  // namespace
 
 int RunEval(const std::vector<std::string>& args) {
@@ -94,8 +99,9 @@ int RunEval(const std::vector<std::string>& args) {
     if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
     if (!replay_dir.empty()) {
       std::vector<RecordedFrame> recorded;
-      const std::string path = replay_dir + "/" + loaded.scenario.name + ".trace.json";
-      if (Status st = ReadSessionTrace(path, &recorded); !st.ok()) throw std::runtime_error(st.message());
+      if (Status st = ReadSessionTrace(TracePath(replay_dir, loaded.scenario.name), &recorded); !st.ok()) {
+        throw std::runtime_error(st.message());
+      }
       const RecognitionSummary summary = RecognizeRecorded(recorded, pipeline_options);
       return RecognitionRun{summary.script, summary.registered, summary.frames};
     }
@@ -109,8 +115,9 @@ int RunEval(const std::vector<std::string>& args) {
     }
     const RecognitionSummary summary = RecognizeScenario(loaded.scenario, pipeline_options, on_frame);
     if (!trace_dir.empty()) {
-      const std::string path = trace_dir + "/" + loaded.scenario.name + ".trace.json";
-      if (Status st = WriteSessionTrace(trace, path); !st.ok()) throw std::runtime_error(st.message());
+      if (Status st = WriteSessionTrace(trace, TracePath(trace_dir, loaded.scenario.name)); !st.ok()) {
+        throw std::runtime_error(st.message());
+      }
     }
     return RecognitionRun{summary.script, summary.registered, summary.frames};
   };

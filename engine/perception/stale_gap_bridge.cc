@@ -46,6 +46,9 @@ TrackedBlock* FindBlock(WorldState& state, int id) {
 
 bool Seen(const TrackedBlock& b) { return !b.stale && !b.interpolated && b.seen_by > 0; }
 
+// Seen this frame by one camera, with that camera's line known.
+bool SeenOnALine(const TrackedBlock& b) { return Seen(b) && b.seen_by == 1 && !b.single_camera_line.isZero(); }
+
 }  // namespace
 
 void StaleGapBridge::BridgeGapsEndingAtNewest() {
@@ -97,7 +100,7 @@ void StaleGapBridge::CorrectOneCameraDepthEndingAtNewest() {
     size_t line_end = last;  // the last one-camera sighting of the stretch
     for (size_t i = last; i-- > first;) {
       const TrackedBlock* b = FindBlock(window_[i], now.id);
-      if (Seen(*b) && b->seen_by == 1 && !b->single_camera_line.isZero()) {
+      if (SeenOnALine(*b)) {
         line_end = i;
         break;
       }
@@ -125,7 +128,7 @@ void StaleGapBridge::CorrectOneCameraDepthEndingAtNewest() {
     Eigen::Vector3d line = d_end;
     for (size_t i = run_begin; i < last; ++i) {
       TrackedBlock* b = FindBlock(window_[i], now.id);
-      if (Seen(*b) && b->seen_by == 1 && !b->single_camera_line.isZero()) line = b->single_camera_line;
+      if (SeenOnALine(*b)) line = b->single_camera_line;
       const double a = i >= line_end || t1 <= t0 ? 1.0 : std::clamp((window_[i].t_s - t0) / (t1 - t0), 0.0, 1.0);
       b->position_in_world += a * along_m * line;
     }
@@ -136,7 +139,7 @@ void StaleGapBridge::LiftOutOfTheTable(WorldState* state) const {
   for (TrackedBlock& b : state->blocks) {
     const Eigen::Vector3d& line = b.single_camera_line;
     const double below_m = 0.5 * b.size_m - b.position_in_world.z();
-    if (!Seen(b) || b.seen_by != 1 || below_m <= 0 || std::abs(line.z()) < options_.min_line_slope) continue;
+    if (!SeenOnALine(b) || below_m <= 0 || std::abs(line.z()) < options_.min_line_slope) continue;
     b.position_in_world += (below_m / line.z()) * line;
   }
 }

@@ -1,7 +1,5 @@
 #include "engine/pipeline/recorded_replay.h"
 
-#include <set>
-
 #include "engine/core/options_check.h"
 
 namespace heed {
@@ -12,13 +10,7 @@ RelevanceFrame ReapplyRelevanceOptions(const RelevanceFrame& recorded, const Rel
     out.registered.clear();
     out.new_registrations.clear();
   }
-  // The rule of RelevanceTracker: TRV over the threshold (every block with
-  // use_trv off), or registered.
-  std::set<int> relevant(out.registered.begin(), out.registered.end());
-  for (const auto& [id, trv] : out.trv) {
-    if (!options.use_trv || trv > options.threshold) relevant.insert(id);
-  }
-  out.relevant.assign(relevant.begin(), relevant.end());
+  out.relevant = RelevantBlocks(out.trv, out.registered, options);
   return out;
 }
 

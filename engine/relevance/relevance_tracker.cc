@@ -245,18 +245,20 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
   }
 
   out.trv = trv_;
-  std::set<int> relevant;
-  for (const auto& [id, trv] : trv_) {
-    if (!options_.use_trv || trv > options_.threshold) relevant.insert(id);
-  }
-  for (const RegistrationEvent& e : registrations_) {
-    relevant.insert(e.block);
-    out.registered.push_back(e.block);
-  }
+  for (const RegistrationEvent& e : registrations_) out.registered.push_back(e.block);
   std::sort(out.registered.begin(), out.registered.end());
-  out.relevant.assign(relevant.begin(), relevant.end());
+  out.relevant = RelevantBlocks(out.trv, out.registered, options_);
   std::sort(out.shaking.begin(), out.shaking.end());
   return out;
+}
+
+std::vector<int> RelevantBlocks(const std::map<int, double>& trv, const std::vector<int>& registered,
+                                const RelevanceOptions& options) {
+  std::set<int> relevant(registered.begin(), registered.end());
+  for (const auto& [id, value] : trv) {
+    if (!options.use_trv || value > options.threshold) relevant.insert(id);
+  }
+  return {relevant.begin(), relevant.end()};
 }
 
 }  // namespace heed

@@ -111,6 +111,11 @@ struct RegionSaliency {
 RegionSaliency MeasureRegion(const cv::Mat& saliency, const std::vector<cv::Point2f>& hull,
                              const RelevanceOptions& options);
 
+// The relevant blocks, sorted: TRV over options.threshold (every block in
+// `trv` with use_trv off), or registered.
+std::vector<int> RelevantBlocks(const std::map<int, double>& trv, const std::vector<int>& registered,
+                                const RelevanceOptions& options);
+
 // Task Relevance Value per block (eq. (1)) and registration by shaking.
 // Deterministic: the same WorldStates and maps give the same output.
 class RelevanceTracker {

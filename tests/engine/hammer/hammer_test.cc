@@ -165,7 +165,6 @@ TEST(Hammer, ShakeFlagThatIsNeverRecognisedKeepsTheCarry) {
     const TrackedBlock* b = f.world.Find(1);
     if (flagged < 8 && b->position_in_world.z() > 0.1 && b->position_in_world.x() < 0.0) {
       f.relevance.shaking = {1};
-      f.relevance.shake_start_frame = {{1, f.world.frame - 5}};
       ++flagged;
     }
   }
