@@ -24,6 +24,10 @@ bool StaleGapBridgeOptions::Check(std::string* error) const {
     *error = "StaleGapBridgeOptions.min_line_slope must be in (0, 1]";
     return false;
   }
+  if (!(on_table_tolerance_m >= 0) || !(min_leg_m >= 0)) {
+    *error = "StaleGapBridgeOptions.on_table_tolerance_m and min_leg_m must be >= 0";
+    return false;
+  }
   if (!(max_line_distance_m >= 0)) {
     *error = "StaleGapBridgeOptions.max_line_distance_m must be >= 0";
     return false;
@@ -69,17 +73,44 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
     if (before == nullptr || !before->ever_seen || !Seen(*before)) continue;
     const Eigen::Vector3d from = before->position_in_world, to = now.position_in_world;
     if ((to - from).norm() < options_.min_gap_motion_m) continue;
+    const HiddenPath path = PathAcrossGap(from, to, now.size_m);
     const double t0 = window_[k - 1].t_s, t1 = newest.t_s;
     for (size_t i = k; i < last; ++i) {
       TrackedBlock* b = FindBlock(window_[i], now.id);
       const double a = t1 > t0 ? (window_[i].t_s - t0) / (t1 - t0) : 0.5;
-      b->position_in_world = from + a * (to - from);
-      b->velocity_mps = t1 > t0 ? Eigen::Vector3d((to - from) / (t1 - t0)) : Eigen::Vector3d::Zero();
+      const double a_next = t1 > t0 ? std::min(1.0, (window_[i + 1].t_s - t0) / (t1 - t0)) : 1.0;
+      b->position_in_world = path.At(a);
+      const double dt = window_[i + 1].t_s - window_[i].t_s;
+      b->velocity_mps = dt > 0 ? Eigen::Vector3d((path.At(a_next) - b->position_in_world) / dt) : Eigen::Vector3d::Zero();
       b->stale = false;
       b->interpolated = true;
       b->seen_by = 0;
     }
   }
+}
+
+StaleGapBridge::HiddenPath StaleGapBridge::PathAcrossGap(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                                        double size_m) const {
+  HiddenPath path{from, from, to};
+  const auto on_table = [&](const Eigen::Vector3d& p) { return p.z() - 0.5 * size_m < options_.on_table_tolerance_m; };
+  const Eigen::Vector3d delta = to - from;
+  const double rise_m = std::abs(delta.z()), across_m = delta.head<2>().norm();
+  if (rise_m < options_.min_leg_m || across_m < options_.min_leg_m) return path;
+  if (on_table(from) && !on_table(to)) {
+    path.corner = Eigen::Vector3d(from.x(), from.y(), to.z());  // lifted, then carried
+  } else if (!on_table(from) && on_table(to)) {
+    path.corner = Eigen::Vector3d(to.x(), to.y(), from.z());  // carried, then set down
+  } else {
+    return path;
+  }
+  path.corner_fraction = (path.corner - from).norm() / ((path.corner - from).norm() + (to - path.corner).norm());
+  return path;
+}
+
+Eigen::Vector3d StaleGapBridge::HiddenPath::At(double a) const {
+  if (corner_fraction <= 0 || corner_fraction >= 1) return from + a * (to - from);
+  if (a <= corner_fraction) return from + (a / corner_fraction) * (corner - from);
+  return corner + ((a - corner_fraction) / (1 - corner_fraction)) * (to - corner);
 }
 
 void StaleGapBridge::CorrectOneCameraDepthEndingAtNewest() {

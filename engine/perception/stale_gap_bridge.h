@@ -11,13 +11,14 @@ namespace heed {
 
 struct StaleGapBridgeOptions {
   // How many frames the bridge holds back. A block hidden for fewer frames
-  // than this and seen again gets its hidden frames filled in. Default 150
-  // (5 s at 30 fps): a fast lift or set-down under the hand, with motion
+  // than this and seen again gets its hidden frames filled in. Default 300
+  // (10 s at 30 fps): a fast lift or set-down under the hand, with motion
   // blur on the tags, hides a block for up to about a second, and hesitant
-  // and slow demonstrators hold a block hidden in the hand for 3-8 s (on
-  // the development set 150 recovers task2-hesitant-r1 over 90 and loses
-  // nothing).
-  int lag_frames = 150;
+  // and slow demonstrators hold a block hidden in the hand for 3-8.5 s from
+  // the grasp (on the development set 300 recovers task2-slow-r1, hidden
+  // 8.5 s, over 150, and loses nothing; 150 recovered task2-hesitant-r1
+  // over 90). Recognition runs this far behind the cameras.
+  int lag_frames = 300;
   // A gap is filled only when the block moved at least this far across it
   // (metres, default 0: every gap within the window). A frozen (stale)
   // position is no evidence to recognition, so filling even a gap where the
@@ -44,6 +45,19 @@ struct StaleGapBridgeOptions {
   // slope (the z component of its unit direction; default 0.2), where the
   // move would be long and uncertain.
   double min_line_slope = 0.2;
+  // The path of a block hidden across a gap. People lift a block off the
+  // table before they carry it and carry it before they set it down, so a
+  // block last seen resting on the table (centre within
+  // on_table_tolerance_m of half its size above it) and seen again in the
+  // air is taken up first and then across; one last seen in the air and
+  // again on the table is taken across and then down. Each leg takes the
+  // share of the gap's time its length has of the path (constant speed).
+  // A straight line otherwise, or when either leg is shorter than
+  // min_leg_m. On the development set a straight line across such a gap
+  // lost the moveUp or moveDown of five demonstrations (the diagonal looks
+  // like a carry alone). Defaults 0.01 m and 0.02 m.
+  double on_table_tolerance_m = 0.01;
+  double min_leg_m = 0.02;
   bool Check(std::string* error) const;
 };
 
@@ -72,6 +86,15 @@ class StaleGapBridge {
   void BridgeGapsEndingAtNewest();
   void CorrectOneCameraDepthEndingAtNewest();
   void LiftOutOfTheTable(WorldState* state) const;
+
+  // A straight line, or two legs meeting at corner (corner_fraction of the
+  // way through the gap's time).
+  struct HiddenPath {
+    Eigen::Vector3d from, corner, to;
+    double corner_fraction = 0;
+    Eigen::Vector3d At(double a) const;  // a in [0, 1] over the gap
+  };
+  HiddenPath PathAcrossGap(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double size_m) const;
 
   StaleGapBridgeOptions options_;
   std::deque<WorldState> window_;

@@ -81,6 +81,77 @@ TEST(StaleGapBridge, FillsALiftHiddenUnderTheHandWithAStraightLine) {
   EXPECT_FALSE(out[15].blocks[0].interpolated);
 }
 
+// Frames 0..25 of a 6 cm block seen by both cameras at `from` up to frame
+// 4, hidden (held at `from`) for frames 5..24, seen at `to` from frame 25.
+std::vector<WorldState> HiddenCarry(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  std::vector<WorldState> in;
+  for (int i = 0; i < 27; ++i) {
+    in.push_back(Sighting(i, i < 25 ? from : to, Eigen::Vector3d::Zero()));
+    if (i >= 5 && i < 25) {
+      in.back().blocks[0].stale = true;
+      in.back().blocks[0].seen_by = 0;
+    }
+  }
+  return in;
+}
+
+TEST(StaleGapBridge, ABlockHiddenFromTheTableIntoTheAirIsLiftedFirstThenCarried) {
+  // 10 cm up and 10 cm across over a gap from frame 4 to frame 25 (21
+  // steps): the up leg takes the first half of the time, the carry the
+  // second (equal lengths).
+  const Eigen::Vector3d from(0.1, 0.05, 0.03), to(0.0, 0.05, 0.13);
+  StaleGapBridgeOptions options;
+  options.lag_frames = 30;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, HiddenCarry(from, to));
+  ASSERT_EQ(out.size(), 27u);
+  for (int i = 5; i < 25; ++i) {
+    const TrackedBlock& b = out[i].blocks[0];
+    ASSERT_TRUE(b.interpolated) << i;
+    const double a = (i - 4) / 21.0;
+    if (a <= 0.5) {
+      EXPECT_NEAR(b.position_in_world.x(), 0.1, 1e-12) << i;  // straight up
+      EXPECT_NEAR(b.position_in_world.z(), 0.03 + 0.1 * a / 0.5, 1e-9) << i;
+      if (a + 1 / 21.0 <= 0.5) {
+        EXPECT_GT(b.velocity_mps.z(), 0.0) << i;
+      }
+    } else {
+      EXPECT_NEAR(b.position_in_world.z(), 0.13, 1e-12) << i;  // then across
+      EXPECT_NEAR(b.position_in_world.x(), 0.1 - 0.1 * (a - 0.5) / 0.5, 1e-9) << i;
+      EXPECT_LT(b.velocity_mps.x(), 0.0) << i;
+    }
+  }
+}
+
+TEST(StaleGapBridge, ABlockHiddenFromTheAirOntoTheTableIsCarriedFirstThenSetDown) {
+  // Carried at 13 cm, seen again resting 20 cm to the right: across for
+  // the first two thirds of the time (20 of 30 cm), then down.
+  const Eigen::Vector3d from(0.0, 0.05, 0.13), to(0.2, 0.05, 0.03);
+  StaleGapBridgeOptions options;
+  options.lag_frames = 30;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, HiddenCarry(from, to));
+  for (int i = 5; i < 25; ++i) {
+    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
+    const double a = (i - 4) / 21.0;
+    if (a <= 2.0 / 3.0) {
+      EXPECT_NEAR(p.z(), 0.13, 1e-12) << i;
+      EXPECT_NEAR(p.x(), 0.2 * a / (2.0 / 3.0), 1e-9) << i;
+    } else {
+      EXPECT_NEAR(p.x(), 0.2, 1e-12) << i;
+      EXPECT_NEAR(p.z(), 0.13 - 0.1 * (a - 2.0 / 3.0) / (1.0 / 3.0), 1e-9) << i;
+    }
+  }
+  // Between two points on the table (or two in the air) the path stays a
+  // straight line: nothing says how high the block went.
+  StaleGapBridge straight(options);
+  const auto flat = RunThrough(&straight, HiddenCarry(Eigen::Vector3d(0.0, 0.05, 0.03), Eigen::Vector3d(0.2, 0.05, 0.03)));
+  for (int i = 5; i < 25; ++i) {
+    EXPECT_NEAR(flat[i].blocks[0].position_in_world.x(), 0.2 * (i - 4) / 21.0, 1e-9) << i;
+    EXPECT_NEAR(flat[i].blocks[0].position_in_world.z(), 0.03, 1e-12) << i;
+  }
+}
+
 TEST(StaleGapBridge, LeavesAGapLongerThanTheLagStale) {
   std::vector<double> z(40, 0.03);
   std::vector<bool> seen(40, true);
