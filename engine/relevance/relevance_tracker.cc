@@ -202,7 +202,9 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     BlockShake& shake = found->second;
     const bool observed = !block.stale && block.seen_by > 0;
     std::array<ShakeUpdate, 3> updates;
-    updates[0] = shake.world.Update(world.frame, world.t_s, block.position_in_world, observed);
+    const Eigen::Vector3d sample = ShakeSample(block, shake);
+    if (observed) shake.last_world_sample = sample;
+    updates[0] = shake.world.Update(world.frame, world.t_s, sample, observed);
     // Image motion over a block that is seen standing still belongs to
     // something else (the forearm swinging over it while the hand shakes
     // another block), as for the saliency.
@@ -250,6 +252,22 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
   out.relevant = RelevantBlocks(out.trv, out.registered, options_);
   std::sort(out.shaking.begin(), out.shaking.end());
   return out;
+}
+
+Eigen::Vector3d RelevanceTracker::ShakeSample(const TrackedBlock& block, const BlockShake& shake) {
+  // A block seen by one camera has its depth along that camera's line from
+  // the tag pose, which flips between two solutions by 1-5 cm from frame to
+  // frame (and jumps when the second camera sees it again); read as motion,
+  // that is a shake. A shake moves the block across the line of sight, so
+  // the one-camera sample keeps the previous sample's depth along the line
+  // and only its motion across the line counts. On the development set the
+  // depth flips registered an untouched block, a block being lifted and a
+  // block being carried (task2-hesitant-r5, slow-r2, slow-r3); with this
+  // rule none, and every 3-D recognition of the shaken block 4 stays.
+  const Eigen::Vector3d& p = block.position_in_world;
+  if (block.seen_by != 1 || block.single_camera_line.isZero() || !shake.last_world_sample) return p;
+  const Eigen::Vector3d line = block.single_camera_line.normalized();
+  return p - line * line.dot(p - *shake.last_world_sample);
 }
 
 std::vector<int> RelevantBlocks(const std::map<int, double>& trv, const std::vector<int>& registered,

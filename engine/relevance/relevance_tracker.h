@@ -3,6 +3,7 @@
 #include <array>
 #include <deque>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -164,8 +165,12 @@ class RelevanceTracker {
     std::array<Eigen::Vector3d, 2> image_displacement_px{Eigen::Vector3d::Zero(),
                                                          Eigen::Vector3d::Zero()};
     bool recognised_in_episode = false;
+    // The last position fed to `world`, for the one-camera rule below.
+    std::optional<Eigen::Vector3d> last_world_sample{};
   };
   std::map<int, BlockShake> shake_;
+  // The position the 3-D shake channel is fed for `block`.
+  static Eigen::Vector3d ShakeSample(const TrackedBlock& block, const BlockShake& shake);
   // Recent observed positions per block, for the attribution rule.
   struct Observed {
     double t_s;

@@ -242,6 +242,39 @@ TEST(RelevanceTracker, PlainCarryNeverRegisters) {
   EXPECT_TRUE(tracker.registrations().empty());
 }
 
+// A block seen by one camera only, whose line of sight runs along `line`:
+// at rest, its depth flipping by 3 cm along the line every 3 frames (two tag
+// pose solutions), plus a shake of `shake_m` along `shake_direction` from
+// frame 30 to 75 at 4 Hz.
+WorldState OneCameraFrame(int frame, const Eigen::Vector3d& line, const Eigen::Vector3d& shake_direction,
+                          double shake_m) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double t_s = frame / 30.0;
+  TrackedBlock block = BlockAt(6, 100, 100);
+  block.seen_by = 1;
+  block.single_camera_line = line;
+  block.position_in_world = Eigen::Vector3d(-0.4, 0.17, 0.03) + ((frame / 3) % 2 == 0 ? 0.015 : -0.015) * line;
+  if (frame >= 30 && frame <= 75) block.position_in_world += shake_m * std::sin(2 * kPi * 4.0 * t_s) * shake_direction;
+  return World(frame, {block});
+}
+
+TEST(RelevanceTracker, OneCameraDepthFlipsAreNotAShakeButMotionAcrossTheLineIs) {
+  const Eigen::Vector3d line = Eigen::Vector3d(0.0, -0.6, -0.8);
+  RelevanceTracker still;
+  for (int frame = 0; frame < 120; ++frame) {
+    const RelevanceFrame out = still.Update(OneCameraFrame(frame, line, Eigen::Vector3d::UnitX(), 0.0), Maps(0.0f));
+    EXPECT_TRUE(out.shaking.empty()) << "frame " << frame;
+  }
+  EXPECT_TRUE(still.registrations().empty());
+  // The same depth flips under a real shake across the line of sight.
+  RelevanceTracker shaken;
+  for (int frame = 0; frame < 120; ++frame) {
+    shaken.Update(OneCameraFrame(frame, line, Eigen::Vector3d::UnitX(), 0.03), Maps(0.0f));
+  }
+  ASSERT_EQ(shaken.registrations().size(), 1u);
+  EXPECT_EQ(shaken.registrations()[0].block, 6);
+}
+
 TEST(RelevanceTracker, TrvAblationMakesEveryBlockRelevant) {
   RelevanceOptions options;
   options.use_trv = false;
