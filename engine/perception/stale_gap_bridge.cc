@@ -24,8 +24,12 @@ bool StaleGapBridgeOptions::Check(std::string* error) const {
     *error = "StaleGapBridgeOptions.min_line_slope must be in (0, 1]";
     return false;
   }
-  if (!(on_table_tolerance_m >= 0) || !(min_leg_m >= 0)) {
-    *error = "StaleGapBridgeOptions.on_table_tolerance_m and min_leg_m must be >= 0";
+  if (!(min_leg_m >= 0)) {
+    *error = "StaleGapBridgeOptions.min_leg_m must be >= 0";
+    return false;
+  }
+  if (!(across_line_noise_m >= 0)) {
+    *error = "StaleGapBridgeOptions.across_line_noise_m must be >= 0";
     return false;
   }
   if (!(max_line_distance_m >= 0)) {
@@ -43,6 +47,13 @@ namespace {
 
 TrackedBlock* FindBlock(WorldState& state, int id) {
   for (auto& b : state.blocks) {
+    if (b.id == id) return &b;
+  }
+  return nullptr;
+}
+
+const TrackedBlock* FindBlock(const WorldState& state, int id) {
+  for (const auto& b : state.blocks) {
     if (b.id == id) return &b;
   }
   return nullptr;
@@ -73,7 +84,7 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
     if (before == nullptr || !before->ever_seen || !Seen(*before)) continue;
     const Eigen::Vector3d from = before->position_in_world, to = now.position_in_world;
     if ((to - from).norm() < options_.min_gap_motion_m) continue;
-    const HiddenPath path = PathAcrossGap(from, to, now.size_m);
+    const HiddenPath path = PathAcrossGap(from, to);
     const double t0 = window_[k - 1].t_s, t1 = newest.t_s;
     for (size_t i = k; i < last; ++i) {
       TrackedBlock* b = FindBlock(window_[i], now.id);
@@ -89,21 +100,18 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
   }
 }
 
-StaleGapBridge::HiddenPath StaleGapBridge::PathAcrossGap(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                                                        double size_m) const {
+StaleGapBridge::HiddenPath StaleGapBridge::PathAcrossGap(const Eigen::Vector3d& from,
+                                                        const Eigen::Vector3d& to) const {
   HiddenPath path{from, from, to};
-  const auto on_table = [&](const Eigen::Vector3d& p) { return p.z() - 0.5 * size_m < options_.on_table_tolerance_m; };
   const Eigen::Vector3d delta = to - from;
-  const double rise_m = std::abs(delta.z()), across_m = delta.head<2>().norm();
-  if (rise_m < options_.min_leg_m || across_m < options_.min_leg_m) return path;
-  if (on_table(from) && !on_table(to)) {
+  if (std::abs(delta.z()) < options_.min_leg_m || delta.head<2>().norm() < options_.min_leg_m) return path;
+  if (delta.z() > 0) {
     path.corner = Eigen::Vector3d(from.x(), from.y(), to.z());  // lifted, then carried
-  } else if (!on_table(from) && on_table(to)) {
-    path.corner = Eigen::Vector3d(to.x(), to.y(), from.z());  // carried, then set down
   } else {
-    return path;
+    path.corner = Eigen::Vector3d(to.x(), to.y(), from.z());  // carried, then set down
   }
-  path.corner_fraction = (path.corner - from).norm() / ((path.corner - from).norm() + (to - path.corner).norm());
+  const double up_or_across_m = (path.corner - from).norm();
+  path.corner_fraction = up_or_across_m / (up_or_across_m + (to - path.corner).norm());
   return path;
 }
 
@@ -154,16 +162,52 @@ void StaleGapBridge::CorrectOneCameraDepthEndingAtNewest() {
       if (!one_camera && !b->interpolated) break;
       --run_begin;
     }
-    const double t0 = run_begin > 0 ? window_[run_begin - 1].t_s : window_[0].t_s;
-    const double t1 = window_[line_end].t_s;
+    const std::vector<double> share = DepthCorrectionShares(now.id, run_begin, line_end);
     Eigen::Vector3d line = d_end;
     for (size_t i = run_begin; i < last; ++i) {
       TrackedBlock* b = FindBlock(window_[i], now.id);
       if (SeenOnALine(*b)) line = b->single_camera_line;
-      const double a = i >= line_end || t1 <= t0 ? 1.0 : std::clamp((window_[i].t_s - t0) / (t1 - t0), 0.0, 1.0);
+      const double a = i >= line_end ? 1.0 : share[i - run_begin];
       b->position_in_world += a * along_m * line;
     }
   }
+}
+
+std::vector<double> StaleGapBridge::DepthCorrectionShares(int id, size_t run_begin, size_t line_end) const {
+  // The depth along the line cannot be seen from one camera, but the motion
+  // across it can: a block that stays put in the camera's image is taken to
+  // stay put in depth too, and the depth changes where it moves (a block
+  // set down in the line of sight and left there gets its whole descent
+  // while it moved, not spread over the time it then lay on the table).
+  // Each frame's share is its motion across the line beyond
+  // across_line_noise_m; a run with less than min_depth_correction_m of
+  // such motion in all is ramped linearly in time instead.
+  const size_t n = line_end - run_begin + 1;
+  std::vector<double> cumulative(n, 0.0);
+  double total = 0;
+  const TrackedBlock* previous = run_begin > 0 ? FindBlock(window_[run_begin - 1], id) : nullptr;
+  for (size_t i = run_begin; i <= line_end; ++i) {
+    const TrackedBlock* b = FindBlock(window_[i], id);
+    if (previous != nullptr) {
+      const Eigen::Vector3d step = b->position_in_world - previous->position_in_world;
+      const Eigen::Vector3d& line = SeenOnALine(*b) ? b->single_camera_line : previous->single_camera_line;
+      const double across_m = line.isZero() ? step.norm() : (step - step.dot(line) * line).norm();
+      total += std::max(0.0, across_m - options_.across_line_noise_m);
+    }
+    cumulative[i - run_begin] = total;
+    previous = b;
+  }
+  const double t0 = run_begin > 0 ? window_[run_begin - 1].t_s : window_[0].t_s;
+  const double t1 = window_[line_end].t_s;
+  for (size_t i = run_begin; i <= line_end; ++i) {
+    double& a = cumulative[i - run_begin];
+    if (total >= options_.min_depth_correction_m) {
+      a /= total;
+    } else {
+      a = t1 <= t0 ? 1.0 : std::clamp((window_[i].t_s - t0) / (t1 - t0), 0.0, 1.0);
+    }
+  }
+  return cumulative;
 }
 
 void StaleGapBridge::LiftOutOfTheTable(WorldState* state) const {

@@ -32,31 +32,37 @@ struct StaleGapBridgeOptions {
   // still in depth until both cameras see it again. When they do within the
   // window, the offset along the line between the last one-camera position
   // and the fused one is spread back over the one-camera frames since the
-  // previous fused sighting (a linear ramp in time). Only offsets of at
+  // previous fused sighting (a ramp: see across_line_noise_m). Only offsets of at
   // least min_depth_correction_m are corrected, and only when the fused
   // position lies within max_line_distance_m of the last one-camera line
   // (otherwise the block moved across the line too, and the offset is not
   // the depth's). Defaults 0.005 m and 0.02 m.
   double min_depth_correction_m = 0.005;
   double max_line_distance_m = 0.02;
+  // The ramp rises where the block moved across the line, which the one
+  // camera does see (DepthCorrectionShares); motion across it of less than
+  // this per frame is the camera's noise. Default 0.0005 m. A linear ramp
+  // in time, tried first, spread the descent of a block set down in the
+  // line of sight over the seconds it then lay still, too slow for
+  // moveDown (task2-sloppy-r2, slow-r2 and hesitant-r3 lost theirs).
+  double across_line_noise_m = 0.0005;
   // A block cannot be inside the table: a one-camera position lower than
   // resting on it (centre below half the block's size) is moved along the
   // camera's line up to that height, unless the line is flatter than this
   // slope (the z component of its unit direction; default 0.2), where the
   // move would be long and uncertain.
   double min_line_slope = 0.2;
-  // The path of a block hidden across a gap. People lift a block off the
-  // table before they carry it and carry it before they set it down, so a
-  // block last seen resting on the table (centre within
-  // on_table_tolerance_m of half its size above it) and seen again in the
-  // air is taken up first and then across; one last seen in the air and
-  // again on the table is taken across and then down. Each leg takes the
-  // share of the gap's time its length has of the path (constant speed).
-  // A straight line otherwise, or when either leg is shorter than
-  // min_leg_m. On the development set a straight line across such a gap
-  // lost the moveUp or moveDown of five demonstrations (the diagonal looks
-  // like a carry alone). Defaults 0.01 m and 0.02 m.
-  double on_table_tolerance_m = 0.01;
+  // The path of a block hidden across a gap. People lift a block before
+  // they carry it and carry it before they set it down, so a block seen
+  // again higher than where it was hidden is taken up first and then
+  // across, and one seen again lower across first and then down. Each leg
+  // takes the share of the gap's time its length has of the path (constant
+  // speed). A straight line when either leg is shorter than min_leg_m
+  // (default 0.02 m): a carry's own wobble in height, a level carry. On the
+  // development set a straight line across such gaps lost a moveUp or
+  // moveDown in five demonstrations (a diagonal looks like a carry alone),
+  // and taking only gaps that start or end on the table one more (a slow
+  // lift hidden half-way up, task2-hesitant-r5).
   double min_leg_m = 0.02;
   bool Check(std::string* error) const;
 };
@@ -86,6 +92,9 @@ class StaleGapBridge {
   void BridgeGapsEndingAtNewest();
   void CorrectOneCameraDepthEndingAtNewest();
   void LiftOutOfTheTable(WorldState* state) const;
+  // For the frames run_begin..line_end of block `id`, the fraction (0 to 1,
+  // rising) of the depth correction each gets.
+  std::vector<double> DepthCorrectionShares(int id, size_t run_begin, size_t line_end) const;
 
   // A straight line, or two legs meeting at corner (corner_fraction of the
   // way through the gap's time).
@@ -94,7 +103,7 @@ class StaleGapBridge {
     double corner_fraction = 0;
     Eigen::Vector3d At(double a) const;  // a in [0, 1] over the gap
   };
-  HiddenPath PathAcrossGap(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double size_m) const;
+  HiddenPath PathAcrossGap(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
   StaleGapBridgeOptions options_;
   std::deque<WorldState> window_;

@@ -1,5 +1,6 @@
 #include "engine/perception/stale_gap_bridge.h"
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -142,8 +143,8 @@ TEST(StaleGapBridge, ABlockHiddenFromTheAirOntoTheTableIsCarriedFirstThenSetDown
       EXPECT_NEAR(p.z(), 0.13 - 0.1 * (a - 2.0 / 3.0) / (1.0 / 3.0), 1e-9) << i;
     }
   }
-  // Between two points on the table (or two in the air) the path stays a
-  // straight line: nothing says how high the block went.
+  // Between two points at one height the path stays a straight line:
+  // nothing says how high the block went.
   StaleGapBridge straight(options);
   const auto flat = RunThrough(&straight, HiddenCarry(Eigen::Vector3d(0.0, 0.05, 0.03), Eigen::Vector3d(0.2, 0.05, 0.03)));
   for (int i = 5; i < 25; ++i) {
@@ -230,6 +231,34 @@ TEST(StaleGapBridge, SpreadsTheOneCameraDepthErrorBackWhenBothCamerasSeeTheBlock
     const double moved = (p - (truth - 0.03 * line)).dot(line);
     EXPECT_NEAR(moved, 0.03 * (i - 4) / 10.0, 1e-9) << i;
     EXPECT_NEAR((p - (truth - 0.03 * line) - moved * line).norm(), 0.0, 1e-12) << i;
+  }
+}
+
+TEST(StaleGapBridge, PutsTheOneCameraDepthCorrectionWhereTheBlockMoved) {
+  // One camera only for frames 5..19: the block moves 4 cm across the
+  // line in frames 5..8 (1 cm a frame) and then lies still; the fused
+  // sighting at frame 20 is 3 cm further along the line. The depth changed
+  // while the block moved, so frames 8..19 get all of it and frames 5..7
+  // their share of the motion.
+  const Eigen::Vector3d line = Eigen::Vector3d(0.0, 0.6, -0.8);
+  const Eigen::Vector3d start(0.1, 0.05, 0.03);
+  auto at = [&](int i) -> Eigen::Vector3d { return start + Eigen::Vector3d(0.01 * std::clamp(i - 4, 0, 4), 0, 0); };
+  std::vector<WorldState> in;
+  for (int i = 0; i < 22; ++i) {
+    const bool one_camera = i >= 5 && i < 20;
+    in.push_back(one_camera ? Sighting(i, at(i), line) : Sighting(i, at(i) + (i >= 20 ? 0.03 : 0.0) * line,
+                                                                  Eigen::Vector3d::Zero()));
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 24;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  ASSERT_EQ(out.size(), 22u);
+  const double noise = options.across_line_noise_m;
+  for (int i = 5; i < 20; ++i) {
+    const double moved = (out[i].blocks[0].position_in_world - at(i)).dot(line);
+    const double share = i >= 8 ? 1.0 : (i - 4) * (0.01 - noise) / (4 * (0.01 - noise));
+    EXPECT_NEAR(moved, 0.03 * share, 1e-9) << i;
   }
 }
 
