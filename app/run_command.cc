@@ -61,8 +61,12 @@ int RunRun(const std::vector<std::string>& args) {
       std::printf("  frame %5d  registered block %d (shaken)\n", e.frame, e.block);
     }
     for (const auto& a : r.hammer.recorded) {
-      std::printf("  frame %5d  %-20s confidence %4.0f, conf_ratio %.2f\n", r.frame, a.ToString().c_str(),
-                  a.peak_confidence, a.conf_ratio);
+      if (a.implied) {
+        std::printf("  frame %5d  %-20s implied by the carry that followed\n", r.frame, a.ToString().c_str());
+      } else {
+        std::printf("  frame %5d  %-20s confidence %4.0f, conf_ratio %.2f\n", r.frame, a.ToString().c_str(),
+                    a.peak_confidence, a.conf_ratio);
+      }
     }
     return true;
   });

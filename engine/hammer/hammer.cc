@@ -78,6 +78,7 @@ struct Candidate {
   double peak = 0;
   double ratio = 0;
   Eigen::Vector3d rise_position_m = Eigen::Vector3d::Zero();
+  double rise_height_m = 0;  // the block's height above the table there
   double max_along_m = 0;  // moves: furthest travel along the direction
   int rest_frames = 0;     // places: still frames at the spot
   Eigen::Vector3d rest_position_m = Eigen::Vector3d::Zero();
@@ -404,7 +405,10 @@ struct Hammer::Impl {
       // A new episode of lead: the model becomes a candidate action.
       FinishCandidate(track);
       Candidate c;
-      c.serial = next_serial++;
+      // Serials go in twos: the odd one before a carry is kept for the lift
+      // it may imply (AddImpliedLift).
+      next_serial += 2;
+      c.serial = next_serial;
       c.key = leader->key;
       c.episode = track.episode;
       c.lead_frame = now.frame;
@@ -412,6 +416,7 @@ struct Hammer::Impl {
       c.begin_frame = leader->rise_frame;
       c.end_frame = now.frame;
       c.rise_position_m = leader->rise_position_m;
+      c.rise_height_m = leader->rise_position_m.z() - 0.5 * now.size_m;
       queue.push_back(c);
       track.candidate = c.serial;
       leader->armed = false;
@@ -509,22 +514,25 @@ struct Hammer::Impl {
         // overshoot or a bob at the top of a lift, an adjustment (Table I).
         return;
       }
-      if (last && !last->dropped && last->episode == c.episode && !last->place &&
-          last->action.name == PrimitiveName(c.key.primitive) && last->action.args == c.key.Args()) {
-        // The same move resumed after a hesitation: one action.
-        last->travel_m += c.max_along_m;
-        RecognizedAction grown = last->action;
+    }
+    if (!place) {
+      if (Entry* resumed = MoveResumed(c)) {
+        resumed->travel_m += c.max_along_m;
+        RecognizedAction grown = resumed->action;
         grown.end_frame = std::max(grown.end_frame, c.end_frame);
         grown.peak_confidence = std::max(grown.peak_confidence, c.peak);
         grown.conf_ratio = std::max(grown.conf_ratio, c.ratio);
-        last->action = grown;
-        if (last->recorded) {
-          const int index = ActionIndex(last->serial);
+        resumed->action = grown;
+        if (resumed->recorded) {
+          const int index = ActionIndex(resumed->serial);
           actions[index] = grown;
           if (out) out->extended.push_back(index);
         }
         return;
       }
+    }
+    if (!place && c.key.primitive != Primitive::kMoveUp && c.key.primitive != Primitive::kMoveDown) {
+      AddImpliedLift(c, track);
     }
     Entry e;
     e.serial = c.serial;
@@ -555,6 +563,52 @@ struct Hammer::Impl {
       track.departed = (track.tracker.current().position_m - c.rest_position_m).norm() >=
                        options.place_min_travel_m;
     }
+  }
+
+  // The same move resumed in this manipulation: an earlier move of the
+  // episode with the same name and block, with no move back the other way
+  // and no set-down since. A hesitant lift that goes on while the carry has
+  // begun (up, across, up again, across again) is one lift and one carry:
+  // the moves after a hesitation are one action (Table I), whether or not
+  // another direction was also moving in between.
+  Entry* MoveResumed(const Candidate& c) {
+    const Eigen::Vector3d direction = MoveDirection(c.key.primitive);
+    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+      Entry& e = it->second;
+      if (e.actor != c.key.actor || e.dropped) continue;
+      if (e.episode != c.episode || e.place) return nullptr;
+      if (MoveDirection(e.primitive).dot(direction) < -0.5) return nullptr;
+      if (e.action.name == PrimitiveName(c.key.primitive) && e.action.args == c.key.Args()) return &e;
+    }
+    return nullptr;
+  }
+
+  // A carry that is the first move of its manipulation and starts with the
+  // block in the air (at least min_move_m above the table) was lifted
+  // first, however slowly or briefly: the lift is added before it, marked
+  // implied (no model led it, so its confidence is 0). A short lift seen by
+  // one camera, or a slow one, stays inside the forward models' noise
+  // margin (task 2's 4-7 cm moveUp(3)), but the block cannot be carried at
+  // that height without it.
+  void AddImpliedLift(const Candidate& c, BlockTrack& track) {
+    if (c.rise_height_m < options.min_move_m) return;
+    for (const auto& [serial, e] : entries) {
+      if (e.actor == c.key.actor && e.episode == c.episode && !e.dropped) return;  // not the first move
+    }
+    Entry lift;
+    lift.serial = c.serial - 1;
+    lift.actor = c.key.actor;
+    lift.episode = c.episode;
+    lift.primitive = Primitive::kMoveUp;
+    lift.travel_m = c.rise_height_m;
+    lift.action.name = PrimitiveName(Primitive::kMoveUp);
+    lift.action.args = {c.key.actor};
+    lift.action.begin_frame = EpisodeStart(c.key.actor, c.episode);
+    lift.action.end_frame = c.begin_frame;
+    lift.action.lead_frame = c.lead_frame;
+    lift.action.implied = true;
+    entries[lift.serial] = lift;
+    track.last_entry = lift.serial;
   }
 
   int ActionIndex(int serial) const {
@@ -646,7 +700,8 @@ struct Hammer::Impl {
     for (auto it = entries.begin(); it != entries.end();) {
       const Entry& e = it->second;
       const BlockTrack& track = tracks.at(e.actor);
-      const bool reachable = track.last_entry == e.serial || track.place_lock == e.serial;
+      const bool reachable =
+          track.last_entry == e.serial || track.place_lock == e.serial || track.episode == e.episode;
       if ((e.recorded || e.dropped) && !reachable) {
         it = entries.erase(it);
       } else {

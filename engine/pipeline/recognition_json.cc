@@ -13,7 +13,8 @@ nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
                             {"end", a.end_frame},
                             {"lead", a.lead_frame},
                             {"confidence", a.peak_confidence},
-                            {"conf_ratio", a.conf_ratio}});
+                            {"conf_ratio", a.conf_ratio},
+                            {"implied", a.implied}});
   }
   j["registered"] = s.registered;
   j["registrations"] = nlohmann::json::array();

@@ -58,6 +58,7 @@ TaskDraft TaskDraft::FromRecognition(std::string name, const std::vector<Recogni
     step.provenance.lead_frame = a.lead_frame;
     step.provenance.peak_confidence = a.peak_confidence;
     step.provenance.conf_ratio = a.conf_ratio;
+    step.provenance.implied = a.implied;
     s.steps.push_back(step);
   }
   for (const RegistrationEvent& r : registrations) {

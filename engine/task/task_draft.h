@@ -31,6 +31,7 @@ struct StepProvenance {
   int lead_frame = -1;
   double peak_confidence = 0;
   double conf_ratio = 0;
+  bool implied = false;  // RecognizedAction::implied: for the teacher to check first
 };
 
 struct TaskStep {

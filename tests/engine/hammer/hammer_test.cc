@@ -198,6 +198,59 @@ TEST(Hammer, SlowLiftNextToNeighbourIsNotAPlace) {
   }
 }
 
+// A lift the forward models never see (the hand hides the block until it is
+// up) is implied by the carry in the air that follows it, and marked so.
+TEST(Hammer, ACarryInTheAirImpliesTheLiftBeforeIt) {
+  for (unsigned seed : {10u, 11u}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.Grasp(1);
+    demo.LiftHidden(0.06);
+    demo.CarryRightOf(4);
+    demo.Lower();
+    demo.Release();
+    demo.Still(1.0);
+    Hammer hammer;
+    for (const auto& frame : demo.Render(seed)) hammer.Update(frame.world, frame.relevance);
+    hammer.Finish();
+    std::vector<std::string> got;
+    for (const RecognizedAction& a : hammer.actions()) got.push_back(a.ToString());
+    ASSERT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
+        << "seed " << seed << ": " << Join(got);
+    EXPECT_TRUE(hammer.actions()[0].implied);
+    EXPECT_EQ(hammer.actions()[0].peak_confidence, 0.0);
+    EXPECT_LE(hammer.actions()[0].end_frame, hammer.actions()[1].begin_frame);
+    for (size_t i = 1; i < got.size(); ++i) EXPECT_FALSE(hammer.actions()[i].implied) << got[i];
+  }
+  // A carry on the table (pushed, never lifted) implies nothing.
+  SyntheticDemo pushed = Task1Desk();
+  pushed.Grasp(1);
+  pushed.CarryRightOf(4);
+  pushed.Release();
+  pushed.Still(1.0);
+  const auto got = Recognize(pushed, 12);
+  EXPECT_TRUE(std::find(got.begin(), got.end(), "moveUp(1)") == got.end()) << Join(got);
+}
+
+// A hesitant demonstrator goes on lifting once the carry has begun: up,
+// across, up again, across again, down. The lift resumed is the same lift
+// and the carry resumed the same carry.
+TEST(Hammer, ALiftResumedAfterTheCarryBeganIsOneLift) {
+  for (unsigned seed : {13u, 14u}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.Grasp(1);
+    demo.Lift(0.05);
+    demo.Carry(0.0, 0.05);
+    demo.Lift(0.05);
+    demo.CarryRightOf(4);
+    demo.Lower();
+    demo.Release();
+    demo.Still(1.0);
+    const auto got = Recognize(demo, seed);
+    EXPECT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
+        << "seed " << seed << ": " << Join(got);
+  }
+}
+
 // With no pause between steps the next move must still take the lead from
 // the previous one before it ends.
 TEST(Hammer, Task1WithoutPausesBetweenSteps) {

@@ -99,6 +99,16 @@ class SyntheticDemo {
     Still(persona_.pause_s);
   }
 
+  // Raises the held block by h while the hand hides it: the tracker holds
+  // the position it had on the table until the lift is over (no stale-gap
+  // bridge in front of HAMMER here).
+  void LiftHidden(double h) {
+    stale_now_.insert(held_);
+    MoveHeldTo(Held() + Eigen::Vector3d(0, 0, h));
+    stale_now_.clear();
+    Still(persona_.pause_s);
+  }
+
   // Carries the held block horizontally to (x, y) at its height. With
   // `hesitate_at` in (0, 1) it stops there for `hesitate_s`; with
   // `overshoot_m` it goes that far past the target and settles back.
