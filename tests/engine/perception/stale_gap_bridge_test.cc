@@ -96,15 +96,19 @@ std::vector<WorldState> HiddenCarry(const Eigen::Vector3d& from, const Eigen::Ve
   return in;
 }
 
+// HiddenCarry(from, to) through a bridge whose window holds the whole gap.
+std::vector<WorldState> BridgedCarry(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  StaleGapBridgeOptions options;
+  options.lag_frames = 30;
+  StaleGapBridge bridge(options);
+  return RunThrough(&bridge, HiddenCarry(from, to));
+}
+
 TEST(StaleGapBridge, ABlockHiddenFromTheTableIntoTheAirIsLiftedFirstThenCarried) {
   // 10 cm up and 10 cm across over a gap from frame 4 to frame 25 (21
   // steps): the up leg takes the first half of the time, the carry the
   // second (equal lengths).
-  const Eigen::Vector3d from(0.1, 0.05, 0.03), to(0.0, 0.05, 0.13);
-  StaleGapBridgeOptions options;
-  options.lag_frames = 30;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, HiddenCarry(from, to));
+  const auto out = BridgedCarry(Eigen::Vector3d(0.1, 0.05, 0.03), Eigen::Vector3d(0.0, 0.05, 0.13));
   ASSERT_EQ(out.size(), 27u);
   for (int i = 5; i < 25; ++i) {
     const TrackedBlock& b = out[i].blocks[0];
@@ -127,11 +131,7 @@ TEST(StaleGapBridge, ABlockHiddenFromTheTableIntoTheAirIsLiftedFirstThenCarried)
 TEST(StaleGapBridge, ABlockHiddenFromTheAirOntoTheTableIsCarriedFirstThenSetDown) {
   // Carried at 13 cm, seen again resting 20 cm to the right: across for
   // the first two thirds of the time (20 of 30 cm), then down.
-  const Eigen::Vector3d from(0.0, 0.05, 0.13), to(0.2, 0.05, 0.03);
-  StaleGapBridgeOptions options;
-  options.lag_frames = 30;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, HiddenCarry(from, to));
+  const auto out = BridgedCarry(Eigen::Vector3d(0.0, 0.05, 0.13), Eigen::Vector3d(0.2, 0.05, 0.03));
   for (int i = 5; i < 25; ++i) {
     const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
     const double a = (i - 4) / 21.0;
@@ -145,8 +145,7 @@ TEST(StaleGapBridge, ABlockHiddenFromTheAirOntoTheTableIsCarriedFirstThenSetDown
   }
   // Between two points at one height the path stays a straight line:
   // nothing says how high the block went.
-  StaleGapBridge straight(options);
-  const auto flat = RunThrough(&straight, HiddenCarry(Eigen::Vector3d(0.0, 0.05, 0.03), Eigen::Vector3d(0.2, 0.05, 0.03)));
+  const auto flat = BridgedCarry(Eigen::Vector3d(0.0, 0.05, 0.03), Eigen::Vector3d(0.2, 0.05, 0.03));
   for (int i = 5; i < 25; ++i) {
     EXPECT_NEAR(flat[i].blocks[0].position_in_world.x(), 0.2 * (i - 4) / 21.0, 1e-9) << i;
     EXPECT_NEAR(flat[i].blocks[0].position_in_world.z(), 0.03, 1e-12) << i;
