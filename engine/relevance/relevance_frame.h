@@ -25,8 +25,9 @@ struct RelevanceFrame {
   // registration gesture, not an action, so recognition ignores it.
   std::vector<int> shaking;
   // For each block in `shaking`: the frame where its shake episode's first
-  // swing began (the episode is recognised a few swings later), so
-  // recognition can discard the motion it saw since then.
+  // swing began (the episode is recognised a few swings later). Reported
+  // for display and traces; recognition does not need it, since it drops
+  // the whole manipulation a recognised shake belongs to.
   std::map<int, int> shake_start_frame;
   // Blocks whose shake was recognised this frame (the gesture is complete),
   // whether or not registration is in use: recognition drops the motions
