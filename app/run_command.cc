@@ -62,7 +62,7 @@ int RunRun(const std::vector<std::string>& args) {
     }
     for (const auto& a : r.hammer.recorded) {
       if (a.implied) {
-        std::printf("  frame %5d  %-20s implied by the carry that followed\n", r.frame, a.ToString().c_str());
+        std::printf("  frame %5d  %-20s implied (no model led it; the motion around it needs it)\n", r.frame, a.ToString().c_str());
       } else {
         std::printf("  frame %5d  %-20s confidence %4.0f, conf_ratio %.2f\n", r.frame, a.ToString().c_str(),
                     a.peak_confidence, a.conf_ratio);

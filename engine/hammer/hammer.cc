@@ -100,6 +100,7 @@ struct Entry {
   int set_down_frame = 0;  // places: the frame the place took the lead
   Primitive primitive = Primitive::kMoveUp;
   double travel_m = 0;  // moves: how far the block went along the move
+  double height_m = 0;  // moves: the block's height above the table at its start
   bool recorded = false;
   bool dropped = false;
 };
@@ -534,6 +535,7 @@ struct Hammer::Impl {
     if (!place && c.key.primitive != Primitive::kMoveUp && c.key.primitive != Primitive::kMoveDown) {
       AddImpliedLift(c, track);
     }
+    if (place) AddImpliedLowering(c, track);
     Entry e;
     e.serial = c.serial;
     e.actor = c.key.actor;
@@ -541,6 +543,7 @@ struct Hammer::Impl {
     e.place = place;
     e.primitive = c.key.primitive;
     e.travel_m = c.max_along_m;
+    e.height_m = c.rise_height_m;
     e.action.name = PrimitiveName(c.key.primitive);
     e.action.args = c.key.Args();
     e.action.begin_frame = c.begin_frame;
@@ -595,20 +598,40 @@ struct Hammer::Impl {
     for (const auto& [serial, e] : entries) {
       if (e.actor == c.key.actor && e.episode == c.episode && !e.dropped) return;  // not the first move
     }
-    Entry lift;
-    lift.serial = c.serial - 1;
-    lift.actor = c.key.actor;
-    lift.episode = c.episode;
-    lift.primitive = Primitive::kMoveUp;
-    lift.travel_m = c.rise_height_m;
-    lift.action.name = PrimitiveName(Primitive::kMoveUp);
-    lift.action.args = {c.key.actor};
-    lift.action.begin_frame = EpisodeStart(c.key.actor, c.episode);
-    lift.action.end_frame = c.begin_frame;
-    lift.action.lead_frame = c.lead_frame;
-    lift.action.implied = true;
-    entries[lift.serial] = lift;
-    track.last_entry = lift.serial;
+    AddImplied(c, track, Primitive::kMoveUp, EpisodeStart(c.key.actor, c.episode), c.rise_height_m);
+  }
+
+  // The same the other way: a place that follows a carry in the air, with
+  // no moveDown since, was lowered onto the table before it.
+  void AddImpliedLowering(const Candidate& c, BlockTrack& track) {
+    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+      const Entry& e = it->second;
+      if (e.actor != c.key.actor || e.dropped) continue;
+      if (e.episode != c.episode || e.place) return;
+      if (e.primitive == Primitive::kMoveUp || e.primitive == Primitive::kMoveDown) return;
+      if (e.height_m < options.min_move_m) return;  // carried along the table
+      AddImplied(c, track, Primitive::kMoveDown, e.action.end_frame, e.height_m);
+      return;
+    }
+  }
+
+  // An implied move of c's actor just before c in the script (the odd
+  // serial before c's), from begin_frame to c's rise.
+  void AddImplied(const Candidate& c, BlockTrack& track, Primitive primitive, int begin_frame, double travel_m) {
+    Entry e;
+    e.serial = c.serial - 1;
+    e.actor = c.key.actor;
+    e.episode = c.episode;
+    e.primitive = primitive;
+    e.travel_m = travel_m;
+    e.action.name = PrimitiveName(primitive);
+    e.action.args = {c.key.actor};
+    e.action.begin_frame = begin_frame;
+    e.action.end_frame = c.begin_frame;
+    e.action.lead_frame = c.lead_frame;
+    e.action.implied = true;
+    entries[e.serial] = e;
+    track.last_entry = e.serial;
   }
 
   int ActionIndex(int serial) const {

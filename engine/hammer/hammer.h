@@ -95,8 +95,9 @@ struct RecognizedAction {
   int lead_frame = 0;     // it took the lead (eq. 3)
   double peak_confidence = 0;  // eq. (2), running value
   double conf_ratio = 0;       // eq. (3), highest while leading
-  // Not led by its model but implied by the motion that followed (a carry
-  // in the air implies the lift before it); confidence and ratio are 0.
+  // Not led by its model but implied by the motion around it (a carry in
+  // the air implies the lift before it, and a place after it the lowering);
+  // confidence and ratio are 0.
   bool implied = false;
   // "moveUp(1)", "placeRightOf(1,4)".
   std::string ToString() const;

@@ -28,6 +28,19 @@ std::vector<std::string> Recognize(const SyntheticDemo& demo, unsigned seed, dou
   return names;
 }
 
+std::vector<RecognizedAction> RecognizeActions(const SyntheticDemo& demo, unsigned seed) {
+  Hammer hammer;
+  for (const auto& frame : demo.Render(seed)) hammer.Update(frame.world, frame.relevance);
+  hammer.Finish();
+  return hammer.actions();
+}
+
+std::vector<std::string> Names(const std::vector<RecognizedAction>& actions) {
+  std::vector<std::string> names;
+  for (const RecognizedAction& a : actions) names.push_back(a.ToString());
+  return names;
+}
+
 std::string Join(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += n + " ";
@@ -204,22 +217,19 @@ TEST(Hammer, ACarryInTheAirImpliesTheLiftBeforeIt) {
   for (unsigned seed : {10u, 11u}) {
     SyntheticDemo demo = Task1Desk();
     demo.Grasp(1);
-    demo.LiftHidden(0.06);
+    demo.WhileHidden([&] { demo.Lift(0.06); });
     demo.CarryRightOf(4);
     demo.Lower();
     demo.Release();
     demo.Still(1.0);
-    Hammer hammer;
-    for (const auto& frame : demo.Render(seed)) hammer.Update(frame.world, frame.relevance);
-    hammer.Finish();
-    std::vector<std::string> got;
-    for (const RecognizedAction& a : hammer.actions()) got.push_back(a.ToString());
+    const std::vector<RecognizedAction> actions = RecognizeActions(demo, seed);
+    const std::vector<std::string> got = Names(actions);
     ASSERT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
         << "seed " << seed << ": " << Join(got);
-    EXPECT_TRUE(hammer.actions()[0].implied);
-    EXPECT_EQ(hammer.actions()[0].peak_confidence, 0.0);
-    EXPECT_LE(hammer.actions()[0].end_frame, hammer.actions()[1].begin_frame);
-    for (size_t i = 1; i < got.size(); ++i) EXPECT_FALSE(hammer.actions()[i].implied) << got[i];
+    EXPECT_TRUE(actions[0].implied);
+    EXPECT_EQ(actions[0].peak_confidence, 0.0);
+    EXPECT_LE(actions[0].end_frame, actions[1].begin_frame);
+    for (size_t i = 1; i < got.size(); ++i) EXPECT_FALSE(actions[i].implied) << got[i];
   }
   // A carry on the table (pushed, never lifted) implies nothing.
   SyntheticDemo pushed = Task1Desk();
@@ -229,6 +239,27 @@ TEST(Hammer, ACarryInTheAirImpliesTheLiftBeforeIt) {
   pushed.Still(1.0);
   const auto got = Recognize(pushed, 12);
   EXPECT_TRUE(std::find(got.begin(), got.end(), "moveUp(1)") == got.end()) << Join(got);
+}
+
+// And the other way: a set-down the hand hides until the block rests on the
+// table is implied by the place that follows the carry in the air.
+TEST(Hammer, APlaceAfterACarryInTheAirImpliesTheLoweringBeforeIt) {
+  for (unsigned seed : {15u, 16u}) {
+    SyntheticDemo demo = Task1Desk();
+    demo.Grasp(1);
+    demo.Lift(0.1);
+    demo.CarryRightOf(4);
+    demo.WhileHidden([&] { demo.Lower(); });
+    demo.Release();
+    demo.Still(1.0);
+    const std::vector<RecognizedAction> actions = RecognizeActions(demo, seed);
+    const std::vector<std::string> got = Names(actions);
+    ASSERT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
+        << "seed " << seed << ": " << Join(got);
+    EXPECT_FALSE(actions[1].implied);
+    EXPECT_TRUE(actions[2].implied);
+    EXPECT_FALSE(actions[3].implied);
+  }
 }
 
 // A hesitant demonstrator goes on lifting once the carry has begun: up,

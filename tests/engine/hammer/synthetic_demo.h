@@ -99,14 +99,14 @@ class SyntheticDemo {
     Still(persona_.pause_s);
   }
 
-  // Raises the held block by h while the hand hides it: the tracker holds
-  // the position it had on the table until the lift is over (no stale-gap
-  // bridge in front of HAMMER here).
-  void LiftHidden(double h) {
+  // Runs the steps in `steps` (Lift, Lower, ...) with the held block hidden
+  // by the hand: the tracker holds the position it had before them (no
+  // stale-gap bridge in front of HAMMER here).
+  template <typename Steps>
+  void WhileHidden(Steps steps) {
     stale_now_.insert(held_);
-    MoveHeldTo(Held() + Eigen::Vector3d(0, 0, h));
+    steps();
     stale_now_.clear();
-    Still(persona_.pause_s);
   }
 
   // Carries the held block horizontally to (x, y) at its height. With
