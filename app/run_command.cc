@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,20 +57,31 @@ int RunRun(const std::vector<std::string>& args) {
   std::printf("heed: recognising '%s' from two simulated cameras (headless)\n", scenario.name.c_str());
   PipelineOptions options;
   options.keep_saliency = false;
-  const RecognitionSummary summary = RecognizeScenario(scenario, options, [](const FrameResult& r) {
+  // Recognition runs the stale-gap bridge's window behind the cameras, so
+  // the actions of the last seconds are recorded when the stream ends; they
+  // are listed after the live ones.
+  std::set<std::pair<int, std::string>> printed;
+  const auto print_action = [&printed](const char* when, const RecognizedAction& a) {
+    printed.emplace(a.lead_frame, a.ToString());
+    if (a.implied) {
+      std::printf("  %-11s  %-20s implied (no model led it; the motion around it needs it)\n", when, a.ToString().c_str());
+    } else {
+      std::printf("  %-11s  %-20s confidence %4.0f, conf_ratio %.2f\n", when, a.ToString().c_str(), a.peak_confidence,
+                  a.conf_ratio);
+    }
+  };
+  const RecognitionSummary summary = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
     for (const auto& e : r.relevance.new_registrations) {
       std::printf("  frame %5d  registered block %d (shaken)\n", e.frame, e.block);
     }
-    for (const auto& a : r.hammer.recorded) {
-      if (a.implied) {
-        std::printf("  frame %5d  %-20s implied (no model led it; the motion around it needs it)\n", r.frame, a.ToString().c_str());
-      } else {
-        std::printf("  frame %5d  %-20s confidence %4.0f, conf_ratio %.2f\n", r.frame, a.ToString().c_str(),
-                    a.peak_confidence, a.conf_ratio);
-      }
-    }
+    char when[32];
+    std::snprintf(when, sizeof when, "frame %5d", r.frame);
+    for (const auto& a : r.hammer.recorded) print_action(when, a);
     return true;
   });
+  for (const auto& a : summary.actions) {
+    if (!printed.count({a.lead_frame, a.ToString()})) print_action("at the end", a);
+  }
 
   std::printf("\nrecognised (%d frames):", summary.frames);
   for (const auto& s : summary.script) std::printf(" %s", s.c_str());
