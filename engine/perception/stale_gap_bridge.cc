@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace heed {
 
@@ -45,18 +46,15 @@ StaleGapBridge::StaleGapBridge(StaleGapBridgeOptions options) : options_(options
 
 namespace {
 
-TrackedBlock* FindBlock(WorldState& state, int id) {
-  for (auto& b : state.blocks) {
-    if (b.id == id) return &b;
-  }
-  return nullptr;
-}
-
 const TrackedBlock* FindBlock(const WorldState& state, int id) {
   for (const auto& b : state.blocks) {
     if (b.id == id) return &b;
   }
   return nullptr;
+}
+
+TrackedBlock* FindBlock(WorldState& state, int id) {
+  return const_cast<TrackedBlock*>(FindBlock(std::as_const(state), id));
 }
 
 bool Seen(const TrackedBlock& b) { return !b.stale && !b.interpolated && b.seen_by > 0; }
