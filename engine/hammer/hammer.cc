@@ -576,14 +576,24 @@ struct Hammer::Impl {
   // another direction was also moving in between.
   Entry* MoveResumed(const Candidate& c) {
     const Eigen::Vector3d direction = MoveDirection(c.key.primitive);
+    for (Entry* e : MovesSinceSetDown(c)) {
+      if (MoveDirection(e->primitive).dot(direction) < -0.5) return nullptr;
+      if (e->action.name == PrimitiveName(c.key.primitive) && e->action.args == c.key.Args()) return e;
+    }
+    return nullptr;
+  }
+
+  // The moves of c's actor in c's manipulation since its last place, newest
+  // first (not dropped ones).
+  std::vector<Entry*> MovesSinceSetDown(const Candidate& c) {
+    std::vector<Entry*> moves;
     for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
       Entry& e = it->second;
       if (e.actor != c.key.actor || e.dropped) continue;
-      if (e.episode != c.episode || e.place) return nullptr;
-      if (MoveDirection(e.primitive).dot(direction) < -0.5) return nullptr;
-      if (e.action.name == PrimitiveName(c.key.primitive) && e.action.args == c.key.Args()) return &e;
+      if (e.episode != c.episode || e.place) break;
+      moves.push_back(&e);
     }
-    return nullptr;
+    return moves;
   }
 
   // A carry that is the first move of its manipulation and starts with the
@@ -604,15 +614,12 @@ struct Hammer::Impl {
   // The same the other way: a place that follows a carry in the air, with
   // no moveDown since, was lowered onto the table before it.
   void AddImpliedLowering(const Candidate& c, BlockTrack& track) {
-    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
-      const Entry& e = it->second;
-      if (e.actor != c.key.actor || e.dropped) continue;
-      if (e.episode != c.episode || e.place) return;
-      if (e.primitive == Primitive::kMoveUp || e.primitive == Primitive::kMoveDown) return;
-      if (e.height_m < options.min_move_m) return;  // carried along the table
-      AddImplied(c, track, Primitive::kMoveDown, e.action.end_frame, e.height_m);
-      return;
-    }
+    const std::vector<Entry*> moves = MovesSinceSetDown(c);
+    if (moves.empty()) return;
+    const Entry& last = *moves.front();
+    if (last.primitive == Primitive::kMoveUp || last.primitive == Primitive::kMoveDown) return;
+    if (last.height_m < options.min_move_m) return;  // carried along the table
+    AddImplied(c, track, Primitive::kMoveDown, last.action.end_frame, last.height_m);
   }
 
   // An implied move of c's actor just before c in the script (the odd
