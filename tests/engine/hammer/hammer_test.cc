@@ -211,21 +211,39 @@ TEST(Hammer, SlowLiftNextToNeighbourIsNotAPlace) {
   }
 }
 
+const std::vector<std::string> kOneCarryRightOf4 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"};
+
+enum class HiddenStep { kLift, kLowering };
+
+// Block 1 of task 1's desk lifted by lift_m, carried beside block 4 and set
+// down, with the hand hiding the block for the whole of one step.
+SyntheticDemo OneCarryRightOf4(double lift_m, HiddenStep hidden) {
+  SyntheticDemo demo = Task1Desk();
+  demo.Grasp(1);
+  if (hidden == HiddenStep::kLift) {
+    demo.WhileHidden([&] { demo.Lift(lift_m); });
+  } else {
+    demo.Lift(lift_m);
+  }
+  demo.CarryRightOf(4);
+  if (hidden == HiddenStep::kLowering) {
+    demo.WhileHidden([&] { demo.Lower(); });
+  } else {
+    demo.Lower();
+  }
+  demo.Release();
+  demo.Still(1.0);
+  return demo;
+}
+
 // A lift the forward models never see (the hand hides the block until it is
 // up) is implied by the carry in the air that follows it, and marked so.
 TEST(Hammer, ACarryInTheAirImpliesTheLiftBeforeIt) {
   for (unsigned seed : {10u, 11u}) {
-    SyntheticDemo demo = Task1Desk();
-    demo.Grasp(1);
-    demo.WhileHidden([&] { demo.Lift(0.06); });
-    demo.CarryRightOf(4);
-    demo.Lower();
-    demo.Release();
-    demo.Still(1.0);
-    const std::vector<RecognizedAction> actions = RecognizeActions(demo, seed);
+    const std::vector<RecognizedAction> actions =
+        RecognizeActions(OneCarryRightOf4(0.06, HiddenStep::kLift), seed);
     const std::vector<std::string> got = Names(actions);
-    ASSERT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
-        << "seed " << seed << ": " << Join(got);
+    ASSERT_EQ(got, kOneCarryRightOf4) << "seed " << seed << ": " << Join(got);
     EXPECT_TRUE(actions[0].implied);
     EXPECT_EQ(actions[0].peak_confidence, 0.0);
     EXPECT_LE(actions[0].end_frame, actions[1].begin_frame);
@@ -245,17 +263,10 @@ TEST(Hammer, ACarryInTheAirImpliesTheLiftBeforeIt) {
 // table is implied by the place that follows the carry in the air.
 TEST(Hammer, APlaceAfterACarryInTheAirImpliesTheLoweringBeforeIt) {
   for (unsigned seed : {15u, 16u}) {
-    SyntheticDemo demo = Task1Desk();
-    demo.Grasp(1);
-    demo.Lift(0.1);
-    demo.CarryRightOf(4);
-    demo.WhileHidden([&] { demo.Lower(); });
-    demo.Release();
-    demo.Still(1.0);
-    const std::vector<RecognizedAction> actions = RecognizeActions(demo, seed);
+    const std::vector<RecognizedAction> actions =
+        RecognizeActions(OneCarryRightOf4(0.1, HiddenStep::kLowering), seed);
     const std::vector<std::string> got = Names(actions);
-    ASSERT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
-        << "seed " << seed << ": " << Join(got);
+    ASSERT_EQ(got, kOneCarryRightOf4) << "seed " << seed << ": " << Join(got);
     EXPECT_FALSE(actions[1].implied);
     EXPECT_TRUE(actions[2].implied);
     EXPECT_FALSE(actions[3].implied);
@@ -277,8 +288,7 @@ TEST(Hammer, ALiftResumedAfterTheCarryBeganIsOneLift) {
     demo.Release();
     demo.Still(1.0);
     const auto got = Recognize(demo, seed);
-    EXPECT_EQ(got, std::vector<std::string>({"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"}))
-        << "seed " << seed << ": " << Join(got);
+    EXPECT_EQ(got, kOneCarryRightOf4) << "seed " << seed << ": " << Join(got);
   }
 }
 
