@@ -9,6 +9,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# A compiler cache, when the machine has one, makes rebuilds of several
+# checkouts cheap; the build does not need it.
+find_program(HEED_CCACHE ccache)
+if(HEED_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${HEED_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${HEED_CCACHE})
+endif()
+
 option(HEED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEED_BUILD_TESTS "Build the GoogleTest suite" ON)
 

@@ -94,6 +94,12 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
   result.hammer = recognizer_.Push(result.world, result.relevance);
   if (options_.keep_saliency) result.saliency = maps;
+  if (options_.keep_view) {
+    // Cloned: a source may reuse its buffers for the next pair.
+    for (int c = 0; c < 2; ++c) result.image[c] = frame.image[c].clone();
+    result.detections = perception_.diagnostics().detections;
+    for (int c = 0; c < 2; ++c) result.camera_from_world[c] = perception_.camera_from_world(c);
+  }
   ++frames_;
   return result;
 }

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct PipelineOptions {
   // Keep the saliency maps in FrameResult (the GUI shows them; batch
   // evaluation does not need them). Default true.
   bool keep_saliency = true;
+  // Keep the camera images, the tag detections and the camera poses in
+  // FrameResult, for views that draw what perception saw (the teaching
+  // station, `heed render`). Default false.
+  bool keep_view = false;
   bool Check(std::string* error) const;
 };
 
@@ -52,6 +57,12 @@ struct FrameResult {
   // Perception's per-block estimates of this frame, before tracking.
   std::vector<BlockMeasurement> measurements;
   std::array<cv::Mat, 2> saliency;  // CV_32F [0, 1]; empty unless kept
+  // Only with PipelineOptions::keep_view: both camera images (8-bit BGR,
+  // copies of the source's pair), every tag found in each, and each
+  // camera's pose from the table markers (nullopt before the first).
+  std::array<cv::Mat, 2> image;
+  std::array<std::vector<TagDetection>, 2> detections;
+  std::array<std::optional<Rigid3d>, 2> camera_from_world;
   RelevanceFrame relevance;
   // HAMMER's view runs options.gap_bridge.lag_frames behind: this is its
   // frame hammer.frame (hammer.frame is -1 while the lag fills).
