@@ -32,6 +32,7 @@ find_package(apriltag REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(Threads REQUIRED)
+find_package(Qt5 5.12 REQUIRED COMPONENTS Core Gui Widgets Charts Test)
 
 # Where the shipped scenarios and shaders live at run time; the build tree
 # uses the source copy so `build/app/heed` works without an install step.
@@ -40,6 +41,7 @@ set(HEED_RESOURCE_DIR "${CMAKE_SOURCE_DIR}/resources")
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(engine)
+add_subdirectory(ui)
 add_subdirectory(app)
 
 if(HEED_BUILD_TESTS)

@@ -16,4 +16,5 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(app)
+add_subdirectory(ui)
 add_subdirectory(bench)
