@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/status.h"
 #include "engine/hammer/hammer.h"
 #include "engine/relevance/relevance_frame.h"
@@ -32,6 +34,10 @@ struct StepProvenance {
   double peak_confidence = 0;
   double conf_ratio = 0;
   bool implied = false;  // RecognizedAction::implied: for the teacher to check first
+  // The reading that came second and the lead over it when recorded
+  // (RecognizedAction::runner_up, margin): what a teacher can judge by.
+  std::string runner_up;
+  double margin = 0;
 };
 
 struct TaskStep {
@@ -41,6 +47,12 @@ struct TaskStep {
   TaskAction recognized_action;
   StepProvenance provenance;
   ReviewState review = ReviewState::kPending;
+  // The recogniser's previous reading when the latest re-decision
+  // (UpdateRecognition) changed it, so the teacher sees what changed; an
+  // empty name otherwise.
+  TaskAction revised_from;
+  // Set when the latest re-decision brought this step in.
+  bool added_by_revision = false;
 };
 
 // A block the teacher registered by shaking it (section III-C); an undo
@@ -49,6 +61,8 @@ struct Registration {
   int block = -1;
   int frame = -1;
   bool undone = false;
+  bool by_teacher = false;  // added in review (kRegister), not recognised from a shake
+  bool confirmed = false;   // the teacher agreed with it (kConfirmRegistration)
 };
 
 // One review edit. The draft keeps them in an append-only log; replaying
@@ -62,6 +76,16 @@ enum class EditKind {
   kMove,              // step_id, index (its new position, 0..size-1)
   kRegister,          // block, frame
   kUndoRegistration,  // block
+  kConfirmRegistration,  // block
+  // A new reading of the demonstration (registrations or parameters
+  // corrected, LIVE's RecognizeAgain): recognition. See UpdateRecognition.
+  kRecognition,
+  // Journal-only kinds: applying one calls Undo() / Redo(). They never
+  // appear in edit_log(), but a journal of every edit, undo and redo the
+  // teacher made replays (Apply in order) to the exact draft, redo tail
+  // included.
+  kUndo,
+  kRedo,
 };
 
 // "confirm", "reject", ... as written in session logs.
@@ -74,7 +98,29 @@ struct TaskEdit {
   TaskAction action;
   int block = -1;
   int frame = -1;
+  std::vector<RecognizedAction> recognition;  // kRecognition only
 };
+
+// An edit as one JSON object, every field written:
+//   {"kind":"relabel","step":3,"index":-1,"action":{"name":"placeLeftOf","args":[1,3]},
+//    "block":-1,"frame":-1}
+// plus "recognition":[RecognizedActionToJson...] for kRecognition.
+nlohmann::json TaskEditToJson(const TaskEdit& edit);
+
+// Reads what TaskEditToJson wrote. A malformed edit (not an object, an
+// unknown kind, a missing or mistyped key the kind needs, an invalid
+// action) is refused with "<where>: <key>: <reason>", e.g.
+// "edits.jsonl:4: action.args: expected an array of block ids".
+Status TaskEditFromJson(const nlohmann::json& json, const std::string& where, TaskEdit* edit);
+
+// One recognised action in the keys RecognitionSummaryToJson writes:
+// name, args, begin, end, lead, confidence, conf_ratio, implied,
+// runner_up, margin.
+nlohmann::json RecognizedActionToJson(const RecognizedAction& action);
+// Reads it back; name and args are required and validated, the evidence
+// keys are optional (older files lack runner_up and margin).
+Status RecognizedActionFromJson(const nlohmann::json& json, const std::string& where,
+                                RecognizedAction* action);
 
 // The task as recognised and then reviewed by the teacher: steps with
 // provenance and review state, registrations, and the log of edits.
@@ -101,6 +147,39 @@ class TaskDraft {
   Status Move(int step_id, int new_index);
   Status Register(int block, int frame = -1);
   Status UndoRegistration(int block);
+  Status ConfirmRegistration(int block);
+
+  // A re-decision of the demonstration (after the teacher corrected the
+  // registrations, eq. 3's place tie-break, or the parameters) merged into
+  // the review, as a logged edit so undo and replay reproduce it:
+  // - a recognised step the teacher has not reviewed (pending) takes the
+  //   new reading it matches: the same actor block (args[0]) and
+  //   overlapping frames [begin, end], the largest overlap first;
+  // - a new action no step matches comes in as a pending step, placed
+  //   before the first recognised step that begins after it;
+  // - a pending recognised step no new action matches goes;
+  // - the teacher's steps (confirmed, rejected, relabelled, inserted) keep
+  //   their action and review; a matched one's recognised reading and
+  //   evidence follow the new reading, so a disagreement shows.
+  Status UpdateRecognition(const std::vector<RecognizedAction>& actions);
+
+  // Undo: the draft becomes its origin with the log minus its last edit
+  // replayed; the edit goes onto the redo stack. Redo re-applies the most
+  // recently undone edit. Any other edit drops the redo stack. Each fails
+  // with a message when there is nothing to undo / redo.
+  Status Undo();
+  Status Redo();
+  bool CanUndo() const { return !log_.empty(); }
+  bool CanRedo() const { return !redo_.empty(); }
+  // Undone edits, the next one to redo last.
+  const std::vector<TaskEdit>& redo_stack() const { return redo_; }
+
+  // The teacher's registration corrections against the recognised ones:
+  // blocks whose recognised registration was removed, and the
+  // registrations the teacher added and kept (t_s is 0: the draft knows
+  // frames only). What LIVE's RecognizeAgain takes as RegistrationOverride.
+  void RegistrationCorrections(std::vector<int>* removed,
+                               std::vector<RegistrationEvent>* added) const;
 
   // The draft's origin with the first `edit_count` edits of its log
   // replayed (undo by replay). Fails only if the log does not replay.
@@ -129,11 +208,15 @@ class TaskDraft {
     int next_id = 1;
   };
   Status ApplyToState(const TaskEdit& edit, State* state) const;
+  static void MergeRecognition(const std::vector<RecognizedAction>& actions, State* state);
+  // The origin with `log` applied, or the first failure.
+  Status Rebuild(const std::vector<TaskEdit>& log, State* out) const;
 
   std::string name_;
   State origin_;
   State current_;
   std::vector<TaskEdit> log_;
+  std::vector<TaskEdit> redo_;
 };
 
 }  // namespace heed
