@@ -16,3 +16,23 @@ target_compile_definitions(track_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_D
 add_executable(pipeline_bench pipeline_bench.cc)
 target_link_libraries(pipeline_bench PRIVATE heed_pipeline heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pipeline_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The confidence plot's candidates (docs/plotting.md). QtCharts is the one the
+# product uses; Qwt and QCustomPlot are measured only when found.
+add_executable(plot_bench plot_bench.cc)
+target_link_libraries(plot_bench PRIVATE Qt5::Widgets Qt5::Charts)
+find_package(Qt5 COMPONENTS PrintSupport QUIET)
+if(Qt5PrintSupport_FOUND)
+  find_package(QCustomPlot QUIET)
+endif()
+if(TARGET QCustomPlot::QCustomPlot)
+  target_link_libraries(plot_bench PRIVATE QCustomPlot::QCustomPlot)
+  target_compile_definitions(plot_bench PRIVATE HEED_BENCH_HAVE_QCUSTOMPLOT)
+endif()
+find_path(HEED_QWT_INCLUDE_DIR qwt_plot.h PATH_SUFFIXES qwt)
+find_library(HEED_QWT_LIBRARY NAMES qwt-qt5)
+if(HEED_QWT_INCLUDE_DIR AND HEED_QWT_LIBRARY)
+  target_include_directories(plot_bench PRIVATE ${HEED_QWT_INCLUDE_DIR})
+  target_link_libraries(plot_bench PRIVATE ${HEED_QWT_LIBRARY})
+  target_compile_definitions(plot_bench PRIVATE HEED_BENCH_HAVE_QWT)
+endif()
