@@ -95,6 +95,14 @@ struct RecognizedAction {
   int lead_frame = 0;     // it took the lead (eq. 3)
   double peak_confidence = 0;  // eq. (2), running value
   double conf_ratio = 0;       // eq. (3), highest while leading
+  // What a teacher can judge the reading by: when the action was recorded,
+  // the best other model compared with it (the same actor's other models,
+  // by reported confidence at its lead frame; empty when none had a
+  // reported confidence) and how far ahead this model was there
+  // (confidence minus the runner-up's; the whole confidence when there is
+  // no runner-up). 0 for implied actions.
+  std::string runner_up;
+  double margin = 0;
   // Not led by its model but implied by the motion around it (a carry in
   // the air implies the lift before it, and a place after it the lowering);
   // confidence and ratio are 0.

@@ -2,6 +2,7 @@ add_library(heed_pipeline
   lagged_recognizer.cc
   pipeline.cc
   recorded_replay.cc
+  review_recognition.cc
   recognize_source.cc
   recognition_json.cc
   session_trace.cc

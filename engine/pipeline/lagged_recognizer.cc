@@ -21,7 +21,7 @@ HammerFrame LaggedRecognizer::Push(const WorldState& world, const RelevanceFrame
 void LaggedRecognizer::Finish() {
   if (finished_) return;
   for (const WorldState& lagged : gap_bridge_.Flush()) {
-    hammer_.Update(lagged, lagged_relevance_.front());
+    flushed_.push_back(hammer_.Update(lagged, lagged_relevance_.front()));
     lagged_relevance_.pop_front();
   }
   hammer_.Finish();

@@ -25,6 +25,9 @@ class LaggedRecognizer {
   // Ends the stream: the lagged frames go through and HAMMER's open
   // episodes are closed. Later calls do nothing.
   void Finish();
+  // HAMMER's frames of the states Finish flushed (oldest first; empty
+  // before Finish), so the tail of the confidence series is not lost.
+  const std::vector<HammerFrame>& flushed_frames() const { return flushed_; }
 
   const std::vector<RecognizedAction>& actions() const { return hammer_.actions(); }
 
@@ -32,6 +35,7 @@ class LaggedRecognizer {
   StaleGapBridge gap_bridge_;
   std::deque<RelevanceFrame> lagged_relevance_;  // in step with gap_bridge_
   Hammer hammer_;
+  std::vector<HammerFrame> flushed_;
   bool finished_ = false;
 };
 

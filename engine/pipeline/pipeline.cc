@@ -93,6 +93,10 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   // the tag detector, and its shake shows in the flow inside its outline.
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
   result.hammer = recognizer_.Push(result.world, result.relevance);
+  result.live.frame = result.frame;
+  for (const RecognizedAction& a : recognizer_.actions()) {
+    result.live.actions.push_back({a, LiveActionStatus::kConfirmed, false});
+  }
   if (options_.keep_saliency) result.saliency = maps;
   if (options_.keep_view) {
     // Cloned: a source may reuse its buffers for the next pair.
@@ -117,6 +121,8 @@ RecognitionSummary SummarizeRecognition(const std::vector<RecognizedAction>& act
   summary.frames = frames;
   return summary;
 }
+
+const std::vector<HammerFrame>& Pipeline::final_frames() const { return recognizer_.flushed_frames(); }
 
 RecognitionSummary Pipeline::Finish() {
   recognizer_.Finish();

@@ -14,6 +14,7 @@
 #include "engine/perception/perception.h"
 #include "engine/perception/stale_gap_bridge.h"
 #include "engine/pipeline/lagged_recognizer.h"
+#include "engine/pipeline/live_recognition.h"
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/relevance/relevance_tracker.h"
@@ -67,6 +68,10 @@ struct FrameResult {
   // HAMMER's view runs options.gap_bridge.lag_frames behind: this is its
   // frame hammer.frame (hammer.frame is -1 while the lag fills).
   HammerFrame hammer;
+  // What is known at this frame, without the lag: a zero-lag HAMMER's
+  // confidences at `frame` and the actions so far, provisional until the
+  // lagged recogniser confirms them (live_recognition.h).
+  LiveRecognitionFrame live;
 };
 
 // The recognised demonstration.
@@ -93,6 +98,10 @@ class Pipeline {
   FrameResult Process(const StereoFrame& frame);
   // Ends the stream: flushes the recogniser's open episodes.
   RecognitionSummary Finish();
+  // After Finish: the lagged recogniser's HammerFrames of the frames the
+  // stream's end flushed (the last lag_frames frames, oldest first), which
+  // Process never returned. Empty before Finish.
+  const std::vector<HammerFrame>& final_frames() const;
 
   const PipelineOptions& options() const { return options_; }
   const Perception& perception() const { return perception_; }

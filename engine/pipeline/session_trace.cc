@@ -80,6 +80,9 @@ RecordedFrame FrameFromJson(const nlohmann::json& j) {
   r.frame = At(jr, "frame").get<int>();
   r.t_s = At(jr, "t_s").get<double>();
   r.trv = IdMapFromJson(jr, "trv");
+  // Traces from before the key have none: their TRVs cannot be recomputed
+  // (RecognizeAgain then keeps the recorded ones).
+  if (jr.contains("stimulus")) r.stimulus = IdMapFromJson(jr, "stimulus");
   r.relevant = At(jr, "relevant").get<std::vector<int>>();
   r.registered = At(jr, "registered").get<std::vector<int>>();
   r.shaking = At(jr, "shaking").get<std::vector<int>>();

@@ -18,6 +18,13 @@ struct RelevanceFrame {
   int frame = 0;
   double t_s = 0;
   std::map<int, double> trv;  // eq. (1), per block id
+  // Per block perception listed this frame: the I_m / S term eq. (1) added
+  // this frame (the cameras' combined mean saliency over the block, 0 when
+  // attributed to something else), before alpha. With it, TRV can be
+  // recomputed for other alpha, gamma and threshold without the saliency
+  // maps: TRV_t = max(0, TRV_{t-1} + alpha * stimulus - gamma), and a block
+  // not listed decays by gamma. Empty in traces written before it.
+  std::map<int, double> stimulus;
   std::vector<int> relevant;  // sorted ids: TRV over threshold, or registered
   std::vector<int> registered;  // sorted ids registered so far
   std::vector<RegistrationEvent> new_registrations;  // happened this frame

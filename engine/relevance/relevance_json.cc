@@ -12,6 +12,9 @@ nlohmann::json RelevanceFrameToJson(const RelevanceFrame& frame) {
   nlohmann::json trv = nlohmann::json::object();
   for (const auto& [id, value] : frame.trv) trv[std::to_string(id)] = value;
   out["trv"] = trv;
+  nlohmann::json stimulus = nlohmann::json::object();
+  for (const auto& [id, value] : frame.stimulus) stimulus[std::to_string(id)] = value;
+  out["stimulus"] = stimulus;
   out["relevant"] = frame.relevant;
   out["registered"] = frame.registered;
   out["shaking"] = frame.shaking;

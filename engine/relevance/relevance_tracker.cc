@@ -182,6 +182,7 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     const bool seen_still = SeenStill(block, world.t_s);
     if (options_.attribute_to_moving_blocks && seen_still) combined = 0;
     last_mean_saliency_[block.id] = combined;
+    out.stimulus[block.id] = combined;
 
     // Eq. (1), floored at zero.
     double& trv = trv_[block.id];
