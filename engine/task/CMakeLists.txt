@@ -2,6 +2,7 @@
 # script export/import.
 add_library(heed_task
   task_action.cc
+  review_folder.cc
   task_draft.cc
   task_script.cc
 )
