@@ -4,6 +4,9 @@ set(CMAKE_AUTOMOC ON)
 
 add_library(heed_ui STATIC
   main_window.cc
+  pipeline_runner.cc
+  transport.cc
+  parameters_panel.cc
 )
 target_link_libraries(heed_ui PUBLIC
   Qt5::Widgets Qt5::Charts

@@ -1,0 +1,153 @@
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <QObject>
+#include <QString>
+
+#include "engine/core/status.h"
+#include "engine/io/frame_source.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/session_trace.h"
+
+namespace heed::ui {
+
+// What a runner processes: an opened frame source and its desk layout.
+struct RunnerSource {
+  std::unique_ptr<FrameSource> source;
+  DeskLayout layout;
+  // Names the demonstration (the scenario's name, or the source's spec);
+  // the review folder and the exported task take it.
+  std::string name;
+};
+
+// Opens the source. Called on the runner's worker thread, because a
+// simulated source's EGL context belongs to the thread that made it
+// (architecture.md, Rendering). A failure says what and where.
+using SourceOpener = std::function<Status(RunnerSource* out)>;
+
+// An opener for a scenario file, rendered in memory by the simulator: the
+// one kind of source ui/ opens by itself (app/ hands in openers for the
+// others, app/source_spec.cc).
+SourceOpener ScenarioOpener(const std::string& scenario_path);
+
+// Options of a run.
+struct RunnerOptions {
+  // The pipeline's options; keep_view and keep_saliency are forced on (the
+  // views draw what perception saw).
+  PipelineOptions pipeline;
+  // Stop after this frame (inclusive) without finishing the stream; -1 =
+  // run to the end of the source. `heed render --frame N` uses it.
+  int last_frame = -1;
+  // JPEG quality (1..100) of the camera images kept for frames other than
+  // the newest. Default 90: the views look the same, a frame pair takes
+  // about 60 KB instead of 1.8 MB.
+  int jpeg_quality = 90;
+  bool Check(std::string* error) const;
+};
+
+// Runs the pipeline over a frame source on a worker thread and keeps every
+// frame it produced, so any frame of the demonstration can be shown again
+// and the demonstration re-decided (RecognizeAgain) from its RecordedFrames.
+// The UI thread never waits for the pipeline: the worker publishes each
+// FrameResult as an immutable std::shared_ptr<const FrameResult> under a
+// mutex held only to swap pointers, and signals FramesAvailable at most once
+// until the UI has taken them (TakeNewFrames), so a slow UI never queues up
+// a backlog of events. Errors of the source come back as Failed(message),
+// never as an exception into the event loop.
+class PipelineRunner : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit PipelineRunner(QObject* parent = nullptr);
+  // Stops the worker and waits for it (at most one frame's processing).
+  ~PipelineRunner() override;
+
+  // Starts a run (stopping a previous one). Every frame kept so far is
+  // dropped.
+  void Start(SourceOpener open, RunnerOptions options);
+  // Asks the worker to stop after the frame it is processing and joins it.
+  // The frames processed stay; the stream is not finished (no summary).
+  void Stop();
+
+  // True from Start until the worker ended (end of stream, error, stop).
+  bool running() const { return running_.load(); }
+  // True once the stream ended cleanly and Finish() gave the summary.
+  bool finished() const;
+  // The summary of a finished run.
+  std::optional<RecognitionSummary> summary() const;
+  // The source's layout and name (valid after Opened).
+  DeskLayout layout() const;
+  std::string name() const;
+  double source_fps() const;
+  // Frames processed so far.
+  int frame_count() const;
+  // The newest frame with its images and saliency (nullptr before the first).
+  std::shared_ptr<const FrameResult> Latest() const;
+  // Frame `frame` with its images and saliency decoded again (nullptr for a
+  // frame not processed yet). The newest frame comes back without decoding.
+  std::shared_ptr<const FrameResult> At(int frame) const;
+  // Frames published since the last call, without images or saliency
+  // (plots and lists need only the numbers); re-arms FramesAvailable.
+  std::vector<std::shared_ptr<const FrameResult>> TakeNewFrames();
+  // Every frame as the re-decision (RecognizeAgain) takes it.
+  std::vector<RecordedFrame> Recorded() const;
+  // The options the run used.
+  PipelineOptions pipeline_options() const;
+  // Frames processed per second of wall time, over the last second or so.
+  double processing_rate() const;
+  // Bytes held for the kept frames (encoded images, saliency, the rest).
+  size_t memory_bytes() const;
+
+ signals:
+  // The source opened (layout() and name() are valid).
+  void Opened();
+  // New frames are there to take (TakeNewFrames).
+  void FramesAvailable();
+  // The stream ended and was finished: summary() is set.
+  void Finished();
+  // The source could not be opened or failed mid-stream (camera gone).
+  void Failed(QString message);
+  // Stopped at RunnerOptions::last_frame or by Stop().
+  void Stopped();
+
+ private:
+  // One kept frame: the numbers, and the camera images (JPEG) and the
+  // saliency maps (8-bit PNG) encoded.
+  struct KeptFrame {
+    std::shared_ptr<const FrameResult> light;
+    std::array<std::vector<unsigned char>, 2> image_jpeg;
+    std::array<std::vector<unsigned char>, 2> saliency_png;
+  };
+  void Work(SourceOpener open, RunnerOptions options);
+  void Publish(FrameResult result, int jpeg_quality);
+
+  mutable std::mutex mutex_;
+  std::thread worker_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> running_{false};
+  std::atomic<bool> notified_{false};
+  // Guarded by mutex_.
+  std::vector<KeptFrame> frames_;
+  std::vector<RecordedFrame> recorded_;
+  std::shared_ptr<const FrameResult> latest_;
+  size_t taken_ = 0;
+  size_t bytes_ = 0;
+  std::optional<RecognitionSummary> summary_;
+  DeskLayout layout_;
+  std::string name_;
+  double fps_ = 30;
+  PipelineOptions pipeline_options_;
+  std::vector<double> publish_times_s_;
+};
+
+}  // namespace heed::ui
