@@ -84,6 +84,12 @@ struct Candidate {
   Eigen::Vector3d rest_position_m = Eigen::Vector3d::Zero();
   // Places: the tied references, the candidate's own included.
   std::map<ModelKey, PlaceAlternative> alternatives;
+  // The reported confidence (eq. 2) of every model of the actor compared
+  // with it (eq. 3), at the frame its own reported confidence was highest
+  // while it was the candidate: what the runner-up and margin are read
+  // from. Its own value is `peak_reported`.
+  std::map<std::string, double> peak_readings;
+  double peak_reported = 0;
   bool finished = false;
   bool dropped = false;
 };
@@ -97,6 +103,7 @@ struct Entry {
   int episode = 0;
   bool place = false;
   std::map<ModelKey, PlaceAlternative> alternatives;  // places
+  std::map<std::string, double> peak_readings;  // the candidate's
   int set_down_frame = 0;  // places: the frame the place took the lead
   Primitive primitive = Primitive::kMoveUp;
   double travel_m = 0;  // moves: how far the block went along the move
@@ -389,11 +396,13 @@ struct Hammer::Impl {
     double sum = 0;
     int compared = 0;
     ModelState* leader = nullptr;
+    std::vector<const ModelState*> compared_models;
     for (ModelState* m : group) {
       const bool finished_action = !m->correct && !m->armed && m->confidence.running() > 0;
       if (finished_action) continue;
       sum += Reported(*m);
       ++compared;
+      compared_models.push_back(m);
       if (!leader || Leads(*m, *leader)) leader = m;
     }
     const double mu = compared == 0 ? 0.0 : sum / compared;
@@ -431,6 +440,14 @@ struct Hammer::Impl {
         if (model.correct) {
           current->end_frame = now.frame;
           current->peak = std::max(current->peak, model.confidence.running());
+        }
+        if (Reported(model) > current->peak_reported) {
+          // For the teacher only (RecognizedAction::runner_up / margin);
+          // no decision reads it.
+          current->peak_reported = Reported(model);
+          current->peak_readings.clear();
+          for (const ModelState* m : compared_models) current->peak_readings[m->key.ToString()] = Reported(*m);
+          current->peak_readings[current->key.ToString()] = Reported(model);
         }
         if (IsPlace(current->key.primitive) && model.correct) {
           if (!now.moving) {
@@ -551,6 +568,8 @@ struct Hammer::Impl {
     e.action.lead_frame = c.lead_frame;
     e.action.peak_confidence = c.peak;
     e.action.conf_ratio = c.ratio;
+    e.peak_readings = c.peak_readings;
+    SetRunnerUp(e.peak_readings, &e.action);
     if (place) {
       e.alternatives = c.alternatives;
       if (e.alternatives.empty()) e.alternatives[c.key] = PlaceAlternative{c.key, 0, c.peak};
@@ -641,6 +660,27 @@ struct Hammer::Impl {
     track.last_entry = e.serial;
   }
 
+  // The runner-up reading of an action: the best other model among those
+  // compared with its model at its peak, and how far ahead the action's
+  // model was (its reported confidence minus the runner-up's; negative
+  // when a place tie-break, Fig. 5(d), chose a reference whose model read
+  // lower). With no other reading the margin is the whole confidence.
+  static void SetRunnerUp(const std::map<std::string, double>& readings, RecognizedAction* a) {
+    const std::string name = a->ToString();
+    const auto own = readings.find(name);
+    const double own_value = own == readings.end() ? 0.0 : own->second;
+    a->runner_up.clear();
+    double best = 0;
+    for (const auto& [other, value] : readings) {
+      if (other == name || value <= 0) continue;
+      if (a->runner_up.empty() || value > best) {
+        a->runner_up = other;
+        best = value;
+      }
+    }
+    a->margin = own_value - best;
+  }
+
   int ActionIndex(int serial) const {
     auto it = std::lower_bound(action_serials.begin(), action_serials.end(), serial);
     return static_cast<int>(it - action_serials.begin());
@@ -718,6 +758,7 @@ struct Hammer::Impl {
         e.action.args = best->key.Args();
         e.action.name = PrimitiveName(best->key.primitive);
         e.action.peak_confidence = best->peak;
+        SetRunnerUp(e.peak_readings, &e.action);
       }
       e.recorded = true;
       const int index = ActionIndex(serial);
@@ -748,6 +789,7 @@ struct Hammer::Impl {
         if (!best) best = BestAlternative(e, start, true);
         shown.name = PrimitiveName(best->key.primitive);
         shown.args = best->key.Args();
+        SetRunnerUp(e.peak_readings, &shown);
       }
       out->pending.push_back(shown);
     }

@@ -1,5 +1,6 @@
 add_library(heed_pipeline
   lagged_recognizer.cc
+  live_reconciler.cc
   pipeline.cc
   recorded_replay.cc
   review_recognition.cc

@@ -31,6 +31,10 @@ bool PipelineOptions::Check(std::string* error) const {
     *error = "hammer." + inner;
     return false;
   }
+  if (!live.Check(&inner)) {
+    *error = "live." + inner;
+    return false;
+  }
   return true;
 }
 
@@ -59,7 +63,9 @@ Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
       saliency_{std::make_unique<MotionSaliency>(options_.saliency),
                 std::make_unique<MotionSaliency>(options_.saliency)},
       relevance_(options_.relevance),
-      recognizer_(options_.gap_bridge, options_.hammer) {}
+      recognizer_(options_.gap_bridge, options_.hammer),
+      live_hammer_(options_.hammer),
+      live_reconciler_(options_.live) {}
 
 FrameResult Pipeline::Process(const StereoFrame& frame) {
   if (finished_) throw std::logic_error("Pipeline::Process after Finish");
@@ -93,9 +99,14 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   // the tag detector, and its shake shows in the flow inside its outline.
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
   result.hammer = recognizer_.Push(result.world, result.relevance);
-  result.live.frame = result.frame;
-  for (const RecognizedAction& a : recognizer_.actions()) {
-    result.live.actions.push_back({a, LiveActionStatus::kConfirmed, false});
+  if (options_.live_recognition) {
+    const HammerFrame now = live_hammer_.Update(result.world, result.relevance);
+    result.live = live_reconciler_.Update(now, live_hammer_.actions(), result.hammer.frame, recognizer_.actions());
+  } else {
+    result.live.frame = result.frame;
+    for (const RecognizedAction& a : recognizer_.actions()) {
+      result.live.actions.push_back({a, LiveActionStatus::kConfirmed, false});
+    }
   }
   if (options_.keep_saliency) result.saliency = maps;
   if (options_.keep_view) {
@@ -127,6 +138,12 @@ const std::vector<HammerFrame>& Pipeline::final_frames() const { return recogniz
 RecognitionSummary Pipeline::Finish() {
   recognizer_.Finish();
   finished_ = true;
+  const std::vector<HammerFrame>& tail = recognizer_.flushed_frames();
+  final_live_.frame = tail.empty() ? -1 : tail.back().frame;
+  if (!tail.empty()) final_live_.confidence = tail.back().confidence;
+  for (const RecognizedAction& a : recognizer_.actions()) {
+    final_live_.actions.push_back({a, LiveActionStatus::kConfirmed, false});
+  }
   return SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
 }
 

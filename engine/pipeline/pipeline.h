@@ -14,6 +14,7 @@
 #include "engine/perception/perception.h"
 #include "engine/perception/stale_gap_bridge.h"
 #include "engine/pipeline/lagged_recognizer.h"
+#include "engine/pipeline/live_reconciler.h"
 #include "engine/pipeline/live_recognition.h"
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
@@ -32,6 +33,13 @@ struct PipelineOptions {
   // hidden part of its track filled in before HAMMER judges it.
   StaleGapBridgeOptions gap_bridge;
   HammerOptions hammer;
+  // Live recognition (FrameResult::live): a second HAMMER, with no lag,
+  // fed each frame as perception produces it, whose actions are shown
+  // provisional until the lagged one confirms them. It never changes the
+  // lagged (final) recognition. Default true; false leaves
+  // FrameResult::live with the confirmed actions only and no confidences.
+  bool live_recognition = true;
+  LiveReconcilerOptions live;
   // Compute each camera's saliency on its own thread, beside perception
   // (architecture.md, Threads). Default true; false runs everything on the
   // calling thread.
@@ -102,6 +110,10 @@ class Pipeline {
   // stream's end flushed (the last lag_frames frames, oldest first), which
   // Process never returned. Empty before Finish.
   const std::vector<HammerFrame>& final_frames() const;
+  // After Finish: what FrameResult::live would be after the last frame,
+  // every action confirmed (the lagged HAMMER's confidences at the last
+  // frame). Empty (frame -1) before Finish.
+  const LiveRecognitionFrame& final_live() const { return final_live_; }
 
   const PipelineOptions& options() const { return options_; }
   const Perception& perception() const { return perception_; }
@@ -114,6 +126,11 @@ class Pipeline {
   std::array<std::unique_ptr<MotionSaliency>, 2> saliency_;
   RelevanceTracker relevance_;
   LaggedRecognizer recognizer_;
+  // Zero-lag HAMMER for the live view, and what reconciles it with the
+  // lagged one.
+  Hammer live_hammer_;
+  LiveReconciler live_reconciler_;
+  LiveRecognitionFrame final_live_;
   int frames_ = 0;
   bool finished_ = false;
 };

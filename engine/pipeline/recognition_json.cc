@@ -14,6 +14,8 @@ nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
                             {"lead", a.lead_frame},
                             {"confidence", a.peak_confidence},
                             {"conf_ratio", a.conf_ratio},
+                            {"runner_up", a.runner_up},
+                            {"margin", a.margin},
                             {"implied", a.implied}});
   }
   j["registered"] = s.registered;
