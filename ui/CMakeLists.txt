@@ -7,6 +7,7 @@ add_library(heed_ui STATIC
   pipeline_runner.cc
   transport.cc
   parameters_panel.cc
+  review_panel.cc
 )
 target_link_libraries(heed_ui PUBLIC
   Qt5::Widgets Qt5::Charts

@@ -1,1 +1,7 @@
 # Widget tests (issue 10): tests/ui/<file>_test.cc mirror ui/<file>.cc.
+
+# The task review panel (REVIEW): QTest under the offscreen platform.
+add_executable(heed_review_panel_test review_panel_test.cc)
+target_link_libraries(heed_review_panel_test PRIVATE heed_ui Qt5::Test GTest::gtest)
+gtest_discover_tests(heed_review_panel_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)

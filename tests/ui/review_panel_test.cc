@@ -1,0 +1,344 @@
+#include "ui/review_panel.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTest>
+#include <QTreeWidget>
+#include <QUndoStack>
+
+namespace heed::ui {
+namespace {
+
+RecognizedAction Rec(const std::string& name, std::vector<int> args, int begin) {
+  RecognizedAction a;
+  a.name = name;
+  a.args = std::move(args);
+  a.begin_frame = begin;
+  a.lead_frame = begin + 5;
+  a.end_frame = begin + 20;
+  a.peak_confidence = 57;
+  a.conf_ratio = 5;
+  return a;
+}
+
+// The second shared example's shape: block 1 carried and placed beside
+// block 4, which the teacher registered by shaking it.
+TaskDraft Task2Draft() {
+  return TaskDraft::FromRecognition(
+      "task2",
+      {Rec("moveUp", {1}, 10), Rec("moveRight", {1}, 40), Rec("moveDown", {1}, 80),
+       Rec("placeRightOf", {1, 4}, 100)},
+      {RegistrationEvent{4, 30, 1.0}});
+}
+
+std::vector<std::string> Actions(const TaskDraft& d) {
+  std::vector<std::string> out;
+  for (const TaskStep& s : d.steps()) out.push_back(s.action.ToString());
+  return out;
+}
+
+class ReviewPanelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    panel_.resize(900, 600);
+    panel_.SetBlocks({1, 2, 3, 4});
+    panel_.SetDraft(Task2Draft());
+    panel_.show();
+    QApplication::setActiveWindow(&panel_);
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&panel_));
+    steps_ = panel_.findChild<QTreeWidget*>("review_steps");
+    registrations_ = panel_.findChild<QTreeWidget*>("review_registrations");
+    ASSERT_NE(steps_, nullptr);
+    ASSERT_NE(registrations_, nullptr);
+  }
+
+  // Selects row `row` of the step list by clicking it, as the teacher does.
+  void ClickStep(int row) {
+    QTreeWidgetItem* item = steps_->topLevelItem(row);
+    ASSERT_NE(item, nullptr);
+    const QRect rect = steps_->visualItemRect(item);
+    QTest::mouseClick(steps_->viewport(), Qt::LeftButton, Qt::NoModifier, rect.center());
+    steps_->setFocus();
+  }
+
+  void Click(const char* name) {
+    auto* button = panel_.findChild<QPushButton*>(name);
+    ASSERT_NE(button, nullptr) << name;
+    ASSERT_TRUE(button->isEnabled()) << name;
+    QTest::mouseClick(button, Qt::LeftButton);
+  }
+
+  void Choose(const char* combo_name, const QString& text) {
+    auto* combo = panel_.findChild<QComboBox*>(combo_name);
+    ASSERT_NE(combo, nullptr) << combo_name;
+    const int at = combo->findText(text);
+    ASSERT_GE(at, 0) << text.toStdString();
+    combo->setCurrentIndex(at);
+  }
+
+  ReviewPanel panel_;
+  QTreeWidget* steps_ = nullptr;
+  QTreeWidget* registrations_ = nullptr;
+};
+
+TEST_F(ReviewPanelTest, EnterConfirmsAndWalksDownToAnApprovedTask) {
+  ClickStep(0);
+  for (int i = 0; i < 4; ++i) QTest::keyClick(steps_, Qt::Key_Return);
+  for (const TaskStep& s : panel_.draft().steps()) EXPECT_EQ(s.review, ReviewState::kConfirmed);
+  ApprovedTask task;
+  ASSERT_TRUE(panel_.draft().Approve(&task).ok());
+  ASSERT_EQ(task.steps.size(), 4u);
+  EXPECT_EQ(task.steps[3].ToString(), "placeRightOf(1,4)");
+  EXPECT_EQ(task.registered, std::vector<int>({4}));
+  EXPECT_EQ(steps_->topLevelItem(2)->text(6), "confirmed");
+}
+
+TEST_F(ReviewPanelTest, RelabelFromTheListsChangesTheTask) {
+  ClickStep(3);
+  Choose("review_primitive", "placeLeftOf");
+  Choose("review_block_a", "block 1");
+  Choose("review_block_b", "block 3");
+  Click("review_relabel");
+  const TaskStep& s = panel_.draft().steps()[3];
+  EXPECT_EQ(s.action.ToString(), "placeLeftOf(1,3)");
+  EXPECT_EQ(s.recognized_action.ToString(), "placeRightOf(1,4)");
+  EXPECT_EQ(s.review, ReviewState::kEdited);
+  EXPECT_TRUE(steps_->topLevelItem(3)->text(5).contains("relabelled"));
+  // A move takes one block: the second list is off.
+  Choose("review_primitive", "moveUp");
+  EXPECT_FALSE(panel_.findChild<QComboBox*>("review_block_b")->isEnabled());
+}
+
+TEST_F(ReviewPanelTest, InsertDeleteAndRejectByKey) {
+  ClickStep(1);
+  Choose("review_primitive", "moveUp");
+  Choose("review_block_a", "block 2");
+  QTest::keyClick(steps_, Qt::Key_Insert);
+  ASSERT_EQ(panel_.draft().steps().size(), 5u);
+  const TaskStep inserted = panel_.draft().steps()[2];
+  EXPECT_EQ(inserted.action.ToString(), "moveUp(2)");
+  EXPECT_FALSE(inserted.provenance.recognized);
+  EXPECT_EQ(panel_.selected_step_id(), inserted.id);
+  EXPECT_EQ(steps_->topLevelItem(2)->text(5), "inserted by the teacher");
+
+  // Delete on a recognised step rejects it; on an inserted one deletes it.
+  const int right = panel_.draft().steps()[1].id;
+  ClickStep(1);
+  QTest::keyClick(steps_, Qt::Key_Delete);
+  EXPECT_EQ(panel_.draft().Find(right)->review, ReviewState::kRejected);
+  panel_.SelectStep(inserted.id);
+  QTest::keyClick(steps_, Qt::Key_Delete);
+  EXPECT_EQ(panel_.draft().Find(inserted.id), nullptr);
+  ClickStep(0);
+  QTest::keyClick(steps_, Qt::Key_Delete, Qt::ShiftModifier);
+  EXPECT_EQ(Actions(panel_.draft()),
+            std::vector<std::string>({"moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"}));
+
+  TaskDraft d = panel_.draft();
+  ASSERT_TRUE(d.Confirm(d.steps()[1].id).ok());
+  ASSERT_TRUE(d.Confirm(d.steps()[2].id).ok());
+  ApprovedTask task;
+  ASSERT_TRUE(d.Approve(&task).ok());
+  ASSERT_EQ(task.steps.size(), 2u) << "the rejected step is left out";
+  EXPECT_EQ(task.steps[0].ToString(), "moveDown(1)");
+}
+
+TEST_F(ReviewPanelTest, ReorderByButtonAndKey) {
+  ClickStep(2);
+  Click("review_up");
+  EXPECT_EQ(Actions(panel_.draft()), std::vector<std::string>({"moveUp(1)", "moveDown(1)",
+                                                               "moveRight(1)", "placeRightOf(1,4)"}));
+  QTest::keyClick(steps_, Qt::Key_Up, Qt::ControlModifier);
+  EXPECT_EQ(panel_.draft().steps()[0].action.ToString(), "moveDown(1)");
+  EXPECT_FALSE(panel_.findChild<QPushButton*>("review_up")->isEnabled());
+  QTest::keyClick(steps_, Qt::Key_Down, Qt::ControlModifier);
+  EXPECT_EQ(Actions(panel_.draft()), std::vector<std::string>({"moveUp(1)", "moveDown(1)",
+                                                               "moveRight(1)", "placeRightOf(1,4)"}));
+}
+
+TEST_F(ReviewPanelTest, UndoAndRedoWalkTheDraftAndItsJournal) {
+  const std::string dir = ::testing::TempDir() + "heed_review_panel_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  ReviewFolder folder;
+  TaskDraft origin;
+  ReviewInfo info;
+  info.source_spec = "task2.json";
+  nlohmann::json recognition = {{"actions", nlohmann::json::array()},
+                                {"registrations", {{{"block", 4}, {"frame", 30}}}}};
+  const TaskDraft recognised = Task2Draft();
+  for (const TaskStep& s : recognised.steps()) {
+    RecognizedAction a = Rec(s.action.name, s.action.args, s.provenance.begin_frame);
+    recognition["actions"].push_back(RecognizedActionToJson(a));
+  }
+  ASSERT_TRUE(ReviewFolder::Create(dir, info, recognition, &folder, &origin).ok());
+  panel_.SetDraft(origin, &folder);
+
+  ClickStep(0);
+  QTest::keyClick(steps_, Qt::Key_Return);  // confirm moveUp(1)
+  ClickStep(1);
+  QTest::keyClick(steps_, Qt::Key_Delete);  // reject moveRight(1)
+  EXPECT_EQ(panel_.undo_stack()->count(), 2);
+  QTest::keyClick(steps_, Qt::Key_Z, Qt::ControlModifier);
+  EXPECT_EQ(panel_.draft().steps()[1].review, ReviewState::kPending);
+  EXPECT_EQ(panel_.draft().steps()[0].review, ReviewState::kConfirmed);
+  panel_.undo_action()->trigger();
+  EXPECT_EQ(panel_.draft().steps()[0].review, ReviewState::kPending);
+  EXPECT_FALSE(panel_.draft().CanUndo());
+  QTest::keyClick(steps_, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  EXPECT_EQ(panel_.draft().steps()[0].review, ReviewState::kConfirmed);
+  EXPECT_EQ(panel_.draft().steps()[1].review, ReviewState::kPending);
+  EXPECT_TRUE(panel_.draft().CanRedo());
+  EXPECT_EQ(folder.journal_lines(), 5);  // confirm, reject, undo, undo, redo
+
+  // The window closed here: the folder reopens to the same draft, and the
+  // undo stack holds the journalled history, redo included.
+  ReviewFolder reopened;
+  TaskDraft draft;
+  ASSERT_TRUE(ReviewFolder::Open(dir, &reopened, &draft).ok());
+  ReviewPanel again;
+  again.SetDraft(draft, &reopened);
+  EXPECT_EQ(again.draft().steps()[0].review, ReviewState::kConfirmed);
+  EXPECT_EQ(again.undo_stack()->index(), 1);
+  EXPECT_TRUE(again.undo_stack()->canRedo());
+  again.redo_action()->trigger();
+  EXPECT_EQ(again.draft().steps()[1].review, ReviewState::kRejected);
+  again.undo_action()->trigger();
+  again.undo_action()->trigger();
+  EXPECT_EQ(again.draft().steps()[0].review, ReviewState::kPending);
+  EXPECT_EQ(reopened.journal_lines(), 8);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(ReviewPanelTest, RemovingARegistrationReDecidesThePlace) {
+  // LIVE's RecognizeAgain in miniature: with block 4 registered the
+  // eq. (3) tie-break reads placeRightOf(1,4), without it placeLeftOf(1,3).
+  int calls = 0;
+  panel_.SetRedecider([&calls](const std::vector<int>& removed,
+                               const std::vector<RegistrationEvent>& added,
+                               std::vector<RecognizedAction>* actions, std::string*) {
+    ++calls;
+    bool four = std::find(removed.begin(), removed.end(), 4) == removed.end();
+    for (const RegistrationEvent& r : added) four = four || r.block == 4;
+    *actions = {Rec("moveUp", {1}, 10), Rec("moveRight", {1}, 40), Rec("moveDown", {1}, 80),
+                four ? Rec("placeRightOf", {1, 4}, 100) : Rec("placeLeftOf", {1, 3}, 101)};
+    return true;
+  });
+  QSignalSpy changed(&panel_, &ReviewPanel::RegistrationsChanged);
+  QSignalSpy seeks(&panel_, &ReviewPanel::SeekRequested);
+  const QRect row = registrations_->visualItemRect(registrations_->topLevelItem(0));
+  QTest::mouseClick(registrations_->viewport(), Qt::LeftButton, Qt::NoModifier, row.center());
+  ASSERT_EQ(seeks.count(), 1);
+  EXPECT_EQ(seeks.back().at(0).toInt(), 30) << "a registration seeks to its frame";
+  Click("review_remove_registration");
+
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(panel_.draft().registered().empty());
+  EXPECT_TRUE(panel_.draft().registrations()[0].undone);
+  const TaskStep& place = panel_.draft().steps()[3];
+  EXPECT_EQ(place.action.ToString(), "placeLeftOf(1,3)");
+  EXPECT_EQ(place.revised_from.ToString(), "placeRightOf(1,4)");
+  EXPECT_TRUE(steps_->topLevelItem(3)->text(5).contains("was placeRightOf(1,4)"));
+  ASSERT_EQ(changed.count(), 1);
+  EXPECT_EQ(changed.back().at(0).value<std::vector<int>>(), std::vector<int>({4}));
+  EXPECT_EQ(registrations_->topLevelItem(0)->text(3), "removed");
+
+  // One undo step takes back the removal and the re-decision together.
+  panel_.undo_action()->trigger();
+  EXPECT_EQ(panel_.draft().registered(), std::vector<int>({4}));
+  EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
+  EXPECT_EQ(calls, 1) << "undo replays, it does not re-decide";
+
+  // Adding a registration back (block 4 at frame 35) re-decides again.
+  panel_.undo_action()->trigger();  // nothing left: harmless
+  Click("review_remove_registration");
+  EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeLeftOf(1,3)");
+  Choose("review_registration_block", "block 4");
+  panel_.findChild<QSpinBox*>("review_registration_frame")->setValue(35);
+  Click("review_add_registration");
+  EXPECT_EQ(panel_.draft().registered(), std::vector<int>({4}));
+  EXPECT_EQ(panel_.draft().registrations().back().frame, 35);
+  EXPECT_TRUE(panel_.draft().registrations().back().by_teacher);
+  EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
+  ApprovedTask task;
+  TaskDraft d = panel_.draft();
+  for (const TaskStep& s : panel_.draft().steps()) ASSERT_TRUE(d.Confirm(s.id).ok());
+  ASSERT_TRUE(d.Approve(&task).ok());
+  EXPECT_EQ(task.registered, std::vector<int>({4}));
+  EXPECT_EQ(task.steps.back().ToString(), "placeRightOf(1,4)");
+}
+
+TEST_F(ReviewPanelTest, SelectingAStepSeeksToItsBeginFrame) {
+  QSignalSpy seeks(&panel_, &ReviewPanel::SeekRequested);
+  ClickStep(2);
+  ASSERT_EQ(seeks.count(), 1);
+  EXPECT_EQ(seeks.back().at(0).toInt(), 80);
+  ClickStep(3);
+  EXPECT_EQ(seeks.back().at(0).toInt(), 100);
+  EXPECT_EQ(steps_->topLevelItem(3)->text(2), QString::fromUtf8("100–120"));
+}
+
+TEST_F(ReviewPanelTest, ARefusedEditSaysWhyAndPushesNothing) {
+  ClickStep(3);
+  Choose("review_primitive", "placeLeftOf");
+  Choose("review_block_a", "block 1");
+  Choose("review_block_b", "block 1");
+  Click("review_relabel");
+  EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
+  EXPECT_EQ(panel_.undo_stack()->count(), 0);
+  EXPECT_TRUE(panel_.message().contains("two different blocks")) << panel_.message().toStdString();
+}
+
+TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
+  ReviewPanel panel;
+  LiveAction confirmed{Rec("moveUp", {1}, 10), LiveActionStatus::kConfirmed, false};
+  LiveAction provisional{Rec("moveRight", {1}, 40), LiveActionStatus::kProvisional, true};
+  panel.SetLiveActions({confirmed, provisional});
+  auto* steps = panel.findChild<QTreeWidget*>("review_steps");
+  ASSERT_EQ(steps->topLevelItemCount(), 2);
+  EXPECT_TRUE(steps->topLevelItem(1)->text(6).startsWith("provisional"));
+  EXPECT_TRUE(steps->topLevelItem(1)->font(1).italic());
+  EXPECT_FALSE(steps->topLevelItem(0)->font(1).italic());
+  EXPECT_FALSE(panel.reviewing());
+  QSignalSpy seeks(&panel, &ReviewPanel::SeekRequested);
+  steps->setCurrentItem(steps->topLevelItem(1));
+  EXPECT_EQ(seeks.count(), 1) << "a live action still shows its frames";
+  EXPECT_FALSE(panel.findChild<QPushButton*>("review_confirm")->isEnabled());
+  panel.ConfirmSelected();
+  EXPECT_FALSE(panel.ApplyRecognition({Rec("moveUp", {1}, 10)}));
+
+  // The review begins: the draft replaces the live list.
+  panel.SetDraft(Task2Draft());
+  EXPECT_EQ(steps->topLevelItemCount(), 4);
+  panel.SetLiveActions({confirmed});
+  EXPECT_EQ(steps->topLevelItemCount(), 4);
+}
+
+TEST(ReviewPanelTooltips, EveryControlHasOne) {
+  ReviewPanel panel;
+  for (QWidget* w : panel.findChildren<QWidget*>()) {
+    if (qobject_cast<QPushButton*>(w) || qobject_cast<QComboBox*>(w) ||
+        qobject_cast<QSpinBox*>(w) || qobject_cast<QTreeWidget*>(w)) {
+      EXPECT_FALSE(w->toolTip().isEmpty()) << w->objectName().toStdString();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace heed::ui
+
+int main(int argc, char** argv) {
+  // Headless: no display needed, for CTest's discovery run too.
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
