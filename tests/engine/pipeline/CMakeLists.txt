@@ -2,7 +2,7 @@
 heed_add_test(session_trace_test SOURCES session_trace_test.cc LIBS heed_pipeline)
 # Live recognition (zero-lag HAMMER reconciled with the lagged one) and
 # re-deciding a recorded demonstration (issue 10).
-heed_add_test(live_recognition_test SOURCES live_reconciler_test.cc LIBS heed_pipeline)
+heed_add_test(live_recognition_test SOURCES live_reconciler_test.cc review_recognition_test.cc LIBS heed_pipeline)
 # End to end: `heed eval` on the two shared example demonstrations, from
 # pixels, must recognise both exactly (issue 5).
 if(EXISTS "${HEED_SHARED_DIR}/scenarios/task1-example.json")
