@@ -24,10 +24,14 @@ void PrintRecognizeHelp() {
       "their AprilTags, motion saliency and Task Relevance Values (eq. 1),\n"
       "registration by shaking, HAMMER's inverse/forward models (eq. 2-3). Writes\n"
       "  {\"script\": [\"moveUp(1)\", ...], \"actions\": [{\"name\": \"moveUp\", \"args\": [1],\n"
-      "   \"begin\": 12, \"end\": 40, \"confidence\": 57, \"conf_ratio\": 1.6,\n"
-      "   \"implied\": false}], \"registered\": [4]}\n"
-      "(implied: a lift or lowering no model led, added because the block was\n"
-      "carried in the air after or before it; its confidence is 0)\n\n"
+      "   \"begin\": 12, \"end\": 40, \"lead\": 20, \"confidence\": 57, \"conf_ratio\": 1.6,\n"
+      "   \"runner_up\": \"moveLeft(1)\", \"margin\": 41, \"implied\": false}],\n"
+      "  \"registered\": [4]}\n"
+      "(begin, end, lead: the action's own frames; runner_up: the best other model\n"
+      "of the block at the action's peak, margin: how far ahead it was, negative\n"
+      "when the place tie-break chose a lower reading; implied: a lift or lowering\n"
+      "no model led, added because the block was carried in the air after or\n"
+      "before it; its confidence is 0)\n\n"
       "%s\n"
       "options:\n"
       "  --json OUT             output file (required)\n"
@@ -100,8 +104,10 @@ int RunRecognize(const std::vector<std::string>& args) {
       RecognizeSource(opened.source.get(), opened.layout, options, [&](const FrameResult& r) {
         if (!trace_path.empty()) trace.push_back(FrameResultToTraceJson(r));
         if (!quiet) {
+          // Labelled with the action's own frames: the lagged recogniser
+          // records it about gap_bridge.lag_frames after it happened.
           for (const auto& a : r.hammer.recorded) {
-            std::fprintf(stderr, "heed recognize: frame %d: %s\n", r.frame, a.ToString().c_str());
+            std::fprintf(stderr, "heed recognize: %s  %s\n", a.ToString().c_str(), DescribeAction(a).c_str());
           }
           if (r.frame % 100 == 0) std::fprintf(stderr, "heed recognize: frame %d of %d\n", r.frame, total);
         }

@@ -57,32 +57,24 @@ int RunRun(const std::vector<std::string>& args) {
   std::printf("heed: recognising '%s' from two simulated cameras (headless)\n", scenario.name.c_str());
   PipelineOptions options;
   options.keep_saliency = false;
-  // Recognition runs the stale-gap bridge's window behind the cameras, so
-  // the actions of the last seconds are recorded when the stream ends; they
-  // are listed after the live ones.
-  std::set<std::pair<int, std::string>> printed;
-  const auto print_action = [&printed](const char* when, const RecognizedAction& a) {
-    printed.emplace(a.lead_frame, a.ToString());
-    if (a.implied) {
-      std::printf("  %-11s  %-20s implied (no model led it; the motion around it needs it)\n", when, a.ToString().c_str());
-    } else {
-      std::printf("  %-11s  %-20s confidence %4.0f, conf_ratio %.2f\n", when, a.ToString().c_str(), a.peak_confidence,
-                  a.conf_ratio);
-    }
-  };
+  // Each action is printed as soon as the live (zero-lag) recognition
+  // knows it, provisional, and the final list, as the lagged recogniser
+  // confirmed it, at the end; every action labelled with its own frames.
+  std::set<std::pair<std::string, int>> announced;
   const RecognitionSummary summary = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
     for (const auto& e : r.relevance.new_registrations) {
       std::printf("  frame %5d  registered block %d (shaken)\n", e.frame, e.block);
     }
-    char when[32];
-    std::snprintf(when, sizeof when, "frame %5d", r.frame);
-    for (const auto& a : r.hammer.recorded) print_action(when, a);
+    for (const LiveAction& a : r.live.actions) {
+      if (a.pending || a.status != LiveActionStatus::kProvisional) continue;
+      if (!announced.emplace(a.action.ToString(), a.action.lead_frame).second) continue;
+      std::printf("  frame %5d  %-20s provisional, %s\n", r.frame, a.action.ToString().c_str(),
+                  DescribeAction(a.action).c_str());
+    }
     return true;
   });
-  for (const auto& a : summary.actions) {
-    if (!printed.count({a.lead_frame, a.ToString()})) print_action("at the end", a);
-  }
-
+  std::printf("\nconfirmed actions, in task order:\n");
+  for (const auto& a : summary.actions) std::printf("  %-20s %s\n", a.ToString().c_str(), DescribeAction(a).c_str());
   std::printf("\nrecognised (%d frames):", summary.frames);
   for (const auto& s : summary.script) std::printf(" %s", s.c_str());
   std::printf("\nthe teacher meant:     ");

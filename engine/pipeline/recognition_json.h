@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "engine/pipeline/pipeline.h"
@@ -13,5 +15,12 @@ namespace heed {
 //  "registered": [4], "registrations": [{"block": 4, "frame": 30, "t": 1.0}],
 //  "frames": 787}
 nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& summary);
+
+// One action as `heed run` and `heed recognize` print it, with its own
+// frames (not the frame the lagged recogniser recorded it at) and what a
+// teacher can judge the reading by:
+//   "frames 120-180 (lead 150)  confidence 57, 41 ahead of moveLeft(1)"
+//   "frames 300-320 (lead 330)  implied (no model led it; ...)"
+std::string DescribeAction(const RecognizedAction& action);
 
 }  // namespace heed
