@@ -12,5 +12,7 @@ int RunDevset(const std::vector<std::string>& args);
 int RunRecognize(const std::vector<std::string>& args);
 int RunRun(const std::vector<std::string>& args);
 int RunEval(const std::vector<std::string>& args);
+int RunGui(const std::vector<std::string>& args);
+int RunRender(const std::vector<std::string>& args);
 
 }  // namespace heed::app

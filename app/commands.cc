@@ -13,6 +13,8 @@ const std::vector<Command>& Commands() {
       {"run", "the main job: recognise the default simulated demonstration, headless", RunRun},
       {"eval", "run scenarios from pixels and score them against their expected task (Table I)", RunEval},
       {"devset", "write the development set of scenarios (both tasks, five personas)", RunDevset},
+      {"gui", "the teaching station: camera views, TRV bars, confidence plot, task review", RunGui},
+      {"render", "render the teaching-station window at a frame to a PNG, headless", RunRender},
   };
   return commands;
 }

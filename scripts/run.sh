@@ -1,10 +1,29 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian machine, builds Heed and runs the main job on the
 # built-in default: the simulated demonstration of the paper's first task,
-# recognised from the rendered pixels. Extra arguments go to `heed run`.
+# recognised from the rendered pixels.
+# - With a display ($DISPLAY or $WAYLAND_DISPLAY): opens the teaching
+#   station, `heed gui` (extra arguments go to it).
+# - Without one: `heed run` (extra arguments go to it), then the final
+#   window rendered headless by `heed render` into OUT/window.png next to
+#   the task it wrote (OUT: run's --out, default heed-run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j "$(nproc)" --target heed
-exec build/app/heed run "$@"
+if [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; then
+  exec build/app/heed gui "$@"
+fi
+build/app/heed run "$@"
+out=heed-run
+scenario=()
+args=("$@")
+for ((i = 0; i < ${#args[@]}; i++)); do
+  case "${args[$i]}" in
+    --out) out="${args[$((i + 1))]:-heed-run}"; i=$((i + 1)) ;;
+    -*) ;;
+    *) scenario=("${args[$i]}") ;;
+  esac
+done
+build/app/heed render "${scenario[@]}" --frame -1 --out "$out/window.png" --reviews-root "$out/reviews"

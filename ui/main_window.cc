@@ -1,11 +1,627 @@
 #include "ui/main_window.h"
 
-namespace heed::ui {
+#include <algorithm>
+#include <exception>
+#include <filesystem>
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-  setWindowTitle(QStringLiteral("Heed teaching station"));
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDir>
+#include <QDockWidget>
+#include <QEventLoop>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QSplitter>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include "engine/pipeline/recognition_json.h"
+#include "engine/pipeline/review_recognition.h"
+#include "engine/task/task_script.h"
+#include "ui/camera_view.h"
+#include "ui/confidence_plot.h"
+#include "ui/parameters_panel.h"
+#include "ui/review_panel.h"
+#include "ui/transport.h"
+#include "ui/trv_bars.h"
+
+namespace heed::ui {
+namespace {
+
+QString Q(const std::string& s) { return QString::fromStdString(s); }
+
+// The recogniser's actions as the plot marks them once they are decided.
+std::vector<LiveAction> Confirmed(const std::vector<RecognizedAction>& actions) {
+  std::vector<LiveAction> out;
+  for (const auto& a : actions) {
+    LiveAction live;
+    live.action = a;
+    live.status = LiveActionStatus::kConfirmed;
+    out.push_back(live);
+  }
+  return out;
 }
 
-MainWindow::~MainWindow() = default;
+std::string Script(const std::vector<RecognizedAction>& actions) {
+  std::string s;
+  for (const auto& a : actions) s += (s.empty() ? "" : " ") + a.ToString();
+  return s.empty() ? "(no actions)" : s;
+}
+
+}  // namespace
+
+MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
+    : QMainWindow(parent), options_(std::move(options)) {
+  setWindowTitle(tr("Heed teaching station"));
+  setObjectName("MainWindow");
+  runner_ = new PipelineRunner(this);
+  BuildWidgets();
+  BuildMenus();
+  connect(runner_, &PipelineRunner::Opened, this, &MainWindow::OnOpened);
+  connect(runner_, &PipelineRunner::FramesAvailable, this, &MainWindow::PullFrames);
+  connect(runner_, &PipelineRunner::Finished, this, &MainWindow::OnFinished);
+  connect(runner_, &PipelineRunner::Failed, this, &MainWindow::OnFailed);
+  connect(runner_, &PipelineRunner::Stopped, this, [this] {
+    PullFrames();
+    UpdateStatus();
+    emit RunEnded();
+  });
+  resize(1600, 900);
+  if (options_.use_settings) {
+    QSettings settings;
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/state").toByteArray());
+  }
+}
+
+MainWindow::~MainWindow() {
+  // The worker publishes into the runner: stop it before the widgets go.
+  runner_->Stop();
+}
+
+void MainWindow::BuildWidgets() {
+  auto* central = new QWidget(this);
+  auto* layout = new QVBoxLayout(central);
+  layout->setContentsMargins(4, 4, 4, 0);
+  layout->setSpacing(2);
+
+  auto* vertical = new QSplitter(Qt::Vertical, central);
+  auto* cameras = new QSplitter(Qt::Horizontal, vertical);
+  for (int c = 0; c < 2; ++c) {
+    views_[c] = new CameraView(c, cameras);
+    views_[c]->setToolTip(tr("What camera %1 saw: saliency overlay, tags, blocks coloured by TRV, "
+                             "table axes")
+                              .arg(c == 0 ? tr("left") : tr("right")));
+  }
+  auto* lower = new QWidget(vertical);
+  auto* lower_layout = new QVBoxLayout(lower);
+  lower_layout->setContentsMargins(0, 0, 0, 0);
+  lower_layout->setSpacing(2);
+  transport_ = new Transport(lower);
+  lower_layout->addWidget(transport_);
+  auto* charts = new QSplitter(Qt::Horizontal, lower);
+  trv_bars_ = new TrvBars(charts);
+  trv_bars_->setToolTip(tr("Each block's task relevance value (eq. 1); the line is the threshold"));
+  plot_ = new ConfidencePlot(charts);
+  plot_->setToolTip(tr("Each inverse model's confidence (eq. 2) over time, actions marked at their "
+                       "peak (Fig. 5); wheel to zoom, drag to pan"));
+  charts->setStretchFactor(0, 1);
+  charts->setStretchFactor(1, 3);
+  charts->setSizes({260, 800});
+  lower_layout->addWidget(charts, 1);
+  vertical->setStretchFactor(0, 3);
+  vertical->setStretchFactor(1, 2);
+  vertical->setSizes({470, 330});
+  layout->addWidget(vertical, 1);
+  setCentralWidget(central);
+
+  review_ = new ReviewPanel(this);
+  review_dock_ = new QDockWidget(tr("Task review"), this);
+  review_dock_->setObjectName("ReviewDock");
+  review_dock_->setWidget(review_);
+  addDockWidget(Qt::RightDockWidgetArea, review_dock_);
+
+  parameters_ = new ParametersPanel(this);
+  parameters_dock_ = new QDockWidget(tr("Parameters"), this);
+  parameters_dock_->setObjectName("ParametersDock");
+  parameters_dock_->setWidget(parameters_);
+  addDockWidget(Qt::RightDockWidgetArea, parameters_dock_);
+
+  // The robot link is another issue's; its panel goes here.
+  auto* robot = new QLabel(tr("Robot link: not connected.\nSending the approved task to the robot "
+                              "comes with the robot-link panel."),
+                           this);
+  robot->setWordWrap(true);
+  robot->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  robot->setMargin(8);
+  robot_dock_ = new QDockWidget(tr("Robot"), this);
+  robot_dock_->setObjectName("RobotDock");
+  robot_dock_->setWidget(robot);
+  addDockWidget(Qt::RightDockWidgetArea, robot_dock_);
+  tabifyDockWidget(parameters_dock_, robot_dock_);
+  parameters_dock_->raise();
+  resizeDocks({review_dock_}, {500}, Qt::Horizontal);
+  resizeDocks({review_dock_, parameters_dock_}, {600, 200}, Qt::Vertical);
+
+  rate_label_ = new QLabel(this);
+  rate_label_->setToolTip(tr("Frames the pipeline processes per second, and the memory the kept frames take"));
+  state_label_ = new QLabel(this);
+  statusBar()->addWidget(state_label_, 1);
+  statusBar()->addPermanentWidget(rate_label_);
+  status_timer_ = new QTimer(this);
+  status_timer_->setInterval(500);
+  connect(status_timer_, &QTimer::timeout, this, &MainWindow::UpdateStatus);
+  status_timer_->start();
+
+  connect(transport_, &Transport::FrameChanged, this, &MainWindow::ShowFrame);
+  connect(review_, &ReviewPanel::SeekRequested, this, [this](int frame) {
+    transport_->SetPlaying(false);
+    transport_->Seek(frame);
+  });
+  connect(review_, &ReviewPanel::DraftChanged, this, [this] {
+    std::vector<RecognizedAction> actions;
+    for (const auto& step : review_->draft().steps()) {
+      if (!step.provenance.recognized || step.review == ReviewState::kRejected) continue;
+      RecognizedAction a;
+      a.name = step.action.name;
+      a.args = step.action.args;
+      a.begin_frame = step.provenance.begin_frame;
+      a.end_frame = step.provenance.end_frame;
+      a.lead_frame = step.provenance.lead_frame;
+      a.peak_confidence = step.provenance.peak_confidence;
+      a.implied = step.provenance.implied;
+      actions.push_back(a);
+    }
+    if (review_->reviewing()) plot_->SetActions(Confirmed(actions));
+  });
+  review_->SetRedecider([this](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                               std::vector<RecognizedAction>* actions, std::string* error) {
+    return Redecide(removed, added, actions, error);
+  });
+  connect(parameters_, &ParametersPanel::ParametersChanged, this, &MainWindow::OnParametersChanged);
+  UpdateStatus();
+}
+
+void MainWindow::BuildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open = file->addAction(tr("&Open demonstration or review..."), this, &MainWindow::OpenDialog);
+  open->setShortcut(QKeySequence::Open);
+  open->setToolTip(tr("A scenario file, a `heed simulate` folder, or a review folder"));
+  QAction* export_action = file->addAction(tr("&Export approved task..."), this, &MainWindow::ExportDialog);
+  export_action->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_E));
+  file->addSeparator();
+  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->addAction(review_->undo_action());
+  edit->addAction(review_->redo_action());
+
+  // Window-wide keys of the transport. The review's own keys (Enter,
+  // Delete, Insert, Ctrl+R, Ctrl+Up/Down) live in its panel; the menu
+  // lists them so they can be found.
+  QMenu* play = menuBar()->addMenu(tr("&Playback"));
+  const auto add = [this, play](const QString& text, const QKeySequence& key, auto slot) {
+    QAction* a = play->addAction(text);
+    a->setShortcut(key);
+    a->setShortcutContext(Qt::WindowShortcut);
+    connect(a, &QAction::triggered, this, slot);
+    return a;
+  };
+  add(tr("Play / pause"), QKeySequence(Qt::Key_Space), [this] { transport_->TogglePlay(); });
+  add(tr("One frame back"), QKeySequence(Qt::Key_Left), [this] { transport_->StepBack(); });
+  add(tr("One frame forward"), QKeySequence(Qt::Key_Right), [this] { transport_->StepForward(); });
+  add(tr("Ten frames back"), QKeySequence(Qt::SHIFT + Qt::Key_Left), [this] {
+    transport_->SetPlaying(false);
+    transport_->Seek(transport_->frame() - 10);
+  });
+  add(tr("Ten frames forward"), QKeySequence(Qt::SHIFT + Qt::Key_Right), [this] {
+    transport_->SetPlaying(false);
+    transport_->Seek(transport_->frame() + 10);
+  });
+  add(tr("First frame"), QKeySequence(Qt::Key_Home), [this] { transport_->ToFirst(); });
+  add(tr("Newest frame"), QKeySequence(Qt::Key_End), [this] { transport_->ToNewest(); });
+  add(tr("Slower"), QKeySequence(Qt::Key_BracketLeft), [this] { transport_->SetSpeed(transport_->speed() / 2); });
+  add(tr("Faster"), QKeySequence(Qt::Key_BracketRight), [this] { transport_->SetSpeed(transport_->speed() * 2); });
+
+  QMenu* review = menuBar()->addMenu(tr("&Review"));
+  review->addAction(tr("Confirm step\tEnter"), review_, &ReviewPanel::ConfirmSelected);
+  review->addAction(tr("Reject step\tDelete"), review_, &ReviewPanel::RejectOrDeleteSelected);
+  review->addAction(tr("Delete step\tShift+Delete"), review_, &ReviewPanel::DeleteSelected);
+  review->addAction(tr("Relabel step to the chosen action\tCtrl+R"), review_, &ReviewPanel::RelabelSelected);
+  review->addAction(tr("Insert the chosen action after the step\tInsert"), review_,
+                    &ReviewPanel::InsertAfterSelected);
+  review->addAction(tr("Move step up\tCtrl+Up"), review_, [this] { review_->MoveSelected(-1); });
+  review->addAction(tr("Move step down\tCtrl+Down"), review_, [this] { review_->MoveSelected(1); });
+  review->addSeparator();
+  review->addAction(tr("Remove registration"), review_, &ReviewPanel::RemoveSelectedRegistration);
+  review->addAction(tr("Add registration"), review_, &ReviewPanel::AddRegistration);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  saliency_action_ = view->addAction(tr("Saliency overlay"));
+  saliency_action_->setCheckable(true);
+  saliency_action_->setChecked(true);
+  saliency_action_->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_M));
+  saliency_action_->setToolTip(tr("Show the motion-saliency map over the camera images"));
+  connect(saliency_action_, &QAction::toggled, this, [this](bool on) {
+    for (CameraView* v : views_) v->SetSaliencyShown(on);
+  });
+  QMenu* opacity = view->addMenu(tr("Overlay opacity"));
+  for (int percent : {30, 60, 90}) {
+    opacity->addAction(tr("%1 %").arg(percent), this, [this, percent] {
+      for (CameraView* v : views_) v->SetSaliencyOpacity(percent / 100.0);
+    });
+  }
+  view->addSeparator();
+  view->addAction(review_dock_->toggleViewAction());
+  view->addAction(parameters_dock_->toggleViewAction());
+  view->addAction(robot_dock_->toggleViewAction());
+}
+
+std::string MainWindow::ReviewsRoot() const {
+  if (!options_.reviews_root.empty()) return options_.reviews_root;
+  const QString data = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation);
+  return (data.isEmpty() ? QDir::homePath() + "/.local/share" : data).toStdString() + "/heed/reviews";
+}
+
+bool MainWindow::OpenSource(const std::string& spec, int last_frame) {
+  SourceOpener opener = spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec);
+  if (!opener) {
+    ShowError(tr("Cannot open the demonstration"), Q(spec + ": not a source Heed can open"));
+    return false;
+  }
+  pending_review_.clear();
+  folder_.reset();
+  review_->ClearDraft();
+  StartRun(std::move(opener), spec, last_frame);
+  return true;
+}
+
+bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
+  auto folder = std::make_unique<ReviewFolder>();
+  TaskDraft draft;
+  const Status opened = ReviewFolder::Open(dir, folder.get(), &draft);
+  if (!opened.ok()) {
+    ShowError(tr("Cannot open the review"), Q(opened.message()));
+    return false;
+  }
+  for (const auto& w : folder->warnings()) statusBar()->showMessage(Q(w), 10000);
+  const std::string spec = folder->info().source_spec;
+  SourceOpener opener = spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec);
+  folder_ = std::move(folder);
+  pending_review_ = dir;
+  // The review shows the teacher's draft at once; the frames come back as
+  // the source is processed again.
+  review_->SetDraft(draft, folder_.get());
+  emit ReviewReady(Q(dir));
+  if (!opener) {
+    ShowError(tr("Cannot open the demonstration of the review"), Q(spec + ": not a source Heed can open"));
+    return true;
+  }
+  StartRun(std::move(opener), spec, last_frame);
+  return true;
+}
+
+void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last_frame) {
+  spec_ = spec;
+  last_error_.clear();
+  shown_.reset();
+  newest_ = -1;
+  first_ = 0;
+  plot_->Clear();
+  for (CameraView* v : views_) v->SetFrame(nullptr);
+  transport_->SetAvailable(0, -1);
+  transport_->SetPlaying(true);
+  RunnerOptions run;
+  run.pipeline = parameters_->Apply(PipelineOptions{});
+  run.last_frame = last_frame;
+  setWindowTitle(tr("Heed teaching station — %1").arg(QFileInfo(Q(spec)).fileName()));
+  state_label_->setText(tr("opening %1 ...").arg(Q(spec)));
+  runner_->Start(std::move(opener), run);
+}
+
+void MainWindow::OnOpened() {
+  ViewStyle style = ViewStyleForLayout(runner_->layout());
+  style.trv_threshold = parameters_->threshold();
+  style.show_saliency = saliency_action_->isChecked();
+  for (CameraView* v : views_) v->SetStyle(style);
+  transport_->SetFps(runner_->source_fps());
+  std::vector<int> blocks;
+  for (const auto& b : runner_->layout().blocks) blocks.push_back(b.id);
+  review_->SetBlocks(blocks);
+  state_label_->setText(tr("processing %1 live").arg(Q(runner_->name())));
+}
+
+void MainWindow::PullFrames() {
+  const auto frames = runner_->TakeNewFrames();
+  if (frames.empty()) return;
+  if (newest_ < 0) first_ = frames.front()->frame;
+  for (const auto& f : frames) plot_->AddFrame(*f);
+  const FrameResult& last = *frames.back();
+  newest_ = last.frame;
+  if (!review_->reviewing()) {
+    review_->SetLiveActions(last.live.actions);
+    plot_->SetActions(last.live.actions);
+  }
+  transport_->SetAvailable(first_, newest_);
+}
+
+int MainWindow::frame_on_screen() const { return shown_ ? shown_->frame : -1; }
+
+void MainWindow::ShowFrame(int frame) {
+  std::shared_ptr<const FrameResult> result = runner_->At(frame);
+  if (!result) return;
+  shown_ = result;
+  for (CameraView* v : views_) v->SetFrame(shown_);
+  trv_bars_->SetFrame(*shown_, parameters_->threshold());
+  plot_->SetCursorFrame(frame);
+  review_->SetCurrentFrame(frame);
+}
+
+void MainWindow::OnFinished() {
+  PullFrames();
+  const std::optional<RecognitionSummary> summary = runner_->summary();
+  if (!summary) return;
+  plot_->SetActions(Confirmed(summary->actions));
+  if (pending_review_.empty()) {
+    // A new demonstration gets its review folder now, with the
+    // recogniser's output as the draft's origin: from here on every edit is
+    // journalled before it shows.
+    ReviewInfo info;
+    info.source_spec = spec_;
+    info.name = runner_->name();
+    const PipelineOptions used = runner_->pipeline_options();
+    info.options = {{"alpha", used.relevance.alpha},
+                    {"gamma", used.relevance.gamma},
+                    {"threshold", used.relevance.threshold},
+                    {"epsilon", used.hammer.epsilon}};
+    std::string safe = info.name;
+    for (char& c : safe) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+    }
+    const std::string dir = ReviewsRoot() + "/" + safe + "-" +
+                            QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+    auto folder = std::make_unique<ReviewFolder>();
+    TaskDraft draft;
+    const Status created = ReviewFolder::Create(dir, info, RecognitionSummaryToJson(*summary), folder.get(), &draft);
+    if (created.ok()) {
+      folder_ = std::move(folder);
+      review_->SetDraft(draft, folder_.get());
+      statusBar()->showMessage(tr("review kept in %1").arg(Q(dir)), 10000);
+      emit ReviewReady(Q(dir));
+    } else {
+      // The review still works; it is just not kept on disk.
+      review_->SetDraft(TaskDraft::FromRecognition(info.name, summary->actions, summary->registrations));
+      ShowError(tr("The review is not kept on disk"), Q(created.message()));
+    }
+  }
+  UpdateStatus();
+  emit RunEnded();
+}
+
+void MainWindow::OnFailed(const QString& message) {
+  PullFrames();
+  ShowError(tr("The demonstration cannot be processed"), message);
+  UpdateStatus();
+  emit RunEnded();
+}
+
+bool MainWindow::Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                          std::vector<RecognizedAction>* actions, std::string* error) const {
+  if (runner_->running()) {
+    if (error) *error = "the demonstration is still being processed; try again when it has ended";
+    return false;
+  }
+  const std::vector<RecordedFrame> frames = runner_->Recorded();
+  if (frames.empty()) {
+    if (error) *error = "no recorded frames to decide again";
+    return false;
+  }
+  const PipelineOptions options = parameters_->Apply(runner_->pipeline_options());
+  std::string why;
+  if (!options.Check(&why)) {
+    if (error) *error = "parameters: " + why;
+    return false;
+  }
+  try {
+    RegistrationOverride corrections;
+    corrections.removed = removed;
+    corrections.added = added;
+    *actions = RecognizeAgain(frames, options, corrections).actions;
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+}
+
+void MainWindow::OnParametersChanged() {
+  for (CameraView* v : views_) v->SetTrvThreshold(parameters_->threshold());
+  if (shown_) trv_bars_->SetFrame(*shown_, parameters_->threshold());
+  if (!review_->reviewing()) {
+    parameters_->SetResult(tr("The task is decided again with these values once the demonstration has "
+                              "been processed."));
+    return;
+  }
+  std::vector<int> removed;
+  std::vector<RegistrationEvent> added;
+  review_->draft().RegistrationCorrections(&removed, &added);
+  std::vector<RecognizedAction> before;
+  std::vector<RecognizedAction> actions;
+  std::string error;
+  if (!Redecide(removed, added, &actions, &error)) {
+    parameters_->SetResult(tr("Not decided again: %1").arg(Q(error)));
+    return;
+  }
+  for (const auto& step : review_->draft().steps()) {
+    if (step.provenance.recognized) {
+      RecognizedAction a;
+      a.name = step.recognized_action.name;
+      a.args = step.recognized_action.args;
+      before.push_back(a);
+    }
+  }
+  if (!review_->ApplyRecognition(actions)) {
+    parameters_->SetResult(tr("Not applied: %1").arg(review_->message()));
+    return;
+  }
+  const std::string was = Script(before);
+  const std::string now = Script(actions);
+  parameters_->SetResult(was == now ? tr("Decided again: the same task (%1).").arg(Q(now))
+                                    : tr("Decided again: now %1 (was %2).").arg(Q(now), Q(was)));
+}
+
+Status MainWindow::ExportTask(const std::string& path_without_extension) {
+  if (!review_->reviewing()) return Status::Error("nothing to export: the demonstration has not been recognised yet");
+  ApprovedTask task;
+  const Status approved = review_->draft().Approve(&task);
+  if (!approved.ok()) return approved;
+  for (const char* ext : {".json", ".txt"}) {
+    const Status written = WriteTaskScriptFile(path_without_extension + ext, task);
+    if (!written.ok()) return written;
+  }
+  return Status::Ok();
+}
+
+void MainWindow::OpenDialog() {
+  QSettings settings;
+  const QString start = options_.use_settings ? settings.value("files/last_folder", QDir::homePath()).toString()
+                                              : QDir::homePath();
+  QFileDialog dialog(this, tr("Open a scenario file, or choose a demonstration or review folder"), start,
+                     tr("Scenarios (*.json);;All files (*)"));
+  dialog.setFileMode(QFileDialog::AnyFile);
+  dialog.setOption(QFileDialog::DontUseNativeDialog, true);
+  if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return;
+  QString path = dialog.selectedFiles().front();
+  const QFileInfo info(path);
+  if (options_.use_settings) settings.setValue("files/last_folder", info.isDir() ? path : info.absolutePath());
+  // A review.json picked inside a review folder opens that review.
+  if (info.fileName() == "review.json") path = info.absolutePath();
+  if (ReviewFolder::IsReviewFolder(path.toStdString())) {
+    OpenReview(path.toStdString());
+  } else {
+    OpenSource(path.toStdString());
+  }
+}
+
+void MainWindow::ExportDialog() {
+  QSettings settings;
+  const QString start = options_.use_settings ? settings.value("files/last_folder", QDir::homePath()).toString()
+                                              : QDir::homePath();
+  const QString name = Q(review_->draft().name());
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export the approved task (writes NAME.json and NAME.txt)"), start + "/" + name + ".json",
+      tr("Task script (*.json)"), nullptr, QFileDialog::DontUseNativeDialog);
+  if (path.isEmpty()) return;
+  QString base = path;
+  if (base.endsWith(".json") || base.endsWith(".txt")) base = base.left(base.lastIndexOf('.'));
+  if (options_.use_settings) settings.setValue("files/last_folder", QFileInfo(path).absolutePath());
+  const Status st = ExportTask(base.toStdString());
+  if (!st.ok()) {
+    ShowError(tr("The task is not exported"), Q(st.message()));
+  } else {
+    statusBar()->showMessage(tr("exported %1.json and %1.txt").arg(base), 10000);
+  }
+}
+
+void MainWindow::ShowError(const QString& title, const QString& message) {
+  last_error_ = message;
+  state_label_->setText(title + ": " + message);
+  if (options_.message_boxes) QMessageBox::warning(this, title, message);
+}
+
+void MainWindow::UpdateStatus() {
+  const double rate = runner_->processing_rate();
+  const double mb = runner_->memory_bytes() / (1024.0 * 1024.0);
+  rate_label_->setText(tr("%1 frames kept (%2 MB)   processing %3 frames/s")
+                           .arg(runner_->frame_count())
+                           .arg(mb, 0, 'f', 1)
+                           .arg(runner_->running() ? rate : 0.0, 0, 'f', 1));
+  if (!runner_->running() && last_error_.isEmpty()) {
+    if (runner_->finished()) {
+      state_label_->setText(review_->reviewing() && folder_
+                                ? tr("%1 processed; review kept in %2").arg(Q(runner_->name()), Q(folder_->dir()))
+                                : tr("%1 processed").arg(Q(runner_->name())));
+    } else if (runner_->frame_count() > 0) {
+      state_label_->setText(tr("%1: stopped at frame %2").arg(Q(runner_->name())).arg(newest_));
+    }
+  }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (options_.use_settings) {
+    QSettings settings;
+    settings.setValue("window/geometry", saveGeometry());
+    settings.setValue("window/state", saveState());
+  }
+  runner_->Stop();
+  QMainWindow::closeEvent(event);
+}
+
+}  // namespace heed::ui
+
+namespace heed::ui {
+
+bool RenderRequest::Check(std::string* error) const {
+  const auto fail = [error](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (spec.empty() && review_dir.empty()) return fail("spec: give a SOURCE or a review folder");
+  if (frame < -1) return fail("frame: must be -1 (the last) or a frame number >= 0");
+  if (size.width() < 320 || size.height() < 240 || size.width() > 8192 || size.height() > 8192) {
+    return fail("size: must be between 320x240 and 8192x8192");
+  }
+  return true;
+}
+
+Status RenderMainWindow(const RenderRequest& request, QImage* image) {
+  std::string why;
+  if (!request.Check(&why)) return Status::Error("render: " + why);
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  options.reviews_root = request.reviews_root;
+  MainWindow window(options);
+  if (request.opener) window.SetSpecOpener(request.opener);
+  window.resize(request.size);
+  window.show();
+  QEventLoop loop;
+  bool ended = false;
+  QObject::connect(&window, &MainWindow::RunEnded, &loop, [&] {
+    ended = true;
+    loop.quit();
+  });
+  const bool started = request.review_dir.empty() ? window.OpenSource(request.spec, request.frame)
+                                                  : window.OpenReview(request.review_dir, request.frame);
+  if (!started) return Status::Error(window.last_error().toStdString());
+  if (!window.last_error().isEmpty()) return Status::Error(window.last_error().toStdString());
+  if (!ended) loop.exec();
+  if (!window.last_error().isEmpty()) return Status::Error(window.last_error().toStdString());
+  window.PullFrames();
+  const int newest = window.transport()->newest();
+  if (newest < 0) return Status::Error(request.spec + ": the source gave no frames");
+  if (request.frame > newest) {
+    return Status::Error("frame " + std::to_string(request.frame) + ": the demonstration ends at frame " +
+                         std::to_string(newest));
+  }
+  window.transport()->SetPlaying(false);
+  window.transport()->Seek(request.frame >= 0 ? request.frame : newest);
+  window.ShowFrame(request.frame >= 0 ? request.frame : newest);
+  if (request.before_grab) request.before_grab(&window);
+  // Let layouts and deferred paints settle before the grab.
+  for (int i = 0; i < 3; ++i) QApplication::processEvents();
+  *image = window.grab().toImage();
+  if (image->isNull()) return Status::Error("render: the window could not be grabbed");
+  return Status::Ok();
+}
 
 }  // namespace heed::ui

@@ -1,17 +1,178 @@
 #pragma once
 
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <QImage>
 #include <QMainWindow>
+#include <QSize>
+#include <QString>
+
+#include "engine/core/status.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/task/review_folder.h"
+#include "ui/pipeline_runner.h"
+
+class QAction;
+class QDockWidget;
+class QLabel;
+class QTimer;
 
 namespace heed::ui {
 
-// The teaching station's main window: both camera views, TRV bars, the
-// confidence plot, the task review and the transport (issue 10).
+class CameraView;
+class ConfidencePlot;
+class ParametersPanel;
+class ReviewPanel;
+class Transport;
+class TrvBars;
+
+// Turns a SOURCE as `heed gui` takes it (scenario file, `heed simulate`
+// folder, video:L,R, camera:L,R) into an opener; app/ provides the full one
+// (app/source_spec.cc). Without one, the window opens scenario files only.
+using SpecOpener = std::function<SourceOpener(const std::string& spec)>;
+
+struct MainWindowOptions {
+  // Where each demonstration's review folder is made when it has been
+  // processed: ROOT/<name>-<UTC time>. Empty: the platform's data folder
+  // (~/.local/share/heed/reviews).
+  std::string reviews_root;
+  // Restore and save the window layout and the last folder (QSettings).
+  // Off for headless rendering and tests, so images do not depend on what
+  // a person did before.
+  bool use_settings = true;
+  // Show errors in a message box (the desktop); off headless, where they
+  // go to last_error() and the status bar only.
+  bool message_boxes = true;
+};
+
+// The teaching station's main window (issue 10): both camera views side by
+// side, the TRV bars and the confidence plot (Fig. 5) under them, the task
+// review and the parameters in docks on the right (beside a place for the
+// robot panel), the transport under the views and the processing rate in
+// the status bar. The pipeline runs on a PipelineRunner's worker; the
+// window only takes its published snapshots. Each processed demonstration
+// gets a review folder so a killed window reopens with every edit
+// (OpenReview).
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  explicit MainWindow(QWidget* parent = nullptr);
+  explicit MainWindow(MainWindowOptions options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
+
+  void SetSpecOpener(SpecOpener opener) { spec_opener_ = std::move(opener); }
+
+  // Processes SOURCE live (stopping at frame `last_frame` when >= 0: the
+  // headless render). False, with last_error(), for a spec no opener takes;
+  // a source that fails to open is reported when the worker finds out.
+  bool OpenSource(const std::string& spec, int last_frame = -1);
+  // Reopens a review folder: its draft with every journalled edit in the
+  // review, and its source processed again for the views.
+  bool OpenReview(const std::string& dir, int last_frame = -1);
+  // Writes the approved task (File > Export): PATH.json and PATH.txt (the
+  // paper's notation) through WriteTaskScriptFile. Fails while a step is
+  // pending.
+  Status ExportTask(const std::string& path_without_extension);
+
+  // Takes every frame the runner published since last time into the plot
+  // and the lists, and refreshes the frame on screen.
+  void PullFrames();
+  // Shows frame `frame` in every view and puts the plot's cursor there.
+  void ShowFrame(int frame);
+
+  PipelineRunner* runner() const { return runner_; }
+  ReviewPanel* review_panel() const { return review_; }
+  Transport* transport() const { return transport_; }
+  ParametersPanel* parameters_panel() const { return parameters_; }
+  // The review folder of the demonstration on screen (nullptr before one).
+  ReviewFolder* review_folder() const { return folder_.get(); }
+  // The frame on screen (-1 before the first).
+  int frame_on_screen() const;
+  // The last error shown (a source that did not open, an export refused).
+  const QString& last_error() const { return last_error_; }
+
+ signals:
+  // The review folder of the demonstration was made or reopened.
+  void ReviewReady(QString dir);
+  // The run ended: finished, failed or stopped at its last frame.
+  void RunEnded();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void BuildWidgets();
+  void BuildMenus();
+  void OnOpened();
+  void OnFinished();
+  void OnFailed(const QString& message);
+  void OnParametersChanged();
+  // Re-decides the recorded demonstration with the panel's parameters and
+  // the review's registration corrections (RecognizeAgain).
+  bool Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                std::vector<RecognizedAction>* actions, std::string* error) const;
+  void ShowError(const QString& title, const QString& message);
+  void UpdateStatus();
+  void StartRun(SourceOpener opener, const std::string& spec, int last_frame);
+  void OpenDialog();
+  void ExportDialog();
+  std::string ReviewsRoot() const;
+
+  MainWindowOptions options_;
+  SpecOpener spec_opener_;
+  PipelineRunner* runner_ = nullptr;
+  CameraView* views_[2] = {nullptr, nullptr};
+  TrvBars* trv_bars_ = nullptr;
+  ConfidencePlot* plot_ = nullptr;
+  Transport* transport_ = nullptr;
+  ReviewPanel* review_ = nullptr;
+  ParametersPanel* parameters_ = nullptr;
+  QDockWidget* review_dock_ = nullptr;
+  QDockWidget* parameters_dock_ = nullptr;
+  QDockWidget* robot_dock_ = nullptr;
+  QLabel* rate_label_ = nullptr;
+  QLabel* state_label_ = nullptr;
+  QTimer* status_timer_ = nullptr;
+  QAction* saliency_action_ = nullptr;
+
+  std::string spec_;          // what is on screen, as opened
+  std::string pending_review_;  // a review being reopened: its folder
+  std::unique_ptr<ReviewFolder> folder_;
+  std::shared_ptr<const FrameResult> shown_;
+  int newest_ = -1;
+  int first_ = 0;
+  QString last_error_;
 };
+
+// What `heed render` (and `heed run` without a display, and the screenshot
+// tests) draw: the whole main window at one frame.
+struct RenderRequest {
+  // SOURCE as `heed gui` takes it; ignored when review_dir is set.
+  std::string spec;
+  // A review folder to show (its draft and edits; its source is processed).
+  std::string review_dir;
+  // The frame to show; the source is processed up to it and no further.
+  // -1: the whole demonstration, shown at its last frame with the
+  // recognised task in the review (a review folder is made under
+  // reviews_root).
+  int frame = -1;
+  // The window's size in pixels (default 1600x900).
+  QSize size{1600, 900};
+  std::string reviews_root;
+  SpecOpener opener;
+  // Called once the frame is on screen, before the grab (tests, hidden
+  // options drive edits through it).
+  std::function<void(MainWindow*)> before_grab;
+  bool Check(std::string* error) const;
+};
+
+// Renders the main window for `request` into *image with QWidget::grab().
+// Needs a QApplication (under QT_QPA_PLATFORM=offscreen headless); the
+// camera images come from the engine's own EGL context, so no Qt GL is
+// involved. Fails with the source's message when it does not open or
+// breaks before the frame.
+Status RenderMainWindow(const RenderRequest& request, QImage* image);
 
 }  // namespace heed::ui
