@@ -12,6 +12,8 @@ packages=(
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   # desktop app
   qtbase5-dev libqt5charts5-dev libqt5websockets5-dev libqt5svg5-dev fonts-dejavu-core
+  # the confidence plot (docs/plotting.md)
+  libqcustomplot-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
 )

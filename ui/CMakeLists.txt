@@ -7,6 +7,11 @@ add_library(heed_ui STATIC
   pipeline_runner.cc
   transport.cc
   parameters_panel.cc
+  qt_convert.cc
+  view_painter.cc
+  camera_view.cc
+  trv_bars.cc
+  confidence_plot.cc
   review_panel.cc
 )
 target_link_libraries(heed_ui PUBLIC
@@ -14,3 +19,8 @@ target_link_libraries(heed_ui PUBLIC
   heed_pipeline heed_relevance heed_task heed_io heed_perception heed_sim heed_render
   ${OpenCV_LIBS})
 target_compile_definitions(heed_ui PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
+# The confidence plot draws with QCustomPlot (docs/plotting.md: about 10x
+# cheaper per redraw than QtCharts here); its CMake package needs PrintSupport.
+find_package(Qt5 COMPONENTS PrintSupport REQUIRED)
+find_package(QCustomPlot REQUIRED)
+target_link_libraries(heed_ui PUBLIC QCustomPlot::QCustomPlot)

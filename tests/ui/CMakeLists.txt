@@ -5,3 +5,16 @@ add_executable(heed_review_panel_test review_panel_test.cc)
 target_link_libraries(heed_review_panel_test PRIVATE heed_ui Qt5::Test GTest::gtest)
 gtest_discover_tests(heed_review_panel_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+
+# The views (VIEWS): camera view painter, TRV bars, confidence plot, Qt
+# conversions; pixel checks on QImages painted offscreen. One binary, one
+# test file per source file.
+add_executable(heed_views_test views_test_main.cc
+  qt_convert_test.cc
+  view_painter_test.cc
+  trv_bars_test.cc
+  confidence_plot_test.cc
+)
+target_link_libraries(heed_views_test PRIVATE heed_ui Qt5::Test GTest::gtest)
+gtest_discover_tests(heed_views_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)

@@ -1,0 +1,134 @@
+#pragma once
+
+#include <deque>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <QWidget>
+
+#include "engine/pipeline/live_recognition.h"
+#include "engine/pipeline/pipeline.h"
+
+class QCustomPlot;
+class QCPAbstractItem;
+class QCPGraph;
+class QCPItemRect;
+class QCPItemStraightLine;
+
+namespace heed::ui {
+
+struct ConfidencePlotOptions {
+  // Frames of history kept; older ones are dropped as new ones come, so a
+  // long session costs bounded memory and redraw time (default 3600, two
+  // minutes at 30 fps).
+  int history_frames = 3600;
+  // Frames shown while the plot follows the newest frame (default 900,
+  // 30 s at 30 fps). Zoom (wheel) and pan (drag) leave following; a
+  // double click returns to it.
+  int view_frames = 900;
+  // False, naming the field, unless 0 < view_frames <= history_frames.
+  bool Check(std::string* error) const;
+};
+
+// The paper's Fig. 5, live: one line per inverse model ("moveUp(1)",
+// "placeRightOf(1,4)") with its eq. (2) confidence over frames. Each frame
+// first brings the zero-lag (provisional) confidences of its newest frame
+// (FrameResult::live); when the lagged recogniser reports an older frame
+// (FrameResult::hammer), its confirmed values replace the provisional ones
+// there, and the span still provisional is shaded. Each action is marked at
+// its model's peak and labelled; implied actions sit apart on the axis as
+// hollow diamonds, provisional ones are hollow circles labelled "?", pending
+// ones grey. A vertical cursor shows the frame on screen. Drawn with
+// QCustomPlot (docs/plotting.md has the measurements behind the choice).
+class ConfidencePlot : public QWidget {
+  Q_OBJECT
+
+ public:
+  // Throws std::invalid_argument when the options fail Check.
+  explicit ConfidencePlot(QWidget* parent = nullptr, ConfidencePlotOptions options = {});
+  ~ConfidencePlot() override;
+
+  // What is drawn for an action.
+  struct ActionMark {
+    std::string label;  // "moveUp(1)"
+    double frame = 0;   // where the marker sits: its model's peak
+    double confidence = 0;
+    LiveActionStatus status = LiveActionStatus::kConfirmed;
+    bool implied = false;
+    bool pending = false;
+  };
+
+  // Oldest and newest frame held (-1 when empty).
+  int first_frame() const;
+  int last_frame() const;
+  // The newest frame whose values the lagged recogniser confirmed (-1: none).
+  int last_confirmed_frame() const { return last_confirmed_; }
+  // A model's value at a frame (0 when it had none or the frame is not held).
+  double ValueAt(const std::string& model, int frame) const;
+  // The models in the legend (non-zero somewhere in the history), sorted.
+  std::vector<std::string> LegendModels() const;
+  const std::vector<ActionMark>& marks() const { return marks_; }
+  int cursor_frame() const { return cursor_frame_; }
+  bool following() const { return following_; }
+  // The plot itself, for tests that map values to pixels.
+  QCustomPlot* custom_plot() const { return plot_; }
+
+  QSize sizeHint() const override { return QSize(800, 260); }
+  QSize minimumSizeHint() const override { return QSize(300, 160); }
+
+ public slots:
+  // One pipeline frame: its live confidences (provisional) and, when the
+  // lag has filled, the confirmed confidences of hammer.frame. Before the
+  // live view exists (live.frame < 0), hammer's values alone are drawn.
+  void AddFrame(const FrameResult& frame);
+  // The actions to mark (FrameResult::live.actions, or the reviewed task).
+  void SetActions(const std::vector<LiveAction>& actions);
+  // The frame on screen; when outside the visible range while not
+  // following, the view pans to it. -1 hides the cursor.
+  void SetCursorFrame(int frame);
+  // Back to following the newest frame (what a double click does).
+  void Follow();
+  void Clear();
+  // Applies pending changes and repaints now (normally done at the next
+  // event loop turn, coalescing many AddFrame calls into one redraw).
+  void Flush();
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  struct FrameValues {
+    std::map<std::string, double> confidence;  // non-zero values only
+    bool confirmed = false;
+  };
+  void Put(int frame, const std::map<std::string, double>& confidence, bool confirmed);
+  void ScheduleFlush();
+  void Rebuild();
+  void RebuildMarks();
+  QColor ColorOf(const std::string& model);
+
+  ConfidencePlotOptions options_;
+  QCustomPlot* plot_ = nullptr;
+  std::deque<FrameValues> frames_;  // frames_[i] is frame first_ + i
+  int first_ = 0;
+  int last_confirmed_ = -1;
+  std::vector<LiveAction> actions_;
+  std::vector<ActionMark> marks_;
+  std::map<std::string, QCPGraph*> graphs_;
+  std::map<std::string, QColor> colors_;
+  QCPGraph* confirmed_marks_ = nullptr;
+  QCPGraph* provisional_marks_ = nullptr;
+  QCPGraph* implied_marks_ = nullptr;
+  QCPGraph* pending_marks_ = nullptr;
+  QCPItemRect* provisional_span_ = nullptr;
+  QCPAbstractItem* provisional_caption_ = nullptr;
+  std::vector<QCPAbstractItem*> labels_;  // one per mark
+  QCPItemStraightLine* cursor_ = nullptr;
+  int cursor_frame_ = -1;
+  bool following_ = true;
+  bool dirty_ = false;
+  bool flush_scheduled_ = false;
+};
+
+}  // namespace heed::ui
