@@ -1,5 +1,7 @@
 #include "engine/task/review_folder.h"
 
+#include "engine/pipeline/recognition_json.h"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -299,6 +301,82 @@ TEST(ReviewFolder, SigkilledWriterLosesNoAcknowledgedEdit) {
   EXPECT_EQ(Describe(draft), Describe(expected));
   fs::remove_all(dir);
   fs::remove_all(FreshDir("sigkill_expected"));
+}
+
+TEST(ReviewFolder, OriginIsWhatRecognitionSummaryToJsonWrites) {
+  // The writer `heed recognize --json` and the window use, not a hand-made
+  // copy of its keys.
+  RecognizedAction place;
+  place.name = "placeRightOf";
+  place.args = {1, 4};
+  place.begin_frame = 210;
+  place.end_frame = 260;
+  place.lead_frame = 230;
+  place.peak_confidence = 57;
+  place.conf_ratio = 1.6;
+  place.runner_up = "placeLeftOf(1,3)";
+  place.margin = 21;
+  RecognizedAction lift = place;
+  lift.name = "moveUp";
+  lift.args = {1};
+  lift.begin_frame = 10;
+  lift.implied = true;
+  const RecognitionSummary summary =
+      SummarizeRecognition({lift, place}, {RegistrationEvent{4, 30, 1.0}}, 400);
+  const std::string dir = FreshDir("summary");
+  ReviewFolder folder;
+  TaskDraft draft;
+  Status s = ReviewFolder::Create(dir, Info(), RecognitionSummaryToJson(summary), &folder, &draft);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(draft.steps().size(), 2u);
+  const StepProvenance& p = draft.steps()[1].provenance;
+  EXPECT_EQ(draft.steps()[1].action.ToString(), "placeRightOf(1,4)");
+  EXPECT_EQ(p.begin_frame, 210);
+  EXPECT_EQ(p.end_frame, 260);
+  EXPECT_EQ(p.lead_frame, 230);
+  EXPECT_EQ(p.peak_confidence, 57);
+  EXPECT_EQ(p.conf_ratio, 1.6);
+  EXPECT_EQ(p.runner_up, "placeLeftOf(1,3)");
+  EXPECT_EQ(p.margin, 21);
+  EXPECT_TRUE(draft.steps()[0].provenance.implied);
+  ASSERT_EQ(draft.registrations().size(), 1u);
+  EXPECT_EQ(draft.registrations()[0].frame, 30);
+  EXPECT_EQ(folder.recognition()["frames"], 400);
+  fs::remove_all(dir);
+}
+
+TEST(ReviewFolder, AReDecisionIsJournalledAndReopensTheSame) {
+  const std::string dir = FreshDir("redecide");
+  std::string expected;
+  {
+    ReviewFolder folder;
+    TaskDraft draft;
+    ASSERT_TRUE(ReviewFolder::Create(dir, Info(), Recognition(), &folder, &draft).ok());
+    TaskEdit unregister = Edit(EditKind::kUndoRegistration);
+    unregister.block = 4;
+    ASSERT_TRUE(folder.Apply(unregister, &draft).ok());
+    // What RecognizeAgain said without block 4: the place goes the other way.
+    TaskEdit again = Edit(EditKind::kRecognition);
+    const nlohmann::json recognition = Recognition();
+    for (const nlohmann::json& j : recognition["actions"]) {
+      RecognizedAction a;
+      ASSERT_TRUE(RecognizedActionFromJson(j, "test", &a).ok());
+      if (a.name == "placeRightOf") {
+        a.name = "placeLeftOf";
+        a.args = {1, 3};
+      }
+      again.recognition.push_back(a);
+    }
+    ASSERT_TRUE(folder.Apply(again, &draft).ok());
+    EXPECT_EQ(draft.steps()[3].action.ToString(), "placeLeftOf(1,3)");
+    expected = Describe(draft);
+  }
+  ReviewFolder folder;
+  TaskDraft draft;
+  ASSERT_TRUE(ReviewFolder::Open(dir, &folder, &draft).ok());
+  EXPECT_EQ(Describe(draft), expected);
+  EXPECT_EQ(draft.steps()[3].revised_from.ToString(), "placeRightOf(1,4)");
+  fs::remove_all(dir);
 }
 
 }  // namespace
