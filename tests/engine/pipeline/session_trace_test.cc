@@ -65,6 +65,7 @@ TEST(SessionTrace, RoundTripKeepsEverythingRecognitionReads) {
   r.relevance.frame = 12;
   r.relevance.t_s = 0.4;
   r.relevance.trv = {{1, 37.5}, {2, 0.0}};
+  r.relevance.stimulus = {{1, 0.1 / 7}};  // eq. (1)'s I_m/S, round-trip precision
   r.relevance.relevant = {1};
   r.relevance.registered = {1};
   r.relevance.new_registrations = {{1, 12, 0.4}};
@@ -103,6 +104,26 @@ TEST(SessionTrace, RoundTripKeepsEverythingRecognitionReads) {
   EXPECT_EQ(f.relevance.shaking, std::vector<int>{1});
   EXPECT_EQ(f.relevance.shake_start_frame.at(1), 3);
   EXPECT_EQ(f.relevance.shakes_recognised, std::vector<int>{1});
+  EXPECT_EQ(f.relevance.stimulus, r.relevance.stimulus);  // exactly
+}
+
+// Traces written before the per-block stimulus was recorded stay readable:
+// their stimulus is empty (RecognizeAgain then keeps their TRVs).
+TEST(SessionTrace, TracesWithoutTheStimulusStayReadable) {
+  FrameResult r;
+  r.relevance.trv = {{1, 12.0}};
+  r.relevance.stimulus = {{1, 0.5}};
+  nlohmann::json frame = FrameResultToTraceJson(r);
+  ASSERT_TRUE(frame["relevance"].contains("stimulus"));
+  frame["relevance"].erase("stimulus");
+  const std::string path = TempPath("old.trace.json");
+  ASSERT_TRUE(WriteSessionTrace({frame}, path).ok());
+  std::vector<RecordedFrame> frames;
+  const Status st = ReadSessionTrace(path, &frames);
+  ASSERT_TRUE(st.ok()) << st.message();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_TRUE(frames[0].relevance.stimulus.empty());
+  EXPECT_EQ(frames[0].relevance.trv.at(1), 12.0);
 }
 
 TEST(SessionTrace, RefusesFilesThatAreNotTracesNamingWhereTheyAreWrong) {
