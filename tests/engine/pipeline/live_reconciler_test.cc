@@ -152,6 +152,14 @@ TEST(LiveReconciler, Task2IsKnownLiveAndConfirmedLater) {
   }
   lagged.Finish();
   ASSERT_FALSE(lagged.actions().empty());
+  // The tail the stream's end flushed keeps its HAMMER frames (the last
+  // lag_frames frames of the confidence series, Pipeline::final_frames).
+  const std::vector<HammerFrame>& tail = lagged.flushed_frames();
+  ASSERT_EQ(static_cast<int>(tail.size()), bridge.lag_frames);
+  for (size_t i = 0; i < tail.size(); ++i) {
+    EXPECT_EQ(tail[i].frame, static_cast<int>(frames.size() - tail.size() + i));
+    EXPECT_FALSE(tail[i].confidence.empty());
+  }
   // Every action recorded before the stream ended was shown provisionally
   // first, about the lag earlier.
   for (const auto& [name, confirmed_at] : first_confirmed) {
