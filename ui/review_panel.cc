@@ -55,8 +55,8 @@ QString ProvenanceText(const TaskStep& s) {
 
 std::vector<std::string> PrimitiveNames() {
   std::vector<std::string> names;
-  for (Primitive p : {Primitive::kMoveUp, Primitive::kMoveDown, Primitive::kMoveLeft,
-                      Primitive::kMoveRight, Primitive::kPlaceLeftOf, Primitive::kPlaceRightOf}) {
+  for (Primitive p : {Primitive::kMoveUp, Primitive::kMoveDown, Primitive::kMoveLeft, Primitive::kMoveRight,
+                      Primitive::kPlaceLeftOf, Primitive::kPlaceRightOf}) {
     names.push_back(PrimitiveName(p));
   }
   return names;
@@ -86,10 +86,9 @@ class ReviewPanel::EditCommand : public QUndoCommand {
 
   // A command for an edit already in the draft (a reopened review).
   static EditCommand* Done(ReviewPanel* panel, const TaskEdit& edit) {
-    const bool registrations = edit.kind == EditKind::kRegister ||
-                               edit.kind == EditKind::kUndoRegistration;
-    auto* c = new EditCommand(panel, Text(std::string("journalled ") + EditKindName(edit.kind)),
-                              {}, false, registrations);
+    const bool registrations = edit.kind == EditKind::kRegister || edit.kind == EditKind::kUndoRegistration;
+    auto* c = new EditCommand(panel, Text(std::string("journalled ") + EditKindName(edit.kind)), {}, false,
+                              registrations);
     c->applied_ = 1;
     c->first_ = false;
     return c;
@@ -114,8 +113,7 @@ class ReviewPanel::EditCommand : public QUndoCommand {
         std::vector<RecognizedAction> actions;
         std::string error;
         if (!panel_->redecider_(removed, added, &actions, &error)) {
-          panel_->ShowMessage(QStringLiteral("The task could not be re-decided: %1").arg(Text(error)),
-                              true);
+          panel_->ShowMessage(QStringLiteral("The task could not be re-decided: %1").arg(Text(error)), true);
         } else {
           TaskEdit e = MakeEdit(EditKind::kRecognition);
           e.recognition = std::move(actions);
@@ -173,16 +171,17 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   steps_ = new QTreeWidget(this);
   steps_->setObjectName(QStringLiteral("review_steps"));
   steps_->setColumnCount(kColumns);
-  steps_->setHeaderLabels({tr("#"), tr("Action"), tr("Frames"), tr("Confidence"), tr("Margin"),
-                           tr("Provenance"), tr("Review")});
+  steps_->setHeaderLabels(
+      {tr("#"), tr("Action"), tr("Frames"), tr("Confidence"), tr("Margin"), tr("Provenance"), tr("Review")});
   steps_->setRootIsDecorated(false);
   steps_->setUniformRowHeights(true);
   steps_->setAllColumnsShowFocus(true);
   steps_->setSelectionMode(QAbstractItemView::SingleSelection);
   steps_->header()->setStretchLastSection(false);
   steps_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  steps_->setToolTip(tr("The task's steps in order. Select one to show its frames in every view "
-                        "and the plot. Enter confirms, Delete rejects, Ctrl+Up/Down reorders."));
+  steps_->setToolTip(
+      tr("The task's steps in order. Select one to show its frames in every view "
+         "and the plot. Enter confirms, Delete rejects, Ctrl+Up/Down reorders."));
   layout->addWidget(steps_, 3);
 
   // Step actions.
@@ -203,8 +202,7 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   button(step_buttons, &delete_, tr("Delete"), "review_delete",
          tr("Remove the selected step from the list (Shift+Delete)"));
   button(step_buttons, &up_, tr("Up"), "review_up", tr("Move the selected step earlier (Ctrl+Up)"));
-  button(step_buttons, &down_, tr("Down"), "review_down",
-         tr("Move the selected step later (Ctrl+Down)"));
+  button(step_buttons, &down_, tr("Down"), "review_down", tr("Move the selected step later (Ctrl+Down)"));
   layout->addLayout(step_buttons);
 
   auto* edit_row = new QHBoxLayout;
@@ -235,8 +233,9 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   registrations_->setRootIsDecorated(false);
   registrations_->setAllColumnsShowFocus(true);
   registrations_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  registrations_->setToolTip(tr("Registration events (section III-C). Removing or adding one "
-                                "decides the place tie-break of eq. (3) again."));
+  registrations_->setToolTip(
+      tr("Registration events (section III-C). Removing or adding one "
+         "decides the place tie-break of eq. (3) again."));
   reg_layout->addWidget(registrations_);
   auto* reg_row = new QHBoxLayout;
   button(reg_row, &confirm_registration_, tr("Confirm"), "review_confirm_registration",
@@ -250,8 +249,9 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   registration_frame_->setObjectName(QStringLiteral("review_registration_frame"));
   registration_frame_->setRange(0, 100000000);
   registration_frame_->setPrefix(tr("frame "));
-  registration_frame_->setToolTip(tr("The frame of the registration (the frame on screen by "
-                                     "default)"));
+  registration_frame_->setToolTip(
+      tr("The frame of the registration (the frame on screen by "
+         "default)"));
   reg_row->addWidget(registration_block_);
   reg_row->addWidget(registration_frame_);
   button(reg_row, &add_registration_, tr("Add"), "review_add_registration",
@@ -302,14 +302,11 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   connect(insert_, &QPushButton::clicked, this, &ReviewPanel::InsertAfterSelected);
   connect(up_, &QPushButton::clicked, this, [this] { MoveSelected(-1); });
   connect(down_, &QPushButton::clicked, this, [this] { MoveSelected(1); });
-  connect(confirm_registration_, &QPushButton::clicked, this,
-          &ReviewPanel::ConfirmSelectedRegistration);
-  connect(remove_registration_, &QPushButton::clicked, this,
-          &ReviewPanel::RemoveSelectedRegistration);
+  connect(confirm_registration_, &QPushButton::clicked, this, &ReviewPanel::ConfirmSelectedRegistration);
+  connect(remove_registration_, &QPushButton::clicked, this, &ReviewPanel::RemoveSelectedRegistration);
   connect(add_registration_, &QPushButton::clicked, this, &ReviewPanel::AddRegistration);
   connect(steps_, &QTreeWidget::itemSelectionChanged, this, &ReviewPanel::OnStepSelected);
-  connect(registrations_, &QTreeWidget::itemSelectionChanged, this,
-          &ReviewPanel::OnRegistrationSelected);
+  connect(registrations_, &QTreeWidget::itemSelectionChanged, this, &ReviewPanel::OnRegistrationSelected);
   connect(primitive_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           &ReviewPanel::OnPrimitiveChosen);
 
@@ -417,10 +414,9 @@ bool ReviewPanel::Push(const QString& text, const std::vector<TaskEdit>& edits, 
       return false;
     }
   }
-  const bool registrations =
-      std::any_of(edits.begin(), edits.end(), [](const TaskEdit& e) {
-        return e.kind == EditKind::kRegister || e.kind == EditKind::kUndoRegistration;
-      });
+  const bool registrations = std::any_of(edits.begin(), edits.end(), [](const TaskEdit& e) {
+    return e.kind == EditKind::kRegister || e.kind == EditKind::kUndoRegistration;
+  });
   message_->clear();
   const int before = undo_stack_->index();
   undo_stack_->push(new EditCommand(this, text, edits, redecide, registrations));
@@ -482,8 +478,10 @@ void ReviewPanel::DeleteSelected() {
   const auto& steps = draft_.steps();
   for (size_t i = 0; i < steps.size(); ++i) {
     if (steps[i].id == s->id) {
-      if (i + 1 < steps.size()) next = steps[i + 1].id;
-      else if (i > 0) next = steps[i - 1].id;
+      if (i + 1 < steps.size())
+        next = steps[i + 1].id;
+      else if (i > 0)
+        next = steps[i - 1].id;
     }
   }
   if (Push(tr("Delete %1").arg(Text(s->action.ToString())), {e}, false) && next >= 0) {
@@ -620,8 +618,7 @@ void ReviewPanel::OnRegistrationSelected() {
 
 void ReviewPanel::OnPrimitiveChosen() {
   Primitive p;
-  const bool place = PrimitiveFromName(primitive_->currentText().toStdString(), &p) &&
-                     PrimitiveArity(p) == 2;
+  const bool place = PrimitiveFromName(primitive_->currentText().toStdString(), &p) && PrimitiveArity(p) == 2;
   block_b_->setEnabled(place && reviewing_);
 }
 
@@ -675,9 +672,9 @@ void ReviewPanel::RebuildSteps() {
       item->setText(kMargin, MarginText(a.runner_up, a.margin));
       item->setText(kProvenance, a.implied ? tr("implied") : tr("recognised"));
       const bool provisional = l.status == LiveActionStatus::kProvisional;
-      item->setText(kReview, provisional ? (l.pending ? tr("provisional, relevance pending")
-                                                      : tr("provisional"))
-                                         : tr("confirmed by the recogniser"));
+      item->setText(kReview, provisional
+                                 ? (l.pending ? tr("provisional, relevance pending") : tr("provisional"))
+                                 : tr("confirmed by the recogniser"));
       item->setData(kIndex, kIdRole, -1);
       item->setData(kIndex, kFrameRole, a.begin_frame);
       item->setToolTip(kReview, provisional ? tr("Known now; the recogniser may still revise it "
@@ -686,8 +683,8 @@ void ReviewPanel::RebuildSteps() {
       QFont font = item->font(0);
       font.setItalic(provisional);
       for (int c = 0; c < kColumns; ++c) {
-        item->setForeground(c, provisional ? QBrush(l.pending ? grey.lighter(130) : grey)
-                                           : QBrush(grey.darker(150)));
+        item->setForeground(
+            c, provisional ? QBrush(l.pending ? grey.lighter(130) : grey) : QBrush(grey.darker(150)));
         item->setFont(c, font);
       }
     }
@@ -705,11 +702,12 @@ void ReviewPanel::RebuildSteps() {
       action += tr(" (recognised %1)").arg(Text(s.recognized_action.ToString()));
     }
     item->setText(kAction, action);
-    item->setText(kFrames, FramesText(s.provenance.recognized ? s.provenance.begin_frame : -1,
-                                      s.provenance.end_frame));
+    item->setText(
+        kFrames, FramesText(s.provenance.recognized ? s.provenance.begin_frame : -1, s.provenance.end_frame));
     item->setText(kConfidence, !s.provenance.recognized ? QString()
-                               : s.provenance.implied   ? tr("implied")
-                                                        : QString::number(s.provenance.peak_confidence, 'f', 1));
+                               : s.provenance.implied
+                                   ? tr("implied")
+                                   : QString::number(s.provenance.peak_confidence, 'f', 1));
     item->setText(kMargin, MarginText(s.provenance.runner_up, s.provenance.margin));
     item->setText(kProvenance, ProvenanceText(s));
     item->setText(kReview, Text(ReviewStateName(s.review)));
@@ -719,8 +717,8 @@ void ReviewPanel::RebuildSteps() {
                                   .arg(s.id)
                                   .arg(s.provenance.recognized ? Text(s.recognized_action.ToString())
                                                                : tr("nothing (inserted)")));
-    item->setToolTip(kConfidence, tr("Peak eq. (2) confidence; eq. (3) ratio %1")
-                                      .arg(s.provenance.conf_ratio, 0, 'f', 2));
+    item->setToolTip(kConfidence,
+                     tr("Peak eq. (2) confidence; eq. (3) ratio %1").arg(s.provenance.conf_ratio, 0, 'f', 2));
     item->setToolTip(kMargin, tr("The lead over the runner-up reading when the action was recorded"));
     QColor background;
     if (s.review == ReviewState::kConfirmed) background = QColor(220, 240, 220);
@@ -758,9 +756,7 @@ void ReviewPanel::RebuildRegistrations() {
     item->setText(0, QString::number(r.block));
     item->setText(1, r.frame >= 0 ? QString::number(r.frame) : QStringLiteral("—"));
     item->setText(2, r.by_teacher ? tr("added by the teacher") : tr("shake recognised"));
-    item->setText(3, r.undone      ? tr("removed")
-                     : r.confirmed ? tr("confirmed")
-                                   : tr("registered"));
+    item->setText(3, r.undone ? tr("removed") : r.confirmed ? tr("confirmed") : tr("registered"));
     item->setData(0, kIdRole, static_cast<int>(i));
     if (r.undone) {
       for (int c = 0; c < 4; ++c) item->setForeground(c, QColor(128, 128, 128));

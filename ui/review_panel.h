@@ -45,10 +45,9 @@ class ReviewPanel : public QWidget {
   // options: the recogniser's new reading with these registration
   // corrections (TaskDraft::RegistrationCorrections), or false and a
   // message.
-  using Redecider = std::function<bool(const std::vector<int>& removed,
-                                       const std::vector<RegistrationEvent>& added,
-                                       std::vector<RecognizedAction>* actions,
-                                       std::string* error)>;
+  using Redecider =
+      std::function<bool(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                         std::vector<RecognizedAction>* actions, std::string* error)>;
 
   explicit ReviewPanel(QWidget* parent = nullptr);
   ~ReviewPanel() override;

@@ -71,8 +71,8 @@ Status ReadJsonFile(const std::string& path, nlohmann::json* json) {
 }
 
 // The origin of the review: the recogniser's actions and registrations.
-Status OriginFromRecognition(const nlohmann::json& j, const std::string& where,
-                             const std::string& name, TaskDraft* draft) {
+Status OriginFromRecognition(const nlohmann::json& j, const std::string& where, const std::string& name,
+                             TaskDraft* draft) {
   if (!j.is_object()) return Status::Error(where + ": expected a recognition object");
   auto actions = j.find("actions");
   if (actions == j.end()) return Status::Error(where + ": actions: missing");
@@ -172,9 +172,8 @@ bool ReviewFolder::IsReviewFolder(const std::string& dir) {
   return fs::is_regular_file(Join(dir, kInfoFile), ec);
 }
 
-Status ReviewFolder::Create(const std::string& dir, const ReviewInfo& info,
-                            const nlohmann::json& recognition, ReviewFolder* out,
-                            TaskDraft* draft) {
+Status ReviewFolder::Create(const std::string& dir, const ReviewInfo& info, const nlohmann::json& recognition,
+                            ReviewFolder* out, TaskDraft* draft) {
   if (dir.empty()) return Status::Error("review folder: no folder given");
   if (!info.options.is_object()) return Status::Error(dir + ": review options must be an object");
   if (IsReviewFolder(dir)) {
@@ -257,8 +256,7 @@ Status ReviewFolder::Open(const std::string& dir, ReviewFolder* out, TaskDraft* 
       // Append writes a line then fsyncs; a line without its newline was
       // never acknowledged, so dropping it loses nothing the teacher was
       // told was kept. Cut it so the next edit starts a line of its own.
-      folder.warnings_.push_back(where + ": incomplete last line (" +
-                                 std::to_string(text.size() - begin) +
+      folder.warnings_.push_back(where + ": incomplete last line (" + std::to_string(text.size() - begin) +
                                  " bytes; the program stopped while writing it) dropped");
       if (::ftruncate(fd, static_cast<off_t>(begin)) != 0 || ::fsync(fd) != 0) {
         return Status::Error(journal + ": cannot cut the incomplete last line: " + Errno());

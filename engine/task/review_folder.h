@@ -53,8 +53,8 @@ class ReviewFolder {
   // "actions" array (RecognizedActionToJson objects) and may have a
   // "registrations" array ({"block","frame","t"}). Refuses a DIR that
   // already holds a review. `draft` gets the origin, all steps pending.
-  static Status Create(const std::string& dir, const ReviewInfo& info,
-                       const nlohmann::json& recognition, ReviewFolder* out, TaskDraft* draft);
+  static Status Create(const std::string& dir, const ReviewInfo& info, const nlohmann::json& recognition,
+                       ReviewFolder* out, TaskDraft* draft);
 
   // Reads the folder and replays every journalled edit into `draft`. A
   // torn last line (no newline: the process was killed mid-write, so its

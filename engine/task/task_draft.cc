@@ -191,8 +191,8 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
         }
         if (a.end_frame < a.begin_frame) {
           return Status::Error(what + "action " + std::to_string(k) + " (" + a.ToString() +
-                               ") ends at frame " + std::to_string(a.end_frame) +
-                               " before it begins at " + std::to_string(a.begin_frame));
+                               ") ends at frame " + std::to_string(a.end_frame) + " before it begins at " +
+                               std::to_string(a.begin_frame));
         }
       }
       MergeRecognition(edit.recognition, state);
@@ -499,8 +499,7 @@ nlohmann::json RecognizedActionToJson(const RecognizedAction& a) {
 namespace {
 
 // Readers of one key that say which key is at fault and why.
-Status ReadInt(const nlohmann::json& j, const char* key, const std::string& where, bool required,
-               int* out) {
+Status ReadInt(const nlohmann::json& j, const char* key, const std::string& where, bool required, int* out) {
   auto it = j.find(key);
   if (it == j.end()) {
     return required ? Status::Error(where + ": " + key + ": missing") : Status::Ok();
@@ -512,8 +511,7 @@ Status ReadInt(const nlohmann::json& j, const char* key, const std::string& wher
   return Status::Ok();
 }
 
-Status ReadDouble(const nlohmann::json& j, const char* key, const std::string& where,
-                  double* out) {
+Status ReadDouble(const nlohmann::json& j, const char* key, const std::string& where, double* out) {
   auto it = j.find(key);
   if (it == j.end()) return Status::Ok();
   if (!it->is_number()) return Status::Error(where + ": " + key + ": expected a number");
@@ -529,8 +527,8 @@ Status ReadBool(const nlohmann::json& j, const char* key, const std::string& whe
   return Status::Ok();
 }
 
-Status ReadString(const nlohmann::json& j, const char* key, const std::string& where,
-                  bool required, std::string* out) {
+Status ReadString(const nlohmann::json& j, const char* key, const std::string& where, bool required,
+                  std::string* out) {
   auto it = j.find(key);
   if (it == j.end()) {
     return required ? Status::Error(where + ": " + key + ": missing") : Status::Ok();
@@ -550,8 +548,7 @@ Status ReadArgs(const nlohmann::json& j, const std::string& key_path, const std:
   std::vector<int> args;
   for (const nlohmann::json& v : *it) {
     if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > INT32_MAX) {
-      return Status::Error(where + ": " + key_path + ": expected an array of block ids, got " +
-                           v.dump());
+      return Status::Error(where + ": " + key_path + ": expected an array of block ids, got " + v.dump());
     }
     args.push_back(v.get<int>());
   }
@@ -569,8 +566,7 @@ Status All(Steps... steps) {
 
 }  // namespace
 
-Status RecognizedActionFromJson(const nlohmann::json& j, const std::string& where,
-                                RecognizedAction* action) {
+Status RecognizedActionFromJson(const nlohmann::json& j, const std::string& where, RecognizedAction* action) {
   if (!j.is_object()) return Status::Error(where + ": expected an object, got " + j.dump());
   RecognizedAction a;
   Status status = All([&] { return ReadString(j, "name", where, true, &a.name); },
@@ -609,11 +605,18 @@ Status TaskEditFromJson(const nlohmann::json& j, const std::string& where, TaskE
   std::string kind_name;
   Status status = ReadString(j, "kind", where, true, &kind_name);
   if (!status.ok()) return status;
-  static const EditKind kKinds[] = {
-      EditKind::kConfirm,    EditKind::kReject,           EditKind::kRelabel,
-      EditKind::kInsert,     EditKind::kDelete,           EditKind::kMove,
-      EditKind::kRegister,   EditKind::kUndoRegistration, EditKind::kConfirmRegistration,
-      EditKind::kRecognition, EditKind::kUndo,            EditKind::kRedo};
+  static const EditKind kKinds[] = {EditKind::kConfirm,
+                                    EditKind::kReject,
+                                    EditKind::kRelabel,
+                                    EditKind::kInsert,
+                                    EditKind::kDelete,
+                                    EditKind::kMove,
+                                    EditKind::kRegister,
+                                    EditKind::kUndoRegistration,
+                                    EditKind::kConfirmRegistration,
+                                    EditKind::kRecognition,
+                                    EditKind::kUndo,
+                                    EditKind::kRedo};
   TaskEdit e;
   bool known = false;
   for (EditKind k : kKinds) {
@@ -627,13 +630,12 @@ Status TaskEditFromJson(const nlohmann::json& j, const std::string& where, TaskE
   // The keys each kind needs are required; the others are read when
   // present so a round trip keeps every field.
   const EditKind k = e.kind;
-  const bool needs_step = k == EditKind::kConfirm || k == EditKind::kReject ||
-                          k == EditKind::kRelabel || k == EditKind::kDelete ||
-                          k == EditKind::kMove;
+  const bool needs_step = k == EditKind::kConfirm || k == EditKind::kReject || k == EditKind::kRelabel ||
+                          k == EditKind::kDelete || k == EditKind::kMove;
   const bool needs_index = k == EditKind::kInsert || k == EditKind::kMove;
   const bool needs_action = k == EditKind::kRelabel || k == EditKind::kInsert;
-  const bool needs_block = k == EditKind::kRegister || k == EditKind::kUndoRegistration ||
-                           k == EditKind::kConfirmRegistration;
+  const bool needs_block =
+      k == EditKind::kRegister || k == EditKind::kUndoRegistration || k == EditKind::kConfirmRegistration;
   status = All([&] { return ReadInt(j, "step", where, needs_step, &e.step_id); },
                [&] { return ReadInt(j, "index", where, needs_index, &e.index); },
                [&] { return ReadInt(j, "block", where, needs_block, &e.block); },
@@ -645,8 +647,9 @@ Status TaskEditFromJson(const nlohmann::json& j, const std::string& where, TaskE
     if (needs_action) return Status::Error(where + ": action: missing");
   } else {
     if (!action->is_object()) return Status::Error(where + ": action: expected an object");
-    status = All([&] { return ReadString(*action, "name", where + ": action", needs_action, &e.action.name); },
-                 [&] { return ReadArgs(*action, "action.args", where, &e.action.args); });
+    status =
+        All([&] { return ReadString(*action, "name", where + ": action", needs_action, &e.action.name); },
+            [&] { return ReadArgs(*action, "action.args", where, &e.action.args); });
     if (!status.ok()) return status;
     if (needs_action) {
       Status valid = ValidateAction(e.action);
@@ -662,8 +665,8 @@ Status TaskEditFromJson(const nlohmann::json& j, const std::string& where, TaskE
     }
     for (size_t i = 0; i < recognition->size(); ++i) {
       RecognizedAction a;
-      status = RecognizedActionFromJson((*recognition)[i],
-                                        where + ": recognition[" + std::to_string(i) + "]", &a);
+      status =
+          RecognizedActionFromJson((*recognition)[i], where + ": recognition[" + std::to_string(i) + "]", &a);
       if (!status.ok()) return status;
       e.recognition.push_back(std::move(a));
     }

@@ -68,14 +68,14 @@ struct Registration {
 // One review edit. The draft keeps them in an append-only log; replaying
 // the log on the draft's origin rebuilds it exactly.
 enum class EditKind {
-  kConfirm,           // step_id
-  kReject,            // step_id
-  kRelabel,           // step_id, action
-  kInsert,            // index (0..size), action; the new step gets the next id
-  kDelete,            // step_id
-  kMove,              // step_id, index (its new position, 0..size-1)
-  kRegister,          // block, frame
-  kUndoRegistration,  // block
+  kConfirm,              // step_id
+  kReject,               // step_id
+  kRelabel,              // step_id, action
+  kInsert,               // index (0..size), action; the new step gets the next id
+  kDelete,               // step_id
+  kMove,                 // step_id, index (its new position, 0..size-1)
+  kRegister,             // block, frame
+  kUndoRegistration,     // block
   kConfirmRegistration,  // block
   // A new reading of the demonstration (registrations or parameters
   // corrected, LIVE's RecognizeAgain): recognition. See UpdateRecognition.
@@ -178,8 +178,7 @@ class TaskDraft {
   // blocks whose recognised registration was removed, and the
   // registrations the teacher added and kept (t_s is 0: the draft knows
   // frames only). What LIVE's RecognizeAgain takes as RegistrationOverride.
-  void RegistrationCorrections(std::vector<int>* removed,
-                               std::vector<RegistrationEvent>* added) const;
+  void RegistrationCorrections(std::vector<int>* removed, std::vector<RegistrationEvent>* added) const;
 
   // The draft's origin with the first `edit_count` edits of its log
   // replayed (undo by replay). Fails only if the log does not replay.

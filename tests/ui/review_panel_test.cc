@@ -33,11 +33,10 @@ RecognizedAction Rec(const std::string& name, std::vector<int> args, int begin) 
 // The second shared example's shape: block 1 carried and placed beside
 // block 4, which the teacher registered by shaking it.
 TaskDraft Task2Draft() {
-  return TaskDraft::FromRecognition(
-      "task2",
-      {Rec("moveUp", {1}, 10), Rec("moveRight", {1}, 40), Rec("moveDown", {1}, 80),
-       Rec("placeRightOf", {1, 4}, 100)},
-      {RegistrationEvent{4, 30, 1.0}});
+  return TaskDraft::FromRecognition("task2",
+                                    {Rec("moveUp", {1}, 10), Rec("moveRight", {1}, 40),
+                                     Rec("moveDown", {1}, 80), Rec("placeRightOf", {1, 4}, 100)},
+                                    {RegistrationEvent{4, 30, 1.0}});
 }
 
 std::vector<std::string> Actions(const TaskDraft& d) {
@@ -155,14 +154,14 @@ TEST_F(ReviewPanelTest, InsertDeleteAndRejectByKey) {
 TEST_F(ReviewPanelTest, ReorderByButtonAndKey) {
   ClickStep(2);
   Click("review_up");
-  EXPECT_EQ(Actions(panel_.draft()), std::vector<std::string>({"moveUp(1)", "moveDown(1)",
-                                                               "moveRight(1)", "placeRightOf(1,4)"}));
+  EXPECT_EQ(Actions(panel_.draft()),
+            std::vector<std::string>({"moveUp(1)", "moveDown(1)", "moveRight(1)", "placeRightOf(1,4)"}));
   QTest::keyClick(steps_, Qt::Key_Up, Qt::ControlModifier);
   EXPECT_EQ(panel_.draft().steps()[0].action.ToString(), "moveDown(1)");
   EXPECT_FALSE(panel_.findChild<QPushButton*>("review_up")->isEnabled());
   QTest::keyClick(steps_, Qt::Key_Down, Qt::ControlModifier);
-  EXPECT_EQ(Actions(panel_.draft()), std::vector<std::string>({"moveUp(1)", "moveDown(1)",
-                                                               "moveRight(1)", "placeRightOf(1,4)"}));
+  EXPECT_EQ(Actions(panel_.draft()),
+            std::vector<std::string>({"moveUp(1)", "moveDown(1)", "moveRight(1)", "placeRightOf(1,4)"}));
 }
 
 TEST_F(ReviewPanelTest, UndoAndRedoWalkTheDraftAndItsJournal) {
@@ -222,8 +221,7 @@ TEST_F(ReviewPanelTest, RemovingARegistrationReDecidesThePlace) {
   // LIVE's RecognizeAgain in miniature: with block 4 registered the
   // eq. (3) tie-break reads placeRightOf(1,4), without it placeLeftOf(1,3).
   int calls = 0;
-  panel_.SetRedecider([&calls](const std::vector<int>& removed,
-                               const std::vector<RegistrationEvent>& added,
+  panel_.SetRedecider([&calls](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
                                std::vector<RecognizedAction>* actions, std::string*) {
     ++calls;
     bool four = std::find(removed.begin(), removed.end(), 4) == removed.end();
@@ -325,8 +323,8 @@ TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
 TEST(ReviewPanelTooltips, EveryControlHasOne) {
   ReviewPanel panel;
   for (QWidget* w : panel.findChildren<QWidget*>()) {
-    if (qobject_cast<QPushButton*>(w) || qobject_cast<QComboBox*>(w) ||
-        qobject_cast<QSpinBox*>(w) || qobject_cast<QTreeWidget*>(w)) {
+    if (qobject_cast<QPushButton*>(w) || qobject_cast<QComboBox*>(w) || qobject_cast<QSpinBox*>(w) ||
+        qobject_cast<QTreeWidget*>(w)) {
       EXPECT_FALSE(w->toolTip().isEmpty()) << w->objectName().toStdString();
     }
   }

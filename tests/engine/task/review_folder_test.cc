@@ -18,8 +18,7 @@ namespace fs = std::filesystem;
 
 // A fresh folder for one test.
 std::string FreshDir(const std::string& name) {
-  const std::string dir =
-      ::testing::TempDir() + "heed_review_" + name + "_" + std::to_string(::getpid());
+  const std::string dir = ::testing::TempDir() + "heed_review_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(dir);
   return dir;
 }
@@ -221,9 +220,13 @@ TEST(ReviewFolder, BadLineRefusesTheFolderNamingFileAndLine) {
     return s.message();
   };
   EXPECT_NE(open_with("garbage\n" + good).find(journal + ":2: not a JSON edit"), std::string::npos);
-  EXPECT_NE(open_with(R"({"kind":"confirm"})" "\n").find(journal + ":2: step: missing"),
+  EXPECT_NE(open_with(R"({"kind":"confirm"})"
+                      "\n")
+                .find(journal + ":2: step: missing"),
             std::string::npos);
-  EXPECT_NE(open_with(R"({"kind":"delete","step":42})" "\n").find(journal + ":2: does not apply"),
+  EXPECT_NE(open_with(R"({"kind":"delete","step":42})"
+                      "\n")
+                .find(journal + ":2: does not apply"),
             std::string::npos);
   std::ofstream(dir + "/review.json", std::ios::trunc) << R"({"format":"heed-review/9"})";
   ReviewFolder folder;
@@ -295,8 +298,8 @@ TEST(ReviewFolder, SigkilledWriterLosesNoAcknowledgedEdit) {
   // The reopened draft is what the child had after exactly those edits.
   TaskDraft expected;
   ReviewFolder unused;
-  ASSERT_TRUE(ReviewFolder::Create(FreshDir("sigkill_expected"), Info(), Recognition(), &unused,
-                                   &expected).ok());
+  ASSERT_TRUE(
+      ReviewFolder::Create(FreshDir("sigkill_expected"), Info(), Recognition(), &unused, &expected).ok());
   for (int i = 0; i < folder.journal_lines(); ++i) ASSERT_TRUE(expected.Apply(ChildEdit(i)).ok());
   EXPECT_EQ(Describe(draft), Describe(expected));
   fs::remove_all(dir);

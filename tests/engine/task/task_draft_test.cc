@@ -136,8 +136,8 @@ TEST(TaskDraft, ReplayRebuildsTheDraftAndUndoesByPrefix) {
 std::string Describe(const TaskDraft& d) {
   std::string out;
   for (const TaskStep& s : d.steps()) {
-    out += std::to_string(s.id) + ":" + s.action.ToString() + "/" + s.recognized_action.ToString() +
-           "/" + ReviewStateName(s.review) + " ";
+    out += std::to_string(s.id) + ":" + s.action.ToString() + "/" + s.recognized_action.ToString() + "/" +
+           ReviewStateName(s.review) + " ";
   }
   out += "| reg";
   for (const Registration& r : d.registrations()) {
@@ -234,11 +234,18 @@ TEST(TaskDraft, UndoAndRedoAsEditsReplayWithTheRedoStack) {
 
 TEST(TaskDraft, EditJsonRoundTripsEveryKindAndField) {
   std::vector<TaskEdit> edits;
-  const EditKind kinds[] = {EditKind::kConfirm,  EditKind::kReject,    EditKind::kRelabel,
-                            EditKind::kInsert,   EditKind::kDelete,    EditKind::kMove,
-                            EditKind::kRegister, EditKind::kUndoRegistration,
-                            EditKind::kConfirmRegistration, EditKind::kRecognition,
-                            EditKind::kUndo,     EditKind::kRedo};
+  const EditKind kinds[] = {EditKind::kConfirm,
+                            EditKind::kReject,
+                            EditKind::kRelabel,
+                            EditKind::kInsert,
+                            EditKind::kDelete,
+                            EditKind::kMove,
+                            EditKind::kRegister,
+                            EditKind::kUndoRegistration,
+                            EditKind::kConfirmRegistration,
+                            EditKind::kRecognition,
+                            EditKind::kUndo,
+                            EditKind::kRedo};
   int n = 0;
   for (EditKind k : kinds) {
     TaskEdit e;
@@ -298,15 +305,11 @@ TEST(TaskDraft, MalformedEditJsonNamesWhereAndTheKey) {
   };
   EXPECT_EQ(refuse("[1]").rfind("edits.jsonl:4: ", 0), 0u);
   EXPECT_NE(refuse(R"({"step":1})").find("edits.jsonl:4: kind: missing"), std::string::npos);
-  EXPECT_NE(refuse(R"({"kind":"explode"})").find("kind: unknown edit kind \"explode\""),
-            std::string::npos);
-  EXPECT_NE(refuse(R"({"kind":"confirm"})").find("edits.jsonl:4: step: missing"),
-            std::string::npos);
-  EXPECT_NE(refuse(R"({"kind":"confirm","step":"3"})").find("step: expected an integer"),
-            std::string::npos);
+  EXPECT_NE(refuse(R"({"kind":"explode"})").find("kind: unknown edit kind \"explode\""), std::string::npos);
+  EXPECT_NE(refuse(R"({"kind":"confirm"})").find("edits.jsonl:4: step: missing"), std::string::npos);
+  EXPECT_NE(refuse(R"({"kind":"confirm","step":"3"})").find("step: expected an integer"), std::string::npos);
   EXPECT_NE(refuse(R"({"kind":"move","step":3})").find("index: missing"), std::string::npos);
-  EXPECT_NE(refuse(R"({"kind":"insert","index":0})").find("action: missing"),
-            std::string::npos);
+  EXPECT_NE(refuse(R"({"kind":"insert","index":0})").find("action: missing"), std::string::npos);
   EXPECT_NE(refuse(R"({"kind":"insert","index":0,"action":{"name":"moveUp","args":"1"}})")
                 .find("action.args: expected an array of block ids"),
             std::string::npos);
@@ -314,8 +317,7 @@ TEST(TaskDraft, MalformedEditJsonNamesWhereAndTheKey) {
                 .find("action: unknown action \"fly\""),
             std::string::npos);
   EXPECT_NE(refuse(R"({"kind":"register"})").find("block: missing"), std::string::npos);
-  EXPECT_NE(refuse(R"({"kind":"recognition"})").find("recognition: missing"),
-            std::string::npos);
+  EXPECT_NE(refuse(R"({"kind":"recognition"})").find("recognition: missing"), std::string::npos);
   EXPECT_NE(refuse(R"({"kind":"recognition","recognition":[{"name":"moveUp","args":[1]},
                        {"name":"moveUp","args":[1],"begin":"x"}]})")
                 .find("recognition[1]: begin: expected an integer"),
@@ -328,8 +330,8 @@ TEST(TaskDraft, RecognitionUpdateRelabelsUntouchedStepsAndKeepsTheTeachers) {
       {Rec("moveUp", {1}, 10), Rec("moveRight", {1}, 30), Rec("placeRightOf", {1, 4}, 60),
        Rec("moveUp", {2}, 100), Rec("placeRightOf", {2, 4}, 130)},
       {RegistrationEvent{4, 5, 0.2}});
-  const int up1 = d.steps()[0].id, right1 = d.steps()[1].id, place1 = d.steps()[2].id,
-            up2 = d.steps()[3].id, place2 = d.steps()[4].id;
+  const int up1 = d.steps()[0].id, right1 = d.steps()[1].id, place1 = d.steps()[2].id, up2 = d.steps()[3].id,
+            place2 = d.steps()[4].id;
   ASSERT_TRUE(d.Confirm(up1).ok());
   ASSERT_TRUE(d.Confirm(place2).ok());  // the teacher agreed with the old reading
   int inserted = -1;
