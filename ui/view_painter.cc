@@ -26,8 +26,9 @@ QColor Mix(const QColor& a, const QColor& b, double t) {
 }
 
 // A text in a dark rounded box whose bottom centre sits at `anchor`, kept
-// inside `bounds` so labels of blocks near the edge stay readable.
-void DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, const QColor& color,
+// inside `bounds` so labels of blocks near the edge stay readable. Returns
+// the box.
+QRectF DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, const QColor& color,
                const QRectF& bounds) {
   const QFontMetricsF metrics(painter->font());
   const QSizeF size(metrics.horizontalAdvance(text) + 8, metrics.height() + 2);
@@ -41,6 +42,7 @@ void DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, co
   painter->drawRoundedRect(box, 3, 3);
   painter->setPen(color);
   painter->drawText(box, Qt::AlignCenter, text);
+  return box;
 }
 
 // Image pixels to target pixels for an image of image_size fitted in fit.
@@ -83,11 +85,12 @@ void PaintBlocks(QPainter* painter, const FrameResult& frame, int camera, const 
     QString text = QString("%1  TRV %2").arg(block.id).arg(trv, 0, 'f', 1);
     if (hidden) text += "  hidden";
     if (one_camera) text += "  1 cam";
-    DrawLabel(painter, QPointF(box.center().x(), box.top() - 2), text, color.lighter(130), map.fit);
+    const QRectF label = DrawLabel(painter, QPointF(box.center().x(), box.top() - 2), text, color.lighter(130), map.fit);
     if (registered) {
-      // Registered by a shake (paper, III-C): always relevant, whatever the TRV.
-      const double r = 8;
-      const QPointF c(box.right(), box.top());
+      // Registered by a shake (paper, III-C): always relevant, whatever the
+      // TRV. The badge ends the label, where it covers neither text nor tags.
+      const double r = 7;
+      const QPointF c(label.right() + r + 1, label.center().y());
       painter->setPen(QPen(Qt::black, 1));
       painter->setBrush(kRegistered);
       painter->drawEllipse(c, r, r);

@@ -144,20 +144,27 @@ TEST(PaintCameraView, HiddenAndOneCameraBlocksAreDotted) {
   EXPECT_LT(hidden, solid * 3 / 4);
 }
 
+// Pixels of the badge's yellow in the band above a block's region, where
+// its label goes.
+int BadgePixels(const QImage& out) {
+  int n = 0;
+  for (int y = 260; y < 300; ++y) {
+    for (int x = 280; x < 600; ++x) {
+      const QColor c = out.pixelColor(x, y);
+      if (c.red() > 200 && c.green() > 180 && c.blue() < 120) ++n;
+    }
+  }
+  return n;
+}
+
 TEST(PaintCameraView, RegisteredBlockGetsABadge) {
   FrameResult frame = GreyFrame();
   frame.world.blocks.push_back(Block(1, 300, 300, 100));
   frame.relevance.trv[1] = 1;
-  const QImage before = Paint(frame, 1, PlainStyle());
+  EXPECT_EQ(BadgePixels(Paint(frame, 1, PlainStyle())), 0);
   frame.relevance.registered = {1};
   frame.relevance.relevant = {1};
-  const QImage after = Paint(frame, 1, PlainStyle());
-  // The badge sits on the region's top-right corner, in yellow.
-  const QColor badge = after.pixelColor(400 + 5, 300 + 4);
-  EXPECT_GT(badge.red(), 200);
-  EXPECT_GT(badge.green(), 180);
-  EXPECT_LT(badge.blue(), 120);
-  EXPECT_NE(before.pixelColor(405, 304), badge);
+  EXPECT_GT(BadgePixels(Paint(frame, 1, PlainStyle())), 40);
 }
 
 TEST(PaintCameraView, SaliencyOverlayFollowsTheStyle) {
