@@ -17,10 +17,11 @@ add_executable(pipeline_bench pipeline_bench.cc)
 target_link_libraries(pipeline_bench PRIVATE heed_pipeline heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pipeline_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# The confidence plot's candidates (docs/plotting.md). QtCharts is the one the
-# product uses; Qwt and QCustomPlot are measured only when found.
+# The confidence plot's candidates (docs/plotting.md): QtCharts, and Qwt and
+# QCustomPlot when found; then the product's plot (heed_ui, QCustomPlot).
 add_executable(plot_bench plot_bench.cc)
-target_link_libraries(plot_bench PRIVATE Qt5::Widgets Qt5::Charts)
+target_link_libraries(plot_bench PRIVATE Qt5::Widgets Qt5::Charts heed_ui)
+target_compile_definitions(plot_bench PRIVATE HEED_BENCH_HAVE_UI)
 find_package(Qt5 COMPONENTS PrintSupport QUIET)
 if(Qt5PrintSupport_FOUND)
   find_package(QCustomPlot QUIET)

@@ -3,7 +3,8 @@
 // per redraw as it does while a demonstration plays at 30 frames a second,
 // drawn offscreen into a QImage. Reports ms per redraw (data update + paint),
 // median and 95th percentile, for QtCharts and, when they were found at
-// configure time, Qwt and QCustomPlot. docs/plotting.md holds the figures and
+// configure time, Qwt and QCustomPlot; then the product's ConfidencePlot
+// (QCustomPlot) fed the same values frame by frame. docs/plotting.md holds the figures and
 // the choice. A benchmark, not a test: nothing here asserts a time.
 //
 //   QT_QPA_PLATFORM=offscreen plot_bench [--redraws N] [--series S] [--points P]
@@ -33,6 +34,9 @@
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
 
+#ifdef HEED_BENCH_HAVE_UI
+#include "ui/confidence_plot.h"
+#endif
 #ifdef HEED_BENCH_HAVE_QWT
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
@@ -211,6 +215,45 @@ class QCustomPlotCandidate : public Candidate {
 };
 #endif
 
+#ifdef HEED_BENCH_HAVE_UI
+// The product's widget on the same data: one FrameResult per redraw (its
+// live confidences of 30 models), history bounded to the points shown, so
+// the window slides as in the library candidates; includes the widget's own
+// bookkeeping (legend, zero-run thinning, provisional span).
+class HeedPlotCandidate : public Candidate {
+ public:
+  HeedPlotCandidate(const BenchOptions& o, const std::vector<std::vector<double>>& curves)
+      : o_(o), curves_(curves), plot_(nullptr, Options(o)) {
+    plot_.resize(o.width, o.height);
+    for (int i = 0; i < o.points - 1; ++i) plot_.AddFrame(FrameAt(i));
+  }
+  const char* name() const override { return "heed::ui::ConfidencePlot"; }
+  QWidget* widget() override { return &plot_; }
+  void SetWindow(int first) override {
+    plot_.AddFrame(FrameAt(first + o_.points - 1));
+    plot_.Flush();
+  }
+
+ private:
+  static heed::ui::ConfidencePlotOptions Options(const BenchOptions& o) {
+    heed::ui::ConfidencePlotOptions options;
+    options.history_frames = o.points;
+    options.view_frames = o.points;
+    return options;
+  }
+  heed::FrameResult FrameAt(int i) const {
+    heed::FrameResult f;
+    f.frame = i;
+    f.live.frame = i;
+    for (int s = 0; s < o_.series; ++s) f.live.confidence["model" + std::to_string(s)] = curves_[s][i];
+    return f;
+  }
+  const BenchOptions& o_;
+  const std::vector<std::vector<double>>& curves_;
+  heed::ui::ConfidencePlot plot_;
+};
+#endif
+
 double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   const size_t i = static_cast<size_t>(std::lround(p * (v.size() - 1)));
@@ -292,6 +335,9 @@ int main(int argc, char** argv) {
     makers.push_back([&, aa] { return std::make_unique<QCustomPlotCandidate>(o, curves, aa); });
 #endif
   }
+#ifdef HEED_BENCH_HAVE_UI
+  makers.push_back([&] { return std::make_unique<HeedPlotCandidate>(o, curves); });
+#endif
   for (auto& make : makers) {
     auto c = make();
     Run(c.get(), o);
