@@ -117,6 +117,7 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
       Status found = need_step(&i);
       if (!found.ok()) return found;
       if (edit.kind == EditKind::kDelete) {
+        if (state->steps[i].provenance.recognized) state->deleted.push_back(state->steps[i]);
         state->steps.erase(state->steps.begin() + i);
       } else {
         state->steps[i].review =
@@ -216,7 +217,11 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
 }
 
 void TaskDraft::MergeRecognition(const std::vector<RecognizedAction>& actions, State* state) {
-  std::vector<TaskStep>& steps = state->steps;
+  // The deleted steps take part in the match after the live ones (their
+  // indexes follow), so a reading the teacher deleted stays deleted.
+  std::vector<TaskStep> steps = std::move(state->steps);
+  const size_t live_count = steps.size();
+  steps.insert(steps.end(), state->deleted.begin(), state->deleted.end());
   for (TaskStep& step : steps) {
     step.revised_from = TaskAction();
     step.added_by_revision = false;
@@ -256,8 +261,14 @@ void TaskDraft::MergeRecognition(const std::vector<RecognizedAction>& actions, S
   }
 
   std::vector<TaskStep> kept;
+  std::vector<TaskStep> deleted;
   for (size_t i = 0; i < steps.size(); ++i) {
     TaskStep step = steps[i];
+    if (i >= live_count) {
+      if (action_of_step[i] != kNone) SetReading(actions[action_of_step[i]], &step);
+      deleted.push_back(step);
+      continue;
+    }
     const bool teacher = step.review != ReviewState::kPending || !step.provenance.recognized;
     if (action_of_step[i] == kNone) {
       // A reading the recogniser no longer makes goes unless the teacher
@@ -288,7 +299,8 @@ void TaskDraft::MergeRecognition(const std::vector<RecognizedAction>& actions, S
     }
     kept.insert(kept.begin() + at, step);
   }
-  steps = std::move(kept);
+  state->steps = std::move(kept);
+  state->deleted = std::move(deleted);
 }
 
 Status TaskDraft::Rebuild(const std::vector<TaskEdit>& log, State* out) const {

@@ -158,6 +158,8 @@ class TaskDraft {
   // - a new action no step matches comes in as a pending step, placed
   //   before the first recognised step that begins after it;
   // - a pending recognised step no new action matches goes;
+  // - a recognised step the teacher deleted stays deleted: the new reading
+  //   that matches it does not come back;
   // - the teacher's steps (confirmed, rejected, relabelled, inserted) keep
   //   their action and review; a matched one's recognised reading and
   //   evidence follow the new reading, so a disagreement shows.
@@ -204,6 +206,9 @@ class TaskDraft {
   struct State {
     std::vector<TaskStep> steps;
     std::vector<Registration> registrations;
+    // Recognised steps the teacher deleted: a re-decision that reads the
+    // same action again matches one of these and does not bring it back.
+    std::vector<TaskStep> deleted;
     int next_id = 1;
   };
   Status ApplyToState(const TaskEdit& edit, State* state) const;

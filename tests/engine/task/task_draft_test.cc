@@ -392,6 +392,25 @@ TEST(TaskDraft, RecognitionUpdateRelabelsUntouchedStepsAndKeepsTheTeachers) {
   EXPECT_EQ(added[0].frame, 90);
 }
 
+TEST(TaskDraft, RecognitionUpdateDoesNotBringBackADeletedStep) {
+  TaskDraft d = Task1Draft();
+  const int left = d.steps()[1].id;
+  ASSERT_TRUE(d.Delete(left).ok());
+  // The same reading again, the deleted moveLeft(1) with it (frames moved
+  // a little), and the place re-decided.
+  ASSERT_TRUE(d.UpdateRecognition({Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 32),
+                                   Rec("moveDown", {1}, 60), Rec("placeLeftOf", {1, 3}, 80)})
+                  .ok());
+  EXPECT_EQ(d.steps().size(), 3u) << Describe(d);
+  EXPECT_EQ(d.Find(left), nullptr);
+  for (const TaskStep& s : d.steps()) EXPECT_NE(s.action.ToString(), "moveLeft(1)");
+  EXPECT_EQ(d.steps()[2].action.ToString(), "placeLeftOf(1,3)");
+  // Undoing the deletion and the re-decision brings the step back.
+  ASSERT_TRUE(d.Undo().ok());
+  ASSERT_TRUE(d.Undo().ok());
+  ASSERT_NE(d.Find(left), nullptr);
+}
+
 TEST(TaskDraft, RecognitionUpdateRefusesABadAction) {
   TaskDraft d = Task1Draft();
   const std::string before = Describe(d);
