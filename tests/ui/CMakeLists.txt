@@ -18,3 +18,21 @@ add_executable(heed_views_test views_test_main.cc
 target_link_libraries(heed_views_test PRIVATE heed_ui Qt5::Test GTest::gtest)
 gtest_discover_tests(heed_views_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+
+# The window (WINDOW): the pipeline runner and the transport, the golden
+# screenshots of the whole window (tests/data/ui/README.md), the real
+# window under Xvfb, and a review process killed mid-review.
+add_executable(heed_window_test window_test_main.cc
+  pipeline_runner_test.cc
+  transport_test.cc
+  main_window_test.cc
+)
+target_link_libraries(heed_window_test PRIVATE heed_ui Qt5::Test GTest::gtest)
+add_dependencies(heed_window_test heed)
+target_compile_definitions(heed_window_test PRIVATE
+  HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}"
+  HEED_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
+  HEED_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/window-test-output"
+  HEED_BINARY="$<TARGET_FILE:heed>")
+gtest_discover_tests(heed_window_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)

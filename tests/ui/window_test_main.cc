@@ -1,0 +1,16 @@
+// main() of the window tests: a QApplication on the offscreen platform
+// (no display needed) with the same explicit font `heed render` sets, so
+// the screenshots do not depend on the machine.
+#include <cstdlib>
+
+#include <QApplication>
+#include <QFont>
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv) {
+  setenv("QT_QPA_PLATFORM", "offscreen", 1);
+  QApplication app(argc, argv);
+  QApplication::setFont(QFont("DejaVu Sans", 9));
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
