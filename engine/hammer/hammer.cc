@@ -660,6 +660,50 @@ struct Hammer::Impl {
     track.last_entry = e.serial;
   }
 
+  // HammerFrame::leading: the open candidates as they stand, for display.
+  // Mirrors Accept's checks without changing any state.
+  void ShowLeading(HammerFrame* out) {
+    for (const Candidate& c : queue) {
+      if (c.dropped) continue;
+      const BlockTrack& track = tracks.at(c.key.actor);
+      const bool place = IsPlace(c.key.primitive);
+      ModelKey shown_key = c.key;
+      if (place) {
+        if (c.rest_frames < options.place_min_rest_frames) continue;
+        if (track.place_lock >= 0 &&
+            (c.rest_position_m - track.place_lock_position_m).norm() < options.place_min_travel_m) {
+          continue;
+        }
+        const PlaceAlternative* best = nullptr;
+        for (const auto& [key, alt] : c.alternatives) {
+          if (!best || PreferReference(alt.key, alt.spot_distance_m, best->key, best->spot_distance_m)) best = &alt;
+        }
+        if (best) shown_key = best->key;
+      } else {
+        if (c.max_along_m < options.min_move_m) continue;
+        if (track.last_entry >= 0) {
+          const Entry* last = FindEntry(track.last_entry);
+          if (last && !last->dropped && last->episode == c.episode && !last->place &&
+              MoveDirection(last->primitive).dot(MoveDirection(c.key.primitive)) < -0.5 &&
+              c.max_along_m < options.settle_fraction * last->travel_m) {
+            continue;
+          }
+        }
+        if (MoveResumed(c)) continue;
+      }
+      RecognizedAction a;
+      a.name = PrimitiveName(shown_key.primitive);
+      a.args = shown_key.Args();
+      a.begin_frame = c.begin_frame;
+      a.end_frame = c.end_frame;
+      a.lead_frame = c.lead_frame;
+      a.peak_confidence = c.peak;
+      a.conf_ratio = c.ratio;
+      SetRunnerUp(c.peak_readings, &a);
+      out->leading.push_back(a);
+    }
+  }
+
   // The runner-up reading of an action: the best other model among those
   // compared with its model at its peak, and how far ahead the action's
   // model was (its reported confidence minus the runner-up's; negative
@@ -841,6 +885,7 @@ HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& releva
   s.Commit(false, &out);
   s.Resolve(false, &out);
   for (const auto& [key, model] : s.models) out.confidence[key.ToString()] = s.Reported(model);
+  s.ShowLeading(&out);
   return out;
 }
 

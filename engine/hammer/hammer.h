@@ -141,6 +141,14 @@ struct HammerFrame {
   // place shows its currently preferred reference. For display (greyed);
   // each ends up in `recorded` of a later frame or is dropped.
   std::vector<RecognizedAction> pending;
+  // Candidates leading now (eq. 3) that are not accepted yet: waiting for
+  // their block's manipulation episode to end or for shake_grace_s, and
+  // passing, so far, the checks of Table I that can already be judged
+  // (a move long enough, not settling, not the continuation of an earlier
+  // move; a place rested at its spot, not a second place of one set-down).
+  // A place shows its preferred tied reference. For display only (the live
+  // view shows what is known as soon as it is known); no decision reads it.
+  std::vector<RecognizedAction> leading;
 };
 
 // HAMMER inverse/forward models (paper, section III-B):

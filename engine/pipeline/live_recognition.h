@@ -22,8 +22,10 @@ enum class LiveActionStatus {
 struct LiveAction {
   RecognizedAction action;
   LiveActionStatus status = LiveActionStatus::kProvisional;
-  // Recognised but its blocks' relevance not settled yet (HammerFrame::
-  // pending); shown greyed. Only provisional actions are pending.
+  // Not settled even by the zero-lag HAMMER: its blocks' relevance is not
+  // settled yet (HammerFrame::pending), or its model is still leading and
+  // the action not accepted yet (HammerFrame::leading). Shown greyed. Only
+  // provisional actions are pending.
   bool pending = false;
 };
 

@@ -57,6 +57,7 @@ LiveRecognitionFrame LiveReconciler::Update(const HammerFrame& live, const std::
   }
   const size_t recorded_count = provisional.size();
   for (const RecognizedAction& a : live.pending) provisional.push_back({a, LiveActionStatus::kProvisional, true});
+  for (const RecognizedAction& a : live.leading) provisional.push_back({a, LiveActionStatus::kProvisional, true});
 
   // Each confirmed action hides the first provisional one it matches, in
   // task order (one to one).
@@ -91,6 +92,10 @@ LiveRecognitionFrame LiveReconciler::Update(const HammerFrame& live, const std::
       pending_open.push_back(provisional[i]);
     }
   }
+  // Pending actions and leading candidates are each in lead order.
+  std::stable_sort(pending_open.begin(), pending_open.end(), [](const LiveAction& x, const LiveAction& y) {
+    return x.action.lead_frame < y.action.lead_frame;
+  });
   out.actions = MergeByLead(decided, MergeByLead(recorded_open, pending_open));
   return out;
 }

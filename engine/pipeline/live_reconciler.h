@@ -39,7 +39,7 @@ class LiveReconciler {
   explicit LiveReconciler(const LiveReconcilerOptions& options = {});
 
   // One perception frame. `live` is the zero-lag HAMMER's frame (its
-  // confidences, its pending actions) and `live_actions` its recorded
+  // confidences, its pending actions and leading candidates) and `live_actions` its recorded
   // actions so far; `lagged_frame` is the frame the lagged recogniser has
   // reached (HammerFrame::frame, -1 while its window fills) and
   // `confirmed` its recorded actions so far.

@@ -2,7 +2,9 @@
 // by (issue 10), instead of eq. (3)'s conf_ratio, which is 5 for every
 // action when one of ten models has a reading.
 
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -66,6 +68,40 @@ TEST(HammerRunnerUp, EveryActionCarriesAnHonestMargin) {
     }
   }
   EXPECT_TRUE(some_runner_up);
+}
+
+// HammerFrame::leading: a candidate is shown while its model leads, before
+// its episode ends and it is accepted, and never changes what is recorded.
+TEST(HammerLeading, EveryRecordedActionWasShownLeadingFirst) {
+  SyntheticDemo demo({{4, {-0.3, 0.05}}, {2, {-0.09, 0.05}}, {3, {0.08, 0.05}}, {1, {0.15, 0.05}}});
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+  Hammer hammer;
+  std::map<std::pair<std::string, int>, int> first_leading, first_known;
+  for (const auto& frame : demo.Render(21)) {
+    const HammerFrame h = hammer.Update(frame.world, frame.relevance);
+    for (const RecognizedAction& a : h.leading) {
+      EXPECT_FALSE(a.implied);
+      EXPECT_LE(a.begin_frame, a.lead_frame);
+      first_leading.emplace(std::make_pair(a.ToString(), a.lead_frame), h.frame);
+    }
+    for (const auto* list : {&h.pending, &h.recorded}) {
+      for (const RecognizedAction& a : *list) first_known.emplace(std::make_pair(a.ToString(), a.lead_frame), h.frame);
+    }
+  }
+  hammer.Finish();
+  ASSERT_EQ(hammer.actions().size(), 4u);  // moveUp moveLeft moveDown placeRightOf
+  for (const RecognizedAction& a : hammer.actions()) {
+    if (a.implied) continue;
+    const auto key = std::make_pair(a.ToString(), a.lead_frame);
+    ASSERT_TRUE(first_leading.count(key)) << a.ToString() << " was never shown leading";
+    ASSERT_TRUE(first_known.count(key)) << a.ToString();
+    EXPECT_LT(first_leading.at(key), first_known.at(key)) << a.ToString();
+  }
 }
 
 }  // namespace

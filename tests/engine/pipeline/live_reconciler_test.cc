@@ -84,6 +84,14 @@ TEST(LiveReconciler, PendingActionsAreShownPendingAndProvisional) {
   EXPECT_TRUE(f.actions[0].pending);
 }
 
+TEST(LiveReconciler, LeadingCandidatesAreShownPendingInTaskOrder) {
+  LiveReconciler reconciler;
+  HammerFrame h = LiveFrame(300, {Action("placeRightOf", {1, 4}, 280, 290, 299)});
+  h.leading = {Action("moveUp", {2}, 260, 270, 299)};
+  const LiveRecognitionFrame f = reconciler.Update(h, {}, -1, {});
+  EXPECT_EQ(Shown(f), (std::vector<std::string>{"moveUp(2) provisional pending", "placeRightOf(1,4) provisional pending"}));
+}
+
 TEST(LiveReconciler, OnlyTheSameActionOverTheSameFramesMatches) {
   LiveReconciler reconciler;
   const std::vector<RecognizedAction> live = {Action("moveUp", {1}, 10, 20, 40),
