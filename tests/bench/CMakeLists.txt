@@ -17,6 +17,12 @@ add_executable(pipeline_bench pipeline_bench.cc)
 target_link_libraries(pipeline_bench PRIVATE heed_pipeline heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pipeline_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# Not Google Benchmark: a table of the delay from each set-down to its
+# action appearing live (provisional) and confirmed (docs/recognition.md).
+add_executable(live_delay_bench live_delay_bench.cc)
+target_link_libraries(live_delay_bench PRIVATE heed_pipeline heed_sim)
+target_compile_definitions(live_delay_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # The confidence plot's candidates (docs/plotting.md): QtCharts, and Qwt and
 # QCustomPlot when found; then the product's plot (heed_ui, QCustomPlot).
 add_executable(plot_bench plot_bench.cc)
@@ -37,3 +43,9 @@ if(HEED_QWT_INCLUDE_DIR AND HEED_QWT_LIBRARY)
   target_link_libraries(plot_bench PRIVATE ${HEED_QWT_LIBRARY})
   target_compile_definitions(plot_bench PRIVATE HEED_BENCH_HAVE_QWT)
 endif()
+
+# Not Google Benchmark: the window's UI frame time (median, p95) while the
+# default demonstration is processed live (docs/teaching-station.md).
+add_executable(window_bench window_bench.cc)
+target_link_libraries(window_bench PRIVATE heed_ui)
+target_compile_definitions(window_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
