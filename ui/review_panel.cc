@@ -27,7 +27,9 @@ namespace {
 constexpr int kIdRole = Qt::UserRole;
 constexpr int kFrameRole = Qt::UserRole + 1;
 
-enum StepColumn { kIndex, kAction, kFrames, kConfidence, kMargin, kProvenance, kReview, kColumns };
+// The review state comes right after the action: it is what the teacher
+// works through; the long provenance text goes last.
+enum StepColumn { kIndex, kAction, kReview, kFrames, kConfidence, kMargin, kProvenance, kColumns };
 
 QString Text(const std::string& s) { return QString::fromStdString(s); }
 
@@ -45,7 +47,9 @@ QString MarginText(const std::string& runner_up, double margin) {
 QString ProvenanceText(const TaskStep& s) {
   if (!s.provenance.recognized) return QStringLiteral("inserted by the teacher");
   QString text = s.provenance.implied ? QStringLiteral("implied") : QStringLiteral("recognised");
-  if (s.action != s.recognized_action) text += QStringLiteral(", relabelled");
+  if (s.action != s.recognized_action) {
+    text += QStringLiteral(", relabelled (recognised %1)").arg(Text(s.recognized_action.ToString()));
+  }
   if (s.added_by_revision) text += QStringLiteral(", new after re-deciding");
   if (!s.revised_from.name.empty()) {
     text += QStringLiteral(", re-decided (was %1)").arg(Text(s.revised_from.ToString()));
@@ -172,7 +176,7 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   steps_->setObjectName(QStringLiteral("review_steps"));
   steps_->setColumnCount(kColumns);
   steps_->setHeaderLabels(
-      {tr("#"), tr("Action"), tr("Frames"), tr("Confidence"), tr("Margin"), tr("Provenance"), tr("Review")});
+      {tr("#"), tr("Action"), tr("Review"), tr("Frames"), tr("Confidence"), tr("Margin"), tr("Provenance")});
   steps_->setRootIsDecorated(false);
   steps_->setUniformRowHeights(true);
   steps_->setAllColumnsShowFocus(true);
@@ -697,11 +701,7 @@ void ReviewPanel::RebuildSteps() {
     if (s.review == ReviewState::kPending) ++pending;
     auto* item = new QTreeWidgetItem(steps_);
     item->setText(kIndex, QString::number(i + 1));
-    QString action = Text(s.action.ToString());
-    if (s.provenance.recognized && s.action != s.recognized_action) {
-      action += tr(" (recognised %1)").arg(Text(s.recognized_action.ToString()));
-    }
-    item->setText(kAction, action);
+    item->setText(kAction, Text(s.action.ToString()));
     item->setText(
         kFrames, FramesText(s.provenance.recognized ? s.provenance.begin_frame : -1, s.provenance.end_frame));
     item->setText(kConfidence, !s.provenance.recognized ? QString()

@@ -18,6 +18,12 @@
 namespace heed::ui {
 namespace {
 
+// The step list's columns: #, action, review, frames, confidence, margin,
+// provenance.
+constexpr int kReviewColumn = 2;
+constexpr int kFramesColumn = 3;
+constexpr int kProvenanceColumn = 6;
+
 RecognizedAction Rec(const std::string& name, std::vector<int> args, int begin) {
   RecognizedAction a;
   a.name = name;
@@ -98,7 +104,7 @@ TEST_F(ReviewPanelTest, EnterConfirmsAndWalksDownToAnApprovedTask) {
   ASSERT_EQ(task.steps.size(), 4u);
   EXPECT_EQ(task.steps[3].ToString(), "placeRightOf(1,4)");
   EXPECT_EQ(task.registered, std::vector<int>({4}));
-  EXPECT_EQ(steps_->topLevelItem(2)->text(6), "confirmed");
+  EXPECT_EQ(steps_->topLevelItem(2)->text(kReviewColumn), "confirmed");
 }
 
 TEST_F(ReviewPanelTest, RelabelFromTheListsChangesTheTask) {
@@ -111,7 +117,7 @@ TEST_F(ReviewPanelTest, RelabelFromTheListsChangesTheTask) {
   EXPECT_EQ(s.action.ToString(), "placeLeftOf(1,3)");
   EXPECT_EQ(s.recognized_action.ToString(), "placeRightOf(1,4)");
   EXPECT_EQ(s.review, ReviewState::kEdited);
-  EXPECT_TRUE(steps_->topLevelItem(3)->text(5).contains("relabelled"));
+  EXPECT_TRUE(steps_->topLevelItem(3)->text(kProvenanceColumn).contains("relabelled"));
   // A move takes one block: the second list is off.
   Choose("review_primitive", "moveUp");
   EXPECT_FALSE(panel_.findChild<QComboBox*>("review_block_b")->isEnabled());
@@ -127,7 +133,7 @@ TEST_F(ReviewPanelTest, InsertDeleteAndRejectByKey) {
   EXPECT_EQ(inserted.action.ToString(), "moveUp(2)");
   EXPECT_FALSE(inserted.provenance.recognized);
   EXPECT_EQ(panel_.selected_step_id(), inserted.id);
-  EXPECT_EQ(steps_->topLevelItem(2)->text(5), "inserted by the teacher");
+  EXPECT_EQ(steps_->topLevelItem(2)->text(kProvenanceColumn), "inserted by the teacher");
 
   // Delete on a recognised step rejects it; on an inserted one deletes it.
   const int right = panel_.draft().steps()[1].id;
@@ -244,7 +250,7 @@ TEST_F(ReviewPanelTest, RemovingARegistrationReDecidesThePlace) {
   const TaskStep& place = panel_.draft().steps()[3];
   EXPECT_EQ(place.action.ToString(), "placeLeftOf(1,3)");
   EXPECT_EQ(place.revised_from.ToString(), "placeRightOf(1,4)");
-  EXPECT_TRUE(steps_->topLevelItem(3)->text(5).contains("was placeRightOf(1,4)"));
+  EXPECT_TRUE(steps_->topLevelItem(3)->text(kProvenanceColumn).contains("was placeRightOf(1,4)"));
   ASSERT_EQ(changed.count(), 1);
   EXPECT_EQ(changed.back().at(0).value<std::vector<int>>(), std::vector<int>({4}));
   EXPECT_EQ(registrations_->topLevelItem(0)->text(3), "removed");
@@ -281,7 +287,7 @@ TEST_F(ReviewPanelTest, SelectingAStepSeeksToItsBeginFrame) {
   EXPECT_EQ(seeks.back().at(0).toInt(), 80);
   ClickStep(3);
   EXPECT_EQ(seeks.back().at(0).toInt(), 100);
-  EXPECT_EQ(steps_->topLevelItem(3)->text(2), QString::fromUtf8("100–120"));
+  EXPECT_EQ(steps_->topLevelItem(3)->text(kFramesColumn), QString::fromUtf8("100–120"));
 }
 
 TEST_F(ReviewPanelTest, ARefusedEditSaysWhyAndPushesNothing) {
@@ -302,7 +308,7 @@ TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
   panel.SetLiveActions({confirmed, provisional});
   auto* steps = panel.findChild<QTreeWidget*>("review_steps");
   ASSERT_EQ(steps->topLevelItemCount(), 2);
-  EXPECT_TRUE(steps->topLevelItem(1)->text(6).startsWith("provisional"));
+  EXPECT_TRUE(steps->topLevelItem(1)->text(kReviewColumn).startsWith("provisional"));
   EXPECT_TRUE(steps->topLevelItem(1)->font(1).italic());
   EXPECT_FALSE(steps->topLevelItem(0)->font(1).italic());
   EXPECT_FALSE(panel.reviewing());
