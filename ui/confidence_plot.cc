@@ -256,7 +256,7 @@ void ConfidencePlot::Rebuild() {
     if (graph == nullptr) {
       graph = plot_->addGraph();
       graph->setName(QString::fromStdString(name));
-      graph->setPen(QPen(ColorOf(name), 1.8));
+      graph->setPen(QPen(ColorOf(name), 1.0));
     }
     // Zeros only where a run of zeros starts or ends: the line is the same
     // and the long flat stretches between actions cost nothing to draw.
@@ -339,9 +339,7 @@ void ConfidencePlot::RebuildMarks() {
 
   QVector<double> xs[4], ys[4];
   QCPGraph* graphs[4] = {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_};
-  const QCPRange y_range = plot_->yAxis->range();
   const double line_px = 15;
-  const double px_per_unit = plot_->axisRect()->height() > 0 ? plot_->axisRect()->height() / y_range.size() : 1;
   double previous_x_px = -1e9;
   int stagger = 0;
   for (const ActionMark& mark : marks_) {
@@ -360,6 +358,12 @@ void ConfidencePlot::RebuildMarks() {
     const double x_px = plot_->xAxis->coordToPixel(mark.frame);
     stagger = std::abs(x_px - previous_x_px) < 110 ? (stagger + 1) % 3 : 0;
     previous_x_px = x_px;
+    // An invisible tracer holds the mark's place in plot coordinates; the
+    // label hangs a fixed number of pixels above it, whatever the zoom.
+    auto* anchor = new QCPItemTracer(plot_);
+    anchor->setStyle(QCPItemTracer::tsNone);
+    anchor->position->setCoords(mark.frame, mark.confidence);
+    labels_.push_back(anchor);
     auto* label = new QCPItemText(plot_);
     label->setLayer("overlay");
     label->setClipToAxisRect(true);
@@ -372,8 +376,8 @@ void ConfidencePlot::RebuildMarks() {
     label->setBrush(QColor(255, 255, 255, 200));
     label->setPadding(QMargins(2, 0, 2, 0));
     label->setPositionAlignment(Qt::AlignBottom | Qt::AlignHCenter);
-    const double lift_px = 7 + stagger * line_px;
-    label->position->setCoords(mark.frame, std::min(mark.confidence + lift_px / px_per_unit, y_range.upper));
+    label->position->setParentAnchor(anchor->position);
+    label->position->setCoords(0, -(7 + stagger * line_px));
     labels_.push_back(label);
   }
   for (int k = 0; k < 4; ++k) graphs[k]->setData(xs[k], ys[k]);

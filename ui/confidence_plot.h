@@ -123,7 +123,7 @@ class ConfidencePlot : public QWidget {
   QCPGraph* pending_marks_ = nullptr;
   QCPItemRect* provisional_span_ = nullptr;
   QCPAbstractItem* provisional_caption_ = nullptr;
-  std::vector<QCPAbstractItem*> labels_;  // one per mark
+  std::vector<QCPAbstractItem*> labels_;  // an anchor and a label per mark
   QCPItemStraightLine* cursor_ = nullptr;
   int cursor_frame_ = -1;
   bool following_ = true;

@@ -15,8 +15,8 @@ namespace {
 const QColor kThresholdColor(229, 57, 53);
 const QColor kRegistered(255, 235, 59);
 // Margins around the plotting area, in pixels: value labels on the left,
-// block ids below, clipped values above.
-constexpr double kLeft = 34, kRight = 8, kTop = 18, kBottom = 22;
+// block ids below; above, a caption row and then a row for clipped values.
+constexpr double kLeft = 34, kRight = 8, kCaption = 15, kTop = 30, kBottom = 22;
 
 bool Contains(const std::vector<int>& ids, int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); }
 
@@ -42,6 +42,8 @@ std::vector<TrvBar> TrvBarsOf(const FrameResult& frame) {
     bar.hidden = block.stale || !block.ever_seen;
     bars.push_back(bar);
   }
+  // By block id, as the teacher names them, whatever the layout's order.
+  std::sort(bars.begin(), bars.end(), [](const TrvBar& a, const TrvBar& b) { return a.block < b.block; });
   // Blocks the relevance stage scores that the world does not list (none
   // today) still get a bar, after the others.
   for (const auto& [id, trv] : frame.relevance.trv) {
@@ -133,7 +135,7 @@ void TrvBars::paintEvent(QPaintEvent*) {
     if (bar.trv > axis_max()) {
       // Clipped: the bar ends in a notch and says how far it went.
       painter.setPen(text);
-      painter.drawText(QRectF(cx - slot / 2, plot.top() - kTop, slot, kTop), Qt::AlignCenter | Qt::AlignBottom,
+      painter.drawText(QRectF(cx - slot / 2, kCaption, slot, kTop - kCaption), Qt::AlignCenter | Qt::AlignBottom,
                        QString::number(bar.trv, 'f', 0));
       painter.setPen(QPen(palette().base().color(), 2));
       painter.drawLine(QPointF(body.left(), plot.top() + 5), QPointF(body.right(), plot.top() + 1));
@@ -169,7 +171,7 @@ void TrvBars::paintEvent(QPaintEvent*) {
                    Qt::AlignRight, caption);
   if (frame_ >= 0) {
     painter.setPen(palette().mid().color());
-    painter.drawText(QRectF(plot.left() + 4, 0, plot.width(), kTop), Qt::AlignLeft | Qt::AlignVCenter,
+    painter.drawText(QRectF(plot.left(), 0, plot.width(), kCaption), Qt::AlignLeft | Qt::AlignVCenter,
                      tr("TRV (eq. 1) at frame %1").arg(frame_));
   }
 }

@@ -28,7 +28,8 @@ struct TrvBar {
   bool hidden = false;  // not seen this frame (stale)
 };
 
-// The bars of one frame, in layout order.
+// The bars of one frame, by block id (blocks the relevance stage scores but
+// the world does not list come last).
 std::vector<TrvBar> TrvBarsOf(const FrameResult& frame);
 
 // One bar per block with its TRV (eq. 1), live: coloured as the camera

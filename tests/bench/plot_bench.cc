@@ -9,6 +9,7 @@
 //
 //   QT_QPA_PLATFORM=offscreen plot_bench [--redraws N] [--series S] [--points P]
 //                                        [--width W] [--height H] [--save DIR]
+//                                        [--only NAME-PART]
 
 #include <algorithm>
 #include <cctype>
@@ -58,6 +59,8 @@ struct BenchOptions {
   // When set, each library's last redraw is written here as <name>.png, to
   // check by eye that every candidate drew the same curves.
   std::string save_dir;
+  // When set, only the candidates whose name contains it run.
+  std::string only;
 };
 
 // Fig. 5-like curves: each model's confidence rises in a few bursts and
@@ -305,6 +308,10 @@ int main(int argc, char** argv) {
       o.save_dir = argv[++i];
       continue;
     }
+    if (a == "--only" && i + 1 < argc) {
+      o.only = argv[++i];
+      continue;
+    }
     int* target = a == "--redraws" ? &o.redraws
                   : a == "--series" ? &o.series
                   : a == "--points" ? &o.points
@@ -340,6 +347,7 @@ int main(int argc, char** argv) {
 #endif
   for (auto& make : makers) {
     auto c = make();
+    if (!o.only.empty() && std::string(c->name()).find(o.only) == std::string::npos) continue;
     Run(c.get(), o);
   }
   return 0;

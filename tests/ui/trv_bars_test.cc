@@ -9,7 +9,7 @@ namespace {
 FrameResult ThreeBlocks() {
   FrameResult frame;
   frame.frame = 5;
-  for (int id : {1, 2, 3}) {
+  for (int id : {3, 1, 2}) {  // not in id order: the bars sort them
     TrackedBlock b;
     b.id = id;
     b.ever_seen = true;
