@@ -15,6 +15,9 @@
 #include <QTreeWidget>
 #include <QUndoStack>
 
+#include "engine/pipeline/review_recognition.h"
+#include "tests/engine/hammer/synthetic_demo.h"
+
 namespace heed::ui {
 namespace {
 
@@ -299,6 +302,60 @@ TEST_F(ReviewPanelTest, ARefusedEditSaysWhyAndPushesNothing) {
   EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
   EXPECT_EQ(panel_.undo_stack()->count(), 0);
   EXPECT_TRUE(panel_.message().contains("two different blocks")) << panel_.message().toStdString();
+}
+
+// The real re-decision (LIVE's RecognizeAgain) behind the panel, on the
+// hand-made Fig. 5(d) demonstration: block 1 comes to rest between block 4
+// (registered by its shake) and block 3. The teacher removes the
+// registration in the list; the place is decided again, the other way.
+TEST(ReviewPanelRedecide, RemovingTheShakenRegistrationDecidesFig5dAgain) {
+  synthetic::SyntheticDemo demo = synthetic::Task2Desk();
+  demo.SetAlwaysRelevant({3});
+  demo.SetTrv(3, 80);
+  demo.SetTrv(4, 15);
+  synthetic::ScriptTask2(demo, 0.012);
+  std::vector<RecordedFrame> frames;
+  for (const synthetic::DemoFrame& f : demo.Render(16)) {
+    RecordedFrame r;
+    r.world = f.world;
+    r.relevance = f.relevance;
+    frames.push_back(r);
+  }
+  const PipelineOptions options;
+  const RecognitionSummary recorded = RecognizeAgain(frames, options, {});
+  ASSERT_FALSE(recorded.actions.empty());
+  ASSERT_EQ(recorded.actions.back().ToString(), "placeRightOf(1,4)");
+
+  ReviewPanel panel;
+  panel.SetDraft(TaskDraft::FromRecognition("task2", recorded.actions, recorded.registrations));
+  panel.SetRedecider([&](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                         std::vector<RecognizedAction>* actions, std::string*) {
+    *actions = RecognizeAgain(frames, options, RegistrationOverride{removed, added}).actions;
+    return true;
+  });
+  const std::vector<std::string> before = Actions(panel.draft());
+  auto* registrations = panel.findChild<QTreeWidget*>("review_registrations");
+  ASSERT_EQ(registrations->topLevelItemCount(), 1);
+  registrations->setCurrentItem(registrations->topLevelItem(0));
+  QTest::mouseClick(panel.findChild<QPushButton*>("review_remove_registration"), Qt::LeftButton);
+
+  const std::vector<std::string> after = Actions(panel.draft());
+  ASSERT_EQ(after.size(), before.size());
+  EXPECT_EQ(after.back(), "placeLeftOf(1,3)");
+  EXPECT_EQ(std::vector<std::string>(after.begin(), after.end() - 1),
+            std::vector<std::string>(before.begin(), before.end() - 1))
+      << "only the tie changed";
+  EXPECT_EQ(panel.draft().steps().back().revised_from.ToString(), "placeRightOf(1,4)");
+  TaskDraft reviewed = panel.draft();
+  for (const TaskStep& s : panel.draft().steps()) ASSERT_TRUE(reviewed.Confirm(s.id).ok());
+  ApprovedTask task;
+  ASSERT_TRUE(reviewed.Approve(&task).ok());
+  EXPECT_TRUE(task.registered.empty());
+  EXPECT_EQ(task.steps.back().ToString(), "placeLeftOf(1,3)");
+
+  panel.undo_action()->trigger();
+  EXPECT_EQ(Actions(panel.draft()), before);
+  EXPECT_EQ(panel.draft().registered(), std::vector<int>({4}));
 }
 
 TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
