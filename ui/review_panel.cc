@@ -358,8 +358,18 @@ void ReviewPanel::ClearDraft() {
 }
 
 void ReviewPanel::SetLiveActions(const std::vector<LiveAction>& actions) {
+  // Called every frame: rebuild only when something the list shows changed,
+  // so a live action the teacher selected stays selected.
+  auto same = [](const LiveAction& x, const LiveAction& y) {
+    return x.status == y.status && x.pending == y.pending && x.action.ToString() == y.action.ToString() &&
+           x.action.begin_frame == y.action.begin_frame && x.action.end_frame == y.action.end_frame &&
+           x.action.peak_confidence == y.action.peak_confidence && x.action.margin == y.action.margin &&
+           x.action.runner_up == y.action.runner_up && x.action.implied == y.action.implied;
+  };
+  const bool unchanged =
+      actions.size() == live_.size() && std::equal(actions.begin(), actions.end(), live_.begin(), same);
   live_ = actions;
-  if (!reviewing_) Rebuild();
+  if (!reviewing_ && !unchanged) Rebuild();
 }
 
 void ReviewPanel::SetBlocks(const std::vector<int>& block_ids) {
@@ -370,7 +380,8 @@ void ReviewPanel::SetBlocks(const std::vector<int>& block_ids) {
 }
 
 void ReviewPanel::SetCurrentFrame(int frame) {
-  if (frame >= 0) registration_frame_->setValue(frame);
+  // Not while the teacher is typing a frame.
+  if (frame >= 0 && !registration_frame_->hasFocus()) registration_frame_->setValue(frame);
 }
 
 void ReviewPanel::SetRedecider(Redecider redecider) { redecider_ = std::move(redecider); }
@@ -657,6 +668,9 @@ void ReviewPanel::RebuildBlockLists() {
 
 void ReviewPanel::RebuildSteps() {
   const int keep = selected_step_id();
+  const QList<QTreeWidgetItem*> selected = steps_->selectedItems();
+  const int keep_row = selected.isEmpty() ? -1 : steps_->indexOfTopLevelItem(selected.front());
+  const QString keep_action = selected.isEmpty() ? QString() : selected.front()->text(kAction);
   const QSignalBlocker block(steps_);
   steps_->clear();
   const QColor grey(128, 128, 128);
@@ -691,6 +705,11 @@ void ReviewPanel::RebuildSteps() {
             c, provisional ? QBrush(l.pending ? grey.lighter(130) : grey) : QBrush(grey.darker(150)));
         item->setFont(c, font);
       }
+    }
+    // The same row, if it still shows the same action (a live action keeps
+    // its place unless one before it is dropped).
+    if (QTreeWidgetItem* item = steps_->topLevelItem(keep_row)) {
+      if (item->text(kAction) == keep_action) steps_->setCurrentItem(item);
     }
     return;
   }

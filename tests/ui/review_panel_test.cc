@@ -372,6 +372,13 @@ TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
   QSignalSpy seeks(&panel, &ReviewPanel::SeekRequested);
   steps->setCurrentItem(steps->topLevelItem(1));
   EXPECT_EQ(seeks.count(), 1) << "a live action still shows its frames";
+  // The next frames bring another action; the selection stays.
+  LiveAction later{Rec("moveDown", {1}, 80), LiveActionStatus::kProvisional, false};
+  panel.SetLiveActions({confirmed, provisional, later});
+  ASSERT_EQ(steps->topLevelItemCount(), 3);
+  ASSERT_NE(steps->currentItem(), nullptr);
+  EXPECT_EQ(steps->currentItem()->text(1), "moveRight(1)");
+  EXPECT_EQ(seeks.count(), 1) << "keeping the selection does not seek again";
   EXPECT_FALSE(panel.findChild<QPushButton*>("review_confirm")->isEnabled());
   panel.ConfirmSelected();
   EXPECT_FALSE(panel.ApplyRecognition({Rec("moveUp", {1}, 10)}));
