@@ -10,8 +10,9 @@ namespace heed::ui {
 CameraView::CameraView(int camera, QWidget* parent) : QWidget(parent), camera_(camera) {
   setAttribute(Qt::WA_OpaquePaintEvent);
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
-  setToolTip(tr("Tag outlines (yellow: table markers, cyan: block tags); block regions coloured by TRV "
-                "(thick: relevant, R: registered, dotted: hidden or seen by one camera); world axes x y z"));
+  setToolTip(
+      tr("Tag outlines (yellow: table markers, cyan: block tags); block regions coloured by TRV "
+         "(thick: relevant, R: registered, dotted: hidden or seen by one camera); world axes x y z"));
   SetStyle(style_);
 }
 

@@ -4,19 +4,20 @@
 #include <set>
 #include <stdexcept>
 
+#include <qcustomplot.h>
 #include <QEvent>
 #include <QTimer>
 #include <QVBoxLayout>
-#include <qcustomplot.h>
 
 namespace heed::ui {
 
 namespace {
 
 // Tableau 10: distinct at a glance, and none of them the cursor's grey.
-const QColor kPalette[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),  QColor(214, 39, 40),
-                           QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(127, 127, 127),
-                           QColor(188, 189, 34),  QColor(23, 190, 207)};
+const QColor kPalette[] = {QColor(31, 119, 180),  QColor(255, 127, 14),  QColor(44, 160, 44),
+                           QColor(214, 39, 40),   QColor(148, 103, 189), QColor(140, 86, 75),
+                           QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
+                           QColor(23, 190, 207)};
 constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 
 QFont PlotFont(int pixel_size, bool bold = false) {
@@ -83,7 +84,8 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   caption->setVisible(false);
   provisional_caption_ = caption;
 
-  auto marks = [this](QCPScatterStyle::ScatterShape shape, const QPen& pen, const QBrush& brush, double size) {
+  auto marks = [this](QCPScatterStyle::ScatterShape shape, const QPen& pen, const QBrush& brush,
+                      double size) {
     QCPGraph* g = plot_->addGraph();
     g->setLineStyle(QCPGraph::lsNone);
     g->setScatterStyle(QCPScatterStyle(shape, pen, brush, size));
@@ -113,7 +115,9 @@ ConfidencePlot::~ConfidencePlot() = default;
 
 int ConfidencePlot::first_frame() const { return frames_.empty() ? -1 : first_; }
 
-int ConfidencePlot::last_frame() const { return frames_.empty() ? -1 : first_ + static_cast<int>(frames_.size()) - 1; }
+int ConfidencePlot::last_frame() const {
+  return frames_.empty() ? -1 : first_ + static_cast<int>(frames_.size()) - 1;
+}
 
 double ConfidencePlot::ValueAt(const std::string& model, int frame) const {
   if (frames_.empty() || frame < first_ || frame > last_frame()) return 0;
@@ -299,7 +303,8 @@ void ConfidencePlot::RebuildMarks() {
   labels_.clear();
   marks_.clear();
   if (frames_.empty()) {
-    for (QCPGraph* g : {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_}) g->data()->clear();
+    for (QCPGraph* g : {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_})
+      g->data()->clear();
     return;
   }
   for (const LiveAction& live : actions_) {
@@ -343,7 +348,10 @@ void ConfidencePlot::RebuildMarks() {
   double previous_x_px = -1e9;
   int stagger = 0;
   for (const ActionMark& mark : marks_) {
-    const int kind = mark.implied ? 2 : mark.pending ? 3 : mark.status == LiveActionStatus::kProvisional ? 1 : 0;
+    const int kind = mark.implied                                    ? 2
+                     : mark.pending                                  ? 3
+                     : mark.status == LiveActionStatus::kProvisional ? 1
+                                                                     : 0;
     xs[kind].push_back(mark.frame);
     ys[kind].push_back(mark.confidence);
     QString text = QString::fromStdString(mark.label);

@@ -40,7 +40,8 @@ QImage MatToQImage(const cv::Mat& image, std::string* error) {
       // conversion says what is meant on any byte order.
       cv::Mat rgba;
       cv::cvtColor(image, rgba, cv::COLOR_BGRA2RGBA);
-      return QImage(rgba.data, rgba.cols, rgba.rows, static_cast<qsizetype>(rgba.step), QImage::Format_RGBA8888)
+      return QImage(rgba.data, rgba.cols, rgba.rows, static_cast<qsizetype>(rgba.step),
+                    QImage::Format_RGBA8888)
           .copy();
     }
     default:

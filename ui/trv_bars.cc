@@ -18,7 +18,9 @@ const QColor kRegistered(255, 235, 59);
 // block ids below; above, a caption row and then a row for clipped values.
 constexpr double kLeft = 34, kRight = 8, kCaption = 15, kTop = 30, kBottom = 22;
 
-bool Contains(const std::vector<int>& ids, int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); }
+bool Contains(const std::vector<int>& ids, int id) {
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
 
 }  // namespace
 
@@ -48,7 +50,8 @@ std::vector<TrvBar> TrvBarsOf(const FrameResult& frame) {
   // today) still get a bar, after the others.
   for (const auto& [id, trv] : frame.relevance.trv) {
     if (frame.world.Find(id) != nullptr) continue;
-    bars.push_back({id, trv, Contains(frame.relevance.relevant, id), Contains(frame.relevance.registered, id), true});
+    bars.push_back(
+        {id, trv, Contains(frame.relevance.relevant, id), Contains(frame.relevance.registered, id), true});
   }
   return bars;
 }
@@ -62,7 +65,8 @@ TrvBars::TrvBars(QWidget* parent, TrvBarsOptions options) : QWidget(parent), opt
 double TrvBars::axis_max() const { return options_.axis_threshold_multiple * threshold_; }
 
 QRectF TrvBars::PlotRect() const {
-  return QRectF(kLeft, kTop, std::max(1.0, width() - kLeft - kRight), std::max(1.0, height() - kTop - kBottom));
+  return QRectF(kLeft, kTop, std::max(1.0, width() - kLeft - kRight),
+                std::max(1.0, height() - kTop - kBottom));
 }
 
 double TrvBars::ValueToY(double trv) const {
@@ -135,8 +139,8 @@ void TrvBars::paintEvent(QPaintEvent*) {
     if (bar.trv > axis_max()) {
       // Clipped: the bar ends in a notch and says how far it went.
       painter.setPen(text);
-      painter.drawText(QRectF(cx - slot / 2, kCaption, slot, kTop - kCaption), Qt::AlignCenter | Qt::AlignBottom,
-                       QString::number(bar.trv, 'f', 0));
+      painter.drawText(QRectF(cx - slot / 2, kCaption, slot, kTop - kCaption),
+                       Qt::AlignCenter | Qt::AlignBottom, QString::number(bar.trv, 'f', 0));
       painter.setPen(QPen(palette().base().color(), 2));
       painter.drawLine(QPointF(body.left(), plot.top() + 5), QPointF(body.right(), plot.top() + 1));
     }
@@ -147,7 +151,8 @@ void TrvBars::paintEvent(QPaintEvent*) {
     painter.drawText(id_box, Qt::AlignHCenter | Qt::AlignTop, label);
     if (bar.registered) {
       const double r = 6.5;
-      const QPointF c(cx + metrics.horizontalAdvance(label) / 2 + r + 2, plot.bottom() + 2 + metrics.height() / 2);
+      const QPointF c(cx + metrics.horizontalAdvance(label) / 2 + r + 2,
+                      plot.bottom() + 2 + metrics.height() / 2);
       painter.setPen(QPen(Qt::black, 1));
       painter.setBrush(kRegistered);
       painter.drawEllipse(c, r, r);

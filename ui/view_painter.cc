@@ -29,7 +29,7 @@ QColor Mix(const QColor& a, const QColor& b, double t) {
 // inside `bounds` so labels of blocks near the edge stay readable. Returns
 // the box.
 QRectF DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, const QColor& color,
-               const QRectF& bounds) {
+                 const QRectF& bounds) {
   const QFontMetricsF metrics(painter->font());
   const QSizeF size(metrics.horizontalAdvance(text) + 8, metrics.height() + 2);
   QRectF box(anchor.x() - size.width() / 2, anchor.y() - size.height(), size.width(), size.height());
@@ -85,7 +85,8 @@ void PaintBlocks(QPainter* painter, const FrameResult& frame, int camera, const 
     QString text = QString("%1  TRV %2").arg(block.id).arg(trv, 0, 'f', 1);
     if (hidden) text += "  hidden";
     if (one_camera) text += "  1 cam";
-    const QRectF label = DrawLabel(painter, QPointF(box.center().x(), box.top() - 2), text, color.lighter(130), map.fit);
+    const QRectF label =
+        DrawLabel(painter, QPointF(box.center().x(), box.top() - 2), text, color.lighter(130), map.fit);
     if (registered) {
       // Registered by a shake (paper, III-C): always relevant, whatever the
       // TRV. The badge ends the label, where it covers neither text nor tags.
@@ -252,7 +253,8 @@ void PaintCameraView(QPainter* painter, const QRect& target, const FrameResult& 
                           .arg(frame.t_s, 0, 'f', 2);
     const bool no_pose = !image.empty() && !frame.camera_from_world[camera];
     const QFontMetricsF metrics(painter->font());
-    const QRectF box(fit.left() + 6, fit.top() + 6, metrics.horizontalAdvance(caption) + 10, metrics.height() + 4);
+    const QRectF box(fit.left() + 6, fit.top() + 6, metrics.horizontalAdvance(caption) + 10,
+                     metrics.height() + 4);
     painter->setPen(Qt::NoPen);
     painter->setBrush(kLabelBackground);
     painter->drawRoundedRect(box, 3, 3);
@@ -260,8 +262,8 @@ void PaintCameraView(QPainter* painter, const QRect& target, const FrameResult& 
     painter->drawText(box, Qt::AlignCenter, caption);
     if (no_pose) {
       // Without the table pose there are no block regions or axes; say why.
-      DrawLabel(painter, QPointF(fit.center().x(), fit.bottom() - 6), "table markers not found: no camera pose",
-                kMarkerTag, fit);
+      DrawLabel(painter, QPointF(fit.center().x(), fit.bottom() - 6),
+                "table markers not found: no camera pose", kMarkerTag, fit);
     }
   }
   painter->restore();

@@ -40,8 +40,8 @@
 #endif
 #ifdef HEED_BENCH_HAVE_QWT
 #include <qwt_plot.h>
-#include <qwt_plot_curve.h>
 #include <qwt_plot_canvas.h>
+#include <qwt_plot_curve.h>
 #endif
 #ifdef HEED_BENCH_HAVE_QCUSTOMPLOT
 #include <qcustomplot.h>
@@ -281,7 +281,8 @@ void Run(Candidate* c, const BenchOptions& o) {
   c->widget()->hide();
   if (!o.save_dir.empty()) {
     std::string file = c->name();
-    std::replace_if(file.begin(), file.end(), [](char ch) { return !std::isalnum(static_cast<unsigned char>(ch)); }, '_');
+    std::replace_if(
+        file.begin(), file.end(), [](char ch) { return !std::isalnum(static_cast<unsigned char>(ch)); }, '_');
     image.save(QString::fromStdString(o.save_dir + "/" + file + ".png"));
   }
   const double median = Percentile(ms, 0.5);
@@ -312,7 +313,7 @@ int main(int argc, char** argv) {
       o.only = argv[++i];
       continue;
     }
-    int* target = a == "--redraws" ? &o.redraws
+    int* target = a == "--redraws"  ? &o.redraws
                   : a == "--series" ? &o.series
                   : a == "--points" ? &o.points
                   : a == "--width"  ? &o.width
@@ -329,8 +330,8 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setFont(QFont("DejaVu Sans", 9));
   const auto curves = MakeCurves(o);
-  std::printf("%d series x %d points, %dx%d px, %d redraws (window slides one frame per redraw)\n",
-              o.series, o.points, o.width, o.height, o.redraws);
+  std::printf("%d series x %d points, %dx%d px, %d redraws (window slides one frame per redraw)\n", o.series,
+              o.points, o.width, o.height, o.redraws);
   std::printf("%-28s %9s %9s %10s\n", "library", "median ms", "p95 ms", "of 33 ms");
   std::vector<std::function<std::unique_ptr<Candidate>()>> makers;
   for (bool aa : {false, true}) {

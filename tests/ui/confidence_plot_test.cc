@@ -1,8 +1,8 @@
 #include "ui/confidence_plot.h"
 
 #include <gtest/gtest.h>
-#include <QImage>
 #include <qcustomplot.h>
+#include <QImage>
 
 namespace heed::ui {
 namespace {
@@ -19,7 +19,9 @@ FrameResult LiveFrame(int frame, double value) {
 }
 
 // A rise to 60 over frames 10..40 and back down by 70.
-double Rise(int frame) { return frame < 10 || frame > 70 ? 0 : frame <= 40 ? 2.0 * (frame - 10) : 60 - 2.0 * (frame - 40); }
+double Rise(int frame) {
+  return frame < 10 || frame > 70 ? 0 : frame <= 40 ? 2.0 * (frame - 10) : 60 - 2.0 * (frame - 40);
+}
 
 LiveAction MoveUp(int begin, int end, LiveActionStatus status, bool implied = false) {
   LiveAction a;
@@ -42,7 +44,7 @@ TEST(ConfidencePlot, KeepsOnlyItsBoundedHistory) {
   for (int f = 0; f < 120; ++f) plot.AddFrame(LiveFrame(f, Rise(f)));
   plot.Flush();
   EXPECT_EQ(plot.last_frame(), 119);
-  EXPECT_EQ(plot.first_frame(), 70);  // 50 frames: 70..119
+  EXPECT_EQ(plot.first_frame(), 70);                     // 50 frames: 70..119
   EXPECT_DOUBLE_EQ(plot.ValueAt("moveUp(1)", 60), 0.0);  // dropped
   EXPECT_DOUBLE_EQ(plot.ValueAt("moveUp(1)", 70), Rise(70));
   // The rise left the history: no model is non-zero, so none in the legend.
@@ -99,7 +101,8 @@ TEST(ConfidencePlot, MarksARecordedActionAtItsPeak) {
   // The label sits just above the marker.
   bool label = false;
   for (int i = 0; i < cp->itemCount(); ++i) {
-    if (auto* text = qobject_cast<QCPItemText*>(cp->item(i)); text && text->text() == "moveUp(1)") label = true;
+    if (auto* text = qobject_cast<QCPItemText*>(cp->item(i)); text && text->text() == "moveUp(1)")
+      label = true;
   }
   EXPECT_TRUE(label);
 }
@@ -107,7 +110,8 @@ TEST(ConfidencePlot, MarksARecordedActionAtItsPeak) {
 TEST(ConfidencePlot, ImpliedAndProvisionalActionsShownApart) {
   ConfidencePlot plot;
   for (int f = 0; f < 100; ++f) plot.AddFrame(LiveFrame(f, Rise(f)));
-  plot.SetActions({MoveUp(10, 70, LiveActionStatus::kProvisional), MoveUp(80, 90, LiveActionStatus::kConfirmed, true)});
+  plot.SetActions(
+      {MoveUp(10, 70, LiveActionStatus::kProvisional), MoveUp(80, 90, LiveActionStatus::kConfirmed, true)});
   plot.Flush();
   ASSERT_EQ(plot.marks().size(), 2u);
   EXPECT_EQ(plot.marks()[0].status, LiveActionStatus::kProvisional);

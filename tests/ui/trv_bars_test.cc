@@ -54,7 +54,8 @@ TEST(TrvBars, ThresholdLineAtItsHeight) {
   EXPECT_NEAR(bars.ValueToY(10.0), expected, 1e-9);
   // Between two bars the red dashes may gap: look along a few columns.
   std::vector<int> rows;
-  for (int x = static_cast<int>(plot.left()) + 2; x < plot.left() + 40 && rows.empty(); ++x) rows = RedRows(image, x);
+  for (int x = static_cast<int>(plot.left()) + 2; x < plot.left() + 40 && rows.empty(); ++x)
+    rows = RedRows(image, x);
   ASSERT_FALSE(rows.empty());
   for (int y : rows) EXPECT_NEAR(y, expected, 2.0);
   // A higher threshold moves the line (and the axis) with it: still a quarter.
@@ -74,7 +75,8 @@ TEST(TrvBars, BarsReachTheirValueAndClipAtTheTop) {
     const int x = static_cast<int>(plot.left() + slot * (i + 0.5));
     for (int y = static_cast<int>(plot.top()); y < plot.bottom(); ++y) {
       const QColor c = image.pixelColor(x, y);
-      const bool threshold_line = c.red() > 180 && c.green() < 110 && c.blue() < 110 && std::abs(y - bars.ValueToY(10)) < 2;
+      const bool threshold_line =
+          c.red() > 180 && c.green() < 110 && c.blue() < 110 && std::abs(y - bars.ValueToY(10)) < 2;
       if (!threshold_line && c != bars.palette().base().color() && c.saturation() > 25) return y;
     }
     return -1;

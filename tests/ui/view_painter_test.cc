@@ -201,10 +201,12 @@ TEST(PaintCameraView, WorldAxesProjectedFromTheCameraPose) {
   ASSERT_TRUE(ProjectToPixel(intrinsics, camera_from_world * Eigen::Vector3d::Zero(), &origin));
   ASSERT_TRUE(ProjectToPixel(intrinsics, camera_from_world * Eigen::Vector3d(0.1, 0, 0), &x_end));
   const Eigen::Vector2d mid = (origin + x_end) / 2;
-  const QColor x_axis = out.pixelColor(static_cast<int>(std::lround(mid.x())), static_cast<int>(std::lround(mid.y())));
+  const QColor x_axis =
+      out.pixelColor(static_cast<int>(std::lround(mid.x())), static_cast<int>(std::lround(mid.y())));
   EXPECT_GT(x_axis.red(), 180) << x_axis.name().toStdString();  // x is red
   EXPECT_LT(x_axis.green(), 140);
-  EXPECT_EQ(none.pixelColor(static_cast<int>(std::lround(mid.x())), static_cast<int>(std::lround(mid.y()))), kGrey);
+  EXPECT_EQ(none.pixelColor(static_cast<int>(std::lround(mid.x())), static_cast<int>(std::lround(mid.y()))),
+            kGrey);
 }
 
 TEST(PaintCameraView, WithoutAnImageSaysSoAndDoesNotCrash) {

@@ -1,9 +1,9 @@
 // main() of the views' tests: a QApplication on the offscreen platform (no
 // display) with an explicit application font, so text metrics and pixels do
 // not depend on the machine (architecture.md, Rendering).
+#include <gtest/gtest.h>
 #include <QApplication>
 #include <QFont>
-#include <gtest/gtest.h>
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
