@@ -12,6 +12,7 @@ gtest_discover_tests(heed_review_panel_test DISCOVERY_TIMEOUT 60
 add_executable(heed_views_test views_test_main.cc
   qt_convert_test.cc
   view_painter_test.cc
+  camera_view_test.cc
   trv_bars_test.cc
   confidence_plot_test.cc
 )
