@@ -7,6 +7,11 @@
 // sees it.
 //
 //   live_delay_bench [SCENARIO.json ...]
+//   live_delay_bench --trace TRACE.json SCENARIO.json
+// The second form replays the recorded perception and relevance of a
+// session trace (`heed recognize --trace`) through the same recognisers
+// Pipeline runs (lagged, zero-lag, reconciler) instead of rendering: the
+// same live list for the same perception, in seconds instead of minutes.
 
 #include <algorithm>
 #include <cstdio>
@@ -15,7 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/pipeline/lagged_recognizer.h"
+#include "engine/pipeline/live_reconciler.h"
 #include "engine/pipeline/recognize_source.h"
+#include "engine/pipeline/session_trace.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/truth_writer.h"
@@ -70,7 +78,7 @@ struct Seen {
   std::string action;
 };
 
-int Run(const std::string& path) {
+int Run(const std::string& path, const std::string& trace_path) {
   const ScenarioLoadResult loaded = LoadScenarioFile(path);
   if (!loaded.status.ok()) {
     std::fprintf(stderr, "live_delay_bench: %s\n", loaded.status.message().c_str());
@@ -90,15 +98,15 @@ int Run(const std::string& path) {
   std::vector<Seen> down(set_downs.size()), place(set_downs.size());
   std::vector<bool> hidden(set_downs.size(), false);
   int frames = 0;
-  const auto note = [&](const FrameResult& r) {
+  const auto note = [&](int frame, const WorldState& world, const LiveRecognitionFrame& live) {
     for (size_t i = 0; i < set_downs.size(); ++i) {
       const SetDown& s = set_downs[i];
-      if (r.frame >= s.frame - 5 && r.frame <= s.frame + 5) {
-        for (const TrackedBlock& b : r.world.blocks) {
+      if (frame >= s.frame - 5 && frame <= s.frame + 5) {
+        for (const TrackedBlock& b : world.blocks) {
           if (b.id == s.block && (b.stale || b.seen_by == 0)) hidden[i] = true;
         }
       }
-      for (const LiveAction& a : r.live.actions) {
+      for (const LiveAction& a : live.actions) {
         if (a.action.args.empty() || a.action.args[0] != s.block) continue;
         if (a.action.lead_frame < s.held_from) continue;
         // The next grasp of the same block starts another set-down.
@@ -112,16 +120,40 @@ int Run(const std::string& path) {
         Seen* seen = IsPlace(a.action.name) ? &place[i] : a.action.name == "moveDown" ? &down[i] : nullptr;
         if (!seen) continue;
         if (seen->action.empty()) seen->action = a.action.ToString();
-        if (!seen->provisional) seen->provisional = r.frame;
-        if (a.status == LiveActionStatus::kConfirmed && !seen->confirmed) seen->confirmed = r.frame;
+        if (!seen->provisional) seen->provisional = frame;
+        if (a.status == LiveActionStatus::kConfirmed && !seen->confirmed) seen->confirmed = frame;
       }
     }
     ++frames;
-    return true;
   };
-  const RecognitionSummary summary = RecognizeScenario(scenario, options, note);
+  std::vector<std::string> script;
+  if (trace_path.empty()) {
+    const RecognitionSummary summary = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
+      note(r.frame, r.world, r.live);
+      return true;
+    });
+    script = summary.script;
+  } else {
+    std::vector<RecordedFrame> recorded;
+    if (Status st = ReadSessionTrace(trace_path, &recorded); !st.ok()) {
+      std::fprintf(stderr, "live_delay_bench: %s\n", st.message().c_str());
+      return 1;
+    }
+    // What Pipeline::Process does after relevance.
+    LaggedRecognizer lagged(options.gap_bridge, options.hammer);
+    Hammer live(options.hammer);
+    LiveReconciler reconciler(options.live);
+    for (const RecordedFrame& f : recorded) {
+      const HammerFrame behind = lagged.Push(f.world, f.relevance);
+      const HammerFrame now = live.Update(f.world, f.relevance);
+      note(f.world.frame, f.world, reconciler.Update(now, live.actions(), behind.frame, lagged.actions()));
+    }
+    lagged.Finish();
+    for (const RecognizedAction& a : lagged.actions()) script.push_back(a.ToString());
+  }
 
-  std::printf("%s (%d frames at %.0f fps): %zu set-downs\n", scenario.name.c_str(), frames, fps, set_downs.size());
+  std::printf("%s (%d frames at %.0f fps%s): %zu set-downs\n", scenario.name.c_str(), frames, fps,
+              trace_path.empty() ? ", from pixels" : ", replayed from a trace", set_downs.size());
   std::printf("  %-6s %-9s %-20s %-8s %22s %22s\n", "block", "set-down", "action", "hidden", "provisional after",
               "confirmed after");
   const auto row = [&](const SetDown& s, const Seen& seen, bool was_hidden) {
@@ -142,7 +174,7 @@ int Run(const std::string& path) {
     row(set_downs[i], place[i], hidden[i]);
   }
   std::printf("  recognised:");
-  for (const auto& s : summary.script) std::printf(" %s", s.c_str());
+  for (const auto& s : script) std::printf(" %s", s.c_str());
   std::printf("\n\n");
   return 0;
 }
@@ -153,12 +185,24 @@ int Run(const std::string& path) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows as they come: a run takes minutes
   std::vector<std::string> paths;
-  for (int i = 1; i < argc; ++i) paths.push_back(argv[i]);
+  std::string trace;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--trace" && i + 1 < argc) {
+      trace = argv[++i];
+    } else {
+      paths.push_back(a);
+    }
+  }
+  if (!trace.empty() && paths.size() != 1) {
+    std::fprintf(stderr, "usage: live_delay_bench --trace TRACE.json SCENARIO.json\n");
+    return 2;
+  }
   if (paths.empty()) {
     paths = {std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json",
              std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task2-example.json"};
   }
   int rc = 0;
-  for (const std::string& p : paths) rc |= heed::Run(p);
+  for (const std::string& p : paths) rc |= heed::Run(p, trace);
   return rc;
 }
