@@ -80,7 +80,8 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   caption->setText(tr("provisional"));
   caption->setFont(PlotFont(10));
   caption->setColor(QColor(150, 110, 0));
-  caption->setPositionAlignment(Qt::AlignTop | Qt::AlignHCenter);
+  // In the span's top right corner: action labels sit over their peaks.
+  caption->setPositionAlignment(Qt::AlignTop | Qt::AlignRight);
   caption->setVisible(false);
   provisional_caption_ = caption;
 
@@ -293,7 +294,7 @@ void ConfidencePlot::Rebuild() {
     const double x0 = std::max(first_, last_confirmed_ + 1);
     provisional_span_->topLeft->setCoords(x0, y_max);
     provisional_span_->bottomRight->setCoords(last_frame(), 0);
-    static_cast<QCPItemText*>(provisional_caption_)->position->setCoords((x0 + last_frame()) / 2, y_max);
+    static_cast<QCPItemText*>(provisional_caption_)->position->setCoords(last_frame(), y_max);
   }
   RebuildMarks();
 }

@@ -169,11 +169,17 @@ void TrvBars::paintEvent(QPaintEvent*) {
   const double y = ValueToY(threshold_);
   painter.setPen(QPen(kThresholdColor, 2, Qt::DashLine));
   painter.drawLine(QPointF(plot.left(), y), QPointF(plot.right(), y));
+  // Its caption on a light box at the right end, readable over a bar.
   const QString caption = tr("threshold %1").arg(threshold_, 0, 'g', 3);
+  const QRectF caption_box(plot.right() - metrics.horizontalAdvance(caption) - 6, y - metrics.height() - 2,
+                           metrics.horizontalAdvance(caption) + 6, metrics.height());
+  QColor box = palette().base().color();
+  box.setAlpha(210);
+  painter.setPen(Qt::NoPen);
+  painter.setBrush(box);
+  painter.drawRoundedRect(caption_box, 2, 2);
   painter.setPen(kThresholdColor);
-  painter.drawText(QRectF(plot.right() - metrics.horizontalAdvance(caption) - 2, y - metrics.height() - 1,
-                          metrics.horizontalAdvance(caption) + 2, metrics.height()),
-                   Qt::AlignRight, caption);
+  painter.drawText(caption_box, Qt::AlignCenter, caption);
   if (frame_ >= 0) {
     painter.setPen(palette().mid().color());
     painter.drawText(QRectF(plot.left(), 0, plot.width(), kCaption), Qt::AlignLeft | Qt::AlignVCenter,

@@ -25,23 +25,33 @@ QColor Mix(const QColor& a, const QColor& b, double t) {
                           a.blueF() + (b.blueF() - a.blueF()) * t);
 }
 
-// A text in a dark rounded box whose bottom centre sits at `anchor`, kept
-// inside `bounds` so labels of blocks near the edge stay readable. Returns
-// the box.
-QRectF DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, const QColor& color,
-                 const QRectF& bounds) {
-  const QFontMetricsF metrics(painter->font());
+// Where a label whose bottom centre sits at `anchor` goes: a box around the
+// text, kept inside `bounds` so labels of blocks near the edge stay
+// readable.
+QRectF LabelBox(const QFontMetricsF& metrics, const QPointF& anchor, const QString& text,
+                const QRectF& bounds) {
   const QSizeF size(metrics.horizontalAdvance(text) + 8, metrics.height() + 2);
   QRectF box(anchor.x() - size.width() / 2, anchor.y() - size.height(), size.width(), size.height());
   if (box.left() < bounds.left()) box.moveLeft(bounds.left());
   if (box.right() > bounds.right()) box.moveRight(bounds.right());
   if (box.top() < bounds.top()) box.moveTop(bounds.top());
   if (box.bottom() > bounds.bottom()) box.moveBottom(bounds.bottom());
+  return box;
+}
+
+// The text in a dark rounded box.
+void DrawLabelIn(QPainter* painter, const QRectF& box, const QString& text, const QColor& color) {
   painter->setPen(Qt::NoPen);
   painter->setBrush(kLabelBackground);
   painter->drawRoundedRect(box, 3, 3);
   painter->setPen(color);
   painter->drawText(box, Qt::AlignCenter, text);
+}
+
+QRectF DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, const QColor& color,
+                 const QRectF& bounds) {
+  const QRectF box = LabelBox(QFontMetricsF(painter->font()), anchor, text, bounds);
+  DrawLabelIn(painter, box, text, color);
   return box;
 }
 
@@ -58,6 +68,13 @@ bool Contains(const std::vector<int>& sorted_or_not, int id) {
 
 void PaintBlocks(QPainter* painter, const FrameResult& frame, int camera, const ViewStyle& style,
                  const ImageToTarget& map) {
+  struct Label {
+    QRectF region;  // the block's region on screen
+    QString text;
+    QColor color;
+    bool registered = false;
+  };
+  std::vector<Label> labels;
   for (const TrackedBlock& block : frame.world.blocks) {
     const auto& hull = block.image_hull[camera];
     if (!block.ever_seen || hull.size() < 3) continue;
@@ -81,17 +98,51 @@ void PaintBlocks(QPainter* painter, const FrameResult& frame, int camera, const 
     painter->setBrush(fill);
     painter->drawPolygon(polygon);
 
-    const QRectF box = polygon.boundingRect();
     QString text = QString("%1  TRV %2").arg(block.id).arg(trv, 0, 'f', 1);
     if (hidden) text += "  hidden";
     if (one_camera) text += "  1 cam";
-    const QRectF label =
-        DrawLabel(painter, QPointF(box.center().x(), box.top() - 2), text, color.lighter(130), map.fit);
-    if (registered) {
+    labels.push_back({polygon.boundingRect(), text, color.lighter(130), registered});
+  }
+
+  // Labels after every region, so none is painted over; a label that would
+  // cover one already placed (blocks side by side or stacked) moves up a
+  // line, then below its block, with a leader line back to it.
+  const QFontMetricsF metrics(painter->font());
+  const double r = 7;  // the "R" badge's radius
+  std::vector<QRectF> placed;
+  auto overlaps = [&](const QRectF& box) {
+    for (const QRectF& other : placed) {
+      if (box.intersects(other)) return true;
+    }
+    return false;
+  };
+  for (const Label& label : labels) {
+    const double badge = label.registered ? 2 * r + 2 : 0;
+    auto box_at = [&](const QPointF& anchor) {
+      QRectF box = LabelBox(metrics, anchor, label.text, map.fit);
+      return QRectF(box.left(), box.top(), box.width() + badge, box.height());
+    };
+    const QPointF above(label.region.center().x(), label.region.top() - 2);
+    QRectF box = box_at(above);
+    for (int step = 1; step <= 3 && overlaps(box); ++step) {
+      box = box_at(above - QPointF(0, step * (metrics.height() + 3)));
+    }
+    if (overlaps(box))
+      box = box_at(QPointF(label.region.center().x(), label.region.bottom() + metrics.height() + 4));
+    if (box.bottom() < label.region.top() - 4 || box.top() > label.region.bottom()) {
+      painter->setPen(QPen(label.color, 1));
+      const double y = box.top() > label.region.bottom() ? label.region.bottom() : label.region.top();
+      painter->drawLine(
+          QPointF(box.center().x(), box.top() > label.region.bottom() ? box.top() : box.bottom()),
+          QPointF(label.region.center().x(), y));
+    }
+    placed.push_back(box);
+    const QRectF text_box(box.left(), box.top(), box.width() - badge, box.height());
+    DrawLabelIn(painter, text_box, label.text, label.color);
+    if (label.registered) {
       // Registered by a shake (paper, III-C): always relevant, whatever the
       // TRV. The badge ends the label, where it covers neither text nor tags.
-      const double r = 7;
-      const QPointF c(label.right() + r + 1, label.center().y());
+      const QPointF c(text_box.right() + r + 1, text_box.center().y());
       painter->setPen(QPen(Qt::black, 1));
       painter->setBrush(kRegistered);
       painter->drawEllipse(c, r, r);
