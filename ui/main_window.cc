@@ -117,9 +117,11 @@ void MainWindow::BuildWidgets() {
   charts->setStretchFactor(1, 3);
   charts->setSizes({260, 800});
   lower_layout->addWidget(charts, 1);
-  vertical->setStretchFactor(0, 3);
-  vertical->setStretchFactor(1, 2);
-  vertical->setSizes({470, 330});
+  vertical->setStretchFactor(0, 1);
+  vertical->setStretchFactor(1, 1);
+  // The 4:3 camera images fill their half of the width at about this
+  // height at 1600x900; more would only letterbox them.
+  vertical->setSizes({405, 395});
   layout->addWidget(vertical, 1);
   setCentralWidget(central);
 
@@ -416,8 +418,13 @@ void MainWindow::OnFailed(const QString& message) {
 
 bool MainWindow::Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
                           std::vector<RecognizedAction>* actions, std::string* error) const {
-  if (runner_->running()) {
-    if (error) *error = "the demonstration is still being processed; try again when it has ended";
+  // Only a demonstration processed to its end: deciding a part of it again
+  // would drop every step after the part.
+  if (!runner_->finished()) {
+    if (error) {
+      *error = runner_->running() ? "the demonstration is still being processed; try again when it has ended"
+                                  : "the demonstration was not processed to its end";
+    }
     return false;
   }
   const std::vector<RecordedFrame> frames = runner_->Recorded();
@@ -541,10 +548,11 @@ void MainWindow::ShowError(const QString& title, const QString& message) {
 void MainWindow::UpdateStatus() {
   const double rate = runner_->processing_rate();
   const double mb = runner_->memory_bytes() / (1024.0 * 1024.0);
-  rate_label_->setText(tr("%1 frames kept (%2 MB)   processing %3 frames/s")
+  rate_label_->setText((runner_->running() ? tr("%1 frames kept (%2 MB)   processing %3 frames/s")
+                                            : tr("%1 frames kept (%2 MB)   processed at %3 frames/s"))
                            .arg(runner_->frame_count())
                            .arg(mb, 0, 'f', 1)
-                           .arg(runner_->running() ? rate : 0.0, 0, 'f', 1));
+                           .arg(rate, 0, 'f', 1));
   if (!runner_->running() && last_error_.isEmpty()) {
     if (runner_->finished()) {
       state_label_->setText(review_->reviewing() && folder_

@@ -245,14 +245,19 @@ TEST(MainWindowReview, AKilledReviewReopensWithEveryEdit) {
   request.review_dir = dir;
   request.frame = 2;
   int confirmed = -1;
-  request.before_grab = [&confirmed](MainWindow* window) {
+  int shown_after_seek = -1;
+  request.before_grab = [&](MainWindow* window) {
     confirmed = 0;
     for (const auto& step : window->review_panel()->draft().steps()) confirmed += step.review == ReviewState::kConfirmed;
+    // A selection in the review seeks the views to its frame.
+    emit window->review_panel()->SeekRequested(1);
+    shown_after_seek = window->frame_on_screen();
   };
   QImage image;
   const Status st = RenderMainWindow(request, &image);
   ASSERT_TRUE(st.ok()) << st.message();
   EXPECT_EQ(confirmed, 2);
+  EXPECT_EQ(shown_after_seek, 1);
 }
 
 }  // namespace
