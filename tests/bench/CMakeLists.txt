@@ -43,3 +43,9 @@ if(HEED_QWT_INCLUDE_DIR AND HEED_QWT_LIBRARY)
   target_link_libraries(plot_bench PRIVATE ${HEED_QWT_LIBRARY})
   target_compile_definitions(plot_bench PRIVATE HEED_BENCH_HAVE_QWT)
 endif()
+
+# Not Google Benchmark: the window's UI frame time (median, p95) while the
+# default demonstration is processed live (docs/teaching-station.md).
+add_executable(window_bench window_bench.cc)
+target_link_libraries(window_bench PRIVATE heed_ui)
+target_compile_definitions(window_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
