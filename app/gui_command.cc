@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,13 @@ ui::SpecOpener SourceSpecOpener(const SourceArguments& extra) {
     SourceArguments args = extra;
     args.spec = spec;
     return [args](ui::RunnerSource* out) {
+      // A path that is not there says so, before the source parser's
+      // guesses about what else it might have been.
+      std::error_code ec;
+      if (args.spec.rfind("video:", 0) != 0 && args.spec.rfind("camera:", 0) != 0 &&
+          !std::filesystem::exists(args.spec, ec)) {
+        return Status::Error(args.spec + ": no such file or folder");
+      }
       OpenedSource opened;
       bool usage_error = false;
       const Status status = OpenSource(args, &opened, &usage_error);
