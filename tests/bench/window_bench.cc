@@ -5,7 +5,11 @@
 // the newest in every view and repaints the whole window synchronously.
 // Prints the time of each such UI update (median, 95th percentile, max),
 // the processing rate and the memory the kept frames take.
-//   window_bench [SCENARIO] [--size WxH]
+// Each update is timed in wall time and in the UI thread's CPU time: on a
+// shared, loaded machine the wall time mostly measures waiting for a core.
+//   window_bench [SCENARIO] [--size WxH] [--last-frame N]
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -25,10 +29,13 @@ int main(int argc, char** argv) {
   setenv("QT_QPA_PLATFORM", "offscreen", 1);
   std::string scenario = std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json";
   int width = 1600, height = 900;
+  int last_frame = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--size" && i + 1 < argc) {
       std::sscanf(argv[++i], "%dx%d", &width, &height);
+    } else if (a == "--last-frame" && i + 1 < argc) {
+      last_frame = std::atoi(argv[++i]);
     } else {
       scenario = a;
     }
@@ -45,22 +52,30 @@ int main(int argc, char** argv) {
   window.show();
 
   std::vector<double> update_ms;
+  std::vector<double> update_cpu_ms;
+  const auto thread_cpu_ms = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+  };
   QElapsedTimer wall;
   QTimer tick;
   tick.setInterval(33);
   QObject::connect(&tick, &QTimer::timeout, [&] {
     QElapsedTimer t;
     t.start();
+    const double cpu0 = thread_cpu_ms();
     window.PullFrames();
     const int newest = window.transport()->newest();
     if (newest < 0) return;
     window.ShowFrame(newest);
     window.repaint();  // the whole window, now: what a display would cost
     update_ms.push_back(t.nsecsElapsed() / 1e6);
+    update_cpu_ms.push_back(thread_cpu_ms() - cpu0);
   });
   QObject::connect(&window, &heed::ui::MainWindow::RunEnded, &app, [&] { app.quit(); });
   wall.start();
-  window.OpenSource(scenario);
+  window.OpenSource(scenario, last_frame);
   tick.start();
   app.exec();
   const double wall_s = wall.elapsed() / 1000.0;
@@ -69,12 +84,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::sort(update_ms.begin(), update_ms.end());
-  const auto at = [&](double q) { return update_ms.empty() ? 0.0 : update_ms[static_cast<size_t>(q * (update_ms.size() - 1))]; };
+  std::sort(update_cpu_ms.begin(), update_cpu_ms.end());
+  const auto pick = [](const std::vector<double>& v, double q) {
+    return v.empty() ? 0.0 : v[static_cast<size_t>(q * (v.size() - 1))];
+  };
+  const auto at = [&](double q) { return pick(update_ms, q); };
   const int frames = window.runner()->frame_count();
   std::printf("scenario %s, window %dx%d\n", scenario.c_str(), width, height);
   std::printf("frames processed %d in %.1f s (%.1f frames/s)\n", frames, wall_s, frames / wall_s);
   std::printf("UI updates %zu: median %.1f ms, p95 %.1f ms, max %.1f ms\n", update_ms.size(), at(0.5), at(0.95),
               at(1.0));
+  std::printf("UI thread CPU per update: median %.1f ms, p95 %.1f ms, max %.1f ms\n", pick(update_cpu_ms, 0.5),
+              pick(update_cpu_ms, 0.95), pick(update_cpu_ms, 1.0));
   std::printf("kept frames take %.1f MB (%.1f KB per frame)\n", window.runner()->memory_bytes() / 1048576.0,
               window.runner()->memory_bytes() / 1024.0 / std::max(frames, 1));
   return 0;
