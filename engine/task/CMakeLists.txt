@@ -1,8 +1,9 @@
 # heed_task: the task model (draft, review edits, registrations) and task
-# script export/import.
+# script export/import (heed-task/1, docs/task-script.md).
 add_library(heed_task
   task_action.cc
   task_draft.cc
   task_script.cc
+  task_export.cc
 )
-target_link_libraries(heed_task PUBLIC heed_hammer heed_core nlohmann_json::nlohmann_json)
+target_link_libraries(heed_task PUBLIC heed_hammer heed_perception heed_sim heed_core nlohmann_json::nlohmann_json)
