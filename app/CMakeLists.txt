@@ -9,6 +9,9 @@ add_executable(heed
   scenario_args.cc
   recognize_command.cc
   source_spec.cc
+  export_command.cc
+  simon_sim_command.cc
+  send_command.cc
 )
 target_compile_definitions(heed PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
-target_link_libraries(heed PRIVATE heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval ${OpenCV_LIBS})
+target_link_libraries(heed PRIVATE heed_robot heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval ${OpenCV_LIBS})

@@ -12,5 +12,8 @@ int RunDevset(const std::vector<std::string>& args);
 int RunRecognize(const std::vector<std::string>& args);
 int RunRun(const std::vector<std::string>& args);
 int RunEval(const std::vector<std::string>& args);
+int RunExport(const std::vector<std::string>& args);
+int RunSimonSim(const std::vector<std::string>& args);
+int RunSend(const std::vector<std::string>& args);
 
 }  // namespace heed::app

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engine/sim/demonstrator.h"
+#include "engine/task/task_export.h"
+
 namespace heed {
 
 namespace {
@@ -212,6 +215,20 @@ DryRunResult DryRun(const SimonWorld& world, const std::vector<TaskAction>& step
     result.reason = s.message();
   }
   return result;
+}
+
+TaskDesk SimonDeskFromScenario(const Scenario& scenario, bool final_layout) {
+  TaskDesk desk = TaskDeskFromScenario(scenario);
+  if (!final_layout) return desk;
+  const Demonstrator demonstrator(scenario);
+  const DeskState end = demonstrator.StateAt(demonstrator.duration_s());
+  for (const BlockState& b : end.blocks) {
+    if (DeskBlock* d = desk.FindBlock(b.id)) {
+      d->x_m = b.center_in_world.x();
+      d->y_m = b.center_in_world.y();
+    }
+  }
+  return desk;
 }
 
 }  // namespace heed

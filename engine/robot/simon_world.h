@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "engine/core/status.h"
+#include "engine/sim/scenario.h"
 #include "engine/task/task_script.h"
 
 namespace heed {
@@ -92,5 +93,10 @@ struct DryRunResult {
   std::string reason;
 };
 DryRunResult DryRun(const SimonWorld& world, const std::vector<TaskAction>& steps);
+
+// A scenario's desk for Simon to start from: the initial layout (block
+// positions as the file gives them), or the final one (where the
+// demonstrator's motion leaves the blocks at the end of the script).
+TaskDesk SimonDeskFromScenario(const Scenario& scenario, bool final_layout);
 
 }  // namespace heed

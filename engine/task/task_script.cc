@@ -14,6 +14,8 @@ namespace heed {
 namespace {
 
 using Json = nlohmann::json;
+// Written in the order docs/task-script.md gives, for people reading files.
+using OrderedJson = nlohmann::ordered_json;
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -88,16 +90,16 @@ const std::set<std::string>& FaceNames() {
   return names;
 }
 
-Json DeskToJsonValue(const TaskDesk& desk) {
-  Json j;
-  j["table"] = {{"size", {desk.table_width_m, desk.table_depth_m}}, {"markers", Json::array()}};
+OrderedJson DeskToJsonValue(const TaskDesk& desk) {
+  OrderedJson j;
+  j["table"] = {{"size", {desk.table_width_m, desk.table_depth_m}}, {"markers", OrderedJson::array()}};
   for (const DeskMarker& m : desk.markers) {
     j["table"]["markers"].push_back({{"tag", m.tag}, {"center", {m.x_m, m.y_m}}, {"size", m.size_m}});
   }
   j["gap"] = desk.gap_m;
-  j["blocks"] = Json::array();
+  j["blocks"] = OrderedJson::array();
   for (const DeskBlock& b : desk.blocks) {
-    Json jb = {{"id", b.id}, {"size", b.size_m}, {"tags", Json::object()}};
+    OrderedJson jb = {{"id", b.id}, {"size", b.size_m}, {"tags", OrderedJson::object()}};
     for (const auto& [face, tag] : b.tags) jb["tags"][face] = tag;
     if (b.has_position) jb["position"] = {b.x_m, b.y_m};
     j["blocks"].push_back(jb);
@@ -253,7 +255,7 @@ Status ParseTaskDeskJson(const std::string& text, const std::string& source, Tas
 }
 
 std::string TaskScriptToJson(const ApprovedTask& task) {
-  Json j;
+  OrderedJson j;
   j["format"] = kTaskScriptFormat;
   j["name"] = task.name;
   if (!task.approved_by.empty() || !task.approved_at.empty()) {
@@ -262,15 +264,15 @@ std::string TaskScriptToJson(const ApprovedTask& task) {
   if (!task.desk.empty()) j["desk"] = DeskToJsonValue(task.desk);
   j["registered"] = task.registered;
   if (!task.registrations.empty()) {
-    j["registrations"] = Json::array();
+    j["registrations"] = OrderedJson::array();
     for (const TaskRegistration& reg : task.registrations) {
       j["registrations"].push_back({{"block", reg.block}, {"frame", reg.frame}});
     }
   }
-  j["steps"] = Json::array();
+  j["steps"] = OrderedJson::array();
   for (size_t i = 0; i < task.steps.size(); ++i) {
     const TaskAction& a = task.steps[i];
-    Json s = {{"action", a.name}, {"args", a.args}, {"text", a.ToString()}};
+    OrderedJson s = {{"action", a.name}, {"args", a.args}, {"text", a.ToString()}};
     if (i < task.records.size()) {
       const StepRecord& rec = task.records[i];
       s["provenance"] = StepOriginName(rec.origin);
@@ -282,7 +284,7 @@ std::string TaskScriptToJson(const ApprovedTask& task) {
     j["steps"].push_back(s);
   }
   // The paper's notation, for a person reading the file; not read back.
-  j["script"] = Json::array();
+  j["script"] = OrderedJson::array();
   for (const TaskAction& a : task.steps) j["script"].push_back(a.ToString());
   return j.dump(2) + "\n";
 }

@@ -1,0 +1,153 @@
+// `heed export`: the approved task script (heed-task/1, docs/task-script.md)
+// from the output of `heed recognize --json`.
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/command_list.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/task/task_export.h"
+#include "engine/task/task_script.h"
+
+namespace heed::app {
+namespace {
+
+void PrintExportHelp() {
+  std::printf(
+      "usage: heed export RECOGNITION --out TASK.json [--text TASK.txt] (--scenario FILE | --layout FILE)\n"
+      "                   [--approved-by NAME] [--name NAME]\n\n"
+      "Writes the approved task script (format heed-task/1, docs/task-script.md) of a\n"
+      "demonstration: RECOGNITION is the JSON `heed recognize --json` wrote. Every\n"
+      "recognised step is approved as recognised (provenance \"confirmed\", or\n"
+      "\"implied\" for a lift or lowering no model led); review step by step in the\n"
+      "teaching station instead to correct, insert or reject steps.\n\n"
+      "options:\n"
+      "  --out TASK.json     the JSON task script (required)\n"
+      "  --text TASK.txt     also the plain text in the paper's notation, one action a line\n"
+      "  --scenario FILE     the desk (blocks, tags, markers, initial positions) of a scenario\n"
+      "  --layout FILE       the desk of a desk layout file (docs/desk-layout.md; no positions)\n"
+      "  --approved-by NAME  who approves it (default: $USER, else \"teacher\")\n"
+      "  --name NAME         the task's name (default: the scenario's name, else \"task\")\n\n"
+      "exit status: 0 written, 1 a file could not be read or written, 2 usage\n");
+}
+
+bool ReadText(const std::string& path, std::string* text, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = path + ": cannot open: " + std::strerror(errno);
+    return false;
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  *text = buffer.str();
+  return true;
+}
+
+}  // namespace
+
+int RunExport(const std::vector<std::string>& args) {
+  std::string input, out_path, text_path, scenario_path, layout_path, approved_by, name;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      PrintExportHelp();
+      return 0;
+    } else if (a == "--out") {
+      out_path = value();
+    } else if (a == "--text") {
+      text_path = value();
+    } else if (a == "--scenario") {
+      scenario_path = value();
+    } else if (a == "--layout") {
+      layout_path = value();
+    } else if (a == "--approved-by") {
+      approved_by = value();
+    } else if (a == "--name") {
+      name = value();
+    } else if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "heed export: unknown option '%s' (see --help)\n", a.c_str());
+      return 2;
+    } else if (input.empty()) {
+      input = a;
+    } else {
+      std::fprintf(stderr, "heed export: more than one RECOGNITION ('%s' and '%s')\n", input.c_str(), a.c_str());
+      return 2;
+    }
+  }
+  if (input.empty() || out_path.empty()) {
+    std::fprintf(stderr, "heed export: needs RECOGNITION and --out TASK.json (see --help)\n");
+    return 2;
+  }
+  if (scenario_path.empty() == layout_path.empty()) {
+    std::fprintf(stderr, "heed export: give the desk with exactly one of --scenario FILE or --layout FILE\n");
+    return 2;
+  }
+  TaskDesk desk;
+  if (!scenario_path.empty()) {
+    ScenarioLoadResult loaded = LoadScenarioFile(scenario_path);
+    if (!loaded.status.ok()) {
+      std::fprintf(stderr, "heed export: %s\n", loaded.status.message().c_str());
+      return 1;
+    }
+    desk = TaskDeskFromScenario(loaded.scenario);
+    if (name.empty()) name = loaded.scenario.name;
+  } else {
+    // The layout's camera part is not used here: any valid intrinsics do.
+    CameraIntrinsics any;
+    any.width_px = 640;
+    any.height_px = 480;
+    any.fx = any.fy = 500;
+    any.cx = 320;
+    any.cy = 240;
+    DeskLayoutLoadResult loaded = LoadDeskLayoutFile(layout_path, {any, any});
+    if (!loaded.status.ok()) {
+      std::fprintf(stderr, "heed export: %s\n", loaded.status.message().c_str());
+      return 1;
+    }
+    desk = TaskDeskFromLayout(loaded.layout);
+  }
+  if (name.empty()) name = "task";
+  if (approved_by.empty()) {
+    const char* user = std::getenv("USER");
+    approved_by = user && *user ? user : "teacher";
+  }
+  std::string text, error;
+  if (!ReadText(input, &text, &error)) {
+    std::fprintf(stderr, "heed export: %s\n", error.c_str());
+    return 1;
+  }
+  const RecognitionRead recognition = ParseRecognitionJson(text, input);
+  if (!recognition.status.ok()) {
+    std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
+    return 1;
+  }
+  ApprovedTask task;
+  if (Status s = ExportDraft(DraftApprovedAsRecognized(name, recognition), desk, Approval{approved_by, ""}, &task);
+      !s.ok()) {
+    std::fprintf(stderr, "heed export: %s: %s\n", input.c_str(), s.message().c_str());
+    return 1;
+  }
+  for (const std::string& path : {out_path, text_path}) {
+    if (path.empty()) continue;
+    // --out is JSON and --text is text whatever their names end in.
+    const std::string contents = path == out_path ? TaskScriptToJson(task) : TaskScriptToText(task);
+    if (Status s = WriteFileAtomically(path, contents); !s.ok()) {
+      std::fprintf(stderr, "heed export: %s\n", s.message().c_str());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "heed export: %zu step(s) of \"%s\" approved by %s -> %s\n", task.steps.size(),
+               task.name.c_str(), task.approved_by.c_str(), out_path.c_str());
+  return 0;
+}
+
+}  // namespace heed::app

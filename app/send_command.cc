@@ -1,0 +1,176 @@
+// `heed send`: sends an approved task script to the robot over rosbridge v2
+// and follows it step by step.
+
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <QCoreApplication>
+
+#include "app/command_list.h"
+#include "engine/robot/robot_link.h"
+#include "engine/task/task_script.h"
+
+namespace heed::app {
+namespace {
+
+// Exit statuses, one per failure class (docs/robot-link.md).
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitUnreachable = 3;
+constexpr int kExitConnectionLost = 4;
+constexpr int kExitRefused = 5;
+constexpr int kExitMalformed = 6;
+constexpr int kExitTimeout = 7;
+constexpr int kExitCanceled = 8;
+
+void PrintSendHelp() {
+  std::printf(
+      "usage: heed send TASK --robot ws://HOST:PORT [--dry-run] [--timeout S]\n\n"
+      "Sends the task script TASK (.json: heed-task/1; other names: the text form) to\n"
+      "the robot over rosbridge v2 as a goal of /simon/execute_task and prints each\n"
+      "step's progress; with --dry-run asks /simon/check_task whether the robot can\n"
+      "do it, moving nothing. Ctrl-C cancels a running task.\n\n"
+      "options:\n"
+      "  --robot URL    the robot's rosbridge server (required), e.g. ws://127.0.0.1:9090\n"
+      "  --dry-run      check only\n"
+      "  --timeout S    longest wait for any reply (default 10 s)\n"
+      "  --attempts N   connection attempts (default 3)\n\n"
+      "exit status:\n"
+      "  0  the robot carried out the task (or, with --dry-run, can)\n"
+      "  1  the robot failed for another reason\n"
+      "  2  usage, or TASK does not read\n"
+      "  3  robot unreachable\n"
+      "  4  connection lost mid-task\n"
+      "  5  a step refused, with the robot's reason (--dry-run: a step it cannot do)\n"
+      "  6  malformed or unexpected reply\n"
+      "  7  no reply within the timeout\n"
+      "  8  canceled\n");
+}
+
+int ExitFor(LinkStatus status) {
+  switch (status) {
+    case LinkStatus::kOk:
+      return kExitOk;
+    case LinkStatus::kBadRequest:
+      return kExitUsage;
+    case LinkStatus::kUnreachable:
+      return kExitUnreachable;
+    case LinkStatus::kConnectionLost:
+      return kExitConnectionLost;
+    case LinkStatus::kRefused:
+      return kExitRefused;
+    case LinkStatus::kMalformedReply:
+      return kExitMalformed;
+    case LinkStatus::kTimeout:
+      return kExitTimeout;
+    case LinkStatus::kCanceled:
+      return kExitCanceled;
+    case LinkStatus::kFailed:
+      return kExitFailed;
+  }
+  return kExitFailed;
+}
+
+RobotLink* g_link = nullptr;
+
+// Cancel() only stores an atomic flag, which a signal handler may do.
+void OnInterrupt(int) {
+  if (g_link) g_link->Cancel();
+}
+
+}  // namespace
+
+int RunSend(const std::vector<std::string>& args) {
+  std::string task_path;
+  RobotLinkOptions options;
+  bool dry_run = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      PrintSendHelp();
+      return kExitOk;
+    } else if (a == "--robot") {
+      options.url = value();
+    } else if (a == "--dry-run") {
+      dry_run = true;
+    } else if (a == "--timeout" || a == "--attempts") {
+      const std::string v = value();
+      try {
+        size_t used = 0;
+        const double d = std::stod(v, &used);
+        if (used != v.size() || !(d > 0)) throw std::invalid_argument(v);
+        if (a == "--timeout") options.reply_timeout_s = d;
+        else options.connect_attempts = static_cast<int>(d);
+      } catch (const std::exception&) {
+        std::fprintf(stderr, "heed send: %s expects a positive number, got '%s'\n", a.c_str(), v.c_str());
+        return kExitUsage;
+      }
+    } else if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "heed send: unknown option '%s' (see --help)\n", a.c_str());
+      return kExitUsage;
+    } else if (task_path.empty()) {
+      task_path = a;
+    } else {
+      std::fprintf(stderr, "heed send: more than one TASK ('%s' and '%s')\n", task_path.c_str(), a.c_str());
+      return kExitUsage;
+    }
+  }
+  if (task_path.empty() || options.url.empty()) {
+    std::fprintf(stderr, "heed send: needs TASK and --robot ws://HOST:PORT (see --help)\n");
+    return kExitUsage;
+  }
+  std::string error;
+  if (!options.Check(&error)) {
+    std::fprintf(stderr, "heed send: %s\n", error.c_str());
+    return kExitUsage;
+  }
+  const TaskScriptResult read = ReadTaskScriptFile(task_path);
+  if (!read.status.ok()) {
+    std::fprintf(stderr, "heed send: %s\n", read.status.message().c_str());
+    return kExitUsage;
+  }
+  int argc = 1;
+  char name[] = "heed";
+  char* argv[] = {name, nullptr};
+  QCoreApplication app(argc, argv);
+  RobotLink link(options);
+  g_link = &link;
+  std::signal(SIGINT, OnInterrupt);
+  int status = kExitOk;
+  if (dry_run) {
+    const CheckResult r = link.Check(read.task);
+    std::printf("dry run of %s on %s: %s\n", task_path.c_str(), options.url.c_str(), r.message.c_str());
+    status = ExitFor(r.status);
+  } else {
+    const size_t n = read.task.steps.size();
+    std::printf("sending %s (%zu steps) to %s\n", task_path.c_str(), n, options.url.c_str());
+    std::fflush(stdout);
+    const SendResult r = link.Send(read.task, [](const StepProgress& p) {
+      std::printf("  step %d/%d %-20s %s\n", p.step, p.total, p.action.c_str(), p.state.c_str());
+      std::fflush(stdout);
+    });
+    if (r.ok()) {
+      std::printf("done: %s\n", r.message.c_str());
+      if (r.has_desk) {
+        std::printf("final desk:");
+        for (const DeskBlock& b : r.desk.blocks) std::printf(" %d@(%.3f, %.3f)", b.id, b.x_m, b.y_m);
+        std::printf("\n");
+      }
+    } else {
+      std::fprintf(stderr, "heed send: %s: %s\n", LinkStatusName(r.status), r.message.c_str());
+    }
+    status = ExitFor(r.status);
+  }
+  std::signal(SIGINT, SIG_DFL);
+  g_link = nullptr;
+  return status;
+}
+
+}  // namespace heed::app
