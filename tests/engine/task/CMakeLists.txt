@@ -1,4 +1,4 @@
 # Tests of engine/task.
 heed_add_test(heed_task_test
-  SOURCES task_draft_test.cc task_script_test.cc
-  LIBS heed_task)
+  SOURCES task_draft_test.cc task_script_test.cc task_export_test.cc
+  LIBS heed_task heed_pipeline)
