@@ -208,7 +208,9 @@ struct SimonServer::Impl {
       // After the feedback so far has gone out (a slow fault delays it).
       const int delay = options.fault.kind == SimonFault::Kind::kSlow ? Ms(options.fault.seconds) : 0;
       QTimer::singleShot(delay, &server, [socket] {
-        if (socket) socket->abort();
+        if (!socket) return;
+        socket->flush();  // the feedback so far reaches the client, then the link drops
+        socket->abort();
       });
       return;
     }

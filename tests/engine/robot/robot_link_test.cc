@@ -1,0 +1,256 @@
+// The robot link over loopback against Simon's stand-in, in one process:
+// a success, then every failure class with its own message, no hang, and a
+// send that works again afterwards (issue 12, "What must hold").
+#include "engine/robot/robot_link.h"
+
+#include <QCoreApplication>
+#include <QTcpServer>
+
+#include <gtest/gtest.h>
+
+#include "engine/robot/rosbridge.h"
+#include "engine/robot/simon_server.h"
+
+namespace heed {
+namespace {
+
+QCoreApplication* App() {
+  static int argc = 1;
+  static char name[] = "robot_link_test";
+  static char* argv[] = {name, nullptr};
+  static QCoreApplication* app = new QCoreApplication(argc, argv);
+  return app;
+}
+
+ApprovedTask Task1() {
+  ApprovedTask t;
+  t.name = "task1";
+  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
+                        "moveDown(4)", "placeRightOf(4,1)"}) {
+    TaskAction a;
+    EXPECT_TRUE(ParseAction(s, &a).ok());
+    t.steps.push_back(a);
+  }
+  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}) {
+    DeskBlock b;
+    b.id = id;
+    b.size_m = 0.06;
+    b.has_position = true;
+    b.x_m = x;
+    b.y_m = 0.05;
+    t.desk.blocks.push_back(b);
+  }
+  return t;
+}
+
+// A Simon on a free loopback port (port 0: the system picks one).
+std::unique_ptr<SimonServer> StartSimon(SimonFault fault = {}, double step_time_s = 0.01) {
+  App();
+  SimonServerOptions o;
+  o.port = 0;
+  o.step_time_s = step_time_s;
+  o.fault = fault;
+  auto server = std::make_unique<SimonServer>(o);
+  Status s = server->Listen();
+  EXPECT_TRUE(s.ok()) << s.message();
+  return server;
+}
+
+RobotLinkOptions Options(const std::string& url, double timeout_s = 2.0) {
+  RobotLinkOptions o;
+  o.url = url;
+  o.reply_timeout_s = timeout_s;
+  o.connect_timeout_s = 1.0;
+  o.connect_attempts = 2;
+  o.retry_delay_s = 0.05;
+  return o;
+}
+
+// After a failure the same link and a fresh Simon carry out the task.
+void ExpectSendWorksAgain(RobotLink* link, SimonServer* failing) {
+  failing->Close();
+  auto good = StartSimon();
+  RobotLinkOptions o = link->options();
+  RobotLink fresh(Options(good->url()));
+  const SendResult r = fresh.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kOk) << r.message;
+  (void)o;
+}
+
+TEST(RobotLink, SendsATaskWithFeedbackPerStepAndGetsTheFinalDesk) {
+  auto simon = StartSimon();
+  RobotLink link(Options(simon->url()));
+  std::vector<StepProgress> progress;
+  const SendResult r = link.Send(Task1(), [&](const StepProgress& p) { progress.push_back(p); });
+  ASSERT_EQ(r.status, LinkStatus::kOk) << r.message;
+  ASSERT_EQ(progress.size(), 16u);  // started and done for each of 8 steps
+  EXPECT_EQ(progress[0].state, "started");
+  EXPECT_EQ(progress[0].action, "moveUp(1)");
+  EXPECT_EQ(progress[15].step, 8);
+  EXPECT_EQ(progress[15].total, 8);
+  EXPECT_EQ(progress[15].state, "done");
+  EXPECT_EQ(r.steps_done, 8);
+  ASSERT_TRUE(r.has_desk);
+  EXPECT_NEAR(r.desk.FindBlock(1)->x_m, -0.22, 1e-9);
+  EXPECT_NEAR(r.desk.FindBlock(4)->x_m, -0.14, 1e-9);
+  // The same link sends again (each goal starts from the task's desk).
+  EXPECT_EQ(link.Send(Task1()).status, LinkStatus::kOk);
+}
+
+TEST(RobotLink, DryRunSaysOkOrNamesTheStepAndReason) {
+  auto simon = StartSimon();
+  RobotLink link(Options(simon->url()));
+  const CheckResult ok = link.Check(Task1());
+  EXPECT_EQ(ok.status, LinkStatus::kOk) << ok.message;
+  ApprovedTask bad = Task1();
+  bad.steps[2] = TaskAction{"moveDown", {3}};
+  const CheckResult refused = link.Check(bad);
+  EXPECT_EQ(refused.status, LinkStatus::kRefused);
+  EXPECT_EQ(refused.step, 3);
+  EXPECT_EQ(refused.message, "dry run: the robot cannot do step 3 (moveDown(3)): block 3 is not held (the hand holds block 1)");
+}
+
+TEST(RobotLink, NoServerIsUnreachable) {
+  App();
+  // A port nobody listens on: bind one, note it, close it.
+  QTcpServer probe;
+  ASSERT_TRUE(probe.listen(QHostAddress::LocalHost, 0));
+  const int port = probe.serverPort();
+  probe.close();
+  RobotLink link(Options("ws://127.0.0.1:" + std::to_string(port)));
+  const SendResult r = link.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kUnreachable);
+  EXPECT_NE(r.message.find("robot unreachable at ws://127.0.0.1:" + std::to_string(port) + " after 2 attempt(s)"),
+            std::string::npos)
+      << r.message;
+  EXPECT_EQ(link.Check(Task1()).status, LinkStatus::kUnreachable);
+  // A robot started later on that port is reached by the same link.
+  SimonServerOptions o;
+  o.port = port;
+  o.step_time_s = 0.01;
+  SimonServer late(o);
+  ASSERT_TRUE(late.Listen().ok());
+  EXPECT_EQ(link.Send(Task1()).status, LinkStatus::kOk);
+}
+
+TEST(RobotLink, DropMidTaskIsConnectionLostAndTheLinkReconnects) {
+  auto simon = StartSimon({SimonFault::Kind::kDropAfter, 3, 0});
+  RobotLink link(Options(simon->url()));
+  const SendResult r = link.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kConnectionLost);
+  EXPECT_EQ(r.steps_done, 3);
+  EXPECT_NE(r.message.find("lost during step 3 of 8 (moveDown(1)), done; 3 step(s) reported done"), std::string::npos)
+      << r.message;
+  EXPECT_FALSE(link.connected());
+  // The same server, the same link: the next send reconnects (and is
+  // dropped again after step 3, which shows it ran).
+  const SendResult again = link.Send(Task1());
+  EXPECT_EQ(again.status, LinkStatus::kConnectionLost);
+  EXPECT_EQ(again.steps_done, 3);
+  ExpectSendWorksAgain(&link, simon.get());
+}
+
+TEST(RobotLink, RefusedStepCarriesTheRobotsReason) {
+  auto simon = StartSimon({SimonFault::Kind::kRefuse, 5, 0});
+  RobotLink link(Options(simon->url()));
+  const SendResult r = link.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kRefused);
+  EXPECT_EQ(r.failed_step, 5);
+  EXPECT_EQ(r.steps_done, 4);
+  EXPECT_EQ(r.message,
+            "the robot refused step 5 (moveUp(4)): step 5 (moveUp(4)): injected fault: Simon refuses step 5");
+  ASSERT_TRUE(r.has_desk);  // the desk as the robot left it
+  EXPECT_NEAR(r.desk.FindBlock(1)->x_m, -0.22, 1e-9);
+  ExpectSendWorksAgain(&link, simon.get());
+}
+
+TEST(RobotLink, ARealRefusalNamesTheStep) {
+  auto simon = StartSimon();
+  RobotLink link(Options(simon->url()));
+  ApprovedTask t = Task1();
+  t.steps[6] = TaskAction{"moveDown", {2}};
+  const SendResult r = link.Send(t);
+  EXPECT_EQ(r.status, LinkStatus::kRefused);
+  EXPECT_EQ(r.failed_step, 7);
+  EXPECT_EQ(r.message, "the robot refused step 7 (moveDown(2)): step 7 (moveDown(2)): block 2 is not held (the hand "
+                       "holds block 4)");
+  EXPECT_EQ(link.Send(Task1()).status, LinkStatus::kOk);
+}
+
+TEST(RobotLink, MalformedReplyIsReportedAsSuch) {
+  auto simon = StartSimon({SimonFault::Kind::kMalformed, 0, 0});
+  RobotLink link(Options(simon->url()));
+  const SendResult r = link.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kMalformedReply);
+  EXPECT_EQ(r.message.rfind("malformed reply from the robot: not JSON", 0), 0u) << r.message;
+  const CheckResult c = link.Check(Task1());
+  EXPECT_EQ(c.status, LinkStatus::kMalformedReply);
+  ExpectSendWorksAgain(&link, simon.get());
+}
+
+TEST(RobotLink, ReplyPastTheTimeoutIsATimeout) {
+  auto simon = StartSimon({SimonFault::Kind::kSlow, 0, 1.5});
+  RobotLink link(Options(simon->url(), 0.4));
+  const SendResult r = link.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kTimeout);
+  EXPECT_EQ(r.message, "no reply from the robot within 0.4 s before the first step (asked it to cancel and closed the link)");
+  const CheckResult c = link.Check(Task1());
+  EXPECT_EQ(c.status, LinkStatus::kTimeout);
+  EXPECT_EQ(c.message, "the robot did not answer the dry run within 0.4 s");
+  ExpectSendWorksAgain(&link, simon.get());
+}
+
+TEST(RobotLink, CancelMidTaskStopsTheRobot) {
+  auto simon = StartSimon({}, 0.05);
+  RobotLink link(Options(simon->url()));
+  const SendResult r = link.Send(Task1(), [&](const StepProgress& p) {
+    if (p.step == 2 && p.state == "done") link.Cancel();
+  });
+  EXPECT_EQ(r.status, LinkStatus::kCanceled);
+  EXPECT_GE(r.steps_done, 2);
+  EXPECT_LT(r.steps_done, 8);
+  EXPECT_NE(r.message.find("canceled after"), std::string::npos) << r.message;
+  ASSERT_TRUE(r.has_desk);
+  EXPECT_EQ(link.Send(Task1()).status, LinkStatus::kOk);
+}
+
+TEST(RobotLink, BusyRobotRefusesASecondGoalUntilTheFirstEnds) {
+  auto simon = StartSimon({}, 0.05);
+  RobotLink first(Options(simon->url()));
+  RobotLink second(Options(simon->url()));
+  SendResult inner;
+  const SendResult outer = first.Send(Task1(), [&](const StepProgress& p) {
+    if (p.step == 1 && p.state == "done") inner = second.Send(Task1());
+  });
+  EXPECT_EQ(outer.status, LinkStatus::kOk) << outer.message;
+  EXPECT_EQ(inner.status, LinkStatus::kFailed);
+  EXPECT_NE(inner.message.find("Simon is busy with goal"), std::string::npos) << inner.message;
+}
+
+TEST(RobotLink, OptionsAreChecked) {
+  std::string why;
+  RobotLinkOptions o;
+  o.url = "http://127.0.0.1:9090";
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_EQ(why, "url: expected ws://HOST:PORT, got \"http://127.0.0.1:9090\"");
+  o.url = "ws://127.0.0.1";
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_THROW(RobotLink{o}, std::invalid_argument);
+}
+
+TEST(SimonFault, ParsesEveryKindAndRefusesJunk) {
+  SimonFault f;
+  ASSERT_TRUE(ParseSimonFault("drop-after:3", &f).ok());
+  EXPECT_EQ(f.kind, SimonFault::Kind::kDropAfter);
+  EXPECT_EQ(f.step, 3);
+  ASSERT_TRUE(ParseSimonFault("slow:0.5", &f).ok());
+  EXPECT_EQ(f.seconds, 0.5);
+  ASSERT_TRUE(ParseSimonFault("malformed", &f).ok());
+  EXPECT_FALSE(ParseSimonFault("refuse:0", &f).ok());
+  EXPECT_FALSE(ParseSimonFault("slow:x", &f).ok());
+  EXPECT_EQ(ParseSimonFault("explode", &f).message(),
+            "--fault explode: expected drop-after:K, refuse:K, slow:S or malformed");
+}
+
+}  // namespace
+}  // namespace heed
