@@ -14,7 +14,11 @@ packages=(
   qtbase5-dev libqt5charts5-dev libqt5websockets5-dev libqt5svg5-dev fonts-dejavu-core
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
+  # the roslibjs conformance test of the robot link (tests/robot/js)
+  nodejs
 )
+# Debian's npm; a node.js that ships its own npm needs no package for it.
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
@@ -25,9 +29,16 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+# roslib (npm) for the roslibjs conformance test, at the locked version.
+roslib_dir="$(cd "$(dirname "$0")/.." && pwd)/tests/robot/js"
+if [ ! -f "$roslib_dir/node_modules/roslib/package.json" ]; then
+  echo "setup: npm ci in tests/robot/js (roslib)"
+  (cd "$roslib_dir" && npm ci --no-audit --no-fund)
+fi

@@ -3,3 +3,15 @@
 heed_add_test(heed_robot_test
   SOURCES simon_world_test.cc robot_link_test.cc
   LIBS heed_robot)
+
+# The one heavy robot test: the first shared example recognised from its
+# pixels (1-2 minutes of CPU), then sent to Simon over loopback.
+if(EXISTS "${HEED_SHARED_DIR}/scenarios/task1-example.json")
+  set(HEED_ROBOT_EXAMPLES_DIR "${HEED_SHARED_DIR}/scenarios")
+else()
+  set(HEED_ROBOT_EXAMPLES_DIR "${CMAKE_SOURCE_DIR}/resources/scenarios")
+endif()
+heed_add_test(heed_robot_end_to_end_test
+  SOURCES end_to_end_test.cc
+  LIBS heed_robot heed_pipeline)
+target_compile_definitions(heed_robot_end_to_end_test PRIVATE HEED_EXAMPLES_DIR="${HEED_ROBOT_EXAMPLES_DIR}")

@@ -1,0 +1,18 @@
+# The roslibjs conformance test (issue 12): roslib, a rosbridge client this
+# project did not write, drives `heed simon-sim` (tests/robot/js). node and
+# npm come from Debian (scripts/setup.sh); roslib from npm, installed by
+# scripts/setup.sh and, when missing, by the roslib_npm fixture below. The
+# test fails, never skips, when node or roslib is missing.
+set(HEED_ROSLIB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/js")
+find_program(HEED_NODE node)
+find_program(HEED_NPM npm)
+if(HEED_NODE AND HEED_NPM)
+  add_test(NAME roslib_npm
+    COMMAND ${CMAKE_COMMAND} -DNPM=${HEED_NPM} -DJS_DIR=${HEED_ROSLIB_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/npm_install.cmake)
+  set_tests_properties(roslib_npm PROPERTIES FIXTURES_SETUP roslib TIMEOUT 300)
+  add_test(NAME roslib_conformance COMMAND ${HEED_NODE} conformance.mjs $<TARGET_FILE:heed>
+           WORKING_DIRECTORY ${HEED_ROSLIB_DIR})
+  set_tests_properties(roslib_conformance PROPERTIES FIXTURES_REQUIRED roslib TIMEOUT 120)
+else()
+  add_test(NAME roslib_conformance COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/missing_node.cmake)
+endif()
