@@ -146,7 +146,7 @@ int RunSend(const std::vector<std::string>& args) {
   int status = kExitOk;
   if (dry_run) {
     const CheckResult r = link.Check(read.task);
-    std::printf("dry run of %s on %s: %s\n", task_path.c_str(), options.url.c_str(), r.message.c_str());
+    std::printf("%s on %s: %s\n", task_path.c_str(), options.url.c_str(), r.message.c_str());
     status = ExitFor(r.status);
   } else {
     const size_t n = read.task.steps.size();

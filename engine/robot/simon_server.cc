@@ -177,8 +177,7 @@ struct SimonServer::Impl {
       Status finished = goal.world->Finish();
       if (!finished.ok()) {
         const int n = static_cast<int>(k);
-        return EndGoal(rosbridge::kStatusAborted, false, false,
-                       "step " + std::to_string(n) + " (" + goal.task.steps[k - 1].ToString() + "): " + finished.message(), n);
+        return EndGoal(rosbridge::kStatusAborted, false, false, finished.message(), n);
       }
       return EndGoal(rosbridge::kStatusSucceeded, true, true,
                      "carried out " + std::to_string(k) + " step(s)", 0);
@@ -195,8 +194,8 @@ struct SimonServer::Impl {
                    ? Status::Error("injected fault: Simon refuses step " + std::to_string(step))
                    : goal.world->Step(goal.task.steps, k);
     if (!s.ok()) {
-      return EndGoal(rosbridge::kStatusAborted, false, false,
-                     "step " + std::to_string(step) + " (" + goal.task.steps[k].ToString() + "): " + s.message(), step);
+      // The reason alone: failed_step says which step.
+      return EndGoal(rosbridge::kStatusAborted, false, false, s.message(), step);
     }
     Feedback(k, "done");
     ++goal.next;

@@ -158,7 +158,7 @@ TEST(RobotLink, RefusedStepCarriesTheRobotsReason) {
   EXPECT_EQ(r.failed_step, 5);
   EXPECT_EQ(r.steps_done, 4);
   EXPECT_EQ(r.message,
-            "the robot refused step 5 (moveUp(4)): step 5 (moveUp(4)): injected fault: Simon refuses step 5");
+            "the robot refused step 5 (moveUp(4)): injected fault: Simon refuses step 5");
   ASSERT_TRUE(r.has_desk);  // the desk as the robot left it
   EXPECT_NEAR(r.desk.FindBlock(1)->x_m, -0.22, 1e-9);
   ExpectSendWorksAgain(&link, simon.get());
@@ -172,8 +172,7 @@ TEST(RobotLink, ARealRefusalNamesTheStep) {
   const SendResult r = link.Send(t);
   EXPECT_EQ(r.status, LinkStatus::kRefused);
   EXPECT_EQ(r.failed_step, 7);
-  EXPECT_EQ(r.message, "the robot refused step 7 (moveDown(2)): step 7 (moveDown(2)): block 2 is not held (the hand "
-                       "holds block 4)");
+  EXPECT_EQ(r.message, "the robot refused step 7 (moveDown(2)): block 2 is not held (the hand holds block 4)");
   EXPECT_EQ(link.Send(Task1()).status, LinkStatus::kOk);
 }
 
