@@ -8,3 +8,7 @@ add_test(NAME heed_simulate_refuses_bad_scenario
   COMMAND heed simulate ${CMAKE_SOURCE_DIR}/tests/data/sim/bad-unknown-step.json --out ${CMAKE_CURRENT_BINARY_DIR}/never)
 set_tests_properties(heed_simulate_refuses_bad_scenario PROPERTIES
   PASS_REGULAR_EXPRESSION "bad-unknown-step.json: script\\[2\\].fly: unknown step")
+# `heed export` -> `heed send`, and send's exit status per failure class.
+add_test(NAME heed_export_send_cli
+  COMMAND ${CMAKE_COMMAND} -DHEED=$<TARGET_FILE:heed> -DDATA=${CMAKE_SOURCE_DIR}/tests/data/robot
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/export_send -P ${CMAKE_CURRENT_SOURCE_DIR}/export_send_cli.cmake)
