@@ -332,8 +332,11 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
     const std::string robot_message = v.value("message", std::string());
     const int status = m["status"].get<int>();
     if (status == rosbridge::kStatusCanceled) {
-      return finish(LinkStatus::kCanceled, "canceled after " + std::to_string(result.steps_done) + " of " +
-                                               std::to_string(task.steps.size()) + " steps: " + robot_message);
+      // Simon says how far it got; another robot may not.
+      return finish(LinkStatus::kCanceled, !robot_message.empty()
+                                               ? robot_message
+                                               : "canceled after " + std::to_string(result.steps_done) + " of " +
+                                                     std::to_string(task.steps.size()) + " steps");
     }
     if (status == rosbridge::kStatusSucceeded && v["success"].get<bool>()) {
       return finish(LinkStatus::kOk, "the robot carried out all " + std::to_string(task.steps.size()) + " steps");
