@@ -85,6 +85,7 @@ struct SimonServer::Impl {
     bool active = false;
     int serial = 0;
     std::string id;
+    bool feedback = false;  // the goal's "feedback" flag (protocol default false)
     QPointer<QWebSocket> socket;
     ApprovedTask task;
     std::unique_ptr<SimonWorld> world;
@@ -156,6 +157,9 @@ struct SimonServer::Impl {
   }
 
   void Feedback(size_t k, const char* state) {
+    Log("step " + std::to_string(k + 1) + "/" + std::to_string(goal.task.steps.size()) + " " +
+        goal.task.steps[k].ToString() + " " + state);
+    if (!goal.feedback) return;
     Reply(goal.socket, Json{{"op", "action_feedback"},
                             {"id", goal.id},
                             {"action", rosbridge::kExecuteTaskAction},
@@ -164,8 +168,6 @@ struct SimonServer::Impl {
                               {"total", static_cast<int>(goal.task.steps.size())},
                               {"action", goal.task.steps[k].ToString()},
                               {"state", state}}}});
-    Log("step " + std::to_string(k + 1) + "/" + std::to_string(goal.task.steps.size()) + " " +
-        goal.task.steps[k].ToString() + " " + state);
   }
 
   bool Current(int serial) const { return goal.active && goal.serial == serial && goal.socket; }
@@ -242,6 +244,7 @@ struct SimonServer::Impl {
     goal.active = true;
     ++goal.serial;
     goal.id = id;
+    goal.feedback = m.contains("feedback") && m["feedback"].is_boolean() && m["feedback"].get<bool>();
     goal.socket = socket;
     goal.task = std::move(task);
     goal.world = std::make_unique<SimonWorld>(desk, options.world);

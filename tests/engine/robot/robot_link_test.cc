@@ -4,7 +4,11 @@
 #include "engine/robot/robot_link.h"
 
 #include <QCoreApplication>
+#include <QEventLoop>
 #include <QTcpServer>
+#include <QTimer>
+#include <QWebSocket>
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -224,6 +228,35 @@ TEST(RobotLink, BusyRobotRefusesASecondGoalUntilTheFirstEnds) {
   EXPECT_EQ(outer.status, LinkStatus::kOk) << outer.message;
   EXPECT_EQ(inner.status, LinkStatus::kFailed);
   EXPECT_NE(inner.message.find("Simon is busy with goal"), std::string::npos) << inner.message;
+}
+
+// The protocol's "feedback" flag defaults to false: a goal that does not ask
+// for feedback gets the result alone.
+TEST(SimonServer, SendsFeedbackOnlyWhenTheGoalAsksForIt) {
+  auto simon = StartSimon();
+  QWebSocket raw;
+  std::vector<nlohmann::json> received;
+  QEventLoop loop;
+  QObject::connect(&raw, &QWebSocket::connected, &loop, [&] {
+    nlohmann::json goal = {{"op", "send_action_goal"},
+                           {"id", "g1"},
+                           {"action", rosbridge::kExecuteTaskAction},
+                           {"action_type", rosbridge::kExecuteTaskType},
+                           {"args", {{"task_json", TaskScriptToJson(Task1())}}}};
+    raw.sendTextMessage(QString::fromStdString(goal.dump()));
+  });
+  QObject::connect(&raw, &QWebSocket::textMessageReceived, &loop, [&](const QString& text) {
+    received.push_back(nlohmann::json::parse(text.toStdString()));
+    if (received.back()["op"] == "action_result") loop.quit();
+  });
+  QTimer::singleShot(5000, &loop, &QEventLoop::quit);
+  raw.open(QUrl(QString::fromStdString(simon->url())));
+  loop.exec();
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0]["op"], "action_result");
+  EXPECT_EQ(received[0]["id"], "g1");
+  EXPECT_EQ(received[0]["status"], rosbridge::kStatusSucceeded);
+  EXPECT_EQ(received[0]["values"]["success"], true);
 }
 
 TEST(RobotLink, OptionsAreChecked) {
