@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <sys/stat.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -121,6 +122,16 @@ int RunExport(const std::vector<std::string>& args) {
     approved_by = user && *user ? user : "teacher";
   }
   std::string text, error;
+  struct stat info {};
+  if (stat(input.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    // A teaching-station review folder; it becomes a TaskDraft by replaying
+    // its edits journal and then goes through ExportDraft like a recognition.
+    std::fprintf(stderr,
+                 "heed export: %s is a folder: the REVIEW form (recognition.json + edits.jsonl) is not read by "
+                 "this build yet; give the recognition JSON\n",
+                 input.c_str());
+    return 2;
+  }
   if (!ReadText(input, &text, &error)) {
     std::fprintf(stderr, "heed export: %s\n", error.c_str());
     return 1;
