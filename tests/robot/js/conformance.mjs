@@ -13,6 +13,12 @@ if (!heed) {
   process.exit(2);
 }
 
+const nodeMajor = Number(process.versions.node.split('.')[0]);
+if (nodeMajor < 20) {
+  console.error(`roslib conformance: FAILED: roslib 2.1 needs node >= 20, this is node ${process.versions.node}`);
+  process.exit(1);
+}
+
 let ROSLIB;
 try {
   ROSLIB = await import('roslib');
