@@ -1,8 +1,10 @@
 #include "ui/main_window.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <memory>
 
 #include <QAction>
 #include <QApplication>
@@ -16,6 +18,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
 #include <QStandardPaths>
@@ -25,11 +28,15 @@
 
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/review_recognition.h"
+#include "engine/robot/simon_world.h"
+#include "engine/sim/scenario.h"
+#include "engine/task/task_export.h"
 #include "engine/task/task_script.h"
 #include "ui/camera_view.h"
 #include "ui/confidence_plot.h"
 #include "ui/parameters_panel.h"
 #include "ui/review_panel.h"
+#include "ui/robot_panel.h"
 #include "ui/transport.h"
 #include "ui/trv_bars.h"
 
@@ -135,16 +142,22 @@ void MainWindow::BuildWidgets() {
   parameters_dock_->setWidget(parameters_);
   addDockWidget(Qt::RightDockWidgetArea, parameters_dock_);
 
-  // The robot link is another issue's; its panel goes here.
-  auto* robot = new QLabel(tr("Robot link: not connected.\nSending the approved task to the robot "
-                              "comes with the robot-link panel."),
-                           this);
-  robot->setWordWrap(true);
-  robot->setAlignment(Qt::AlignTop | Qt::AlignLeft);
-  robot->setMargin(8);
+  // The robot panel (issue 12): it takes the reviewed task through
+  // ApproveTask, and an approval lapses with any change to the review.
+  RobotPanelOptions robot_options;
+  robot_options.use_settings = options_.use_settings;
+  robot_panel_ = new RobotPanel(robot_options, this);
+  robot_panel_->SetTaskProvider([this](ApprovedTask* task) { return ApproveTask(task); });
+  connect(review_, &ReviewPanel::DraftChanged, robot_panel_, &RobotPanel::ReviewChanged);
   robot_dock_ = new QDockWidget(tr("Robot"), this);
   robot_dock_->setObjectName("RobotDock");
-  robot_dock_->setWidget(robot);
+  // Scrolled, so the panel's full height does not squeeze the review dock
+  // above it at 1280x800.
+  auto* robot_scroll = new QScrollArea(this);
+  robot_scroll->setWidgetResizable(true);
+  robot_scroll->setFrameShape(QFrame::NoFrame);
+  robot_scroll->setWidget(robot_panel_);
+  robot_dock_->setWidget(robot_scroll);
   addDockWidget(Qt::RightDockWidgetArea, robot_dock_);
   tabifyDockWidget(parameters_dock_, robot_dock_);
   parameters_dock_->raise();
@@ -337,6 +350,7 @@ void MainWindow::OnOpened() {
   std::vector<int> blocks;
   for (const auto& b : runner_->layout().blocks) blocks.push_back(b.id);
   review_->SetBlocks(blocks);
+  robot_panel_->SetDemonstratedDesk(SourceDesk(/*final_layout=*/true));
   state_label_->setText(tr("processing %1 live").arg(Q(runner_->name())));
 }
 
@@ -479,10 +493,29 @@ void MainWindow::OnParametersChanged() {
                                     : tr("Decided again: now %1 (was %2).").arg(Q(now), Q(was)));
 }
 
+TaskDesk MainWindow::SourceDesk(bool final_layout) const {
+  // A scenario says where the blocks stand; any other source only has its
+  // desk layout (blocks, tags and markers, no positions).
+  const QFileInfo file(Q(spec_));
+  if (file.isFile() && file.suffix() == "json") {
+    const ScenarioLoadResult loaded = LoadScenarioFile(spec_);
+    if (loaded.status.ok()) {
+      return final_layout ? SimonDeskFromScenario(loaded.scenario, true) : TaskDeskFromScenario(loaded.scenario);
+    }
+  }
+  return TaskDeskFromLayout(runner_->layout());
+}
+
+Status MainWindow::ApproveTask(ApprovedTask* task) const {
+  if (!review_->reviewing()) return Status::Error("nothing to approve: the demonstration has not been recognised yet");
+  const char* user = std::getenv("USER");
+  const Approval approval{user && *user ? user : "teacher", ""};
+  return ExportDraft(review_->draft(), SourceDesk(/*final_layout=*/false), approval, task);
+}
+
 Status MainWindow::ExportTask(const std::string& path_without_extension) {
-  if (!review_->reviewing()) return Status::Error("nothing to export: the demonstration has not been recognised yet");
   ApprovedTask task;
-  const Status approved = review_->draft().Approve(&task);
+  const Status approved = ApproveTask(&task);
   if (!approved.ok()) return approved;
   for (const char* ext : {".json", ".txt"}) {
     const Status written = WriteTaskScriptFile(path_without_extension + ext, task);
@@ -557,6 +590,19 @@ void MainWindow::UpdateStatus() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (robot_panel_->busy()) {
+    // A send runs in a local event loop below this call: ask the robot to
+    // stop, and close once the send has returned (RobotPanel::Finished).
+    robot_panel_->Cancel();
+    auto once = std::make_shared<QMetaObject::Connection>();
+    *once = connect(robot_panel_, &RobotPanel::Finished, this, [this, once] {
+      disconnect(*once);
+      QTimer::singleShot(0, this, &QWidget::close);
+    });
+    statusBar()->showMessage(tr("stopping the robot's task before closing ..."));
+    event->ignore();
+    return;
+  }
   if (options_.use_settings) {
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());

@@ -12,6 +12,7 @@
 #include "engine/core/status.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/task/review_folder.h"
+#include "engine/task/task_script.h"
 #include "ui/pipeline_runner.h"
 
 class QAction;
@@ -25,6 +26,7 @@ class CameraView;
 class ConfidencePlot;
 class ParametersPanel;
 class ReviewPanel;
+class RobotPanel;
 class Transport;
 class TrvBars;
 
@@ -75,6 +77,10 @@ class MainWindow : public QMainWindow {
   // paper's notation) through WriteTaskScriptFile. Fails while a step is
   // pending.
   Status ExportTask(const std::string& path_without_extension);
+  // The reviewed task through ExportDraft, on the source's desk (the
+  // scenario's initial layout, else the desk layout), approved by $USER:
+  // what File > Export writes and the robot panel sends.
+  Status ApproveTask(ApprovedTask* task) const;
 
   // Takes every frame the runner published since last time into the plot
   // and the lists, and refreshes the frame on screen.
@@ -86,6 +92,7 @@ class MainWindow : public QMainWindow {
   ReviewPanel* review_panel() const { return review_; }
   Transport* transport() const { return transport_; }
   ParametersPanel* parameters_panel() const { return parameters_; }
+  RobotPanel* robot_panel() const { return robot_panel_; }
   // The review folder of the demonstration on screen (nullptr before one).
   ReviewFolder* review_folder() const { return folder_.get(); }
   // The frame on screen (-1 before the first).
@@ -119,6 +126,9 @@ class MainWindow : public QMainWindow {
   void OpenDialog();
   void ExportDialog();
   std::string ReviewsRoot() const;
+  // The desk of the source on screen: where the blocks stand at its start
+  // or (final_layout) at its end, for a scenario; without positions else.
+  TaskDesk SourceDesk(bool final_layout) const;
 
   MainWindowOptions options_;
   SpecOpener spec_opener_;
@@ -132,6 +142,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* review_dock_ = nullptr;
   QDockWidget* parameters_dock_ = nullptr;
   QDockWidget* robot_dock_ = nullptr;
+  RobotPanel* robot_panel_ = nullptr;
   QLabel* rate_label_ = nullptr;
   QLabel* state_label_ = nullptr;
   QTimer* status_timer_ = nullptr;

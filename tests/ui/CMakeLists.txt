@@ -18,3 +18,10 @@ add_executable(heed_views_test views_test_main.cc
 target_link_libraries(heed_views_test PRIVATE heed_ui Qt5::Test GTest::gtest)
 gtest_discover_tests(heed_views_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+
+# The robot panel (issue 12): driven through its buttons against an
+# in-process Simon on a free loopback port.
+add_executable(heed_robot_panel_test robot_panel_test.cc)
+target_link_libraries(heed_robot_panel_test PRIVATE heed_ui Qt5::Test GTest::gtest)
+gtest_discover_tests(heed_robot_panel_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)

@@ -1,0 +1,297 @@
+// The robot panel against Simon's stand-in in the same process (port 0),
+// driven through its buttons under the offscreen platform (issue 12, "In
+// the teaching station"): connect, dry run, approval gating Send, a send
+// with every step and the final desk, a refused step, no server, cancel,
+// and a window closed during a send.
+#include "ui/robot_panel.h"
+
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QDir>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTcpServer>
+#include <QTest>
+
+#include "engine/robot/simon_server.h"
+#include "ui/main_window.h"
+
+namespace heed::ui {
+namespace {
+
+// The first shared example's task on a desk with positions (the robot
+// starts from the task's own desk).
+ApprovedTask Task1() {
+  ApprovedTask t;
+  t.name = "task1";
+  t.approved_by = "teacher";
+  t.approved_at = "2026-12-15T02:00:00Z";
+  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
+                        "moveDown(4)", "placeRightOf(4,1)"}) {
+    TaskAction a;
+    EXPECT_TRUE(ParseAction(s, &a).ok()) << s;
+    t.steps.push_back(a);
+  }
+  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}) {
+    DeskBlock b;
+    b.id = id;
+    b.size_m = 0.06;
+    b.has_position = true;
+    b.x_m = x;
+    b.y_m = 0.05;
+    t.desk.blocks.push_back(b);
+  }
+  return t;
+}
+
+std::unique_ptr<SimonServer> StartSimon(SimonFault fault = {}, double step_time_s = 0.01) {
+  SimonServerOptions o;
+  o.port = 0;
+  o.step_time_s = step_time_s;
+  o.fault = fault;
+  auto server = std::make_unique<SimonServer>(o);
+  const Status s = server->Listen();
+  EXPECT_TRUE(s.ok()) << s.message();
+  return server;
+}
+
+RobotPanelOptions Options() {
+  RobotPanelOptions o;
+  o.use_settings = false;
+  o.link.reply_timeout_s = 3.0;
+  o.link.connect_timeout_s = 1.0;
+  o.link.connect_attempts = 2;
+  o.link.retry_delay_s = 0.05;
+  return o;
+}
+
+std::vector<std::string> Rows(const QListWidget* list) {
+  std::vector<std::string> rows;
+  for (int i = 0; i < list->count(); ++i) rows.push_back(list->item(i)->text().toStdString());
+  return rows;
+}
+
+bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+class RobotPanelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    panel_ = std::make_unique<RobotPanel>(Options());
+    panel_->SetTaskProvider([this](ApprovedTask* task) {
+      if (!provider_error_.empty()) return Status::Error(provider_error_);
+      *task = task_;
+      return Status::Ok();
+    });
+    panel_->SetDemonstratedDesk(Task1().desk);
+    panel_->resize(460, 640);
+    panel_->show();
+  }
+
+  void UseRobot(const SimonServer& simon) { panel_->url_edit()->setText(QString::fromStdString(simon.url())); }
+
+  void Approve() {
+    panel_->approve_box()->setChecked(true);
+    ASSERT_TRUE(panel_->approved()) << panel_->message().toStdString();
+  }
+
+  std::unique_ptr<RobotPanel> panel_;
+  ApprovedTask task_ = Task1();
+  std::string provider_error_;
+};
+
+TEST_F(RobotPanelTest, ConnectsAndDryRunsShowingTheVerdictStepByStep) {
+  auto simon = StartSimon();
+  UseRobot(*simon);
+  QTest::mouseClick(panel_->connect_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kOk) << panel_->message().toStdString();
+
+  QTest::mouseClick(panel_->dry_run_button(), Qt::LeftButton);
+  ASSERT_EQ(panel_->last_status(), LinkStatus::kOk) << panel_->message().toStdString();
+  const auto ok_rows = Rows(panel_->step_list());
+  ASSERT_EQ(ok_rows.size(), 8u);
+  for (const auto& row : ok_rows) EXPECT_TRUE(Contains(row, "can do")) << row;
+  EXPECT_TRUE(Contains(ok_rows[3], "placeRightOf(1,4)")) << ok_rows[3];
+  // A dry run moves nothing: no final desk.
+  EXPECT_FALSE(panel_->desk_view()->has_robot());
+
+  // A task the robot cannot do: step 3 lowers a block it does not hold.
+  task_.steps[2] = TaskAction{"moveDown", {3}};
+  QTest::mouseClick(panel_->dry_run_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kRefused);
+  const auto rows = Rows(panel_->step_list());
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_TRUE(Contains(rows[0], "can do")) << rows[0];
+  EXPECT_TRUE(Contains(rows[1], "can do")) << rows[1];
+  EXPECT_TRUE(Contains(rows[2], "cannot: block 3 is not held")) << rows[2];
+  EXPECT_TRUE(Contains(rows[3], "not checked")) << rows[3];
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "step 3 (moveDown(3))")) << panel_->message().toStdString();
+}
+
+TEST_F(RobotPanelTest, SendIsEnabledOnlyAfterApprovalAndAReviewChangeWithdrawsIt) {
+  EXPECT_FALSE(panel_->send_button()->isEnabled());
+  EXPECT_FALSE(panel_->cancel_button()->isEnabled());
+  Approve();
+  EXPECT_TRUE(panel_->send_button()->isEnabled());
+  EXPECT_EQ(panel_->approved_task().steps.size(), 8u);
+
+  panel_->ReviewChanged();
+  EXPECT_FALSE(panel_->approve_box()->isChecked());
+  EXPECT_FALSE(panel_->approved());
+  EXPECT_FALSE(panel_->send_button()->isEnabled());
+
+  // A review that cannot be approved (a step still pending) keeps Send off
+  // and says why.
+  provider_error_ = "step 3 (moveDown(1)) is still pending";
+  panel_->approve_box()->setChecked(true);
+  EXPECT_FALSE(panel_->approve_box()->isChecked());
+  EXPECT_FALSE(panel_->send_button()->isEnabled());
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "step 3 (moveDown(1)) is still pending"))
+      << panel_->message().toStdString();
+}
+
+TEST_F(RobotPanelTest, SendsAndShowsEveryStepDoneAndTheFinalDesk) {
+  auto simon = StartSimon();
+  UseRobot(*simon);
+  Approve();
+  const QImage before = panel_->desk_view()->grab().toImage();
+  QSignalSpy steps(panel_.get(), &RobotPanel::StepProgressed);
+  QTest::mouseClick(panel_->send_button(), Qt::LeftButton);
+  ASSERT_EQ(panel_->last_status(), LinkStatus::kOk) << panel_->message().toStdString();
+  EXPECT_EQ(steps.count(), 16);  // started and done for each of 8 steps
+  const auto rows = Rows(panel_->step_list());
+  ASSERT_EQ(rows.size(), 8u);
+  for (const auto& row : rows) EXPECT_TRUE(Contains(row, "done")) << row;
+  EXPECT_EQ(panel_->progress_bar()->value(), 8);
+  EXPECT_EQ(panel_->progress_bar()->maximum(), 8);
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "carried out all 8 steps")) << panel_->message().toStdString();
+  // The robot's final desk is the one it reported: 1 set right of 4, then 4
+  // right of 1 (the link test's figures for this desk).
+  ASSERT_TRUE(panel_->desk_view()->has_robot());
+  const DeskBlock* one = panel_->desk_view()->robot().FindBlock(1);
+  ASSERT_NE(one, nullptr);
+  EXPECT_NEAR(one->x_m, -0.22, 1e-9);
+  // ... and it is drawn: the picture changed where it had said "not sent".
+  const QImage after = panel_->desk_view()->grab().toImage();
+  EXPECT_NE(before, after);
+  const QString png = QDir(QString::fromStdString(::testing::TempDir())).filePath("robot_panel.png");
+  panel_->grab().save(png);
+  std::printf("robot panel drawn to %s\n", png.toStdString().c_str());
+  EXPECT_FALSE(panel_->cancel_button()->isEnabled());
+  EXPECT_TRUE(panel_->send_button()->isEnabled());  // still approved: may be sent again
+}
+
+TEST_F(RobotPanelTest, ARefusedStepShowsTheRobotsReason) {
+  SimonFault fault;
+  fault.kind = SimonFault::Kind::kRefuse;
+  fault.step = 3;
+  auto simon = StartSimon(fault);
+  UseRobot(*simon);
+  Approve();
+  QTest::mouseClick(panel_->send_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kRefused);
+  const std::string message = panel_->message().toStdString();
+  EXPECT_TRUE(Contains(message, "Refused by the robot")) << message;
+  EXPECT_TRUE(Contains(message, "injected fault: Simon refuses step 3")) << message;
+  const auto rows = Rows(panel_->step_list());
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_TRUE(Contains(rows[1], "done")) << rows[1];
+  EXPECT_TRUE(Contains(rows[2], "refused")) << rows[2];
+  EXPECT_EQ(panel_->progress_bar()->value(), 2);
+}
+
+TEST_F(RobotPanelTest, NoServerShowsUnreachableWithoutHanging) {
+  // A port nobody listens on: bind one, note it, close it.
+  QTcpServer probe;
+  ASSERT_TRUE(probe.listen(QHostAddress::LocalHost, 0));
+  const int port = probe.serverPort();
+  probe.close();
+  panel_->url_edit()->setText(QString("ws://127.0.0.1:%1").arg(port));
+  QTest::mouseClick(panel_->connect_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kUnreachable);
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "Robot unreachable")) << panel_->message().toStdString();
+  Approve();
+  QTest::mouseClick(panel_->send_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kUnreachable);
+  EXPECT_FALSE(panel_->busy());
+  EXPECT_TRUE(panel_->send_button()->isEnabled());  // it can be tried again
+}
+
+TEST_F(RobotPanelTest, ABadUrlIsNamed) {
+  panel_->url_edit()->setText("http://127.0.0.1:9090");
+  QTest::mouseClick(panel_->connect_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kBadRequest);
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "http://127.0.0.1:9090")) << panel_->message().toStdString();
+}
+
+TEST_F(RobotPanelTest, CancelStopsTheTaskBetweenSteps) {
+  auto simon = StartSimon({}, 0.05);
+  UseRobot(*simon);
+  Approve();
+  // The teacher presses Cancel while step 2 runs (the send's local event
+  // loop keeps the button live).
+  QObject::connect(panel_.get(), &RobotPanel::StepProgressed, panel_.get(), [this](int step, const QString& state) {
+    if (step == 2 && state == "started") QTest::mouseClick(panel_->cancel_button(), Qt::LeftButton);
+  });
+  QTest::mouseClick(panel_->send_button(), Qt::LeftButton);
+  EXPECT_EQ(panel_->last_status(), LinkStatus::kCanceled) << panel_->message().toStdString();
+  const auto rows = Rows(panel_->step_list());
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_TRUE(Contains(rows[0], "done")) << rows[0];
+  EXPECT_TRUE(Contains(rows[7], "not done")) << rows[7];
+  EXPECT_LT(panel_->progress_bar()->value(), 8);
+}
+
+TEST(RobotPanelInWindow, ClosingTheWindowDuringASendCancelsIt) {
+  auto simon = StartSimon({}, 0.05);
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  MainWindow window(options);
+  window.show();
+  RobotPanel* panel = window.robot_panel();
+  ASSERT_NE(panel, nullptr);
+  panel->SetTaskProvider([](ApprovedTask* task) {
+    *task = Task1();
+    return Status::Ok();
+  });
+  panel->url_edit()->setText(QString::fromStdString(simon->url()));
+  panel->approve_box()->setChecked(true);
+  ASSERT_TRUE(panel->approved());
+  bool closed_during_send = false;
+  QObject::connect(panel, &RobotPanel::StepProgressed, &window, [&](int step, const QString& state) {
+    if (step == 2 && state == "started" && !closed_during_send) {
+      closed_during_send = true;
+      window.close();
+      // The window waits for the robot to stop.
+      EXPECT_TRUE(window.isVisible());
+    }
+  });
+  panel->Send();
+  ASSERT_TRUE(closed_during_send);
+  EXPECT_EQ(panel->last_status(), LinkStatus::kCanceled) << panel->message().toStdString();
+  // Once the send has returned the window closes.
+  for (int i = 0; i < 250 && window.isVisible(); ++i) QTest::qWait(20);
+  EXPECT_FALSE(window.isVisible());
+  // The window's own approval path: nothing recognised yet, so nothing to
+  // approve, with the reason.
+  ApprovedTask none;
+  const Status st = window.ApproveTask(&none);
+  EXPECT_FALSE(st.ok());
+  EXPECT_TRUE(Contains(st.message(), "not been recognised")) << st.message();
+}
+
+}  // namespace
+}  // namespace heed::ui
+
+int main(int argc, char** argv) {
+  qputenv("QT_QPA_PLATFORM", "offscreen");
+  ::testing::InitGoogleTest(&argc, argv);
+  QApplication app(argc, argv);
+  QApplication::setFont(QFont("DejaVu Sans", 9));
+  return RUN_ALL_TESTS();
+}
