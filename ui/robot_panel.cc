@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <QCheckBox>
+#include <QFont>
 #include <QFontMetrics>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -38,33 +39,66 @@ QColor BlockColour(int id) {
   return palette[((id % n) + n) % n];
 }
 
-// One desk, top down, in `area`: the table as seen from above with +x to
-// the right and +y away from the teacher (up on screen), so it matches the
-// cameras' view of the desk; blocks as squares of their edge.
-void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QString& title,
+// The part of the table both drawings show (metres, table frame): the
+// blocks of both desks with a margin around them, so blocks of 6 cm stay
+// legible on a 1.2 m table; the whole table when no block has a position.
+// One window for both, so the two drawings compare at a glance.
+QRectF ViewWindow(const std::vector<const TaskDesk*>& desks) {
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  double table_w = 0.1, table_d = 0.1;
+  for (const TaskDesk* desk : desks) {
+    if (desk == nullptr) continue;
+    table_w = std::max(table_w, desk->table_width_m);
+    table_d = std::max(table_d, desk->table_depth_m);
+    for (const DeskBlock& b : desk->blocks) {
+      if (!b.has_position) continue;
+      x0 = std::min(x0, b.x_m - b.size_m / 2);
+      x1 = std::max(x1, b.x_m + b.size_m / 2);
+      y0 = std::min(y0, b.y_m - b.size_m / 2);
+      y1 = std::max(y1, b.y_m + b.size_m / 2);
+    }
+  }
+  if (x0 > x1) return QRectF(-table_w / 2, -table_d / 2, table_w, table_d);
+  constexpr double kMargin_m = 0.06;
+  constexpr double kMinWidth_m = 0.3;
+  constexpr double kMinDepth_m = 0.18;
+  const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  const double w = std::min(std::max(x1 - x0 + 2 * kMargin_m, kMinWidth_m), table_w);
+  const double d = std::min(std::max(y1 - y0 + 2 * kMargin_m, kMinDepth_m), table_d);
+  return QRectF(cx - w / 2, cy - d / 2, w, d);
+}
+
+// One desk, top down, in `area`, showing `view_m` of it: +x to the right and
+// +y away from the teacher (up on screen), as the teacher faces the desk;
+// blocks as squares of their edge, labelled with their id.
+void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QRectF& view_m, const QString& title,
                const QString& empty_text) {
   const QFontMetrics fm(p->font());
   p->setPen(QColor(0x30, 0x30, 0x30));
   const QRectF title_rect(area.left(), area.top(), area.width(), fm.height() + 2);
   p->drawText(title_rect, Qt::AlignLeft | Qt::AlignVCenter, title);
   const QRectF room = area.adjusted(0, fm.height() + 4, 0, 0);
+  p->setPen(QPen(QColor(0xa0, 0xa0, 0xa0), 1));
+  p->setBrush(QColor(0xfa, 0xfa, 0xfa));
+  p->drawRect(room.adjusted(0.5, 0.5, -0.5, -0.5));
   if (desk == nullptr || desk->empty()) {
     p->setPen(kQuietColour);
-    p->drawRect(room.adjusted(0.5, 0.5, -0.5, -0.5));
     p->drawText(room.adjusted(6, 6, -6, -6), Qt::AlignCenter | Qt::TextWordWrap, empty_text);
     return;
   }
-  const double w_m = std::max(desk->table_width_m, 0.1);
-  const double d_m = std::max(desk->table_depth_m, 0.1);
-  const double scale = std::min(room.width() / w_m, room.height() / d_m);
-  const QRectF table(room.center().x() - w_m * scale / 2, room.center().y() - d_m * scale / 2, w_m * scale,
-                     d_m * scale);
+  const double scale = std::min((room.width() - 2) / view_m.width(), (room.height() - 2) / view_m.height());
+  const QPointF centre = room.center();
+  const auto to_screen = [&](double x_m, double y_m) {
+    return QPointF(centre.x() + (x_m - view_m.center().x()) * scale, centre.y() - (y_m - view_m.center().y()) * scale);
+  };
+  p->save();
+  p->setClipRect(room.adjusted(1, 1, -1, -1));
+  // The table top (its edges show when the window reaches them).
+  const QPointF top_left = to_screen(-desk->table_width_m / 2, desk->table_depth_m / 2);
+  const QPointF bottom_right = to_screen(desk->table_width_m / 2, -desk->table_depth_m / 2);
   p->setPen(QPen(QColor(0x8a, 0x73, 0x55), 1));
   p->setBrush(QColor(0xf3, 0xea, 0xdc));
-  p->drawRect(table);
-  const auto to_screen = [&](double x_m, double y_m) {
-    return QPointF(table.center().x() + x_m * scale, table.center().y() - y_m * scale);
-  };
+  p->drawRect(QRectF(top_left, bottom_right));
   // The table markers, small and grey: they only show where the desk is.
   p->setBrush(QColor(0x60, 0x60, 0x60));
   p->setPen(Qt::NoPen);
@@ -74,23 +108,27 @@ void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QStr
     p->drawRect(QRectF(c.x() - s / 2, c.y() - s / 2, s, s));
   }
   int unplaced = 0;
+  QFont bold = p->font();
+  bold.setBold(true);
+  p->setFont(bold);
   for (const DeskBlock& b : desk->blocks) {
     if (!b.has_position) {
       ++unplaced;
       continue;
     }
-    const double s = std::max(b.size_m * scale, 12.0);
+    const double s = std::max(b.size_m * scale, 14.0);
     const QPointF c = to_screen(b.x_m, b.y_m);
     const QRectF square(c.x() - s / 2, c.y() - s / 2, s, s);
-    p->setPen(QPen(BlockColour(b.id).darker(150), 1));
+    p->setPen(QPen(BlockColour(b.id).darker(160), 1));
     p->setBrush(BlockColour(b.id));
     p->drawRect(square);
     p->setPen(Qt::white);
     p->drawText(square, Qt::AlignCenter, QString::number(b.id));
   }
+  p->restore();
   if (unplaced > 0) {
     p->setPen(kQuietColour);
-    p->drawText(table.adjusted(4, 4, -4, -4), Qt::AlignCenter | Qt::TextWordWrap,
+    p->drawText(room.adjusted(6, 6, -6, -6), Qt::AlignCenter | Qt::TextWordWrap,
                 QObject::tr("%n block(s) without a known position", nullptr, unplaced));
   }
 }
@@ -113,7 +151,7 @@ bool RobotPanelOptions::Check(std::string* error) const {
 }
 
 DeskView::DeskView(QWidget* parent) : QWidget(parent) {
-  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
+  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
   setToolTip(tr("Top view of the desk: where the demonstration left the blocks, and where the robot left them"));
 }
 
@@ -135,10 +173,13 @@ void DeskView::paintEvent(QPaintEvent*) {
   p.fillRect(rect(), palette().window());
   const double gap = 10;
   const double half = (width() - gap) / 2.0;
-  PaintDesk(&p, QRectF(0, 0, half, height() - 1), has_demonstrated_ ? &demonstrated_ : nullptr,
-            tr("Demonstrated"), tr("no demonstration yet"));
-  PaintDesk(&p, QRectF(half + gap, 0, half - 1, height() - 1), has_robot_ ? &robot_ : nullptr,
-            tr("Robot's final desk"), tr("not sent yet"));
+  const TaskDesk* demonstrated = has_demonstrated_ ? &demonstrated_ : nullptr;
+  const TaskDesk* robot = has_robot_ ? &robot_ : nullptr;
+  const QRectF view_m = ViewWindow({demonstrated, robot});
+  PaintDesk(&p, QRectF(0, 0, half, height() - 1), demonstrated, view_m, tr("End of the demonstration"),
+            tr("no demonstration yet"));
+  PaintDesk(&p, QRectF(half + gap, 0, half - 1, height() - 1), robot, view_m, tr("Robot's final desk"),
+            tr("not sent yet"));
 }
 
 RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(parent), options_(std::move(options)) {
@@ -203,7 +244,7 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   steps_->setObjectName("RobotSteps");
   steps_->setToolTip(tr("The dry run's verdict, or the progress of the send, step by step"));
   steps_->setMinimumHeight(90);
-  layout->addWidget(steps_, 1);
+  layout->addWidget(steps_, 3);
 
   message_ = new QLabel(this);
   message_->setWordWrap(true);
@@ -211,7 +252,7 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   layout->addWidget(message_);
 
   desk_view_ = new DeskView(this);
-  layout->addWidget(desk_view_);
+  layout->addWidget(desk_view_, 2);
 
   connect(connect_button_, &QPushButton::clicked, this, &RobotPanel::ConnectToRobot);
   connect(dry_run_button_, &QPushButton::clicked, this, &RobotPanel::DryRun);
@@ -333,7 +374,7 @@ void RobotPanel::ShowOutcome(LinkStatus status, const std::string& message) {
   last_status_ = status;
   message_text_ = StatusHeading(status) + ": " + Q(message);
   const QColor colour = status == LinkStatus::kOk ? kOkColour : kFailColour;
-  message_->setText(QString("<b style='color:%1'>%2</b><br>%3")
+  message_->setText(QString("<b style='color:%1'>%2:</b> %3")
                         .arg(colour.name(), StatusHeading(status).toHtmlEscaped(), Q(message).toHtmlEscaped()));
   message_->setToolTip(message_text_);
   if (link_) {
