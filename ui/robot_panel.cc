@@ -16,6 +16,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
+#include <QSplitter>
 #include <QVBoxLayout>
 
 namespace heed::ui {
@@ -126,6 +127,18 @@ void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QRec
     p->drawText(square, Qt::AlignCenter, QString::number(b.id));
   }
   p->restore();
+  // A 10 cm bar, bottom left, so distances read off the zoomed drawing.
+  const double bar = 0.10 * scale;
+  if (bar > 8 && bar < room.width() - 20) {
+    const QPointF a(room.left() + 8, room.bottom() - 8);
+    const QPointF b(a.x() + bar, a.y());
+    p->setPen(QPen(QColor(0x50, 0x50, 0x50), 1));
+    p->drawLine(a, b);
+    p->drawLine(a, a - QPointF(0, 4));
+    p->drawLine(b, b - QPointF(0, 4));
+    p->drawText(QRectF(b.x() + 4, a.y() - fm.height(), 60, fm.height() + 2), Qt::AlignLeft | Qt::AlignVCenter,
+                QObject::tr("10 cm"));
+  }
   if (unplaced > 0) {
     p->setPen(kQuietColour);
     p->drawText(room.adjusted(6, 6, -6, -6), Qt::AlignCenter | Qt::TextWordWrap,
@@ -228,7 +241,7 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1);
   progress_->setValue(0);
-  progress_->setFormat(tr("%v of %m steps"));
+  progress_->setFormat(tr("no task sent"));
   actions->addWidget(progress_, 1, 2);
   actions->setColumnStretch(2, 1);
   layout->addLayout(actions);
@@ -238,21 +251,30 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   approval_->setStyleSheet("color: #707070;");
   layout->addWidget(approval_);
 
+  message_ = new QLabel(this);
+  message_->setWordWrap(true);
+  message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  message_->hide();  // until there is an outcome to show
+  layout->addWidget(message_);
+
   list_title_ = new QLabel(tr("Steps"), this);
   layout->addWidget(list_title_);
   steps_ = new QListWidget(this);
   steps_->setObjectName("RobotSteps");
   steps_->setToolTip(tr("The dry run's verdict, or the progress of the send, step by step"));
-  steps_->setMinimumHeight(90);
-  layout->addWidget(steps_, 3);
+  steps_->setMinimumHeight(60);
 
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
-  message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  layout->addWidget(message_);
 
   desk_view_ = new DeskView(this);
-  layout->addWidget(desk_view_, 2);
+  // The teacher shares the height between the steps and the desks; in a
+  // short dock both stay visible at their minimum.
+  auto* split = new QSplitter(Qt::Vertical, this);
+  split->setChildrenCollapsible(false);
+  split->addWidget(steps_);
+  split->addWidget(desk_view_);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 2);
+  layout->addWidget(split, 1);
 
   connect(connect_button_, &QPushButton::clicked, this, &RobotPanel::ConnectToRobot);
   connect(dry_run_button_, &QPushButton::clicked, this, &RobotPanel::DryRun);
@@ -277,7 +299,7 @@ QString RobotPanel::StatusHeading(LinkStatus status) {
     case LinkStatus::kOk:
       return tr("Done");
     case LinkStatus::kBadRequest:
-      return tr("Not sent");
+      return tr("Not asked");
     case LinkStatus::kUnreachable:
       return tr("Robot unreachable");
     case LinkStatus::kConnectionLost:
@@ -326,7 +348,7 @@ void RobotPanel::OnApproveToggled(bool on) {
     const QSignalBlocker block(approve_box_);
     approve_box_->setChecked(false);
     ShowOutcome(LinkStatus::kBadRequest, "the task cannot be approved: " + st.message());
-    approval_->setText(tr("Not approved."));
+    approval_->setText(tr("Not approved: the review must be complete first."));
     UpdateButtons();
     return;
   }
@@ -377,6 +399,7 @@ void RobotPanel::ShowOutcome(LinkStatus status, const std::string& message) {
   message_->setText(QString("<b style='color:%1'>%2:</b> %3")
                         .arg(colour.name(), StatusHeading(status).toHtmlEscaped(), Q(message).toHtmlEscaped()));
   message_->setToolTip(message_text_);
+  message_->show();
   if (link_) {
     connection_->setText(link_->connected() ? tr("connected to %1").arg(Q(link_->options().url))
                                             : tr("not connected"));
@@ -394,6 +417,7 @@ void RobotPanel::ListSteps(const ApprovedTask& task, const QString& state) {
   }
   progress_->setRange(0, std::max<int>(1, static_cast<int>(task.steps.size())));
   progress_->setValue(0);
+  progress_->setFormat(tr("%v of %m steps"));
 }
 
 void RobotPanel::SetRow(int step, const QString& text, const QColor& colour) {
@@ -490,6 +514,7 @@ void RobotPanel::Send() {
     }
   }
   if (r.has_desk) desk_view_->SetRobot(&r.desk);
+  list_title_->setText(tr("\"%1\" on the robot: %2").arg(Q(task.name), StatusHeading(r.status).toLower()));
   ShowOutcome(r.status, r.message);
   emit Finished();
 }
@@ -498,6 +523,7 @@ void RobotPanel::Cancel() {
   if (busy_ && link_) {
     link_->Cancel();
     message_->setText(tr("Asking the robot to stop after the current step ..."));
+    message_->show();
   }
 }
 

@@ -59,7 +59,7 @@ class DeskView : public QWidget {
   const TaskDesk& demonstrated() const { return demonstrated_; }
 
   QSize sizeHint() const override { return {420, 170}; }
-  QSize minimumSizeHint() const override { return {240, 110}; }
+  QSize minimumSizeHint() const override { return {240, 90}; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;

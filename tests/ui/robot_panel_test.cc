@@ -10,10 +10,13 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QDir>
+#include <QDockWidget>
+#include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QTcpServer>
 #include <QTest>
@@ -244,6 +247,49 @@ TEST_F(RobotPanelTest, CancelStopsTheTaskBetweenSteps) {
   EXPECT_TRUE(Contains(rows[0], "done")) << rows[0];
   EXPECT_TRUE(Contains(rows[7], "not done")) << rows[7];
   EXPECT_LT(panel_->progress_bar()->value(), 8);
+}
+
+TEST(RobotPanelSettings, TheRobotUrlIsRemembered) {
+  // Settings in a folder of the test's own, never the user's.
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope,
+                     QString::fromStdString(::testing::TempDir()) + "/robot_panel_settings");
+  QCoreApplication::setOrganizationName("heed-robot-panel-test");
+  QSettings().remove("robot/url");
+  RobotPanelOptions options = Options();
+  options.use_settings = true;
+  {
+    RobotPanel first(options);
+    EXPECT_EQ(first.url_edit()->text().toStdString(), "ws://127.0.0.1:9090");  // the default
+    auto simon = StartSimon();
+    first.url_edit()->setText(QString::fromStdString(simon->url()));
+    QTest::mouseClick(first.connect_button(), Qt::LeftButton);
+    ASSERT_EQ(first.last_status(), LinkStatus::kOk) << first.message().toStdString();
+    RobotPanel second(options);
+    EXPECT_EQ(second.url_edit()->text().toStdString(), simon->url());
+  }
+  QSettings().remove("robot/url");
+}
+
+TEST(RobotPanelInWindow, TheRobotDockHoldsThePanel) {
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  MainWindow window(options);
+  window.resize(1280, 800);
+  window.show();
+  auto* dock = window.findChild<QDockWidget*>("RobotDock");
+  ASSERT_NE(dock, nullptr);
+  ASSERT_NE(window.robot_panel(), nullptr);
+  EXPECT_TRUE(dock->isAncestorOf(window.robot_panel()));
+  // No placeholder left behind.
+  for (const QLabel* label : dock->findChildren<QLabel*>()) {
+    EXPECT_FALSE(label->text().contains("not connected.\nSending")) << label->text().toStdString();
+  }
+  dock->raise();
+  QApplication::processEvents();
+  const QString png = QDir(QString::fromStdString(::testing::TempDir())).filePath("robot_dock.png");
+  window.grab().save(png);
+  std::printf("window with the robot dock drawn to %s\n", png.toStdString().c_str());
 }
 
 TEST(RobotPanelInWindow, ClosingTheWindowDuringASendCancelsIt) {
