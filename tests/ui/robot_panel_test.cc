@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <QApplication>
 #include <QCheckBox>
 #include <QDir>
@@ -22,6 +24,8 @@
 #include <QTest>
 
 #include "engine/robot/simon_server.h"
+#include "engine/task/task_export.h"
+#include "ui/review_panel.h"
 #include "ui/main_window.h"
 
 namespace heed::ui {
@@ -329,6 +333,60 @@ TEST(RobotPanelInWindow, ClosingTheWindowDuringASendCancelsIt) {
   const Status st = window.ApproveTask(&none);
   EXPECT_FALSE(st.ok());
   EXPECT_TRUE(Contains(st.message(), "not been recognised")) << st.message();
+}
+
+// File > Export and the panel take the same approved task: the review's
+// draft through ExportDraft, written as a heed-task/1 script with its
+// registrations; and a new draft withdraws the panel's approval.
+TEST(RobotPanelInWindow, ExportAndThePanelTakeTheReviewThroughExportDraft) {
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  MainWindow window(options);
+  RecognitionRead recognition;
+  for (auto [name, args, begin] : std::vector<std::tuple<std::string, std::vector<int>, int>>{
+           {"moveUp", {1}, 10}, {"moveRight", {1}, 40}, {"moveDown", {1}, 80}, {"placeRightOf", {1, 4}, 100}}) {
+    RecognizedAction a;
+    a.name = name;
+    a.args = args;
+    a.begin_frame = begin;
+    a.lead_frame = begin + 5;
+    a.end_frame = begin + 20;
+    a.peak_confidence = 57;
+    a.conf_ratio = 1.6;
+    recognition.actions.push_back(a);
+  }
+  recognition.registrations.push_back(RegistrationEvent{4, 30, 1.0});
+  window.review_panel()->SetBlocks({1, 2, 3, 4});
+  window.review_panel()->SetDraft(DraftApprovedAsRecognized("task2", recognition));
+
+  const std::string base = ::testing::TempDir() + "/robot_panel_export_task2";
+  const Status exported = window.ExportTask(base);
+  ASSERT_TRUE(exported.ok()) << exported.message();
+  const TaskScriptResult read = ReadTaskScriptFile(base + ".json");
+  ASSERT_TRUE(read.status.ok()) << read.status.message();
+  EXPECT_EQ(read.task.name, "task2");
+  ASSERT_EQ(read.task.steps.size(), 4u);
+  EXPECT_EQ(read.task.steps[3].ToString(), "placeRightOf(1,4)");
+  ASSERT_EQ(read.task.registrations.size(), 1u);
+  EXPECT_EQ(read.task.registrations[0].block, 4);
+  EXPECT_EQ(read.task.registrations[0].frame, 30);
+  EXPECT_FALSE(read.task.approved_by.empty());
+  ASSERT_EQ(read.task.records.size(), 4u);
+  EXPECT_EQ(read.task.records[0].begin_frame, 10);
+  const TaskScriptResult text = ReadTaskScriptFile(base + ".txt");
+  ASSERT_TRUE(text.status.ok()) << text.status.message();
+  EXPECT_EQ(text.task.registered, std::vector<int>{4});
+
+  RobotPanel* panel = window.robot_panel();
+  panel->approve_box()->setChecked(true);
+  ASSERT_TRUE(panel->approved()) << panel->message().toStdString();
+  EXPECT_EQ(panel->approved_task().steps, read.task.steps);
+  // The review moves on: the approval is withdrawn.
+  window.review_panel()->SetDraft(DraftApprovedAsRecognized("task2", recognition));
+  EXPECT_FALSE(panel->approved());
+  EXPECT_FALSE(panel->approve_box()->isChecked());
+  EXPECT_FALSE(panel->send_button()->isEnabled());
 }
 
 }  // namespace
