@@ -392,7 +392,11 @@ void RobotPanel::UpdateButtons() {
   cancel_button_->setEnabled(busy_);
 }
 
-void RobotPanel::ShowOutcome(LinkStatus status, const std::string& message) {
+void RobotPanel::ShowOutcome(LinkStatus status, const std::string& given) {
+  // The link names every failure; a call cut short from outside (the
+  // application quitting under it) is the one that may not.
+  const std::string message =
+      given.empty() ? "the call ended before the robot answered (was the application asked to quit?)" : given;
   last_status_ = status;
   message_text_ = StatusHeading(status) + ": " + Q(message);
   const QColor colour = status == LinkStatus::kOk ? kOkColour : kFailColour;
