@@ -434,6 +434,7 @@ void RobotPanel::SetRow(int step, const QString& text, const QColor& colour) {
   QListWidgetItem* item = steps_->item(step - 1);
   item->setText(QString("%1. %2   %3").arg(step).arg(item->data(Qt::UserRole).toString(), text));
   item->setForeground(colour);
+  item->setToolTip(item->text());  // a long reason is cut at the list's edge
   steps_->scrollToItem(item);
 }
 
