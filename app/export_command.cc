@@ -12,6 +12,7 @@
 
 #include "app/command_list.h"
 #include "engine/perception/desk_layout.h"
+#include "engine/task/review_folder.h"
 #include "engine/task/task_export.h"
 #include "engine/task/task_script.h"
 
@@ -20,13 +21,16 @@ namespace {
 
 void PrintExportHelp() {
   std::printf(
-      "usage: heed export RECOGNITION --out TASK.json [--text TASK.txt] (--scenario FILE | --layout FILE)\n"
-      "                   [--approved-by NAME] [--name NAME]\n\n"
+      "usage: heed export RECOGNITION|REVIEW --out TASK.json [--text TASK.txt]\n"
+      "                   [--scenario FILE | --layout FILE] [--approved-by NAME] [--name NAME]\n\n"
       "Writes the approved task script (format heed-task/1, docs/task-script.md) of a\n"
-      "demonstration: RECOGNITION is the JSON `heed recognize --json` wrote. Every\n"
+      "demonstration. RECOGNITION is the JSON `heed recognize --json` wrote: every\n"
       "recognised step is approved as recognised (provenance \"confirmed\", or\n"
-      "\"implied\" for a lift or lowering no model led); review step by step in the\n"
-      "teaching station instead to correct, insert or reject steps.\n\n"
+      "\"implied\" for a lift or lowering no model led). REVIEW is a review folder of\n"
+      "the teaching station (docs/review-folder.md): the task as the teacher left it,\n"
+      "every journalled edit replayed; it is refused while a step is still pending.\n"
+      "The desk comes from --scenario or --layout; a review of a scenario file takes\n"
+      "its desk from that scenario when neither is given.\n\n"
       "options:\n"
       "  --out TASK.json     the JSON task script (required)\n"
       "  --text TASK.txt     also the plain text in the paper's notation, one action a line\n"
@@ -80,13 +84,30 @@ int RunExport(const std::vector<std::string>& args) {
     } else if (input.empty()) {
       input = a;
     } else {
-      std::fprintf(stderr, "heed export: more than one RECOGNITION ('%s' and '%s')\n", input.c_str(), a.c_str());
+      std::fprintf(stderr, "heed export: more than one RECOGNITION or REVIEW ('%s' and '%s')\n", input.c_str(), a.c_str());
       return 2;
     }
   }
   if (input.empty() || out_path.empty()) {
-    std::fprintf(stderr, "heed export: needs RECOGNITION and --out TASK.json (see --help)\n");
+    std::fprintf(stderr, "heed export: needs RECOGNITION or REVIEW and --out TASK.json (see --help)\n");
     return 2;
+  }
+  struct stat info {};
+  const bool is_review = stat(input.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
+  ReviewFolder review;
+  TaskDraft reviewed;
+  if (is_review) {
+    // A teaching-station review folder: the draft is its origin with every
+    // journalled edit replayed, exactly as the teacher left it.
+    if (Status s = ReviewFolder::Open(input, &review, &reviewed); !s.ok()) {
+      std::fprintf(stderr, "heed export: %s\n", s.message().c_str());
+      return 1;
+    }
+    for (const std::string& w : review.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const std::string& source = review.info().source_spec;
+    const bool scenario_source = source.size() > 5 && source.compare(source.size() - 5, 5, ".json") == 0;
+    if (scenario_path.empty() && layout_path.empty() && scenario_source) scenario_path = source;
+    if (name.empty()) name = review.info().name;
   }
   if (scenario_path.empty() == layout_path.empty()) {
     std::fprintf(stderr, "heed export: give the desk with exactly one of --scenario FILE or --layout FILE\n");
@@ -121,29 +142,24 @@ int RunExport(const std::vector<std::string>& args) {
     const char* user = std::getenv("USER");
     approved_by = user && *user ? user : "teacher";
   }
-  std::string text, error;
-  struct stat info {};
-  if (stat(input.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
-    // A teaching-station review folder; it becomes a TaskDraft by replaying
-    // its edits journal and then goes through ExportDraft like a recognition.
-    std::fprintf(stderr,
-                 "heed export: %s is a folder: the REVIEW form (recognition.json + edits.jsonl) is not read by "
-                 "this build yet; give the recognition JSON\n",
-                 input.c_str());
-    return 2;
-  }
-  if (!ReadText(input, &text, &error)) {
-    std::fprintf(stderr, "heed export: %s\n", error.c_str());
-    return 1;
-  }
-  const RecognitionRead recognition = ParseRecognitionJson(text, input);
-  if (!recognition.status.ok()) {
-    std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
-    return 1;
+  TaskDraft draft;
+  if (is_review) {
+    draft = std::move(reviewed);
+  } else {
+    std::string text, error;
+    if (!ReadText(input, &text, &error)) {
+      std::fprintf(stderr, "heed export: %s\n", error.c_str());
+      return 1;
+    }
+    const RecognitionRead recognition = ParseRecognitionJson(text, input);
+    if (!recognition.status.ok()) {
+      std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
+      return 1;
+    }
+    draft = DraftApprovedAsRecognized(name, recognition);
   }
   ApprovedTask task;
-  if (Status s = ExportDraft(DraftApprovedAsRecognized(name, recognition), desk, Approval{approved_by, ""}, &task);
-      !s.ok()) {
+  if (Status s = ExportDraft(draft, desk, Approval{approved_by, ""}, &task); !s.ok()) {
     std::fprintf(stderr, "heed export: %s: %s\n", input.c_str(), s.message().c_str());
     return 1;
   }
