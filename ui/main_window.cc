@@ -332,6 +332,7 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   newest_ = -1;
   first_ = 0;
   plot_->Clear();
+  live_registrations_.clear();
   for (CameraView* v : views_) v->SetFrame(nullptr);
   transport_->SetAvailable(0, -1);
   transport_->SetPlaying(true);
@@ -360,11 +361,15 @@ void MainWindow::PullFrames() {
   const auto frames = runner_->TakeNewFrames();
   if (frames.empty()) return;
   if (newest_ < 0) first_ = frames.front()->frame;
-  for (const auto& f : frames) plot_->AddFrame(*f);
+  for (const auto& f : frames) {
+    plot_->AddFrame(*f);
+    for (const RegistrationEvent& e : f->relevance.new_registrations) live_registrations_.push_back(e);
+  }
   const FrameResult& last = *frames.back();
   newest_ = last.frame;
   if (!review_->reviewing()) {
     review_->SetLiveActions(last.live.actions);
+    review_->SetLiveRegistrations(live_registrations_);
     plot_->SetActions(last.live.actions);
   }
   transport_->SetAvailable(first_, newest_);

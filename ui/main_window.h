@@ -153,6 +153,9 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<ReviewFolder> folder_;
   std::shared_ptr<const FrameResult> shown_;
   int newest_ = -1;
+  // Registrations the relevance stage made while the source is processed
+  // live (listed in the review before it begins).
+  std::vector<RegistrationEvent> live_registrations_;
   int first_ = 0;
   QString last_error_;
 };

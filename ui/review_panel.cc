@@ -372,6 +372,12 @@ void ReviewPanel::SetLiveActions(const std::vector<LiveAction>& actions) {
   if (!reviewing_ && !unchanged) Rebuild();
 }
 
+void ReviewPanel::SetLiveRegistrations(const std::vector<RegistrationEvent>& registrations) {
+  const bool unchanged = registrations.size() == live_registrations_.size();
+  live_registrations_ = registrations;
+  if (!reviewing_ && !unchanged) RebuildRegistrations();
+}
+
 void ReviewPanel::SetBlocks(const std::vector<int>& block_ids) {
   blocks_ = block_ids;
   std::sort(blocks_.begin(), blocks_.end());
@@ -768,6 +774,19 @@ void ReviewPanel::RebuildRegistrations() {
   const int keep = selected.isEmpty() ? -1 : selected.front()->data(0, kIdRole).toInt();
   const QSignalBlocker block(registrations_);
   registrations_->clear();
+  if (!reviewing_) {
+    // Live: what the relevance stage registered so far, for the teacher to
+    // review once the demonstration ends.
+    for (const RegistrationEvent& e : live_registrations_) {
+      auto* item = new QTreeWidgetItem(registrations_);
+      item->setText(0, QString::number(e.block));
+      item->setText(1, QString::number(e.frame));
+      item->setText(2, tr("shake recognised"));
+      item->setText(3, tr("live"));
+      for (int c = 0; c < 4; ++c) item->setForeground(c, QColor(128, 128, 128));
+    }
+    return;
+  }
   const auto& regs = draft_.registrations();
   for (size_t i = 0; i < regs.size(); ++i) {
     const Registration& r = regs[i];

@@ -62,6 +62,10 @@ class ReviewPanel : public QWidget {
   // While no draft is set: the live actions, greyed, marked provisional
   // or confirmed; ignored once the review has begun.
   void SetLiveActions(const std::vector<LiveAction>& actions);
+  // While no draft is set: the registrations the relevance stage has made
+  // so far (shakes recognised), listed greyed; ignored once the review has
+  // begun (the draft then holds them).
+  void SetLiveRegistrations(const std::vector<RegistrationEvent>& registrations);
   // The desk's block ids, for the relabel, insert and registration lists
   // (defaults to the blocks the draft names).
   void SetBlocks(const std::vector<int>& block_ids);
@@ -139,6 +143,7 @@ class ReviewPanel : public QWidget {
   bool reviewing_ = false;
   bool replaying_ = false;  // filling the undo stack from a reopened draft
   std::vector<LiveAction> live_;
+  std::vector<RegistrationEvent> live_registrations_;
   std::vector<int> blocks_;
   Redecider redecider_;
 

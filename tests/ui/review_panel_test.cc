@@ -390,6 +390,27 @@ TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
   EXPECT_EQ(steps->topLevelItemCount(), 4);
 }
 
+TEST(ReviewPanelLive, RecognisedShakesAreListedBeforeTheReviewBegins) {
+  ReviewPanel panel;
+  auto* registrations = panel.findChild<QTreeWidget*>("review_registrations");
+  ASSERT_NE(registrations, nullptr);
+  EXPECT_EQ(registrations->topLevelItemCount(), 0);
+  RegistrationEvent shaken;
+  shaken.block = 4;
+  shaken.frame = 134;
+  panel.SetLiveRegistrations({shaken});
+  ASSERT_EQ(registrations->topLevelItemCount(), 1);
+  EXPECT_EQ(registrations->topLevelItem(0)->text(0), "4");
+  EXPECT_EQ(registrations->topLevelItem(0)->text(1), "134");
+  EXPECT_EQ(registrations->topLevelItem(0)->text(3), "live");
+  EXPECT_FALSE(panel.findChild<QPushButton*>("review_remove_registration")->isEnabled());
+  // The review begins: the draft's registrations replace the live ones.
+  panel.SetDraft(TaskDraft::FromRecognition("t", {}, {}));
+  EXPECT_EQ(registrations->topLevelItemCount(), 0);
+  panel.SetLiveRegistrations({shaken, shaken});
+  EXPECT_EQ(registrations->topLevelItemCount(), 0);
+}
+
 TEST(ReviewPanelTooltips, EveryControlHasOne) {
   ReviewPanel panel;
   for (QWidget* w : panel.findChildren<QWidget*>()) {
