@@ -1,0 +1,157 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/status.h"
+#include "engine/io/stereo_frame.h"
+#include "engine/perception/desk_layout.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/session/frame_store.h"
+#include "engine/session/sqlite_db.h"
+
+namespace heed {
+
+// A session folder (docs/session-format.md):
+//   DIR/session.sqlite   every stage's per-frame output, actions, edits
+//   DIR/left/, DIR/right/ the camera streams, lossless (frame_store.h)
+// The database's schema version; a session written by a newer build (a
+// larger number) is refused on open rather than misread.
+inline constexpr int kSessionSchemaVersion = 1;
+inline constexpr const char* kSessionDatabaseName = "session.sqlite";
+
+// What a session says about itself (the database's meta table).
+struct SessionMetadata {
+  std::string source;  // the frame source's description()
+  double fps = 0;      // nominal, 0 when unknown
+  DeskLayout layout;   // everything a replay needs besides the frames
+  std::string ablation;  // `heed eval --ablate` name the pipeline ran with, or ""
+};
+
+struct SessionWriterOptions {
+  // A batch (one SQLite transaction, one video chunk per camera) holds the
+  // frames of at most this many seconds of capture time, so a crash loses
+  // at most that much. Default 1 s (issue 13).
+  double batch_s = 1.0;
+  // And at most this many frames (a source whose times do not advance
+  // still commits). Default 30; 0 means no limit.
+  int max_batch_frames = 30;
+  // Store PNG frames even where FFV1 works (tests of the fallback).
+  // Default false.
+  bool force_png = false;
+  // Two cameras' capture times further apart than this are flagged in the
+  // frame's row (`unsynced`). Default 0.02 s (under a frame at 30 fps).
+  double max_pair_skew_s = 0.02;
+  bool Check(std::string* error) const;
+};
+
+// Records a session while the pipeline runs. Frames are buffered and
+// committed in batches: each batch's video chunks are closed and synced
+// first, then its rows go in one transaction, so every committed frame has
+// its pixels on disk. Not thread-safe.
+class SessionWriter {
+ public:
+  explicit SessionWriter(SessionWriterOptions options = {});
+  ~SessionWriter();
+
+  // Creates the session in `dir` (made if missing; must not hold a session
+  // already). A read-only or unwritable folder is refused with its path.
+  Status Create(const std::string& dir, const SessionMetadata& metadata);
+  // Adds one frame pair and what the pipeline made of it (ideally run with
+  // keep_view and keep_saliency, so detections and saliency summaries are
+  // stored). Commits the pending batch first when this frame would make it
+  // longer than the options allow. After an error the writer refuses more
+  // frames; what was committed stays readable.
+  Status Add(const StereoFrame& frame, const FrameResult& result);
+  // Commits the last batch, the flushed HAMMER frames and the final
+  // recognition; marks the session finished.
+  Status Finish(const RecognitionSummary& summary, const std::vector<HammerFrame>& final_frames);
+  // Appends one teacher edit to the append-only log, committed at once,
+  // with the wall-clock time (UTC, ISO 8601). `detail` is the edit as JSON.
+  Status AppendEdit(const std::string& kind, const nlohmann::json& detail);
+
+  int frames_committed() const { return frames_committed_; }
+  FrameStorage storage() const { return storage_; }
+  // Why FFV1 was not used ("" when it was).
+  const std::string& storage_note() const { return storage_note_; }
+
+ private:
+  Status CommitBatch();
+  Status Fail(Status s);
+
+  SessionWriterOptions options_;
+  std::string dir_;
+  SqliteDb db_;
+  FrameStorage storage_ = FrameStorage::kPng;
+  std::string storage_note_;
+  std::array<std::unique_ptr<ChunkWriter>, 2> chunks_;
+  struct Pending;
+  std::unique_ptr<Pending> pending_;
+  int chunk_ = 0;
+  int frames_committed_ = 0;
+  bool failed_ = false;
+  Status failure_;
+};
+
+// One stored frame's row.
+struct SessionFrame {
+  int frame = 0;
+  double t_s = 0;
+  std::array<double, 2> t_camera_s{0, 0};
+  bool unsynced = false;
+  int chunk = 0;
+  int chunk_index = 0;
+  // The frame's stages as FrameResultToTraceJson writes them.
+  std::string trace;
+};
+
+// One teacher edit of the log.
+struct SessionEdit {
+  int seq = 0;
+  std::string time_utc;
+  std::string kind;
+  std::string detail;
+};
+
+// Opens a session for reading: checks the schema version and both streams,
+// and recovers a session cut off by a crash (everything up to the last
+// committed batch; recovered() and message() say so and how many frames).
+class SessionReader {
+ public:
+  Status Open(const std::string& dir);
+
+  const std::string& dir() const { return dir_; }
+  const SessionMetadata& metadata() const { return metadata_; }
+  FrameStorage storage() const { return storage_; }
+  bool finished() const { return finished_; }
+  // True when the session was not finished (a crash or power loss).
+  bool recovered() const { return !finished_; }
+  // One line for a person: how many frames, finished or recovered.
+  const std::string& message() const { return message_; }
+  const std::vector<SessionFrame>& frames() const { return frames_; }
+  // The final recognition as RecognitionSummaryToJson wrote it (null when
+  // the session was not finished).
+  const nlohmann::json& summary() const { return summary_; }
+  // Both images of frames()[i], with both capture times.
+  Status ReadFrame(size_t i, StereoFrame* frame);
+  // The teacher's edit log, oldest first.
+  Status ReadEdits(std::vector<SessionEdit>* edits) const;
+  const SqliteDb& db() const { return db_; }
+
+ private:
+  std::string dir_;
+  SqliteDb db_;
+  SessionMetadata metadata_;
+  FrameStorage storage_ = FrameStorage::kPng;
+  bool finished_ = false;
+  std::string message_;
+  std::vector<SessionFrame> frames_;
+  nlohmann::json summary_;
+  std::array<std::unique_ptr<ChunkReader>, 2> readers_;
+};
+
+}  // namespace heed

@@ -1,0 +1,109 @@
+#include "engine/session/session_recording.h"
+
+#include "engine/pipeline/recognition_json.h"
+#include "engine/pipeline/session_trace.h"
+
+namespace heed {
+
+bool SessionPipelineOptions(const SessionMetadata& metadata, PipelineOptions* options) {
+  PipelineOptions o;
+  o.keep_view = true;
+  o.keep_saliency = true;
+  if (!ApplyAblation(metadata.ablation, &o)) return false;
+  *options = o;
+  return true;
+}
+
+Status RecordSession(FrameSource* source, const SessionMetadata& metadata, SessionWriter* writer,
+                     RecognitionSummary* summary, const RecordCallback& on_frame) {
+  PipelineOptions options;
+  if (!SessionPipelineOptions(metadata, &options)) {
+    return Status::Error("unknown ablation '" + metadata.ablation + "'");
+  }
+  Pipeline pipeline(metadata.layout, options);
+  StereoFrame frame;
+  while (source->Next(&frame)) {
+    const FrameResult result = pipeline.Process(frame);
+    if (Status s = writer->Add(frame, result); !s.ok()) return Status::Error("recording stopped: " + s.message());
+    if (on_frame && !on_frame(result, *writer)) break;
+  }
+  if (source->status().failed()) {
+    // What arrived is kept: commit it as a finished-with-error session would
+    // be misleading, so commit the frames and say the source failed.
+    const RecognitionSummary partial = pipeline.Finish();
+    if (Status s = writer->Finish(partial, pipeline.final_frames()); !s.ok()) return s;
+    if (summary != nullptr) *summary = partial;
+    return Status::Error("source failed: " + source->status().message);
+  }
+  const RecognitionSummary result = pipeline.Finish();
+  if (Status s = writer->Finish(result, pipeline.final_frames()); !s.ok()) return s;
+  if (summary != nullptr) *summary = result;
+  return Status::Ok();
+}
+
+nlohmann::json ReplayReport::ToJson() const {
+  nlohmann::json diffs = nlohmann::json::array();
+  for (const Difference& d : differences) diffs.push_back({{"frame", d.frame}, {"paths", d.paths}});
+  nlohmann::json j = {{"frames", frames},
+                      {"differing_frames", differing_frames},
+                      {"differences", diffs},
+                      {"task_compared", task_compared},
+                      {"task_equal", task_equal},
+                      {"identical", identical()}};
+  if (task_compared) {
+    j["recorded_task"] = recorded_task;
+    j["replayed_task"] = replayed_task;
+  }
+  return j;
+}
+
+Status ReplaySession(SessionReader* reader, ReplayReport* report, const std::function<void(int frame)>& progress) {
+  PipelineOptions options;
+  if (!SessionPipelineOptions(reader->metadata(), &options)) {
+    return Status::Error(reader->dir() + ": unknown ablation '" + reader->metadata().ablation + "'");
+  }
+  ReplayReport out;
+  Pipeline pipeline(reader->metadata().layout, options);
+  for (size_t i = 0; i < reader->frames().size(); ++i) {
+    StereoFrame frame;
+    if (Status s = reader->ReadFrame(i, &frame); !s.ok()) return s;
+    const FrameResult result = pipeline.Process(frame);
+    const nlohmann::json replayed = FrameResultToTraceJson(result);
+    // Compared as written (round-trip precision), so "equal" means bit for
+    // bit what the recording stored.
+    const std::string& recorded_text = reader->frames()[i].trace;
+    if (replayed.dump() != recorded_text) {
+      ++out.differing_frames;
+      if (out.differences.size() < 20) {
+        ReplayReport::Difference d;
+        d.frame = reader->frames()[i].frame;
+        nlohmann::json recorded;
+        try {
+          recorded = nlohmann::json::parse(recorded_text);
+        } catch (const std::exception&) {
+          d.paths.push_back("(recorded trace is not JSON)");
+        }
+        if (d.paths.empty()) {
+          for (const nlohmann::json& op : nlohmann::json::diff(recorded, replayed)) {
+            if (d.paths.size() >= 5) break;
+            d.paths.push_back(op.value("path", std::string()));
+          }
+        }
+        out.differences.push_back(d);
+      }
+    }
+    ++out.frames;
+    if (progress) progress(reader->frames()[i].frame);
+  }
+  const RecognitionSummary summary = pipeline.Finish();
+  out.replayed_task = RecognitionSummaryToJson(summary);
+  if (reader->finished() && !reader->summary().is_null()) {
+    out.task_compared = true;
+    out.recorded_task = reader->summary();
+    out.task_equal = out.recorded_task == out.replayed_task;
+  }
+  *report = out;
+  return Status::Ok();
+}
+
+}  // namespace heed
