@@ -1,0 +1,128 @@
+// Recording a rendered demonstration, replaying it, and recovering it after
+// the recorder was killed (issue 13, "What must hold").
+
+#include "engine/session/session_recording.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/simulator_source.h"
+#include "engine/perception/desk_layout.h"
+#include "tests/engine/session/session_test_util.h"
+
+namespace heed {
+namespace {
+
+SessionMetadata MetadataOf(const Scenario& scenario, const FrameSource& source) {
+  SessionMetadata m;
+  m.source = source.description();
+  m.fps = source.fps();
+  m.layout = DeskLayoutFromScenario(scenario);  // layout only, never the truth
+  return m;
+}
+
+TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
+  const Scenario scenario = testing::ShortScenario();
+  const std::string dir = testing::TempDir("replay");
+  SimulatorSource source(scenario);
+  const SessionMetadata metadata = MetadataOf(scenario, source);
+  SessionWriter writer;
+  ASSERT_TRUE(writer.Create(dir, metadata).ok());
+  RecognitionSummary summary;
+  const Status recorded = RecordSession(&source, metadata, &writer, &summary);
+  ASSERT_TRUE(recorded.ok()) << recorded.message();
+
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  EXPECT_TRUE(reader.finished());
+  ASSERT_EQ(static_cast<int>(reader.frames().size()), summary.frames);
+  ASSERT_GT(summary.frames, 60);
+  ReplayReport report;
+  const Status replayed = ReplaySession(&reader, &report);
+  ASSERT_TRUE(replayed.ok()) << replayed.message();
+  EXPECT_EQ(report.frames, summary.frames);
+  EXPECT_EQ(report.differing_frames, 0) << report.ToJson().dump(1);
+  EXPECT_TRUE(report.task_compared);
+  EXPECT_TRUE(report.task_equal) << report.ToJson().dump(1);
+  // The recognition actually saw the block (a replay of nothing would be
+  // trivially equal): block 1 was tracked and its TRV rose.
+  SqliteStatement st(reader.db(), "SELECT MAX(trv) FROM relevance WHERE block = 1");
+  ASSERT_TRUE(st.Step());
+  EXPECT_GT(st.Double(0), 0.0);
+}
+
+TEST(SessionReplay, ReplayReportsADifference) {
+  const std::string dir = testing::TempDir("replaydiff");
+  // Hand-made "recorded" outputs cannot be what the pipeline makes of
+  // noise images: every frame must be reported as different.
+  ASSERT_TRUE(testing::WriteTinySession(dir, 4).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  ReplayReport report;
+  ASSERT_TRUE(ReplaySession(&reader, &report).ok());
+  EXPECT_EQ(report.frames, 4);
+  EXPECT_EQ(report.differing_frames, 4);
+  ASSERT_FALSE(report.differences.empty());
+  EXPECT_FALSE(report.differences[0].paths.empty());
+  EXPECT_FALSE(report.identical());
+}
+
+// The recorder runs in a child process that reports each frame it has
+// processed through a pipe; the parent kills it with SIGKILL mid-way, then
+// reopens the session: every frame up to the last committed batch is there
+// (at most one second lost) and replays to the same outputs.
+TEST(SessionReplay, SurvivesSigkillMidRecording) {
+  const Scenario scenario = testing::ShortScenario();
+  const std::string dir = testing::TempDir("sigkill");
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(fds[0]);
+    SimulatorSource source(scenario);
+    const SessionMetadata metadata = MetadataOf(scenario, source);
+    SessionWriter writer;
+    if (!writer.Create(dir, metadata).ok()) ::_exit(2);
+    RecordSession(&source, metadata, &writer, nullptr, [&](const FrameResult& r, const SessionWriter&) {
+      const int frame = r.frame;
+      if (::write(fds[1], &frame, sizeof frame) != sizeof frame) ::_exit(3);
+      return true;
+    });
+    ::_exit(0);  // not reached in the test: the parent kills it first
+  }
+  ::close(fds[1]);
+  int last = -1, frame = 0;
+  const int kill_after = 70;  // mid-way through the ~90-frame clip, mid-batch
+  while (last < kill_after && ::read(fds[0], &frame, sizeof frame) == sizeof frame) last = frame;
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ::close(fds[0]);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the recorder ended before it was killed";
+  ASSERT_GE(last, kill_after);
+
+  SessionReader reader;
+  const Status opened = reader.Open(dir);
+  ASSERT_TRUE(opened.ok()) << opened.message();
+  EXPECT_TRUE(reader.recovered());
+  EXPECT_NE(reader.message().find(std::to_string(reader.frames().size()) + " frames recovered"), std::string::npos)
+      << reader.message();
+  const int recovered = static_cast<int>(reader.frames().size());
+  // At most one second (30 frames at 30 fps) of what was processed is lost.
+  EXPECT_GE(recovered, last + 1 - 30) << "processed " << last + 1 << ", recovered " << recovered;
+  EXPECT_LE(recovered, last + 1);
+  for (int i = 0; i < recovered; ++i) EXPECT_EQ(reader.frames()[i].frame, i);
+  ReplayReport report;
+  const Status replayed = ReplaySession(&reader, &report);
+  ASSERT_TRUE(replayed.ok()) << replayed.message();
+  EXPECT_EQ(report.frames, recovered);
+  EXPECT_EQ(report.differing_frames, 0) << report.ToJson().dump(1);
+  EXPECT_FALSE(report.task_compared);
+}
+
+}  // namespace
+}  // namespace heed

@@ -1,0 +1,242 @@
+// A session folder written from hand-made frames (no rendering): lossless
+// streams, batches, the edit log and every kind of bad input (issue 13).
+
+#include "engine/session/session.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/session/session_csv.h"
+#include "tests/engine/session/session_test_util.h"
+
+namespace heed {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::MakeFrame;
+using testing::TempDir;
+using testing::WriteTinySession;
+
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+void ExpectFramesBitExact(const std::string& dir, int n) {
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  ASSERT_EQ(reader.frames().size(), static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    StereoFrame want, got;
+    FrameResult r;
+    MakeFrame(i, &want, &r);
+    const Status s = reader.ReadFrame(i, &got);
+    ASSERT_TRUE(s.ok()) << s.message();
+    EXPECT_EQ(got.index, i);
+    EXPECT_EQ(got.t_s, want.t_s);
+    for (int c = 0; c < 2; ++c) {
+      ASSERT_EQ(got.image[c].size(), want.image[c].size());
+      EXPECT_EQ(cv::norm(got.image[c], want.image[c], cv::NORM_INF), 0) << "frame " << i << " camera " << c;
+    }
+  }
+}
+
+TEST(Session, StoresBothStreamsLosslessly) {
+  const std::string dir = TempDir("lossless");
+  ASSERT_TRUE(WriteTinySession(dir, 40).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  // This build's OpenCV writes FFV1 and reads it back exactly (checked at
+  // run time by DetectLosslessStorage); either way the pixels must match.
+  std::cout << "storage: " << FrameStorageName(reader.storage()) << "\n";
+  EXPECT_TRUE(reader.finished());
+  EXPECT_FALSE(reader.recovered());
+  ExpectFramesBitExact(dir, 40);
+}
+
+TEST(Session, PngFallbackIsLosslessToo) {
+  const std::string dir = TempDir("png");
+  SessionWriterOptions options;
+  options.force_png = true;
+  ASSERT_TRUE(WriteTinySession(dir, 12, options).ok());
+  EXPECT_TRUE(fs::exists(dir + "/left/000011.png"));
+  ExpectFramesBitExact(dir, 12);
+}
+
+TEST(Session, CommitsInBatchesOfAtMostOneSecond) {
+  const std::string dir = TempDir("batches");
+  SessionWriter writer;
+  ASSERT_TRUE(writer.Create(dir, testing::TinyMetadata()).ok());
+  for (int i = 0; i < 65; ++i) {
+    StereoFrame f;
+    FrameResult r;
+    MakeFrame(i, &f, &r);
+    ASSERT_TRUE(writer.Add(f, r).ok());
+    // At 30 fps a batch is 30 frames: frame 30 starts the second batch.
+    EXPECT_EQ(writer.frames_committed(), i < 30 ? 0 : (i < 60 ? 30 : 60)) << "after frame " << i;
+  }
+  // Not finished: a reader sees the committed batches only, as after a crash.
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  EXPECT_EQ(reader.frames().size(), 60u);
+  EXPECT_TRUE(reader.recovered());
+  EXPECT_TRUE(Has(reader.message(), "60 frames recovered")) << reader.message();
+}
+
+TEST(Session, StoresPerFrameSeries) {
+  const std::string dir = TempDir("series");
+  ASSERT_TRUE(WriteTinySession(dir, 5).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  SqliteStatement st(reader.db(), "SELECT trv, stimulus FROM relevance WHERE frame = 4 AND block = 1");
+  ASSERT_TRUE(st.Step());
+  EXPECT_EQ(st.Double(0), 2.0);
+  EXPECT_EQ(st.Double(1), 0.25);
+  SqliteStatement conf(reader.db(), "SELECT confidence FROM confidence WHERE frame = 3 AND model = 'placeRightOf(1,4)'");
+  ASSERT_TRUE(conf.Step());
+  EXPECT_EQ(conf.Double(0), 6.0);
+  SqliteStatement times(reader.db(), "SELECT t_left_s, t_right_s FROM frames WHERE frame = 2");
+  ASSERT_TRUE(times.Step());
+  EXPECT_EQ(times.Double(0), 2 / 30.0);
+  EXPECT_EQ(times.Double(1), 2 / 30.0 + 0.001);
+  EXPECT_EQ(reader.metadata().layout.blocks.at(0).tags.at(0).tag, 10);
+}
+
+TEST(Session, ExportsCsvWithTimeFirstAndOneColumnPerSeries) {
+  const std::string dir = TempDir("csv");
+  ASSERT_TRUE(WriteTinySession(dir, 3).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  std::string csv;
+  ASSERT_TRUE(SessionToCsv(reader, &csv).ok());
+  std::istringstream in(csv);
+  std::string header, row0, row2;
+  std::getline(in, header);
+  std::getline(in, row0);
+  std::getline(in, row2);
+  std::getline(in, row2);
+  EXPECT_EQ(header.rfind("time,", 0), 0u) << header;
+  EXPECT_TRUE(Has(header, ",trv/1")) << header;
+  EXPECT_TRUE(Has(header, ",confidence/placeRightOf(1;4)")) << header;
+  EXPECT_TRUE(Has(header, ",block/1/x")) << header;
+  const auto columns = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  EXPECT_EQ(columns(row2), columns(header));
+  EXPECT_EQ(row2.rfind("0.066666666666666666,", 0), 0u) << row2;  // 2/30 s, exact
+}
+
+TEST(Session, EditLogIsAppendOnlyWithTimes) {
+  const std::string dir = TempDir("edits");
+  SessionWriter writer;
+  ASSERT_TRUE(writer.Create(dir, testing::TinyMetadata()).ok());
+  ASSERT_TRUE(writer.AppendEdit("reject", {{"step", 2}}).ok());
+  ASSERT_TRUE(writer.AppendEdit("relabel", {{"step", 0}, {"to", "moveLeft(1)"}}).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  std::vector<SessionEdit> edits;
+  ASSERT_TRUE(reader.ReadEdits(&edits).ok());
+  ASSERT_EQ(edits.size(), 2u);
+  EXPECT_EQ(edits[0].kind, "reject");
+  EXPECT_EQ(edits[1].detail, R"j({"step":0,"to":"moveLeft(1)"})j");
+  EXPECT_EQ(edits[0].time_utc.size(), 24u) << edits[0].time_utc;  // 2026-12-15T02:30:00.123Z
+  // The database itself refuses to rewrite history.
+  SqliteDb db;
+  ASSERT_TRUE(db.Open(dir + "/session.sqlite", false, false).ok());
+  const Status s = db.Exec("UPDATE edits SET kind = 'confirm'");
+  EXPECT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), "append-only")) << s.message();
+  EXPECT_FALSE(db.Exec("DELETE FROM edits").ok());
+}
+
+TEST(SessionBadInput, NewerSchemaIsRefusedWithItsVersion) {
+  const std::string dir = TempDir("newer");
+  ASSERT_TRUE(WriteTinySession(dir, 2).ok());
+  {
+    SqliteDb db;
+    ASSERT_TRUE(db.Open(dir + "/session.sqlite", false, false).ok());
+    ASSERT_TRUE(db.Exec("UPDATE meta SET value = '99' WHERE key = 'schema_version'").ok());
+  }
+  SessionReader reader;
+  const Status s = reader.Open(dir);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), dir + "/session.sqlite")) << s.message();
+  EXPECT_TRUE(Has(s.message(), "schema version 99 is newer")) << s.message();
+}
+
+TEST(SessionBadInput, MissingStreamIsNamed) {
+  const std::string dir = TempDir("nostream");
+  ASSERT_TRUE(WriteTinySession(dir, 2).ok());
+  fs::remove_all(dir + "/right");
+  SessionReader reader;
+  const Status s = reader.Open(dir);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), dir + "/right: missing")) << s.message();
+}
+
+TEST(SessionBadInput, FolderThatIsNotASession) {
+  const std::string dir = TempDir("notasession");
+  std::ofstream(dir + "/notes.txt") << "hello";
+  SessionReader reader;
+  Status s = reader.Open(dir);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), dir + ": not a session")) << s.message();
+  // A file called session.sqlite that is not a database.
+  std::ofstream(dir + "/session.sqlite") << "not a database at all, just text that goes on for a while";
+  s = reader.Open(dir);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), dir + "/session.sqlite")) << s.message();
+  s = reader.Open(dir + "/nowhere");
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), "nowhere: not a folder")) << s.message();
+}
+
+TEST(SessionBadInput, RecordingIntoAFolderThatHoldsASessionIsRefused) {
+  const std::string dir = TempDir("twice");
+  ASSERT_TRUE(WriteTinySession(dir, 2).ok());
+  SessionWriter writer;
+  const Status s = writer.Create(dir, testing::TinyMetadata());
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), "already holds a session")) << s.message();
+  // And the old session is untouched.
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  EXPECT_EQ(reader.frames().size(), 2u);
+}
+
+TEST(SessionBadInput, ReadOnlyFolderIsRefused) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only folders; run as a normal user";
+  const std::string dir = TempDir("readonly");
+  ASSERT_EQ(::chmod(dir.c_str(), 0555), 0);
+  SessionWriter writer;
+  const Status s = writer.Create(dir, testing::TinyMetadata());
+  ::chmod(dir.c_str(), 0755);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), dir + ": the folder is not writable")) << s.message();
+}
+
+TEST(SessionBadInput, TruncatedVideoNamesFileAndFrame) {
+  const std::string dir = TempDir("truncated");
+  ASSERT_TRUE(WriteTinySession(dir, 30).ok());
+  SessionReader probe;
+  ASSERT_TRUE(probe.Open(dir).ok());
+  if (probe.storage() != FrameStorage::kFfv1Matroska) GTEST_SKIP() << "this build stores PNG frames";
+  const std::string chunk = dir + "/left/c000000.mkv";
+  fs::resize_file(chunk, fs::file_size(chunk) / 3);
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  Status failure;
+  for (size_t i = 0; i < reader.frames().size() && failure.ok(); ++i) {
+    StereoFrame f;
+    failure = reader.ReadFrame(i, &f);
+  }
+  ASSERT_FALSE(failure.ok()) << "a third of the video read as 30 frames";
+  EXPECT_TRUE(Has(failure.message(), chunk)) << failure.message();
+  EXPECT_TRUE(Has(failure.message(), "(frame ")) << failure.message();
+}
+
+}  // namespace
+}  // namespace heed
