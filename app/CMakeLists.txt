@@ -11,6 +11,9 @@ add_executable(heed
   source_spec.cc
   gui_command.cc
   render_command.cc
+  record_command.cc
+  replay_command.cc
+  export_csv_command.cc
 )
 target_compile_definitions(heed PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
-target_link_libraries(heed PRIVATE heed_ui heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval ${OpenCV_LIBS})
+target_link_libraries(heed PRIVATE heed_ui heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval heed_session ${OpenCV_LIBS})

@@ -14,5 +14,8 @@ int RunRun(const std::vector<std::string>& args);
 int RunEval(const std::vector<std::string>& args);
 int RunGui(const std::vector<std::string>& args);
 int RunRender(const std::vector<std::string>& args);
+int RunRecord(const std::vector<std::string>& args);
+int RunReplay(const std::vector<std::string>& args);
+int RunExportCsv(const std::vector<std::string>& args);
 
 }  // namespace heed::app

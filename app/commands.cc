@@ -15,6 +15,9 @@ const std::vector<Command>& Commands() {
       {"devset", "write the development set of scenarios (both tasks, five personas)", RunDevset},
       {"gui", "the teaching station: camera views, TRV bars, confidence plot, task review", RunGui},
       {"render", "render the teaching-station window at a frame to a PNG, headless", RunRender},
+      {"record", "record a demonstration into a session folder (frames + every stage, SQLite)", RunRecord},
+      {"replay", "run the pipeline again over a session's frames and report any difference", RunReplay},
+      {"export-csv", "a session's per-frame traces as CSV for PlotJuggler", RunExportCsv},
   };
   return commands;
 }
