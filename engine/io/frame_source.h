@@ -7,8 +7,9 @@
 namespace heed {
 
 // Where a frame source is: still delivering frames, ended cleanly (the
-// recording or demonstration is over, or one side ran out), or failed (a
-// camera that cannot be opened, a file that does not decode).
+// recording or demonstration is over), or failed (a camera that cannot be
+// opened, a file that does not decode, one side's recording ending before
+// the other's).
 enum class SourceState { kStreaming, kEndOfStream, kError };
 const char* SourceStateName(SourceState state);
 

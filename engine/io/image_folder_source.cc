@@ -84,7 +84,10 @@ bool ImageFolderSource::Next(StereoFrame* frame) {
     return false;
   }
   if (has_left != has_right) {
-    status_ = {SourceState::kEndOfStream,
+    // Not a clean end: the two cameras' recordings disagree (a copy cut
+    // short, a disk that filled up), and a run that stopped here would be
+    // scored as if the demonstration were over.
+    status_ = {SourceState::kError,
                "image folder " + folder_ + ": " + (has_left ? "right" : "left") +
                    " side ends at frame " + std::to_string(next_index_) + " (missing " +
                    (has_left ? right : left) + ")"};

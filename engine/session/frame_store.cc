@@ -101,6 +101,7 @@ Status ChunkWriter::Begin(int chunk) {
   written_.clear();
   writer_.reset();
   part_path_.clear();
+  frames_in_chunk_ = 0;
   return Status::Ok();
 }
 
@@ -136,6 +137,7 @@ Status ChunkWriter::Write(int frame, const cv::Mat& image) {
                          "x" + std::to_string(size_.height));
   }
   writer_->write(image);
+  ++frames_in_chunk_;
   return Status::Ok();
 }
 
@@ -158,6 +160,20 @@ Status ChunkWriter::End() {
     std::remove(part_path_.c_str());
     part_path_.clear();
     return Status::Error(why);
+  }
+  // OpenCV's writer does not report a failed write (a full disk): count
+  // the frames that reached the file before the batch may be committed.
+  {
+    cv::VideoCapture check(part_path_, cv::CAP_FFMPEG);
+    int readable = 0;
+    while (check.isOpened() && readable < frames_in_chunk_ && check.grab()) ++readable;
+    if (readable < frames_in_chunk_) {
+      const std::string why = part_path_ + ": only " + std::to_string(readable) + " of " +
+                              std::to_string(frames_in_chunk_) + " frames reached the disk (disk full?)";
+      std::remove(part_path_.c_str());
+      part_path_.clear();
+      return Status::Error(why);
+    }
   }
   if (Status s = SyncPath(part_path_); !s.ok()) return s;
   if (std::rename(part_path_.c_str(), final_path.c_str()) != 0) {

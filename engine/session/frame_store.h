@@ -3,6 +3,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -43,7 +44,8 @@ class ChunkWriter {
   // Adds one 8-bit BGR image (frame number `frame` of the session).
   Status Write(int frame, const cv::Mat& image);
   // Closes the chunk and makes it durable (fsync of the file and folder;
-  // FFV1 chunks are written under a temporary name and renamed here).
+  // FFV1 chunks are written under a temporary name, read back to check
+  // every frame reached the file, and renamed here).
   Status End();
 
  private:
@@ -54,6 +56,7 @@ class ChunkWriter {
   std::string part_path_;
   std::unique_ptr<cv::VideoWriter> writer_;
   cv::Size size_;
+  int frames_in_chunk_ = 0;
   std::vector<std::string> written_;  // PNGs of this chunk, to sync at End
 };
 

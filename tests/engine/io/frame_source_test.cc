@@ -122,7 +122,9 @@ TEST(ImageFolderSource, ReadsTheFramesAndOnlyTheFpsOfTruthJson) {
   EXPECT_TRUE(source.status().ended());
 }
 
-TEST(ImageFolderSource, DefaultsTo30FpsAndEndsCleanlyWhenOneSideIsShort) {
+// Issue 13: one side ending early used to be reported as a clean end of
+// stream; it is an error naming the folder and the frame.
+TEST(ImageFolderSource, DefaultsTo30FpsAndOneSideEndingEarlyIsAnError) {
   const std::string dir = TempPath("short_folder");
   WriteFolder(dir, 3, 2, "");
   ImageFolderSource source(dir);
@@ -131,8 +133,17 @@ TEST(ImageFolderSource, DefaultsTo30FpsAndEndsCleanlyWhenOneSideIsShort) {
   int n = 0;
   while (source.Next(&frame)) ++n;
   EXPECT_EQ(n, 2);
-  ASSERT_TRUE(source.status().ended());
+  ASSERT_TRUE(source.status().failed()) << SourceStateName(source.status().state);
+  EXPECT_NE(source.status().message.find("image folder " + dir), std::string::npos) << source.status().message;
   EXPECT_NE(source.status().message.find("right side ends at frame 2"), std::string::npos) << source.status().message;
+  // The left side ending early is the same error.
+  const std::string left_short = TempPath("left_short_folder");
+  WriteFolder(left_short, 1, 2, "");
+  ImageFolderSource other(left_short);
+  while (other.Next(&frame)) {
+  }
+  ASSERT_TRUE(other.status().failed());
+  EXPECT_NE(other.status().message.find("left side ends at frame 1"), std::string::npos) << other.status().message;
 }
 
 TEST(ImageFolderSource, AFolderWithoutFramesIsAnError) {
