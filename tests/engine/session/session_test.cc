@@ -3,7 +3,10 @@
 
 #include "engine/session/session.h"
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -207,15 +210,43 @@ TEST(SessionBadInput, RecordingIntoAFolderThatHoldsASessionIsRefused) {
   EXPECT_EQ(reader.frames().size(), 2u);
 }
 
+// Create()'s message for `dir`, tried as an unprivileged user: root writes
+// into a read-only folder, so as root the attempt runs in a child process
+// that drops to user and group "nobody" (65534) first.
+std::string CreateMessageAsUser(const std::string& dir) {
+  if (::geteuid() != 0) {
+    SessionWriter writer;
+    return writer.Create(dir, testing::TinyMetadata()).message();
+  }
+  int fds[2];
+  if (::pipe(fds) != 0) return "pipe failed";
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(fds[0]);
+    if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(2);
+    SessionWriter writer;
+    const std::string message = writer.Create(dir, testing::TinyMetadata()).message();
+    if (::write(fds[1], message.data(), message.size()) < 0) ::_exit(3);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string message;
+  char buf[256];
+  ssize_t n = 0;
+  while ((n = ::read(fds[0], buf, sizeof buf)) > 0) message.append(buf, static_cast<size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return message;
+}
+
 TEST(SessionBadInput, ReadOnlyFolderIsRefused) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only folders; run as a normal user";
   const std::string dir = TempDir("readonly");
   ASSERT_EQ(::chmod(dir.c_str(), 0555), 0);
-  SessionWriter writer;
-  const Status s = writer.Create(dir, testing::TinyMetadata());
+  const std::string message = CreateMessageAsUser(dir);
   ::chmod(dir.c_str(), 0755);
-  ASSERT_FALSE(s.ok());
-  EXPECT_TRUE(Has(s.message(), dir + ": the folder is not writable")) << s.message();
+  EXPECT_TRUE(Has(message, dir + ": the folder is not writable")) << "'" << message << "'";
+  EXPECT_FALSE(fs::exists(dir + "/session.sqlite"));
 }
 
 TEST(SessionBadInput, TruncatedVideoNamesFileAndFrame) {
@@ -236,6 +267,63 @@ TEST(SessionBadInput, TruncatedVideoNamesFileAndFrame) {
   ASSERT_FALSE(failure.ok()) << "a third of the video read as 30 frames";
   EXPECT_TRUE(Has(failure.message(), chunk)) << failure.message();
   EXPECT_TRUE(Has(failure.message(), "(frame ")) << failure.message();
+}
+
+
+// A full disk while recording, made with a file-size limit in a child
+// process (writes then fail with EFBIG, as with ENOSPC): recording stops
+// with a message, and every batch committed before stays readable.
+TEST(SessionBadInput, FullDiskStopsRecordingCleanly) {
+  const std::string dir = TempDir("fulldisk");
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(fds[0]);
+    ::signal(SIGXFSZ, SIG_IGN);
+    SessionWriterOptions options;
+    options.max_batch_frames = 5;
+    SessionWriter writer(options);
+    if (!writer.Create(dir, testing::TinyMetadata()).ok()) ::_exit(2);
+    const rlimit limit{600 * 1024, 600 * 1024};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    std::string message = "no error";
+    for (int i = 0; i < 2000; ++i) {
+      StereoFrame f;
+      FrameResult r;
+      MakeFrame(i, &f, &r);
+      const Status s = writer.Add(f, r);
+      if (!s.ok()) {
+        message = s.message();
+        break;
+      }
+    }
+    message = std::to_string(writer.frames_committed()) + "|" + message;
+    if (::write(fds[1], message.data(), message.size()) < 0) ::_exit(3);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string message;
+  char buf[512];
+  ssize_t n = 0;
+  while ((n = ::read(fds[0], buf, sizeof buf)) > 0) message.append(buf, static_cast<size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the recorder crashed: " << status;
+  const size_t bar = message.find('|');
+  ASSERT_NE(bar, std::string::npos) << message;
+  const int committed = std::stoi(message.substr(0, bar));
+  const std::string why = message.substr(bar + 1);
+  EXPECT_NE(why, "no error");
+  EXPECT_TRUE(Has(why, dir)) << why;  // names the file that could not be written
+  ASSERT_GT(committed, 0) << why;
+  SessionReader reader;
+  const Status opened = reader.Open(dir);
+  ASSERT_TRUE(opened.ok()) << opened.message();
+  EXPECT_EQ(static_cast<int>(reader.frames().size()), committed) << why;
+  ExpectFramesBitExact(dir, committed);
 }
 
 }  // namespace
