@@ -32,7 +32,7 @@ inline Scenario ShortScenario() {
   nlohmann::json j = nlohmann::json::parse(in);
   j["name"] = "task1-cut";
   j["script"] = nlohmann::json::parse(R"([{"grasp": 1}, {"lift": 0.06}, {"lower": true}, {"release": true}])");
-  j["expected"] = nlohmann::json::parse(R"({"actions": ["moveUp(1)", "moveDown(1)"], "registered": []})");
+  j["expected"] = nlohmann::json::parse(R"j({"actions": ["moveUp(1)", "moveDown(1)"], "registered": []})j");
   ScenarioLoadResult loaded = ParseScenario(j.dump(), "task1-cut");
   if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
   return loaded.scenario;
