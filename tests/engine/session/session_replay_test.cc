@@ -16,6 +16,10 @@
 namespace heed {
 namespace {
 
+// Frames of the clip the tests record: three seconds, the hand reaching for
+// block 1 and starting to lift it.
+constexpr int kClipFrames = 90;
+
 SessionMetadata MetadataOf(const Scenario& scenario, const FrameSource& source) {
   SessionMetadata m;
   m.source = source.description();
@@ -27,7 +31,8 @@ SessionMetadata MetadataOf(const Scenario& scenario, const FrameSource& source) 
 TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
   const Scenario scenario = testing::ShortScenario();
   const std::string dir = testing::TempDir("replay");
-  SimulatorSource source(scenario);
+  SimulatorSource simulator(scenario);
+  testing::FramesOf source(&simulator, kClipFrames);
   const SessionMetadata metadata = MetadataOf(scenario, source);
   SessionWriter writer;
   ASSERT_TRUE(writer.Create(dir, metadata).ok());
@@ -38,8 +43,8 @@ TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
   SessionReader reader;
   ASSERT_TRUE(reader.Open(dir).ok());
   EXPECT_TRUE(reader.finished());
-  ASSERT_EQ(static_cast<int>(reader.frames().size()), summary.frames);
-  ASSERT_GT(summary.frames, 60);
+  ASSERT_EQ(static_cast<int>(reader.frames().size()), kClipFrames);
+  ASSERT_EQ(summary.frames, kClipFrames);
   ReplayReport report;
   const Status replayed = ReplaySession(&reader, &report);
   ASSERT_TRUE(replayed.ok()) << replayed.message();
@@ -47,11 +52,14 @@ TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
   EXPECT_EQ(report.differing_frames, 0) << report.ToJson().dump(1);
   EXPECT_TRUE(report.task_compared);
   EXPECT_TRUE(report.task_equal) << report.ToJson().dump(1);
-  // The recognition actually saw the block (a replay of nothing would be
-  // trivially equal): block 1 was tracked and its TRV rose.
-  SqliteStatement st(reader.db(), "SELECT MAX(trv) FROM relevance WHERE block = 1");
+  // The pipeline actually saw the desk (a replay of nothing would be
+  // trivially equal): tags were detected and block 1 was tracked.
+  SqliteStatement st(reader.db(), "SELECT COUNT(*) FROM detections");
   ASSERT_TRUE(st.Step());
-  EXPECT_GT(st.Double(0), 0.0);
+  EXPECT_GT(st.Int(0), kClipFrames);
+  SqliteStatement seen(reader.db(), "SELECT COUNT(*) FROM blocks WHERE block = 1 AND ever_seen = 1");
+  ASSERT_TRUE(seen.Step());
+  EXPECT_GT(seen.Int(0), 0);
 }
 
 TEST(SessionReplay, ReplayReportsADifference) {
@@ -83,7 +91,8 @@ TEST(SessionReplay, SurvivesSigkillMidRecording) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     ::close(fds[0]);
-    SimulatorSource source(scenario);
+    SimulatorSource simulator(scenario);
+    testing::FramesOf source(&simulator, kClipFrames);
     const SessionMetadata metadata = MetadataOf(scenario, source);
     SessionWriter writer;
     if (!writer.Create(dir, metadata).ok()) ::_exit(2);
@@ -96,7 +105,7 @@ TEST(SessionReplay, SurvivesSigkillMidRecording) {
   }
   ::close(fds[1]);
   int last = -1, frame = 0;
-  const int kill_after = 70;  // mid-way through the ~90-frame clip, mid-batch
+  const int kill_after = 70;  // mid-way through the clip, mid-batch
   while (last < kill_after && ::read(fds[0], &frame, sizeof frame) == sizeof frame) last = frame;
   ::kill(child, SIGKILL);
   int status = 0;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/session.h"
 #include "engine/sim/scenario.h"
@@ -25,8 +26,8 @@ inline std::string TempDir(const std::string& name) {
   return dir.string();
 }
 
-// The first shared example cut to one lift and set-down (about 90 frames
-// at 30 fps), so a test renders a real demonstration in seconds.
+// The first shared example cut to one lift and set-down, rendered only up to
+// FramesOf's limit, so a test renders a real demonstration quickly.
 inline Scenario ShortScenario() {
   std::ifstream in(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
   nlohmann::json j = nlohmann::json::parse(in);
@@ -37,6 +38,29 @@ inline Scenario ShortScenario() {
   if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
   return loaded.scenario;
 }
+
+// The first `limit` frames of another source (a scenario cut short).
+class FramesOf : public FrameSource {
+ public:
+  FramesOf(FrameSource* source, int limit) : source_(source), limit_(limit) {}
+  bool Next(StereoFrame* frame) override {
+    if (delivered_ >= limit_) return false;
+    if (!source_->Next(frame)) return false;
+    ++delivered_;
+    return true;
+  }
+  SourceStatus status() const override {
+    return delivered_ >= limit_ ? SourceStatus{SourceState::kEndOfStream, "cut"} : source_->status();
+  }
+  std::string description() const override { return source_->description() + " (first frames)"; }
+  double fps() const override { return source_->fps(); }
+  int frame_count() const override { return limit_; }
+
+ private:
+  FrameSource* source_;
+  int limit_;
+  int delivered_ = 0;
+};
 
 // A layout that validates, for sessions written from hand-made frames
 // (no rendering): three table markers and one block with a top tag.
