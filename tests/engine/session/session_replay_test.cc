@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 
 #include "engine/io/simulator_source.h"
@@ -81,9 +83,26 @@ TEST(SessionReplay, ReplayReportsADifference) {
 // The recorder runs in a child process that reports each frame it has
 // processed through a pipe; the parent kills it with SIGKILL mid-way, then
 // reopens the session: every frame up to the last committed batch is there
-// (at most one second lost) and replays to the same outputs.
+// (at most one second lost) and replays to the same outputs. The child
+// re-executes this test binary (environment HEED_SIGKILL_CHILD_DIR and
+// _FD): a fork alone would inherit a renderer whose threads an earlier test
+// of this process left behind, and hang.
 TEST(SessionReplay, SurvivesSigkillMidRecording) {
   const Scenario scenario = testing::ShortScenario();
+  if (const char* child_dir = std::getenv("HEED_SIGKILL_CHILD_DIR")) {
+    const int fd = std::atoi(std::getenv("HEED_SIGKILL_CHILD_FD"));
+    SimulatorSource simulator(scenario);
+    testing::FramesOf source(&simulator, kClipFrames);
+    const SessionMetadata metadata = MetadataOf(scenario, source);
+    SessionWriter writer;
+    if (!writer.Create(child_dir, metadata).ok()) ::_exit(2);
+    RecordSession(&source, metadata, &writer, nullptr, [&](const FrameResult& r, const SessionWriter&) {
+      const int frame = r.frame;
+      if (::write(fd, &frame, sizeof frame) != sizeof frame) ::_exit(3);
+      return true;
+    });
+    ::_exit(0);  // not reached when the parent kills it first
+  }
   const std::string dir = testing::TempDir("sigkill");
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
@@ -91,17 +110,11 @@ TEST(SessionReplay, SurvivesSigkillMidRecording) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     ::close(fds[0]);
-    SimulatorSource simulator(scenario);
-    testing::FramesOf source(&simulator, kClipFrames);
-    const SessionMetadata metadata = MetadataOf(scenario, source);
-    SessionWriter writer;
-    if (!writer.Create(dir, metadata).ok()) ::_exit(2);
-    RecordSession(&source, metadata, &writer, nullptr, [&](const FrameResult& r, const SessionWriter&) {
-      const int frame = r.frame;
-      if (::write(fds[1], &frame, sizeof frame) != sizeof frame) ::_exit(3);
-      return true;
-    });
-    ::_exit(0);  // not reached in the test: the parent kills it first
+    ::setenv("HEED_SIGKILL_CHILD_DIR", dir.c_str(), 1);
+    ::setenv("HEED_SIGKILL_CHILD_FD", std::to_string(fds[1]).c_str(), 1);
+    ::execl("/proc/self/exe", "session_replay_test", "--gtest_filter=SessionReplay.SurvivesSigkillMidRecording",
+            static_cast<char*>(nullptr));
+    ::_exit(4);
   }
   ::close(fds[1]);
   int last = -1, frame = 0;
