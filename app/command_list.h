@@ -17,5 +17,8 @@ int RunRender(const std::vector<std::string>& args);
 int RunExport(const std::vector<std::string>& args);
 int RunSimonSim(const std::vector<std::string>& args);
 int RunSend(const std::vector<std::string>& args);
+int RunRecord(const std::vector<std::string>& args);
+int RunReplay(const std::vector<std::string>& args);
+int RunExportCsv(const std::vector<std::string>& args);
 
 }  // namespace heed::app
