@@ -1,4 +1,13 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -19,7 +28,8 @@ namespace {
 void PrintEvalHelp() {
   std::printf(
       "usage: heed eval SCENARIO... [--json REPORT] [--jobs N] [--ablate trv|registration]\n"
-      "                 [--trace-dir DIR | --replay-dir DIR]\n\n"
+      "                 [--trace-dir DIR | --replay-dir DIR] [--shard K/N]\n"
+      "       heed eval --merge REPORT... [--json REPORT] [--require-correct]\n\n"
       "Runs each scenario from pixels (simulate, track, relevance, recognition)\n"
       "and scores it against its `expected`: a demonstration is correct when the\n"
       "recognized script equals expected.actions exactly and the registered set\n"
@@ -37,12 +47,95 @@ void PrintEvalHelp() {
       "                  perception and relevance go through the stale-gap bridge\n"
       "                  and HAMMER of this build; --ablate applies to the recorded\n"
       "                  TRV and registrations\n"
-      "A folder among the SCENARIO arguments stands for every .json file in it.\n");
+      "  --shard K/N     run only every N-th scenario from the K-th (0 <= K < N) of the\n"
+      "                  list, so N machines (a Slurm array, GNU parallel) share it\n"
+      "  --merge REPORT... instead of running, print one Table I of the shards'\n"
+      "                  --json reports (and write it with --json)\n"
+      "A folder among the SCENARIO arguments stands for every .json file in it.\n"
+      "On a terminal a progress line shows scenario k of n, elapsed and estimated\n"
+      "time left. Output paths are checked before any scenario runs.\n");
 }
 
 // Where --trace-dir writes, and --replay-dir reads, a scenario's trace.
 std::string TracePath(const std::string& dir, const std::string& scenario_name) {
   return dir + "/" + scenario_name + ".trace.json";
+}
+
+// "1:05:07" or "4:02" for a duration in seconds.
+std::string FormatDuration(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char text[32];
+  if (s >= 3600) {
+    std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  } else {
+    std::snprintf(text, sizeof(text), "%ld:%02ld", s / 60, s % 60);
+  }
+  return text;
+}
+
+// A file can be created at `path` (and is removed again): the report's and
+// the traces' places are checked before minutes of rendering, not after.
+bool CanCreate(const std::string& path, std::string* why) {
+  const std::string probe = path + ".probe." + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) {
+    *why = std::strerror(errno);
+    return false;
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return true;
+}
+
+bool IsDirectory(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+int MergeEval(const std::vector<std::string>& reports, const std::string& report_path, bool require_correct) {
+  if (reports.empty()) {
+    std::fprintf(stderr, "heed eval --merge: no reports given (see --help)\n");
+    return 2;
+  }
+  std::vector<EvalReport> parts;
+  for (const std::string& path : reports) {
+    std::ifstream in(path);
+    if (!in) {
+      std::fprintf(stderr, "heed eval --merge: %s: cannot open\n", path.c_str());
+      return 2;
+    }
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      std::fprintf(stderr, "heed eval --merge: %s: not JSON (%s)\n", path.c_str(), e.what());
+      return 2;
+    }
+    EvalReport part;
+    if (Status st = EvalReportFromJson(j, path, &part); !st.ok()) {
+      std::fprintf(stderr, "heed eval --merge: %s\n", st.message().c_str());
+      return 2;
+    }
+    parts.push_back(std::move(part));
+  }
+  EvalReport merged;
+  if (Status st = MergeReports(parts, &merged); !st.ok()) {
+    std::fprintf(stderr, "heed eval --merge: %s\n", st.message().c_str());
+    return 2;
+  }
+  std::printf("%s", merged.FormatTable().c_str());
+  if (!report_path.empty()) {
+    if (Status st = WriteJsonFileAtomically(merged.ToJson(), report_path); !st.ok()) {
+      std::fprintf(stderr, "heed eval: %s\n", st.message().c_str());
+      return 1;
+    }
+  }
+  bool all_correct = true;
+  for (const auto& s : merged.scenarios) {
+    if (!s.failure.empty()) return 1;
+    all_correct = all_correct && s.correct;
+  }
+  return require_correct && !all_correct ? 3 : 0;
 }
 
 }  // namespace
@@ -52,6 +145,9 @@ int RunEval(const std::vector<std::string>& args) {
   std::string report_path, trace_dir, replay_dir;
   EvaluatorOptions options;
   bool require_correct = false;
+  bool merge = false;
+  std::string shard;
+  std::vector<std::string> merge_inputs;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -73,12 +169,25 @@ int RunEval(const std::vector<std::string>& args) {
       replay_dir = value();
     } else if (a == "--ablate") {
       options.ablation = value();
+    } else if (a == "--shard") {
+      shard = value();
+    } else if (a == "--merge") {
+      merge = true;
     } else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "heed eval: unknown option '%s' (see --help)\n", a.c_str());
       return 2;
+    } else if (merge) {
+      merge_inputs.push_back(a);
     } else {
       for (const auto& f : ExpandScenarioArgument(a)) files.push_back(f);
     }
+  }
+  if (merge) {
+    if (!files.empty() || !trace_dir.empty() || !replay_dir.empty() || !shard.empty() || !options.ablation.empty()) {
+      std::fprintf(stderr, "heed eval --merge takes only reports (and --json, --require-correct)\n");
+      return 2;
+    }
+    return MergeEval(merge_inputs, report_path, require_correct);
   }
   if (!trace_dir.empty() && !replay_dir.empty()) {
     std::fprintf(stderr, "heed eval: --trace-dir and --replay-dir exclude each other\n");
@@ -87,6 +196,51 @@ int RunEval(const std::vector<std::string>& args) {
   if (files.empty()) {
     std::fprintf(stderr, "heed eval: no scenario files given (see --help)\n");
     return 2;
+  }
+  if (!shard.empty()) {
+    int k = 0, n = 1;
+    std::string error;
+    if (!ParseShard(shard, &k, &n, &error)) {
+      std::fprintf(stderr, "heed eval: --shard: %s\n", error.c_str());
+      return 2;
+    }
+    files = SelectShard(files, k, n);
+    if (files.empty()) {
+      std::fprintf(stderr, "heed eval: shard %s of the list is empty (fewer scenarios than shards)\n", shard.c_str());
+      return 2;
+    }
+  }
+  // Every output place before any work: a mistyped directory fails now,
+  // not after each scenario has been rendered and recognised.
+  std::string why;
+  if (!report_path.empty() && !CanCreate(report_path, &why)) {
+    std::fprintf(stderr, "heed eval: --json %s: cannot write there: %s\n", report_path.c_str(), why.c_str());
+    return 2;
+  }
+  if (!trace_dir.empty()) {
+    if (!IsDirectory(trace_dir)) {
+      std::fprintf(stderr, "heed eval: --trace-dir %s: not a directory\n", trace_dir.c_str());
+      return 2;
+    }
+    if (!CanCreate(trace_dir + "/heed-eval", &why)) {
+      std::fprintf(stderr, "heed eval: --trace-dir %s: cannot write there: %s\n", trace_dir.c_str(), why.c_str());
+      return 2;
+    }
+  }
+  if (!replay_dir.empty()) {
+    if (!IsDirectory(replay_dir)) {
+      std::fprintf(stderr, "heed eval: --replay-dir %s: not a directory\n", replay_dir.c_str());
+      return 2;
+    }
+    for (const std::string& file : files) {
+      const ScenarioLoadResult loaded = LoadScenarioFile(file);
+      if (!loaded.status.ok()) continue;  // reported as that scenario's failure
+      const std::string trace = TracePath(replay_dir, loaded.scenario.name);
+      if (!std::ifstream(trace).good()) {
+        std::fprintf(stderr, "heed eval: --replay-dir: %s (for %s) cannot be read\n", trace.c_str(), file.c_str());
+        return 2;
+      }
+    }
   }
   PipelineOptions pipeline_options;
   pipeline_options.keep_saliency = false;
@@ -105,23 +259,32 @@ int RunEval(const std::vector<std::string>& args) {
       const RecognitionSummary summary = RecognizeRecorded(recorded, pipeline_options);
       return RecognitionRun{summary.script, summary.registered, summary.frames};
     }
-    std::vector<nlohmann::json> trace;
+    // Streamed frame by frame: a trace is never held whole in memory.
+    SessionTraceWriter trace;
     FrameCallback on_frame;
     if (!trace_dir.empty()) {
+      if (Status st = trace.Open(TracePath(trace_dir, loaded.scenario.name)); !st.ok()) {
+        throw std::runtime_error(st.message());
+      }
       on_frame = [&trace](const FrameResult& r) {
-        trace.push_back(FrameResultToTraceJson(r));
+        if (Status st = trace.Append(FrameResultToTraceJson(r)); !st.ok()) throw std::runtime_error(st.message());
         return true;
       };
     }
     const RecognitionSummary summary = RecognizeScenario(loaded.scenario, pipeline_options, on_frame);
     if (!trace_dir.empty()) {
-      if (Status st = WriteSessionTrace(trace, TracePath(trace_dir, loaded.scenario.name)); !st.ok()) {
-        throw std::runtime_error(st.message());
-      }
+      if (Status st = trace.Close(); !st.ok()) throw std::runtime_error(st.message());
     }
     return RecognitionRun{summary.script, summary.registered, summary.frames};
   };
-  const EvalReport report = Evaluate(files, runner, options, [](const ScenarioOutcome& o, int done, int total) {
+  const bool terminal = ::isatty(::fileno(stderr)) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  const int total_files = static_cast<int>(files.size());
+  if (terminal) std::fprintf(stderr, "scenario 1 of %d running, elapsed 0:00", total_files);
+  const EvalReport report = Evaluate(files, runner, options, [&](const ScenarioOutcome& o, int done, int total) {
+    // On a terminal the progress line is rewritten in place under the
+    // per-scenario lines (which stay, for a log).
+    if (terminal) std::fprintf(stderr, "\r\033[K");
     std::string seen;
     if (!o.correct && o.failure.empty()) {
       seen = ":";
@@ -132,6 +295,15 @@ int RunEval(const std::vector<std::string>& args) {
     std::fprintf(stderr, "[%d/%d] %-28s %s (%d frames, %.0f s)%s%s%s\n", done, total, o.name.c_str(),
                  o.correct ? "correct" : "WRONG", o.frames, o.wall_s, o.failure.empty() ? "" : ": ",
                  o.failure.c_str(), seen.c_str());
+    if (terminal) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (done < total) {
+        std::fprintf(stderr, "scenario %d of %d, elapsed %s, about %s left", done + 1, total,
+                     FormatDuration(elapsed).c_str(), FormatDuration(elapsed / done * (total - done)).c_str());
+      } else {
+        std::fprintf(stderr, "%d scenarios in %s\n", total, FormatDuration(elapsed).c_str());
+      }
+    }
   });
   std::printf("%s", report.FormatTable().c_str());
   if (!report_path.empty()) {

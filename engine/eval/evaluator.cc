@@ -23,6 +23,34 @@ bool EvaluatorOptions::Check(std::string* error) const {
   return true;
 }
 
+bool ParseShard(const std::string& text, int* k, int* n, std::string* error) {
+  const size_t slash = text.find('/');
+  size_t used_k = 0, used_n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    *k = std::stoi(text.substr(0, slash), &used_k);
+    *n = std::stoi(text.substr(slash + 1), &used_n);
+  } catch (const std::exception&) {
+    *error = "shard \"" + text + "\" is not K/N (two integers, e.g. 0/4)";
+    return false;
+  }
+  if (used_k != slash || used_n != text.size() - slash - 1) {
+    *error = "shard \"" + text + "\" is not K/N (two integers, e.g. 0/4)";
+    return false;
+  }
+  if (*n < 1 || *k < 0 || *k >= *n) {
+    *error = "shard \"" + text + "\": need 0 <= K < N";
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> SelectShard(const std::vector<std::string>& files, int k, int n) {
+  std::vector<std::string> out;
+  for (size_t i = static_cast<size_t>(k); i < files.size(); i += static_cast<size_t>(n)) out.push_back(files[i]);
+  return out;
+}
+
 namespace {
 
 ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {

@@ -31,6 +31,15 @@ struct EvaluatorOptions {
 // Table I). A scenario that fails to load or run is reported as failed with
 // the reason, and the others still run. `progress`, when set, is called
 // after each scenario (from the worker thread, serialised).
+// `heed eval --shard K/N`: "K/N" with 0 <= K < N; false with a message
+// otherwise.
+bool ParseShard(const std::string& text, int* k, int* n, std::string* error);
+
+// The shard K of N: every N-th file from the K-th (0-based), in the given
+// order, so N machines given the same list and K = 0..N-1 run each file
+// exactly once.
+std::vector<std::string> SelectShard(const std::vector<std::string>& files, int k, int n);
+
 EvalReport Evaluate(const std::vector<std::string>& scenario_files, const ScenarioRunner& runner,
                     const EvaluatorOptions& options,
                     const std::function<void(const ScenarioOutcome&, int done, int total)>& progress = {});

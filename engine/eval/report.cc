@@ -66,6 +66,60 @@ nlohmann::json EvalReport::ToJson() const {
   return j;
 }
 
+Status EvalReportFromJson(const nlohmann::json& j, const std::string& source, EvalReport* report) {
+  EvalReport out;
+  if (!j.is_object() || !j.contains("scenarios") || !j["scenarios"].is_array()) {
+    return Status::Error(source + ": not a `heed eval --json` report (no \"scenarios\" array)");
+  }
+  if (j.contains("ablation") && !j["ablation"].is_null()) {
+    if (!j["ablation"].is_string()) return Status::Error(source + ": \"ablation\" is not a string");
+    out.ablation = j["ablation"].get<std::string>();
+  }
+  const nlohmann::json& scenarios = j["scenarios"];
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    const nlohmann::json& e = scenarios[i];
+    ScenarioOutcome o;
+    try {
+      o.name = e.at("name").get<std::string>();
+      o.file = e.value("file", std::string());
+      o.expected = e.at("expected").get<std::vector<std::string>>();
+      o.recognized = e.at("recognized").get<std::vector<std::string>>();
+      o.expected_registered = e.at("expected_registered").get<std::vector<int>>();
+      o.registered = e.at("registered").get<std::vector<int>>();
+      o.failure = e.value("failure", std::string());
+      o.frames = e.value("frames", 0);
+      o.wall_s = e.value("wall_s", 0.0);
+    } catch (const nlohmann::json::exception& ex) {
+      return Status::Error(source + ": scenarios[" + std::to_string(i) + "]: " + ex.what());
+    }
+    ScoreOutcome(&o);
+    out.scenarios.push_back(std::move(o));
+  }
+  *report = std::move(out);
+  return Status::Ok();
+}
+
+Status MergeReports(const std::vector<EvalReport>& parts, EvalReport* merged) {
+  EvalReport out;
+  std::set<std::string> seen;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    if (p > 0 && parts[p].ablation != out.ablation) {
+      return Status::Error("report " + std::to_string(p + 1) + " was run with ablation \"" + parts[p].ablation +
+                           "\", report 1 with \"" + out.ablation + "\": they do not make one table");
+    }
+    if (p == 0) out.ablation = parts[p].ablation;
+    for (const ScenarioOutcome& s : parts[p].scenarios) {
+      if (!seen.insert(s.name).second) {
+        return Status::Error("scenario " + s.name + " is in more than one report (report " + std::to_string(p + 1) +
+                             "); shards must not overlap");
+      }
+      out.scenarios.push_back(s);
+    }
+  }
+  *merged = std::move(out);
+  return Status::Ok();
+}
+
 std::string EvalReport::FormatTable() const {
   std::string out;
   char line[256];

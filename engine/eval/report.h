@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/status.h"
 #include "engine/eval/score.h"
 
 namespace heed {
@@ -55,5 +56,16 @@ struct EvalReport {
 };
 
 std::string TaskOfScenario(const std::string& name);
+
+// Reads a report written by EvalReport::ToJson (`heed eval --json`); the
+// scores are recomputed from each scenario's expected and recognized
+// scripts. `source` names the report in errors.
+Status EvalReportFromJson(const nlohmann::json& j, const std::string& source, EvalReport* report);
+
+// One report of the shards' reports (`heed eval --shard K/N`, then
+// `--merge`): their scenarios together, in order of the reports. Refused
+// when the ablations differ or a scenario appears twice (shards that
+// overlap would count it twice in Table I).
+Status MergeReports(const std::vector<EvalReport>& parts, EvalReport* merged);
 
 }  // namespace heed

@@ -1,5 +1,10 @@
 #include "engine/pipeline/session_trace.h"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -134,6 +139,69 @@ nlohmann::json FrameResultToTraceJson(const FrameResult& result) {
 
 Status WriteSessionTrace(const std::vector<nlohmann::json>& frames, const std::string& path) {
   return WriteJsonFileAtomically({{"format", kSessionTraceFormat}, {"frames", frames}}, path);
+}
+
+SessionTraceWriter::~SessionTraceWriter() { Discard(); }
+
+void SessionTraceWriter::Discard() {
+  if (file_) {
+    std::fclose(file_);
+    file_ = nullptr;
+    ::unlink(tmp_path_.c_str());
+  }
+}
+
+Status SessionTraceWriter::Open(const std::string& path) {
+  Discard();
+  path_ = path;
+  tmp_path_ = path + ".tmp." + std::to_string(::getpid()) + "." +
+              std::to_string(reinterpret_cast<uintptr_t>(this));
+  frames_ = 0;
+  error_ = Status::Ok();
+  file_ = std::fopen(tmp_path_.c_str(), "wb");
+  if (!file_) return error_ = Status::Error(tmp_path_ + ": cannot create: " + std::strerror(errno));
+  // The header by hand: the frames array is then filled one element at a time.
+  if (std::fprintf(file_, "{\"format\":\"%s\",\"frames\":[", kSessionTraceFormat) < 0) {
+    error_ = Status::Error(tmp_path_ + ": cannot write: " + std::strerror(errno));
+    Discard();
+  }
+  return error_;
+}
+
+Status SessionTraceWriter::Append(const nlohmann::json& frame) {
+  if (!error_.ok()) return error_;
+  if (!file_) return error_ = Status::Error("SessionTraceWriter::Append before Open");
+  const std::string text = (frames_ > 0 ? "," : "") + frame.dump();
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+    error_ = Status::Error(tmp_path_ + ": cannot write: " + std::strerror(errno));
+    Discard();
+    return error_;
+  }
+  ++frames_;
+  return Status::Ok();
+}
+
+Status SessionTraceWriter::Close() {
+  if (!error_.ok()) return error_;
+  if (!file_) return error_ = Status::Error("SessionTraceWriter::Close before Open");
+  if (frames_ == 0) {
+    Discard();
+    return error_ = Status::Error(path_ + ": the trace has no frames; not written");
+  }
+  const bool written = std::fputs("]}\n", file_) >= 0 && std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
+  const std::string why = written ? "" : std::strerror(errno);
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!written || !closed) {
+    ::unlink(tmp_path_.c_str());
+    return error_ = Status::Error(tmp_path_ + ": cannot flush: " + (written ? std::strerror(errno) : why));
+  }
+  if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp_path_.c_str());
+    return error_ = Status::Error(path_ + ": cannot replace: " + reason);
+  }
+  return Status::Ok();
 }
 
 Status ReadSessionTrace(const std::string& path, std::vector<RecordedFrame>* frames) {

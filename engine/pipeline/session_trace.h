@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,38 @@ nlohmann::json FrameResultToTraceJson(const FrameResult& result);
 
 // Writes a whole trace atomically.
 Status WriteSessionTrace(const std::vector<nlohmann::json>& frames, const std::string& path);
+
+// Writes a trace frame by frame, so a long demonstration is never held whole
+// in memory (issue 11): the frames go to a temporary file beside `path`
+// as they come, and Close() flushes it to disk and renames it over `path`.
+// A writer destroyed without a successful Close() removes its temporary
+// file, so a failed run leaves no half-written trace. The file is the same
+// document WriteSessionTrace writes (ReadSessionTrace reads either).
+class SessionTraceWriter {
+ public:
+  SessionTraceWriter() = default;
+  ~SessionTraceWriter();
+  SessionTraceWriter(const SessionTraceWriter&) = delete;
+  SessionTraceWriter& operator=(const SessionTraceWriter&) = delete;
+
+  // Creates the temporary file; the error names it and the reason.
+  Status Open(const std::string& path);
+  // Appends one frame (FrameResultToTraceJson). Errors are sticky: after
+  // one, Append does nothing and Close returns it.
+  Status Append(const nlohmann::json& frame);
+  // Ends the document, flushes and renames. A trace with no frames is
+  // refused (ReadSessionTrace would refuse it too).
+  Status Close();
+
+ private:
+  void Discard();
+
+  std::string path_;
+  std::string tmp_path_;
+  std::FILE* file_ = nullptr;
+  int frames_ = 0;
+  Status error_;
+};
 
 // Reads a trace written by WriteSessionTrace. A malformed file is refused
 // with the path, the frame index and the key at fault.

@@ -1,5 +1,6 @@
 #include "engine/eval/evaluator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,60 @@ TEST(Evaluator, RefusesBadOptions) {
   options.jobs = 1;
   options.ablation = "hammer";
   EXPECT_THROW(Evaluate({}, {}, options), std::invalid_argument);
+}
+
+TEST(Evaluator, ShardsCoverEveryFileOnce) {
+  const std::vector<std::string> files = {"a", "b", "c", "d", "e"};
+  std::vector<std::string> all;
+  for (int k = 0; k < 3; ++k) {
+    for (const auto& f : SelectShard(files, k, 3)) all.push_back(f);
+  }
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(all, files);
+  EXPECT_EQ(SelectShard(files, 1, 3), (std::vector<std::string>{"b", "e"}));
+  int k = 0, n = 0;
+  std::string error;
+  ASSERT_TRUE(ParseShard("2/4", &k, &n, &error)) << error;
+  EXPECT_EQ(k, 2);
+  EXPECT_EQ(n, 4);
+  for (const char* bad : {"4/4", "-1/4", "1", "1/0", "a/b", "1/4x", ""}) {
+    EXPECT_FALSE(ParseShard(bad, &k, &n, &error)) << bad;
+    EXPECT_NE(error.find("shard"), std::string::npos) << error;
+  }
+}
+
+TEST(Evaluator, MergedShardReportsGiveTheWholeTable) {
+  const ScenarioRunner runner = [&](const std::string& file) {
+    if (file.find("task1") != std::string::npos) return RecognitionRun{{"moveUp(1)"}, {}, 10};
+    return RecognitionRun{{"moveUp(3)"}, {4}, 10};
+  };
+  const std::vector<std::string> files = {Example("task1-example.json"), Example("task2-example.json")};
+  const EvalReport whole = Evaluate(files, runner, {});
+  std::vector<EvalReport> parts;
+  for (int k = 0; k < 2; ++k) {
+    // Through JSON, as the shards' --json files are merged.
+    EvalReport part;
+    const Status st = EvalReportFromJson(Evaluate(SelectShard(files, k, 2), runner, {}).ToJson(), "shard", &part);
+    ASSERT_TRUE(st.ok()) << st.message();
+    parts.push_back(part);
+  }
+  EvalReport merged;
+  ASSERT_TRUE(MergeReports(parts, &merged).ok());
+  EXPECT_EQ(merged.FormatTable(), whole.FormatTable());
+  EXPECT_EQ(merged.ToJson()["summary"], whole.ToJson()["summary"]);
+  EXPECT_EQ(merged.Summary().at("task1").missing, whole.Summary().at("task1").missing);
+  EXPECT_GT(merged.Summary().at("task1").missing, 0);
+
+  const Status twice = MergeReports({parts[0], parts[0]}, &merged);
+  EXPECT_FALSE(twice.ok());
+  EXPECT_NE(twice.message().find("more than one report"), std::string::npos) << twice.message();
+  EvalReport ablated = parts[1];
+  ablated.ablation = "trv";
+  EXPECT_FALSE(MergeReports({parts[0], ablated}, &merged).ok());
+  EvalReport junk;
+  const Status bad = EvalReportFromJson(nlohmann::json{{"scenarios", {{{"name", "x"}}}}}, "r.json", &junk);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("r.json: scenarios[0]"), std::string::npos) << bad.message();
 }
 
 }  // namespace

@@ -136,6 +136,51 @@ TEST(SessionTrace, RefusesFilesThatAreNotTracesNamingWhereTheyAreWrong) {
   EXPECT_NE(st.message().find("\"t\""), std::string::npos) << st.message();
 }
 
+TEST(SessionTraceWriter, StreamedTraceReadsBackLikeTheWholeOne) {
+  const auto demo = Task2Frames();
+  std::vector<nlohmann::json> whole;
+  const std::string streamed = TempPath("streamed.trace.json");
+  std::remove(streamed.c_str());
+  SessionTraceWriter writer;
+  ASSERT_TRUE(writer.Open(streamed).ok());
+  for (const auto& f : demo) {
+    whole.push_back(FrameResultToTraceJson(ToFrameResult(f)));
+    ASSERT_TRUE(writer.Append(whole.back()).ok());
+    // Nothing at the final path until Close: a reader never sees half a trace.
+    ASSERT_FALSE(std::ifstream(streamed).good());
+  }
+  ASSERT_TRUE(writer.Close().ok());
+  const std::string at_once = TempPath("at_once.trace.json");
+  ASSERT_TRUE(WriteSessionTrace(whole, at_once).ok());
+  std::ifstream a(streamed), b(at_once);
+  EXPECT_EQ(nlohmann::json::parse(a), nlohmann::json::parse(b));
+  std::vector<RecordedFrame> recorded;
+  const Status st = ReadSessionTrace(streamed, &recorded);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(recorded.size(), demo.size());
+}
+
+TEST(SessionTraceWriter, AbandonedOrEmptyTraceLeavesNoFile) {
+  const std::string path = TempPath("abandoned.trace.json");
+  std::remove(path.c_str());
+  {
+    SessionTraceWriter writer;
+    ASSERT_TRUE(writer.Open(path).ok());
+    ASSERT_TRUE(writer.Append(FrameResultToTraceJson(ToFrameResult(Task2Frames().front()))).ok());
+  }  // destroyed without Close: the run failed
+  EXPECT_FALSE(std::ifstream(path).good());
+  SessionTraceWriter empty;
+  ASSERT_TRUE(empty.Open(path).ok());
+  const Status st = empty.Close();
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("no frames"), std::string::npos) << st.message();
+  EXPECT_FALSE(std::ifstream(path).good());
+  SessionTraceWriter nowhere;
+  const Status bad = nowhere.Open("/nonexistent-dir/x.trace.json");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("/nonexistent-dir/x.trace.json"), std::string::npos) << bad.message();
+}
+
 TEST(RecordedReplay, RecognisesWhatTheLiveRecognizerDid) {
   const auto demo = Task2Frames();
   PipelineOptions options;
