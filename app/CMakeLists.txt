@@ -6,6 +6,7 @@ add_executable(heed
   devset_command.cc
   run_command.cc
   eval_command.cc
+  bench_command.cc
   scenario_args.cc
   recognize_command.cc
   source_spec.cc

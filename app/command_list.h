@@ -12,5 +12,6 @@ int RunDevset(const std::vector<std::string>& args);
 int RunRecognize(const std::vector<std::string>& args);
 int RunRun(const std::vector<std::string>& args);
 int RunEval(const std::vector<std::string>& args);
+int RunBench(const std::vector<std::string>& args);
 
 }  // namespace heed::app

@@ -12,6 +12,7 @@ const std::vector<Command>& Commands() {
       {"recognize", "recognise the demonstrated task from two camera streams (JSON)", RunRecognize},
       {"run", "the main job: recognise the default simulated demonstration, headless", RunRun},
       {"eval", "run scenarios from pixels and score them against their expected task (Table I)", RunEval},
+      {"bench", "time every pipeline stage against the plain approach on the same frames", RunBench},
       {"devset", "write the development set of scenarios (both tasks, five personas)", RunDevset},
   };
   return commands;

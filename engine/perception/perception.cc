@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "engine/core/cpu_clock.h"
 #include "engine/core/options_check.h"
 
 namespace heed {
@@ -55,17 +56,26 @@ WorldState Perception::Process(const StereoFrame& frame) {
     std::exception_ptr failure;
     std::thread right([&] {
       try {
+        const double start_s = ThreadCpuSeconds();
         diag.detections[1] = detectors_[1]->Detect(frame.image[1]);
+        diag.detection_cpu_s[1] = ThreadCpuSeconds() - start_s;
       } catch (...) {
         failure = std::current_exception();
       }
     });
+    const double start_s = ThreadCpuSeconds();
     diag.detections[0] = detectors_[0]->Detect(frame.image[0]);
+    diag.detection_cpu_s[0] = ThreadCpuSeconds() - start_s;
     right.join();
     if (failure) std::rethrow_exception(failure);
   } else {
-    for (int c = 0; c < 2; ++c) diag.detections[c] = detectors_[c]->Detect(frame.image[c]);
+    for (int c = 0; c < 2; ++c) {
+      const double start_s = ThreadCpuSeconds();
+      diag.detections[c] = detectors_[c]->Detect(frame.image[c]);
+      diag.detection_cpu_s[c] = ThreadCpuSeconds() - start_s;
+    }
   }
+  const double pose_start_s = ThreadCpuSeconds();
 
   std::array<std::optional<Rigid3d>, 2> poses;
   for (int c = 0; c < 2; ++c) {
@@ -114,9 +124,12 @@ WorldState Perception::Process(const StereoFrame& frame) {
     m.seen_by = 1;
     measurements.push_back(m);
   }
+  const double tracking_start_s = ThreadCpuSeconds();
+  diag.pose_fusion_cpu_s = tracking_start_s - pose_start_s;
   tracker_.Update(frame.t_s[0], measurements);
   diag.measurements = std::move(measurements);
   tracker_.UpdateRegions(layout_.intrinsics, poses);
+  diag.tracking_cpu_s = ThreadCpuSeconds() - tracking_start_s;
 
   WorldState state;
   state.frame = frame.index;

@@ -44,6 +44,12 @@ struct PerceptionDiagnostics {
   std::vector<int> fusion_disagreements;
   // What the tracker was given this frame: one estimate per block seen.
   std::vector<BlockMeasurement> measurements;
+  // CPU seconds of this frame's stages (`heed bench`): tag detection per
+  // camera (each on the thread that ran it), the camera poses, block
+  // estimates and ray fusion together, and the tracker.
+  std::array<double, 2> detection_cpu_s{0, 0};
+  double pose_fusion_cpu_s = 0;
+  double tracking_cpu_s = 0;
 };
 
 // Section II-B of the paper with AprilTag: tags in both images, camera poses

@@ -5,6 +5,7 @@ add_library(heed_pipeline
   recognize_source.cc
   recognition_json.cc
   session_trace.cc
+  throughput_bench.cc
 )
 target_link_libraries(heed_pipeline PUBLIC heed_perception heed_saliency heed_relevance heed_hammer heed_io Threads::Threads)
 target_link_libraries(heed_pipeline PUBLIC nlohmann_json::nlohmann_json)

@@ -1,5 +1,7 @@
 #include "engine/pipeline/lagged_recognizer.h"
 
+#include "engine/core/cpu_clock.h"
+
 namespace heed {
 
 LaggedRecognizer::LaggedRecognizer(const StaleGapBridgeOptions& gap_bridge, const HammerOptions& hammer)
@@ -7,7 +9,11 @@ LaggedRecognizer::LaggedRecognizer(const StaleGapBridgeOptions& gap_bridge, cons
 
 HammerFrame LaggedRecognizer::Push(const WorldState& world, const RelevanceFrame& relevance) {
   lagged_relevance_.push_back(relevance);
+  const double start_s = ThreadCpuSeconds();
   std::optional<WorldState> lagged = gap_bridge_.Push(world);
+  const double hammer_start_s = ThreadCpuSeconds();
+  last_bridge_cpu_s_ = hammer_start_s - start_s;
+  last_hammer_cpu_s_ = 0;
   if (!lagged) {
     HammerFrame filling;
     filling.frame = -1;
@@ -15,6 +21,7 @@ HammerFrame LaggedRecognizer::Push(const WorldState& world, const RelevanceFrame
   }
   HammerFrame out = hammer_.Update(*lagged, lagged_relevance_.front());
   lagged_relevance_.pop_front();
+  last_hammer_cpu_s_ = ThreadCpuSeconds() - hammer_start_s;
   return out;
 }
 

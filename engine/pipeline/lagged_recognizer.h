@@ -27,12 +27,17 @@ class LaggedRecognizer {
   void Finish();
 
   const std::vector<RecognizedAction>& actions() const { return hammer_.actions(); }
+  // CPU seconds the last Push spent in the stale-gap bridge and in HAMMER.
+  double last_bridge_cpu_s() const { return last_bridge_cpu_s_; }
+  double last_hammer_cpu_s() const { return last_hammer_cpu_s_; }
 
  private:
   StaleGapBridge gap_bridge_;
   std::deque<RelevanceFrame> lagged_relevance_;  // in step with gap_bridge_
   Hammer hammer_;
   bool finished_ = false;
+  double last_bridge_cpu_s_ = 0;
+  double last_hammer_cpu_s_ = 0;
 };
 
 }  // namespace heed

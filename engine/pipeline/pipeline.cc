@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "engine/core/cpu_clock.h"
 #include "engine/core/options_check.h"
 
 namespace heed {
@@ -91,8 +92,18 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   }
   // The flow goes along: a block shaken in the hand is often hidden from
   // the tag detector, and its shake shows in the flow inside its outline.
+  const double trv_start_s = ThreadCpuSeconds();
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
+  stage_times_.trv_s = ThreadCpuSeconds() - trv_start_s;
   result.hammer = recognizer_.Push(result.world, result.relevance);
+  const PerceptionDiagnostics& seen = perception_.diagnostics();
+  stage_times_.tag_detection_s = seen.detection_cpu_s[0] + seen.detection_cpu_s[1];
+  stage_times_.pose_fusion_s = seen.pose_fusion_cpu_s;
+  stage_times_.tracking_s = seen.tracking_cpu_s;
+  stage_times_.flow_s = saliency_[0]->last_flow_cpu_s() + saliency_[1]->last_flow_cpu_s();
+  stage_times_.saliency_s = saliency_[0]->last_cpu_s() + saliency_[1]->last_cpu_s() - stage_times_.flow_s;
+  stage_times_.bridge_s = recognizer_.last_bridge_cpu_s();
+  stage_times_.hammer_s = recognizer_.last_hammer_cpu_s();
   if (options_.keep_saliency) result.saliency = maps;
   if (options_.keep_view) {
     // Cloned: a source may reuse its buffers for the next pair.

@@ -69,6 +69,19 @@ struct FrameResult {
   HammerFrame hammer;
 };
 
+// CPU seconds each stage took on the last frame pair, both cameras
+// together, each measured on the thread that ran it (`heed bench`).
+struct PipelineStageTimes {
+  double tag_detection_s = 0;
+  double pose_fusion_s = 0;  // camera poses, block estimates, ray fusion
+  double tracking_s = 0;
+  double flow_s = 0;
+  double saliency_s = 0;  // the Itti-Koch channel around the flow
+  double trv_s = 0;       // relevance: TRV eq. (1) and shake registration
+  double bridge_s = 0;    // the stale-gap bridge
+  double hammer_s = 0;    // HAMMER eq. (2)-(3)
+};
+
 // The recognised demonstration.
 struct RecognitionSummary {
   std::vector<RecognizedAction> actions;
@@ -96,6 +109,7 @@ class Pipeline {
 
   const PipelineOptions& options() const { return options_; }
   const Perception& perception() const { return perception_; }
+  const PipelineStageTimes& last_stage_times() const { return stage_times_; }
 
  private:
   PipelineOptions options_;
@@ -107,6 +121,7 @@ class Pipeline {
   LaggedRecognizer recognizer_;
   int frames_ = 0;
   bool finished_ = false;
+  PipelineStageTimes stage_times_;
 };
 
 }  // namespace heed

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/cpu_clock.h"
 #include "engine/core/options_check.h"
 
 namespace heed {
@@ -217,6 +218,14 @@ void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current
 }
 
 SaliencyResult MotionSaliency::Process(const cv::Mat& frame) {
+  const double start_s = ThreadCpuSeconds();
+  last_flow_cpu_s_ = 0;
+  SaliencyResult result = ProcessTimed(frame);
+  last_cpu_s_ = ThreadCpuSeconds() - start_s;
+  return result;
+}
+
+SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
   SaliencyResult result;
   if (frame.empty()) {
     result.status = Status::Error("MotionSaliency::Process: the frame is empty");
@@ -247,7 +256,9 @@ SaliencyResult MotionSaliency::Process(const cv::Mat& frame) {
   }
 
   cv::Mat flow;
+  const double flow_start_s = ThreadCpuSeconds();
   ComputeFlow(previous_gray_, gray, &flow);
+  last_flow_cpu_s_ = ThreadCpuSeconds() - flow_start_s;
   cv::Mat changed;
   if (options_.change_threshold_gray > 0) {
     cv::Mat difference;

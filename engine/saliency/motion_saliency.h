@@ -144,12 +144,17 @@ class MotionSaliency {
   // motion); empty before the second frame or when keep_flow is off.
   const cv::Mat& flow() const { return flow_; }
   const MotionSaliencyOptions& options() const { return options_; }
+  // CPU seconds the last Process spent in the optical flow, and in all of
+  // it (flow included), on the calling thread: `heed bench`'s stage times.
+  double last_flow_cpu_s() const { return last_flow_cpu_s_; }
+  double last_cpu_s() const { return last_cpu_s_; }
 
   // The maximum of the unscaled channel for the reference motion at this
   // image size (the absolute scale of the map; see the options).
   double ReferenceMax(const cv::Size& image_size);
 
  private:
+  SaliencyResult ProcessTimed(const cv::Mat& frame);
   cv::Mat ToGray(const cv::Mat& frame) const;
   void ComputeFlow(const cv::Mat& previous, const cv::Mat& current, cv::Mat* flow);
 
@@ -160,6 +165,8 @@ class MotionSaliency {
   cv::Size reference_size_;
   double reference_sum_max_ = 0;  // sum before the channel N(.), reference motion
   double reference_max_ = 0;      // final channel maximum, reference motion
+  double last_flow_cpu_s_ = 0;
+  double last_cpu_s_ = 0;
 };
 
 }  // namespace heed
