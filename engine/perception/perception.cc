@@ -1,5 +1,6 @@
 #include "engine/perception/perception.h"
 
+#include <algorithm>
 #include <exception>
 #include <stdexcept>
 #include <thread>
@@ -17,6 +18,10 @@ bool PerceptionOptions::Check(std::string* error) const {
   if (!fusion.Check(&inner)) return *error = "fusion." + inner, false;
   if (!tracker.Check(&inner)) return *error = "tracker." + inner, false;
   if (!(max_ray_gap_m > 0)) return *error = "max_ray_gap_m must be positive", false;
+  if (full_frame_every < 1) return *error = "full_frame_every must be >= 1", false;
+  if (!(window_margin_fraction >= 0)) return *error = "window_margin_fraction must be >= 0", false;
+  if (window_margin_px < 0) return *error = "window_margin_px must be >= 0", false;
+  if (lost_recheck_frames < 1) return *error = "lost_recheck_frames must be >= 1", false;
   return true;
 }
 
@@ -40,6 +45,10 @@ Perception::Perception(const DeskLayout& layout, PerceptionOptions options)
     detectors_[c] = std::make_unique<TagDetector>(options_.detector);
     registrations_.emplace_back(layout_.markers, layout_.intrinsics[c], options_.registration);
   }
+  for (const BlockLayout& block : layout_.blocks) {
+    for (const BlockTag& tag : block.tags) block_tag_ids_.insert(tag.tag);
+  }
+  if (options_.parallel_cameras) right_worker_ = std::make_unique<WorkerThread>();
 }
 
 Perception::~Perception() = default;
@@ -49,37 +58,79 @@ std::optional<Rigid3d> Perception::camera_from_world(int camera) const {
   return registrations_[camera].camera_from_world();
 }
 
+std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image) {
+  // Runs on camera c's thread: touches only camera c's state (the tracker
+  // and the layout are read, not written, until both cameras are done).
+  std::vector<cv::Rect> windows;
+  bool full = !options_.windowed_detection || !registrations_[c].valid() ||
+              frames_since_full_[c] + 1 >= options_.full_frame_every ||
+              (lost_in_window_[c] && frames_since_full_[c] + 1 >= options_.lost_recheck_frames);
+  if (!full) {
+    for (const TrackedBlock& b : tracker_.blocks()) {
+      const cv::Rect& r = b.image_rect[c];
+      if (!b.ever_seen || r.area() <= 0) continue;
+      const int margin = options_.window_margin_px +
+                         static_cast<int>(options_.window_margin_fraction * std::max(r.width, r.height));
+      windows.emplace_back(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin);
+    }
+    full = windows.empty();
+  }
+  std::vector<TagDetection> found;
+  if (full) {
+    frames_since_full_[c] = 0;
+    lost_in_window_[c] = false;
+    found = detectors_[c]->Detect(image);
+  } else {
+    ++frames_since_full_[c];
+    found = detectors_[c]->DetectInRegions(image, windows);
+    // A block tag this camera saw last frame and not now may have left its
+    // window (or be covered): a whole-frame pass soon.
+    for (int id : last_block_tags_[c]) {
+      const bool still = std::any_of(found.begin(), found.end(), [id](const TagDetection& d) { return d.id == id; });
+      if (!still) lost_in_window_[c] = true;
+    }
+  }
+  last_block_tags_[c].clear();
+  for (const TagDetection& d : found) {
+    if (block_tag_ids_.count(d.id)) last_block_tags_[c].push_back(d.id);
+  }
+  return found;
+}
+
 WorldState Perception::Process(const StereoFrame& frame) {
   PerceptionDiagnostics diag;
   // One detector per camera, each on its own thread.
   if (options_.parallel_cameras) {
-    std::exception_ptr failure;
-    std::thread right([&] {
-      try {
-        const double start_s = ThreadCpuSeconds();
-        diag.detections[1] = detectors_[1]->Detect(frame.image[1]);
-        diag.detection_cpu_s[1] = ThreadCpuSeconds() - start_s;
-      } catch (...) {
-        failure = std::current_exception();
-      }
+    right_worker_->Post([&] {
+      const double start_s = ThreadCpuSeconds();
+      diag.detections[1] = DetectTags(1, frame.image[1]);
+      diag.detection_cpu_s[1] = ThreadCpuSeconds() - start_s;
     });
-    const double start_s = ThreadCpuSeconds();
-    diag.detections[0] = detectors_[0]->Detect(frame.image[0]);
-    diag.detection_cpu_s[0] = ThreadCpuSeconds() - start_s;
-    right.join();
+    std::exception_ptr failure;
+    try {
+      const double start_s = ThreadCpuSeconds();
+      diag.detections[0] = DetectTags(0, frame.image[0]);
+      diag.detection_cpu_s[0] = ThreadCpuSeconds() - start_s;
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    right_worker_->Wait();  // rethrows the right camera's failure
     if (failure) std::rethrow_exception(failure);
   } else {
     for (int c = 0; c < 2; ++c) {
       const double start_s = ThreadCpuSeconds();
-      diag.detections[c] = detectors_[c]->Detect(frame.image[c]);
+      diag.detections[c] = DetectTags(c, frame.image[c]);
       diag.detection_cpu_s[c] = ThreadCpuSeconds() - start_s;
     }
   }
   const double pose_start_s = ThreadCpuSeconds();
 
   std::array<std::optional<Rigid3d>, 2> poses;
+  for (int c = 0; c < 2; ++c) diag.full_frame[c] = frames_since_full_[c] == 0;
   for (int c = 0; c < 2; ++c) {
-    diag.registration[c] = registrations_[c].Update(diag.detections[c]);
+    // Windows hold no table markers: the held pose stays (the cameras are
+    // static) until the next whole-frame pass re-checks it.
+    if (diag.full_frame[c]) diag.registration[c] = registrations_[c].Update(diag.detections[c]);
     poses[c] = camera_from_world(c);
     if (poses[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c]);
   }

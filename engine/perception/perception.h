@@ -3,9 +3,11 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "engine/core/worker_thread.h"
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/block_estimator.h"
 #include "engine/perception/block_tracker.h"
@@ -32,6 +34,20 @@ struct PerceptionOptions {
   // a tag misread) and the estimate nearer the block's last position is
   // used alone. Default 0.015 m.
   double max_ray_gap_m = 0.015;
+  // Windowed tag detection (issue 11): the cameras are static, so once a
+  // camera's pose is held, its tags are searched only in windows around
+  // each tracked block's image region (from the last frame, grown by
+  // window_margin_fraction of its larger side plus window_margin_px to
+  // cover the motion of one frame), and over the whole frame (table markers
+  // and blocks not yet seen included) every full_frame_every frames, and
+  // lost_recheck_frames after a block seen in its window was not found in
+  // it (it may have moved out). false = the whole frame every frame.
+  // Defaults true, 10, 0.5, 12 px, 3.
+  bool windowed_detection = true;
+  int full_frame_every = 10;
+  double window_margin_fraction = 0.5;
+  int window_margin_px = 12;
+  int lost_recheck_frames = 3;
   bool Check(std::string* error) const;
 };
 
@@ -40,6 +56,9 @@ struct PerceptionDiagnostics {
   std::array<std::vector<TagDetection>, 2> detections;
   std::array<Status, 2> registration;  // this frame's table-marker estimate
   std::array<std::vector<BlockObservation>, 2> observations;
+  // Whether each camera's tags were searched over the whole frame this
+  // frame (false: only in windows around the blocks).
+  std::array<bool, 2> full_frame{true, true};
   // Blocks whose two camera lines disagreed this frame.
   std::vector<int> fusion_disagreements;
   // What the tracker was given this frame: one estimate per block seen.
@@ -74,10 +93,20 @@ class Perception {
   DeskLayout layout_;
   PerceptionOptions options_;
   std::array<std::unique_ptr<TagDetector>, 2> detectors_;
+  // With parallel_cameras: the right camera's long-lived detection thread.
+  std::unique_ptr<WorkerThread> right_worker_;
   std::vector<TableRegistration> registrations_;
   BlockEstimator estimator_;
   BlockTracker tracker_;
   PerceptionDiagnostics diagnostics_;
+  // Windowed detection's state per camera.
+  std::array<int, 2> frames_since_full_{0, 0};
+  std::array<bool, 2> lost_in_window_{false, false};
+  std::array<std::vector<int>, 2> last_block_tags_;  // found last frame
+  std::set<int> block_tag_ids_;
+
+  // This frame's tags in camera c, by the whole frame or in windows.
+  std::vector<TagDetection> DetectTags(int camera, const cv::Mat& image);
 };
 
 }  // namespace heed

@@ -41,9 +41,7 @@ TagDetector::~TagDetector() {
   tag36h11_destroy(family_);
 }
 
-std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image) {
-  std::vector<TagDetection> out;
-  if (image.empty()) return out;
+void TagDetector::ToGray(const cv::Mat& image) {
   if (image.type() == CV_8UC1) {
     gray_ = image;
   } else if (image.type() == CV_8UC3) {
@@ -54,7 +52,13 @@ std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image) {
     throw std::invalid_argument("TagDetector::Detect: image must be 8-bit gray, BGR or BGRA");
   }
   if (!gray_.isContinuous()) gray_ = gray_.clone();
-  image_u8_t im{gray_.cols, gray_.rows, static_cast<int32_t>(gray_.step), gray_.data};
+}
+
+void TagDetector::DetectIn(const cv::Rect& region, std::vector<TagDetection>* out) {
+  // A window is the parent image's rows from its corner, with the parent's
+  // stride: the library reads it in place, no copy.
+  uint8_t* origin = gray_.data + region.y * gray_.step + region.x;
+  image_u8_t im{region.width, region.height, static_cast<int32_t>(gray_.step), origin};
   zarray_t* detections = apriltag_detector_detect(detector_, &im);
   for (int i = 0; i < zarray_size(detections); ++i) {
     apriltag_detection_t* det = nullptr;
@@ -65,21 +69,66 @@ std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image) {
     // The AprilTag library puts pixel centres at (0.5, 0.5) (apriltag #121);
     // OpenCV, the calibration and the renderer put them at integers.
     constexpr double kApriltagPixelCentre = 0.5;
-    for (int k = 0; k < 4; ++k) {
-      d.corners_px[k] = Eigen::Vector2d(det->p[k][0] - kApriltagPixelCentre, det->p[k][1] - kApriltagPixelCentre);
-    }
-    d.center_px = Eigen::Vector2d(det->c[0] - kApriltagPixelCentre, det->c[1] - kApriltagPixelCentre);
+    const Eigen::Vector2d offset(region.x - kApriltagPixelCentre, region.y - kApriltagPixelCentre);
+    for (int k = 0; k < 4; ++k) d.corners_px[k] = Eigen::Vector2d(det->p[k][0], det->p[k][1]) + offset;
+    d.center_px = Eigen::Vector2d(det->c[0], det->c[1]) + offset;
     d.decision_margin = det->decision_margin;
     d.hamming = det->hamming;
-    out.push_back(d);
+    out->push_back(d);
   }
   apriltag_detections_destroy(detections);
-  std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
+}
+
+namespace {
+
+// Sorted by id; a tag id seen twice keeps the larger decision margin.
+void SortAndDeduplicate(std::vector<TagDetection>* out) {
+  std::sort(out->begin(), out->end(), [](const TagDetection& a, const TagDetection& b) {
     return a.id != b.id ? a.id < b.id : a.decision_margin > b.decision_margin;
   });
-  out.erase(std::unique(out.begin(), out.end(),
-                        [](const TagDetection& a, const TagDetection& b) { return a.id == b.id; }),
-            out.end());
+  out->erase(std::unique(out->begin(), out->end(),
+                         [](const TagDetection& a, const TagDetection& b) { return a.id == b.id; }),
+             out->end());
+}
+
+}  // namespace
+
+std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image) {
+  std::vector<TagDetection> out;
+  if (image.empty()) return out;
+  ToGray(image);
+  DetectIn(cv::Rect(0, 0, gray_.cols, gray_.rows), &out);
+  SortAndDeduplicate(&out);
+  return out;
+}
+
+std::vector<TagDetection> TagDetector::DetectInRegions(const cv::Mat& image, const std::vector<cv::Rect>& regions) {
+  std::vector<TagDetection> out;
+  if (image.empty()) return out;
+  ToGray(image);
+  const cv::Rect whole(0, 0, gray_.cols, gray_.rows);
+  std::vector<cv::Rect> windows;
+  for (const cv::Rect& r : regions) {
+    const cv::Rect clipped = r & whole;
+    if (clipped.area() > 0) windows.push_back(clipped);
+  }
+  // Merge overlapping windows until none overlap (a tag in the overlap
+  // would otherwise be searched, and found, twice).
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t i = 0; i < windows.size() && !merged; ++i) {
+      for (size_t j = i + 1; j < windows.size(); ++j) {
+        if ((windows[i] & windows[j]).area() > 0) {
+          windows[i] |= windows[j];
+          windows.erase(windows.begin() + static_cast<long>(j));
+          merged = true;
+          break;
+        }
+      }
+    }
+  }
+  for (const cv::Rect& w : windows) DetectIn(w, &out);
+  SortAndDeduplicate(&out);
   return out;
 }
 

@@ -61,12 +61,22 @@ class TagDetector {
   // twice keeps the detection with the larger decision margin.
   std::vector<TagDetection> Detect(const cv::Mat& image);
 
+  // The same, searching only inside `regions` (pixels; clipped to the image,
+  // overlapping ones merged first so no area is searched twice), corners in
+  // whole-image pixels. Perception's windowed detection around the blocks'
+  // predicted regions (issue 11): the cost follows the searched area.
+  std::vector<TagDetection> DetectInRegions(const cv::Mat& image, const std::vector<cv::Rect>& regions);
+
   const TagDetectorOptions& options() const { return options_; }
 
  private:
   TagDetectorOptions options_;
   apriltag_detector* detector_ = nullptr;
   apriltag_family* family_ = nullptr;
+  void ToGray(const cv::Mat& image);
+  // Appends the detections in gray_(region) to *out.
+  void DetectIn(const cv::Rect& region, std::vector<TagDetection>* out);
+
   cv::Mat gray_;
 };
 

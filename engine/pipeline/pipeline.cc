@@ -1,7 +1,7 @@
 #include "engine/pipeline/pipeline.h"
 
 #include <algorithm>
-#include <future>
+#include <exception>
 #include <optional>
 #include <stdexcept>
 
@@ -60,7 +60,11 @@ Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
       saliency_{std::make_unique<MotionSaliency>(options_.saliency),
                 std::make_unique<MotionSaliency>(options_.saliency)},
       relevance_(options_.relevance),
-      recognizer_(options_.gap_bridge, options_.hammer) {}
+      recognizer_(options_.gap_bridge, options_.hammer) {
+  if (options_.parallel) {
+    for (auto& worker : saliency_workers_) worker = std::make_unique<WorkerThread>();
+  }
+}
 
 FrameResult Pipeline::Process(const StereoFrame& frame) {
   if (finished_) throw std::logic_error("Pipeline::Process after Finish");
@@ -71,11 +75,25 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   // perception; relevance then needs both.
   std::array<SaliencyResult, 2> saliency;
   if (options_.parallel) {
-    auto left = std::async(std::launch::async, [&] { return saliency_[0]->Process(frame.image[0]); });
-    auto right = std::async(std::launch::async, [&] { return saliency_[1]->Process(frame.image[1]); });
-    result.world = perception_.Process(frame);
-    saliency[0] = left.get();
-    saliency[1] = right.get();
+    for (int c = 0; c < 2; ++c) {
+      saliency_workers_[c]->Post([&, c] { saliency[c] = saliency_[c]->Process(frame.image[c]); });
+    }
+    // Both workers are waited for even when perception throws: their jobs
+    // refer to this frame.
+    std::exception_ptr failure;
+    try {
+      result.world = perception_.Process(frame);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    for (auto& worker : saliency_workers_) {
+      try {
+        worker->Wait();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
   } else {
     saliency[0] = saliency_[0]->Process(frame.image[0]);
     saliency[1] = saliency_[1]->Process(frame.image[1]);

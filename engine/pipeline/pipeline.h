@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/core/worker_thread.h"
 #include "engine/hammer/hammer.h"
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/desk_layout.h"
@@ -117,6 +118,9 @@ class Pipeline {
   // One instance per camera: each keeps its own previous frame and flow
   // state and is used from one thread at a time.
   std::array<std::unique_ptr<MotionSaliency>, 2> saliency_;
+  // With options.parallel: one long-lived thread per camera for its
+  // saliency (no thread created per frame).
+  std::array<std::unique_ptr<WorkerThread>, 2> saliency_workers_;
   RelevanceTracker relevance_;
   LaggedRecognizer recognizer_;
   int frames_ = 0;

@@ -42,6 +42,36 @@ TEST(TagDetector, FindsAWarpedTagWithItsIdAndCornersInOrder) {
   EXPECT_GT(found[0].decision_margin, 20);
 }
 
+TEST(TagDetector, RegionsFindOnlyTheTagsInsideWithWholeImageCorners) {
+  // Two tags in one view: one inside the window, one outside it.
+  const std::array<cv::Point2f, 4> a = {cv::Point2f(60, 160), cv::Point2f(160, 150), cv::Point2f(165, 60),
+                                        cv::Point2f(70, 55)};
+  const std::array<cv::Point2f, 4> b = {cv::Point2f(420, 420), cv::Point2f(540, 410), cv::Point2f(530, 300),
+                                        cv::Point2f(425, 310)};
+  cv::Mat view = SyntheticTagView(7, a);
+  cv::Mat second = SyntheticTagView(300, b);
+  cv::Mat mask = second != 200;
+  second.copyTo(view, mask);
+  TagDetector detector;
+  const std::vector<TagDetection> whole = detector.Detect(view);
+  ASSERT_EQ(whole.size(), 2u);
+  // Two overlapping windows around tag 300 (merged, so it is found once)
+  // and one off both tags.
+  const std::vector<TagDetection> found =
+      detector.DetectInRegions(view, {cv::Rect(390, 280, 120, 170), cv::Rect(450, 270, 130, 180),
+                                      cv::Rect(250, 200, 60, 60), cv::Rect(700, 0, 50, 50)});
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, 300);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(found[0].corners_px[k].x(), b[k].x, 1.5) << "corner " << k;
+    EXPECT_NEAR(found[0].corners_px[k].y(), b[k].y, 1.5) << "corner " << k;
+    // In whole-image pixels, as the whole-image pass gives them.
+    EXPECT_NEAR(found[0].corners_px[k].x(), whole[1].corners_px[k].x(), 0.1) << "corner " << k;
+    EXPECT_NEAR(found[0].corners_px[k].y(), whole[1].corners_px[k].y(), 0.1) << "corner " << k;
+  }
+  EXPECT_TRUE(detector.DetectInRegions(view, {}).empty());
+}
+
 TEST(TagDetector, AcceptsBgrAndReturnsNothingForAnEmptyImage) {
   const std::array<cv::Point2f, 4> corners = {cv::Point2f(100, 200), cv::Point2f(200, 200),
                                               cv::Point2f(200, 100), cv::Point2f(100, 100)};
