@@ -54,7 +54,9 @@ struct PerceptionOptions {
 // What perception saw in one frame, for overlays, logs and tests.
 struct PerceptionDiagnostics {
   std::array<std::vector<TagDetection>, 2> detections;
-  std::array<Status, 2> registration;  // this frame's table-marker estimate
+  // This frame's table-marker estimate; left ok on frames whose tags were
+  // searched only in windows (no estimate made, the pose held).
+  std::array<Status, 2> registration;
   std::array<std::vector<BlockObservation>, 2> observations;
   // Whether each camera's tags were searched over the whole frame this
   // frame (false: only in windows around the blocks).

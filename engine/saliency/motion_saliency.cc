@@ -60,6 +60,10 @@ bool MotionSaliencyOptions::Check(std::string* error) const {
     *error = "MotionSaliencyOptions.sum_level must be in [0, pyramid_levels]";
     return false;
   }
+  if (flow_level < 0 || flow_level > centre_level_min) {
+    *error = "MotionSaliencyOptions.flow_level must be in [0, centre_level_min]";
+    return false;
+  }
   if (!(reference_motion_px > 0)) {
     *error = "MotionSaliencyOptions.reference_motion_px must be > 0";
     return false;
@@ -119,11 +123,12 @@ cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
 }
 
 cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
-                      double channel_reference_max, double* sum_max) {
+                      double channel_reference_max, double* sum_max, int feature_level) {
   CV_Assert(feature.type() == CV_32FC1);
+  CV_Assert(feature_level >= 0 && feature_level <= options.centre_level_min);
   std::vector<cv::Mat> pyramid(static_cast<size_t>(options.pyramid_levels) + 1);
-  pyramid[0] = feature;
-  for (int level = 1; level <= options.pyramid_levels; ++level) {
+  pyramid[feature_level] = feature;  // the levels above it are never read
+  for (int level = feature_level + 1; level <= options.pyramid_levels; ++level) {
     const cv::Mat& above = pyramid[level - 1];
     if (above.cols < 2 || above.rows < 2) {
       pyramid[level] = above;  // a tiny image: the pyramid bottoms out
@@ -160,6 +165,13 @@ MotionSaliency::MotionSaliency(const MotionSaliencyOptions& options) : options_(
     dis_ = cv::DISOpticalFlow::create(options_.flow_method == FlowMethod::kDisUltrafast
                                           ? cv::DISOpticalFlow::PRESET_ULTRAFAST
                                           : cv::DISOpticalFlow::PRESET_FAST);
+    // DIS already estimates at a coarser scale (its finest scale, 2 in both
+    // presets: a quarter of the resolution) and upsamples. On frames
+    // pyrDown-ed flow_level times the same estimate is flow_level scales
+    // less fine, so patches cover the same part of the scene.
+    if (options_.flow_level > 0) {
+      dis_->setFinestScale(std::max(0, dis_->getFinestScale() - options_.flow_level));
+    }
   }
 }
 
@@ -205,6 +217,7 @@ cv::Mat MotionSaliency::ToGray(const cv::Mat& frame) const {
   if (options_.preblur_sigma_px > 0) {
     cv::GaussianBlur(gray, gray, cv::Size(0, 0), options_.preblur_sigma_px);
   }
+  for (int level = 0; level < options_.flow_level; ++level) cv::pyrDown(gray, gray);
   return gray;
 }
 
@@ -240,18 +253,20 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
   }
   result.saliency = cv::Mat::zeros(frame.size(), CV_32F);
   cv::Mat gray = ToGray(frame);
-  if (!previous_gray_.empty() && previous_gray_.size() != gray.size()) {
+  if (!previous_gray_.empty() && previous_size_ != frame.size()) {
     result.status = Status::Error(
         "MotionSaliency::Process: frame size changed from " +
-        std::to_string(previous_gray_.cols) + "x" + std::to_string(previous_gray_.rows) +
-        " to " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+        std::to_string(previous_size_.width) + "x" + std::to_string(previous_size_.height) +
+        " to " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
         "; the motion estimate restarts from this frame");
     previous_gray_ = gray;
+    previous_size_ = frame.size();
     flow_.release();
     return result;
   }
   if (previous_gray_.empty()) {
     previous_gray_ = gray;
+    previous_size_ = frame.size();
     return result;
   }
 
@@ -259,14 +274,18 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
   const double flow_start_s = ThreadCpuSeconds();
   ComputeFlow(previous_gray_, gray, &flow);
   last_flow_cpu_s_ = ThreadCpuSeconds() - flow_start_s;
+  // The gate's sizes are in input pixels; at flow_level L one pixel is 2^L.
+  const int level = options_.flow_level;
   cv::Mat changed;
   if (options_.change_threshold_gray > 0) {
     cv::Mat difference;
     cv::absdiff(previous_gray_, gray, difference);
-    cv::blur(difference, difference, cv::Size(options_.change_window_px, options_.change_window_px));
+    const int window = std::max(1, (options_.change_window_px >> level) | 1);
+    cv::blur(difference, difference, cv::Size(window, window));
     changed = difference > options_.change_threshold_gray;
-    if (options_.change_dilate_px > 0) {
-      const int side = 2 * options_.change_dilate_px + 1;
+    const int dilate_px = options_.change_dilate_px >> level;
+    if (dilate_px > 0) {
+      const int side = 2 * dilate_px + 1;
       cv::dilate(changed, changed, cv::Mat::ones(side, side, CV_8U));
     }
   }
@@ -278,16 +297,27 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
   cv::split(flow, components);
   cv::Mat magnitude;
   cv::magnitude(components[0], components[1], magnitude);
+  const double to_input_px = static_cast<double>(1 << level);
+  if (level > 0) magnitude *= to_input_px;  // px/frame at the input resolution
   magnitude -= options_.noise_floor_px;
   cv::max(magnitude, 0.0, magnitude);
   if (!changed.empty()) {
-    magnitude.setTo(0.0f, ~changed);
-    flow.setTo(cv::Scalar(0.0f, 0.0f), ~changed);
+    const cv::Mat unchanged = ~changed;
+    magnitude.setTo(0.0f, unchanged);
+    flow.setTo(cv::Scalar(0.0f, 0.0f), unchanged);
   }
-  if (options_.keep_flow) flow_ = flow;
+  if (options_.keep_flow) {
+    if (level > 0) {
+      // Callers read the flow at the input resolution, in its pixels.
+      cv::resize(flow, flow_, frame.size(), 0, 0, cv::INTER_LINEAR);
+      flow_ *= to_input_px;
+    } else {
+      flow_ = flow;
+    }
+  }
 
   const double reference_max = ReferenceMax(frame.size());
-  const cv::Mat channel = MotionChannel(magnitude, options_, reference_sum_max_);
+  const cv::Mat channel = MotionChannel(magnitude, options_, reference_sum_max_, nullptr, level);
   cv::resize(channel, result.saliency, frame.size(), 0, 0, cv::INTER_LINEAR);
   double channel_max = 0;
   cv::minMaxLoc(result.saliency, nullptr, &channel_max);

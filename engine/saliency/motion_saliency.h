@@ -83,6 +83,16 @@ struct MotionSaliencyOptions {
   // Side of the reference patch as a fraction of the image width. Default
   // 0.1 (64 px at 640 px width, about the hand and a block together).
   double reference_region_fraction = 0.1;
+  // Pyramid level at which the flow and the change gate are computed: the
+  // motion channel reads nothing finer than centre_level_min, so the flow
+  // can be computed on the gray frames pyrDown-ed this many times (each
+  // level a quarter of the pixels) and enter the pyramid there. The noise
+  // floor and the change gate's sizes stay in input pixels (converted); the
+  // flow kept for callers is brought back to the input resolution. 0 =
+  // input resolution; at most centre_level_min. Default 1 (measured in
+  // docs/performance.md: the flow and the gate at a quarter of the pixels,
+  // recognition unchanged on the shared examples).
+  int flow_level = 1;
   // Keep the last flow field so callers (overlays, shake aid) can read it.
   // Default true.
   bool keep_flow = true;
@@ -123,8 +133,10 @@ cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
 // options.reference_motion_px, the channel with `channel_reference_max`
 // (0: Itti's operator). `sum_max`, when given, receives the maximum of the sum
 // before the channel's N(.). Options are assumed checked.
+// `feature_level` is the pyramid level `feature` is at (0 = input
+// resolution; MotionSaliencyOptions::flow_level).
 cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
-                      double channel_reference_max, double* sum_max = nullptr);
+                      double channel_reference_max, double* sum_max = nullptr, int feature_level = 0);
 
 // Motion saliency for one camera stream. Keeps the previous frame; one
 // instance per camera, each used from a single thread.
@@ -160,7 +172,8 @@ class MotionSaliency {
 
   MotionSaliencyOptions options_;
   cv::Ptr<cv::DISOpticalFlow> dis_;
-  cv::Mat previous_gray_;
+  cv::Mat previous_gray_;  // at flow_level
+  cv::Size previous_size_;  // of the input frame
   cv::Mat flow_;
   cv::Size reference_size_;
   double reference_sum_max_ = 0;  // sum before the channel N(.), reference motion

@@ -51,6 +51,47 @@ TEST(MotionSaliency, MovingSquarePeaksInTheSquare) {
   EXPECT_LT(MeanIn(result.saliency, cv::Rect(260, 180, 60, 60)), 0.05);
 }
 
+TEST(MotionSaliency, FlowAtACoarserLevelFindsTheSameMotionInInputPixels) {
+  // flow_level 1: the flow on half-resolution frames, entering the pyramid
+  // at level 1. The map peaks on the square as at level 0, and the flow
+  // callers read is at the input size, in input pixels per frame.
+  const cv::Size size(320, 240);
+  const cv::Mat background = Texture(size, 1, 2.0);
+  const cv::Mat square = Texture(cv::Size(40, 40), 2, 1.5);
+  MotionSaliencyOptions coarse_options;
+  coarse_options.flow_level = 1;
+  MotionSaliency fine, coarse(coarse_options);
+  SaliencyResult at0, at1;
+  cv::Point top_left(120, 100);
+  cv::RNG rng(7);
+  for (int frame = 0; frame < 6; ++frame) {
+    const cv::Mat image = AddNoise(SceneWithSquare(background, square, top_left), 2.0, &rng);
+    at0 = fine.Process(image);
+    at1 = coarse.Process(image);
+    ASSERT_TRUE(at1.status.ok()) << at1.status.message();
+    top_left.x += 4;
+  }
+  ASSERT_EQ(at1.saliency.size(), size);
+  cv::Point peak0, peak1;
+  cv::minMaxLoc(at0.saliency, nullptr, nullptr, nullptr, &peak0);
+  cv::minMaxLoc(at1.saliency, nullptr, nullptr, nullptr, &peak1);
+  EXPECT_LT(cv::norm(peak0 - peak1), 16.0) << peak0 << " vs " << peak1;
+  const cv::Rect last(top_left.x - 4 + 8, top_left.y + 8, 24, 24);  // inside the last square
+  EXPECT_GT(MeanIn(at1.saliency, last), 0.5) << "level 0: " << MeanIn(at0.saliency, last)
+      << " flow0 " << cv::mean(fine.flow()(last)) << " flow1 " << cv::mean(coarse.flow()(last));
+  EXPECT_LT(MeanIn(at1.saliency, cv::Rect(0, 0, 60, 60)), 0.05);
+  ASSERT_EQ(coarse.flow().size(), size);
+  const cv::Scalar flow_in_square = cv::mean(coarse.flow()(last));
+  EXPECT_NEAR(flow_in_square[0], 4.0, 1.0);  // input px/frame to the right
+  EXPECT_NEAR(flow_in_square[1], 0.0, 1.0);
+
+  MotionSaliencyOptions too_coarse;
+  too_coarse.flow_level = too_coarse.centre_level_min + 1;
+  std::string error;
+  EXPECT_FALSE(too_coarse.Check(&error));
+  EXPECT_NE(error.find("flow_level"), std::string::npos);
+}
+
 TEST(MotionSaliency, PlainSquareOnPlainDeskPeaksInTheSquare) {
   // The simulator's case: a uniformly coloured block and hand on a plain
   // desk, where the flow is only measurable at the moving edges.
