@@ -42,8 +42,10 @@ struct PerceptionOptions {
   // and blocks not yet seen included) every full_frame_every frames, and
   // lost_recheck_frames after a block seen in its window was not found in
   // it (it may have moved out). false = the whole frame every frame.
-  // Defaults true, 10, 0.5, 12 px, 3.
-  bool windowed_detection = true;
+  // Defaults false (on, it lost a moveDown(3) of the development set's
+  // task2-fast-r3 that the whole-frame build recognises: docs/performance.md),
+  // 10, 0.5, 12 px, 3.
+  bool windowed_detection = false;
   int full_frame_every = 10;
   double window_margin_fraction = 0.5;
   int window_margin_px = 12;
