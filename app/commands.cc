@@ -15,6 +15,7 @@ const std::vector<Command>& Commands() {
       {"export", "write the approved task script (heed-task/1) of a recognised demonstration", RunExport},
       {"simon-sim", "Simon's stand-in: a rosbridge server that carries out task scripts", RunSimonSim},
       {"send", "send a task script to the robot over rosbridge, step by step", RunSend},
+      {"bench", "time every pipeline stage against the plain approach on the same frames", RunBench},
       {"devset", "write the development set of scenarios (both tasks, five personas)", RunDevset},
       {"gui", "the teaching station: camera views, TRV bars, confidence plot, task review", RunGui},
       {"render", "render the teaching-station window at a frame to a PNG, headless", RunRender},

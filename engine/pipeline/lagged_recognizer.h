@@ -30,6 +30,9 @@ class LaggedRecognizer {
   const std::vector<HammerFrame>& flushed_frames() const { return flushed_; }
 
   const std::vector<RecognizedAction>& actions() const { return hammer_.actions(); }
+  // CPU seconds the last Push spent in the stale-gap bridge and in HAMMER.
+  double last_bridge_cpu_s() const { return last_bridge_cpu_s_; }
+  double last_hammer_cpu_s() const { return last_hammer_cpu_s_; }
 
  private:
   StaleGapBridge gap_bridge_;
@@ -37,6 +40,8 @@ class LaggedRecognizer {
   Hammer hammer_;
   std::vector<HammerFrame> flushed_;
   bool finished_ = false;
+  double last_bridge_cpu_s_ = 0;
+  double last_hammer_cpu_s_ = 0;
 };
 
 }  // namespace heed

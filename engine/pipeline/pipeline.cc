@@ -1,10 +1,11 @@
 #include "engine/pipeline/pipeline.h"
 
 #include <algorithm>
-#include <future>
+#include <exception>
 #include <optional>
 #include <stdexcept>
 
+#include "engine/core/cpu_clock.h"
 #include "engine/core/options_check.h"
 
 namespace heed {
@@ -65,7 +66,11 @@ Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
       relevance_(options_.relevance),
       recognizer_(options_.gap_bridge, options_.hammer),
       live_hammer_(options_.hammer),
-      live_reconciler_(options_.live) {}
+      live_reconciler_(options_.live) {
+  if (options_.parallel) {
+    for (auto& worker : saliency_workers_) worker = std::make_unique<WorkerThread>();
+  }
+}
 
 FrameResult Pipeline::Process(const StereoFrame& frame) {
   if (finished_) throw std::logic_error("Pipeline::Process after Finish");
@@ -76,11 +81,25 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   // perception; relevance then needs both.
   std::array<SaliencyResult, 2> saliency;
   if (options_.parallel) {
-    auto left = std::async(std::launch::async, [&] { return saliency_[0]->Process(frame.image[0]); });
-    auto right = std::async(std::launch::async, [&] { return saliency_[1]->Process(frame.image[1]); });
-    result.world = perception_.Process(frame);
-    saliency[0] = left.get();
-    saliency[1] = right.get();
+    for (int c = 0; c < 2; ++c) {
+      saliency_workers_[c]->Post([&, c] { saliency[c] = saliency_[c]->Process(frame.image[c]); });
+    }
+    // Both workers are waited for even when perception throws: their jobs
+    // refer to this frame.
+    std::exception_ptr failure;
+    try {
+      result.world = perception_.Process(frame);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    for (auto& worker : saliency_workers_) {
+      try {
+        worker->Wait();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
   } else {
     saliency[0] = saliency_[0]->Process(frame.image[0]);
     saliency[1] = saliency_[1]->Process(frame.image[1]);
@@ -97,7 +116,9 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   }
   // The flow goes along: a block shaken in the hand is often hidden from
   // the tag detector, and its shake shows in the flow inside its outline.
+  const double trv_start_s = ThreadCpuSeconds();
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
+  stage_times_.trv_s = ThreadCpuSeconds() - trv_start_s;
   result.hammer = recognizer_.Push(result.world, result.relevance);
   if (options_.live_recognition) {
     const HammerFrame now = live_hammer_.Update(result.world, result.relevance);
@@ -108,6 +129,14 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
       result.live.actions.push_back({a, LiveActionStatus::kConfirmed, false});
     }
   }
+  const PerceptionDiagnostics& seen = perception_.diagnostics();
+  stage_times_.tag_detection_s = seen.detection_cpu_s[0] + seen.detection_cpu_s[1];
+  stage_times_.pose_fusion_s = seen.pose_fusion_cpu_s;
+  stage_times_.tracking_s = seen.tracking_cpu_s;
+  stage_times_.flow_s = saliency_[0]->last_flow_cpu_s() + saliency_[1]->last_flow_cpu_s();
+  stage_times_.saliency_s = saliency_[0]->last_cpu_s() + saliency_[1]->last_cpu_s() - stage_times_.flow_s;
+  stage_times_.bridge_s = recognizer_.last_bridge_cpu_s();
+  stage_times_.hammer_s = recognizer_.last_hammer_cpu_s();
   if (options_.keep_saliency) result.saliency = maps;
   if (options_.keep_view) {
     // Cloned: a source may reuse its buffers for the next pair.

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/core/worker_thread.h"
 #include "engine/hammer/hammer.h"
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/desk_layout.h"
@@ -82,6 +83,19 @@ struct FrameResult {
   LiveRecognitionFrame live;
 };
 
+// CPU seconds each stage took on the last frame pair, both cameras
+// together, each measured on the thread that ran it (`heed bench`).
+struct PipelineStageTimes {
+  double tag_detection_s = 0;
+  double pose_fusion_s = 0;  // camera poses, block estimates, ray fusion
+  double tracking_s = 0;
+  double flow_s = 0;
+  double saliency_s = 0;  // the Itti-Koch channel around the flow
+  double trv_s = 0;       // relevance: TRV eq. (1) and shake registration
+  double bridge_s = 0;    // the stale-gap bridge
+  double hammer_s = 0;    // HAMMER eq. (2)-(3)
+};
+
 // The recognised demonstration.
 struct RecognitionSummary {
   std::vector<RecognizedAction> actions;
@@ -117,6 +131,7 @@ class Pipeline {
 
   const PipelineOptions& options() const { return options_; }
   const Perception& perception() const { return perception_; }
+  const PipelineStageTimes& last_stage_times() const { return stage_times_; }
 
  private:
   PipelineOptions options_;
@@ -124,6 +139,9 @@ class Pipeline {
   // One instance per camera: each keeps its own previous frame and flow
   // state and is used from one thread at a time.
   std::array<std::unique_ptr<MotionSaliency>, 2> saliency_;
+  // With options.parallel: one long-lived thread per camera for its
+  // saliency (no thread created per frame).
+  std::array<std::unique_ptr<WorkerThread>, 2> saliency_workers_;
   RelevanceTracker relevance_;
   LaggedRecognizer recognizer_;
   // Zero-lag HAMMER for the live view, and what reconciles it with the
@@ -133,6 +151,7 @@ class Pipeline {
   LiveRecognitionFrame final_live_;
   int frames_ = 0;
   bool finished_ = false;
+  PipelineStageTimes stage_times_;
 };
 
 }  // namespace heed
