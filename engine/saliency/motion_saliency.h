@@ -89,10 +89,12 @@ struct MotionSaliencyOptions {
   // level a quarter of the pixels) and enter the pyramid there. The noise
   // floor and the change gate's sizes stay in input pixels (converted); the
   // flow kept for callers is brought back to the input resolution. 0 =
-  // input resolution; at most centre_level_min. Default 1 (measured in
-  // docs/performance.md: the flow and the gate at a quarter of the pixels,
-  // recognition unchanged on the shared examples).
-  int flow_level = 1;
+  // input resolution; at most centre_level_min. Default 0: level 1 halves
+  // the flow's and the saliency's cost (docs/performance.md) and recognised
+  // the shared examples and four development scenarios as before, but the
+  // development set has not been rerun from pixels with it; it becomes the
+  // default once that run shows no loss.
+  int flow_level = 0;
   // Keep the last flow field so callers (overlays, shake aid) can read it.
   // Default true.
   bool keep_flow = true;
