@@ -120,8 +120,11 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
   stage_times_.trv_s = ThreadCpuSeconds() - trv_start_s;
   result.hammer = recognizer_.Push(result.world, result.relevance);
+  double live_hammer_s = 0;
   if (options_.live_recognition) {
+    const double live_start_s = ThreadCpuSeconds();
     const HammerFrame now = live_hammer_.Update(result.world, result.relevance);
+    live_hammer_s = ThreadCpuSeconds() - live_start_s;
     result.live = live_reconciler_.Update(now, live_hammer_.actions(), result.hammer.frame, recognizer_.actions());
   } else {
     result.live.frame = result.frame;
@@ -136,7 +139,8 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   stage_times_.flow_s = saliency_[0]->last_flow_cpu_s() + saliency_[1]->last_flow_cpu_s();
   stage_times_.saliency_s = saliency_[0]->last_cpu_s() + saliency_[1]->last_cpu_s() - stage_times_.flow_s;
   stage_times_.bridge_s = recognizer_.last_bridge_cpu_s();
-  stage_times_.hammer_s = recognizer_.last_hammer_cpu_s();
+  // Both HAMMERs: the lagged one and the zero-lag one of the live view.
+  stage_times_.hammer_s = recognizer_.last_hammer_cpu_s() + live_hammer_s;
   if (options_.keep_saliency) result.saliency = maps;
   if (options_.keep_view) {
     // Cloned: a source may reuse its buffers for the next pair.
