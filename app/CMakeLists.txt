@@ -10,6 +10,7 @@ add_executable(heed
   scenario_args.cc
   recognize_command.cc
   source_spec.cc
+  option_values.cc
   gui_command.cc
   render_command.cc
   export_command.cc

@@ -10,6 +10,7 @@
 
 #include "app/command.h"
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "app/scenario_args.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/throughput_bench.h"
@@ -86,9 +87,9 @@ int RunBench(const std::vector<std::string>& args) {
     } else if (a == "--json") {
       json_path = value();
     } else if (a == "--threads") {
-      options.threads = std::stoi(value());
+      options.threads = static_cast<int>(WholeNumberOption(a, value(), 1, 256));
     } else if (a == "--frames") {
-      options.frames = std::stoi(value());
+      options.frames = static_cast<int>(WholeNumberOption(a, value(), 1, 1000000));
     } else if (a == "--resolutions") {
       const std::string text = value();
       if (!ParseResolutions(text, &resolutions)) {

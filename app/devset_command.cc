@@ -1,8 +1,10 @@
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/eval/devset.h"
 
 namespace heed::app {
@@ -29,9 +31,9 @@ int RunDevset(const std::vector<std::string>& args) {
     if (a == "--out") {
       out = value();
     } else if (a == "--seed") {
-      options.seed = std::stoll(value());
+      options.seed = WholeNumberOption(a, value(), 0, std::numeric_limits<long long>::max());
     } else if (a == "--repetitions") {
-      options.repetitions = std::stoi(value());
+      options.repetitions = static_cast<int>(WholeNumberOption(a, value(), 1, 1000));
     } else {
       std::fprintf(stderr, "heed devset: unknown argument '%s' (see --help)\n", a.c_str());
       return 2;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "app/scenario_args.h"
 #include "engine/eval/evaluator.h"
 #include "engine/perception/world_state_json.h"
@@ -160,7 +161,7 @@ int RunEval(const std::vector<std::string>& args) {
     } else if (a == "--json") {
       report_path = value();
     } else if (a == "--jobs") {
-      options.jobs = std::stoi(value());
+      options.jobs = static_cast<int>(WholeNumberOption(a, value(), 1, 256));
     } else if (a == "--require-correct") {
       require_correct = true;
     } else if (a == "--trace-dir") {

@@ -74,6 +74,8 @@ ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {
     o.frames = run.frames;
   } catch (const std::exception& e) {
     o.failure = e.what();
+  } catch (...) {
+    o.failure = "the scenario runner failed with an exception that is not a std::exception";
   }
   o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ScoreOutcome(&o);
@@ -92,18 +94,30 @@ EvalReport Evaluate(const std::vector<std::string>& files, const ScenarioRunner&
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;
   int done = 0;
+  // An exception outside the runner (loading, scoring, the progress
+  // callback) must not leave a worker thread, where it would end the
+  // process: the first one stops every worker and is rethrown here.
+  std::exception_ptr failure;
+  std::atomic<bool> stop{false};
   auto worker = [&]() {
-    for (size_t i = next++; i < files.size(); i = next++) {
-      report.scenarios[i] = RunOne(files[i], runner);
+    try {
+      for (size_t i = next++; i < files.size() && !stop; i = next++) {
+        report.scenarios[i] = RunOne(files[i], runner);
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++done;
+        if (progress) progress(report.scenarios[i], done, static_cast<int>(files.size()));
+      }
+    } catch (...) {
       std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (progress) progress(report.scenarios[i], done, static_cast<int>(files.size()));
+      if (!failure) failure = std::current_exception();
+      stop = true;
     }
   };
   std::vector<std::thread> threads;
   const int n = std::min<int>(options.jobs, std::max<size_t>(1, files.size()));
   for (int t = 0; t < n; ++t) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
   return report;
 }
 

@@ -216,7 +216,10 @@ Status ReadSessionTrace(const std::string& path, std::vector<RecordedFrame>* fra
   } catch (const nlohmann::json::parse_error& e) {
     return Status::Error(path + ": not JSON (" + e.what() + ")");
   }
-  if (!doc.is_object() || doc.value("format", std::string()) != kSessionTraceFormat) {
+  // doc.value() throws when "format" is there but not a string: check the
+  // type first, so such a file is refused like any other.
+  if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
+      doc["format"].get<std::string>() != kSessionTraceFormat) {
     return Status::Error(path + ": not a session trace (expected \"format\": \"" + kSessionTraceFormat + "\")");
   }
   if (!doc.contains("frames") || !doc["frames"].is_array() || doc["frames"].empty()) {

@@ -12,3 +12,8 @@ set_tests_properties(heed_simulate_refuses_bad_scenario PROPERTIES
 add_test(NAME heed_export_send_cli
   COMMAND ${CMAKE_COMMAND} -DHEED=$<TARGET_FILE:heed> -DDATA=${CMAKE_SOURCE_DIR}/tests/data/robot
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/export_send -P ${CMAKE_CURRENT_SOURCE_DIR}/export_send_cli.cmake)
+# A numeric option that is not a number says which option and what it got
+# (issue 13: `--jobs x` said only "stoi").
+add_test(NAME heed_numeric_option_named COMMAND heed eval --jobs x ${CMAKE_SOURCE_DIR}/resources/scenarios/task1-example.json)
+set_tests_properties(heed_numeric_option_named PROPERTIES
+  PASS_REGULAR_EXPRESSION "--jobs: expected a whole number from 1 to 256, got 'x'")

@@ -54,6 +54,17 @@ TEST(Evaluator, RunnerExceptionBecomesAFailedScenario) {
   EXPECT_EQ(report.Summary().at("task2").failed_runs, 1);
 }
 
+// Issue 13: an exception outside the runner escaped a worker thread and
+// ended the process; it now reaches the caller.
+TEST(Evaluator, AnExceptionOutsideTheRunnerReachesTheCaller) {
+  const ScenarioRunner runner = [](const std::string&) { return RecognitionRun{}; };
+  EvaluatorOptions options;
+  options.jobs = 2;
+  const auto progress = [](const ScenarioOutcome&, int, int) { throw std::runtime_error("terminal went away"); };
+  EXPECT_THROW(Evaluate({Example("task1-example.json"), Example("task2-example.json")}, runner, options, progress),
+               std::runtime_error);
+}
+
 TEST(Evaluator, RefusesBadOptions) {
   EvaluatorOptions options;
   options.jobs = 0;

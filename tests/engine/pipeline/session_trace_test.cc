@@ -146,6 +146,13 @@ TEST(SessionTrace, RefusesFilesThatAreNotTracesNamingWhereTheyAreWrong) {
   EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message().find("not a session trace"), std::string::npos) << st.message();
 
+  // Issue 13: a "format" that is not a string threw outside the error path.
+  const std::string numeric_format = TempPath("numeric_format.trace.json");
+  WriteText(numeric_format, "{\"format\": 1, \"frames\": [{}]}");
+  EXPECT_NO_THROW(st = ReadSessionTrace(numeric_format, &frames));
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("not a session trace"), std::string::npos) << st.message();
+
   FrameResult r = ToFrameResult(Task2Frames().front());
   nlohmann::json frame = FrameResultToTraceJson(r);
   frame.erase("t");
