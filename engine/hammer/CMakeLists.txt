@@ -6,5 +6,6 @@ add_library(heed_hammer
   block_motion.cc
   forward_models.cc
   hammer.cc
+  recognized_action_json.cc
 )
-target_link_libraries(heed_hammer PUBLIC heed_core Eigen3::Eigen opencv_core)
+target_link_libraries(heed_hammer PUBLIC heed_core Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json)

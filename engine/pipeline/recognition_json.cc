@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "engine/hammer/recognized_action_json.h"
+
 namespace heed {
 
 std::string DescribeAction(const RecognizedAction& a) {
@@ -27,16 +29,7 @@ nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
   j["script"] = s.script;
   j["actions"] = nlohmann::json::array();
   for (const auto& a : s.actions) {
-    j["actions"].push_back({{"name", a.name},
-                            {"args", a.args},
-                            {"begin", a.begin_frame},
-                            {"end", a.end_frame},
-                            {"lead", a.lead_frame},
-                            {"confidence", a.peak_confidence},
-                            {"conf_ratio", a.conf_ratio},
-                            {"runner_up", a.runner_up},
-                            {"margin", a.margin},
-                            {"implied", a.implied}});
+    j["actions"].push_back(RecognizedActionToJson(a));
   }
   j["registered"] = s.registered;
   j["registrations"] = nlohmann::json::array();

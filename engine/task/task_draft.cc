@@ -495,19 +495,6 @@ Status TaskDraft::Approve(ApprovedTask* task) const {
   return Status::Ok();
 }
 
-nlohmann::json RecognizedActionToJson(const RecognizedAction& a) {
-  return {{"name", a.name},
-          {"args", a.args},
-          {"begin", a.begin_frame},
-          {"end", a.end_frame},
-          {"lead", a.lead_frame},
-          {"confidence", a.peak_confidence},
-          {"conf_ratio", a.conf_ratio},
-          {"implied", a.implied},
-          {"runner_up", a.runner_up},
-          {"margin", a.margin}};
-}
-
 namespace {
 
 // Readers of one key that say which key is at fault and why.

@@ -7,6 +7,7 @@
 
 #include "engine/core/status.h"
 #include "engine/hammer/hammer.h"
+#include "engine/hammer/recognized_action_json.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/task/task_action.h"
 #include "engine/task/task_script.h"
@@ -113,12 +114,10 @@ nlohmann::json TaskEditToJson(const TaskEdit& edit);
 // "edits.jsonl:4: action.args: expected an array of block ids".
 Status TaskEditFromJson(const nlohmann::json& json, const std::string& where, TaskEdit* edit);
 
-// One recognised action in the keys RecognitionSummaryToJson writes:
-// name, args, begin, end, lead, confidence, conf_ratio, implied,
-// runner_up, margin.
-nlohmann::json RecognizedActionToJson(const RecognizedAction& action);
-// Reads it back; name and args are required and validated, the evidence
-// keys are optional (older files lack runner_up and margin).
+// Reads back one recognised action as RecognizedActionToJson
+// (engine/hammer/recognized_action_json.h) writes it; name and args are
+// required and validated, the evidence keys are optional (older files lack
+// runner_up and margin).
 Status RecognizedActionFromJson(const nlohmann::json& json, const std::string& where,
                                 RecognizedAction* action);
 
