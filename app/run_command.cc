@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -102,6 +103,18 @@ int RunRun(const std::vector<std::string>& args) {
     }
   }
   std::printf("wrote %s/recognition.json and %s/task-draft.txt\n", out.c_str(), out.c_str());
+  // With no display the teaching station cannot open, so its final window
+  // (views, bars, plot, review list) goes next to the task as a PNG, drawn by
+  // `heed render`'s code. The task above stands whatever the render says.
+  const char* x11 = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((x11 == nullptr || *x11 == '\0') && (wayland == nullptr || *wayland == '\0')) {
+    std::printf("heed: no display: rendering the final window to %s/window.png\n", out.c_str());
+    std::fflush(stdout);
+    if (RunRender({scenario_path, "--frame", "-1", "--out", out + "/window.png", "--reviews-root", out + "/reviews"}) != 0) {
+      std::fprintf(stderr, "heed run: the window was not rendered (see above); the recognised task is written\n");
+    }
+  }
   return 0;
 }
 

@@ -4,9 +4,9 @@
 # recognised from the rendered pixels.
 # - With a display ($DISPLAY or $WAYLAND_DISPLAY): opens the teaching
 #   station, `heed gui` (extra arguments go to it).
-# - Without one: `heed run` (extra arguments go to it), then the final
-#   window rendered headless by `heed render` into OUT/window.png next to
-#   the task it wrote (OUT: run's --out, default heed-run).
+# - Without one: `heed run` (extra arguments go to it), which also renders
+#   the final window headless into OUT/window.png next to the task it wrote
+#   (OUT: run's --out, default heed-run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -15,15 +15,4 @@ cmake --build build -j "$(nproc)" --target heed
 if [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; then
   exec build/app/heed gui "$@"
 fi
-build/app/heed run "$@"
-out=heed-run
-scenario=()
-args=("$@")
-for ((i = 0; i < ${#args[@]}; i++)); do
-  case "${args[$i]}" in
-    --out) out="${args[$((i + 1))]:-heed-run}"; i=$((i + 1)) ;;
-    -*) ;;
-    *) scenario=("${args[$i]}") ;;
-  esac
-done
-build/app/heed render "${scenario[@]}" --frame -1 --out "$out/window.png" --reviews-root "$out/reviews"
+exec build/app/heed run "$@"
