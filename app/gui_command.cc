@@ -94,12 +94,8 @@ int RunGui(const std::vector<std::string>& args) {
       review_dir = args[++i];
     } else if (a == "--reviews-root" && has_value) {
       reviews_root = args[++i];
-    } else if (a == "--scenario" && has_value) {
-      source.scenario_path = args[++i];
-    } else if (a == "--calibration" && has_value) {
-      source.calibration_spec = args[++i];
-    } else if (a == "--layout" && has_value) {
-      source.layout_path = args[++i];
+    } else if (std::string* field = SourceOptionField(a, &source); field && has_value) {
+      *field = args[++i];
     } else if (a == "--screenshot-after" && i + 2 < args.size()) {
       try {
         screenshot_frame = std::stoi(args[++i]);

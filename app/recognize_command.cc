@@ -63,12 +63,8 @@ int RunRecognize(const std::vector<std::string>& args) {
       trace_path = value();
     } else if (a == "--ablate") {
       ablation = value();
-    } else if (a == "--scenario") {
-      source_args.scenario_path = value();
-    } else if (a == "--calibration") {
-      source_args.calibration_spec = value();
-    } else if (a == "--layout") {
-      source_args.layout_path = value();
+    } else if (std::string* field = SourceOptionField(a, &source_args)) {
+      *field = value();
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a.rfind("--", 0) == 0) {

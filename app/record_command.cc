@@ -53,12 +53,8 @@ int RunRecord(const std::vector<std::string>& args) {
       session_dir = value();
     } else if (a == "--ablate") {
       ablation = value();
-    } else if (a == "--scenario") {
-      source_args.scenario_path = value();
-    } else if (a == "--calibration") {
-      source_args.calibration_spec = value();
-    } else if (a == "--layout") {
-      source_args.layout_path = value();
+    } else if (std::string* field = SourceOptionField(a, &source_args)) {
+      *field = value();
     } else if (a == "--png") {
       writer_options.force_png = true;
     } else if (a == "--quiet") {

@@ -76,12 +76,8 @@ int RunRender(const std::vector<std::string>& args) {
       request.review_dir = args[++i];
     } else if (a == "--reviews-root" && has_value) {
       request.reviews_root = args[++i];
-    } else if (a == "--scenario" && has_value) {
-      source.scenario_path = args[++i];
-    } else if (a == "--calibration" && has_value) {
-      source.calibration_spec = args[++i];
-    } else if (a == "--layout" && has_value) {
-      source.layout_path = args[++i];
+    } else if (std::string* field = SourceOptionField(a, &source); field && has_value) {
+      *field = args[++i];
     } else if (a == "--test-confirm" && has_value) {
       test_confirm = std::atoi(args[++i].c_str());
     } else if (a == "--test-hang") {

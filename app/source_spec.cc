@@ -23,6 +23,13 @@ bool StartsWith(const std::string& s, const std::string& prefix) { return s.rfin
 
 }  // namespace
 
+std::string* SourceOptionField(const std::string& option, SourceArguments* args) {
+  if (option == "--scenario") return &args->scenario_path;
+  if (option == "--calibration") return &args->calibration_spec;
+  if (option == "--layout") return &args->layout_path;
+  return nullptr;
+}
+
 const char kSourceHelp[] =
     "SOURCE is one of\n"
     "  SCENARIO.json          render the scenario in memory (simulator); the desk\n"

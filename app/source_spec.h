@@ -19,6 +19,11 @@ struct SourceArguments {
   std::string layout_path;  // --layout desk.json
 };
 
+// The field of `args` that a source option (--scenario, --calibration,
+// --layout) sets, or nullptr for any other option: every command that takes
+// a SOURCE reads these three the same way.
+std::string* SourceOptionField(const std::string& option, SourceArguments* args);
+
 // The help text for those, shared by the commands.
 extern const char kSourceHelp[];
 
