@@ -20,10 +20,14 @@ WorkerThread::~WorkerThread() {
 void WorkerThread::Post(std::function<void()> job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (busy_) throw std::logic_error("WorkerThread::Post while the previous job is not waited for");
+    // Judged by the missing Wait(), not by whether the job happens to have
+    // finished: the misuse must be refused every time, not when the worker
+    // is slow.
+    if (unwaited_) throw std::logic_error("WorkerThread::Post while the previous job is not waited for");
     job_ = std::move(job);
     failure_ = nullptr;
     busy_ = true;
+    unwaited_ = true;
   }
   changed_.notify_all();
 }
@@ -31,6 +35,7 @@ void WorkerThread::Post(std::function<void()> job) {
 void WorkerThread::Wait() {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return !busy_; });
+  unwaited_ = false;
   if (failure_) {
     std::exception_ptr failure = failure_;
     failure_ = nullptr;
