@@ -47,6 +47,43 @@ std::string Str(const Json& j, const char* key) {
   return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
 }
 
+// One wait for the robot's answer on the event loop: it ends when the reply
+// handler calls Done(), when the connection drops (lost) or when the robot
+// stays silent for the reply timeout (timed_out). The reply handlers connect
+// to context() so they are gone with the wait.
+class ReplyWait {
+ public:
+  explicit ReplyWait(QWebSocket* socket) {
+    silence_.setSingleShot(true);
+    QObject::connect(&silence_, &QTimer::timeout, &loop_, [this] {
+      timed_out = true;
+      loop_.quit();
+    });
+    QObject::connect(socket, &QWebSocket::disconnected, &loop_, [this] {
+      lost = true;
+      loop_.quit();
+    });
+  }
+  QObject* context() { return &loop_; }
+  // Runs the loop until an end; the silence clock starts at timeout_ms.
+  void Run(int timeout_ms) {
+    silence_.start(timeout_ms);
+    loop_.exec();
+    silence_.stop();
+  }
+  // A message arrived: the robot is not silent.
+  void Heard() { silence_.start(); }
+  void Done() {
+    done = true;
+    loop_.quit();
+  }
+  bool done = false, lost = false, timed_out = false;
+
+ private:
+  QEventLoop loop_;
+  QTimer silence_;
+};
+
 }  // namespace
 
 const char* LinkStatusName(LinkStatus status) {
@@ -161,26 +198,14 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
                    {"service", rosbridge::kCheckTaskService},
                    {"type", rosbridge::kCheckTaskType},
                    {"args", {{"task_json", TaskScriptToJson(task)}}}});
-  QEventLoop loop;
-  bool done = false, lost = false, timed_out = false;
-  QTimer silence;
-  silence.setSingleShot(true);
-  QObject::connect(&silence, &QTimer::timeout, &loop, [&] {
-    timed_out = true;
-    loop.quit();
-  });
-  QObject::connect(&impl_->socket, &QWebSocket::disconnected, &loop, [&] {
-    lost = true;
-    loop.quit();
-  });
+  ReplyWait wait(&impl_->socket);
   auto finish = [&](LinkStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    done = true;
-    loop.quit();
+    wait.Done();
   };
-  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, &loop, [&](const QString& text) {
-    if (done) return;
+  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, wait.context(), [&](const QString& text) {
+    if (wait.done) return;
     Json m;
     std::string why;
     if (!ParseMessage(text, &m, &why)) return finish(LinkStatus::kMalformedReply, "malformed reply from the robot: " + why);
@@ -216,16 +241,15 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
                                           : std::string()) +
                                      ": " + result.reason);
   });
-  silence.start(Ms(options_.reply_timeout_s));
-  loop.exec();
-  if (done) {
+  wait.Run(Ms(options_.reply_timeout_s));
+  if (wait.done) {
     if (result.status == LinkStatus::kMalformedReply) impl_->socket.abort();
     return result;
   }
-  if (lost) {
+  if (wait.lost) {
     result.status = LinkStatus::kConnectionLost;
     result.message = "connection to the robot at " + options_.url + " lost during the dry run";
-  } else if (timed_out) {
+  } else if (wait.timed_out) {
     impl_->socket.abort();
     result.status = LinkStatus::kTimeout;
     result.message = "the robot did not answer the dry run within " + QString::number(options_.reply_timeout_s).toStdString() + " s";
@@ -247,39 +271,28 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
                    {"action_type", rosbridge::kExecuteTaskType},
                    {"args", {{"task_json", TaskScriptToJson(task)}}},
                    {"feedback", true}});
-  QEventLoop loop;
-  bool done = false, lost = false, timed_out = false, cancel_sent = false;
+  ReplyWait wait(&impl_->socket);
+  bool cancel_sent = false;
   StepProgress last;
-  QTimer silence;
-  silence.setSingleShot(true);
-  QObject::connect(&silence, &QTimer::timeout, &loop, [&] {
-    timed_out = true;
-    loop.quit();
-  });
   QTimer poll;
-  QObject::connect(&poll, &QTimer::timeout, &loop, [&] {
-    if (impl_->cancel && !cancel_sent && !done) {
+  QObject::connect(&poll, &QTimer::timeout, wait.context(), [&] {
+    if (impl_->cancel && !cancel_sent && !wait.done) {
       cancel_sent = true;
       impl_->SendJson({{"op", "cancel_action_goal"}, {"id", id}, {"action", rosbridge::kExecuteTaskAction}});
     }
   });
-  QObject::connect(&impl_->socket, &QWebSocket::disconnected, &loop, [&] {
-    lost = true;
-    loop.quit();
-  });
   auto finish = [&](LinkStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    done = true;
-    loop.quit();
+    wait.Done();
   };
   auto step_name = [&](int k) {
     return k >= 1 && k <= static_cast<int>(task.steps.size()) ? " (" + task.steps[k - 1].ToString() + ")"
                                                                : std::string();
   };
-  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, &loop, [&](const QString& text) {
-    if (done) return;
-    silence.start();
+  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, wait.context(), [&](const QString& text) {
+    if (wait.done) return;
+    wait.Heard();
     Json m;
     std::string why;
     if (!ParseMessage(text, &m, &why)) return finish(LinkStatus::kMalformedReply, "malformed reply from the robot: " + why);
@@ -347,23 +360,21 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
     }
     finish(LinkStatus::kFailed, "the robot did not carry out the task: " + robot_message);
   });
-  silence.start(Ms(options_.reply_timeout_s));
   poll.start(20);
-  loop.exec();
+  wait.Run(Ms(options_.reply_timeout_s));
   poll.stop();
-  silence.stop();
-  if (done) {
+  if (wait.done) {
     if (result.status == LinkStatus::kMalformedReply) impl_->socket.abort();
     return result;
   }
   const std::string where = last.step > 0 ? " during step " + std::to_string(last.step) + " of " +
                                                 std::to_string(last.total) + step_name(last.step) + ", " + last.state
                                           : " before the first step";
-  if (lost) {
+  if (wait.lost) {
     result.status = LinkStatus::kConnectionLost;
     result.message = "connection to the robot at " + options_.url + " lost" + where + "; " +
                      std::to_string(result.steps_done) + " step(s) reported done (check the desk before resending)";
-  } else if (timed_out) {
+  } else if (wait.timed_out) {
     if (connected()) {
       impl_->SendJson({{"op", "cancel_action_goal"}, {"id", id}, {"action", rosbridge::kExecuteTaskAction}});
       impl_->socket.flush();
