@@ -160,6 +160,87 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// Standard normal quantiles at the centres of 65536 equal-probability
+// bins: a 16-bit uniform index into it draws a normal deviate (truncated
+// at +-4.3 sigma), a table lookup instead of cv::RNG's per-value normal
+// generator, which cost ~30 ms per 640x480 frame here. Built once per
+// process by Newton's method on erfc (deterministic, no platform RNG).
+constexpr int kNormalTableBits = 16;
+const std::vector<float>& NormalQuantiles() {
+  static const std::vector<float> table = [] {
+    const int n = 1 << kNormalTableBits;
+    std::vector<float> q(static_cast<size_t>(n));
+    double x = 0.0;
+    // The upper half from the median outwards; the lower half mirrors it.
+    for (int k = n / 2; k < n; ++k) {
+      const double p = (k + 0.5) / n;
+      for (int iteration = 0; iteration < 50; ++iteration) {
+        const double cdf = 0.5 * std::erfc(-x / std::sqrt(2.0));
+        const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2.0 * kPi);
+        const double step = (cdf - p) / pdf;
+        x -= step;
+        if (std::abs(step) < 1e-12) break;
+      }
+      q[static_cast<size_t>(k)] = static_cast<float>(x);
+      q[static_cast<size_t>(n - 1 - k)] = static_cast<float>(-x);
+    }
+    return q;
+  }();
+  return table;
+}
+
+// out = round(image + noise) saturated to 8 bits, where image is `base`
+// except inside `box`, where it is `region`, and noise is sigma times a
+// normal deviate per channel drawn from a SplitMix64 stream started at
+// `seed` (four 16-bit quantile indices per draw), in row-major order over
+// the whole image so that the noise does not depend on the box. One pass,
+// no temporary images.
+void AddNoiseAndQuantize(const cv::Mat& base, const cv::Mat* region, const cv::Rect& box,
+                         double sigma, uint64_t seed, cv::Mat* out) {
+  const std::vector<float>& quantiles = NormalQuantiles();
+  const float scale = static_cast<float>(sigma);
+  uint64_t state = seed;
+  uint64_t bits = 0;
+  int bits_left = 0;
+  auto next_noise = [&]() {
+    if (bits_left == 0) {
+      state += 0x9E3779B97F4A7C15ull;
+      uint64_t z = state;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      bits = z ^ (z >> 31);
+      bits_left = 4;
+    }
+    const float q = quantiles[static_cast<size_t>(bits & 0xFFFF)];
+    bits >>= 16;
+    --bits_left;
+    return scale * q;
+  };
+  const int channels = base.channels();
+  const int width = base.cols * channels;
+  auto emit = [&](const float* in, uint8_t* o, int n) {
+    if (sigma > 0) {
+      for (int i = 0; i < n; ++i) o[i] = cv::saturate_cast<uint8_t>(in[i] + next_noise());
+    } else {
+      for (int i = 0; i < n; ++i) o[i] = cv::saturate_cast<uint8_t>(in[i]);
+    }
+  };
+  const bool with_region = region != nullptr && !box.empty();
+  for (int v = 0; v < base.rows; ++v) {
+    const float* b = base.ptr<float>(v);
+    uint8_t* o = out->ptr<uint8_t>(v);
+    if (!with_region || v < box.y || v >= box.y + box.height) {
+      emit(b, o, width);
+      continue;
+    }
+    const int r0 = box.x * channels;
+    const int r1 = (box.x + box.width) * channels;
+    emit(b, o, r0);
+    emit(region->ptr<float>(v - box.y), o + r0, r1 - r0);
+    emit(b + r1, o + r1, width - r1);
+  }
+}
+
 bool SameVector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a == b; }
 
 // Two desk states that draw the same picture (then one render serves all
@@ -243,11 +324,117 @@ struct CameraTarget {
   // Canvas coordinates of every output pixel; empty without distortion.
   cv::Mat map_x;
   cv::Mat map_y;
+  // The same maps in cv::remap's fixed-point form (CV_16SC2 and CV_16UC1,
+  // 1/32 px), converted once: remap runs several times faster with them.
+  cv::Mat remap_xy;
+  cv::Mat remap_fraction;
+  // Per output row, the smallest and largest canvas row map_y reads, so
+  // that finding the output pixels which see a canvas box skips most rows.
+  std::vector<float> row_min_y;
+  std::vector<float> row_max_y;
 
+  // The draw target of every colour render (the whole desk, or the moving
+  // layer over a copy of the static layer).
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+  // The static layer's multisampled colour and depth, kept between frames.
+  GLuint static_fbo = 0, static_color = 0, static_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
   GLuint id_fbo = 0, id_color = 0, id_depth = 0;
+
+  // What the cached static layer holds: block_moving when it was drawn and
+  // every block's state then (only the static blocks' poses are its key).
+  bool static_valid = false;
+  std::vector<bool> static_block_moving;
+  std::vector<BlockState> static_blocks;
+  cv::Mat static_canvas;  // CV_32FC3, canvas size, resolved static layer
+  cv::Mat static_image;   // CV_32FC3, output size (distortion applied)
+
+  // Per-frame buffers, kept so that a frame allocates only its output.
+  cv::Mat canvas;    // CV_32FC3 canvas, equal to static_canvas outside the moving box
+  // Storage (see Scratch) of: one sample's moving box as glReadPixels gives
+  // it (CV_8UC3); the box averaged over the exposure (CV_32FC3); the
+  // output pixels that see the box (CV_32FC3).
+  cv::Mat readback_storage;
+  cv::Mat sum_storage;
+  cv::Mat region_storage;
+  cv::Mat readback;
+  cv::Mat sum;
+  cv::Mat region;
+  std::vector<std::vector<RenderVertex>> sample_vertices;  // moving layer per sample
 };
+
+namespace {
+
+bool SamePose(const BlockState& a, const BlockState& b) {
+  return a.id == b.id && a.center_in_world == b.center_in_world &&
+         a.world_from_block_rotation.coeffs() == b.world_from_block_rotation.coeffs();
+}
+
+// The box of canvas pixels (GL window coordinates, whose rows are the
+// canvas rows) that `vertices` can cover, with a 2 px margin for the
+// multisample footprint; the whole canvas when a vertex is near or behind
+// the camera (its projection is unbounded there). Empty for no vertices.
+cv::Rect CanvasBox(const CameraTarget& target, const std::vector<RenderVertex>& vertices,
+                   double near_m) {
+  const cv::Rect whole(0, 0, target.canvas_width_px, target.canvas_height_px);
+  if (vertices.empty()) return cv::Rect();
+  float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
+  for (const RenderVertex& v : vertices) {
+    const Eigen::Vector4f clip =
+        target.clip_from_world * Eigen::Vector4f(v.position[0], v.position[1], v.position[2], 1.0f);
+    if (!(clip.w() > near_m)) return whole;
+    const float x = (clip.x() / clip.w() + 1.0f) * 0.5f * target.canvas_width_px;
+    const float y = (clip.y() / clip.w() + 1.0f) * 0.5f * target.canvas_height_px;
+    lo_x = std::min(lo_x, x);
+    hi_x = std::max(hi_x, x);
+    lo_y = std::min(lo_y, y);
+    hi_y = std::max(hi_y, y);
+  }
+  const float limit = 1e7f;  // keeps the int conversion defined
+  const int x0 = static_cast<int>(std::floor(std::max(lo_x, -limit))) - 2;
+  const int y0 = static_cast<int>(std::floor(std::max(lo_y, -limit))) - 2;
+  const int x1 = static_cast<int>(std::ceil(std::min(hi_x, limit))) + 2;
+  const int y1 = static_cast<int>(std::ceil(std::min(hi_y, limit))) + 2;
+  return cv::Rect(x0, y0, x1 - x0, y1 - y0) & whole;
+}
+
+// The output pixels whose bilinear remap reads any canvas pixel of `box`
+// (with a 2 px margin for the fixed-point map's rounding); outside it the
+// distorted image is the static layer's.
+cv::Rect OutputBox(const CameraTarget& target, const cv::Rect& box) {
+  if (box.empty() || target.map_x.empty()) return box;
+  const float lo_x = box.x - 2.0f, hi_x = box.x + box.width + 1.0f;
+  const float lo_y = box.y - 2.0f, hi_y = box.y + box.height + 1.0f;
+  int u0 = target.map_x.cols, u1 = -1, v0 = target.map_x.rows, v1 = -1;
+  for (int v = 0; v < target.map_x.rows; ++v) {
+    if (target.row_max_y[v] < lo_y || target.row_min_y[v] > hi_y) continue;
+    const float* mx = target.map_x.ptr<float>(v);
+    const float* my = target.map_y.ptr<float>(v);
+    for (int u = 0; u < target.map_x.cols; ++u) {
+      if (mx[u] >= lo_x && mx[u] <= hi_x && my[u] >= lo_y && my[u] <= hi_y) {
+        u0 = std::min(u0, u);
+        u1 = std::max(u1, u);
+        v0 = std::min(v0, v);
+        v1 = v;
+      }
+    }
+  }
+  if (u1 < 0) return cv::Rect();
+  return cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1);
+}
+
+// A continuous `size` image of `type` in `storage`, which grows only when
+// it is too small: the moving box changes size every frame, its buffers
+// need not be reallocated.
+cv::Mat Scratch(cv::Mat* storage, const cv::Size& size, int type) {
+  const size_t bytes = static_cast<size_t>(size.area()) * CV_ELEM_SIZE(type);
+  if (storage->empty() || storage->total() * storage->elemSize() < bytes) {
+    storage->create(1, static_cast<int>(bytes), CV_8UC1);
+  }
+  return cv::Mat(size, type, storage->data);
+}
+
+}  // namespace
 
 // How far the fastest of the moving points (palm, wrist, elbow, every block
 // centre) moves in the camera's image between two states, in pixels; a
@@ -288,15 +475,30 @@ struct DeskRenderer::Impl {
   GLuint tag_texture = 0;
   GLint color_clip_location = -1;
   GLint id_clip_location = -1;
+  int static_layer_renders = 0;
+  std::vector<RenderVertex> static_vertices;  // reused between cache rebuilds
 
   Impl(const Scenario& s, const DeskRendererOptions& o) : scenario(s), options(o), scene(s) {}
   ~Impl();
 
   void Setup();
   void SetupCamera(CameraTarget* target, const CameraSpec& spec);
-  const CameraTarget& Camera(int camera) const;
+  CameraTarget& Camera(int camera);
   void Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices, bool ids);
+  // Colour pass into `fbo` (whole canvas, or the scissor box when the
+  // caller enabled it); clear=false draws over what is there.
+  void DrawColor(const CameraTarget& target, GLuint fbo, const std::vector<RenderVertex>& vertices,
+                 bool clear);
   cv::Mat RenderCanvas(const CameraTarget& target, const DeskState& state);
+  // Draws the static layer of `state` into the camera's cache.
+  void RenderStaticLayer(CameraTarget* target, const DeskState& state,
+                         const std::vector<bool>& block_moving);
+  // One sample of the moving layer inside `box`, over the static layer,
+  // read back into target->readback.
+  void RenderMovingBox(CameraTarget* target, const cv::Rect& box,
+                       const std::vector<RenderVertex>& vertices);
+  // Remaps a canvas to the output image (or copies it without distortion).
+  static void Distort(const CameraTarget& target, const cv::Mat& canvas, cv::Mat* image);
   cv::Mat RenderIds(const CameraTarget& target, const DeskState& state);
 };
 
@@ -307,10 +509,11 @@ DeskRenderer::Impl::~Impl() {
     return;  // nothing can be freed without the context; EGL frees it with the context
   }
   for (auto& c : cameras) {
-    const GLuint fbos[3] = {c.msaa_fbo, c.resolve_fbo, c.id_fbo};
-    glDeleteFramebuffers(3, fbos);
-    const GLuint rbs[5] = {c.msaa_color, c.msaa_depth, c.resolve_color, c.id_color, c.id_depth};
-    glDeleteRenderbuffers(5, rbs);
+    const GLuint fbos[4] = {c.msaa_fbo, c.static_fbo, c.resolve_fbo, c.id_fbo};
+    glDeleteFramebuffers(4, fbos);
+    const GLuint rbs[7] = {c.msaa_color,    c.msaa_depth, c.static_color, c.static_depth,
+                           c.resolve_color, c.id_color,   c.id_depth};
+    glDeleteRenderbuffers(7, rbs);
   }
   glDeleteTextures(1, &tag_texture);
   glDeleteBuffers(1, &vertex_buffer);
@@ -451,6 +654,15 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
         target->map_y.at<float>(v, u) = static_cast<float>(in.fy * normalised[i].y + target->canvas_cy);
       }
     }
+    cv::convertMaps(target->map_x, target->map_y, target->remap_xy, target->remap_fraction, CV_16SC2);
+    target->row_min_y.resize(in.height_px);
+    target->row_max_y.resize(in.height_px);
+    for (int v = 0; v < in.height_px; ++v) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(target->map_y.row(v), &lo, &hi);
+      target->row_min_y[v] = static_cast<float>(lo);
+      target->row_max_y[v] = static_cast<float>(hi);
+    }
   }
 
   // Projection from K: OpenCV puts pixel centres at integer coordinates, GL
@@ -499,6 +711,14 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target->msaa_depth);
   CheckFramebuffer("multisampled colour");
 
+  glGenFramebuffers(1, &target->static_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, target->static_fbo);
+  renderbuffer(&target->static_color, GL_RGBA8, samples);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, target->static_color);
+  renderbuffer(&target->static_depth, GL_DEPTH_COMPONENT24, samples);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target->static_depth);
+  CheckFramebuffer("static layer");
+
   glGenFramebuffers(1, &target->resolve_fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, target->resolve_fbo);
   renderbuffer(&target->resolve_color, GL_RGBA8, 1);
@@ -516,7 +736,7 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
   ThrowOnGlError("camera framebuffers");
 }
 
-const CameraTarget& DeskRenderer::Impl::Camera(int camera) const {
+CameraTarget& DeskRenderer::Impl::Camera(int camera) {
   if (camera < 0 || camera > 1) {
     throw std::invalid_argument("DeskRenderer: camera index " + std::to_string(camera) +
                                 " does not exist; a scenario has cameras 0 (" +
@@ -527,6 +747,10 @@ const CameraTarget& DeskRenderer::Impl::Camera(int camera) const {
 
 void DeskRenderer::Impl::Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices,
                               bool ids) {
+  if (!ids) {
+    DrawColor(target, target.msaa_fbo, vertices, true);
+    return;
+  }
   glBindVertexArray(vertex_array);
   glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(RenderVertex)),
@@ -536,26 +760,40 @@ void DeskRenderer::Impl::Draw(const CameraTarget& target, const std::vector<Rend
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
-  if (ids) {
-    glBindFramebuffer(GL_FRAMEBUFFER, target.id_fbo);
-    glDisable(GL_MULTISAMPLE);
-    const GLuint zero[4] = {0, 0, 0, 0};
-    glClearBufferuiv(GL_COLOR, 0, zero);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glUseProgram(id_program);
-    glUniformMatrix4fv(id_clip_location, 1, GL_FALSE, target.clip_from_world.data());
-  } else {
-    glBindFramebuffer(GL_FRAMEBUFFER, target.msaa_fbo);
-    glEnable(GL_MULTISAMPLE);
+  glBindFramebuffer(GL_FRAMEBUFFER, target.id_fbo);
+  glDisable(GL_MULTISAMPLE);
+  const GLuint zero[4] = {0, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 0, zero);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glUseProgram(id_program);
+  glUniformMatrix4fv(id_clip_location, 1, GL_FALSE, target.clip_from_world.data());
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+  ThrowOnGlError("glDrawArrays(object ids)");
+}
+
+void DeskRenderer::Impl::DrawColor(const CameraTarget& target, GLuint fbo,
+                                   const std::vector<RenderVertex>& vertices, bool clear) {
+  glBindVertexArray(vertex_array);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(RenderVertex)),
+               vertices.data(), GL_STREAM_DRAW);
+  glViewport(0, 0, target.canvas_width_px, target.canvas_height_px);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glEnable(GL_MULTISAMPLE);
+  if (clear) {
     glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glUseProgram(color_program);
-    glUniformMatrix4fv(color_clip_location, 1, GL_FALSE, target.clip_from_world.data());
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
   }
+  glUseProgram(color_program);
+  glUniformMatrix4fv(color_clip_location, 1, GL_FALSE, target.clip_from_world.data());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
-  ThrowOnGlError(ids ? "glDrawArrays(object ids)" : "glDrawArrays(colour)");
+  ThrowOnGlError("glDrawArrays(colour)");
 }
 
 cv::Mat DeskRenderer::Impl::RenderCanvas(const CameraTarget& target, const DeskState& state) {
@@ -586,6 +824,65 @@ cv::Mat DeskRenderer::Impl::RenderIds(const CameraTarget& target, const DeskStat
   return ids;
 }
 
+void DeskRenderer::Impl::Distort(const CameraTarget& target, const cv::Mat& canvas, cv::Mat* image) {
+  if (target.map_x.empty()) {
+    canvas.copyTo(*image);
+    return;
+  }
+  cv::remap(canvas, *image, target.remap_xy, target.remap_fraction, cv::INTER_LINEAR,
+            cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+}
+
+void DeskRenderer::Impl::RenderStaticLayer(CameraTarget* target, const DeskState& state,
+                                           const std::vector<bool>& block_moving) {
+  static_vertices.clear();
+  scene.AppendTriangles(state, SceneLayer::kStatic, block_moving, &static_vertices);
+  DrawColor(*target, target->static_fbo, static_vertices, true);
+  const GLsizei w = target->canvas_width_px;
+  const GLsizei h = target->canvas_height_px;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->static_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->resolve_fbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->resolve_fbo);
+  target->readback = Scratch(&target->readback_storage, cv::Size(w, h), CV_8UC3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, target->readback.data);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  ThrowOnGlError("glReadPixels(static layer)");
+  target->readback.convertTo(target->static_canvas, CV_32FC3);
+  target->static_canvas.copyTo(target->canvas);
+  Distort(*target, target->static_canvas, &target->static_image);
+  target->static_valid = true;
+  target->static_block_moving = block_moving;
+  target->static_blocks = state.blocks;
+  ++static_layer_renders;
+}
+
+void DeskRenderer::Impl::RenderMovingBox(CameraTarget* target, const cv::Rect& box,
+                                         const std::vector<RenderVertex>& vertices) {
+  const GLint x0 = box.x, y0 = box.y, x1 = box.x + box.width, y1 = box.y + box.height;
+  // The static layer's samples (colour and depth) under the box, then the
+  // moving layer over them: the depth test hides what a static object in
+  // front occludes, exactly as when the whole desk is drawn at once.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->static_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->msaa_fbo);
+  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                    GL_NEAREST);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(x0, y0, box.width, box.height);
+  DrawColor(*target, target->msaa_fbo, vertices, false);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->msaa_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->resolve_fbo);
+  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glDisable(GL_SCISSOR_TEST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->resolve_fbo);
+  target->readback = Scratch(&target->readback_storage, box.size(), CV_8UC3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(x0, y0, box.width, box.height, GL_BGR, GL_UNSIGNED_BYTE, target->readback.data);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  ThrowOnGlError("glReadPixels(moving layer)");
+}
+
 DeskRenderer::DeskRenderer(const Scenario& scenario, DeskRendererOptions options) {
   CheckOptionsOrThrow(options, "DeskRendererOptions");
   impl_ = std::make_unique<Impl>(scenario, options);
@@ -596,19 +893,20 @@ DeskRenderer::~DeskRenderer() = default;
 
 const std::string& DeskRenderer::gl_renderer() const { return impl_->context.renderer(); }
 
+int DeskRenderer::static_layer_renders() const { return impl_->static_layer_renders; }
+
 cv::Mat DeskRenderer::RenderState(int camera, const DeskState& state) {
   const CameraTarget& target = impl_->Camera(camera);
   impl_->context.MakeCurrent();
   cv::Mat canvas = impl_->RenderCanvas(target, state);
   if (target.map_x.empty()) return canvas;
   cv::Mat image;
-  cv::remap(canvas, image, target.map_x, target.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-            cv::Scalar(0, 0, 0));
+  Impl::Distort(target, canvas, &image);
   return image;
 }
 
 cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& demonstrator) {
-  const CameraTarget& target = impl_->Camera(camera);
+  CameraTarget& target = impl_->Camera(camera);
   if (frame < 0) throw std::invalid_argument("DeskRenderer: frame must be >= 0, got " + std::to_string(frame));
   impl_->context.MakeCurrent();
   const Scenario& scenario = impl_->scenario;
@@ -632,36 +930,102 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
   }
   const bool still = std::all_of(states.begin(), states.end(),
                                  [&](const DeskState& s) { return SameScene(s, states.front()); });
+  const int renders = still ? 1 : samples;
 
-  cv::Mat sum;
-  if (still) {
-    impl_->RenderCanvas(target, states.front()).convertTo(sum, CV_32FC3);
+  // The exposure's average as a float image of the output size: `base`
+  // everywhere, except inside `box` where it is `region`.
+  const cv::Mat* base = nullptr;
+  const cv::Mat* region = nullptr;
+  cv::Rect box;
+  cv::Mat whole;
+  if (!impl_->options.cache_static_layer) {
+    cv::Mat sum;
+    if (still) {
+      impl_->RenderCanvas(target, states.front()).convertTo(sum, CV_32FC3);
+    } else {
+      sum = cv::Mat::zeros(target.canvas_height_px, target.canvas_width_px, CV_32FC3);
+      for (const auto& s : states) cv::accumulate(impl_->RenderCanvas(target, s), sum);
+      sum *= 1.0 / samples;
+    }
+    Impl::Distort(target, sum, &whole);
+    base = &whole;
   } else {
-    sum = cv::Mat::zeros(target.canvas_height_px, target.canvas_width_px, CV_32FC3);
-    for (const auto& s : states) cv::accumulate(impl_->RenderCanvas(target, s), sum);
-    sum *= 1.0 / samples;
-  }
-  cv::Mat image;
-  if (target.map_x.empty()) {
-    image = sum;
-  } else {
-    cv::remap(sum, image, target.map_x, target.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-              cv::Scalar(0, 0, 0));
+    // Moving this frame: every held block and every block whose pose is
+    // not the same over the exposure and at the frames before and after.
+    // The neighbouring frames keep a block that moves between frames but
+    // not within the (possibly zero) exposure out of the static layer, so
+    // the cache is rebuilt when a block starts and when it stops moving,
+    // not once per frame.
+    const size_t block_count = scenario.blocks.size();
+    const DeskState before = demonstrator.StateAt(t_s - 1.0 / scenario.fps);
+    const DeskState after = demonstrator.StateAt(t_s + 1.0 / scenario.fps);
+    std::vector<bool> block_moving(block_count, false);
+    const DeskState& first = states.front();
+    if (first.blocks.size() != block_count) {
+      throw std::invalid_argument("DeskRenderer: the demonstration's desk state has " +
+                                  std::to_string(first.blocks.size()) + " blocks, scenario '" +
+                                  scenario.name + "' has " + std::to_string(block_count));
+    }
+    for (size_t i = 0; i < block_count; ++i) {
+      const BlockState& b = first.blocks[i];
+      bool moving = i >= before.blocks.size() || i >= after.blocks.size() ||
+                    !SamePose(b, before.blocks[i]) || !SamePose(b, after.blocks[i]);
+      for (const DeskState& s : states) {
+        moving = moving || i >= s.blocks.size() || s.blocks[i].held || s.held_block == b.id ||
+                 !SamePose(b, s.blocks[i]);
+      }
+      block_moving[i] = moving;
+    }
+    bool cache_holds = target.static_valid && target.static_block_moving == block_moving;
+    for (size_t i = 0; cache_holds && i < block_count; ++i) {
+      cache_holds = block_moving[i] || SamePose(target.static_blocks[i], first.blocks[i]);
+    }
+    if (!cache_holds) impl_->RenderStaticLayer(&target, first, block_moving);
+
+    target.sample_vertices.resize(static_cast<size_t>(renders));
+    cv::Rect canvas_box;
+    for (int k = 0; k < renders; ++k) {
+      std::vector<RenderVertex>& vertices = target.sample_vertices[static_cast<size_t>(k)];
+      vertices.clear();
+      impl_->scene.AppendTriangles(states[static_cast<size_t>(k)], SceneLayer::kMoving, block_moving,
+                                   &vertices);
+      canvas_box |= CanvasBox(target, vertices, impl_->options.near_m);
+    }
+    base = &target.static_image;
+    if (!canvas_box.empty()) {
+      target.sum = Scratch(&target.sum_storage, canvas_box.size(), CV_32FC3);
+      target.sum.setTo(cv::Scalar::all(0));
+      for (int k = 0; k < renders; ++k) {
+        impl_->RenderMovingBox(&target, canvas_box, target.sample_vertices[static_cast<size_t>(k)]);
+        cv::accumulate(target.readback, target.sum);
+      }
+      if (renders > 1) target.sum *= 1.0 / renders;
+      if (target.map_x.empty()) {
+        box = canvas_box;
+        region = &target.sum;
+      } else {
+        // Only the output pixels that see the box are remapped; the rest
+        // is the static layer's distorted image.
+        target.sum.copyTo(target.canvas(canvas_box));
+        box = OutputBox(target, canvas_box);
+        if (!box.empty()) {
+          target.region = Scratch(&target.region_storage, box.size(), CV_32FC3);
+          cv::remap(target.canvas, target.region, target.remap_xy(box), target.remap_fraction(box),
+                    cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+          region = &target.region;
+        }
+        target.static_canvas(canvas_box).copyTo(target.canvas(canvas_box));
+      }
+    }
   }
 
   // Sensor noise, from a generator seeded by (scenario seed, camera, frame)
   // so that any frame can be rendered alone and always looks the same.
-  if (imaging.noise_sigma > 0) {
-    const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(scenario.seed)) ^
-                                     SplitMix64((static_cast<uint64_t>(camera) << 40) ^
-                                                static_cast<uint64_t>(frame)));
-    cv::RNG rng(seed == 0 ? 1 : seed);
-    cv::Mat noise(image.size(), CV_32FC3);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, imaging.noise_sigma);
-    image += noise;
-  }
-  cv::Mat out;
-  image.convertTo(out, CV_8UC3);
+  const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(scenario.seed)) ^
+                                   SplitMix64((static_cast<uint64_t>(camera) << 40) ^
+                                              static_cast<uint64_t>(frame)));
+  cv::Mat out(base->size(), CV_8UC3);
+  AddNoiseAndQuantize(*base, region, box, std::max(imaging.noise_sigma, 0.0), seed, &out);
   return out;
 }
 

@@ -45,6 +45,16 @@ struct DeskRendererOptions {
   // 0 < near_m < far_m, defaults 0.02 and 20.
   double near_m = 0.02;
   double far_m = 20.0;
+  // RenderFrame draws the static layer (table, markers, obstacles, every
+  // block whose pose is the same over the exposure and the neighbouring
+  // frames and that is not held) once per camera, keeps its multisampled
+  // colour and depth, and per frame redraws only the moving layer (arms,
+  // moving or held blocks) inside the box of the canvas it covers, depth
+  // tested against the static layer. The cache is rebuilt whenever the
+  // static layer's content changes (a block set down somewhere new). false
+  // draws the whole desk for every sample, the reference the cached frames
+  // are tested against. Default true.
+  bool cache_static_layer = true;
   bool Check(std::string* error) const;
 };
 
@@ -106,6 +116,11 @@ class DeskRenderer {
   // Every tag of the scene (table markers, then block faces in scenario
   // order) as camera `camera` sees it in `state`.
   std::vector<TagView> TagViews(int camera, const DeskState& state);
+
+  // How often RenderFrame has drawn a camera's static layer since the
+  // renderer was made (both cameras summed): a measure of how well the
+  // cache holds, for tests and benchmarks.
+  int static_layer_renders() const;
 
   // GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   const std::string& gl_renderer() const;

@@ -230,19 +230,47 @@ std::vector<SceneTag> RenderScene::Tags(const DeskState& state) const {
 std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
   std::vector<RenderVertex> vertices;
   vertices.reserve(1024);
-  TriangleSink sink(&vertices);
+  AppendTriangles(state, SceneLayer::kAll, {}, &vertices);
+  return vertices;
+}
+
+void RenderScene::AppendTriangles(const DeskState& state, SceneLayer layer,
+                                  const std::vector<bool>& block_moving,
+                                  std::vector<RenderVertex>* out) const {
+  if (layer != SceneLayer::kAll && block_moving.size() != scenario_.blocks.size()) {
+    throw std::invalid_argument("RenderScene: block_moving has " + std::to_string(block_moving.size()) +
+                                " entries, scenario '" + scenario_.name + "' has " +
+                                std::to_string(scenario_.blocks.size()) + " blocks");
+  }
+  const bool want_static = layer != SceneLayer::kMoving;
+  const bool want_moving = layer != SceneLayer::kStatic;
+  // Whether the block at scenario index i belongs to the requested layer.
+  auto want_block = [&](size_t i) {
+    if (layer == SceneLayer::kAll) return true;
+    return block_moving[i] ? want_moving : want_static;
+  };
+  auto block_index = [&](int block_id) {
+    for (size_t i = 0; i < scenario_.blocks.size(); ++i) {
+      if (scenario_.blocks[i].id == block_id) return i;
+    }
+    return scenario_.blocks.size();
+  };
+  TriangleSink sink(out);
 
   // Table.
-  Material table;
-  table.color = scenario_.table.color;
-  const Eigen::Vector2d half_table = 0.5 * scenario_.table.size_m;
-  sink.Box(Eigen::Vector3d(-half_table.x(), -half_table.y(), -kTableTopDropM - kTableThicknessM),
-           Eigen::Vector3d(half_table.x(), half_table.y(), -kTableTopDropM), table);
+  if (want_static) {
+    Material table;
+    table.color = scenario_.table.color;
+    const Eigen::Vector2d half_table = 0.5 * scenario_.table.size_m;
+    sink.Box(Eigen::Vector3d(-half_table.x(), -half_table.y(), -kTableTopDropM - kTableThicknessM),
+             Eigen::Vector3d(half_table.x(), half_table.y(), -kTableTopDropM), table);
+  }
 
   // Tags: markers flat on the table, labels on the block faces.
   const std::vector<SceneTag> tags = Tags(state);
   for (size_t i = 0; i < tags.size(); ++i) {
     const SceneTag& t = tags[i];
+    if (t.block < 0 ? !want_static : !want_block(block_index(t.block))) continue;
     Material label;
     label.tag_layer = static_cast<int>(i);
     label.object_id = TagObjectId(i);
@@ -260,7 +288,9 @@ std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
   }
 
   // Untagged block faces (always the bottom) in the block's colour.
-  for (const auto& block : scenario_.blocks) {
+  for (size_t bi = 0; bi < scenario_.blocks.size(); ++bi) {
+    if (!want_block(bi)) continue;
+    const BlockSpec& block = scenario_.blocks[bi];
     const BlockState& b = FindBlockState(state, block.id);
     const Eigen::Matrix3d rotation = b.world_from_block_rotation.normalized().toRotationMatrix();
     Material plain;
@@ -278,17 +308,18 @@ std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
   }
 
   // Obstacles.
-  for (const auto& obstacle : scenario_.obstacles) {
+  for (size_t i = 0; want_static && i < scenario_.obstacles.size(); ++i) {
     Material m;
-    m.color = obstacle.color;
-    sink.Box(obstacle.min, obstacle.max, m);
+    m.color = scenario_.obstacles[i].color;
+    sink.Box(scenario_.obstacles[i].min, scenario_.obstacles[i].max, m);
   }
 
   // The demonstrator's arm: upper arm off the teacher's edge, forearm from
   // elbow to wrist, the hand around the palm and two finger slabs that close
   // on a held block's left and right faces.
+  // Every arm is in the moving layer, whether or not it moves this frame.
   const ArmState& arm = state.arm;
-  if (arm.present) {
+  if (arm.present && want_moving) {
     Material skin;
     skin.color = kSkin;
     Material sleeve;
@@ -333,7 +364,6 @@ std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
                 kFingerThicknessM, skin);
     }
   }
-  return vertices;
 }
 
 }  // namespace heed

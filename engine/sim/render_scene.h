@@ -44,6 +44,12 @@ struct SceneTag {
 constexpr int kUntaggedObjectId = 1;
 inline int TagObjectId(size_t tag_index) { return 2 + static_cast<int>(tag_index); }
 
+// Which part of the desk a triangle list holds. The cameras never move, so
+// the renderer draws the static layer (the table and its markers, the
+// obstacles, every block at rest) once and only the moving layer (every
+// arm, every block that moves or is held) per frame.
+enum class SceneLayer { kAll, kStatic, kMoving };
+
 // The desk's geometry as triangles: the table with its four markers, the
 // blocks with their tag labels, the obstacles and the demonstrator's arm.
 // Pure geometry on the CPU, no GL; the renderer uploads it each frame.
@@ -62,6 +68,15 @@ class RenderScene {
 
   // The triangles of the whole desk in `state` (three vertices each).
   std::vector<RenderVertex> Triangles(const DeskState& state) const;
+
+  // The triangles of one layer, appended to `out` (which keeps its
+  // capacity between frames). block_moving[i] says whether the i-th block
+  // of the scenario belongs to the moving layer (size = number of blocks;
+  // ignored for kAll). Within a layer the triangles keep the order of
+  // Triangles(state).
+  void AppendTriangles(const DeskState& state, SceneLayer layer,
+                       const std::vector<bool>& block_moving,
+                       std::vector<RenderVertex>* out) const;
 
  private:
   const BlockState& FindBlockState(const DeskState& state, int block_id) const;

@@ -6,7 +6,7 @@ add_executable(saliency_bench saliency_bench.cc)
 target_link_libraries(saliency_bench PRIVATE heed_saliency ${OpenCV_LIBS} benchmark::benchmark benchmark::benchmark_main)
 
 add_executable(render_bench render_bench.cc)
-target_link_libraries(render_bench PRIVATE heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(render_bench PRIVATE heed_render heed_sim apriltag::apriltag ${OpenCV_LIBS} benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(render_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(track_bench track_bench.cc)

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -255,6 +256,140 @@ TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
     const int checked = ExpectVisibleTagsDetected(views, image, &detector, 1.0,
                                                   "distorted camera " + std::to_string(camera));
     EXPECT_GE(checked, 4);
+  }
+}
+
+// The example with camera 1 given lens distortion, so that the partial
+// remap of the moving box is covered too; `half` halves the image size (the
+// cache's behaviour does not depend on the resolution, a test's run time
+// does).
+Scenario ScenarioWithDistortion(const std::string& name, bool half) {
+  Scenario scenario = LoadOrFail(name);
+  for (auto& camera : scenario.cameras) {
+    if (!half) break;
+    CameraIntrinsics& in = camera.intrinsics;
+    in.fx *= 0.5;
+    in.fy *= 0.5;
+    in.cx = 0.5 * (in.cx + 0.5) - 0.5;
+    in.cy = 0.5 * (in.cy + 0.5) - 0.5;
+    in.width_px /= 2;
+    in.height_px /= 2;
+  }
+  scenario.cameras[1].intrinsics.distortion = {-0.18, 0.05, 0.001, -0.0015, 0.0};
+  return scenario;
+}
+
+// The first frame at which a block is held and the first after it at
+// which it is released.
+std::pair<int, int> FirstCarry(const Demonstrator& demonstrator, const Scenario& scenario) {
+  int pick = -1;
+  for (int f = 0; f < demonstrator.frame_count(); ++f) {
+    const int held = demonstrator.StateAt(f / scenario.fps).held_block;
+    if (pick < 0 && held >= 0) pick = f;
+    if (pick >= 0 && held < 0) return {pick, f};
+  }
+  return {pick, -1};
+}
+
+TEST(DeskRenderer, CachedStaticLayerRendersWhatTheWholeDeskRenderDoes) {
+  const Scenario scenario = ScenarioWithDistortion("task1-example.json", true);
+  const Demonstrator demonstrator(scenario);
+  const auto [pick, release] = FirstCarry(demonstrator, scenario);
+  ASSERT_GT(pick, 4);
+  ASSERT_GT(release, pick);
+  DeskRendererOptions uncached_options;
+  uncached_options.cache_static_layer = false;
+  DeskRenderer cached(scenario);
+  DeskRenderer uncached(scenario, uncached_options);
+  // Before the pick (the arm reaches in), the carry (every other frame)
+  // and after the release, in the order a recording renders them.
+  std::vector<int> frames;
+  for (int f = pick - 4; f <= pick + 2; ++f) frames.push_back(f);
+  for (int f = pick + 4; f < release - 2; f += 6) frames.push_back(f);
+  for (int f = release - 2; f <= release + 4; ++f) frames.push_back(f);
+  cv::Mat first_cached[2];
+  int frames_with_motion = 0;
+  for (int frame : frames) {
+    for (int camera = 0; camera < 2; ++camera) {
+      const cv::Mat a = cached.RenderFrame(camera, frame, demonstrator);
+      const cv::Mat b = uncached.RenderFrame(camera, frame, demonstrator);
+      if (frame == frames.front()) first_cached[camera] = a;
+      ASSERT_EQ(a.size(), b.size());
+      ASSERT_EQ(a.type(), b.type());
+      // The same triangles, samples and noise, the static layer drawn
+      // first in both (depth ties between a moving and a static surface go
+      // the same way): the same bytes.
+      EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0)
+          << "frame " << frame << " camera " << camera << ": "
+          << cv::countNonZero(cv::Mat(cv::abs(a - b)).reshape(1)) << " channel values differ";
+    }
+    frames_with_motion += demonstrator.StateAt(frame / scenario.fps).arm.present ? 1 : 0;
+  }
+  EXPECT_GT(frames_with_motion, static_cast<int>(frames.size()) / 2);
+  // The static layer was drawn when the clip started, when the held block
+  // left it and when it came back at its new place: a few times per
+  // camera, not once per frame.
+  EXPECT_GE(cached.static_layer_renders(), 2 * 2);
+  EXPECT_LE(cached.static_layer_renders(), 2 * 4);
+  // A frame does not depend on what the renderer drew before it.
+  for (int camera = 0; camera < 2; ++camera) {
+    const cv::Mat again = cached.RenderFrame(camera, frames.front(), demonstrator);
+    EXPECT_EQ(cv::norm(again, first_cached[camera], cv::NORM_INF), 0.0) << "camera " << camera;
+  }
+}
+
+TEST(DeskRenderer, BlockSetDownIsDrawnAtItsNewPlaceWithTheCache) {
+  // Full size: at half size the blocks' tags are too small to decode.
+  const Scenario scenario = ScenarioWithDistortion("task1-example.json", false);
+  const Demonstrator demonstrator(scenario);
+  const auto [pick, release] = FirstCarry(demonstrator, scenario);
+  ASSERT_GT(release, pick);
+  const int moved_block = demonstrator.StateAt(pick / scenario.fps).held_block;
+  // Long after the release: the arm gone or far, the block at rest.
+  const int last = demonstrator.frame_count() - 1;
+  const DeskState before = demonstrator.StateAt(0.0);
+  const DeskState after = demonstrator.StateAt(last / scenario.fps);
+  const BlockState* moved_before = nullptr;
+  const BlockState* moved_after = nullptr;
+  for (size_t i = 0; i < before.blocks.size(); ++i) {
+    if (before.blocks[i].id == moved_block) {
+      moved_before = &before.blocks[i];
+      moved_after = &after.blocks[i];
+    }
+  }
+  ASSERT_NE(moved_before, nullptr);
+  ASSERT_GT((moved_after->center_in_world - moved_before->center_in_world).norm(), 0.05);
+
+  DeskRenderer renderer(scenario);
+  Detector detector;
+  for (int camera = 0; camera < 2; ++camera) {
+    renderer.RenderFrame(camera, 0, demonstrator);  // the cache holds the block at its old place
+    const cv::Mat image = renderer.RenderFrame(camera, last, demonstrator);
+    const std::vector<TagView> views = renderer.TagViews(camera, after);
+    // Every visible tag, the moved block's too, where the truth puts it now
+    // (a stale static layer would show it at the old place, or twice).
+    ExpectVisibleTagsDetected(views, image, &detector, 1.0, "camera " + std::to_string(camera));
+    int moved_tags = 0;
+    for (const TagView& view : views) moved_tags += view.block == moved_block && view.detectable ? 1 : 0;
+    EXPECT_GE(moved_tags, 1) << "camera " << camera << ": the moved block shows no detectable tag";
+    // And the old place shows what is there without the block, as the
+    // render of the end state from scratch does (up to the noise, sigma 2).
+    const cv::Mat clean = renderer.RenderState(camera, after);
+    int old_places = 0;
+    for (const TagView& view : renderer.TagViews(camera, before)) {
+      if (view.block != moved_block || !view.in_image) continue;
+      const cv::Rect patch = cv::Rect(static_cast<int>(view.center_px.x()) - 3,
+                                      static_cast<int>(view.center_px.y()) - 3, 7, 7) &
+                             cv::Rect(0, 0, image.cols, image.rows);
+      ASSERT_FALSE(patch.empty());
+      cv::Mat diff;
+      cv::absdiff(image(patch), clean(patch), diff);
+      const cv::Scalar mean = cv::mean(diff);
+      EXPECT_LT(std::max({mean[0], mean[1], mean[2]}), 4.0)
+          << "camera " << camera << ": tag " << view.tag << "'s old place";
+      ++old_places;
+    }
+    EXPECT_GE(old_places, 1) << "camera " << camera;
   }
 }
 
