@@ -56,12 +56,12 @@ void main() {
 
 // Lambert shading with ambient; tagged faces look their cell up in the
 // tag36h11 image with nearest-neighbour sampling (texelFetch), white
-// outside the 10 x 10 image (the label around it). MSAA anti-aliases the
-// triangles' edges only, and the black square's outline lies inside a
-// face, so the lookup itself is taken at the four sample positions of the
-// standard 4x MSAA pattern (rotated grid, pixel units) and averaged: the
-// same box filter the geometry gets, at a quarter of the cost of shading
-// every sample.
+// outside the 10 x 10 image (the label around it). MSAA (when on)
+// anti-aliases the triangles' edges only, and the black square's outline
+// lies inside a face, so the lookup itself is taken at the four sample
+// positions of the standard 4x MSAA pattern (rotated grid, pixel units) and
+// averaged: the tag's edges are box filtered whatever msaa_samples is,
+// which is why the corners stay as accurate without MSAA.
 const char* kColorFragmentShader = R"(#version 330 core
 in vec3 v_normal;
 in vec3 v_color;

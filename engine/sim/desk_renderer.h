@@ -24,9 +24,15 @@ struct DeskRendererOptions {
   // at most this far in the image between two samples. Pixels, > 0,
   // default 1.5. Frames where little moves then cost one or two renders.
   double max_blur_step_px = 1.5;
-  // Multisample anti-aliasing samples per pixel (resolved before readback,
-  // so tag edges land with sub-pixel accuracy); 1..16, default 4.
-  int msaa_samples = 4;
+  // Multisample anti-aliasing samples per pixel (resolved before readback);
+  // 1..16, default 1 (off). The tag images are supersampled in the shader
+  // (four lookups per pixel) whatever this is, so MSAA smooths only the
+  // silhouettes: render_bench BM_RenderFrameMsaa, 640x480, 94 tags over 8
+  // frames of task 1 and both cameras, AprilTag corner error against the
+  // true projection mean / p95 / max 0.134 / 0.267 / 0.82 px at 1 sample,
+  // 0.131 / 0.267 / 0.78 px at 2 and at 4, all 94 found, while a moving
+  // frame cost 7.5 ms at 1, 14.9 ms at 2 and 17.6 ms at 4 (llvmpipe).
+  int msaa_samples = 1;
   // TagView::facing: largest angle between a tag's outward normal and the
   // ray to the camera, degrees, in (0, 90]; default 70.
   double facing_max_angle_deg = 70.0;
