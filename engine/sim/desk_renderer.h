@@ -24,9 +24,15 @@ struct DeskRendererOptions {
   // at most this far in the image between two samples. Pixels, > 0,
   // default 1.5. Frames where little moves then cost one or two renders.
   double max_blur_step_px = 1.5;
-  // Multisample anti-aliasing samples per pixel (resolved before readback,
-  // so tag edges land with sub-pixel accuracy); 1..16, default 4.
-  int msaa_samples = 4;
+  // Multisample anti-aliasing samples per pixel (resolved before readback);
+  // 1..16, default 1 (off). The tag images are supersampled in the shader
+  // (four lookups per pixel) whatever this is, so MSAA smooths only the
+  // silhouettes: render_bench BM_RenderFrameMsaa, 640x480, 94 tags over 8
+  // frames of task 1 and both cameras, AprilTag corner error against the
+  // true projection mean / p95 / max 0.134 / 0.267 / 0.82 px at 1 sample,
+  // 0.131 / 0.267 / 0.78 px at 2 and at 4, all 94 found, while a moving
+  // frame cost 7.5 ms at 1, 14.9 ms at 2 and 17.6 ms at 4 (llvmpipe).
+  int msaa_samples = 1;
   // TagView::facing: largest angle between a tag's outward normal and the
   // ray to the camera, degrees, in (0, 90]; default 70.
   double facing_max_angle_deg = 70.0;
@@ -45,6 +51,16 @@ struct DeskRendererOptions {
   // 0 < near_m < far_m, defaults 0.02 and 20.
   double near_m = 0.02;
   double far_m = 20.0;
+  // RenderFrame draws the static layer (table, markers, obstacles, every
+  // block whose pose is the same over the exposure and the neighbouring
+  // frames and that is not held) once per camera, keeps its multisampled
+  // colour and depth, and per frame redraws only the moving layer (arms,
+  // moving or held blocks) inside the box of the canvas it covers, depth
+  // tested against the static layer. The cache is rebuilt whenever the
+  // static layer's content changes (a block set down somewhere new). false
+  // draws the whole desk for every sample, the reference the cached frames
+  // are tested against. Default true.
+  bool cache_static_layer = true;
   bool Check(std::string* error) const;
 };
 
@@ -106,6 +122,11 @@ class DeskRenderer {
   // Every tag of the scene (table markers, then block faces in scenario
   // order) as camera `camera` sees it in `state`.
   std::vector<TagView> TagViews(int camera, const DeskState& state);
+
+  // How often RenderFrame has drawn a camera's static layer since the
+  // renderer was made (both cameras summed): a measure of how well the
+  // cache holds, for tests and benchmarks.
+  int static_layer_renders() const;
 
   // GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   const std::string& gl_renderer() const;
