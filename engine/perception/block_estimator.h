@@ -25,6 +25,10 @@ struct BlockEstimatorOptions {
   // it); false = the paper's literal line from the camera centre through the
   // estimate (section II-B). Default true.
   bool ray_along_tag_view = true;
+  // A fit from last frame's pose is kept when its reprojection error (root
+  // mean square, pixels) is at most this; otherwise every start is tried.
+  // 0 = never start from last frame's pose. Default 0.5 px.
+  double warm_start_max_rms_px = 0.5;
   bool Check(std::string* error) const;
 };
 
@@ -33,6 +37,8 @@ struct BlockObservation {
   int block_id = -1;
   int camera = 0;
   int tags_used = 0;
+  // Which of the block's tags were used: bit i = the layout's tags[i].
+  unsigned tag_mask = 0;
   Eigen::Vector3d center_in_world = Eigen::Vector3d::Zero();
   Rigid3d world_from_block = Rigid3d::Identity();
   double reprojection_rms_px = 0;
@@ -56,12 +62,21 @@ class BlockEstimator {
 
   std::vector<BlockObservation> Estimate(int camera, const Rigid3d& camera_from_world,
                                          const std::vector<TagDetection>& detections) const;
+  // The same, with last frame's observations of this camera (`previous`):
+  // a block seen again by the same tags is refined from last frame's pose
+  // alone, and searched from every start (as above) only when that fit's
+  // reprojection error is above warm_start_max_rms_px. The cameras are
+  // static and blocks mostly rest or move a little between frames, so this
+  // is one Levenberg-Marquardt refinement instead of up to eleven.
+  std::vector<BlockObservation> Estimate(int camera, const Rigid3d& camera_from_world,
+                                         const std::vector<TagDetection>& detections,
+                                         const std::vector<BlockObservation>& previous) const;
 
  private:
   bool EstimateBlock(int camera, const BlockLayout& block, const Rigid3d& camera_from_world,
                      const std::vector<const TagDetection*>& tags,
                      const std::vector<const BlockTag*>& layout_tags,
-                     BlockObservation* observation) const;
+                     const BlockObservation* previous, BlockObservation* observation) const;
 
   DeskLayout layout_;
   BlockEstimatorOptions options_;

@@ -19,9 +19,13 @@ bool PerceptionOptions::Check(std::string* error) const {
   if (!tracker.Check(&inner)) return *error = "tracker." + inner, false;
   if (!(max_ray_gap_m > 0)) return *error = "max_ray_gap_m must be positive", false;
   if (full_frame_every < 1) return *error = "full_frame_every must be >= 1", false;
+  if (!(full_frame_quad_decimate >= 1)) return *error = "full_frame_quad_decimate must be >= 1", false;
   if (!(window_margin_fraction >= 0)) return *error = "window_margin_fraction must be >= 0", false;
   if (window_margin_px < 0) return *error = "window_margin_px must be >= 0", false;
-  if (lost_recheck_frames < 1) return *error = "lost_recheck_frames must be >= 1", false;
+  if (!(window_max_speed_mps >= 0)) return *error = "window_max_speed_mps must be >= 0", false;
+  if (!(window_max_area_fraction > 0 && window_max_area_fraction <= 1)) {
+    return *error = "window_max_area_fraction must be in (0, 1]", false;
+  }
   return true;
 }
 
@@ -46,8 +50,9 @@ Perception::Perception(const DeskLayout& layout, PerceptionOptions options)
     registrations_.emplace_back(layout_.markers, layout_.intrinsics[c], options_.registration);
   }
   for (const BlockLayout& block : layout_.blocks) {
-    for (const BlockTag& tag : block.tags) block_tag_ids_.insert(tag.tag);
+    for (const BlockTag& tag : block.tags) block_of_tag_[tag.tag] = block.id;
   }
+  last_seen_t_s_.assign(layout_.blocks.size(), 0.0);
   if (options_.parallel_cameras) right_worker_ = std::make_unique<WorkerThread>();
 }
 
@@ -58,41 +63,92 @@ std::optional<Rigid3d> Perception::camera_from_world(int camera) const {
   return registrations_[camera].camera_from_world();
 }
 
-std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image) {
+bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows) const {
+  windows->clear();
+  if (!options_.windowed_detection || !registrations_[c].valid() || !has_frame_) return false;
+  const Rigid3d& camera_from_world = registrations_[c].camera_from_world();
+  const CameraIntrinsics& intrinsics = layout_.intrinsics[c];
+  const double dt = std::max(0.0, t_s - last_t_s_);
+  const std::vector<TrackedBlock>& blocks = tracker_.blocks();
+  double area = 0;
+  std::vector<cv::Point2f> hull;
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    const TrackedBlock& b = blocks[i];
+    const cv::Rect& last_rect = b.image_rect[c];
+    if (!b.ever_seen || last_rect.area() <= 0) continue;
+    // Where the block may be now: moved by its velocity for one frame (the
+    // tracker zeroes the velocity of an unseen block), give or take half of
+    // that (the hand speeds up and stops), or anywhere it could have been
+    // carried since it was last seen.
+    const double unseen_s = std::max(0.0, t_s - last_seen_t_s_[i]);
+    const double reach_m = b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * b.velocity_mps.norm() * dt;
+    cv::Rect rect = last_rect;
+    cv::Rect predicted;
+    if (BlockImageRegion(intrinsics, camera_from_world, b.position_in_world + b.velocity_mps * dt,
+                         b.size_m + 2 * reach_m, &hull, &predicted)) {
+      rect |= predicted;
+    }
+    const int margin = options_.window_margin_px +
+                       static_cast<int>(options_.window_margin_fraction * std::max(last_rect.width, last_rect.height));
+    windows->emplace_back(rect.x - margin, rect.y - margin, rect.width + 2 * margin, rect.height + 2 * margin);
+    area += static_cast<double>(windows->back().area());
+  }
+  // Windows that cover much of the image cost as much as the whole frame
+  // (and the merged windows can miss nothing then).
+  const double image_area = static_cast<double>(intrinsics.width_px) * intrinsics.height_px;
+  return !windows->empty() && area <= options_.window_max_area_fraction * image_area;
+}
+
+std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, double t_s) {
   // Runs on camera c's thread: touches only camera c's state (the tracker
   // and the layout are read, not written, until both cameras are done).
   std::vector<cv::Rect> windows;
-  bool full = !options_.windowed_detection || !registrations_[c].valid() ||
-              frames_since_full_[c] + 1 >= options_.full_frame_every ||
-              (lost_in_window_[c] && frames_since_full_[c] + 1 >= options_.lost_recheck_frames);
-  if (!full) {
-    for (const TrackedBlock& b : tracker_.blocks()) {
-      const cv::Rect& r = b.image_rect[c];
-      if (!b.ever_seen || r.area() <= 0) continue;
-      const int margin = options_.window_margin_px +
-                         static_cast<int>(options_.window_margin_fraction * std::max(r.width, r.height));
-      windows.emplace_back(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin);
-    }
-    full = windows.empty();
-  }
   std::vector<TagDetection> found;
+  bool full = !BlockWindows(c, t_s, &windows);
+  // The periodic whole-frame pass, for the table markers and blocks not
+  // yet seen; with full_frame_quad_decimate above 1 it is decimated and the
+  // windows are searched as well (the block tags are too small for it).
+  const bool periodic = options_.windowed_detection && frames_since_full_[c] + 1 >= options_.full_frame_every;
+  const bool decimated_pass = periodic && !full && options_.full_frame_quad_decimate > detectors_[c]->options().quad_decimate;
+  if (periodic && !decimated_pass) full = true;
+  lost_recheck_[c] = false;
+  if (!full) {
+    found = detectors_[c]->DetectInRegions(image, windows);
+    // A block this camera saw last frame and not now may have left its
+    // window (or the hand covers it): search the whole frame at once, so
+    // that a fast lowering is not seen only when the next whole-frame pass
+    // comes (task2-fast-r3's moveDown(3) was lost that way).
+    for (int id : seen_blocks_[c]) {
+      const bool still = std::any_of(found.begin(), found.end(), [&](const TagDetection& d) {
+        const auto it = block_of_tag_.find(d.id);
+        return it != block_of_tag_.end() && it->second == id;
+      });
+      if (!still) full = lost_recheck_[c] = true;
+    }
+  }
   if (full) {
     frames_since_full_[c] = 0;
-    lost_in_window_[c] = false;
     found = detectors_[c]->Detect(image);
+  } else if (decimated_pass) {
+    frames_since_full_[c] = 0;
+    std::vector<TagDetection> coarse = detectors_[c]->Detect(image, options_.full_frame_quad_decimate);
+    // A tag found by both keeps the windows' full-resolution corners.
+    for (TagDetection& d : coarse) {
+      if (std::none_of(found.begin(), found.end(), [&](const TagDetection& w) { return w.id == d.id; })) {
+        found.push_back(std::move(d));
+      }
+    }
+    std::sort(found.begin(), found.end(), [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
   } else {
     ++frames_since_full_[c];
-    found = detectors_[c]->DetectInRegions(image, windows);
-    // A block tag this camera saw last frame and not now may have left its
-    // window (or be covered): a whole-frame pass soon.
-    for (int id : last_block_tags_[c]) {
-      const bool still = std::any_of(found.begin(), found.end(), [id](const TagDetection& d) { return d.id == id; });
-      if (!still) lost_in_window_[c] = true;
-    }
   }
-  last_block_tags_[c].clear();
+  seen_blocks_[c].clear();
   for (const TagDetection& d : found) {
-    if (block_tag_ids_.count(d.id)) last_block_tags_[c].push_back(d.id);
+    const auto it = block_of_tag_.find(d.id);
+    if (it != block_of_tag_.end() &&
+        std::find(seen_blocks_[c].begin(), seen_blocks_[c].end(), it->second) == seen_blocks_[c].end()) {
+      seen_blocks_[c].push_back(it->second);
+    }
   }
   return found;
 }
@@ -103,13 +159,13 @@ WorldState Perception::Process(const StereoFrame& frame) {
   if (options_.parallel_cameras) {
     right_worker_->Post([&] {
       const double start_s = ThreadCpuSeconds();
-      diag.detections[1] = DetectTags(1, frame.image[1]);
+      diag.detections[1] = DetectTags(1, frame.image[1], frame.t_s[0]);
       diag.detection_cpu_s[1] = ThreadCpuSeconds() - start_s;
     });
     std::exception_ptr failure;
     try {
       const double start_s = ThreadCpuSeconds();
-      diag.detections[0] = DetectTags(0, frame.image[0]);
+      diag.detections[0] = DetectTags(0, frame.image[0], frame.t_s[0]);
       diag.detection_cpu_s[0] = ThreadCpuSeconds() - start_s;
     } catch (...) {
       failure = std::current_exception();
@@ -119,20 +175,24 @@ WorldState Perception::Process(const StereoFrame& frame) {
   } else {
     for (int c = 0; c < 2; ++c) {
       const double start_s = ThreadCpuSeconds();
-      diag.detections[c] = DetectTags(c, frame.image[c]);
+      diag.detections[c] = DetectTags(c, frame.image[c], frame.t_s[0]);
       diag.detection_cpu_s[c] = ThreadCpuSeconds() - start_s;
     }
   }
   const double pose_start_s = ThreadCpuSeconds();
 
   std::array<std::optional<Rigid3d>, 2> poses;
-  for (int c = 0; c < 2; ++c) diag.full_frame[c] = frames_since_full_[c] == 0;
+  for (int c = 0; c < 2; ++c) {
+    diag.full_frame[c] = frames_since_full_[c] == 0;
+    diag.lost_recheck[c] = lost_recheck_[c];
+  }
   for (int c = 0; c < 2; ++c) {
     // Windows hold no table markers: the held pose stays (the cameras are
     // static) until the next whole-frame pass re-checks it.
     if (diag.full_frame[c]) diag.registration[c] = registrations_[c].Update(diag.detections[c]);
     poses[c] = camera_from_world(c);
-    if (poses[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c]);
+    if (poses[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c], last_observations_[c]);
+    last_observations_[c] = diag.observations[c];
   }
 
   std::vector<BlockMeasurement> measurements;
@@ -180,6 +240,11 @@ WorldState Perception::Process(const StereoFrame& frame) {
   tracker_.Update(frame.t_s[0], measurements);
   diag.measurements = std::move(measurements);
   tracker_.UpdateRegions(layout_.intrinsics, poses);
+  for (size_t i = 0; i < tracker_.blocks().size(); ++i) {
+    if (!tracker_.blocks()[i].stale) last_seen_t_s_[i] = frame.t_s[0];
+  }
+  last_t_s_ = frame.t_s[0];
+  has_frame_ = true;
   diag.tracking_cpu_s = ThreadCpuSeconds() - tracking_start_s;
 
   WorldState state;

@@ -1,9 +1,9 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -36,20 +36,31 @@ struct PerceptionOptions {
   double max_ray_gap_m = 0.015;
   // Windowed tag detection (issue 11): the cameras are static, so once a
   // camera's pose is held, its tags are searched only in windows around
-  // each tracked block's image region (from the last frame, grown by
-  // window_margin_fraction of its larger side plus window_margin_px to
-  // cover the motion of one frame), and over the whole frame (table markers
-  // and blocks not yet seen included) every full_frame_every frames, and
-  // lost_recheck_frames after a block seen in its window was not found in
-  // it (it may have moved out). false = the whole frame every frame.
-  // Defaults false (on, it lost a moveDown(3) of the development set's
-  // task2-fast-r3 that the whole-frame build recognises: docs/performance.md),
-  // 10, 0.5, 12 px, 3.
-  bool windowed_detection = false;
+  // where each tracked block is predicted this frame, and over the whole
+  // frame (table markers and blocks not yet seen included) every
+  // full_frame_every frames. A block's window is the image box of its cube
+  // moved by its tracked velocity over one frame, grown by the distance it
+  // may have gone since it was last seen (window_max_speed_mps times the
+  // time unseen: a block carried under the hand moves while unseen), joined
+  // with its box at the last position, plus window_margin_fraction of the
+  // box's larger side and window_margin_px for motion blur and the tag's
+  // corners. When a block this camera saw last frame is not found in its
+  // window, the whole frame is searched again at once (in the same frame),
+  // so a block that left its window is never reported late; when the
+  // windows would cover more than window_max_area_fraction of the image,
+  // the whole frame is searched instead. false = the whole frame every
+  // frame. Defaults true, 10, 0.5, 12 px, 1.0 m/s, 0.5.
+  bool windowed_detection = true;
   int full_frame_every = 10;
   double window_margin_fraction = 0.5;
   int window_margin_px = 12;
-  int lost_recheck_frames = 3;
+  double window_max_speed_mps = 1.0;
+  double window_max_area_fraction = 0.5;
+  // Quad decimation of the periodic whole-frame passes once the camera's
+  // pose is held (they look for the table markers and for blocks not yet
+  // seen; a block lost in its window is searched for at the detector's own
+  // decimation). Default 1 (as the detector).
+  double full_frame_quad_decimate = 1.0;
   bool Check(std::string* error) const;
 };
 
@@ -63,6 +74,9 @@ struct PerceptionDiagnostics {
   // Whether each camera's tags were searched over the whole frame this
   // frame (false: only in windows around the blocks).
   std::array<bool, 2> full_frame{true, true};
+  // Whether that whole-frame search came after the windows, because a
+  // block seen last frame was not found in its window.
+  std::array<bool, 2> lost_recheck{false, false};
   // Blocks whose two camera lines disagreed this frame.
   std::vector<int> fusion_disagreements;
   // What the tracker was given this frame: one estimate per block seen.
@@ -103,14 +117,26 @@ class Perception {
   BlockEstimator estimator_;
   BlockTracker tracker_;
   PerceptionDiagnostics diagnostics_;
-  // Windowed detection's state per camera.
+  // Windowed detection's state. Per camera: frames since the last
+  // whole-frame search, and the blocks whose tags it found last frame.
   std::array<int, 2> frames_since_full_{0, 0};
-  std::array<bool, 2> lost_in_window_{false, false};
-  std::array<std::vector<int>, 2> last_block_tags_;  // found last frame
-  std::set<int> block_tag_ids_;
+  std::array<std::vector<int>, 2> seen_blocks_;
+  std::array<bool, 2> lost_recheck_{false, false};
+  // Last frame's block observations per camera (warm starts of the block
+  // estimator).
+  std::array<std::vector<BlockObservation>, 2> last_observations_;
+  // Block id of each block tag id.
+  std::map<int, int> block_of_tag_;
+  // Per block (layout order): when the tracker last had a measurement.
+  std::vector<double> last_seen_t_s_;
+  double last_t_s_ = 0;
+  bool has_frame_ = false;
 
+  // The windows to search in camera c at time t_s; false when the whole
+  // frame is to be searched instead (see windowed_detection).
+  bool BlockWindows(int camera, double t_s, std::vector<cv::Rect>* windows) const;
   // This frame's tags in camera c, by the whole frame or in windows.
-  std::vector<TagDetection> DetectTags(int camera, const cv::Mat& image);
+  std::vector<TagDetection> DetectTags(int camera, const cv::Mat& image, double t_s);
 };
 
 }  // namespace heed

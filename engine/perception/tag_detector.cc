@@ -94,10 +94,19 @@ void SortAndDeduplicate(std::vector<TagDetection>* out) {
 }  // namespace
 
 std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image) {
+  return Detect(image, options_.quad_decimate);
+}
+
+std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image, double quad_decimate) {
+  if (!(quad_decimate >= 1.0)) {
+    throw std::invalid_argument("TagDetector::Detect: quad_decimate must be >= 1");
+  }
   std::vector<TagDetection> out;
   if (image.empty()) return out;
   ToGray(image);
+  detector_->quad_decimate = static_cast<float>(quad_decimate);
   DetectIn(cv::Rect(0, 0, gray_.cols, gray_.rows), &out);
+  detector_->quad_decimate = static_cast<float>(options_.quad_decimate);
   SortAndDeduplicate(&out);
   return out;
 }

@@ -60,6 +60,9 @@ class TagDetector {
   // Detections in an 8-bit gray or BGR image, sorted by id; a tag id seen
   // twice keeps the detection with the larger decision margin.
   std::vector<TagDetection> Detect(const cv::Mat& image);
+  // The same with quad detection at another decimation than the options'
+  // (>= 1): Perception's whole-frame passes once every block is tracked.
+  std::vector<TagDetection> Detect(const cv::Mat& image, double quad_decimate);
 
   // The same, searching only inside `regions` (pixels; clipped to the image,
   // overlapping ones merged first so no area is searched twice), corners in

@@ -10,3 +10,7 @@ heed_add_test(block_tracker_test SOURCES block_tracker_test.cc LIBS heed_percept
 heed_add_test(perception_scenario_test SOURCES perception_scenario_test.cc
   LIBS heed_perception heed_io heed_render heed_sim)
 heed_add_test(stale_gap_bridge_test SOURCES stale_gap_bridge_test.cc LIBS heed_perception)
+# Windowed tag detection against the whole-frame search on one fast lowering
+# (about 90 frames rendered once, both searches on each frame).
+heed_add_test(perception_windowed_test SOURCES perception_windowed_test.cc
+  LIBS heed_perception heed_io heed_render heed_sim)

@@ -1,0 +1,102 @@
+// Windowed tag detection (issue 11) against the whole-frame search on the
+// same rendered frames: the development set's hardest lowering (task2-fast-r3
+// lifts block 3 by 4.3 cm, carries it and lowers it fast), which the first
+// windowed build lost. Both runs see only the pixels; nothing here reads
+// simulator truth.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/simulator_source.h"
+#include "engine/perception/perception.h"
+#include "engine/sim/scenario.h"
+
+namespace heed {
+namespace {
+
+struct Sighting {
+  bool seen = false;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+TEST(PerceptionWindowed, FollowsAFastLiftAndLoweringAsTheWholeFrameSearchDoes) {
+  const std::string path = std::string(HEED_RESOURCE_DIR) + "/devset/task2-fast-r3.json";
+  ScenarioLoadResult loaded = LoadScenarioFile(path);
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
+  Scenario scenario = loaded.scenario;
+  // Only block 3's move: grasp, lift, carry, lower, release (script[3..7]).
+  ASSERT_GE(scenario.script.size(), 8u);
+  ASSERT_EQ(scenario.script[3].kind, StepSpec::Kind::kGrasp);
+  ASSERT_EQ(scenario.script[3].block, 3);
+  ASSERT_EQ(scenario.script[7].kind, StepSpec::Kind::kRelease);
+  scenario.script = std::vector<StepSpec>(scenario.script.begin() + 3, scenario.script.begin() + 8);
+  constexpr int kMovedBlock = 3;
+
+  PerceptionOptions whole_options;
+  whole_options.windowed_detection = false;
+  whole_options.parallel_cameras = false;
+  PerceptionOptions windowed_options;  // the default
+  ASSERT_TRUE(windowed_options.windowed_detection);
+  windowed_options.parallel_cameras = false;
+  const DeskLayout layout = DeskLayoutFromScenario(scenario);
+  Perception whole(layout, whole_options);
+  Perception windowed(layout, windowed_options);
+
+  SimulatorSource source(scenario);
+  ASSERT_TRUE(source.status().streaming()) << source.status().message;
+  StereoFrame frame;
+  int frames = 0, full_passes = 0, rechecks = 0;
+  int whole_seen = 0, missed_by_windowed = 0;
+  double worst_gap_m = 0;
+  double whole_top_z = -1, windowed_top_z = -1;
+  std::vector<std::string> misses;
+  while (source.Next(&frame)) {
+    const WorldState a = whole.Process(frame);
+    const WorldState b = windowed.Process(frame);
+    for (int c = 0; c < 2; ++c) {
+      full_passes += windowed.diagnostics().full_frame[c];
+      rechecks += windowed.diagnostics().lost_recheck[c];
+    }
+    ASSERT_EQ(a.blocks.size(), b.blocks.size());
+    for (size_t i = 0; i < a.blocks.size(); ++i) {
+      const TrackedBlock& x = a.blocks[i];
+      const TrackedBlock& y = b.blocks[i];
+      if (x.id == kMovedBlock && !x.stale) whole_top_z = std::max(whole_top_z, x.position_in_world.z());
+      if (y.id == kMovedBlock && !y.stale) windowed_top_z = std::max(windowed_top_z, y.position_in_world.z());
+      if (x.stale) continue;
+      ++whole_seen;
+      if (y.stale) {
+        ++missed_by_windowed;
+        misses.push_back("frame " + std::to_string(frame.index) + " block " + std::to_string(x.id));
+        continue;
+      }
+      worst_gap_m = std::max(worst_gap_m, (x.position_in_world - y.position_in_world).norm());
+    }
+    ++frames;
+  }
+  EXPECT_TRUE(source.status().ended()) << source.status().message;
+  std::printf("[ windowed ] %d frames, %d whole-frame searches of %d camera-frames (%d after a loss); "
+              "block-frames seen by the whole-frame search %d, missed by the windowed %d; "
+              "largest position difference %.2f mm; block %d highest %.1f / %.1f mm\n",
+              frames, full_passes, 2 * frames, rechecks, whole_seen, missed_by_windowed, worst_gap_m * 1e3,
+              kMovedBlock, whole_top_z * 1e3, windowed_top_z * 1e3);
+  ASSERT_GT(frames, 30);
+  // It is windowed: most camera-frames search only the windows.
+  EXPECT_LT(full_passes, frames);
+  // And it loses nothing the whole frame finds, in the same frame.
+  EXPECT_EQ(missed_by_windowed, 0) << "first: " << (misses.empty() ? "" : misses.front());
+  EXPECT_LT(worst_gap_m, 0.005);
+  // The lift itself is seen: block 3 (57 mm, centre at 28.5 mm at rest)
+  // rises by about the 43 mm of the script in both runs.
+  EXPECT_GT(whole_top_z, 0.0285 + 0.03);
+  EXPECT_NEAR(windowed_top_z, whole_top_z, 0.005);
+}
+
+}  // namespace
+}  // namespace heed
