@@ -11,6 +11,6 @@ heed_add_test(perception_scenario_test SOURCES perception_scenario_test.cc
   LIBS heed_perception heed_io heed_render heed_sim)
 heed_add_test(stale_gap_bridge_test SOURCES stale_gap_bridge_test.cc LIBS heed_perception)
 # Windowed tag detection against the whole-frame search on one fast lowering
-# (about 90 frames rendered once, both searches on each frame).
+# (262 frames rendered once, both searches on each frame).
 heed_add_test(perception_windowed_test SOURCES perception_windowed_test.cc
   LIBS heed_perception heed_io heed_render heed_sim)
