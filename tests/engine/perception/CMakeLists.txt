@@ -14,3 +14,4 @@ heed_add_test(stale_gap_bridge_test SOURCES stale_gap_bridge_test.cc LIBS heed_p
 # (262 frames rendered once, both searches on each frame).
 heed_add_test(perception_windowed_test SOURCES perception_windowed_test.cc
   LIBS heed_perception heed_io heed_render heed_sim)
+heed_add_test(block_estimator_test SOURCES block_estimator_test.cc LIBS heed_perception)
