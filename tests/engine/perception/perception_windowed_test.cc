@@ -96,15 +96,16 @@ TEST(PerceptionWindowed, FollowsAFastLiftAndLoweringAsTheWholeFrameSearchDoes) {
   EXPECT_LT(full_passes, frames);
   // And it loses (almost) nothing the whole frame finds, in the same frame:
   // the windows' own thresholding differs a little from the whole frame's,
-  // so a blurred tag can be found by one and not the other (1 block-frame
-  // of 1495 when this was written; the first windowed build missed block 3
-  // for whole stretches of its carry and lowering).
-  EXPECT_LE(missed_by_windowed, whole_seen / 200) << "first: " << (misses.empty() ? "" : misses.front());
+  // so a blurred tag can be found by one and not the other. When this was
+  // written: 1 block-frame of 1495 missed, block 3's highest point equal;
+  // the first windowed build (windows at the last box, whole frame 3
+  // frames after a loss) missed 4 and saw block 3 4.1 mm lower.
+  EXPECT_LE(missed_by_windowed, whole_seen / 500) << "first: " << (misses.empty() ? "" : misses.front());
   EXPECT_LT(worst_gap_m, 0.005);
   // The lift itself is seen: block 3 (57 mm, centre at 28.5 mm at rest)
   // rises by about the 43 mm of the script in both runs.
   EXPECT_GT(whole_top_z, 0.0285 + 0.03);
-  EXPECT_NEAR(windowed_top_z, whole_top_z, 0.005);
+  EXPECT_NEAR(windowed_top_z, whole_top_z, 0.002);
 }
 
 }  // namespace
