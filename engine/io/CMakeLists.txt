@@ -4,6 +4,7 @@ add_library(heed_io
   frame_source.cc
   image_folder_source.cc
   capture_source.cc
+  camera_gap_monitor.cc
   calibration.cc
   simulator_source.cc
 )

@@ -39,10 +39,13 @@ bool CapturePairSource::Next(StereoFrame* frame) {
   std::array<bool, 2> grabbed{};
   std::array<double, 2> t_s{};
   for (int c = 0; c < 2; ++c) {
-    grabbed[c] = capture_[c].grab();
+    grabbed[c] = Grab(c);
     if (grabbed[c]) t_s[c] = GrabTime(c);
   }
-  if (!grabbed[0] || !grabbed[1]) {
+  // One live camera stopping is a gap, not the end: the pair goes on with
+  // its last image held, so recording keeps what the other camera sees.
+  const bool hold = HoldsAStoppedSide() && next_index_ > 0 && (grabbed[0] || grabbed[1]);
+  if ((!grabbed[0] || !grabbed[1]) && !hold) {
     const int stopped = grabbed[0] ? 1 : 0;
     std::string what;
     if (!grabbed[0] && !grabbed[1]) {
@@ -55,8 +58,15 @@ bool CapturePairSource::Next(StereoFrame* frame) {
     return false;
   }
   std::array<cv::Mat, 2> images;
+  std::array<bool, 2> missing{false, false};
   for (int c = 0; c < 2; ++c) {
-    if (!capture_[c].retrieve(images[c]) || images[c].empty()) {
+    if (!grabbed[c]) {
+      missing[c] = true;
+      images[c] = last_image_[c];
+      t_s[c] = GrabTime(c);
+      continue;
+    }
+    if (!Retrieve(c, &images[c]) || images[c].empty()) {
       status_ = {SourceState::kError,
                  label_[c] + ": frame " + std::to_string(next_index_) + " does not decode"};
       return false;
@@ -66,9 +76,14 @@ bool CapturePairSource::Next(StereoFrame* frame) {
       return false;
     }
   }
+  for (int c = 0; c < 2; ++c) {
+    missing_frames_[c] = missing[c] ? missing_frames_[c] + 1 : 0;
+    if (!missing[c]) last_image_[c] = images[c];
+  }
   frame->index = next_index_;
   frame->t_s = t_s;
   frame->image = images;
+  frame->missing = missing;
   ++next_index_;
   return true;
 }
@@ -112,7 +127,13 @@ SourceStatus VideoFileSource::SideStopped(int c, const std::string& what) const 
             (c < 0 ? std::string("video files ") + label_[0] + ", " + label_[1]
                    : label_[c]) + ": no frame could be read"};
   }
-  return {SourceState::kEndOfStream, "video files: " + what};
+  if (c < 0) return {SourceState::kEndOfStream, "video files: " + what};
+  // Not a clean end: the two recordings disagree (a copy cut short, a
+  // camera that stopped), and a run that stopped here would be scored as if
+  // the demonstration were over (like ImageFolderSource).
+  return {SourceState::kError, label_[c] + ": ends at frame " + std::to_string(next_index_) +
+                                   " (it has no frame " + std::to_string(next_index_) + ") while " +
+                                   label_[1 - c] + " still has frames"};
 }
 
 bool CameraSourceOptions::Check(std::string* error) const {
@@ -125,36 +146,56 @@ bool CameraSourceOptions::Check(std::string* error) const {
 CameraSource::CameraSource(const std::string& left_device, const std::string& right_device,
                            CameraSourceOptions options) {
   CheckOptionsOrThrow(options, "CameraSourceOptions");
-  const std::array<std::string, 2> devices{left_device, right_device};
+  devices_ = {left_device, right_device};
+  options_ = options;
+  const std::array<std::string, 2>& devices = devices_;
   std::array<std::string, 2> labels;
   for (int c = 0; c < 2; ++c) labels[c] = std::string(SideName(c)) + " camera " + devices[c];
   description_ = "cameras " + left_device + ", " + right_device;
   for (int c = 0; c < 2; ++c) {
-    if (IsAllDigits(devices[c])) {
-      capture_[c].open(std::stoi(devices[c]), cv::CAP_V4L2);
-    } else {
-      std::error_code ec;
-      if (!std::filesystem::exists(devices[c], ec)) {
-        label_ = labels;
-        status_ = {SourceState::kError, "cannot open " + labels[c] + ": no such device"};
-        return;
-      }
-      capture_[c].open(devices[c], cv::CAP_V4L2);
+    std::error_code ec;
+    if (!IsAllDigits(devices[c]) && !std::filesystem::exists(devices[c], ec)) {
+      label_ = labels;
+      status_ = {SourceState::kError, "cannot open " + labels[c] + ": no such device"};
+      return;
     }
-    if (!capture_[c].isOpened()) {
+    if (!OpenDevice(c)) {
       label_ = labels;
       status_ = {SourceState::kError,
                  "cannot open " + labels[c] +
                      ": V4L2 refused it (not a capture device, busy, or no permission)"};
       return;
     }
-    if (options.width_px > 0) capture_[c].set(cv::CAP_PROP_FRAME_WIDTH, options.width_px);
-    if (options.height_px > 0) capture_[c].set(cv::CAP_PROP_FRAME_HEIGHT, options.height_px);
-    if (options.fps > 0) capture_[c].set(cv::CAP_PROP_FPS, options.fps);
   }
   Open(labels);
   description_ = "cameras " + left_device + ", " + right_device;
   start_ = std::chrono::steady_clock::now();
+}
+
+bool CameraSource::OpenDevice(int c) {
+  if (IsAllDigits(devices_[c])) {
+    capture_[c].open(std::stoi(devices_[c]), cv::CAP_V4L2);
+  } else {
+    capture_[c].open(devices_[c], cv::CAP_V4L2);
+  }
+  if (!capture_[c].isOpened()) return false;
+  if (options_.width_px > 0) capture_[c].set(cv::CAP_PROP_FRAME_WIDTH, options_.width_px);
+  if (options_.height_px > 0) capture_[c].set(cv::CAP_PROP_FRAME_HEIGHT, options_.height_px);
+  if (options_.fps > 0) capture_[c].set(cv::CAP_PROP_FPS, options_.fps);
+  return true;
+}
+
+bool CameraSource::Grab(int c) {
+  if (capture_[c].isOpened() && capture_[c].grab()) return true;
+  // An unplugged camera never grabs again on its old handle: open the
+  // device again about once a second of its gap (at the nominal rate),
+  // so a camera plugged back in resumes.
+  const int every = fps_ > 0 ? static_cast<int>(fps_) : 30;
+  if (next_index_ > 0 && missing_frames_[c] > 0 && missing_frames_[c] % every == 0) {
+    capture_[c].release();
+    if (OpenDevice(c)) return capture_[c].grab();
+  }
+  return false;
 }
 
 double CameraSource::GrabTime(int) {

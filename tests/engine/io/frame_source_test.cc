@@ -6,8 +6,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "engine/io/camera_gap_monitor.h"
 #include "engine/io/capture_source.h"
 #include "engine/io/image_folder_source.h"
+#include "tests/engine/io/fake_capture_pair.h"
 
 namespace heed {
 namespace {
@@ -52,17 +54,102 @@ TEST(VideoFileSource, ReadsPairsWithTimestampsUntilACleanEnd) {
   EXPECT_TRUE(source.status().ended()) << source.status().message;
 }
 
-TEST(VideoFileSource, OneSideEndingEarlyIsAClearEndOfStream) {
+TEST(VideoFileSource, OneSideEndingEarlyIsAnErrorNamingTheFileAndTheFrame) {
   const std::string right = WriteVideo("short.avi", 3);
-  VideoFileSource source(WriteVideo("long.avi", 6), right);
+  const std::string left = WriteVideo("long.avi", 6);
+  VideoFileSource source(left, right);
   StereoFrame frame;
   int n = 0;
   while (source.Next(&frame)) ++n;
   EXPECT_EQ(n, 3);
-  ASSERT_TRUE(source.status().ended()) << source.status().message;
-  EXPECT_NE(source.status().message.find("right video " + right), std::string::npos) << source.status().message;
-  EXPECT_NE(source.status().message.find("ends after 3 frames"), std::string::npos) << source.status().message;
-  EXPECT_FALSE(source.Next(&frame));  // stays ended
+  ASSERT_TRUE(source.status().failed()) << source.status().message;
+  EXPECT_NE(source.status().message.find("right video " + right + ": ends at frame 3"), std::string::npos)
+      << source.status().message;
+  EXPECT_EQ(source.status().message.find("left video " + left + ": ends"), std::string::npos)
+      << source.status().message;
+  EXPECT_FALSE(source.Next(&frame));  // stays failed
+  // The left side short is named just the same.
+  VideoFileSource other(WriteVideo("short2.avi", 2), WriteVideo("long2.avi", 4));
+  while (other.Next(&frame)) {
+  }
+  ASSERT_TRUE(other.status().failed());
+  EXPECT_NE(other.status().message.find("left video " + TempPath("short2.avi") + ": ends at frame 2"),
+            std::string::npos)
+      << other.status().message;
+  for (const char* name : {"short.avi", "long.avi", "short2.avi", "long2.avi"}) fs::remove(TempPath(name));
+}
+
+TEST(VideoFileSource, BothSidesEndingTogetherIsACleanEnd) {
+  VideoFileSource source(WriteVideo("same_a.avi", 3), WriteVideo("same_b.avi", 3));
+  StereoFrame frame;
+  while (source.Next(&frame)) {
+  }
+  EXPECT_TRUE(source.status().ended()) << source.status().message;
+  for (const char* name : {"same_a.avi", "same_b.avi"}) fs::remove(TempPath(name));
+}
+
+// Frames 0..n-1 of two distinct numbered images per side.
+testing::FakeCapturePair::Provider NumberedPairs(int n) {
+  return [n](int i, StereoFrame* f) {
+    if (i >= n) return false;
+    f->index = i;
+    f->t_s = {i / 30.0, i / 30.0};
+    f->image = {Numbered(i), Numbered(i + 10)};
+    return true;
+  };
+}
+
+TEST(CapturePairSource, ALiveCameraThatStopsIsAGapWithItsLastImageHeld) {
+  // The right camera delivers frames 0..2, nothing on 3..5, then again.
+  testing::FakeCapturePair source(NumberedPairs(8), 3, 6);
+  CameraGapMonitor monitor;
+  std::vector<std::string> log;
+  StereoFrame frame;
+  int n = 0;
+  while (source.Next(&frame)) {
+    for (const auto& line : monitor.Update(frame)) log.push_back(line);
+    ASSERT_EQ(frame.index, n);
+    const bool gap = n >= 3 && n < 6;
+    EXPECT_FALSE(frame.missing[0]);
+    EXPECT_EQ(frame.missing[1], gap) << "frame " << n;
+    // The left camera goes on; the right one holds frame 2's image.
+    EXPECT_EQ(cv::norm(frame.image[0], Numbered(n), cv::NORM_INF), 0) << "frame " << n;
+    EXPECT_EQ(cv::norm(frame.image[1], Numbered((gap ? 2 : n) + 10), cv::NORM_INF), 0) << "frame " << n;
+    // The clock keeps running through the gap.
+    EXPECT_NEAR(frame.t_s[1], n / 30.0, 1e-9);
+    EXPECT_EQ(source.missing_frames(1), gap ? n - 2 : 0);
+    if (n == 4) {
+      EXPECT_EQ(monitor.Summary(), "right camera: no frames since frame 3");
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+  EXPECT_TRUE(source.status().ended()) << source.status().message;
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[0], "right camera stopped delivering at frame 3 (recording goes on with the left camera)");
+  EXPECT_EQ(log[1], "right camera delivers again at frame 6 (a gap of 3 frames, 0.10 s)");
+  EXPECT_EQ(monitor.gap_frames(), 3);
+  EXPECT_EQ(monitor.Summary(), "");
+}
+
+TEST(CapturePairSource, ACameraThatGivesNoFirstFrameIsStillAnError) {
+  // No image to hold yet: a gap needs a camera that has delivered once.
+  testing::FakeCapturePair source(NumberedPairs(5), 0, 3);
+  StereoFrame frame;
+  EXPECT_FALSE(source.Next(&frame));
+  ASSERT_TRUE(source.status().failed());
+  EXPECT_NE(source.status().message.find("right camera fake1 ends after 0 frames"), std::string::npos)
+      << source.status().message;
+}
+
+TEST(CameraGapMonitor, CountsPairsTooFarApart) {
+  // From frame 4 the right camera's times run 30 ms behind (> 20 ms).
+  testing::FakeCapturePair source(NumberedPairs(10), 100, 100, 30, 4, 0.03);
+  CameraGapMonitor monitor(0.02);
+  StereoFrame frame;
+  while (source.Next(&frame)) EXPECT_TRUE(monitor.Update(frame).empty());
+  EXPECT_EQ(monitor.unsynced_frames(), 6);
+  EXPECT_EQ(monitor.gap_frames(), 0);
 }
 
 TEST(VideoFileSource, AMissingOrUndecodableFileIsAnErrorNamingIt) {
