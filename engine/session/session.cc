@@ -28,8 +28,8 @@ const char kSchema[] = R"sql(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE chunks(chunk INTEGER PRIMARY KEY, first_frame INTEGER NOT NULL, frames INTEGER NOT NULL);
 CREATE TABLE frames(frame INTEGER PRIMARY KEY, t_s REAL NOT NULL, t_left_s REAL NOT NULL,
-  t_right_s REAL NOT NULL, unsynced INTEGER NOT NULL, chunk INTEGER NOT NULL,
-  chunk_index INTEGER NOT NULL, trace TEXT NOT NULL);
+  t_right_s REAL NOT NULL, unsynced INTEGER NOT NULL, gap INTEGER NOT NULL DEFAULT 0,
+  chunk INTEGER NOT NULL, chunk_index INTEGER NOT NULL, trace TEXT NOT NULL);
 CREATE TABLE detections(frame INTEGER NOT NULL, camera INTEGER NOT NULL, tag INTEGER NOT NULL,
   center_x REAL, center_y REAL, corners TEXT, decision_margin REAL, hamming INTEGER);
 CREATE TABLE blocks(frame INTEGER NOT NULL, block INTEGER NOT NULL, x REAL, y REAL, z REAL,
@@ -103,6 +103,27 @@ bool Contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.
 
 }  // namespace
 
+bool IsSessionFolder(const std::string& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(fs::path(dir) / kSessionDatabaseName, ec);
+}
+
+Status AppendSessionEdit(const std::string& dir, const std::string& kind, const nlohmann::json& detail) {
+  const std::string db_path = dir + "/" + kSessionDatabaseName;
+  if (!IsSessionFolder(dir)) return Status::Error(dir + ": not a session (no " + kSessionDatabaseName + " in it)");
+  SqliteDb db;
+  if (Status s = db.Open(db_path, false, false); !s.ok()) return s;
+  // The recorder may be committing a batch: wait for it rather than fail.
+  sqlite3_busy_timeout(db.handle(), 5000);
+  if (Status s = db.Exec("PRAGMA synchronous=FULL;"); !s.ok()) return s;
+  SqliteStatement st(db, "INSERT INTO edits(time_utc, kind, detail) VALUES(?, ?, ?)");
+  if (!st.ok()) return Status::Error(db_path + ": not a session database (" + st.status().message() + ")");
+  st.Bind(1, UtcNow());
+  st.Bind(2, kind);
+  st.Bind(3, detail.dump());
+  return st.Run();
+}
+
 bool SessionWriterOptions::Check(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;
@@ -174,6 +195,7 @@ Status SessionWriter::Create(const std::string& dir, const SessionMetadata& meta
       {"storage", FrameStorageName(storage_)},
       {"layout", DeskLayoutToJson(metadata.layout).dump()},
       {"ablation", metadata.ablation},
+      {"parameters", metadata.parameters.dump()},
       {"finished", "0"},
   };
   for (const auto& [key, value] : meta) {
@@ -198,11 +220,16 @@ Status SessionWriter::Add(const StereoFrame& frame, const FrameResult& result) {
   }
   if (p.rows.empty()) p.first_t_s = frame.t_s[0];
   for (int c = 0; c < 2; ++c) {
+    // A camera's gap is stored as a gap: no pixels, the frame's flag.
+    if (frame.missing[c]) continue;
     if (Status s = chunks_[c]->Write(frame.index, frame.image[c]); !s.ok()) return Fail(s);
   }
   Pending::Row row;
   row.times.index = frame.index;
   row.times.t_s = frame.t_s;
+  row.times.missing = frame.missing;
+  if (frame.missing[0] || frame.missing[1]) ++gap_frames_;
+  if (std::abs(frame.t_s[0] - frame.t_s[1]) > options_.max_pair_skew_s) ++unsynced_frames_;
   row.trace = FrameResultToTraceJson(result).dump();
   row.result = result;
   row.result.image = {};
@@ -233,8 +260,8 @@ Status SessionWriter::CommitBatch() {
   };
   SqliteStatement chunk(db_, "INSERT INTO chunks(chunk, first_frame, frames) VALUES(?, ?, ?)");
   SqliteStatement frame(db_,
-                        "INSERT INTO frames(frame, t_s, t_left_s, t_right_s, unsynced, chunk, chunk_index, trace) "
-                        "VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
+                        "INSERT INTO frames(frame, t_s, t_left_s, t_right_s, unsynced, gap, chunk, chunk_index, "
+                        "trace) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
   SqliteStatement det(db_,
                       "INSERT INTO detections(frame, camera, tag, center_x, center_y, corners, decision_margin, "
                       "hamming) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
@@ -262,9 +289,10 @@ Status SessionWriter::CommitBatch() {
     frame.Bind(3, row.times.t_s[0]);
     frame.Bind(4, row.times.t_s[1]);
     frame.Bind(5, static_cast<int64_t>(std::abs(row.times.t_s[0] - row.times.t_s[1]) > options_.max_pair_skew_s));
-    frame.Bind(6, static_cast<int64_t>(chunk_));
-    frame.Bind(7, static_cast<int64_t>(i));
-    frame.Bind(8, row.trace);
+    frame.Bind(6, static_cast<int64_t>((row.times.missing[0] ? 1 : 0) | (row.times.missing[1] ? 2 : 0)));
+    frame.Bind(7, static_cast<int64_t>(chunk_));
+    frame.Bind(8, static_cast<int64_t>(i));
+    frame.Bind(9, row.trace);
     if (Status s = frame.Run(); !s.ok()) return rollback(s);
     for (int c = 0; c < 2; ++c) {
       for (const TagDetection& d : r.detections[c]) {
@@ -406,6 +434,8 @@ Status SessionReader::Open(const std::string& dir) {
                          std::to_string(kSessionSchemaVersion) + "); open it with a newer heed");
   }
   if (version < 1) return Status::Error(db_path + ": schema version " + std::to_string(version) + " is not valid");
+  schema_version_ = version;
+  held_at_ = {-1, -1};
   if (!ParseFrameStorage(meta["storage"], &storage_)) {
     return Status::Error(db_path + ": unknown frame storage '" + meta["storage"] + "'");
   }
@@ -417,6 +447,9 @@ Status SessionReader::Open(const std::string& dir) {
       return s;
     }
     summary_ = meta.count("summary") ? nlohmann::json::parse(meta["summary"]) : nlohmann::json();
+    metadata_.parameters =
+        meta.count("parameters") ? nlohmann::json::parse(meta["parameters"]) : nlohmann::json::object();
+    if (!metadata_.parameters.is_object()) return Status::Error(db_path + ": meta 'parameters' is not an object");
   } catch (const std::exception& e) {
     return Status::Error(db_path + ": meta is corrupt: " + e.what());
   }
@@ -429,9 +462,9 @@ Status SessionReader::Open(const std::string& dir) {
     readers_[c] = std::make_unique<ChunkReader>(sub, storage_);
   }
   frames_.clear();
-  SqliteStatement st(db_,
-                     "SELECT frame, t_s, t_left_s, t_right_s, unsynced, chunk, chunk_index, trace FROM frames "
-                     "ORDER BY frame");
+  // Version 1 has no gaps: every frame holds both cameras' images.
+  SqliteStatement st(db_, std::string("SELECT frame, t_s, t_left_s, t_right_s, unsynced, ") +
+                              (version >= 2 ? "gap" : "0") + ", chunk, chunk_index, trace FROM frames ORDER BY frame");
   if (!st.ok()) return st.status();
   while (st.Step()) {
     SessionFrame f;
@@ -439,18 +472,41 @@ Status SessionReader::Open(const std::string& dir) {
     f.t_s = st.Double(1);
     f.t_camera_s = {st.Double(2), st.Double(3)};
     f.unsynced = st.Int(4) != 0;
-    f.chunk = static_cast<int>(st.Int(5));
-    f.chunk_index = static_cast<int>(st.Int(6));
-    f.trace = st.Text(7);
+    const int64_t gap = st.Int(5);
+    f.missing = {(gap & 1) != 0, (gap & 2) != 0};
+    f.chunk = static_cast<int>(st.Int(6));
+    f.chunk_index = static_cast<int>(st.Int(7));
+    f.trace = st.Text(8);
     frames_.push_back(std::move(f));
   }
   if (!st.status().ok()) return st.status();
+  // Each camera's place in its chunk file skips its gap frames.
+  std::array<int, 2> in_chunk{0, 0};
+  for (size_t i = 0; i < frames_.size(); ++i) {
+    SessionFrame& f = frames_[i];
+    if (i == 0 || frames_[i - 1].chunk != f.chunk) in_chunk = {0, 0};
+    for (int c = 0; c < 2; ++c) {
+      f.camera_index[c] = in_chunk[c];
+      if (!f.missing[c]) ++in_chunk[c];
+    }
+    if (i == 0 && (f.missing[0] || f.missing[1])) {
+      return Status::Error(db_path + ": frame " + std::to_string(f.frame) +
+                           " is a camera gap but is the first frame (no image to hold)");
+    }
+    if (f.missing[0] && f.missing[1]) {
+      return Status::Error(db_path + ": frame " + std::to_string(f.frame) + " has both cameras missing");
+    }
+  }
   if (storage_ == FrameStorage::kFfv1Matroska) {
     // Every chunk a committed row points at must be there.
-    std::set<int> chunks;
-    for (const SessionFrame& f : frames_) chunks.insert(f.chunk);
+    std::array<std::set<int>, 2> chunks;
+    for (const SessionFrame& f : frames_) {
+      for (int c = 0; c < 2; ++c) {
+        if (!f.missing[c]) chunks[c].insert(f.chunk);
+      }
+    }
     for (int c = 0; c < 2; ++c) {
-      for (int chunk : chunks) {
+      for (int chunk : chunks[c]) {
         const std::string path = dir + "/" + kCameraFolders[c] + "/" + ChunkFileName(chunk);
         if (!fs::is_regular_file(path, ec)) return Status::Error(path + ": missing (a committed batch's video)");
       }
@@ -469,11 +525,33 @@ Status SessionReader::ReadFrame(size_t i, StereoFrame* frame) {
   StereoFrame out;
   out.index = f.frame;
   out.t_s = f.t_camera_s;
+  out.missing = f.missing;
   for (int c = 0; c < 2; ++c) {
-    if (Status s = readers_[c]->Read(f.chunk, f.chunk_index, f.frame, &out.image[c]); !s.ok()) return s;
+    // A gap holds the camera's last image before it, as the live source
+    // gave it to the pipeline (StereoFrame::missing).
+    long at = static_cast<long>(i);
+    while (at > 0 && frames_[at].missing[c]) --at;
+    if (held_at_[c] != at) {
+      const SessionFrame& g = frames_[at];
+      if (Status s = readers_[c]->Read(g.chunk, g.camera_index[c], g.frame, &held_[c]); !s.ok()) return s;
+      held_at_[c] = at;
+    }
+    out.image[c] = held_[c].clone();
   }
   *frame = std::move(out);
   return Status::Ok();
+}
+
+int SessionReader::gap_frames() const {
+  int n = 0;
+  for (const SessionFrame& f : frames_) n += (f.missing[0] || f.missing[1]) ? 1 : 0;
+  return n;
+}
+
+int SessionReader::unsynced_frames() const {
+  int n = 0;
+  for (const SessionFrame& f : frames_) n += f.unsynced ? 1 : 0;
+  return n;
 }
 
 Status SessionReader::ReadEdits(std::vector<SessionEdit>* edits) const {

@@ -20,8 +20,9 @@ namespace heed {
 //   DIR/session.sqlite   every stage's per-frame output, actions, edits
 //   DIR/left/, DIR/right/ the camera streams, lossless (frame_store.h)
 // The database's schema version; a session written by a newer build (a
-// larger number) is refused on open rather than misread.
-inline constexpr int kSessionSchemaVersion = 1;
+// larger number) is refused on open rather than misread. Version 2 added
+// camera gaps (frames.gap); version 1 sessions (no gaps) are still read.
+inline constexpr int kSessionSchemaVersion = 2;
 inline constexpr const char* kSessionDatabaseName = "session.sqlite";
 
 // What a session says about itself (the database's meta table).
@@ -30,7 +31,23 @@ struct SessionMetadata {
   double fps = 0;      // nominal, 0 when unknown
   DeskLayout layout;   // everything a replay needs besides the frames
   std::string ablation;  // `heed eval --ablate` name the pipeline ran with, or ""
+  // The teaching station's parameters the pipeline ran with, as
+  // {"alpha", "gamma", "threshold", "epsilon"} (any subset); empty: the
+  // defaults. SessionPipelineOptions applies them, so a replay runs the
+  // same stages.
+  nlohmann::json parameters = nlohmann::json::object();
 };
+
+// True when DIR holds a session database (what `heed gui` checks to tell a
+// session from a demonstration folder).
+bool IsSessionFolder(const std::string& dir);
+
+// Appends one teacher edit to the edit log of the session in `dir` (open
+// or finished, recorded by this process or another), committed at once with
+// the wall-clock time. What the teaching station calls for each review edit
+// of a reopened session, and of a session it is recording (its own
+// connection; SQLite serialises it with the recorder's batches).
+Status AppendSessionEdit(const std::string& dir, const std::string& kind, const nlohmann::json& detail);
 
 struct SessionWriterOptions {
   // A batch (one SQLite transaction, one video chunk per camera) holds the
@@ -75,6 +92,10 @@ class SessionWriter {
   Status AppendEdit(const std::string& kind, const nlohmann::json& detail);
 
   int frames_committed() const { return frames_committed_; }
+  // Frames added so far with a camera missing (a gap) / with both cameras'
+  // times further apart than max_pair_skew_s.
+  int gap_frames() const { return gap_frames_; }
+  int unsynced_frames() const { return unsynced_frames_; }
   FrameStorage storage() const { return storage_; }
   // Why FFV1 was not used ("" when it was).
   const std::string& storage_note() const { return storage_note_; }
@@ -93,6 +114,8 @@ class SessionWriter {
   std::unique_ptr<Pending> pending_;
   int chunk_ = 0;
   int frames_committed_ = 0;
+  int gap_frames_ = 0;
+  int unsynced_frames_ = 0;
   bool failed_ = false;
   Status failure_;
 };
@@ -103,8 +126,14 @@ struct SessionFrame {
   double t_s = 0;
   std::array<double, 2> t_camera_s{0, 0};
   bool unsynced = false;
+  // Cameras that delivered no image for this frame (StereoFrame::missing):
+  // nothing of theirs is stored; ReadFrame holds their last image.
+  std::array<bool, 2> missing{false, false};
   int chunk = 0;
-  int chunk_index = 0;
+  int chunk_index = 0;  // place of the frame in its batch
+  // Place of each camera's image in its chunk file (chunk_index less the
+  // camera's gap frames before it in the batch).
+  std::array<int, 2> camera_index{0, 0};
   // The frame's stages as FrameResultToTraceJson writes them.
   std::string trace;
 };
@@ -133,10 +162,16 @@ class SessionReader {
   // One line for a person: how many frames, finished or recovered.
   const std::string& message() const { return message_; }
   const std::vector<SessionFrame>& frames() const { return frames_; }
+  // The database's schema version (1 or kSessionSchemaVersion).
+  int schema_version() const { return schema_version_; }
+  // Frames with a camera missing, and frames flagged unsynced.
+  int gap_frames() const;
+  int unsynced_frames() const;
   // The final recognition as RecognitionSummaryToJson wrote it (null when
   // the session was not finished).
   const nlohmann::json& summary() const { return summary_; }
-  // Both images of frames()[i], with both capture times.
+  // Both images of frames()[i], with both capture times and the missing
+  // flags; a missing camera's image is its last one before the gap.
   Status ReadFrame(size_t i, StereoFrame* frame);
   // The teacher's edit log, oldest first.
   Status ReadEdits(std::vector<SessionEdit>* edits) const;
@@ -152,6 +187,10 @@ class SessionReader {
   std::vector<SessionFrame> frames_;
   nlohmann::json summary_;
   std::array<std::unique_ptr<ChunkReader>, 2> readers_;
+  int schema_version_ = 0;
+  // The last image read of each camera, and the frames() position it is of.
+  std::array<cv::Mat, 2> held_;
+  std::array<long, 2> held_at_{-1, -1};
 };
 
 }  // namespace heed

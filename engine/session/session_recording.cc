@@ -1,5 +1,11 @@
 #include "engine/session/session_recording.h"
 
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+
+#include "engine/io/camera_gap_monitor.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/session_trace.h"
 
@@ -10,19 +16,37 @@ bool SessionPipelineOptions(const SessionMetadata& metadata, PipelineOptions* op
   o.keep_view = true;
   o.keep_saliency = true;
   if (!ApplyAblation(metadata.ablation, &o)) return false;
+  // The teaching station's parameters (ParametersPanel::Apply's four).
+  const nlohmann::json& p = metadata.parameters;
+  try {
+    if (p.contains("alpha")) o.relevance.alpha = p.at("alpha").get<double>();
+    if (p.contains("gamma")) o.relevance.gamma = p.at("gamma").get<double>();
+    if (p.contains("threshold")) o.relevance.threshold = p.at("threshold").get<double>();
+    if (p.contains("epsilon")) o.hammer.epsilon = p.at("epsilon").get<double>();
+  } catch (const std::exception&) {
+    return false;
+  }
+  std::string why;
+  if (!o.Check(&why)) return false;
   *options = o;
   return true;
 }
 
 Status RecordSession(FrameSource* source, const SessionMetadata& metadata, SessionWriter* writer,
-                     RecognitionSummary* summary, const RecordCallback& on_frame) {
+                     RecognitionSummary* summary, const RecordCallback& on_frame,
+                     const CameraEventCallback& on_camera) {
   PipelineOptions options;
   if (!SessionPipelineOptions(metadata, &options)) {
-    return Status::Error("unknown ablation '" + metadata.ablation + "'");
+    return Status::Error("unknown ablation '" + metadata.ablation + "' or invalid parameters " +
+                         metadata.parameters.dump());
   }
   Pipeline pipeline(metadata.layout, options);
+  CameraGapMonitor gaps;
   StereoFrame frame;
   while (source->Next(&frame)) {
+    for (const std::string& line : gaps.Update(frame)) {
+      if (on_camera) on_camera(line);
+    }
     const FrameResult result = pipeline.Process(frame);
     if (Status s = writer->Add(frame, result); !s.ok()) return Status::Error("recording stopped: " + s.message());
     if (on_frame && !on_frame(result, *writer)) break;
@@ -41,11 +65,42 @@ Status RecordSession(FrameSource* source, const SessionMetadata& metadata, Sessi
   return Status::Ok();
 }
 
+Status ReadSessionRecordedFrames(const std::string& dir, std::vector<RecordedFrame>* frames) {
+  SessionReader reader;
+  if (Status s = reader.Open(dir); !s.ok()) return s;
+  if (reader.frames().empty()) return Status::Error(dir + ": the session holds no frames");
+  std::vector<nlohmann::json> traces;
+  traces.reserve(reader.frames().size());
+  for (const SessionFrame& f : reader.frames()) {
+    nlohmann::json j = nlohmann::json::parse(f.trace, nullptr, false);
+    if (j.is_discarded()) {
+      return Status::Error(dir + "/" + kSessionDatabaseName + ": frame " + std::to_string(f.frame) +
+                           ": the recorded stages are not JSON");
+    }
+    traces.push_back(std::move(j));
+  }
+  // One reader of trace frames: through a temporary trace file, removed
+  // at once (eval runs scenarios on threads: a name per call).
+  static std::atomic<int> counter{0};
+  const std::string tmp = (std::filesystem::temp_directory_path() /
+                           ("heed_session_trace_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
+                            ".json"))
+                              .string();
+  Status s = WriteSessionTrace(traces, tmp);
+  if (s.ok()) s = ReadSessionTrace(tmp, frames);
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  if (!s.ok()) return Status::Error(dir + ": " + s.message());
+  return Status::Ok();
+}
+
 nlohmann::json ReplayReport::ToJson() const {
   nlohmann::json diffs = nlohmann::json::array();
   for (const Difference& d : differences) diffs.push_back({{"frame", d.frame}, {"paths", d.paths}});
   nlohmann::json j = {{"frames", frames},
                       {"differing_frames", differing_frames},
+                      {"gap_frames", gap_frames},
+                      {"unsynced_frames", unsynced_frames},
                       {"differences", diffs},
                       {"task_compared", task_compared},
                       {"task_equal", task_equal},
@@ -60,9 +115,12 @@ nlohmann::json ReplayReport::ToJson() const {
 Status ReplaySession(SessionReader* reader, ReplayReport* report, const std::function<void(int frame)>& progress) {
   PipelineOptions options;
   if (!SessionPipelineOptions(reader->metadata(), &options)) {
-    return Status::Error(reader->dir() + ": unknown ablation '" + reader->metadata().ablation + "'");
+    return Status::Error(reader->dir() + ": unknown ablation '" + reader->metadata().ablation +
+                         "' or invalid parameters " + reader->metadata().parameters.dump());
   }
   ReplayReport out;
+  out.gap_frames = reader->gap_frames();
+  out.unsynced_frames = reader->unsynced_frames();
   Pipeline pipeline(reader->metadata().layout, options);
   for (size_t i = 0; i < reader->frames().size(); ++i) {
     StereoFrame frame;

@@ -13,6 +13,7 @@
 
 #include "engine/io/simulator_source.h"
 #include "engine/perception/desk_layout.h"
+#include "tests/engine/io/fake_capture_pair.h"
 #include "tests/engine/session/session_test_util.h"
 
 namespace heed {
@@ -62,6 +63,127 @@ TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
   SqliteStatement seen(reader.db(), "SELECT COUNT(*) FROM blocks WHERE block = 1 AND ever_seen = 1");
   ASSERT_TRUE(seen.Step());
   EXPECT_GT(seen.Int(0), 0);
+
+  // `heed eval --replay-dir` reads the session's recorded stages as it
+  // reads a trace, and recognises the same task from them.
+  std::vector<RecordedFrame> stages;
+  const Status read = ReadSessionRecordedFrames(dir, &stages);
+  ASSERT_TRUE(read.ok()) << read.message();
+  ASSERT_EQ(static_cast<int>(stages.size()), kClipFrames);
+  for (int i = 0; i < kClipFrames; ++i) EXPECT_EQ(stages[i].relevance.frame, i);
+  PipelineOptions options;
+  ASSERT_TRUE(SessionPipelineOptions(metadata, &options));
+  EXPECT_EQ(RecognizeRecorded(stages, options).script, summary.script);
+  // A folder that is not a session is named.
+  const Status bad = ReadSessionRecordedFrames(dir + "/left", &stages);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find(dir + "/left"), std::string::npos) << bad.message();
+}
+
+// Issue 13, live cameras: the right camera of a live pair stops after 20
+// frames and comes back at frame 36 (the gap crosses a batch), and from
+// frame 40 its times lag 50 ms. The recording goes on, the gap is stored
+// as a gap (no pixels, the frame's flag), lagging pairs are flagged, and
+// the session replays to the very same outputs.
+TEST(SessionReplay, ACameraGapIsStoredAsAGapAndReplaysExactly) {
+  constexpr int kFrames = 48, kStop = 20, kResume = 36, kLagFrom = 40;
+  const Scenario scenario = testing::ShortScenario();
+  const std::string dir = testing::TempDir("gap");
+  SimulatorSource simulator(scenario);
+  testing::FakeCapturePair source(
+      [&](int i, StereoFrame* f) { return i < kFrames && simulator.Next(f); }, kStop, kResume, 30, kLagFrom, 0.05);
+  const SessionMetadata metadata = MetadataOf(scenario, simulator);
+  SessionWriter writer;
+  ASSERT_TRUE(writer.Create(dir, metadata).ok());
+  std::vector<std::string> log;
+  const Status recorded = RecordSession(&source, metadata, &writer, nullptr, {},
+                                        [&](const std::string& line) { log.push_back(line); });
+  ASSERT_TRUE(recorded.ok()) << recorded.message();
+  EXPECT_EQ(writer.frames_committed(), kFrames);
+  EXPECT_EQ(writer.gap_frames(), kResume - kStop);
+  EXPECT_EQ(writer.unsynced_frames(), kFrames - kLagFrom);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_NE(log[0].find("right camera stopped delivering at frame 20"), std::string::npos) << log[0];
+  EXPECT_NE(log[1].find("right camera delivers again at frame 36"), std::string::npos) << log[1];
+
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  EXPECT_EQ(reader.schema_version(), kSessionSchemaVersion);
+  ASSERT_EQ(static_cast<int>(reader.frames().size()), kFrames);
+  for (const SessionFrame& f : reader.frames()) {
+    EXPECT_FALSE(f.missing[0]);
+    EXPECT_EQ(f.missing[1], f.frame >= kStop && f.frame < kResume) << "frame " << f.frame;
+    EXPECT_EQ(f.unsynced, f.frame >= kLagFrom) << "frame " << f.frame;
+  }
+  EXPECT_EQ(reader.gap_frames(), kResume - kStop);
+  // The gap's frames hold the right camera's last image, frame 19's.
+  StereoFrame before, in_gap, after;
+  ASSERT_TRUE(reader.ReadFrame(kStop - 1, &before).ok());
+  ASSERT_TRUE(reader.ReadFrame(kStop + 3, &in_gap).ok());
+  ASSERT_TRUE(reader.ReadFrame(kResume, &after).ok());
+  EXPECT_TRUE(in_gap.missing[1]);
+  EXPECT_EQ(cv::norm(in_gap.image[1], before.image[1], cv::NORM_INF), 0);
+  EXPECT_FALSE(after.missing[1]);
+  // Nothing of the gap is stored: the right camera's chunks hold 16 frames
+  // fewer than the left camera's.
+  SqliteStatement gaps(reader.db(), "SELECT COUNT(*) FROM frames WHERE gap = 2");
+  ASSERT_TRUE(gaps.Step());
+  EXPECT_EQ(gaps.Int(0), kResume - kStop);
+  if (reader.storage() == FrameStorage::kFfv1Matroska) {
+    int counted[2] = {0, 0};
+    for (int c = 0; c < 2; ++c) {
+      for (int chunk = 0; chunk < 2; ++chunk) {
+        cv::VideoCapture v(dir + "/" + kCameraFolders[c] + "/" + ChunkFileName(chunk), cv::CAP_FFMPEG);
+        while (v.grab()) ++counted[c];
+      }
+    }
+    EXPECT_EQ(counted[0], kFrames);
+    EXPECT_EQ(counted[1], kFrames - (kResume - kStop));
+  }
+
+  ReplayReport report;
+  const Status replayed = ReplaySession(&reader, &report);
+  ASSERT_TRUE(replayed.ok()) << replayed.message();
+  EXPECT_EQ(report.frames, kFrames);
+  EXPECT_EQ(report.gap_frames, kResume - kStop);
+  EXPECT_EQ(report.unsynced_frames, kFrames - kLagFrom);
+  EXPECT_EQ(report.differing_frames, 0) << report.ToJson().dump(1);
+  EXPECT_TRUE(report.task_equal);
+  std::filesystem::remove_all(dir);
+}
+
+// Replay determinism on the second shared example (issue 13, "What must
+// hold"), its first 45 frames to keep CI cheap: recorded and replayed, every
+// frame's outputs and the task are the same. The whole of both examples is
+// checked by the command in docs/session-format.md ("Replay determinism").
+TEST(SessionReplay, Task2ExampleClipReplaysIdentically) {
+  constexpr int kFrames = 45;
+  const ScenarioLoadResult loaded =
+      LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
+  const std::string dir = testing::TempDir("task2");
+  SimulatorSource simulator(loaded.scenario);
+  testing::FramesOf source(&simulator, kFrames);
+  const SessionMetadata metadata = MetadataOf(loaded.scenario, source);
+  SessionWriter writer;
+  ASSERT_TRUE(writer.Create(dir, metadata).ok());
+  RecognitionSummary summary;
+  const Status recorded = RecordSession(&source, metadata, &writer, &summary);
+  ASSERT_TRUE(recorded.ok()) << recorded.message();
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  ReplayReport report;
+  const Status replayed = ReplaySession(&reader, &report);
+  ASSERT_TRUE(replayed.ok()) << replayed.message();
+  EXPECT_EQ(report.frames, kFrames);
+  EXPECT_EQ(report.differing_frames, 0) << report.ToJson().dump(1);
+  ASSERT_TRUE(report.task_compared);
+  EXPECT_TRUE(report.task_equal) << report.ToJson().dump(1);
+  // Not a replay of nothing: the desk's tags were seen in both cameras.
+  SqliteStatement cams(reader.db(), "SELECT COUNT(DISTINCT camera) FROM detections");
+  ASSERT_TRUE(cams.Step());
+  EXPECT_EQ(cams.Int(0), 2);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SessionReplay, ReplayReportsADifference) {

@@ -155,6 +155,60 @@ TEST(Session, EditLogIsAppendOnlyWithTimes) {
   EXPECT_FALSE(db.Exec("DELETE FROM edits").ok());
 }
 
+// A session of schema version 1 (before camera gaps: no frames.gap) is
+// still read, every frame with both cameras' images.
+TEST(Session, ReadsSchemaVersion1) {
+  const std::string dir = TempDir("v1");
+  ASSERT_TRUE(WriteTinySession(dir, 5).ok());
+  {
+    SqliteDb db;
+    ASSERT_TRUE(db.Open(dir + "/session.sqlite", false, false).ok());
+    ASSERT_TRUE(db.Exec("ALTER TABLE frames DROP COLUMN gap").ok());
+    ASSERT_TRUE(db.Exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'").ok());
+  }
+  SessionReader reader;
+  const Status opened = reader.Open(dir);
+  ASSERT_TRUE(opened.ok()) << opened.message();
+  EXPECT_EQ(reader.schema_version(), 1);
+  ASSERT_EQ(reader.frames().size(), 5u);
+  EXPECT_EQ(reader.gap_frames(), 0);
+  for (size_t i = 0; i < 5; ++i) {
+    StereoFrame stored, made;
+    FrameResult unused;
+    ASSERT_TRUE(reader.ReadFrame(i, &stored).ok());
+    MakeFrame(static_cast<int>(i), &made, &unused);
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_FALSE(stored.missing[c]);
+      EXPECT_EQ(cv::norm(stored.image[c], made.image[c], cv::NORM_INF), 0) << "frame " << i;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// The teaching station appends review edits to a finished session from
+// its own connection (a reopened session, or one just recorded).
+TEST(Session, EditsAreAppendedToAFinishedSession) {
+  const std::string dir = TempDir("append");
+  ASSERT_TRUE(WriteTinySession(dir, 2).ok());
+  EXPECT_TRUE(IsSessionFolder(dir));
+  EXPECT_FALSE(IsSessionFolder(dir + "/left"));
+  ASSERT_TRUE(AppendSessionEdit(dir, "confirm", {{"kind", "confirm"}, {"step", 1}}).ok());
+  ASSERT_TRUE(AppendSessionEdit(dir, "undo", {{"kind", "undo"}}).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  std::vector<SessionEdit> edits;
+  ASSERT_TRUE(reader.ReadEdits(&edits).ok());
+  ASSERT_EQ(edits.size(), 2u);
+  EXPECT_EQ(edits[0].kind, "confirm");
+  EXPECT_EQ(nlohmann::json::parse(edits[0].detail)["step"], 1);
+  EXPECT_EQ(edits[1].kind, "undo");
+  EXPECT_FALSE(edits[1].time_utc.empty());
+  const Status bad = AppendSessionEdit(dir + "/left", "confirm", nlohmann::json::object());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_TRUE(Has(bad.message(), dir + "/left: not a session")) << bad.message();
+  fs::remove_all(dir);
+}
+
 TEST(SessionBadInput, NewerSchemaIsRefusedWithItsVersion) {
   const std::string dir = TempDir("newer");
   ASSERT_TRUE(WriteTinySession(dir, 2).ok());
