@@ -17,7 +17,7 @@ add_library(heed_ui STATIC
 )
 target_link_libraries(heed_ui PUBLIC
   Qt5::Widgets Qt5::Charts
-  heed_pipeline heed_relevance heed_task heed_robot heed_io heed_perception heed_sim heed_render
+  heed_pipeline heed_relevance heed_task heed_robot heed_io heed_perception heed_sim heed_render heed_session
   ${OpenCV_LIBS})
 target_compile_definitions(heed_ui PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
 # The confidence plot draws with QCustomPlot (docs/plotting.md: about 10x

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include <QAction>
@@ -25,10 +26,13 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <QtGlobal>
 
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/review_recognition.h"
 #include "engine/robot/simon_world.h"
+#include "engine/session/session.h"
+#include "engine/session/session_recording.h"
 #include "engine/sim/scenario.h"
 #include "engine/task/task_export.h"
 #include "engine/task/task_script.h"
@@ -80,6 +84,26 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     PullFrames();
     UpdateStatus();
     emit RunEnded();
+  });
+  // Sessions: said in the status bar and the log as they happen.
+  connect(runner_, &PipelineRunner::Recording, this, [this](const QString& dir, const QString& storage) {
+    session_dir_ = dir.toStdString();
+    recording_ = true;
+    qInfo("heed gui: recording the demonstration into the session %s (frames as %s)", qUtf8Printable(dir),
+          qUtf8Printable(storage));
+    statusBar()->showMessage(tr("recording into %1").arg(dir), 10000);
+    UpdateStatus();
+  });
+  connect(runner_, &PipelineRunner::RecordingFailed, this, [this](const QString& message) {
+    recording_problem_ = message;
+    qWarning("heed gui: %s", qUtf8Printable(message));
+    statusBar()->showMessage(message, 15000);
+    UpdateStatus();
+  });
+  connect(runner_, &PipelineRunner::CameraEvent, this, [this](const QString& line) {
+    qWarning("heed gui: %s", qUtf8Printable(line));
+    statusBar()->showMessage(line, 15000);
+    UpdateStatus();
   });
   resize(1600, 900);
   if (options_.use_settings) {
@@ -169,7 +193,12 @@ void MainWindow::BuildWidgets() {
   rate_label_ = new QLabel(this);
   rate_label_->setToolTip(tr("Frames the pipeline processes per second, and the memory the kept frames take"));
   state_label_ = new QLabel(this);
+  session_label_ = new QLabel(this);
+  session_label_->setObjectName("SessionLabel");
+  session_label_->setToolTip(tr("The session the demonstration is recorded into (or was reopened from), and any "
+                                "camera that stopped delivering"));
   statusBar()->addWidget(state_label_, 1);
+  statusBar()->addPermanentWidget(session_label_);
   statusBar()->addPermanentWidget(rate_label_);
   status_timer_ = new QTimer(this);
   status_timer_->setInterval(500);
@@ -196,6 +225,7 @@ void MainWindow::BuildWidgets() {
       actions.push_back(a);
     }
     if (review_->reviewing()) plot_->SetActions(Confirmed(actions));
+    MirrorEditsToSession();
   });
   review_->SetRedecider([this](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
                                std::vector<RecognizedAction>* actions, std::string* error) {
@@ -288,16 +318,143 @@ std::string MainWindow::ReviewsRoot() const {
 }
 
 bool MainWindow::OpenSource(const std::string& spec, int last_frame) {
+  if (IsSessionFolder(spec)) return OpenSession(spec, last_frame);
   SourceOpener opener = spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec);
   if (!opener) {
     ShowError(tr("Cannot open the demonstration"), Q(spec + ": not a source Heed can open"));
     return false;
   }
   pending_review_.clear();
+  reopened_.reset();
   folder_.reset();
   review_->ClearDraft();
   StartRun(std::move(opener), spec, last_frame);
   return true;
+}
+
+std::string MainWindow::SessionsRoot() const {
+  if (!options_.sessions_root.empty()) return options_.sessions_root;
+  // GenericDataLocation is $XDG_DATA_HOME (else ~/.local/share) on Linux.
+  const QString data = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation);
+  return (data.isEmpty() ? QDir::homePath() + "/.local/share" : data).toStdString() + "/heed/sessions";
+}
+
+bool MainWindow::OpenSession(const std::string& dir, int last_frame) {
+  // Read on this thread first, so a folder that is not a session is said
+  // at once; the worker opens its own reader for the frames.
+  SessionReader reader;
+  const Status opened = reader.Open(dir);
+  if (!opened.ok()) {
+    ShowError(tr("Cannot open the session"), Q(opened.message()));
+    return false;
+  }
+  std::vector<SessionEdit> edits;
+  if (const Status read = reader.ReadEdits(&edits); !read.ok()) {
+    ShowError(tr("Cannot read the session's edit log"), Q(read.message()));
+    return false;
+  }
+  PipelineOptions options;
+  if (!SessionPipelineOptions(reader.metadata(), &options)) {
+    ShowError(tr("Cannot open the session"),
+              Q(dir + ": unknown ablation or invalid parameters " + reader.metadata().parameters.dump()));
+    return false;
+  }
+  ReopenedSession session;
+  session.dir = dir;
+  session.summary = reader.finished() ? reader.summary() : nlohmann::json();
+  for (const SessionEdit& e : edits) {
+    nlohmann::json detail = nlohmann::json::parse(e.detail, nullptr, false);
+    if (detail.is_discarded()) {
+      ShowError(tr("Cannot read the session's edit log"),
+                Q(dir + "/" + kSessionDatabaseName + ": edit " + std::to_string(e.seq) + " is not JSON"));
+      return false;
+    }
+    session.edits.push_back(std::move(detail));
+  }
+  pending_review_.clear();
+  folder_.reset();
+  review_->ClearDraft();
+  reopened_ = std::move(session);
+  statusBar()->showMessage(Q(reader.message()), 10000);
+  qInfo("heed gui: reopening %s", qUtf8Printable(Q(reader.message())));
+  SourceOpener opener = SessionOpener(dir);
+  StartRun(std::move(opener), dir, last_frame, options);
+  session_dir_ = dir;
+  return true;
+}
+
+void MainWindow::MirrorEditsToSession() {
+  if (session_dir_.empty() || !folder_ || !review_->reviewing()) return;
+  // The review folder's journal is every edit, undo and redo in order; the
+  // lines after the ones already mirrored are new.
+  std::ifstream in(folder_->dir() + "/edits.jsonl");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (n++ < mirrored_lines_) continue;
+    const nlohmann::json edit = nlohmann::json::parse(line, nullptr, false);
+    if (edit.is_discarded() || !edit.is_object()) break;  // a torn last line: the journal's own problem
+    const Status written = AppendSessionEdit(session_dir_, edit.value("kind", std::string("?")), edit);
+    if (!written.ok()) {
+      const QString message = tr("the edit is kept in the review folder but not in the session: %1")
+                                  .arg(Q(written.message()));
+      qWarning("heed gui: %s", qUtf8Printable(message));
+      statusBar()->showMessage(message, 15000);
+      return;
+    }
+    ++mirrored_lines_;
+    ++session_edits_written_;
+  }
+}
+
+void MainWindow::RestoreSessionReview(const RecognitionSummary& replayed) {
+  const ReopenedSession session = *reopened_;
+  // The task as recorded is the draft's origin (the frames processed again
+  // give the same one, heed replay checks that); a session cut off by a
+  // crash has none, so the re-run's stands in.
+  const nlohmann::json origin = session.summary.is_null() ? RecognitionSummaryToJson(replayed) : session.summary;
+  ReviewInfo info;
+  info.source_spec = session.dir;
+  info.name = runner_->name();
+  const PipelineOptions used = runner_->pipeline_options();
+  info.options = {{"alpha", used.relevance.alpha},
+                  {"gamma", used.relevance.gamma},
+                  {"threshold", used.relevance.threshold},
+                  {"epsilon", used.hammer.epsilon}};
+  std::string safe = info.name;
+  for (char& c : safe) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
+  const std::string dir = ReviewsRoot() + "/" + safe + "-reopened-" +
+                          QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+  auto folder = std::make_unique<ReviewFolder>();
+  TaskDraft draft;
+  const Status created = ReviewFolder::Create(dir, info, origin, folder.get(), &draft);
+  if (!created.ok()) {
+    ShowError(tr("The session's review cannot be restored"), Q(created.message()));
+    return;
+  }
+  // The session's edit log replayed in order (undo and redo included), so
+  // the draft is where the teacher left it.
+  for (size_t i = 0; i < session.edits.size(); ++i) {
+    TaskEdit edit;
+    const std::string where = session.dir + "/" + kSessionDatabaseName + ": edit " + std::to_string(i + 1);
+    Status st = TaskEditFromJson(session.edits[i], where, &edit);
+    if (st.ok()) st = folder->Apply(edit, &draft);
+    if (!st.ok()) {
+      ShowError(tr("The session's edit log does not replay"), Q(where + ": " + st.message()));
+      break;
+    }
+  }
+  folder_ = std::move(folder);
+  session_dir_ = session.dir;
+  // What is replayed is already in the session's log.
+  mirrored_lines_ = folder_->journal_lines();
+  review_->SetDraft(draft, folder_.get());
+  statusBar()->showMessage(tr("session %1 reopened with %2 edits").arg(Q(session.dir)).arg(session.edits.size()),
+                           10000);
+  emit ReviewReady(Q(dir));
 }
 
 bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
@@ -310,8 +467,11 @@ bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
   }
   for (const auto& w : folder->warnings()) statusBar()->showMessage(Q(w), 10000);
   const std::string spec = folder->info().source_spec;
-  SourceOpener opener = spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec);
+  // The review of a reopened session names the session as its source.
+  SourceOpener opener =
+      IsSessionFolder(spec) ? SessionOpener(spec) : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
   folder_ = std::move(folder);
+  reopened_.reset();
   pending_review_ = dir;
   // The review shows the teacher's draft at once; the frames come back as
   // the source is processed again.
@@ -325,8 +485,14 @@ bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
   return true;
 }
 
-void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last_frame) {
+void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last_frame,
+                          std::optional<PipelineOptions> fixed) {
   spec_ = spec;
+  session_dir_.clear();
+  recording_ = false;
+  recording_problem_.clear();
+  mirrored_lines_ = 0;
+  session_edits_written_ = 0;
   last_error_.clear();
   shown_.reset();
   newest_ = -1;
@@ -337,8 +503,17 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   transport_->SetAvailable(0, -1);
   transport_->SetPlaying(true);
   RunnerOptions run;
-  run.pipeline = parameters_->Apply(PipelineOptions{});
+  run.pipeline = fixed ? *fixed : parameters_->Apply(PipelineOptions{});
   run.last_frame = last_frame;
+  if (options_.record_sessions && !fixed) {
+    std::string safe = QFileInfo(Q(spec)).completeBaseName().toStdString();
+    for (char& c : safe) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+    }
+    if (safe.empty()) safe = "demonstration";
+    run.session_dir = SessionsRoot() + "/" + safe + "-" +
+                      QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+  }
   setWindowTitle(tr("Heed teaching station — %1").arg(QFileInfo(Q(spec)).fileName()));
   state_label_->setText(tr("opening %1 ...").arg(Q(spec)));
   runner_->Start(std::move(opener), run);
@@ -392,7 +567,9 @@ void MainWindow::OnFinished() {
   const std::optional<RecognitionSummary> summary = runner_->summary();
   if (!summary) return;
   plot_->SetActions(Confirmed(summary->actions));
-  if (pending_review_.empty()) {
+  if (reopened_) {
+    RestoreSessionReview(*summary);
+  } else if (pending_review_.empty()) {
     // A new demonstration gets its review folder now, with the
     // recogniser's output as the draft's origin: from here on every edit is
     // journalled before it shows.
@@ -415,6 +592,7 @@ void MainWindow::OnFinished() {
     const Status created = ReviewFolder::Create(dir, info, RecognitionSummaryToJson(*summary), folder.get(), &draft);
     if (created.ok()) {
       folder_ = std::move(folder);
+      mirrored_lines_ = 0;
       review_->SetDraft(draft, folder_.get());
       statusBar()->showMessage(tr("review kept in %1").arg(Q(dir)), 10000);
       emit ReviewReady(Q(dir));
@@ -548,8 +726,9 @@ void MainWindow::OpenDialog() {
   QString path = dialog.selectedFiles().front();
   const QFileInfo info(path);
   if (options_.use_settings) settings.setValue("files/last_folder", info.isDir() ? path : info.absolutePath());
-  // A review.json picked inside a review folder opens that review.
-  if (info.fileName() == "review.json") path = info.absolutePath();
+  // A review.json picked inside a review folder opens that review, a
+  // session.sqlite its session.
+  if (info.fileName() == "review.json" || info.fileName() == kSessionDatabaseName) path = info.absolutePath();
   if (ReviewFolder::IsReviewFolder(path.toStdString())) {
     OpenReview(path.toStdString());
   } else {
@@ -583,7 +762,26 @@ void MainWindow::ShowError(const QString& title, const QString& message) {
   if (options_.message_boxes) QMessageBox::warning(this, title, message);
 }
 
+QString MainWindow::session_status() const { return session_label_->text(); }
+
 void MainWindow::UpdateStatus() {
+  {
+    QString text;
+    if (!session_dir_.empty()) {
+      if (reopened_) {
+        text = tr("session %1 (reopened)").arg(Q(session_dir_));
+      } else if (runner_->running()) {
+        text = tr("recording into %1: %2 frames committed").arg(Q(session_dir_)).arg(runner_->session_frames());
+      } else {
+        text = tr("recorded into %1: %2 frames").arg(Q(session_dir_)).arg(runner_->session_frames());
+      }
+    }
+    if (!recording_problem_.isEmpty()) text += (text.isEmpty() ? "" : "   ") + recording_problem_;
+    const std::string cameras = runner_->camera_status();
+    if (!cameras.empty()) text += (text.isEmpty() ? "" : "   ") + Q(cameras);
+    session_label_->setText(text);
+    session_label_->setStyleSheet(cameras.empty() && recording_problem_.isEmpty() ? "" : "color: #b00020;");
+  }
   const double rate = runner_->processing_rate();
   const double mb = runner_->memory_bytes() / (1024.0 * 1024.0);
   rate_label_->setText((runner_->running() ? tr("%1 frames kept (%2 MB)   processing %3 frames/s")

@@ -2,7 +2,11 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include <QImage>
 #include <QMainWindow>
@@ -47,6 +51,15 @@ struct MainWindowOptions {
   // Show errors in a message box (the desktop); off headless, where they
   // go to last_error() and the status bar only.
   bool message_boxes = true;
+  // Record every demonstration processed into a session folder
+  // (docs/session-format.md) under sessions_root, said in the status bar
+  // and the log; the review's edits go into its edit log. `heed gui` turns
+  // it on; off by default so headless renders and tests leave no sessions
+  // behind. A reopened session (OpenSession) is never recorded again.
+  bool record_sessions = false;
+  // Where: ROOT/<name>-<UTC time>. Empty: the platform's data folder
+  // ($XDG_DATA_HOME/heed/sessions, ~/.local/share/heed/sessions).
+  std::string sessions_root;
 };
 
 // The teaching station's main window (issue 10): both camera views side by
@@ -73,6 +86,13 @@ class MainWindow : public QMainWindow {
   // Reopens a review folder: its draft with every journalled edit in the
   // review, and its source processed again for the views.
   bool OpenReview(const std::string& dir, int last_frame = -1);
+  // Reopens a recorded session (`heed gui --session DIR`): its stored
+  // frames processed again (with the parameters it was recorded with) for
+  // the views, and its recognised task and teacher's edit log restored into
+  // the review (a new review folder, the session's edits replayed into it);
+  // edits made from here on go into the session's edit log too. False, with
+  // last_error(), for a folder that is not a readable session.
+  bool OpenSession(const std::string& dir, int last_frame = -1);
   // Writes the approved task (File > Export): PATH.json and PATH.txt (the
   // paper's notation) through WriteTaskScriptFile. Fails while a step is
   // pending.
@@ -99,6 +119,14 @@ class MainWindow : public QMainWindow {
   int frame_on_screen() const;
   // The last error shown (a source that did not open, an export refused).
   const QString& last_error() const { return last_error_; }
+  // The session of the demonstration on screen: being recorded, or
+  // reopened ("" when none).
+  const std::string& session_dir() const { return session_dir_; }
+  // The status bar's session field ("recording into DIR: N frames", a
+  // camera that stopped delivering).
+  QString session_status() const;
+  // Review edits written to the session's edit log so far.
+  int session_edits_written() const { return session_edits_written_; }
 
  signals:
   // The review folder of the demonstration was made or reopened.
@@ -122,7 +150,16 @@ class MainWindow : public QMainWindow {
                 std::vector<RecognizedAction>* actions, std::string* error) const;
   void ShowError(const QString& title, const QString& message);
   void UpdateStatus();
-  void StartRun(SourceOpener opener, const std::string& spec, int last_frame);
+  // `fixed` (a reopened session's own parameters) replaces the parameters
+  // panel's and turns recording off.
+  void StartRun(SourceOpener opener, const std::string& spec, int last_frame,
+                std::optional<PipelineOptions> fixed = std::nullopt);
+  std::string SessionsRoot() const;
+  // Writes the review folder's journal lines not yet in the session's edit
+  // log into it (each edit, undo and redo the teacher made).
+  void MirrorEditsToSession();
+  // The review of a reopened session, at its end: its task and edit log.
+  void RestoreSessionReview(const RecognitionSummary& replayed);
   void OpenDialog();
   void ExportDialog();
   std::string ReviewsRoot() const;
@@ -145,6 +182,7 @@ class MainWindow : public QMainWindow {
   RobotPanel* robot_panel_ = nullptr;
   QLabel* rate_label_ = nullptr;
   QLabel* state_label_ = nullptr;
+  QLabel* session_label_ = nullptr;
   QTimer* status_timer_ = nullptr;
   QAction* saliency_action_ = nullptr;
 
@@ -158,6 +196,19 @@ class MainWindow : public QMainWindow {
   std::vector<RegistrationEvent> live_registrations_;
   int first_ = 0;
   QString last_error_;
+  // Sessions (issue 13).
+  struct ReopenedSession {
+    std::string dir;
+    nlohmann::json summary;  // null when the session was cut off
+    std::vector<nlohmann::json> edits;  // the edit log's details, oldest first
+  };
+  std::optional<ReopenedSession> reopened_;
+  std::string session_dir_;
+  bool recording_ = false;
+  QString recording_problem_;
+  // Lines of the review folder's journal already in the session's log.
+  int mirrored_lines_ = 0;
+  int session_edits_written_ = 0;
 };
 
 // What `heed render` (and `heed run` without a display, and the screenshot

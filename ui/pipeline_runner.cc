@@ -2,12 +2,16 @@
 
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <utility>
 
 #include <QMetaObject>
 #include <opencv2/imgcodecs.hpp>
 
+#include "engine/io/camera_gap_monitor.h"
 #include "engine/io/simulator_source.h"
+#include "engine/session/session.h"
+#include "engine/session/session_source.h"
 #include "engine/pipeline/review_recognition.h"
 #include "engine/sim/scenario.h"
 
@@ -65,6 +69,20 @@ SourceOpener ScenarioOpener(const std::string& scenario_path) {
   };
 }
 
+SourceOpener SessionOpener(const std::string& session_dir) {
+  return [session_dir](RunnerSource* out) {
+    auto source = std::make_unique<SessionFrameSource>(session_dir);
+    if (source->status().failed()) return Status::Error(source->status().message);
+    out->layout = source->reader().metadata().layout;
+    // The folder's name ("task1-example-20261215-042400-123").
+    std::filesystem::path path = std::filesystem::path(session_dir).lexically_normal();
+    if (path.filename().empty()) path = path.parent_path();
+    out->name = path.filename().string();
+    out->source = std::move(source);
+    return Status::Ok();
+  };
+}
+
 PipelineRunner::PipelineRunner(QObject* parent) : QObject(parent) {}
 
 PipelineRunner::~PipelineRunner() { Stop(); }
@@ -82,6 +100,9 @@ void PipelineRunner::Start(SourceOpener open, RunnerOptions options) {
     bytes_ = 0;
     summary_.reset();
     publish_times_s_.clear();
+    session_dir_.clear();
+    session_frames_ = 0;
+    camera_status_.clear();
     pipeline_options_ = options.pipeline;
   }
   stop_ = false;
@@ -120,27 +141,89 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
     }
     QMetaObject::invokeMethod(this, [this] { emit Opened(); }, Qt::QueuedConnection);
 
-    Pipeline pipeline(opened.layout, options.pipeline);
-    StereoFrame frame;
-    while (!stop_ && opened.source->Next(&frame)) {
-      FrameResult result = pipeline.Process(frame);
-      const int index = result.frame;
-      Publish(std::move(result), options.jpeg_quality);
-      if (options.last_frame >= 0 && index >= options.last_frame) {
-        running_ = false;
-        QMetaObject::invokeMethod(this, [this] { emit Stopped(); }, Qt::QueuedConnection);
-        return;
+    const auto queue = [this](auto signal, QString a, QString b = {}) {
+      QMetaObject::invokeMethod(this, [this, signal, a, b] { signal(this, a, b); }, Qt::QueuedConnection);
+    };
+    const auto recording_failed = [&](const std::string& message) {
+      queue([](PipelineRunner* r, QString m, QString) { emit r->RecordingFailed(m); }, QString::fromStdString(message));
+    };
+    // The session: made here, on the worker, which alone writes frames to
+    // it; it is finished (or left with its committed batches) when the run
+    // ends and closed before the worker returns.
+    std::unique_ptr<SessionWriter> writer;
+    if (!options.session_dir.empty()) {
+      SessionMetadata metadata;
+      metadata.source = opened.source->description();
+      metadata.fps = opened.source->fps();
+      metadata.layout = opened.layout;
+      metadata.parameters = {{"alpha", options.pipeline.relevance.alpha},
+                             {"gamma", options.pipeline.relevance.gamma},
+                             {"threshold", options.pipeline.relevance.threshold},
+                             {"epsilon", options.pipeline.hammer.epsilon}};
+      writer = std::make_unique<SessionWriter>();
+      const Status created = writer->Create(options.session_dir, metadata);
+      if (created.ok()) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          session_dir_ = options.session_dir;
+        }
+        queue([](PipelineRunner* r, QString d, QString st) { emit r->Recording(d, st); },
+              QString::fromStdString(options.session_dir), FrameStorageName(writer->storage()));
+      } else {
+        writer.reset();
+        recording_failed("no session recorded: " + created.message());
       }
     }
-    if (stop_) {
+    // Ends the session with what the pipeline recognised (a stopped or
+    // failed run: the frames so far), so it opens as a finished session.
+    const auto end_session = [&](Pipeline* pipeline, const RecognitionSummary& summary) {
+      if (!writer) return;
+      const Status s = writer->Finish(summary, pipeline->final_frames());
+      if (!s.ok()) recording_failed("the session is not finished: " + s.message());
+      std::lock_guard<std::mutex> lock(mutex_);
+      session_frames_ = writer->frames_committed();
+      writer.reset();
+    };
+
+    Pipeline pipeline(opened.layout, options.pipeline);
+    CameraGapMonitor gaps;
+    StereoFrame frame;
+    const auto stopped = [&] {
+      if (writer) end_session(&pipeline, pipeline.Finish());
       running_ = false;
       QMetaObject::invokeMethod(this, [this] { emit Stopped(); }, Qt::QueuedConnection);
-      return;
+    };
+    while (!stop_ && opened.source->Next(&frame)) {
+      for (const std::string& line : gaps.Update(frame)) {
+        queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
+      }
+      FrameResult result = pipeline.Process(frame);
+      if (writer) {
+        const Status added = writer->Add(frame, result);
+        if (!added.ok()) {
+          // Disk full, folder gone: the committed batches stay readable;
+          // the demonstration goes on unrecorded.
+          recording_failed("recording stopped: " + added.message() + "; " +
+                           std::to_string(writer->frames_committed()) + " frames committed stay readable");
+          writer.reset();
+        }
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        camera_status_ = gaps.Summary();
+        if (writer) session_frames_ = writer->frames_committed();
+      }
+      const int index = result.frame;
+      Publish(std::move(result), options.jpeg_quality);
+      if (options.last_frame >= 0 && index >= options.last_frame) return stopped();
     }
+    if (stop_) return stopped();
     if (opened.source->status().failed()) {
+      if (writer) end_session(&pipeline, pipeline.Finish());
       return fail(opened.source->description() + ": " + opened.source->status().message);
     }
     RecognitionSummary summary = pipeline.Finish();
+    end_session(&pipeline, summary);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       summary_ = std::move(summary);
@@ -273,6 +356,21 @@ double PipelineRunner::processing_rate() const {
   const double span = std::max(publish_times_s_.back() - publish_times_s_.front(),
                                running_ ? NowS() - publish_times_s_.back() : 0.0);
   return span > 0 ? (publish_times_s_.size() - 1) / span : 0;
+}
+
+std::string PipelineRunner::session_dir() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return session_dir_;
+}
+
+int PipelineRunner::session_frames() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return session_frames_;
+}
+
+std::string PipelineRunner::camera_status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return camera_status_;
 }
 
 size_t PipelineRunner::memory_bytes() const {

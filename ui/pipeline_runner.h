@@ -40,6 +40,10 @@ using SourceOpener = std::function<Status(RunnerSource* out)>;
 // others, app/source_spec.cc).
 SourceOpener ScenarioOpener(const std::string& scenario_path);
 
+// An opener for a recorded session folder (docs/session-format.md): its
+// stored frames in order, as recorded (engine/session/session_source.h).
+SourceOpener SessionOpener(const std::string& session_dir);
+
 // Options of a run.
 struct RunnerOptions {
   // The pipeline's options; keep_view and keep_saliency are forced on (the
@@ -52,6 +56,13 @@ struct RunnerOptions {
   // the newest. Default 90: the views look the same, a frame pair takes
   // about 60 KB instead of 1.8 MB.
   int jpeg_quality = 90;
+  // When not empty, every frame processed is recorded into a new session
+  // folder here (engine/session, docs/session-format.md): the stored pixels,
+  // every stage's output, and at the end the recognised task. The pipeline's
+  // parameters go into the session, so it replays exactly. A session that
+  // cannot be made or written is reported (RecordingFailed) and the run goes
+  // on without it. Default "": no recording.
+  std::string session_dir;
   bool Check(std::string* error) const;
 };
 
@@ -107,6 +118,14 @@ class PipelineRunner : public QObject {
   double processing_rate() const;
   // Bytes held for the kept frames (encoded images, saliency, the rest).
   size_t memory_bytes() const;
+  // The session being (or last) recorded; "" when the run records none or
+  // its session could not be made.
+  std::string session_dir() const;
+  // Frames committed to the session so far.
+  int session_frames() const;
+  // "" while both cameras deliver, else which camera has had no frames
+  // since when (CameraGapMonitor::Summary).
+  std::string camera_status() const;
 
  signals:
   // The source opened (layout() and name() are valid).
@@ -119,6 +138,13 @@ class PipelineRunner : public QObject {
   void Failed(QString message);
   // Stopped at RunnerOptions::last_frame or by Stop().
   void Stopped();
+  // The run's session was made in `dir` (frames stored as `storage`).
+  void Recording(QString dir, QString storage);
+  // The session could not be made or written; the run goes on unrecorded
+  // (what was committed stays readable).
+  void RecordingFailed(QString message);
+  // A camera stopped delivering or delivers again (one line for a log).
+  void CameraEvent(QString line);
 
  private:
   // One kept frame: the numbers, and the camera images (JPEG) and the
@@ -148,6 +174,9 @@ class PipelineRunner : public QObject {
   double fps_ = 30;
   PipelineOptions pipeline_options_;
   std::vector<double> publish_times_s_;
+  std::string session_dir_;
+  int session_frames_ = 0;
+  std::string camera_status_;
 };
 
 }  // namespace heed::ui
