@@ -21,6 +21,8 @@
 #include "engine/pipeline/recognize_source.h"
 #include "engine/pipeline/recorded_replay.h"
 #include "engine/pipeline/session_trace.h"
+#include "engine/session/session.h"
+#include "engine/session/session_recording.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::app {
@@ -44,7 +46,8 @@ void PrintEvalHelp() {
       "  --trace-dir DIR also write each scenario's session trace (every frame's\n"
       "                  perception, relevance and HAMMER state) to DIR/NAME.trace.json\n"
       "  --replay-dir DIR instead of rendering, recognise each scenario again from\n"
-      "                  DIR/NAME.trace.json (written by --trace-dir): the recorded\n"
+      "                  DIR/NAME.trace.json (written by --trace-dir) or the session\n"
+      "                  folder DIR/NAME/ (written by heed record or heed gui): the recorded\n"
       "                  perception and relevance go through the stale-gap bridge\n"
       "                  and HAMMER of this build; --ablate applies to the recorded\n"
       "                  TRV and registrations\n"
@@ -60,6 +63,12 @@ void PrintEvalHelp() {
 // Where --trace-dir writes, and --replay-dir reads, a scenario's trace.
 std::string TracePath(const std::string& dir, const std::string& scenario_name) {
   return dir + "/" + scenario_name + ".trace.json";
+}
+
+// Where --replay-dir finds a scenario's session instead (issue 13): a
+// session folder named like the scenario, beside the traces.
+std::string SessionPath(const std::string& dir, const std::string& scenario_name) {
+  return dir + "/" + scenario_name;
 }
 
 // "1:05:07" or "4:02" for a duration in seconds.
@@ -237,8 +246,9 @@ int RunEval(const std::vector<std::string>& args) {
       const ScenarioLoadResult loaded = LoadScenarioFile(file);
       if (!loaded.status.ok()) continue;  // reported as that scenario's failure
       const std::string trace = TracePath(replay_dir, loaded.scenario.name);
-      if (!std::ifstream(trace).good()) {
-        std::fprintf(stderr, "heed eval: --replay-dir: %s (for %s) cannot be read\n", trace.c_str(), file.c_str());
+      if (!std::ifstream(trace).good() && !IsSessionFolder(SessionPath(replay_dir, loaded.scenario.name))) {
+        std::fprintf(stderr, "heed eval: --replay-dir: neither %s nor the session %s (for %s) is there\n",
+                     trace.c_str(), SessionPath(replay_dir, loaded.scenario.name).c_str(), file.c_str());
         return 2;
       }
     }
@@ -254,9 +264,12 @@ int RunEval(const std::vector<std::string>& args) {
     if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
     if (!replay_dir.empty()) {
       std::vector<RecordedFrame> recorded;
-      if (Status st = ReadSessionTrace(TracePath(replay_dir, loaded.scenario.name), &recorded); !st.ok()) {
-        throw std::runtime_error(st.message());
-      }
+      // A trace first (what --trace-dir writes), else a session folder.
+      const std::string trace = TracePath(replay_dir, loaded.scenario.name);
+      const Status st = std::ifstream(trace).good()
+                            ? ReadSessionTrace(trace, &recorded)
+                            : ReadSessionRecordedFrames(SessionPath(replay_dir, loaded.scenario.name), &recorded);
+      if (!st.ok()) throw std::runtime_error(st.message());
       const RecognitionSummary summary = RecognizeRecorded(recorded, pipeline_options);
       return RecognitionRun{summary.script, summary.registered, summary.frames};
     }

@@ -13,6 +13,7 @@
 
 #include "app/command.h"
 #include "app/command_list.h"
+#include "engine/session/session.h"
 #include "engine/task/review_folder.h"
 #include "ui/transport.h"
 
@@ -22,6 +23,7 @@ namespace {
 void PrintGuiHelp() {
   std::printf(
       "usage: heed gui [SOURCE] [--review DIR] [--reviews-root DIR] [--scenario FILE]\n"
+      "                [--session DIR] [--sessions-dir DIR] [--no-record]\n"
       "                [--calibration L.yaml,R.yaml --layout desk.json]\n"
       "                [--screenshot-after N OUT.png]\n\n"
       "The teaching station: both camera views with their overlays, the TRV bars,\n"
@@ -31,6 +33,12 @@ void PrintGuiHelp() {
       "takes, or a review folder. Each demonstration processed gets a review folder\n"
       "under --reviews-root (default ~/.local/share/heed/reviews) where every edit is\n"
       "written as it is made; '--review DIR' reopens one with every edit.\n"
+      "Each demonstration processed is also recorded into a session folder\n"
+      "(docs/session-format.md) under --sessions-dir (default\n"
+      "$XDG_DATA_HOME/heed/sessions, i.e. ~/.local/share/heed/sessions), named in\n"
+      "the status bar and on stderr, with the review's edits in its edit log;\n"
+      "--no-record turns that off. '--session DIR' (or a session folder as\n"
+      "SOURCE) reopens a session: its stored frames, its task and its edit log.\n"
       "--screenshot-after N OUT.png processes up to frame N, writes the window to\n"
       "OUT.png and quits (the Xvfb test of the real window).\n"
       "Needs a display; without one, use 'heed render'.\n",
@@ -82,6 +90,9 @@ int RunGui(const std::vector<std::string>& args) {
   source.spec = DefaultScenarioPath();
   std::string review_dir;
   std::string reviews_root;
+  std::string session_dir;
+  std::string sessions_root;
+  bool record = true;
   int screenshot_frame = -1;
   std::string screenshot_path;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -94,6 +105,12 @@ int RunGui(const std::vector<std::string>& args) {
       review_dir = args[++i];
     } else if (a == "--reviews-root" && has_value) {
       reviews_root = args[++i];
+    } else if (a == "--session" && has_value) {
+      session_dir = args[++i];
+    } else if (a == "--sessions-dir" && has_value) {
+      sessions_root = args[++i];
+    } else if (a == "--no-record") {
+      record = false;
     } else if (std::string* field = SourceOptionField(a, &source); field && has_value) {
       *field = args[++i];
     } else if (a == "--screenshot-after" && i + 2 < args.size()) {
@@ -112,12 +129,19 @@ int RunGui(const std::vector<std::string>& args) {
     }
   }
   if (review_dir.empty() && ReviewFolder::IsReviewFolder(source.spec)) review_dir = source.spec;
+  if (session_dir.empty() && IsSessionFolder(source.spec)) session_dir = source.spec;
+  if (!session_dir.empty() && !review_dir.empty()) {
+    std::fprintf(stderr, "heed gui: --session and --review exclude each other\n");
+    return 2;
+  }
   if (!HaveDisplay()) {
     std::fprintf(stderr,
                  "heed gui: no display ($DISPLAY and $WAYLAND_DISPLAY are not set). Run it on a desktop, "
                  "under xvfb-run, or render the window headless:\n"
                  "  heed render %s --frame N --out view.png\n",
-                 review_dir.empty() ? source.spec.c_str() : ("--review " + review_dir).c_str());
+                 !session_dir.empty() ? session_dir.c_str()
+                 : review_dir.empty() ? source.spec.c_str()
+                                      : ("--review " + review_dir).c_str());
     return 1;
   }
 
@@ -136,6 +160,9 @@ int RunGui(const std::vector<std::string>& args) {
   // The screenshot run reports errors on stderr instead of a box no one
   // will click.
   options.message_boxes = screenshot_path.empty();
+  // The screenshot run (a test) records nothing.
+  options.record_sessions = record && screenshot_path.empty();
+  options.sessions_root = sessions_root;
   ui::MainWindow window(options);
   window.SetSpecOpener(SourceSpecOpener(source));
   int exit_code = 0;
@@ -163,7 +190,9 @@ int RunGui(const std::vector<std::string>& args) {
   }
   window.show();
   const int last = screenshot_path.empty() ? -1 : screenshot_frame;
-  if (!review_dir.empty()) {
+  if (!session_dir.empty()) {
+    window.OpenSession(session_dir, last);
+  } else if (!review_dir.empty()) {
     window.OpenReview(review_dir, last);
   } else {
     window.OpenSource(source.spec, last);

@@ -23,7 +23,10 @@ void PrintRecordHelp() {
       "this build cannot write FFV1 exactly) and an SQLite database with every\n"
       "frame's stages (tags, blocks, saliency, TRV, relevant set, HAMMER's\n"
       "confidences), the recognised actions and registrations. Committed in\n"
-      "batches of at most one second: a crash loses at most the last second.\n\n"
+      "batches of at most one second: a crash loses at most the last second.\n"
+      "A live camera that stops delivering is said on stderr and stored as a\n"
+      "gap while recording goes on with the other; pairs whose two capture\n"
+      "times are more than 20 ms apart are flagged (both counted at the end).\n\n"
       "%s\n"
       "options:\n"
       "  --session DIR          the new session folder (required; must not hold one)\n"
@@ -108,6 +111,11 @@ int RunRecord(const std::vector<std::string>& args) {
                                                   total, w.frames_committed());
                                    }
                                    return true;
+                                 },
+                                 [&](const std::string& line) {
+                                   // Always said, --quiet or not: a camera
+                                   // gap is the lab's data going missing.
+                                   std::fprintf(stderr, "heed record: %s\n", line.c_str());
                                  });
   if (!s.ok()) {
     std::fprintf(stderr, "heed record: %s; %d frames committed in %s stay readable\n", s.message().c_str(),
@@ -115,7 +123,8 @@ int RunRecord(const std::vector<std::string>& args) {
     return 1;
   }
   if (!quiet) {
-    std::fprintf(stderr, "heed record: %d frames into %s:", writer.frames_committed(), session_dir.c_str());
+    std::fprintf(stderr, "heed record: %d frames into %s (%d with a camera gap, %d unsynced):",
+                 writer.frames_committed(), session_dir.c_str(), writer.gap_frames(), writer.unsynced_frames());
     for (const auto& step : summary.script) std::fprintf(stderr, " %s", step.c_str());
     std::fprintf(stderr, "\n");
   }

@@ -77,7 +77,8 @@ int RunReplay(const std::vector<std::string>& args) {
     for (const auto& p : d.paths) std::fprintf(stderr, " %s", p.c_str());
     std::fprintf(stderr, "\n");
   }
-  std::fprintf(stderr, "heed replay: %d frames, %d differ; task %s\n", report.frames, report.differing_frames,
+  std::fprintf(stderr, "heed replay: %d frames (%d with a camera gap, %d unsynced), %d differ; task %s\n",
+               report.frames, report.gap_frames, report.unsynced_frames, report.differing_frames,
                !report.task_compared ? "not recorded (session not finished)"
                                      : (report.task_equal ? "identical" : "DIFFERS"));
   return report.identical() ? 0 : 3;
