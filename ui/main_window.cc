@@ -780,6 +780,9 @@ void MainWindow::UpdateStatus() {
     const std::string cameras = runner_->camera_status();
     if (!cameras.empty()) text += (text.isEmpty() ? "" : "   ") + Q(cameras);
     session_label_->setText(text);
+    // Hidden while empty, so a window that records nothing (heed render,
+    // the golden screenshots) lays its status bar out as before.
+    session_label_->setVisible(!text.isEmpty());
     session_label_->setStyleSheet(cameras.empty() && recording_problem_.isEmpty() ? "" : "color: #b00020;");
   }
   const double rate = runner_->processing_rate();
