@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 
 #include "engine/core/options_check.h"
@@ -45,6 +46,24 @@ bool DemonstratorOptions::Check(std::string* error) const {
   if (!(align_grip > 0 && align_grip <= 1)) return fail("align_grip must be in (0, 1]");
   if (!(shake_z_ratio >= 0 && shake_z_ratio <= 1)) return fail("shake_z_ratio must be in [0, 1]");
   if (!(shake_ramp_s > 0)) return fail("shake_ramp_s must be > 0 s");
+  if (!(bump_slide_min_s > 0 && bump_slide_max_s >= bump_slide_min_s)) {
+    return fail("bump_slide_min_s must be > 0 s and <= bump_slide_max_s");
+  }
+  if (!(bump_slide_s > 0)) return fail("bump_slide_s must be > 0 s");
+  if (!(bump_run_up_m > 0)) return fail("bump_run_up_m must be > 0 m");
+  if (!(bump_hand_half_thickness_m >= 0 && bump_finger_reach_m >= 0)) {
+    return fail("bump_hand_half_thickness_m and bump_finger_reach_m must be >= 0 m");
+  }
+  if (!(bump_palm_min_height_m > 0 && bump_palm_above_center_m >= 0)) {
+    return fail("bump_palm_min_height_m must be > 0 m and bump_palm_above_center_m >= 0 m");
+  }
+  if (!(bystander_off_edge_m >= 0 && bystander_off_edge_rise_m >= 0)) {
+    return fail("bystander_off_edge_m and bystander_off_edge_rise_m must be >= 0 m");
+  }
+  if (!bystander_wrist_from_palm_m.allFinite() || !bystander_elbow_from_wrist_m.allFinite() ||
+      !bystander_shoulder_from_elbow_m.allFinite()) {
+    return fail("the bystander's arm offsets must be finite");
+  }
   return true;
 }
 
@@ -94,6 +113,14 @@ struct Segment {
   Eigen::Vector3d block_from_palm = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> block_centers;  // all blocks at the segment's start
   bool present = false;
+  // A bump: block pushed_index is pushed along push_dir by the back of the
+  // hand, which starts push_gap_m short of it at push_palm_start; the block
+  // moves as far as the palm has gone past the gap, up to push_length_m.
+  int pushed_index = -1;
+  Eigen::Vector3d push_palm_start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d push_dir = Eigen::Vector3d::UnitX();
+  double push_gap_m = 0.0;
+  double push_length_m = 0.0;
 };
 
 Eigen::Vector3d PalmAt(const Segment& seg, double t_s) {
@@ -110,6 +137,11 @@ Eigen::Vector3d PalmAt(const Segment& seg, double t_s) {
     palm += envelope * std::sin(2.0 * kPi * seg.shake_hz * dt) * seg.shake_m;
   }
   return palm;
+}
+
+// How far a bump has pushed the block at palm position `palm` (m along push_dir).
+double PushedBy(const Segment& seg, const Eigen::Vector3d& palm) {
+  return std::clamp((palm - seg.push_palm_start).dot(seg.push_dir) - seg.push_gap_m, 0.0, seg.push_length_m);
 }
 
 double GripAt(const Segment& seg, double t_s) {
@@ -176,10 +208,18 @@ class Builder {
     }
     Hold(options_.tail_s);
     if (segments_.empty()) Hold(options_.min_segment_s);
+    // A bystander still withdrawing keeps the demonstration going until
+    // it has left, and a little longer.
+    const double script_begin_s = timings_.empty() ? options_.lead_in_s : timings_.front().begin_s;
+    for (const auto& b : scenario_.bystanders) {
+      const double leave_s = script_begin_s + b.start_s + b.duration_s + kBystanderReachS;
+      if (t_s_ < leave_s + options_.tail_s / 2) Hold(leave_s + options_.tail_s / 2 - t_s_);
+    }
   }
 
   std::vector<Segment> TakeSegments() { return std::move(segments_); }
   std::vector<Demonstrator::StepTiming> TakeTimings() { return std::move(timings_); }
+  std::vector<Demonstrator::BumpTiming> TakeBumps() { return std::move(bumps_); }
   double duration_s() const { return t_s_; }
 
  private:
@@ -194,6 +234,7 @@ class Builder {
       case StepSpec::Kind::kShake: Shake(step.value); break;
       case StepSpec::Kind::kPause: Hold(step.value); break;
       case StepSpec::Kind::kNudge: Nudge(step.nudge); break;
+      case StepSpec::Kind::kBump: Bump(step.block, step.bump_by); break;
     }
   }
 
@@ -419,11 +460,7 @@ class Builder {
       }
     }
     // Out of the way, resting at the teacher's edge of the table.
-    const double half_width_m = scenario_.table.size_m.x() / 2.0;
-    const Eigen::Vector3d rest(std::clamp(palm_.x(), -half_width_m, half_width_m),
-                               -scenario_.table.size_m.y() / 2.0 - options_.rest_beyond_edge_m,
-                               options_.rest_height_m);
-    Move(rest, EmptyHandStyle(options_.empty_hand_speed_factor));
+    Move(RestPose(), EmptyHandStyle(options_.empty_hand_speed_factor));
   }
 
   void Shake(double duration_s) {
@@ -440,6 +477,83 @@ class Builder {
       Push(seg);
     }
     Move(start, style);
+  }
+
+  // The back of the empty hand brushes block `block_id` on its way: the
+  // hand comes down beside the block on the side away from `by`, sweeps
+  // along `by` and pushes the block that far along the table (it slides
+  // without turning), then rises and goes back to rest. The block moves
+  // for 0.2-0.5 s, shorter for a faster person (shared/spec/scenario.md).
+  // Draws one random number (the slide time) besides its moves' own.
+  void Bump(int block_id, const Eigen::Vector2d& by_m) {
+    const double slide_coin = random_.Uniform();
+    const int index = IndexOf(block_id);
+    if (index < 0 || held_ >= 0) {
+      Hold(options_.min_segment_s);
+      return;
+    }
+    const double size_m = scenario_.blocks[index].size_m;
+    const double length_m = by_m.norm();
+    const Eigen::Vector2d dir2 = length_m > 1e-9 ? Eigen::Vector2d(by_m / length_m) : Eigen::Vector2d::UnitX();
+    const Eigen::Vector3d dir(dir2.x(), dir2.y(), 0.0);
+    // Reach of the hand from the palm centre towards the block: the hand
+    // is a paddle hand_width wide along x and thin along y, with the open
+    // fingers reaching back towards the teacher (-y), as the renderer
+    // draws it; the block is a square of size_m.
+    const double hand_half_width_m = 0.5 * ArmState().hand_width_m;
+    const double hand_reach_m = hand_half_width_m * std::abs(dir2.x()) +
+                                (dir2.y() > 0 ? options_.bump_hand_half_thickness_m : options_.bump_finger_reach_m) *
+                                    std::abs(dir2.y());
+    const double block_reach_m = 0.5 * size_m * (std::abs(dir2.x()) + std::abs(dir2.y()));
+    const double gap_m = options_.bump_run_up_m;
+    const Eigen::Vector3d center = blocks_[index];
+    Eigen::Vector3d start = center - dir * (hand_reach_m + block_reach_m + gap_m);
+    start.z() = std::max(options_.bump_palm_min_height_m, 0.5 * size_m + options_.bump_palm_above_center_m);
+    const Eigen::Vector3d above = start + Eigen::Vector3d(0, 0, size_m + options_.approach_height_m);
+
+    Move(above, EmptyHandStyle(present_ ? options_.empty_hand_speed_factor : options_.entry_speed_factor));
+    MoveStyle down = EmptyHandStyle(options_.empty_hand_speed_factor);
+    down.wobble_m = 0;
+    Move(start, down);
+
+    // The sweep: one minimum-jerk move over the run-up and the push, timed
+    // so the block moves for slide_s (from the touch to the stop).
+    const double speed_share = std::clamp(std::sqrt(0.25 / persona_.speed_mps), 0.5, 2.0);
+    const double slide_s = std::clamp(options_.bump_slide_s * speed_share * (0.8 + 0.4 * slide_coin),
+                                      options_.bump_slide_min_s, options_.bump_slide_max_s);
+    const double total_m = gap_m + length_m;
+    double touch_tau = 0.0;  // MinJerk(touch_tau) = gap / total, by bisection
+    if (total_m > 1e-9) {
+      double lo = 0.0, hi = 1.0;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (MinJerk(mid) < gap_m / total_m ? lo : hi) = mid;
+      }
+      touch_tau = 0.5 * (lo + hi);
+    }
+    const double sweep_s = slide_s / std::max(1e-3, 1.0 - touch_tau);
+    Segment seg = NewSegment(sweep_s);
+    seg.palm_to = start + dir * total_m;
+    seg.pushed_index = index;
+    seg.push_palm_start = start;
+    seg.push_dir = dir;
+    seg.push_gap_m = gap_m;
+    seg.push_length_m = length_m;
+    const double touch_s = seg.t0_s + touch_tau * sweep_s;
+    Push(seg);
+    const Eigen::Vector3d from = blocks_[index];
+    blocks_[index] = from + dir * length_m;
+    bumps_.push_back({static_cast<int>(timings_.size()), block_id, touch_s, t_s_, from, blocks_[index]});
+
+    // The hand goes on: up past the block's top, then back to rest.
+    Move(palm_ + Eigen::Vector3d(0, 0, size_m + options_.release_rise_m), down);
+    Move(RestPose(), EmptyHandStyle(options_.empty_hand_speed_factor));
+  }
+
+  Eigen::Vector3d RestPose() const {
+    const double half_width_m = scenario_.table.size_m.x() / 2.0;
+    return Eigen::Vector3d(std::clamp(palm_.x(), -half_width_m, half_width_m),
+                           -scenario_.table.size_m.y() / 2.0 - options_.rest_beyond_edge_m, options_.rest_height_m);
   }
 
   void Nudge(const Eigen::Vector2d& delta_m) {
@@ -462,11 +576,49 @@ class Builder {
 
   std::vector<Segment> segments_;
   std::vector<Demonstrator::StepTiming> timings_;
+  std::vector<Demonstrator::BumpTiming> bumps_;
 };
+
+// Where a bystander's hand is at time t (absolute), or nullopt while it is
+// out of view: it reaches in from beyond the far (+y) edge to above `from`,
+// sweeps to above `to` at the height, and withdraws the way it came.
+std::optional<ArmState> BystanderAt(const BystanderSpec& b, const Scenario& scenario,
+                                    const DemonstratorOptions& options, double script_begin_s, double t_s) {
+  const double sweep_begin_s = script_begin_s + b.start_s;
+  const double sweep_end_s = sweep_begin_s + b.duration_s;
+  const double enter_s = sweep_begin_s - kBystanderReachS;
+  const double leave_s = sweep_end_s + kBystanderReachS;
+  if (t_s < enter_s || t_s > leave_s) return std::nullopt;
+  const Eigen::Vector3d from(b.from.x(), b.from.y(), b.height_m);
+  const Eigen::Vector3d to(b.to.x(), b.to.y(), b.height_m);
+  auto off_desk = [&](const Eigen::Vector3d& over) {
+    return Eigen::Vector3d(over.x(), scenario.table.size_m.y() / 2.0 + options.bystander_off_edge_m,
+                           b.height_m + options.bystander_off_edge_rise_m);
+  };
+  Eigen::Vector3d palm;
+  if (t_s < sweep_begin_s) {
+    palm = off_desk(from) + MinJerk((t_s - enter_s) / kBystanderReachS) * (from - off_desk(from));
+  } else if (t_s <= sweep_end_s) {
+    palm = from + MinJerk((t_s - sweep_begin_s) / b.duration_s) * (to - from);
+  } else {
+    palm = to + MinJerk((t_s - sweep_end_s) / kBystanderReachS) * (off_desk(to) - to);
+  }
+  ArmState arm;
+  arm.present = true;
+  arm.palm_in_world = palm;
+  arm.wrist_in_world = palm + options.bystander_wrist_from_palm_m;
+  arm.elbow_in_world = arm.wrist_in_world + options.bystander_elbow_from_wrist_m;
+  arm.shoulder_from_elbow_m = options.bystander_shoulder_from_elbow_m;
+  arm.grip = 0.0;
+  return arm;
+}
 
 }  // namespace
 
 struct Demonstrator::Impl {
+  Scenario scenario;  // for the bystanders and the table
+  double script_begin_s = 0.0;
+  std::vector<BumpTiming> bumps;
   DemonstratorOptions options;
   std::vector<int> block_ids;
   double fps = 30.0;
@@ -485,7 +637,11 @@ Demonstrator::Demonstrator(const Scenario& scenario, const DemonstratorOptions& 
   builder.Build();
   impl_->segments = builder.TakeSegments();
   impl_->timings = builder.TakeTimings();
+  impl_->bumps = builder.TakeBumps();
   impl_->duration_s = builder.duration_s();
+  impl_->script_begin_s = impl_->timings.empty() ? options.lead_in_s : impl_->timings.front().begin_s;
+  impl_->scenario.table = scenario.table;
+  impl_->scenario.bystanders = scenario.bystanders;
 }
 
 Demonstrator::~Demonstrator() = default;
@@ -500,6 +656,23 @@ double Demonstrator::FrameTime(int frame) const { return frame / impl_->fps; }
 
 const std::vector<Demonstrator::StepTiming>& Demonstrator::step_timings() const {
   return impl_->timings;
+}
+
+const std::vector<Demonstrator::BumpTiming>& Demonstrator::bumps() const { return impl_->bumps; }
+
+std::vector<Demonstrator::BystanderTiming> Demonstrator::bystander_timings() const {
+  std::vector<BystanderTiming> out;
+  for (size_t i = 0; i < impl_->scenario.bystanders.size(); ++i) {
+    const BystanderSpec& b = impl_->scenario.bystanders[i];
+    BystanderTiming t;
+    t.index = static_cast<int>(i);
+    t.sweep_begin_s = impl_->script_begin_s + b.start_s;
+    t.sweep_end_s = t.sweep_begin_s + b.duration_s;
+    t.enter_s = t.sweep_begin_s - kBystanderReachS;
+    t.leave_s = t.sweep_end_s + kBystanderReachS;
+    out.push_back(t);
+  }
+  return out;
 }
 
 DeskState Demonstrator::StateAt(double t_s) const {
@@ -523,8 +696,22 @@ DeskState Demonstrator::StateAt(double t_s) const {
     block.id = impl_->block_ids[i];
     block.held = static_cast<int>(i) == seg.held_index;
     block.center_in_world = block.held ? Eigen::Vector3d(palm + seg.block_from_palm) : seg.block_centers[i];
+    if (static_cast<int>(i) == seg.pushed_index) {
+      const double pushed_m = PushedBy(seg, palm);
+      block.center_in_world += pushed_m * seg.push_dir;
+      if (pushed_m > 0 && pushed_m < seg.push_length_m) state.bumped_block = block.id;
+    }
   }
   state.held_block = seg.held_index >= 0 ? impl_->block_ids[seg.held_index] : -1;
+  for (size_t i = 0; i < impl_->scenario.bystanders.size(); ++i) {
+    const auto arm = BystanderAt(impl_->scenario.bystanders[i], impl_->scenario, impl_->options,
+                                 impl_->script_begin_s, t);
+    if (arm) {
+      state.bystander = *arm;
+      state.bystander_index = static_cast<int>(i);
+      break;
+    }
+  }
   return state;
 }
 

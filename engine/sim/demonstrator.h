@@ -84,6 +84,36 @@ struct DemonstratorOptions {
   // Smooth envelope ramp at each end of a shake (s, default 0.25, at most a
   // quarter of the shake).
   double shake_ramp_s = 0.25;
+  // Bump: the block slides for bump_slide_s at the persona speed of
+  // 0.25 m/s, scaled by sqrt(0.25 / speed) and by 0.8..1.2 from the seed,
+  // kept within bump_slide_min_s .. bump_slide_max_s (s, defaults 0.35,
+  // 0.2 and 0.5: the spec's range).
+  double bump_slide_s = 0.35;
+  double bump_slide_min_s = 0.2;
+  double bump_slide_max_s = 0.5;
+  // The hand comes down this far short of the block and sweeps into it
+  // (m, default 0.03), so it is already moving when it touches.
+  double bump_run_up_m = 0.03;
+  // The hand's reach from the palm centre towards +y (half its thickness)
+  // and towards -y (the open fingers), as the renderer draws it (m,
+  // defaults 0.014 and 0.078).
+  double bump_hand_half_thickness_m = 0.014;
+  double bump_finger_reach_m = 0.078;
+  // Palm height while brushing: this far above the block's centre, at
+  // least bump_palm_min_height_m above the table so the hand's edge stays
+  // off it (m, defaults 0.01 and 0.035).
+  double bump_palm_above_center_m = 0.01;
+  double bump_palm_min_height_m = 0.035;
+  // A bystander's palm starts and ends this far beyond the far (+y) table
+  // edge, this much higher than its sweep (m, defaults 0.35 and 0.15).
+  double bystander_off_edge_m = 0.35;
+  double bystander_off_edge_rise_m = 0.15;
+  // A bystander's arm, reaching over the desk from the far side: the hand
+  // almost flat, the forearm rising gently back to the shoulder (m,
+  // defaults (0, 0.08, 0.015), (0.02, 0.25, 0.07), (0.04, 0.30, 0.12)).
+  Eigen::Vector3d bystander_wrist_from_palm_m{0.0, 0.08, 0.015};
+  Eigen::Vector3d bystander_elbow_from_wrist_m{0.02, 0.25, 0.07};
+  Eigen::Vector3d bystander_shoulder_from_elbow_m{0.04, 0.30, 0.12};
 
   bool Check(std::string* error) const;
 };
@@ -122,6 +152,31 @@ class Demonstrator {
     double end_s = 0.0;
   };
   const std::vector<StepTiming>& step_timings() const;
+
+  // Each bump of the script (truth side only): the block slides from
+  // `from` to `to` (centres) between begin_s (the hand touches it) and
+  // end_s (it stops).
+  struct BumpTiming {
+    int step = -1;  // index into Scenario::script
+    int block = -1;  // id
+    double begin_s = 0.0;
+    double end_s = 0.0;
+    Eigen::Vector3d from = Eigen::Vector3d::Zero();
+    Eigen::Vector3d to = Eigen::Vector3d::Zero();
+  };
+  const std::vector<BumpTiming>& bumps() const;
+
+  // Each bystander (truth side only): in view from enter_s to leave_s,
+  // sweeping from its `from` to its `to` between sweep_begin_s and
+  // sweep_end_s.
+  struct BystanderTiming {
+    int index = -1;  // into Scenario::bystanders
+    double enter_s = 0.0;
+    double sweep_begin_s = 0.0;
+    double sweep_end_s = 0.0;
+    double leave_s = 0.0;
+  };
+  std::vector<BystanderTiming> bystander_timings() const;
 
  private:
   struct Impl;

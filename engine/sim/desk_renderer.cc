@@ -162,6 +162,14 @@ uint64_t SplitMix64(uint64_t x) {
 
 bool SameVector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a == b; }
 
+bool SameArm(const ArmState& a, const ArmState& b) {
+  if (a.present != b.present) return false;
+  if (!a.present) return true;
+  return SameVector(a.palm_in_world, b.palm_in_world) && SameVector(a.wrist_in_world, b.wrist_in_world) &&
+         SameVector(a.elbow_in_world, b.elbow_in_world) && a.grip == b.grip && a.hand_width_m == b.hand_width_m &&
+         SameVector(a.shoulder_from_elbow_m, b.shoulder_from_elbow_m);
+}
+
 // Two desk states that draw the same picture (then one render serves all
 // the exposure's samples, and the average is that render exactly).
 bool SameScene(const DeskState& a, const DeskState& b) {
@@ -173,12 +181,7 @@ bool SameScene(const DeskState& a, const DeskState& b) {
       return false;
     }
   }
-  if (a.arm.present != b.arm.present) return false;
-  if (!a.arm.present) return true;
-  return SameVector(a.arm.palm_in_world, b.arm.palm_in_world) &&
-         SameVector(a.arm.wrist_in_world, b.arm.wrist_in_world) &&
-         SameVector(a.arm.elbow_in_world, b.arm.elbow_in_world) && a.arm.grip == b.arm.grip &&
-         a.arm.hand_width_m == b.arm.hand_width_m;
+  return SameArm(a.arm, b.arm) && SameArm(a.bystander, b.bystander);
 }
 
 // Point-in-convex-polygon for a quad given in either winding.
@@ -264,10 +267,11 @@ double MaxImageTravelPx(const CameraTarget& target, const DeskState& a, const De
     }
     travel = std::max(travel, (ua - ub).norm());
   };
-  if (a.arm.present || b.arm.present) {
-    track(a.arm.palm_in_world, b.arm.palm_in_world);
-    track(a.arm.wrist_in_world, b.arm.wrist_in_world);
-    track(a.arm.elbow_in_world, b.arm.elbow_in_world);
+  for (const auto& [arm_a, arm_b] : {std::pair{&a.arm, &b.arm}, std::pair{&a.bystander, &b.bystander}}) {
+    if (!arm_a->present && !arm_b->present) continue;
+    track(arm_a->palm_in_world, arm_b->palm_in_world);
+    track(arm_a->wrist_in_world, arm_b->wrist_in_world);
+    track(arm_a->elbow_in_world, arm_b->elbow_in_world);
   }
   for (size_t i = 0; i < a.blocks.size() && i < b.blocks.size(); ++i) {
     track(a.blocks[i].center_in_world, b.blocks[i].center_in_world);

@@ -28,6 +28,9 @@ struct ArmState {
   Eigen::Vector3d elbow_in_world = Eigen::Vector3d::Zero();
   double grip = 0.0;  // 0 open .. 1 closed on a block
   double hand_width_m = 0.09;  // palm width
+  // Where the upper arm goes from the elbow: off the teacher's (-y) edge
+  // for the demonstrator, off the far (+y) edge for a bystander.
+  Eigen::Vector3d shoulder_from_elbow_m{0.04, -0.30, 0.12};
 };
 
 struct DeskState {
@@ -35,6 +38,11 @@ struct DeskState {
   std::vector<BlockState> blocks;  // same order as Scenario::blocks
   ArmState arm;
   int held_block = -1;  // id, or -1
+  // A bystander's forearm and hand (shared/spec/scenario.md): drawn like the
+  // demonstrator's arm, holds nothing, touches nothing.
+  ArmState bystander;
+  int bystander_index = -1;  // into Scenario::bystanders while present, else -1
+  int bumped_block = -1;  // id of a block sliding from a bump right now, or -1
 };
 
 }  // namespace heed

@@ -35,8 +35,6 @@ constexpr double kFingerWidthM = 0.02;
 constexpr double kFingerThicknessM = 0.016;
 constexpr double kFingerOpenGapM = 0.03;
 constexpr double kFingerReachM = 0.07;
-// Off the table towards the teacher: from the elbow to the shoulder.
-const Eigen::Vector3d kElbowToShoulderM(0.04, -0.30, 0.12);
 
 const Eigen::Vector3d kSkin(0.87, 0.68, 0.56);
 const Eigen::Vector3d kSleeve(0.28, 0.33, 0.45);
@@ -286,16 +284,18 @@ std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
 
   // The demonstrator's arm: upper arm off the teacher's edge, forearm from
   // elbow to wrist, the hand around the palm and two finger slabs that close
-  // on a held block's left and right faces.
-  const ArmState& arm = state.arm;
-  if (arm.present) {
+  // on a held block's left and right faces. A bystander's arm is drawn the
+  // same way from the far edge, holding nothing.
+  for (const ArmState* drawn : {&state.arm, &state.bystander}) {
+    const ArmState& arm = *drawn;
+    if (!arm.present) continue;
     Material skin;
     skin.color = kSkin;
     Material sleeve;
     sleeve.color = kSleeve;
     Eigen::Vector3d forearm = arm.wrist_in_world - arm.elbow_in_world;
     if (forearm.norm() < 1e-6) forearm = Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d shoulder = arm.elbow_in_world + kElbowToShoulderM;
+    const Eigen::Vector3d shoulder = arm.elbow_in_world + arm.shoulder_from_elbow_m;
     sink.Beam(shoulder, arm.elbow_in_world, HorizontalSide(forearm), kUpperArmWidthM,
               kUpperArmWidthM, kUpperArmWidthM * 0.9, kUpperArmWidthM * 0.9, sleeve);
     sink.Beam(arm.elbow_in_world, arm.wrist_in_world, HorizontalSide(forearm),
@@ -311,7 +311,8 @@ std::vector<RenderVertex> RenderScene::Triangles(const DeskState& state) const {
               arm.hand_width_m * 0.85, kHandThicknessM, arm.hand_width_m, kHandThicknessM, skin);
 
     const double grip = std::clamp(arm.grip, 0.0, 1.0);
-    const BlockSpec* held = state.held_block >= 0 ? scenario_.FindBlock(state.held_block) : nullptr;
+    const BlockSpec* held =
+        drawn == &state.arm && state.held_block >= 0 ? scenario_.FindBlock(state.held_block) : nullptr;
     for (int sign : {-1, 1}) {
       const Eigen::Vector3d root =
           arm.palm_in_world + sign * (0.5 * arm.hand_width_m - 0.5 * kFingerThicknessM) * side;

@@ -35,6 +35,7 @@ const char* StepKindName(StepSpec::Kind kind) {
     case StepSpec::Kind::kShake: return "shake";
     case StepSpec::Kind::kPause: return "pause";
     case StepSpec::Kind::kNudge: return "nudge";
+    case StepSpec::Kind::kBump: return "bump";
   }
   return "?";
 }

@@ -101,13 +101,38 @@ struct TargetSpec {
 };
 
 struct StepSpec {
-  enum class Kind { kGrasp, kLift, kCarry, kSlide, kLower, kRelease, kShake, kPause, kNudge };
+  enum class Kind { kGrasp, kLift, kCarry, kSlide, kLower, kRelease, kShake, kPause, kNudge, kBump };
   Kind kind = Kind::kPause;
-  int block = -1;  // grasp
+  int block = -1;  // grasp, bump
   double value = 0;  // lift height (m), shake/pause duration (s)
   TargetSpec target;  // carry, slide
   Eigen::Vector2d nudge = Eigen::Vector2d::Zero();  // nudge, metres
+  // bump: how far the brushed block slides on the table (m, |by| <= kMaxBumpM).
+  Eigen::Vector2d bump_by = Eigen::Vector2d::Zero();
 };
+// Longest slide a bump may give a block (shared/spec/scenario.md).
+constexpr double kMaxBumpM = 0.06;
+
+// A second person's forearm and hand sweeping over the desk
+// (shared/spec/scenario.md, "bystanders"). Times are counted from the start
+// of the script's first step; the sweep itself spans [start, start +
+// duration], the reach in comes before it and the withdrawal after it.
+struct BystanderSpec {
+  double start_s = 0;
+  double duration_s = 0;
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();  // palm over the table, world x, y
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();
+  double height_m = 0;  // palm centre above the table top during the sweep
+};
+// The bystander's reach in from beyond the far (+y) edge, and its
+// withdrawal, each take this long (s): a window must leave room for both
+// inside the demonstration, and two bystanders follow one another.
+constexpr double kBystanderReachS = 0.6;
+// The lowest point of the bystander's open hand (its fingertips) below the
+// palm centre (m): a sweep height must keep it this far plus
+// kBystanderClearanceM above every block, so the hand touches nothing.
+constexpr double kBystanderHandDepthM = 0.08;
+constexpr double kBystanderClearanceM = 0.01;
 const char* StepKindName(StepSpec::Kind kind);
 
 struct ExpectedSpec {
@@ -127,6 +152,7 @@ struct Scenario {
   ImagingSpec imaging;
   DemonstratorSpec demonstrator;
   std::vector<StepSpec> script;
+  std::vector<BystanderSpec> bystanders;  // in start order
   ExpectedSpec expected;
 
   const BlockSpec* FindBlock(int id) const;

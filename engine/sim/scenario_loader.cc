@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -15,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 
 namespace heed {
@@ -352,20 +354,106 @@ TargetSpec ReadTarget(const Node& n, const Scenario& s, int held) {
   return t;
 }
 
+// Where every block's centre is at one moment of the script, as the steps
+// put it (the nominal motion, without a persona's small align nudges): a
+// bump is checked against the desk as it is when the bump comes.
+class NominalDesk {
+ public:
+  explicit NominalDesk(const Scenario& s) : scenario_(s) {
+    for (const auto& b : s.blocks) centers_[b.id] = Eigen::Vector3d(b.position.x(), b.position.y(), b.size_m / 2);
+  }
+  const Eigen::Vector3d& Center(int id) const { return centers_.at(id); }
+  double Size(int id) const { return scenario_.FindBlock(id)->size_m; }
+
+  void Grasp(int id) { held_ = id; }
+  void Release() { held_ = -1; }
+  void Lift(double h) { centers_[held_].z() += h; }
+  void Lower() { centers_[held_].z() = Size(held_) / 2; }
+  void Nudge(const Eigen::Vector2d& d) { centers_[held_].head<2>() += d; }
+  void Move(const TargetSpec& t, bool on_table) {
+    Eigen::Vector3d& c = centers_[held_];
+    if (t.kind == TargetSpec::Kind::kTo) {
+      c.head<2>() = t.to;
+    } else {
+      // Beside block t.block where it is now (as the demonstrator does).
+      const Eigen::Vector3d& other = centers_.at(t.block);
+      const double side = t.kind == TargetSpec::Kind::kRightOf ? 1.0 : -1.0;
+      c.x() = other.x() + side * ((Size(held_) + Size(t.block)) / 2 + t.gap_m);
+      c.y() = other.y();
+    }
+    if (on_table) c.z() = Size(held_) / 2;
+  }
+  void Bump(int id, const Eigen::Vector2d& by) { centers_[id].head<2>() += by; }
+
+  // Why block `id` cannot slide by `by` from where it is, or "" if it can:
+  // it must rest on the table, stay on it and pass no other block or
+  // obstacle on its way (checked along the slide, not only at its end).
+  std::string BumpProblem(int id, const Eigen::Vector2d& by) const {
+    const Eigen::Vector3d& c = centers_.at(id);
+    const double half = Size(id) / 2;
+    if (std::abs(c.z() - half) > 1e-9) {
+      return "block " + std::to_string(id) + " is not resting on the table here (it was released in the air)";
+    }
+    const Eigen::Vector2d end = c.head<2>() + by;
+    const Eigen::Vector2d table_half = scenario_.table.size_m / 2;
+    if (std::abs(end.x()) + half > table_half.x() || std::abs(end.y()) + half > table_half.y()) {
+      return "the bump would push block " + std::to_string(id) + " off the table (it would end at [" +
+             Fixed(end.x()) + ", " + Fixed(end.y()) + "])";
+    }
+    constexpr int kSamples = 24;
+    for (int k = 1; k <= kSamples; ++k) {
+      const Eigen::Vector2d p = c.head<2>() + by * (static_cast<double>(k) / kSamples);
+      for (const auto& [other, oc] : centers_) {
+        if (other == id) continue;
+        const double reach = half + Size(other) / 2;
+        // Footprints overlap and the other block's bottom is below this one's top.
+        if (std::abs(p.x() - oc.x()) < reach && std::abs(p.y() - oc.y()) < reach &&
+            oc.z() - Size(other) / 2 < 2 * half) {
+          return "the bump would push block " + std::to_string(id) + " into block " + std::to_string(other) +
+                 " (at [" + Fixed(oc.x()) + ", " + Fixed(oc.y()) + "] at this point of the script)";
+        }
+      }
+      for (const auto& o : scenario_.obstacles) {
+        if (p.x() + half > o.min.x() && p.x() - half < o.max.x() && p.y() + half > o.min.y() &&
+            p.y() - half < o.max.y() && o.min.z() < 2 * half) {
+          return "the bump would push block " + std::to_string(id) + " into obstacle \"" + o.name + "\"";
+        }
+      }
+    }
+    return "";
+  }
+
+ private:
+  static std::string Fixed(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.3f", v);
+    return buf;
+  }
+  const Scenario& scenario_;
+  std::map<int, Eigen::Vector3d> centers_;
+  int held_ = -1;
+};
+
 // Reads the script and checks it can be carried out: a block is held for
-// every step that moves one, and released before the next grasp.
+// every step that moves one, and released before the next grasp; a bump
+// comes with the hand empty and moves a block that stays clear.
 std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
+  static const char* kStepNames =
+      "grasp, lift, carry, slide, lower, release, shake, pause, nudge or bump";
   const size_t count = n.ArraySize("an array of steps");
   if (count == 0) n.Fail("at least one step");
   std::vector<StepSpec> steps;
+  NominalDesk desk(s);
   int held = -1;
   for (size_t i = 0; i < count; ++i) {
     const Node step = n.At(i);
     step.RequireObject();
-    if (step.value().size() != 1) {
-      step.Fail("an object with one key: grasp, lift, carry, slide, lower, release, shake, pause or nudge");
+    const bool is_bump = step.Has("bump");
+    if (step.value().size() != (is_bump ? 2u : 1u)) {
+      if (is_bump) step.Fail("{\"bump\": block id, \"by\": [dx, dy]}");
+      step.Fail(std::string("an object with one key: ") + kStepNames);
     }
-    const std::string key = step.value().begin().key();
+    const std::string key = is_bump ? "bump" : step.value().begin().key();
     const Node arg = step.Child(key);
     StepSpec st;
     auto require_held = [&]() {
@@ -377,19 +465,27 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
       if (!s.FindBlock(st.block)) arg.Refuse("unknown block id " + std::to_string(st.block));
       if (held >= 0) arg.Refuse("block " + std::to_string(held) + " is still held (release it first)");
       held = st.block;
+      desk.Grasp(held);
     } else if (key == "lift") {
       st.kind = StepSpec::Kind::kLift;
       require_held();
       st.value = arg.Positive();
+      desk.Lift(st.value);
     } else if (key == "carry" || key == "slide") {
       st.kind = key == "carry" ? StepSpec::Kind::kCarry : StepSpec::Kind::kSlide;
       require_held();
       st.target = ReadTarget(arg, s, held);
+      desk.Move(st.target, st.kind == StepSpec::Kind::kSlide);
     } else if (key == "lower" || key == "release") {
       st.kind = key == "lower" ? StepSpec::Kind::kLower : StepSpec::Kind::kRelease;
       if (!arg.Bool()) arg.Fail("true");
       require_held();
-      if (st.kind == StepSpec::Kind::kRelease) held = -1;
+      if (st.kind == StepSpec::Kind::kRelease) {
+        held = -1;
+        desk.Release();
+      } else {
+        desk.Lower();
+      }
     } else if (key == "shake") {
       st.kind = StepSpec::Kind::kShake;
       require_held();
@@ -401,13 +497,91 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
       st.kind = StepSpec::Kind::kNudge;
       require_held();
       st.nudge = arg.Vec2();
+      desk.Nudge(st.nudge);
+    } else if (key == "bump") {
+      st.kind = StepSpec::Kind::kBump;
+      st.block = arg.Id();
+      if (!s.FindBlock(st.block)) arg.Refuse("unknown block id " + std::to_string(st.block));
+      if (held >= 0) {
+        arg.Refuse("block " + std::to_string(held) +
+                   " is held here (a bump is made with the empty hand: release it first)");
+      }
+      const Node by = step.Child("by");
+      st.bump_by = by.Vec2();
+      if (st.bump_by.norm() > kMaxBumpM + 1e-12) {
+        char buf[96];
+        std::snprintf(buf, sizeof(buf), "a slide of at most %.2f m, got %.4f m", kMaxBumpM, st.bump_by.norm());
+        by.Refuse(buf);
+      }
+      const std::string problem = desk.BumpProblem(st.block, st.bump_by);
+      if (!problem.empty()) by.Refuse(problem);
+      desk.Bump(st.block, st.bump_by);
     } else {
-      step.Child(key).Refuse(
-          "unknown step (expected grasp, lift, carry, slide, lower, release, shake, pause or nudge)");
+      step.Child(key).Refuse(std::string("unknown step (expected ") + kStepNames + ")");
     }
     steps.push_back(st);
   }
   return steps;
+}
+
+// Bystanders: each window inside the script's time (as the default
+// demonstrator carries the script out), palms over the table and high
+// enough to touch no block, one bystander after another.
+std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
+  const size_t count = n.ArraySize("an array of bystanders");
+  std::vector<BystanderSpec> out;
+  if (count == 0) return out;
+  const Demonstrator demonstrator(s);
+  const auto& timings = demonstrator.step_timings();
+  const double script_s = timings.empty() ? 0.0 : timings.back().end_s - timings.front().begin_s;
+  double tallest_m = 0;
+  for (const auto& b : s.blocks) tallest_m = std::max(tallest_m, b.size_m);
+  const double lowest_height_m = tallest_m + kBystanderHandDepthM + kBystanderClearanceM;
+  const Eigen::Vector2d table_half = s.table.size_m / 2;
+  char buf[160];
+  for (size_t i = 0; i < count; ++i) {
+    const Node b = n.At(i);
+    b.WarnUnknownKeys({"start", "duration", "from", "to", "height"});
+    BystanderSpec spec;
+    spec.start_s = b.Child("start").NonNegative();
+    spec.duration_s = b.Child("duration").Positive();
+    for (const char* key : {"from", "to"}) {
+      const Node p = b.Child(key);
+      const Eigen::Vector2d xy = p.Vec2();
+      if (std::abs(xy.x()) > table_half.x() || std::abs(xy.y()) > table_half.y()) {
+        std::snprintf(buf, sizeof(buf), "a point on the desk (|x| <= %.3f, |y| <= %.3f)", table_half.x(),
+                      table_half.y());
+        p.Fail(buf);
+      }
+      (std::string(key) == "from" ? spec.from : spec.to) = xy;
+    }
+    const Node height = b.Child("height");
+    spec.height_m = height.Positive();
+    if (spec.height_m < lowest_height_m || spec.height_m > 1.0) {
+      std::snprintf(buf, sizeof(buf),
+                    "a height from %.3f m (the hand clears the tallest block, %.3f m) to 1 m", lowest_height_m,
+                    tallest_m);
+      height.Fail(buf);
+    }
+    if (spec.start_s + spec.duration_s > script_s + 1e-9) {
+      std::snprintf(buf, sizeof(buf),
+                    "the window %.2f..%.2f s ends after the script, which lasts %.2f s", spec.start_s,
+                    spec.start_s + spec.duration_s, script_s);
+      b.Child("duration").Refuse(buf);
+    }
+    if (!out.empty()) {
+      const BystanderSpec& prev = out.back();
+      const double free_s = prev.start_s + prev.duration_s + 2 * kBystanderReachS;
+      if (spec.start_s < free_s - 1e-9) {
+        std::snprintf(buf, sizeof(buf),
+                      "starts at %.2f s, before bystander %zu has withdrawn and the next can reach in (%.2f s)",
+                      spec.start_s, i - 1, free_s);
+        b.Child("start").Refuse(buf);
+      }
+    }
+    out.push_back(spec);
+  }
+  return out;
 }
 
 // Expected actions are "name(a)" or "name(a,b)" over the six primitives,
@@ -485,7 +659,7 @@ Scenario ReadScenario(const json& doc, const std::string& source, std::vector<st
   if (!doc.is_object()) throw ScenarioError("(document)", std::string("expected an object, got ") + TypeName(doc));
   static const std::set<std::string> kTopKeys = {"format", "name", "seed", "fps", "table", "blocks",
                                                  "obstacles", "cameras", "imaging", "demonstrator",
-                                                 "script", "expected"};
+                                                 "script", "bystanders", "expected"};
   for (const auto& item : doc.items()) {
     if (!kTopKeys.count(item.key())) warnings->push_back(item.key() + ": unknown top-level key ignored");
   }
@@ -518,6 +692,7 @@ Scenario ReadScenario(const json& doc, const std::string& source, std::vector<st
   s.demonstrator = ReadDemonstrator(root.Child("demonstrator"));
   CheckUniqueIds(root, s);
   s.script = ReadScript(root.Child("script"), s);
+  if (root.Has("bystanders")) s.bystanders = ReadBystanders(root.Child("bystanders"), s);
   s.expected = ReadExpected(root.Child("expected"), s);
   return s;
 }

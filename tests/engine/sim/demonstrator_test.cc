@@ -663,5 +663,234 @@ TEST(TruthJson, ReadNamesWhatIsWrong) {
   std::remove(path.c_str());
 }
 
+StepSpec Bump(int id, double dx, double dy) {
+  StepSpec s;
+  s.kind = StepSpec::Kind::kBump;
+  s.block = id;
+  s.bump_by = Eigen::Vector2d(dx, dy);
+  return s;
+}
+
+// When block `id` moves, sampled at kDt: the first and the last sample
+// at which it is somewhere else than at the previous one.
+std::pair<double, double> MovingSpan(const Demonstrator& demo, int id) {
+  double first = -1, last = -1;
+  Eigen::Vector3d previous = CenterAt(demo, id, 0.0);
+  for (double t : SampleTimes(kDt, demo.duration_s())) {
+    const Eigen::Vector3d now = CenterAt(demo, id, t);
+    if ((now - previous).norm() > 0) {
+      if (first < 0) first = t - kDt;
+      last = t;
+    }
+    previous = now;
+  }
+  return {first, last};
+}
+
+TEST(Demonstrator, BumpSlidesTheBlockByTheOffsetWithoutTurningOrBeingHeld) {
+  for (const Eigen::Vector2d by : {Eigen::Vector2d(0.03, 0.02), Eigen::Vector2d(-0.04, 0.0),
+                                   Eigen::Vector2d(0.0, -0.05), Eigen::Vector2d(0.0, 0.06)}) {
+    SCOPED_TRACE(by.transpose());
+    const Demonstrator demo(MakeScenario({Bump(3, by.x(), by.y())}));
+    const Eigen::Vector3d start(0.05, 0.05, kSize / 2);
+    EXPECT_EQ(CenterAt(demo, 3, 0.0), start);
+    const Eigen::Vector3d end = CenterAt(demo, 3, demo.duration_s());
+    EXPECT_NEAR((end - start - Eigen::Vector3d(by.x(), by.y(), 0)).norm(), 0.0, 1e-9);
+    ASSERT_EQ(demo.bumps().size(), 1u);
+    const Demonstrator::BumpTiming& bump = demo.bumps()[0];
+    EXPECT_EQ(bump.step, 0);
+    EXPECT_EQ(bump.block, 3);
+    EXPECT_NEAR((bump.from - start).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((bump.to - end).norm(), 0.0, 1e-12);
+    // The block moves only between the touch and the stop, 0.2 to 0.5 s,
+    // along a straight line on the table, never held, never turned.
+    const auto [first, last] = MovingSpan(demo, 3);
+    EXPECT_NEAR(first, bump.begin_s, 2 * kDt);
+    EXPECT_NEAR(last, bump.end_s, 2 * kDt);
+    EXPECT_GE(bump.end_s - bump.begin_s, 0.2);
+    EXPECT_LE(bump.end_s - bump.begin_s, 0.5);
+    bool flagged = false;
+    for (double t : SampleTimes(0.0, demo.duration_s())) {
+      const DeskState state = demo.StateAt(t);
+      const BlockState& b = BlockOf(state, 3);
+      ASSERT_FALSE(b.held);
+      ASSERT_EQ(state.held_block, -1);
+      ASSERT_TRUE(b.world_from_block_rotation.isApprox(Eigen::Quaterniond::Identity()));
+      ASSERT_NEAR(b.center_in_world.z(), kSize / 2, 1e-12);
+      const Eigen::Vector3d moved = b.center_in_world - start;
+      ASSERT_NEAR(moved.head<2>().norm() * by.norm(), moved.head<2>().dot(by), 1e-9) << "off the line, t=" << t;
+      flagged = flagged || state.bumped_block == 3;
+      // The other blocks stay put.
+      ASSERT_EQ(BlockOf(state, 4).center_in_world, Eigen::Vector3d(-0.3, 0.05, kSize / 2));
+    }
+    EXPECT_TRUE(flagged);
+    // The hand is at the block when it starts to slide: low, on the side
+    // the push comes from, and then leaves for the teacher's edge.
+    const DeskState touch = demo.StateAt(bump.begin_s);
+    const Eigen::Vector3d palm_from_block = touch.arm.palm_in_world - start;
+    EXPECT_LT(palm_from_block.head<2>().dot(by), 0.0);
+    EXPECT_LT(palm_from_block.head<2>().norm(), kSize / 2 + 0.08 + 1e-9);
+    EXPECT_LT(touch.arm.palm_in_world.z(), kSize);
+    EXPECT_TRUE(touch.arm.present);
+    EXPECT_DOUBLE_EQ(touch.arm.grip, 0.0);
+  }
+}
+
+TEST(Demonstrator, BumpSlideTimeDependsOnThePersonaAndTheSeed) {
+  DemonstratorSpec fast = TidyPersona(), slow = TidyPersona();
+  fast.speed_mps = 0.45;
+  slow.speed_mps = 0.12;
+  auto slide_s = [](const DemonstratorSpec& p, long long seed) {
+    const Demonstrator demo(MakeScenario({Bump(1, 0.02, 0.0)}, p, seed));
+    return demo.bumps().at(0).end_s - demo.bumps().at(0).begin_s;
+  };
+  EXPECT_LT(slide_s(fast, 7), slide_s(slow, 7));
+  EXPECT_NE(slide_s(fast, 7), slide_s(fast, 8));
+  for (long long seed = 1; seed < 8; ++seed) {
+    for (const auto& p : {fast, slow}) {
+      EXPECT_GE(slide_s(p, seed), 0.2);
+      EXPECT_LE(slide_s(p, seed), 0.5);
+    }
+  }
+}
+
+TEST(Demonstrator, LaterStepsFindABumpedBlockWhereTheBumpLeftIt) {
+  using K = StepSpec::Kind;
+  const Demonstrator demo(MakeScenario({Bump(4, 0.0, 0.03), Grasp(1), Valued(K::kLift, 0.1),
+                                        Beside(K::kCarry, TargetSpec::Kind::kRightOf, 4), Simple(K::kLower),
+                                        Simple(K::kRelease)}));
+  const Eigen::Vector3d four = CenterAt(demo, 4, demo.duration_s());
+  EXPECT_NEAR((four - Eigen::Vector3d(-0.3, 0.08, kSize / 2)).norm(), 0.0, 1e-9);
+  const Eigen::Vector3d one = CenterAt(demo, 1, Timing(demo, 4).end_s);
+  EXPECT_NEAR(one.x(), -0.3 + kSize + 0.02, 1e-9);
+  EXPECT_NEAR(one.y(), 0.08, 1e-9);
+  // The bump comes and goes before the grasp begins.
+  EXPECT_LE(demo.bumps().at(0).end_s, Timing(demo, 1).begin_s);
+}
+
+TEST(Demonstrator, BumpLeavesTheRandomnessOfOtherStepsAlone) {
+  // A scenario without bumps moves exactly as before bumps existed: the
+  // first steps of a script with a bump at its end are identical to the
+  // same script without it.
+  const Demonstrator plain(MakeScenario(Task1Script()));
+  std::vector<StepSpec> script = Task1Script();
+  script.push_back(Bump(3, 0.02, 0.0));
+  const Demonstrator bumped(MakeScenario(script));
+  const double until_s = Timing(plain, 4).end_s;
+  for (double t : SampleTimes(0.0, until_s)) {
+    ASSERT_EQ(plain.StateAt(t).arm.palm_in_world, bumped.StateAt(t).arm.palm_in_world) << t;
+  }
+}
+
+Scenario WithBystander(double start_s, double duration_s, Eigen::Vector2d from, Eigen::Vector2d to,
+                       double height_m) {
+  Scenario s = MakeScenario(Task1Script());
+  BystanderSpec b;
+  b.start_s = start_s;
+  b.duration_s = duration_s;
+  b.from = from;
+  b.to = to;
+  b.height_m = height_m;
+  s.bystanders.push_back(b);
+  return s;
+}
+
+TEST(Demonstrator, BystanderSweepsFromToAtTheHeightAndTouchesNothing) {
+  const Scenario scenario = WithBystander(0.5, 2.0, {-0.35, -0.05}, {0.2, 0.0}, 0.18);
+  const Demonstrator demo(scenario);
+  const Demonstrator alone(MakeScenario(Task1Script()));
+  ASSERT_EQ(demo.bystander_timings().size(), 1u);
+  const Demonstrator::BystanderTiming w = demo.bystander_timings()[0];
+  const double begin_s = Timing(demo, 0).begin_s + 0.5;
+  EXPECT_NEAR(w.sweep_begin_s, begin_s, 1e-12);
+  EXPECT_NEAR(w.sweep_end_s, begin_s + 2.0, 1e-12);
+  EXPECT_NEAR(w.enter_s, begin_s - kBystanderReachS, 1e-12);
+  EXPECT_NEAR(w.leave_s, begin_s + 2.0 + kBystanderReachS, 1e-12);
+  EXPECT_GE(demo.duration_s(), w.leave_s);
+
+  auto bystander = [&](double t) { return demo.StateAt(t).bystander; };
+  EXPECT_FALSE(bystander(w.enter_s - 0.01).present);
+  EXPECT_FALSE(bystander(w.leave_s + 0.01).present);
+  EXPECT_EQ(demo.StateAt(w.leave_s + 0.01).bystander_index, -1);
+  EXPECT_NEAR((bystander(w.sweep_begin_s).palm_in_world - Eigen::Vector3d(-0.35, -0.05, 0.18)).norm(), 0, 1e-9);
+  EXPECT_NEAR((bystander(w.sweep_end_s).palm_in_world - Eigen::Vector3d(0.2, 0.0, 0.18)).norm(), 0, 1e-9);
+  double previous_progress = -1;
+  for (double t : SampleTimes(w.sweep_begin_s, w.sweep_end_s)) {
+    const DeskState state = demo.StateAt(t);
+    const ArmState& arm = state.bystander;
+    ASSERT_TRUE(arm.present);
+    EXPECT_EQ(state.bystander_index, 0);
+    // On the line from -> to, at the height, always onwards.
+    const Eigen::Vector2d along = Eigen::Vector2d(0.55, 0.05).normalized();
+    const Eigen::Vector2d rel = arm.palm_in_world.head<2>() - Eigen::Vector2d(-0.35, -0.05);
+    ASSERT_NEAR(arm.palm_in_world.z(), 0.18, 1e-12);
+    ASSERT_NEAR(rel.x() * along.y() - rel.y() * along.x(), 0.0, 1e-9);
+    ASSERT_GE(rel.dot(along), previous_progress - 1e-12);
+    previous_progress = rel.dot(along);
+    // The arm comes from the far (+y) side, and holds nothing.
+    EXPECT_GT(arm.elbow_in_world.y(), arm.wrist_in_world.y());
+    EXPECT_GT(arm.wrist_in_world.y(), arm.palm_in_world.y());
+    EXPECT_GT(arm.shoulder_from_elbow_m.y(), 0.0);
+    EXPECT_DOUBLE_EQ(arm.grip, 0.0);
+  }
+  // Entering and leaving: from beyond the far edge, above the sweep height.
+  for (double t : SampleTimes(w.enter_s + 1e-6, w.leave_s - 1e-6)) {
+    const ArmState arm = bystander(t);
+    ASSERT_TRUE(arm.present);
+    ASSERT_GE(arm.palm_in_world.z(), 0.18 - 1e-12);
+    ASSERT_LE(arm.palm_in_world.y(), 0.4 + DemonstratorOptions().bystander_off_edge_m + 1e-9);
+  }
+  EXPECT_GT(bystander(w.enter_s + 1e-6).palm_in_world.y(), 0.4);
+  // The demonstrator and the blocks move exactly as without the bystander.
+  for (double t : SampleTimes(0.0, alone.duration_s())) {
+    const DeskState a = alone.StateAt(t), b = demo.StateAt(t);
+    ASSERT_EQ(a.arm.palm_in_world, b.arm.palm_in_world) << t;
+    for (size_t i = 0; i < a.blocks.size(); ++i) ASSERT_EQ(a.blocks[i].center_in_world, b.blocks[i].center_in_world);
+  }
+}
+
+TEST(Demonstrator, ABystanderStillWithdrawingLengthensTheDemonstration) {
+  const Demonstrator alone(MakeScenario(Task1Script()));
+  const double script_s = Timing(alone, 4).end_s - Timing(alone, 0).begin_s;
+  const Demonstrator demo(WithBystander(script_s - 1.0, 1.0, {0.0, 0.0}, {0.1, 0.0}, 0.2));
+  EXPECT_GE(demo.duration_s(), demo.bystander_timings()[0].leave_s);
+  EXPECT_TRUE(demo.StateAt(demo.bystander_timings()[0].sweep_end_s).bystander.present);
+}
+
+TEST(TruthJson, RecordsBumpsAndBystanders) {
+  Scenario scenario = WithBystander(0.5, 1.5, {-0.3, -0.05}, {0.2, -0.05}, 0.2);
+  scenario.script.push_back(Bump(3, 0.0, 0.04));
+  const Demonstrator demo(scenario);
+  const std::string path = ::testing::TempDir() + "/heed_truth_distractions.json";
+  ASSERT_TRUE(WriteTruthJson(scenario, demo, path).ok());
+  Truth truth;
+  const Status read = ReadTruthJson(path, &truth);
+  std::remove(path.c_str());
+  ASSERT_TRUE(read.ok()) << read.message();
+  ASSERT_EQ(truth.bumps.size(), 1u);
+  EXPECT_EQ(truth.bumps[0].step, 5);
+  EXPECT_EQ(truth.bumps[0].block, 3);
+  EXPECT_NEAR(truth.bumps[0].begin_s, demo.bumps()[0].begin_s, 1e-12);
+  EXPECT_NEAR((truth.bumps[0].to - truth.bumps[0].from - Eigen::Vector3d(0, 0.04, 0)).norm(), 0.0, 2e-6);
+  ASSERT_EQ(truth.bystanders.size(), 1u);
+  EXPECT_NEAR((truth.bystanders[0].from - Eigen::Vector3d(-0.3, -0.05, 0.2)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(truth.bystanders[0].leave_s, demo.bystander_timings()[0].leave_s, 1e-12);
+  int bumped_frames = 0, bystander_frames = 0;
+  for (const TruthFrame& frame : truth.frames) {
+    const DeskState state = demo.StateAt(frame.t_s);
+    for (const TruthBlock& b : frame.blocks) bumped_frames += b.bumped ? 1 : 0;
+    EXPECT_EQ(frame.bystander, state.bystander_index);
+    if (frame.bystander >= 0) {
+      ++bystander_frames;
+      EXPECT_LT((frame.bystander_arm.palm_in_world - state.bystander.palm_in_world).norm(), 1e-6);
+      EXPECT_LT((frame.bystander_arm.elbow_in_world - state.bystander.elbow_in_world).norm(), 1e-6);
+    }
+  }
+  // 0.2-0.5 s of sliding at 30 fps; 1.5 s of sweep plus the reach in and out.
+  EXPECT_GE(bumped_frames, 5);
+  EXPECT_LE(bumped_frames, 16);
+  EXPECT_GE(bystander_frames, static_cast<int>((1.5 + 2 * kBystanderReachS) * 30) - 1);
+}
+
 }  // namespace
 }  // namespace heed

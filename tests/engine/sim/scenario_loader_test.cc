@@ -182,5 +182,114 @@ TEST(ScenarioLoader, OptionalKeysTakeTheirDefaults) {
   EXPECT_EQ(r.scenario.cameras[0].up, Eigen::Vector3d(0, 0, 1));
 }
 
+// The second example's script with `step` inserted before script[index].
+std::function<void(json&)> InsertStep(size_t index, json step) {
+  return [index, step](json& d) { d["script"].insert(d["script"].begin() + index, step); };
+}
+
+TEST(ScenarioLoader, BumpStepIsRead) {
+  json doc = ExampleJson();
+  InsertStep(3, {{"bump", 2}, {"by", {0.03, -0.01}}})(doc);
+  const ScenarioLoadResult r = ParseScenario(doc.dump(), "bump.json");
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.scenario.script.size(), 19u);
+  const StepSpec& bump = r.scenario.script[3];
+  EXPECT_EQ(bump.kind, StepSpec::Kind::kBump);
+  EXPECT_EQ(bump.block, 2);
+  EXPECT_DOUBLE_EQ(bump.bump_by.x(), 0.03);
+  EXPECT_DOUBLE_EQ(bump.bump_by.y(), -0.01);
+  EXPECT_STREQ(StepKindName(bump.kind), "bump");
+}
+
+TEST(ScenarioLoader, BumpWhileHoldingOrOfAnUnknownBlockIsRefused) {
+  const std::string m = RefusalAfter(InsertStep(1, {{"bump", 2}, {"by", {0.02, 0.0}}}));
+  EXPECT_NE(m.find("script[1].bump: block 4 is held here"), std::string::npos) << m;
+  const std::string m2 = RefusalAfter(InsertStep(3, {{"bump", 9}, {"by", {0.02, 0.0}}}));
+  EXPECT_NE(m2.find("script[3].bump: unknown block id 9"), std::string::npos) << m2;
+}
+
+TEST(ScenarioLoader, MalformedBumpIsRefused) {
+  const std::string m = RefusalAfter(InsertStep(3, {{"bump", 2}}));
+  EXPECT_NE(m.find("script[3]: expected {\"bump\": block id, \"by\": [dx, dy]}"), std::string::npos) << m;
+  const std::string m2 = RefusalAfter(InsertStep(3, {{"bump", 2}, {"by", {0.01}}}));
+  EXPECT_NE(m2.find("script[3].by: expected an array of 2 numbers"), std::string::npos) << m2;
+  const std::string m3 = RefusalAfter(InsertStep(3, {{"bump", 2}, {"by", {0.05, 0.05}}}));
+  EXPECT_NE(m3.find("script[3].by: a slide of at most 0.06 m, got 0.0707 m"), std::string::npos) << m3;
+  const std::string m4 = RefusalAfter(InsertStep(3, {{"bump", 2}, {"push", {0.01, 0.0}}}));
+  EXPECT_NE(m4.find("script[3].by: missing required key"), std::string::npos) << m4;
+}
+
+TEST(ScenarioLoader, BumpOffTheTableIsRefused) {
+  const std::string m = RefusalAfter([](json& d) {
+    d["blocks"][1]["position"] = {-0.55, -0.12};  // block 2, 2 cm from the left edge
+    InsertStep(3, {{"bump", 2}, {"by", {-0.03, 0.0}}})(d);
+  });
+  EXPECT_NE(m.find("script[3].by: the bump would push block 2 off the table"), std::string::npos) << m;
+}
+
+TEST(ScenarioLoader, BumpIntoABlockIsCheckedWhereTheBlocksAreAtThatStep) {
+  // Block 1 comes to rest left of block 4 at script[12]; before that, block
+  // 4 may slide 3 cm to the left, after it the slide would hit block 1.
+  json doc = ExampleJson();
+  InsertStep(8, {{"bump", 4}, {"by", {-0.03, 0.0}}})(doc);
+  const ScenarioLoadResult before = ParseScenario(doc.dump(), "before.json");
+  EXPECT_TRUE(before.status.ok()) << before.status.message();
+  const std::string m = RefusalAfter(InsertStep(13, {{"bump", 4}, {"by", {-0.03, 0.0}}}));
+  EXPECT_NE(m.find("script[13].by: the bump would push block 4 into block 1"), std::string::npos) << m;
+  // Block 3 rests in front of the gray wall after script[7].
+  const std::string m2 = RefusalAfter(InsertStep(8, {{"bump", 3}, {"by", {0.0, 0.05}}}));
+  EXPECT_NE(m2.find("script[8].by: the bump would push block 3 into obstacle \"gray wall\""), std::string::npos)
+      << m2;
+}
+
+json Bystander(double start, double duration, json from, json to, double height) {
+  return {{"start", start}, {"duration", duration}, {"from", from}, {"to", to}, {"height", height}};
+}
+
+TEST(ScenarioLoader, BystandersAreRead) {
+  json doc = ExampleJson();
+  doc["bystanders"] = {Bystander(1.0, 2.0, {-0.3, 0.02}, {0.3, 0.05}, 0.2),
+                       Bystander(6.0, 1.5, {0.2, 0.1}, {-0.1, 0.0}, 0.25)};
+  const ScenarioLoadResult r = ParseScenario(doc.dump(), "bystanders.json");
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_TRUE(r.warnings.empty());
+  ASSERT_EQ(r.scenario.bystanders.size(), 2u);
+  const BystanderSpec& b = r.scenario.bystanders[1];
+  EXPECT_DOUBLE_EQ(b.start_s, 6.0);
+  EXPECT_DOUBLE_EQ(b.duration_s, 1.5);
+  EXPECT_DOUBLE_EQ(b.from.x(), 0.2);
+  EXPECT_DOUBLE_EQ(b.to.y(), 0.0);
+  EXPECT_DOUBLE_EQ(b.height_m, 0.25);
+}
+
+TEST(ScenarioLoader, BadBystandersAreRefusedNamingTheField) {
+  auto with = [](json b) { return [b](json& d) { d["bystanders"] = {b}; }; };
+  const std::string m = RefusalAfter(with(Bystander(-1.0, 2.0, {0, 0}, {0.1, 0}, 0.2)));
+  EXPECT_NE(m.find("bystanders[0].start: expected a number >= 0"), std::string::npos) << m;
+  const std::string m2 = RefusalAfter(with(Bystander(1.0, 0.0, {0, 0}, {0.1, 0}, 0.2)));
+  EXPECT_NE(m2.find("bystanders[0].duration: expected a positive number"), std::string::npos) << m2;
+  const std::string m3 = RefusalAfter(with(Bystander(1.0, 2.0, {0.7, 0}, {0.1, 0}, 0.2)));
+  EXPECT_NE(m3.find("bystanders[0].from: expected a point on the desk"), std::string::npos) << m3;
+  const std::string m4 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, -0.5}, 0.2)));
+  EXPECT_NE(m4.find("bystanders[0].to: expected a point on the desk"), std::string::npos) << m4;
+  const std::string m5 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.1)));
+  EXPECT_NE(m5.find("bystanders[0].height: expected a height from 0.150 m"), std::string::npos) << m5;
+  const std::string m6 = RefusalAfter([](json& d) { d["bystanders"] = {{{"start", 1.0}}}; });
+  EXPECT_NE(m6.find("bystanders[0].duration: missing required key"), std::string::npos) << m6;
+  const std::string m7 = RefusalAfter([](json& d) { d["bystanders"] = 3; });
+  EXPECT_NE(m7.find("bystanders: expected an array of bystanders"), std::string::npos) << m7;
+}
+
+TEST(ScenarioLoader, BystanderWindowOutsideTheScriptIsRefused) {
+  const std::string m = RefusalAfter([](json& d) { d["bystanders"] = {Bystander(500.0, 2.0, {0, 0}, {0.1, 0}, 0.2)}; });
+  EXPECT_NE(m.find("bystanders[0].duration: the window 500.00..502.00 s ends after the script"), std::string::npos)
+      << m;
+  const std::string m2 = RefusalAfter([](json& d) {
+    d["bystanders"] = {Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.2), Bystander(3.5, 1.0, {0, 0}, {0.1, 0}, 0.2)};
+  });
+  EXPECT_NE(m2.find("bystanders[1].start: starts at 3.50 s, before bystander 0 has withdrawn"), std::string::npos)
+      << m2;
+}
+
 }  // namespace
 }  // namespace heed
