@@ -20,6 +20,12 @@ struct DevsetOptions {
   long long seed = 2009;
   // Repetitions per (task, persona); the paper had five per person.
   int repetitions = 5;
+  // The distraction part instead (issue 14, resources/devset-distraction):
+  // the same desks, persons and scripts, each with two or three
+  // distractions (shared/spec/scenario.md): bumps of untouched blocks and
+  // of task blocks between steps, and a bystander's arm crossing the row of
+  // blocks while the demonstrator waits. Names end in "-distract".
+  bool distraction = false;
   bool Check(std::string* error) const;
 };
 
@@ -31,6 +37,9 @@ struct DevsetScenario {
 // The five personas, by name, in generation order.
 const std::vector<std::string>& DevsetPersonaNames();
 
+// Throws std::runtime_error if a distraction cannot be placed on a desk
+// (which the generator's retries make practically impossible; it would be
+// a bug, not bad input).
 std::vector<DevsetScenario> GenerateDevset(const DevsetOptions& options);
 
 // Writes every scenario of the set into `dir` (created if missing), each file
