@@ -16,11 +16,15 @@ int RunDevset(const std::vector<std::string>& args) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: heed devset --out DIR [--seed N] [--repetitions N]\n\n"
+          "usage: heed devset --out DIR [--seed N] [--repetitions N] [--distraction]\n\n"
           "Writes the development set: both tasks of the paper, five demonstrator\n"
           "personas (%s), N repetitions each (default 5), on varied desks with\n"
           "mirrored layouts and untouched extra blocks. Deterministic from --seed\n"
-          "(default 2009); resources/devset holds the default set.\n",
+          "(default 2009); resources/devset holds the default set.\n\n"
+          "--distraction writes the distraction part instead: the same desks and\n"
+          "scripts with bumps of untouched and of task blocks between steps and a\n"
+          "bystander's arm crossing the row of blocks (names end in -distract);\n"
+          "resources/devset-distraction holds the default one.\n",
           "fast, slow, hesitant, sloppy, careful");
       return 0;
     }
@@ -32,6 +36,8 @@ int RunDevset(const std::vector<std::string>& args) {
       out = value();
     } else if (a == "--seed") {
       options.seed = WholeNumberOption(a, value(), 0, std::numeric_limits<long long>::max());
+    } else if (a == "--distraction") {
+      options.distraction = true;
     } else if (a == "--repetitions") {
       options.repetitions = static_cast<int>(WholeNumberOption(a, value(), 1, 1000));
     } else {
