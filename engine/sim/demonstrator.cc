@@ -523,7 +523,7 @@ class Builder {
                                       options_.bump_slide_min_s, options_.bump_slide_max_s);
     const double total_m = gap_m + length_m;
     double touch_tau = 0.0;  // MinJerk(touch_tau) = gap / total, by bisection
-    if (total_m > 1e-9) {
+    if (length_m > 1e-9) {
       double lo = 0.0, hi = 1.0;
       for (int k = 0; k < 60; ++k) {
         const double mid = 0.5 * (lo + hi);
@@ -531,7 +531,8 @@ class Builder {
       }
       touch_tau = 0.5 * (lo + hi);
     }
-    const double sweep_s = slide_s / std::max(1e-3, 1.0 - touch_tau);
+    // A bump of length 0 brushes the block without moving it.
+    const double sweep_s = length_m > 1e-9 ? slide_s / std::max(1e-3, 1.0 - touch_tau) : slide_s;
     Segment seg = NewSegment(sweep_s);
     seg.palm_to = start + dir * total_m;
     seg.pushed_index = index;

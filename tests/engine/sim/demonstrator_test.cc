@@ -782,6 +782,14 @@ TEST(Demonstrator, BumpLeavesTheRandomnessOfOtherStepsAlone) {
   }
 }
 
+TEST(Demonstrator, AZeroBumpBrushesTheBlockWithoutMovingIt) {
+  const Demonstrator demo(MakeScenario({Bump(3, 0.0, 0.0)}));
+  EXPECT_EQ(CenterAt(demo, 3, demo.duration_s()), Eigen::Vector3d(0.05, 0.05, kSize / 2));
+  EXPECT_LT(demo.duration_s(), 10.0);
+  ASSERT_EQ(demo.bumps().size(), 1u);
+  EXPECT_LE(demo.bumps()[0].end_s - demo.bumps()[0].begin_s, 0.5);
+}
+
 Scenario WithBystander(double start_s, double duration_s, Eigen::Vector2d from, Eigen::Vector2d to,
                        double height_m) {
   Scenario s = MakeScenario(Task1Script());

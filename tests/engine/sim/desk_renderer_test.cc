@@ -201,6 +201,64 @@ TEST(DeskRenderer, TagsInRecordedFramesAreDetectedAtTheirTrueCorners) {
   }
 }
 
+const TagView& ViewOf(const std::vector<TagView>& views, int tag) {
+  for (const auto& v : views) {
+    if (v.tag == tag) return v;
+  }
+  throw std::runtime_error("no view of tag " + std::to_string(tag));
+}
+
+TEST(DeskRenderer, ABystandersArmOccludesTheTagsItPassesOver) {
+  // A second person's hand sweeps along the row of task 1, a little in
+  // front of it, at 18 cm: it comes between the cameras and block 2's top
+  // tag (block 2 is never touched by the demonstrator).
+  Scenario scenario = LoadOrFail("task1-example.json");
+  BystanderSpec b;
+  b.start_s = 0.2;
+  b.duration_s = 2.0;
+  b.from = Eigen::Vector2d(-0.35, -0.08);
+  b.to = Eigen::Vector2d(0.2, -0.08);
+  b.height_m = 0.18;
+  scenario.bystanders.push_back(b);
+  const Demonstrator demonstrator(scenario);
+  const Demonstrator::BystanderTiming w = demonstrator.bystander_timings().at(0);
+  DeskRenderer renderer(scenario);
+  const int kTopOfBlock2 = 20;
+  for (int camera = 0; camera < 2; ++camera) {
+    SCOPED_TRACE("camera " + std::to_string(camera));
+    // Before the bystander reaches in the tag is in plain view.
+    EXPECT_TRUE(ViewOf(renderer.TagViews(camera, demonstrator.StateAt(w.enter_s - 0.05)), kTopOfBlock2).unoccluded);
+    // The cameras' lines of sight to the tag cross the sweep 40 % (left
+    // camera) and 58 % (right) of the way along; sampled finely around
+    // there, and at both ends, where the hand is far from the tag.
+    std::vector<double> taus = {0.0, 1.0};
+    for (int k = 0; k <= 24; ++k) taus.push_back(0.3 + 0.4 * k / 24);
+    int hidden_by_bystander = 0;
+    for (double tau : taus) {
+      const DeskState with = demonstrator.StateAt(w.sweep_begin_s + tau * (w.sweep_end_s - w.sweep_begin_s));
+      ASSERT_TRUE(with.bystander.present);
+      DeskState without = with;
+      without.bystander.present = false;
+      const TagView seen = ViewOf(renderer.TagViews(camera, with), kTopOfBlock2);
+      const TagView clear = ViewOf(renderer.TagViews(camera, without), kTopOfBlock2);
+      // The arm only ever takes pixels away.
+      EXPECT_LE(seen.visible_fraction, clear.visible_fraction + 1e-12);
+      if (clear.unoccluded && !seen.unoccluded) ++hidden_by_bystander;
+      if (tau == 0.0 || tau == 1.0) EXPECT_EQ(seen.unoccluded, clear.unoccluded) << "tau " << tau;
+    }
+    EXPECT_GE(hidden_by_bystander, 2) << "the bystander's hand never hid block 2's top tag";
+    EXPECT_LE(hidden_by_bystander, 20) << "the bystander hid block 2's top tag all along the sweep";
+  }
+  // And it is drawn: the frame with the arm differs from the one without.
+  const DeskState with = demonstrator.StateAt(0.5 * (w.sweep_begin_s + w.sweep_end_s));
+  DeskState without = with;
+  without.bystander.present = false;
+  cv::Mat diff;
+  cv::absdiff(renderer.RenderState(0, with), renderer.RenderState(0, without), diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(diff > 40), 500);
+}
+
 TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
   Scenario scenario = LoadOrFail("task1-example.json");
   for (auto& camera : scenario.cameras) camera.intrinsics.distortion = {-0.18, 0.05, 0.001, -0.0015, 0.0};
