@@ -435,9 +435,10 @@ bool AddBump(Draw& d, const std::vector<int>& candidates, const Outcome& plain, 
 }
 
 // Adds a bystander crossing the row of blocks (the row block 4 stands in)
-// a little in front of it, while the demonstrator waits between steps with
-// the hand at rest: a pause long enough for the reach in, the sweep and
-// the withdrawal goes into the script there.
+// 5-13 cm in front of it, where the hand comes between the cameras and the
+// row's top tags, while the demonstrator waits between steps with the hand
+// at rest: a pause long enough for the reach in, the sweep and the
+// withdrawal goes into the script there.
 bool AddBystander(Draw& d, json* doc) {
   const std::vector<size_t> points = BetweenSteps((*doc)["script"]);
   const size_t k = points[1 + static_cast<size_t>(d.Uniform(0, points.size() - 1 - 1e-9))];
@@ -458,7 +459,7 @@ bool AddBystander(Draw& d, json* doc) {
     tallest = std::max(tallest, b.size_m);
   }
   const double row_y = centers.at(4).y();
-  const double y0 = Round(row_y - d.Uniform(0.0, 0.08)), y1 = Round(row_y - d.Uniform(0.0, 0.08));
+  const double y0 = Round(row_y - d.Uniform(0.05, 0.13)), y1 = Round(row_y - d.Uniform(0.05, 0.13));
   const double x0 = Round(std::max(-0.55, min_x - d.Uniform(0.05, 0.12)));
   const double x1 = Round(std::min(0.55, max_x + d.Uniform(0.05, 0.12)));
   const bool leftwards = d.Chance(0.5);
