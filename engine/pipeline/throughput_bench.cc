@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -100,6 +101,26 @@ double PeakRssMb() {
   return usage.ru_maxrss / 1024.0;  // kilobytes on Linux
 }
 
+// One core means OpenCV's own thread pool too: DIS, resize and the blurs
+// split their work over it, and the CPU clock of this thread would not see
+// the other threads' part. Sequential for the bench's duration, restored
+// after (also when a scenario throws).
+class OpenCvThreadsFor {
+ public:
+  explicit OpenCvThreadsFor(bool sequential) : previous_(cv::getNumThreads()), changed_(sequential) {
+    if (changed_) cv::setNumThreads(1);
+  }
+  ~OpenCvThreadsFor() {
+    if (changed_) cv::setNumThreads(previous_);
+  }
+  OpenCvThreadsFor(const OpenCvThreadsFor&) = delete;
+  OpenCvThreadsFor& operator=(const OpenCvThreadsFor&) = delete;
+
+ private:
+  int previous_;
+  bool changed_;
+};
+
 double WallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -110,6 +131,7 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
                                    const ThroughputBenchOptions& options) {
   CheckOptionsOrThrow(options, "ThroughputBenchOptions");
   const bool parallel = options.threads > 1;
+  const OpenCvThreadsFor opencv_threads(!parallel);
   // One core: CPU time of this thread (every stage runs on it); threads:
   // wall time, the only clock that sees the other threads' work overlap.
   auto now = [parallel] { return parallel ? WallSeconds() : ThreadCpuSeconds(); };

@@ -18,8 +18,9 @@ struct ThroughputBenchOptions {
   // Default 300 (10 s at 30 fps: the table registration, the first reach
   // and carry).
   int frames = 300;
-  // 1 runs every stage on the calling thread and the figures are CPU time
-  // of that thread (one core). 2 or more run each camera on its own thread
+  // 1 runs every stage on the calling thread, OpenCV's thread pool off
+  // (cv::setNumThreads(1) for the run), and the figures are CPU time of that
+  // thread (one core). 2 or more run each camera on its own thread
   // (heed's default and, likewise, the plain approach's) and the figures are
   // wall-clock time. Default 1.
   int threads = 1;
