@@ -60,8 +60,12 @@ bool MotionSaliencyOptions::Check(std::string* error) const {
     *error = "MotionSaliencyOptions.sum_level must be in [0, pyramid_levels]";
     return false;
   }
-  if (flow_level < 0 || flow_level > centre_level_min) {
-    *error = "MotionSaliencyOptions.flow_level must be in [0, centre_level_min]";
+  if (flow_level < -1 || flow_level > centre_level_min) {
+    *error = "MotionSaliencyOptions.flow_level must be -1 (automatic) or in [0, centre_level_min]";
+    return false;
+  }
+  if (flow_max_width_px < 16) {
+    *error = "MotionSaliencyOptions.flow_max_width_px must be >= 16";
     return false;
   }
   if (!(reference_motion_px > 0)) {
@@ -80,15 +84,40 @@ bool MotionSaliencyOptions::Check(std::string* error) const {
   return true;
 }
 
-cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
-                      double reference_max) {
+int MotionSaliencyOptions::FlowLevelFor(int width_px) const {
+  if (flow_level >= 0) return flow_level;
+  int level = 0;
+  while (level < centre_level_min && (width_px >> level) > flow_max_width_px) ++level;
+  return level;
+}
+
+namespace {
+
+// Makes `*m` a buffer of `size` and `type` that nothing else holds: the
+// same memory as last frame when only this object holds it (no allocation
+// in the steady state), a new one when a caller still holds the last
+// frame's (a map a caller kept must not change under it).
+void OwnedBuffer(cv::Mat* m, const cv::Size& size, int type) {
+  if (m->u != nullptr && m->u->refcount > 1) m->release();
+  m->create(size, type);
+}
+
+}  // namespace
+
+void NormalizeItti(const cv::Mat& map, const NormalizationOptions& options, double reference_max,
+                   MotionChannelBuffers* buffers, cv::Mat* out) {
   CV_Assert(map.type() == CV_32FC1);
   double map_max = 0;
   cv::minMaxLoc(map, nullptr, &map_max);
   const double m_range = options.range_max;
   const double denominator = std::max(map_max, reference_max);
-  if (!(denominator > 0)) return cv::Mat::zeros(map.size(), CV_32F);
-  cv::Mat scaled = map * (m_range / denominator);
+  if (!(denominator > 0)) {
+    out->create(map.size(), CV_32F);
+    out->setTo(0.0f);
+    return;
+  }
+  cv::Mat& scaled = buffers->scaled;
+  map.convertTo(scaled, CV_32F, m_range / denominator);
 
   // Local maxima: one per 8-connected region above local_max_min_fraction
   // of M, valued at the region's maximum. Counting every pixel that tops its
@@ -96,67 +125,93 @@ cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
   // flow magnitude is never smooth) as competing peaks and suppress the
   // object itself; a region is one object's response (docs/saliency.md).
   const double min_peak = options.local_max_min_fraction * m_range;
-  const cv::Mat above = scaled > min_peak;
-  cv::Mat labels;
-  const int count = cv::connectedComponents(above, labels, 8, CV_32S);
-  std::vector<float> peak(static_cast<size_t>(std::max(count, 1)), 0.0f);
+  cv::compare(scaled, min_peak, buffers->above, cv::CMP_GT);
+  const int count = cv::connectedComponents(buffers->above, buffers->labels, 8, CV_32S);
+  std::vector<float>& peak = buffers->peaks;
+  peak.assign(static_cast<size_t>(std::max(count, 1)), 0.0f);
   for (int y = 0; y < scaled.rows; ++y) {
     const float* value = scaled.ptr<float>(y);
-    const int* label = labels.ptr<int>(y);
+    const int* label = buffers->labels.ptr<int>(y);
     for (int x = 0; x < scaled.cols; ++x) {
       if (label[x] > 0) peak[label[x]] = std::max(peak[label[x]], value[x]);
     }
   }
   // Average of the local maxima other than the global one (one instance of
   // the global value is left out; equal peaks elsewhere still count).
-  std::vector<float> peaks(peak.begin() + 1, peak.end());
   double m_mean = 0;
-  if (peaks.size() > 1) {
-    std::sort(peaks.begin(), peaks.end());
-    peaks.pop_back();
+  if (peak.size() > 2) {  // label 0 is the background: two regions or more
+    const auto global = std::max_element(peak.begin() + 1, peak.end());
     double sum = 0;
-    for (float p : peaks) sum += p;
-    m_mean = sum / static_cast<double>(peaks.size());
+    for (auto it = peak.begin() + 1; it != peak.end(); ++it) {
+      if (it != global) sum += *it;
+    }
+    m_mean = sum / static_cast<double>(peak.size() - 2);
   }
   const double weight = (m_range - m_mean) * (m_range - m_mean);
-  return scaled * weight;
+  scaled.convertTo(*out, CV_32F, weight);
 }
 
-cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
-                      double channel_reference_max, double* sum_max, int feature_level) {
+cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
+                      double reference_max) {
+  MotionChannelBuffers buffers;
+  cv::Mat out;
+  NormalizeItti(map, options, reference_max, &buffers, &out);
+  return out;
+}
+
+void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
+                   double channel_reference_max, int feature_level, MotionChannelBuffers* buffers,
+                   cv::Mat* channel, double* sum_max) {
   CV_Assert(feature.type() == CV_32FC1);
   CV_Assert(feature_level >= 0 && feature_level <= options.centre_level_min);
-  std::vector<cv::Mat> pyramid(static_cast<size_t>(options.pyramid_levels) + 1);
+  std::vector<cv::Mat>& pyramid = buffers->pyramid;
+  pyramid.resize(static_cast<size_t>(options.pyramid_levels) + 1);
   pyramid[feature_level] = feature;  // the levels above it are never read
   for (int level = feature_level + 1; level <= options.pyramid_levels; ++level) {
     const cv::Mat& above = pyramid[level - 1];
     if (above.cols < 2 || above.rows < 2) {
       pyramid[level] = above;  // a tiny image: the pyramid bottoms out
     } else {
+      // A level that shares the one above (after a tiny image) must not be
+      // written into: it gets its own buffer again.
+      if (pyramid[level].data == above.data) pyramid[level].release();
       cv::pyrDown(above, pyramid[level]);
     }
   }
   const cv::Size sum_size = pyramid[options.sum_level].size();
-  cv::Mat sum = cv::Mat::zeros(sum_size, CV_32F);
-  cv::Mat surround, difference, at_sum;
+  cv::Mat& sum = buffers->sum;
+  sum.create(sum_size, CV_32F);
+  sum.setTo(0.0f);
   for (int c = options.centre_level_min; c <= options.centre_level_max; ++c) {
     for (int delta = options.delta_min; delta <= options.delta_max; ++delta) {
       const int s = c + delta;
       // Across-scale difference: the surround is interpolated to the
       // centre's resolution (Itti 1998, section 2.1).
-      cv::resize(pyramid[s], surround, pyramid[c].size(), 0, 0, cv::INTER_LINEAR);
-      cv::absdiff(pyramid[c], surround, difference);
-      const cv::Mat normalized =
-          NormalizeItti(difference, options.normalization, options.reference_motion_px);
+      cv::resize(pyramid[s], buffers->surround, pyramid[c].size(), 0, 0, cv::INTER_LINEAR);
+      cv::absdiff(pyramid[c], buffers->surround, buffers->difference);
+      NormalizeItti(buffers->difference, options.normalization, options.reference_motion_px, buffers,
+                    &buffers->normalized);
       const int interpolation =
-          normalized.cols > sum_size.width ? cv::INTER_AREA : cv::INTER_LINEAR;
-      cv::resize(normalized, at_sum, sum_size, 0, 0, interpolation);
-      sum += at_sum;
+          buffers->normalized.cols > sum_size.width ? cv::INTER_AREA : cv::INTER_LINEAR;
+      cv::resize(buffers->normalized, buffers->at_sum, sum_size, 0, 0, interpolation);
+      sum += buffers->at_sum;
     }
   }
+  pyramid[feature_level].release();  // the caller's; not kept
   if (sum_max != nullptr) cv::minMaxLoc(sum, nullptr, sum_max);
-  if (!options.normalize_channel) return sum;
-  return NormalizeItti(sum, options.normalization, channel_reference_max);
+  if (!options.normalize_channel) {
+    sum.copyTo(*channel);
+    return;
+  }
+  NormalizeItti(sum, options.normalization, channel_reference_max, buffers, channel);
+}
+
+cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
+                      double channel_reference_max, double* sum_max, int feature_level) {
+  MotionChannelBuffers buffers;
+  cv::Mat channel;
+  MotionChannel(feature, options, channel_reference_max, feature_level, &buffers, &channel, sum_max);
+  return channel;
 }
 
 MotionSaliency::MotionSaliency(const MotionSaliencyOptions& options) : options_(options) {
@@ -165,14 +220,17 @@ MotionSaliency::MotionSaliency(const MotionSaliencyOptions& options) : options_(
     dis_ = cv::DISOpticalFlow::create(options_.flow_method == FlowMethod::kDisUltrafast
                                           ? cv::DISOpticalFlow::PRESET_ULTRAFAST
                                           : cv::DISOpticalFlow::PRESET_FAST);
-    // DIS already estimates at a coarser scale (its finest scale, 2 in both
-    // presets: a quarter of the resolution) and upsamples. On frames
-    // pyrDown-ed flow_level times the same estimate is flow_level scales
-    // less fine, so patches cover the same part of the scene.
-    if (options_.flow_level > 0) {
-      dis_->setFinestScale(std::max(0, dis_->getFinestScale() - options_.flow_level));
-    }
+    dis_finest_scale_ = dis_->getFinestScale();
   }
+}
+
+void MotionSaliency::SetLevelFor(const cv::Size& size) {
+  level_ = options_.FlowLevelFor(size.width);
+  // DIS already estimates at a coarser scale (its finest scale, 2 in both
+  // presets: a quarter of the resolution) and upsamples. On frames
+  // pyrDown-ed level_ times the same estimate is level_ scales less fine,
+  // so patches cover the same part of the scene.
+  if (dis_) dis_->setFinestScale(std::max(0, dis_finest_scale_ - level_));
 }
 
 void MotionSaliency::Reset() {
@@ -205,20 +263,24 @@ double MotionSaliency::ReferenceMax(const cv::Size& image_size) {
   return reference_max_;
 }
 
-cv::Mat MotionSaliency::ToGray(const cv::Mat& frame) const {
-  cv::Mat gray;
+void MotionSaliency::ToGray(const cv::Mat& frame) {
+  // At level 0 straight into gray_; otherwise at the input resolution into
+  // gray_levels_[0], pyrDown-ed level by level, the last level into gray_.
+  if (gray_levels_.size() < static_cast<size_t>(level_)) gray_levels_.resize(level_);
+  cv::Mat& full = level_ == 0 ? gray_ : gray_levels_[0];
   if (frame.channels() == 3) {
-    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(frame, full, cv::COLOR_BGR2GRAY);
   } else if (frame.channels() == 4) {
-    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+    cv::cvtColor(frame, full, cv::COLOR_BGRA2GRAY);
   } else {
-    gray = frame.clone();
+    frame.copyTo(full);
   }
   if (options_.preblur_sigma_px > 0) {
-    cv::GaussianBlur(gray, gray, cv::Size(0, 0), options_.preblur_sigma_px);
+    cv::GaussianBlur(full, full, cv::Size(0, 0), options_.preblur_sigma_px);
   }
-  for (int level = 0; level < options_.flow_level; ++level) cv::pyrDown(gray, gray);
-  return gray;
+  for (int level = 1; level <= level_; ++level) {
+    cv::pyrDown(gray_levels_[level - 1], level == level_ ? gray_ : gray_levels_[level]);
+  }
 }
 
 void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current,
@@ -251,82 +313,89 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
         std::to_string(frame.type()));
     return result;
   }
-  result.saliency = cv::Mat::zeros(frame.size(), CV_32F);
-  cv::Mat gray = ToGray(frame);
-  if (!previous_gray_.empty() && previous_size_ != frame.size()) {
-    result.status = Status::Error(
-        "MotionSaliency::Process: frame size changed from " +
-        std::to_string(previous_size_.width) + "x" + std::to_string(previous_size_.height) +
-        " to " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-        "; the motion estimate restarts from this frame");
-    previous_gray_ = gray;
+  OwnedBuffer(&saliency_, frame.size(), CV_32F);
+  result.saliency = saliency_;
+  const bool restart = previous_gray_.empty() || previous_size_ != frame.size();
+  if (restart) {
+    result.saliency.setTo(0.0f);
+    if (!previous_gray_.empty()) {
+      result.status = Status::Error(
+          "MotionSaliency::Process: frame size changed from " +
+          std::to_string(previous_size_.width) + "x" + std::to_string(previous_size_.height) +
+          " to " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+          "; the motion estimate restarts from this frame");
+      flow_.release();
+    }
+    SetLevelFor(frame.size());
+    ToGray(frame);
+    std::swap(previous_gray_, gray_);
     previous_size_ = frame.size();
-    flow_.release();
     return result;
   }
-  if (previous_gray_.empty()) {
-    previous_gray_ = gray;
-    previous_size_ = frame.size();
-    return result;
-  }
+  ToGray(frame);
 
-  cv::Mat flow;
   const double flow_start_s = ThreadCpuSeconds();
-  ComputeFlow(previous_gray_, gray, &flow);
+  // Released first: DIS takes a flow of the right size on input as its
+  // initial estimate, and last frame's (gated) flow would change the result.
+  level_flow_.release();
+  ComputeFlow(previous_gray_, gray_, &level_flow_);
   last_flow_cpu_s_ = ThreadCpuSeconds() - flow_start_s;
-  // The gate's sizes are in input pixels; at flow_level L one pixel is 2^L.
-  const int level = options_.flow_level;
-  cv::Mat changed;
-  if (options_.change_threshold_gray > 0) {
-    cv::Mat difference;
-    cv::absdiff(previous_gray_, gray, difference);
+  // The gate's sizes are in input pixels; at flow level L one pixel is 2^L.
+  const int level = level_;
+  const bool gated = options_.change_threshold_gray > 0;
+  if (gated) {
+    cv::absdiff(previous_gray_, gray_, difference_);
     const int window = std::max(1, (options_.change_window_px >> level) | 1);
-    cv::blur(difference, difference, cv::Size(window, window));
-    changed = difference > options_.change_threshold_gray;
+    cv::blur(difference_, difference_, cv::Size(window, window));
+    // Where nothing changed; eroding it is dilating the changed area (the
+    // gate grows by dilate_px around what changed).
+    cv::compare(difference_, options_.change_threshold_gray, unchanged_, cv::CMP_LE);
     const int dilate_px = options_.change_dilate_px >> level;
     if (dilate_px > 0) {
       const int side = 2 * dilate_px + 1;
-      cv::dilate(changed, changed, cv::Mat::ones(side, side, CV_8U));
+      if (gate_kernel_.rows != side) gate_kernel_ = cv::Mat::ones(side, side, CV_8U);
+      cv::erode(unchanged_, unchanged_, gate_kernel_);
     }
   }
-  previous_gray_ = gray;
+  std::swap(previous_gray_, gray_);
 
   // Feature map: flow magnitude minus the noise floor (px/frame), so noise
   // alone contributes nothing (soft threshold keeps the map continuous).
-  cv::Mat components[2];
-  cv::split(flow, components);
-  cv::Mat magnitude;
-  cv::magnitude(components[0], components[1], magnitude);
+  cv::split(level_flow_, components_);
+  cv::magnitude(components_[0], components_[1], magnitude_);
   const double to_input_px = static_cast<double>(1 << level);
-  if (level > 0) magnitude *= to_input_px;  // px/frame at the input resolution
-  magnitude -= options_.noise_floor_px;
-  cv::max(magnitude, 0.0, magnitude);
-  if (!changed.empty()) {
-    const cv::Mat unchanged = ~changed;
-    magnitude.setTo(0.0f, unchanged);
-    flow.setTo(cv::Scalar(0.0f, 0.0f), unchanged);
+  // In px/frame at the input resolution, less the noise floor, at least 0.
+  magnitude_.convertTo(magnitude_, CV_32F, to_input_px, -options_.noise_floor_px);
+  cv::max(magnitude_, 0.0, magnitude_);
+  if (gated) {
+    magnitude_.setTo(0.0f, unchanged_);
+    level_flow_.setTo(cv::Scalar(0.0f, 0.0f), unchanged_);
   }
   if (options_.keep_flow) {
+    OwnedBuffer(&flow_, frame.size(), CV_32FC2);
     if (level > 0) {
       // Callers read the flow at the input resolution, in its pixels.
-      cv::resize(flow, flow_, frame.size(), 0, 0, cv::INTER_LINEAR);
+      cv::resize(level_flow_, flow_, frame.size(), 0, 0, cv::INTER_LINEAR);
       flow_ *= to_input_px;
     } else {
-      flow_ = flow;
+      level_flow_.copyTo(flow_);
     }
   }
 
   const double reference_max = ReferenceMax(frame.size());
-  const cv::Mat channel = MotionChannel(magnitude, options_, reference_sum_max_, nullptr, level);
-  cv::resize(channel, result.saliency, frame.size(), 0, 0, cv::INTER_LINEAR);
+  MotionChannel(magnitude_, options_, reference_sum_max_, level, &channel_buffers_, &channel_);
+  cv::resize(channel_, result.saliency, frame.size(), 0, 0, cv::INTER_LINEAR);
   double channel_max = 0;
   cv::minMaxLoc(result.saliency, nullptr, &channel_max);
   result.relative_max = channel_max / reference_max;
   result.has_motion_estimate = true;
 
   // Absolute scale: divide by max(map max, reference max), so a frame with
-  // less motion than the reference is not stretched to 1.
-  result.saliency *= 1.0 / std::max(channel_max, reference_max);
+  // less motion than the reference is not stretched to 1. The channel is
+  // non-negative (N(.) of non-negative maps) and the scale makes its
+  // maximum at most 1, so this is already in [0, 1]; the clamp only takes
+  // rounding off.
+  result.saliency.convertTo(result.saliency, CV_32F, 1.0 / std::max(channel_max, reference_max));
   cv::min(result.saliency, 1.0, result.saliency);
   cv::max(result.saliency, 0.0, result.saliency);
   return result;

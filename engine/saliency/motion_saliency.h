@@ -89,12 +89,17 @@ struct MotionSaliencyOptions {
   // level a quarter of the pixels) and enter the pyramid there. The noise
   // floor and the change gate's sizes stay in input pixels (converted); the
   // flow kept for callers is brought back to the input resolution. 0 =
-  // input resolution; at most centre_level_min. Default 0: level 1 halves
-  // the flow's and the saliency's cost (docs/performance.md) and recognised
-  // the shared examples and four development scenarios as before, but the
-  // development set has not been rerun from pixels with it; it becomes the
-  // default once that run shows no loss.
-  int flow_level = 0;
+  // input resolution; at most centre_level_min. Default -1: chosen from the
+  // frame width (FlowLevelFor), so that the flow costs the same at 640x480
+  // and 1280x720 (docs/saliency.md, docs/performance.md).
+  int flow_level = -1;
+  // With flow_level -1: the flow is computed at the finest level whose
+  // width is at most this, pixels (capped at centre_level_min). Default 320:
+  // level 0 up to 320 px wide, 1 at 640x480, 2 at 1280x720.
+  int flow_max_width_px = 320;
+  // The flow level used for frames `width_px` wide (flow_level, or the
+  // automatic choice above). Options are assumed checked.
+  int FlowLevelFor(int width_px) const;
   // Keep the last flow field so callers (overlays, shake aid) can read it.
   // Default true.
   bool keep_flow = true;
@@ -140,6 +145,27 @@ cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
 cv::Mat MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
                       double channel_reference_max, double* sum_max = nullptr, int feature_level = 0);
 
+// Working buffers of the motion channel, kept between frames so that the
+// per-frame path allocates nothing once the image size is stable (issue 11:
+// no per-frame allocations in the hot loop).
+struct MotionChannelBuffers {
+  std::vector<cv::Mat> pyramid;
+  cv::Mat surround, difference, normalized, at_sum, sum;
+  // NormalizeItti's scratch: the scaled map, its mask above the peak
+  // threshold, the region labels and the regions' maxima.
+  cv::Mat scaled, above, labels;
+  std::vector<float> peaks;
+};
+
+// NormalizeItti into `out` (may be `map`), with `buffers`' scratch.
+void NormalizeItti(const cv::Mat& map, const NormalizationOptions& options, double reference_max,
+                   MotionChannelBuffers* buffers, cv::Mat* out);
+
+// MotionChannel into `channel`, with `buffers` reused from call to call.
+void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
+                   double channel_reference_max, int feature_level, MotionChannelBuffers* buffers,
+                   cv::Mat* channel, double* sum_max = nullptr);
+
 // Motion saliency for one camera stream. Keeps the previous frame; one
 // instance per camera, each used from a single thread.
 class MotionSaliency {
@@ -169,14 +195,27 @@ class MotionSaliency {
 
  private:
   SaliencyResult ProcessTimed(const cv::Mat& frame);
-  cv::Mat ToGray(const cv::Mat& frame) const;
+  // Gray, pre-blurred, pyrDown-ed to level_ into gray_.
+  void ToGray(const cv::Mat& frame);
   void ComputeFlow(const cv::Mat& previous, const cv::Mat& current, cv::Mat* flow);
+  // Sets level_ for frames of `size` and DIS's finest scale to match.
+  void SetLevelFor(const cv::Size& size);
 
   MotionSaliencyOptions options_;
   cv::Ptr<cv::DISOpticalFlow> dis_;
-  cv::Mat previous_gray_;  // at flow_level
+  int dis_finest_scale_ = 0;  // the preset's, at the input resolution
+  int level_ = 0;              // the flow level of the current stream
+  cv::Mat gray_, previous_gray_;  // at level_
+  // Scratch: [0] the gray frame at the input resolution, [l] level l.
+  std::vector<cv::Mat> gray_levels_;
   cv::Size previous_size_;  // of the input frame
+  // Per-frame scratch at level_: the flow, the change gate, the feature map.
+  cv::Mat level_flow_, difference_, unchanged_, gate_kernel_, magnitude_;
+  cv::Mat components_[2];
+  cv::Mat channel_;
+  MotionChannelBuffers channel_buffers_;
   cv::Mat flow_;
+  cv::Mat saliency_;  // the returned map, reused when no caller holds it
   cv::Size reference_size_;
   double reference_sum_max_ = 0;  // sum before the channel N(.), reference motion
   double reference_max_ = 0;      // final channel maximum, reference motion

@@ -234,5 +234,78 @@ TEST(MotionSaliencyOptions, CheckNamesTheField) {
   EXPECT_THROW(MotionSaliency{options}, std::invalid_argument);
 }
 
+TEST(MotionSaliencyOptions, FlowLevelFollowsTheImageWidth) {
+  // Automatic (-1): the same flow width at 640x480 and 1280x720.
+  MotionSaliencyOptions automatic;
+  ASSERT_EQ(automatic.flow_level, -1);
+  EXPECT_EQ(automatic.FlowLevelFor(160), 0);
+  EXPECT_EQ(automatic.FlowLevelFor(320), 0);
+  EXPECT_EQ(automatic.FlowLevelFor(640), 1);
+  EXPECT_EQ(automatic.FlowLevelFor(1280), 2);
+  EXPECT_EQ(automatic.FlowLevelFor(1920), automatic.centre_level_min);  // capped
+  MotionSaliencyOptions fixed;
+  fixed.flow_level = 0;
+  EXPECT_EQ(fixed.FlowLevelFor(1280), 0);
+  fixed.flow_max_width_px = 4;
+  std::string error;
+  EXPECT_FALSE(fixed.Check(&error));
+  EXPECT_NE(error.find("flow_max_width_px"), std::string::npos);
+}
+
+TEST(MotionSaliency, AutomaticLevelAtVgaIsLevelOne) {
+  // At 640x480 the automatic choice computes exactly what flow_level 1 does.
+  const cv::Size size(640, 480);
+  const cv::Mat background = Texture(size, 6, 2.0);
+  const cv::Mat square = Texture(cv::Size(64, 64), 7, 1.5);
+  MotionSaliencyOptions level1;
+  level1.flow_level = 1;
+  MotionSaliency automatic, fixed(level1);
+  cv::RNG rng(3);
+  for (int frame = 0; frame < 4; ++frame) {
+    const cv::Mat image =
+        AddNoise(SceneWithSquare(background, square, cv::Point(200 + 4 * frame, 200)), 2.0, &rng);
+    const SaliencyResult a = automatic.Process(image);
+    const SaliencyResult b = fixed.Process(image);
+    ASSERT_TRUE(a.status.ok());
+    EXPECT_EQ(cv::norm(a.saliency, b.saliency, cv::NORM_INF), 0.0) << "frame " << frame;
+  }
+  EXPECT_EQ(cv::norm(automatic.flow(), fixed.flow(), cv::NORM_INF), 0.0);
+}
+
+TEST(MotionSaliency, AMapTheCallerKeepsIsNotOverwrittenAndADroppedOneIsReused) {
+  // The working buffers are reused from frame to frame (no allocation in the
+  // steady state), but never under a map or flow a caller still holds.
+  const cv::Size size(320, 240);
+  const cv::Mat background = Texture(size, 8, 2.0);
+  const cv::Mat square = Texture(cv::Size(40, 40), 9, 1.5);
+  cv::RNG rng(4);
+  MotionSaliency saliency;
+  auto frame_at = [&](int x) {
+    return AddNoise(SceneWithSquare(background, square, cv::Point(x, 100)), 2.0, &rng);
+  };
+  saliency.Process(frame_at(60));
+  SaliencyResult kept = saliency.Process(frame_at(64));
+  const cv::Mat kept_copy = kept.saliency.clone();
+  const cv::Mat kept_flow = saliency.flow();
+  const cv::Mat kept_flow_copy = kept_flow.clone();
+  ASSERT_GT(cv::norm(kept_copy, cv::NORM_INF), 0.5);  // the square moved
+  // The square jumps elsewhere: a different map, written beside the kept one.
+  const SaliencyResult next = saliency.Process(frame_at(200));
+  ASSERT_TRUE(next.status.ok());
+  EXPECT_NE(next.saliency.data, kept.saliency.data);
+  EXPECT_GT(cv::norm(next.saliency, kept_copy, cv::NORM_INF), 0.1);
+  EXPECT_EQ(cv::norm(kept.saliency, kept_copy, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(kept_flow, kept_flow_copy, cv::NORM_INF), 0.0);
+  // A map no one holds any more is the next frame's buffer.
+  const uchar* dropped = next.saliency.data;
+  SaliencyResult after;
+  {
+    SaliencyResult discard = saliency.Process(frame_at(204));
+    dropped = discard.saliency.data;
+  }
+  after = saliency.Process(frame_at(208));
+  EXPECT_EQ(after.saliency.data, dropped);
+}
+
 }  // namespace
 }  // namespace heed
