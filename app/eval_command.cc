@@ -20,6 +20,8 @@
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognize_source.h"
 #include "engine/pipeline/recorded_replay.h"
+#include "engine/pipeline/recognition_json.h"
+#include "engine/pipeline/review_recognition.h"
 #include "engine/pipeline/session_trace.h"
 #include "engine/sim/scenario.h"
 
@@ -38,8 +40,10 @@ void PrintEvalHelp() {
       "task (the scenario name's part before the first '-').\n\n"
       "  --json REPORT   also write the report as JSON\n"
       "  --jobs N        scenarios run at once (default 1)\n"
-      "  --ablate X      rerun with a mechanism off: trv (every block relevant)\n"
-      "                  or registration (shaking registers nothing)\n"
+      "  --ablate X      rerun with a mechanism off: trv (every block relevant),\n"
+      "                  registration (shaking registers nothing), trv-persist (the\n"
+      "                  candidate TRV form, on), gate (models for every moved block), impulse\n"
+      "                  (a bump's slide is a move); several comma-separated\n"
       "  --require-correct exit with status 3 unless every scenario is correct\n"
       "  --trace-dir DIR also write each scenario's session trace (every frame's\n"
       "                  perception, relevance and HAMMER state) to DIR/NAME.trace.json\n"
@@ -55,6 +59,13 @@ void PrintEvalHelp() {
       "A folder among the SCENARIO arguments stands for every .json file in it.\n"
       "On a terminal a progress line shows scenario k of n, elapsed and estimated\n"
       "time left. Output paths are checked before any scenario runs.\n");
+}
+
+// What the evaluator scores of a recognition, questions included.
+RecognitionRun RunOf(const RecognitionSummary& summary) {
+  RecognitionRun run{summary.script, summary.registered, summary.frames, {}};
+  for (const Question& q : summary.questions) run.questions.push_back(DescribeQuestion(q));
+  return run;
 }
 
 // Where --trace-dir writes, and --replay-dir reads, a scenario's trace.
@@ -246,7 +257,7 @@ int RunEval(const std::vector<std::string>& args) {
   PipelineOptions pipeline_options;
   pipeline_options.keep_saliency = false;
   if (!ApplyAblation(options.ablation, &pipeline_options)) {
-    std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv or registration)\n", options.ablation.c_str());
+    std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv, registration, trv-persist, gate, impulse)\n", options.ablation.c_str());
     return 2;
   }
   const ScenarioRunner runner = [&](const std::string& file) {
@@ -257,8 +268,11 @@ int RunEval(const std::vector<std::string>& args) {
       if (Status st = ReadSessionTrace(TracePath(replay_dir, loaded.scenario.name), &recorded); !st.ok()) {
         throw std::runtime_error(st.message());
       }
-      const RecognitionSummary summary = RecognizeRecorded(recorded, pipeline_options);
-      return RecognitionRun{summary.script, summary.registered, summary.frames};
+      // RecognizeAgain recomputes the TRVs from the recorded stimulus with
+      // this build's form of eq. (1) (so --ablate trv-persist replays too);
+      // with the recording's options it is the recorded recognition.
+      const RecognitionSummary summary = RecognizeAgain(recorded, pipeline_options, RegistrationOverride{});
+      return RunOf(summary);
     }
     // Streamed frame by frame: a trace is never held whole in memory.
     SessionTraceWriter trace;
@@ -276,7 +290,7 @@ int RunEval(const std::vector<std::string>& args) {
     if (!trace_dir.empty()) {
       if (Status st = trace.Close(); !st.ok()) throw std::runtime_error(st.message());
     }
-    return RecognitionRun{summary.script, summary.registered, summary.frames};
+    return RunOf(summary);
   };
   const bool terminal = ::isatty(::fileno(stderr)) == 1;
   const auto start = std::chrono::steady_clock::now();

@@ -37,7 +37,8 @@ void PrintRecognizeHelp() {
       "  --json OUT             output file (required)\n"
       "  --trace FILE           also write every frame's stages (tracked blocks,\n"
       "                         relevance, HAMMER confidences) as JSON\n"
-      "  --ablate X             run with a mechanism off: trv or registration\n"
+      "  --ablate X             run with a mechanism off: trv, registration,\n"
+      "                         trv-persist, gate or impulse (heed eval --help)\n"
       "  --quiet                no progress on stderr\n",
       kSourceHelp);
 }
@@ -85,7 +86,7 @@ int RunRecognize(const std::vector<std::string>& args) {
   PipelineOptions options;
   options.keep_saliency = false;
   if (!ApplyAblation(ablation, &options)) {
-    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (trv or registration)\n", ablation.c_str());
+    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (trv, registration, trv-persist, gate, impulse)\n", ablation.c_str());
     return 2;
   }
   OpenedSource opened;
@@ -123,6 +124,11 @@ int RunRecognize(const std::vector<std::string>& args) {
     std::fprintf(stderr, "heed recognize: %d frames:", summary.frames);
     for (const auto& s : summary.script) std::fprintf(stderr, " %s", s.c_str());
     std::fprintf(stderr, "\n");
+    // The script keeps each question's best reading; the teacher answers
+    // them in the review panel (heed gui).
+    for (const Question& q : summary.questions) {
+      std::fprintf(stderr, "heed recognize: asks: %s\n", DescribeQuestion(q).c_str());
+    }
   }
   return 0;
 }

@@ -416,11 +416,13 @@ void MainWindow::OnFinished() {
     if (created.ok()) {
       folder_ = std::move(folder);
       review_->SetDraft(draft, folder_.get());
+      review_->SetQuestions(summary->questions);
       statusBar()->showMessage(tr("review kept in %1").arg(Q(dir)), 10000);
       emit ReviewReady(Q(dir));
     } else {
       // The review still works; it is just not kept on disk.
       review_->SetDraft(TaskDraft::FromRecognition(info.name, summary->actions, summary->registrations));
+      review_->SetQuestions(summary->questions);
       ShowError(tr("The review is not kept on disk"), Q(created.message()));
     }
   }

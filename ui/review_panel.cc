@@ -1,6 +1,7 @@
 #include "ui/review_panel.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include <QAction>
@@ -19,6 +20,7 @@
 #include <QVBoxLayout>
 
 #include "engine/hammer/primitive.h"
+#include "engine/task/task_action.h"
 
 namespace heed::ui {
 
@@ -263,6 +265,15 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   reg_layout->addLayout(reg_row);
   layout->addWidget(reg_box, 1);
 
+  auto* question_box = new QGroupBox(tr("Questions (the recogniser was unsure)"), this);
+  auto* question_layout = new QVBoxLayout(question_box);
+  questions_view_ = new QTreeWidget(question_box);
+  questions_view_->setObjectName(QStringLiteral("review_questions"));
+  questions_view_->setHeaderLabels({tr("Step"), tr("Question"), tr("Answer")});
+  questions_view_->setRootIsDecorated(false);
+  question_layout->addWidget(questions_view_);
+  layout->addWidget(question_box, 1);
+
   message_ = new QLabel(this);
   message_->setObjectName(QStringLiteral("review_message"));
   message_->setWordWrap(true);
@@ -324,6 +335,7 @@ ReviewPanel::~ReviewPanel() {
 }
 
 void ReviewPanel::SetDraft(const TaskDraft& draft, ReviewFolder* folder) {
+  questions_.clear();
   replaying_ = true;
   undo_stack_->clear();
   draft_ = draft;
@@ -347,6 +359,7 @@ void ReviewPanel::SetDraft(const TaskDraft& draft, ReviewFolder* folder) {
 }
 
 void ReviewPanel::ClearDraft() {
+  questions_.clear();
   replaying_ = true;
   undo_stack_->clear();
   replaying_ = false;
@@ -647,7 +660,137 @@ void ReviewPanel::Rebuild() {
   RebuildBlockLists();
   RebuildSteps();
   RebuildRegistrations();
+  RebuildQuestions();
   UpdateButtons();
+}
+
+void ReviewPanel::SetQuestions(const std::vector<Question>& questions) {
+  questions_.clear();
+  const auto& steps = draft_.steps();
+  for (const Question& q : questions) {
+    AskedQuestion asked;
+    asked.question = q;
+    if (reviewing_ && q.step >= 0 && q.step < static_cast<int>(steps.size())) asked.step_id = steps[q.step].id;
+    questions_.push_back(asked);
+  }
+  Rebuild();
+}
+
+int ReviewPanel::open_questions() const {
+  return static_cast<int>(std::count_if(questions_.begin(), questions_.end(),
+                                        [](const AskedQuestion& q) { return !q.answered; }));
+}
+
+bool ReviewPanel::AnswerQuestion(int index, int reading) {
+  if (index < 0 || index >= static_cast<int>(questions_.size())) return false;
+  AskedQuestion& asked = questions_[index];
+  const Question& q = asked.question;
+  if (reading < 0 || reading >= static_cast<int>(q.readings.size())) return false;
+  if (asked.answered) {
+    ShowMessage(tr("That question is answered already"), true);
+    return false;
+  }
+  const std::string& answer = q.readings[reading];
+  std::vector<TaskEdit> edits;
+  const TaskStep* step = draft_.Find(asked.step_id);
+  if (q.kind == "bump") {
+    if (reading > 0) {
+      // Not a bump after all: the action it would have made goes in where
+      // the slide was, after the steps that began before it.
+      TaskEdit e = MakeEdit(EditKind::kInsert);
+      if (Status s = ParseAction(answer, &e.action); !s.ok()) {
+        ShowMessage(Text(s.message()), true);
+        return false;
+      }
+      const auto& steps = draft_.steps();
+      e.index = 0;
+      for (size_t i = 0; i < steps.size(); ++i) {
+        if (steps[i].provenance.recognized && steps[i].provenance.begin_frame <= q.begin_frame) e.index = static_cast<int>(i + 1);
+      }
+      edits.push_back(e);
+    }
+  } else if (q.kind == "relevance") {
+    if (answer == "not relevant") {
+      for (const TaskStep& s : draft_.steps()) {
+        const auto& args = s.action.args;
+        if (s.review != ReviewState::kRejected && std::find(args.begin(), args.end(), q.block) != args.end()) {
+          TaskEdit e = MakeEdit(EditKind::kReject);
+          e.step_id = s.id;
+          edits.push_back(e);
+        }
+      }
+    } else if (step) {
+      TaskEdit e = MakeEdit(EditKind::kConfirm);
+      e.step_id = step->id;
+      edits.push_back(e);
+    }
+  } else {
+    if (!step) {
+      ShowMessage(tr("The step this question is about is no longer in the task"), true);
+      return false;
+    }
+    TaskEdit e = MakeEdit(reading == 0 ? EditKind::kConfirm : answer == "none" ? EditKind::kReject : EditKind::kRelabel);
+    e.step_id = step->id;
+    if (e.kind == EditKind::kRelabel) {
+      if (Status s = ParseAction(answer, &e.action); !s.ok()) {
+        ShowMessage(Text(s.message()), true);
+        return false;
+      }
+    }
+    edits.push_back(e);
+  }
+  if (!edits.empty() && !Push(tr("Answer: %1").arg(Text(answer)), edits, false)) return false;
+  asked.answered = true;
+  if (edits.empty()) ShowMessage(tr("Answer: %1").arg(Text(answer)), false);
+  Rebuild();
+  return true;
+}
+
+void ReviewPanel::RebuildQuestions() {
+  questions_view_->clear();
+  // The step list marks the steps asked about.
+  std::map<int, QString> asked_steps;
+  for (const AskedQuestion& a : questions_) {
+    if (a.step_id >= 0 && !a.answered) asked_steps[a.step_id] = Text(a.question.why);
+  }
+  for (int row = 0; row < steps_->topLevelItemCount(); ++row) {
+    QTreeWidgetItem* item = steps_->topLevelItem(row);
+    const auto found = asked_steps.find(item->data(kIndex, kIdRole).toInt());
+    if (found == asked_steps.end()) continue;
+    item->setText(kIndex, item->text(kIndex) + QStringLiteral(" ?"));
+    item->setToolTip(kIndex, tr("The recogniser asks: %1").arg(found->second));
+  }
+  for (size_t i = 0; i < questions_.size(); ++i) {
+    const AskedQuestion& a = questions_[i];
+    const Question& q = a.question;
+    auto* item = new QTreeWidgetItem(questions_view_);
+    int row = -1;
+    const auto& steps = draft_.steps();
+    for (size_t k = 0; k < steps.size(); ++k) {
+      if (steps[k].id == a.step_id) row = static_cast<int>(k);
+    }
+    item->setText(0, row >= 0 ? QString::number(row + 1) : q.block >= 0 ? tr("block %1").arg(q.block) : QString());
+    item->setText(1, Text(q.kind + ": " + q.why));
+    item->setToolTip(1, tr("frames %1-%2").arg(q.begin_frame).arg(q.end_frame));
+    item->setData(0, kFrameRole, q.begin_frame);
+    if (a.answered) {
+      item->setText(2, tr("answered"));
+      for (int c = 0; c < 3; ++c) item->setForeground(c, QBrush(QColor(128, 128, 128)));
+      continue;
+    }
+    auto* answers = new QWidget(questions_view_);
+    auto* row_layout = new QHBoxLayout(answers);
+    row_layout->setContentsMargins(0, 0, 0, 0);
+    for (size_t r = 0; r < q.readings.size(); ++r) {
+      auto* b = new QPushButton(Text(q.readings[r]), answers);
+      b->setObjectName(QStringLiteral("review_answer_%1_%2").arg(i).arg(r));
+      b->setEnabled(reviewing_);
+      const int index = static_cast<int>(i), reading = static_cast<int>(r);
+      connect(b, &QPushButton::clicked, this, [this, index, reading] { AnswerQuestion(index, reading); });
+      row_layout->addWidget(b);
+    }
+    questions_view_->setItemWidget(item, 2, answers);
+  }
 }
 
 void ReviewPanel::RebuildBlockLists() {

@@ -7,6 +7,7 @@
 #include <QMetaType>
 #include <QWidget>
 
+#include "engine/hammer/questions.h"
 #include "engine/pipeline/live_recognition.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/task/review_folder.h"
@@ -82,6 +83,21 @@ class ReviewPanel : public QWidget {
   // does not apply or cannot be journalled.
   bool ApplyRecognition(const std::vector<RecognizedAction>& actions);
 
+  // The recogniser's questions about the draft just set
+  // (RecognitionSummary::questions). Each is listed under the steps with
+  // one button per reading, and its step is marked "?" in the step list;
+  // a question's step index is read against the draft's steps now. A
+  // click answers it as one undoable edit: the kept reading confirms the
+  // step, another reading relabels it, "none" rejects it; for a block near
+  // the relevance threshold "not relevant" rejects the steps naming it;
+  // for a bump, "bump" agrees and an action inserts it where the bump was.
+  // SetDraft and ClearDraft clear them.
+  void SetQuestions(const std::vector<Question>& questions);
+  // What a click on reading `reading` of question `index` does; false with
+  // the message shown when it does not apply.
+  bool AnswerQuestion(int index, int reading);
+  int open_questions() const;
+
   bool reviewing() const { return reviewing_; }
   const TaskDraft& draft() const { return draft_; }
   QUndoStack* undo_stack() const { return undo_stack_; }
@@ -130,6 +146,7 @@ class ReviewPanel : public QWidget {
   void Rebuild();
   void RebuildSteps();
   void RebuildRegistrations();
+  void RebuildQuestions();
   void RebuildBlockLists();
   void UpdateButtons();
   void OnStepSelected();
@@ -146,6 +163,15 @@ class ReviewPanel : public QWidget {
   std::vector<RegistrationEvent> live_registrations_;
   std::vector<int> blocks_;
   Redecider redecider_;
+  // SetQuestions: each question, the draft step id it concerns (-1 for
+  // none) and whether the teacher answered it.
+  struct AskedQuestion {
+    Question question;
+    int step_id = -1;
+    bool answered = false;
+  };
+  std::vector<AskedQuestion> questions_;
+  QTreeWidget* questions_view_ = nullptr;
 
   QLabel* title_ = nullptr;
   QTreeWidget* steps_ = nullptr;

@@ -1,9 +1,11 @@
 #include "engine/eval/evaluator.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "engine/core/options_check.h"
@@ -16,9 +18,16 @@ bool EvaluatorOptions::Check(std::string* error) const {
     *error = "jobs must be from 1 to 64";
     return false;
   }
-  if (!ablation.empty() && ablation != "trv" && ablation != "registration") {
-    *error = "ablation must be empty, \"trv\" or \"registration\"";
-    return false;
+  // The names of ApplyAblation (engine/pipeline/pipeline.h), comma-separated.
+  static const std::set<std::string> kNames = {"trv", "registration", "trv-persist", "gate", "impulse"};
+  size_t from = 0;
+  while (!ablation.empty() && from <= ablation.size()) {
+    const size_t comma = std::min(ablation.find(',', from), ablation.size());
+    if (!kNames.count(ablation.substr(from, comma - from))) {
+      *error = "ablation must be empty or comma-separated names of trv, registration, trv-persist, gate, impulse";
+      return false;
+    }
+    from = comma + 1;
   }
   return true;
 }
@@ -72,6 +81,7 @@ ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {
     o.recognized = run.script;
     o.registered = run.registered;
     o.frames = run.frames;
+    o.questions = run.questions;
   } catch (const std::exception& e) {
     o.failure = e.what();
   } catch (...) {

@@ -13,6 +13,9 @@ struct RecognitionRun {
   std::vector<std::string> script;
   std::vector<int> registered;
   int frames = 0;
+  // The recogniser's questions (RecognitionSummary::questions), as
+  // DescribeQuestion prints them.
+  std::vector<std::string> questions;
 };
 
 // Runs a scenario file from pixels to task; throws with a message on failure.

@@ -27,6 +27,8 @@ std::map<std::string, TaskSummary> EvalReport::Summary() const {
     t.missing += s.errors.missing;
     t.registration_errors += s.registration_errors;
     t.failed_runs += s.failure.empty() ? 0 : 1;
+    t.questions += static_cast<int>(s.questions.size());
+    if (!s.questions.empty()) ++(s.correct ? t.asked_right : t.asked_wrong);
   }
   return summary;
 }
@@ -49,6 +51,7 @@ nlohmann::json EvalReport::ToJson() const {
                           {"missing", s.errors.missing},
                           {"registration", s.registration_errors}}},
                         {"frames", s.frames},
+                        {"questions", s.questions},
                         {"wall_s", s.wall_s}};
     if (!s.failure.empty()) e["failure"] = s.failure;
     j["scenarios"].push_back(e);
@@ -61,7 +64,10 @@ nlohmann::json EvalReport::ToJson() const {
                           {"confusing", t.confusing},
                           {"missing", t.missing},
                           {"registration_errors", t.registration_errors},
-                          {"failed_runs", t.failed_runs}};
+                          {"failed_runs", t.failed_runs},
+                          {"questions", t.questions},
+                          {"asked_wrong", t.asked_wrong},
+                          {"asked_right", t.asked_right}};
   }
   return j;
 }
@@ -89,6 +95,7 @@ Status EvalReportFromJson(const nlohmann::json& j, const std::string& source, Ev
       o.failure = e.value("failure", std::string());
       o.frames = e.value("frames", 0);
       o.wall_s = e.value("wall_s", 0.0);
+      o.questions = e.value("questions", std::vector<std::string>());
     } catch (const nlohmann::json::exception& ex) {
       return Status::Error(source + ": scenarios[" + std::to_string(i) + "]: " + ex.what());
     }
@@ -136,6 +143,10 @@ std::string EvalReport::FormatTable() const {
       std::snprintf(line, sizeof(line), "  %-22s %5d\n", "runs that failed", t.failed_runs);
       out += line;
     }
+    const int wrong = t.total - t.correct;
+    std::snprintf(line, sizeof(line), "  %-22s %5d (asked on %d of %d wrong, %d of %d right)\n", "questions",
+                  t.questions, t.asked_wrong, wrong, t.asked_right, t.correct);
+    out += line;
   }
   for (const auto& s : scenarios) {
     if (s.correct) continue;
@@ -143,6 +154,9 @@ std::string EvalReport::FormatTable() const {
     if (!s.failure.empty()) out += " run failed: " + s.failure;
     for (const auto& a : s.recognized) out += " " + a;
     out += "\n";
+  }
+  for (const auto& s : scenarios) {
+    for (const auto& q : s.questions) out += "  asks (" + s.name + (s.correct ? ", right" : ", wrong") + "): " + q + "\n";
   }
   return out;
 }

@@ -29,6 +29,8 @@ struct ScenarioOutcome {
   std::string failure;
   double wall_s = 0;
   int frames = 0;
+  // What the recogniser asked the teacher about (one line per question).
+  std::vector<std::string> questions;
 };
 
 // Scores a finished run; fills errors, registration_errors and correct.
@@ -44,6 +46,13 @@ struct TaskSummary {
   int missing = 0;
   int registration_errors = 0;
   int failed_runs = 0;
+  // Questions asked, and the demonstrations asked about (at least one
+  // question) among the wrong ones and among the correct ones: the rates
+  // asked-on-wrong = asked_wrong / (total - correct) and asked-on-right =
+  // asked_right / correct.
+  int questions = 0;
+  int asked_wrong = 0;
+  int asked_right = 0;
 };
 
 struct EvalReport {

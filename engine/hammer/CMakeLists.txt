@@ -7,5 +7,6 @@ add_library(heed_hammer
   forward_models.cc
   hammer.cc
   recognized_action_json.cc
+  questions.cc
 )
 target_link_libraries(heed_hammer PUBLIC heed_core Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json)

@@ -32,6 +32,7 @@ bool HammerOptions::Check(std::string* error) const {
   if (!(place_distance_tie_m >= 0)) return fail("HammerOptions.place_distance_tie_m must be >= 0 m");
   if (!(shake_grace_s >= 0)) return fail("HammerOptions.shake_grace_s must be >= 0 s");
   if (!(relevance_grace_s >= 0)) return fail("HammerOptions.relevance_grace_s must be >= 0 s");
+  if (!(impulse_max_s >= 0)) return fail("HammerOptions.impulse_max_s must be >= 0 s");
   return true;
 }
 
@@ -115,9 +116,25 @@ struct Entry {
 // One manipulation episode of a block.
 struct Episode {
   int start_frame = 0;
+  double start_t_s = 0;
   double end_t_s = kOpen;  // +inf while open
   bool departed = false;   // travelled place_min_travel_m
   bool shaken = false;
+  // For the impulse rule: ever in the air, the last frame seen moving, and
+  // where it started.
+  bool elevated = false;
+  int last_moving_frame = 0;
+  double last_moving_t_s = 0;
+  Eigen::Vector3d start_position_m = Eigen::Vector3d::Zero();
+  bool impulse = false;
+};
+
+// A run of frames [first, last] where a block was relevant; first_t_s is
+// the time of `first`.
+struct RelevantRun {
+  int first = 0;
+  int last = 0;
+  double first_t_s = 0;
 };
 
 // What the recogniser keeps about one block.
@@ -139,6 +156,8 @@ struct BlockTrack {
   // Where the block started (or last came to rest beside a block) and
   // whether it has since travelled place_min_travel_m from there.
   Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();
+  // Where it last rested outside an episode (for ImpulseEvent's slide).
+  Eigen::Vector3d resting_m = Eigen::Vector3d::Zero();
   bool departed = false;
   int candidate = -1;  // serial of the open candidate, -1 when none
   int last_entry = -1;  // serial of its last accepted action, -1 when none
@@ -146,11 +165,20 @@ struct BlockTrack {
   Eigen::Vector3d place_lock_position_m = Eigen::Vector3d::Zero();
   // Relevance history: runs [first, last] of frames where the block was in
   // RelevanceFrame::relevant (TRV over threshold or registered).
-  std::vector<std::pair<int, int>> relevant_runs;
+  std::vector<RelevantRun> relevant_runs;
 
   // True when the block was relevant at some frame >= `from_frame`.
   bool RelevantSince(int from_frame) const {
-    return !relevant_runs.empty() && relevant_runs.back().second >= from_frame;
+    return !relevant_runs.empty() && relevant_runs.back().last >= from_frame;
+  }
+  // True when it was relevant at some frame >= `from_frame` that was no
+  // later than `until_t_s`.
+  bool RelevantBetween(int from_frame, double until_t_s) const {
+    for (auto it = relevant_runs.rbegin(); it != relevant_runs.rend(); ++it) {
+      if (it->last < from_frame) return false;
+      if (it->first_t_s <= until_t_s) return true;
+    }
+    return false;
   }
 };
 
@@ -165,6 +193,7 @@ struct Hammer::Impl {
   std::deque<Candidate> queue;
   std::map<int, Entry> entries;  // by serial: accepted actions, pending or settled
   std::vector<RecognizedAction> actions;
+  std::vector<ImpulseEvent> impulses;
   std::vector<int> action_serials;  // serial of each of actions
   int next_serial = 0;
   int frame = 0;
@@ -234,6 +263,10 @@ struct Hammer::Impl {
     ++track.episode;
     Episode e;
     e.start_frame = frame;
+    e.start_t_s = t_s;
+    e.last_moving_frame = frame;
+    e.last_moving_t_s = t_s;
+    e.start_position_m = rest_position_m;
     track.episodes.push_back(e);
     track.shaken = false;
     track.anchor_m = rest_position_m;
@@ -261,20 +294,51 @@ struct Hammer::Impl {
     tracks.at(actor).candidate = -1;
   }
 
+  // At the end of an episode: one that never left the table and moved for
+  // less than impulse_max_s was a bump (HammerOptions::impulse_max_s); like
+  // a shake, its candidates and pending actions go. The block stays where
+  // it came to rest: its next episode (and place references) start there.
+  void EndImpulse(int id, BlockTrack& track, const BlockMotion& m, HammerFrame* out) {
+    Episode& ep = track.episodes.back();
+    if (options.impulse_max_s <= 0 || ep.elevated || ep.shaken) return;
+    if (ep.last_moving_t_s - ep.start_t_s >= options.impulse_max_s) return;
+    ep.impulse = true;
+    ImpulseEvent event;
+    event.block = id;
+    event.begin_frame = ep.start_frame;
+    event.end_frame = ep.last_moving_frame;
+    event.displacement_m = (m.position_m - ep.start_position_m).norm();
+    event.duration_s = ep.last_moving_t_s - ep.start_t_s;
+    std::map<int, std::string> dropped;  // by serial: lead order
+    for (const Candidate& c : queue) {
+      if (c.key.actor == id && c.episode == track.episode && !c.dropped) dropped[c.serial] = c.key.ToString();
+    }
+    for (const auto& [serial, e] : entries) {
+      if (e.actor == id && e.episode == track.episode && !e.recorded && !e.dropped) {
+        dropped[serial] = e.action.ToString();
+      }
+    }
+    for (const auto& [serial, name] : dropped) event.dropped.push_back(name);
+    event.had_actions = !dropped.empty();
+    DropCandidates(id, track.episode);
+    impulses.push_back(event);
+    if (out) out->impulses.push_back(event);
+  }
+
   // The relevance history of every block.
   void UpdateRelevance() {
     for (int id : relevant) {
       BlockTrack& track = Track(id);
-      if (!track.relevant_runs.empty() && track.relevant_runs.back().second == frame - 1) {
-        track.relevant_runs.back().second = frame;
-      } else if (track.relevant_runs.empty() || track.relevant_runs.back().second < frame) {
-        track.relevant_runs.emplace_back(frame, frame);
+      if (!track.relevant_runs.empty() && track.relevant_runs.back().last == frame - 1) {
+        track.relevant_runs.back().last = frame;
+      } else if (track.relevant_runs.empty() || track.relevant_runs.back().last < frame) {
+        track.relevant_runs.push_back(RelevantRun{frame, frame, t_s});
       }
     }
   }
 
   // Motion, manipulation episodes and the place anchor of every block.
-  void UpdateBlocks(const WorldState& world, const RelevanceFrame& relevance) {
+  void UpdateBlocks(const WorldState& world, const RelevanceFrame& relevance, HammerFrame* out) {
     const std::set<int> shaking(relevance.shaking.begin(), relevance.shaking.end());
     const std::set<int> recognised_shakes(relevance.shakes_recognised.begin(), relevance.shakes_recognised.end());
     for (const TrackedBlock& block : world.blocks) {
@@ -292,6 +356,7 @@ struct Hammer::Impl {
       // with the noise so jitter neither keeps a resting block's episode
       // open nor starts a new one.
       const double radius_m = std::max(options.rest_radius_m, m.margin_m);
+      if (track.settled_t_s == kNever) track.resting_m = m.position_m;  // first sighting
       if (track.settled_t_s == kNever ||
           (m.position_m - track.settled_position_m).norm() > radius_m) {
         track.settled_position_m = m.position_m;
@@ -309,11 +374,24 @@ struct Hammer::Impl {
           DropCandidates(block.id, track.episode);
         }
       } else if (m.moving && !settled) {
-        if (!track.in_episode) StartEpisode(track, track.settled_position_m);
+        if (!track.in_episode) {
+          StartEpisode(track, track.settled_position_m);
+          track.episodes.back().start_position_m = track.resting_m;
+        }
       } else if (track.in_episode && !elevated && settled) {
         track.in_episode = false;
         track.episodes.back().end_t_s = world.t_s;
         FinishCandidate(track);
+        EndImpulse(block.id, track, m, out);
+      }
+      if (!track.in_episode && settled) track.resting_m = m.position_m;
+      if (track.in_episode) {
+        Episode& ep = track.episodes.back();
+        if (elevated) ep.elevated = true;
+        if (m.moving) {
+          ep.last_moving_frame = world.frame;
+          ep.last_moving_t_s = world.t_s;
+        }
       }
       if (track.in_episode && !track.departed &&
           (m.position_m - track.anchor_m).norm() >= options.place_min_travel_m) {
@@ -783,7 +861,11 @@ struct Hammer::Impl {
     for (auto& [serial, e] : entries) {
       if (e.recorded || e.dropped) continue;
       const int start = EpisodeStart(e.actor, e.episode);
-      const bool actor_relevant = Relevant(e.actor, start);
+      // The actor must have been relevant in the action's own episode (up
+      // to relevance_grace_s after it ended): a bump slid it, then the
+      // teacher grasped it later, is not a move of the bump.
+      const bool actor_relevant =
+          tracks.at(e.actor).RelevantBetween(start, EpisodeEnd(e.actor, e.episode) + options.relevance_grace_s);
       const bool actor_expired = force || t_s - EpisodeEnd(e.actor, e.episode) >= options.relevance_grace_s;
       if (!actor_relevant) {
         if (actor_expired) e.dropped = true;
@@ -849,7 +931,10 @@ Hammer::~Hammer() = default;
 
 const std::vector<RecognizedAction>& Hammer::actions() const { return impl_->actions; }
 
-HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& relevance) {
+const std::vector<ImpulseEvent>& Hammer::impulses() const { return impl_->impulses; }
+
+HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& relevance,
+                           const std::set<int>& relevant_ahead) {
   Impl& s = *impl_;
   HammerFrame out;
   out.frame = world.frame;
@@ -866,13 +951,20 @@ HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& releva
   s.trv = relevance.trv;
 
   s.UpdateRelevance();
-  s.UpdateBlocks(world, relevance);
+  s.UpdateBlocks(world, relevance, &out);
 
-  // Every manipulated block's models are verified and updated, relevant at
-  // this frame or not (docs/recognition.md, "Relevance over an episode").
+  // A manipulated block's models are made and updated once it has been
+  // relevant in this manipulation episode, or is known to become relevant
+  // (gate_models); the episode rule of Resolve then settles each action
+  // (docs/recognition.md, "Relevance over an episode").
   for (auto& [id, track] : s.tracks) {
     if (!track.manipulated) continue;
     out.manipulated.push_back(id);
+    if (options_.gate_models && !track.RelevantSince(s.EpisodeStart(id, track.episode)) &&
+        relevant_ahead.count(id) == 0) {
+      out.gated.push_back(id);
+      continue;
+    }
     double ratio = 0;
     const ModelState* leader = s.UpdateActor(id, track, &out, &ratio);
     if (leader && s.Reported(*leader) > out.leader_confidence) {

@@ -82,6 +82,26 @@ struct HammerOptions {
   // place's reference. It covers the relevance stage's lag (eq. 1's TRV
   // rises over a few hundred ms) (s, default 1.0).
   double relevance_grace_s = 1.0;
+  // Paper, section III-B: models exist only for relevant blocks. When true,
+  // a manipulated block's inverse/forward models are made and updated only
+  // while the block is relevant (TRV over threshold or registered) at some
+  // frame of its current manipulation episode so far, or at a later frame
+  // the caller already knows of (Update's `relevant_ahead`: the lagged
+  // recogniser decides a frame lag_frames after perception saw it, so the
+  // relevance of those frames is known at the time of the decision). A
+  // block that becomes relevant has its models start then. False updates
+  // every manipulated block's models (the live view's zero-lag HAMMER,
+  // which knows no later frame; its actions are provisional)
+  // (default true).
+  bool gate_models = true;
+  // A manipulation episode in which the block never left the table (its
+  // centre never elevated_margin_m above resting height) and that was
+  // moving for less than this is an impulse, not a manipulation: the empty
+  // hand brushed the block (a bump) and it slid. Like a shake, it records
+  // no action; the block is tracked where it came to rest. A deliberate
+  // move of the tasks lifts the block, and a drag along the table lasts
+  // longer (s, default 0.7; 0 turns the rule off).
+  double impulse_max_s = 0.7;
 
   bool Check(std::string* error) const;
 };
@@ -109,6 +129,21 @@ struct RecognizedAction {
   bool implied = false;
   // "moveUp(1)", "placeRightOf(1,4)".
   std::string ToString() const;
+};
+
+// A block that slid without being lifted, briefly (HammerOptions::
+// impulse_max_s): a bump, not a manipulation. Reported so the teacher can
+// be asked whether it was meant.
+struct ImpulseEvent {
+  int block = -1;
+  int begin_frame = 0;
+  int end_frame = 0;  // the last frame it was moving
+  double displacement_m = 0;  // how far it slid
+  double duration_s = 0;      // how long it was moving
+  // It had actions waiting (it would have made a move without the rule),
+  // and which ("moveLeft(3)"), in lead order.
+  bool had_actions = false;
+  std::vector<std::string> dropped;
 };
 
 // What the recogniser says about one frame.
@@ -149,6 +184,12 @@ struct HammerFrame {
   // A place shows its preferred tied reference. For display only (the live
   // view shows what is known as soon as it is known); no decision reads it.
   std::vector<RecognizedAction> leading;
+  // Manipulated blocks whose models were not updated this frame because
+  // they have not been relevant (gate_models).
+  std::vector<int> gated;
+  // Impulses (impulse_max_s) that ended this frame: their blocks' motions
+  // recorded nothing.
+  std::vector<ImpulseEvent> impulses;
 };
 
 // HAMMER inverse/forward models (paper, section III-B):
@@ -171,7 +212,10 @@ class Hammer {
 
   // Processes one frame. `relevance` is the relevance stage's output for
   // the same frame.
-  HammerFrame Update(const WorldState& world, const RelevanceFrame& relevance);
+  // `relevant_ahead`: blocks known to be relevant at a later frame than
+  // this one (the lagged recogniser's look-ahead; see gate_models).
+  HammerFrame Update(const WorldState& world, const RelevanceFrame& relevance,
+                     const std::set<int>& relevant_ahead = {});
 
   // Ends the stream: finishes every open lead episode, then records each
   // pending action whose blocks have been relevant and drops the others.
@@ -181,6 +225,8 @@ class Hammer {
   // The task demo representation so far (recorded actions, not pending
   // ones), in the order the actions took the lead.
   const std::vector<RecognizedAction>& actions() const;
+  // Every impulse (a bump's slide) so far, in order.
+  const std::vector<ImpulseEvent>& impulses() const;
 
   const HammerOptions& options() const { return options_; }
 

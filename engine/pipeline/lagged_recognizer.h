@@ -1,6 +1,8 @@
 #pragma once
 
 #include <deque>
+#include <map>
+#include <set>
 #include <vector>
 
 #include "engine/hammer/hammer.h"
@@ -13,6 +15,8 @@ namespace heed {
 // The recognition half of the pipeline: HAMMER (eq. 2-3) running
 // gap_bridge.lag_frames behind perception, so that a block hidden while it
 // moved has the hidden part of its track filled in before it is judged.
+// HAMMER is told which blocks are relevant at any frame of the lag window,
+// since by the time it decides a frame those frames have been seen.
 // The live pipeline and the replay of a recorded session both use this one
 // object, so a replay recognises exactly what the live run did.
 class LaggedRecognizer {
@@ -30,6 +34,10 @@ class LaggedRecognizer {
   const std::vector<HammerFrame>& flushed_frames() const { return flushed_; }
 
   const std::vector<RecognizedAction>& actions() const { return hammer_.actions(); }
+  // HAMMER's impulses (bumps) so far.
+  const std::vector<ImpulseEvent>& impulses() const { return hammer_.impulses(); }
+  // The highest TRV each block reached in the relevance pushed so far.
+  const std::map<int, double>& peak_trv() const { return peak_trv_; }
   // CPU seconds the last Push spent in the stale-gap bridge and in HAMMER.
   double last_bridge_cpu_s() const { return last_bridge_cpu_s_; }
   double last_hammer_cpu_s() const { return last_hammer_cpu_s_; }
@@ -37,6 +45,13 @@ class LaggedRecognizer {
  private:
   StaleGapBridge gap_bridge_;
   std::deque<RelevanceFrame> lagged_relevance_;  // in step with gap_bridge_
+  // Per block, in how many of lagged_relevance_'s frames it is relevant:
+  // what HAMMER, deciding the oldest frame, already knows of the blocks'
+  // relevance ahead of it (HammerOptions::gate_models).
+  std::map<int, int> relevant_ahead_counts_;
+  std::map<int, double> peak_trv_;
+  // HAMMER on the oldest lagged frame, then that frame leaves the window.
+  HammerFrame UpdateOldest(const WorldState& lagged);
   Hammer hammer_;
   std::vector<HammerFrame> flushed_;
   bool finished_ = false;

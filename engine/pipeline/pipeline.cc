@@ -32,6 +32,10 @@ bool PipelineOptions::Check(std::string* error) const {
     *error = "hammer." + inner;
     return false;
   }
+  if (!questions.Check(&inner)) {
+    *error = "questions." + inner;
+    return false;
+  }
   if (!live.Check(&inner)) {
     *error = "live." + inner;
     return false;
@@ -40,6 +44,12 @@ bool PipelineOptions::Check(std::string* error) const {
 }
 
 bool ApplyAblation(const std::string& name, PipelineOptions* options) {
+  if (name.empty()) return true;
+  // Several at once, comma-separated ("trv,impulse").
+  const size_t comma = name.find(',');
+  if (comma != std::string::npos) {
+    return ApplyAblation(name.substr(0, comma), options) && ApplyAblation(name.substr(comma + 1), options);
+  }
   if (name == "trv") {
     options->relevance.use_trv = false;
     return true;
@@ -48,12 +58,35 @@ bool ApplyAblation(const std::string& name, PipelineOptions* options) {
     options->relevance.use_registration = false;
     return true;
   }
-  return name.empty();
+  if (name == "trv-persist") {
+    // Not an ablation: the candidate TRV form (TrvIntegrator), off by
+    // default until it is measured on pixels.
+    options->relevance.persist_s = 1.0;
+    options->relevance.confirm_by_displacement = true;
+    return true;
+  }
+  if (name == "gate") {
+    options->hammer.gate_models = false;
+    return true;
+  }
+  if (name == "impulse") {
+    options->hammer.impulse_max_s = 0;
+    return true;
+  }
+  return false;
 }
 
 namespace {
 const PipelineOptions& Checked(const PipelineOptions& options) {
   CheckOptionsOrThrow(options, "PipelineOptions");
+  return options;
+}
+// The live view's HAMMER runs with no lag, so it knows no relevance ahead
+// of the frame it decides: gating its models would lose every lift that
+// precedes the TRV's rise. Its actions are provisional; the lagged
+// recogniser, which gates, decides.
+HammerOptions LiveHammerOptions(HammerOptions options) {
+  options.gate_models = false;
   return options;
 }
 }  // namespace
@@ -65,7 +98,7 @@ Pipeline::Pipeline(const DeskLayout& layout, PipelineOptions options)
                 std::make_unique<MotionSaliency>(options_.saliency)},
       relevance_(options_.relevance),
       recognizer_(options_.gap_bridge, options_.hammer),
-      live_hammer_(options_.hammer),
+      live_hammer_(LiveHammerOptions(options_.hammer)),
       live_reconciler_(options_.live) {
   if (options_.parallel) {
     for (auto& worker : saliency_workers_) worker = std::make_unique<WorkerThread>();
@@ -177,7 +210,17 @@ RecognitionSummary Pipeline::Finish() {
   for (const RecognizedAction& a : recognizer_.actions()) {
     final_live_.actions.push_back({a, LiveActionStatus::kConfirmed, false});
   }
-  return SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
+  RecognitionSummary summary = SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
+  AskRecognitionQuestions(recognizer_, options_, &summary);
+  return summary;
+}
+
+void AskRecognitionQuestions(const LaggedRecognizer& recognizer, const PipelineOptions& options,
+                             RecognitionSummary* summary) {
+  QuestionOptions asking = options.questions;
+  asking.relevance_threshold = options.relevance.threshold;
+  summary->questions =
+      AskQuestions(recognizer.actions(), recognizer.impulses(), recognizer.peak_trv(), summary->registered, asking);
 }
 
 }  // namespace heed

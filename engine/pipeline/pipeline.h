@@ -10,6 +10,7 @@
 
 #include "engine/core/worker_thread.h"
 #include "engine/hammer/hammer.h"
+#include "engine/hammer/questions.h"
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/desk_layout.h"
 #include "engine/perception/perception.h"
@@ -34,6 +35,9 @@ struct PipelineOptions {
   // hidden part of its track filled in before HAMMER judges it.
   StaleGapBridgeOptions gap_bridge;
   HammerOptions hammer;
+  // When to ask the teacher (RecognitionSummary::questions). Its
+  // relevance_threshold is taken from relevance.threshold.
+  QuestionOptions questions;
   // Live recognition (FrameResult::live): a second HAMMER, with no lag,
   // fed each frame as perception produces it, whose actions are shown
   // provisional until the lagged one confirms them. It never changes the
@@ -55,8 +59,12 @@ struct PipelineOptions {
   bool Check(std::string* error) const;
 };
 
-// Turns an ablation name of `heed eval --ablate` ("trv", "registration") into
-// the option change; false for an unknown name.
+// Turns an ablation name of `heed eval --ablate` into the option change:
+// "trv" (every block relevant), "registration" (shaking registers
+// nothing), "trv-persist" (not an ablation: turns on the candidate TRV
+// form, persist_s 1 s with confirm_by_displacement), "gate" (HAMMER makes models for every manipulated
+// block), "impulse" (no impulse rule: a bump's slide is a move), or
+// several comma-separated; false for an unknown name.
 bool ApplyAblation(const std::string& name, PipelineOptions* options);
 
 // Everything the stages produced for one frame pair.
@@ -103,11 +111,19 @@ struct RecognitionSummary {
   std::vector<int> registered;  // sorted
   std::vector<RegistrationEvent> registrations;
   int frames = 0;
+  // Where the recogniser is unsure (engine/hammer/questions.h): the script
+  // keeps its best reading, the teacher is asked.
+  std::vector<Question> questions;
 };
 
 // The summary of a run: the actions' scripts and the registered set.
 RecognitionSummary SummarizeRecognition(const std::vector<RecognizedAction>& actions,
                                         const std::vector<RegistrationEvent>& registrations, int frames);
+
+// Fills summary->questions from the finished recogniser (its actions,
+// impulses and the blocks' peak TRVs) with `options`' thresholds.
+void AskRecognitionQuestions(const LaggedRecognizer& recognizer, const PipelineOptions& options,
+                             RecognitionSummary* summary);
 
 // One frame pair through every stage: perception, motion saliency,
 // relevance (eq. 1, registration), HAMMER (eq. 2-3). The one place that

@@ -24,6 +24,15 @@ std::string DescribeAction(const RecognizedAction& a) {
   return frames + std::string(reading);
 }
 
+std::string DescribeQuestion(const Question& q) {
+  std::string text = q.kind + " question, frames " + std::to_string(q.begin_frame) + "-" + std::to_string(q.end_frame);
+  if (q.step >= 0) text += ", step " + std::to_string(q.step + 1);
+  if (q.block >= 0) text += ", block " + std::to_string(q.block);
+  text += ": " + q.why + "; readings:";
+  for (const std::string& r : q.readings) text += " " + r;
+  return text;
+}
+
 nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
   nlohmann::json j;
   j["script"] = s.script;
@@ -37,6 +46,8 @@ nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
     j["registrations"].push_back({{"block", r.block}, {"frame", r.frame}, {"t", r.t_s}});
   }
   j["frames"] = s.frames;
+  j["questions"] = nlohmann::json::array();
+  for (const Question& q : s.questions) j["questions"].push_back(QuestionToJson(q));
   return j;
 }
 

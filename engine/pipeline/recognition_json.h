@@ -13,7 +13,9 @@ namespace heed {
 //  "begin": 12, "end": 40, "lead": 20, "confidence": 57, "conf_ratio": 1.6,
 //  "runner_up": "moveLeft(1)", "margin": 41, "implied": false}, ...],
 //  "registered": [4], "registrations": [{"block": 4, "frame": 30, "t": 1.0}],
-//  "frames": 787}
+//  "frames": 787, "questions": [{"kind": "place", "frames": [400, 460],
+//  "step": 6, "readings": ["placeRightOf(1,4)", "placeLeftOf(1,3)"],
+//  "why": "..."}]} (engine/hammer/questions.h)
 nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& summary);
 
 // One action as `heed run` and `heed recognize` print it, with its own
@@ -22,5 +24,10 @@ nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& summary);
 //   "frames 120-180 (lead 150)  confidence 57, 41 ahead of moveLeft(1)"
 //   "frames 300-320 (lead 330)  implied (no model led it; ...)"
 std::string DescribeAction(const RecognizedAction& action);
+
+// One question as `heed recognize` prints it:
+//   "place question, frames 400-460, step 7: ...; readings: placeRightOf(1,4) placeLeftOf(1,3)"
+// (steps counted from 1, as the script is printed).
+std::string DescribeQuestion(const Question& question);
 
 }  // namespace heed

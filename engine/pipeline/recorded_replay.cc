@@ -24,7 +24,9 @@ RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, c
     recognizer.Push(f.world, relevance);
   }
   recognizer.Finish();
-  return SummarizeRecognition(recognizer.actions(), registrations, static_cast<int>(frames.size()));
+  RecognitionSummary summary = SummarizeRecognition(recognizer.actions(), registrations, static_cast<int>(frames.size()));
+  AskRecognitionQuestions(recognizer, options, &summary);
+  return summary;
 }
 
 }  // namespace heed

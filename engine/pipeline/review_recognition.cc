@@ -5,6 +5,7 @@
 
 #include "engine/core/options_check.h"
 #include "engine/pipeline/recorded_replay.h"
+#include "engine/relevance/trv_integrator.h"
 
 namespace heed {
 
@@ -15,27 +16,31 @@ void SortUnique(std::vector<int>* ids) {
   ids->erase(std::unique(ids->begin(), ids->end()), ids->end());
 }
 
-// Eq. (1) again over the recorded stimulus: TRV_t = max(0, TRV_{t-1} +
-// alpha * I_m/S - gamma); a block perception did not list decays. The same
-// operations in the same order as RelevanceTracker::Update, so the
-// recording's alpha and gamma give its TRVs bit for bit.
+// Eq. (1) again over the recorded stimulus, through the TrvIntegrator the
+// relevance stage uses, fed the same inputs (each listed block's recorded
+// stimulus and tracked state; a block perception did not list decays), so
+// the recording's options give its TRVs bit for bit.
 void RecomputeTrv(std::vector<RecordedFrame>* frames, const RelevanceOptions& options) {
-  std::map<int, double> trv;
+  TrvIntegrator integrator(options);
   for (RecordedFrame& f : *frames) {
     RelevanceFrame& r = f.relevance;
     if (r.stimulus.empty() && !r.trv.empty()) {
       // Recorded before the stimulus was: keep what was recorded.
-      trv = r.trv;
       continue;
     }
-    for (const auto& [id, stimulus] : r.stimulus) {
-      double& value = trv[id];
-      value = std::max(0.0, value + options.alpha * stimulus - options.gamma);
+    std::set<int> listed;
+    for (const TrackedBlock& b : f.world.blocks) {
+      const auto s = r.stimulus.find(b.id);
+      if (s == r.stimulus.end()) continue;
+      integrator.Update(b, s->second, f.world.t_s);
+      listed.insert(b.id);
     }
-    for (auto& [id, value] : trv) {
-      if (r.stimulus.count(id) == 0) value = std::max(0.0, value - options.gamma);
+    std::vector<int> absent;
+    for (const auto& [id, value] : integrator.trv()) {
+      if (!listed.count(id)) absent.push_back(id);
     }
-    r.trv = trv;
+    for (int id : absent) integrator.Decay(id);
+    r.trv = integrator.trv();
   }
 }
 

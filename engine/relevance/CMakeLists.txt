@@ -4,6 +4,7 @@ add_library(heed_relevance
   relevance_json.cc
   relevance_tracker.cc
   shake_detector.cc
+  trv_integrator.cc
 )
 target_link_libraries(heed_relevance PUBLIC heed_core Eigen3::Eigen ${OpenCV_LIBS}
   nlohmann_json::nlohmann_json)

@@ -39,6 +39,14 @@ bool RelevanceOptions::Check(std::string* error) const {
     *error = "RelevanceOptions.still_window_s must be > 0";
     return false;
   }
+  if (!(persist_s >= 0)) {
+    *error = "RelevanceOptions.persist_s must be >= 0";
+    return false;
+  }
+  if (!(run_gap_s >= 0)) {
+    *error = "RelevanceOptions.run_gap_s must be >= 0";
+    return false;
+  }
   if (!(min_inside_fraction >= 0 && min_inside_fraction <= 1)) {
     *error = "RelevanceOptions.min_inside_fraction must be in [0, 1]";
     return false;
@@ -81,7 +89,7 @@ RegionSaliency MeasureRegion(const cv::Mat& saliency, const std::vector<cv::Poin
   return region;
 }
 
-RelevanceTracker::RelevanceTracker(const RelevanceOptions& options) : options_(options) {
+RelevanceTracker::RelevanceTracker(const RelevanceOptions& options) : options_(options), integrator_(options_) {
   CheckOptionsOrThrow(options_, "RelevanceTracker");
 }
 
@@ -184,9 +192,8 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     last_mean_saliency_[block.id] = combined;
     out.stimulus[block.id] = combined;
 
-    // Eq. (1), floored at zero.
-    double& trv = trv_[block.id];
-    trv = std::max(0.0, trv + options_.alpha * combined - options_.gamma);
+    // Eq. (1), floored at zero, with Heed's form of the increase.
+    const double trv = integrator_.Update(block, combined, world.t_s);
     double& peak = peak_trv_[block.id];
     peak = std::max(peak, trv);
 
@@ -243,11 +250,13 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     if (!shaking) shake.recognised_in_episode = false;
   }
   // Blocks perception no longer lists keep decaying (eq. (1) with I_m = 0).
-  for (auto& [id, trv] : trv_) {
-    if (present.count(id) == 0) trv = std::max(0.0, trv - options_.gamma);
+  std::vector<int> absent;
+  for (const auto& [id, trv] : integrator_.trv()) {
+    if (present.count(id) == 0) absent.push_back(id);
   }
+  for (int id : absent) integrator_.Decay(id);
 
-  out.trv = trv_;
+  out.trv = integrator_.trv();
   for (const RegistrationEvent& e : registrations_) out.registered.push_back(e.block);
   std::sort(out.registered.begin(), out.registered.end());
   out.relevant = RelevantBlocks(out.trv, out.registered, options_);

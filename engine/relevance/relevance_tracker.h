@@ -13,6 +13,7 @@
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/relevance/shake_detector.h"
+#include "engine/relevance/trv_integrator.h"
 
 namespace heed {
 
@@ -74,6 +75,25 @@ struct RelevanceOptions {
   double still_displacement_one_camera_m = 0.025;
   // Time span of that displacement, seconds. Default 0.3 s.
   double still_window_s = 0.3;
+  // Heed's form of eq. (1)'s increase (TrvIntegrator, docs/recognition.md
+  // "TRV form"): the I_m / S of a run of attributable motion is credited
+  // only once the run has lasted this long, then at once; a shorter run
+  // (a bump's 0.2-0.5 s slide plus still_window_s until it is seen still
+  // again) adds nothing. 0 credits every frame, as eq. (1) reads literally.
+  // Default 0 until measured on pixels (the candidate is 1.0 with
+  // confirm_by_displacement; `heed eval --ablate trv-persist` turns both on,
+  // docs/recognition.md "Distractions") (s).
+  double persist_s = 0.0;
+  // A run's frames without stimulus shorter than this do not end it (a
+  // frame where the block's region is not measurable, a brief pause of the
+  // hand) (s, default 0.3).
+  double run_gap_s = 0.3;
+  // ... and only once the block has been seen displaced (beyond
+  // still_displacement_m, or still_displacement_one_camera_m with one
+  // camera) from where it last stood still: a forearm passing over a block
+  // hides it (and its region takes the arm's saliency) without moving it
+  // (default false until measured, as persist_s).
+  bool confirm_by_displacement = false;
   // Ablation: when false, every block is relevant (TRVs are still
   // computed and reported). Default true.
   bool use_trv = true;
@@ -153,7 +173,7 @@ class RelevanceTracker {
   bool IsRegistered(int block) const;
 
   RelevanceOptions options_;
-  std::map<int, double> trv_;
+  TrvIntegrator integrator_;
   std::map<int, double> peak_trv_;
   std::map<int, double> last_mean_saliency_;
   // Per block: the 3-D detector, one image detector per camera, the

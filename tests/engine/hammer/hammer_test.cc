@@ -479,21 +479,59 @@ TEST(Hammer, PlaceWaitsForItsReferenceToBecomeRelevant) {
 }
 
 // The TRV of a grasped block rises slowly: block 1 (and later block 4)
-// becomes relevant only mid-carry, after its lift is over. Its models were
-// updated all along, so its moveUp is still recorded.
+// becomes relevant only mid-carry, after its lift is over. HAMMER decides
+// a frame when the lagged recogniser has seen the frames after it, so the
+// block's models are made from the start of the manipulation and its
+// moveUp is still recorded.
 TEST(Hammer, ActorRelevantOnlyMidCarryKeepsItsMoveUp) {
   for (double delay_s : {1.0, 2.0}) {
     SyntheticDemo demo = Task1Desk();
     demo.SetRelevanceDelay(1, delay_s);
     demo.SetRelevanceDelay(4, delay_s);
     ScriptTask1(demo, {});
-    const auto got = Recognize(demo, 42);
+    Hammer hammer;
+    synthetic::RunWithLookahead(hammer, demo.Render(42));
+    hammer.Finish();
+    const auto got = Names(hammer.actions());
     EXPECT_EQ(got, kTask1) << "delay " << delay_s << " s: " << Join(got);
   }
 }
 
-// A block never relevant in its episode records nothing, however clearly
-// its models led.
+// The paper's gate read frame by frame, with no look-ahead: the models of
+// block 1 start only once it is relevant, mid-carry, and its lift is lost.
+// With the gate off they are made from the start of the manipulation.
+TEST(Hammer, ModelsStartWhenTheBlockBecomesRelevant) {
+  SyntheticDemo demo = Task1Desk();
+  demo.SetRelevanceDelay(1, 1.5);
+  demo.SetRelevanceDelay(4, 1.5);
+  ScriptTask1(demo, {});
+  const auto frames = demo.Render(42);
+  Hammer gated;
+  bool was_gated = false;
+  for (const auto& frame : frames) {
+    const HammerFrame h = gated.Update(frame.world, frame.relevance);
+    was_gated |= std::count(h.gated.begin(), h.gated.end(), 1) > 0;
+  }
+  gated.Finish();
+  EXPECT_TRUE(was_gated);
+  // No model led the lift: at most the carry in the air implies it.
+  auto lift_led = [](const std::vector<RecognizedAction>& actions) {
+    return std::any_of(actions.begin(), actions.end(),
+                       [](const RecognizedAction& a) { return a.ToString() == "moveUp(1)" && !a.implied; });
+  };
+  EXPECT_FALSE(lift_led(gated.actions())) << Join(Names(gated.actions()));
+  HammerOptions ungated_options;
+  ungated_options.gate_models = false;
+  Hammer ungated(ungated_options);
+  for (const auto& frame : frames) ungated.Update(frame.world, frame.relevance);
+  ungated.Finish();
+  EXPECT_EQ(Names(ungated.actions()), kTask1);
+  EXPECT_TRUE(lift_led(ungated.actions()));
+}
+
+// A block never relevant in its manipulation gets no models at all (gate
+// on), so it never even leads; with the gate off its models lead, its moves
+// wait as pending, and they are dropped since it never was relevant.
 TEST(Hammer, MovesOfABlockNeverRelevantAreDropped) {
   SyntheticDemo demo = Task1Desk();
   demo.SetRelevanceDelay(1, 1000);
@@ -504,7 +542,19 @@ TEST(Hammer, MovesOfABlockNeverRelevantAreDropped) {
   demo.Lower();
   demo.Release();
   demo.Still(2.0);
-  Hammer hammer;
+  {
+    Hammer hammer;
+    bool any_model = false;
+    for (const HammerFrame& h : synthetic::RunWithLookahead(hammer, demo.Render(43))) {
+      any_model |= h.confidence.count("moveUp(1)") > 0 || !h.pending.empty();
+    }
+    EXPECT_FALSE(any_model);
+    EXPECT_TRUE(hammer.Finish().empty());
+    EXPECT_TRUE(hammer.actions().empty());
+  }
+  HammerOptions options;
+  options.gate_models = false;
+  Hammer hammer(options);
   bool was_pending = false;
   for (const auto& frame : demo.Render(43)) {
     was_pending |= !hammer.Update(frame.world, frame.relevance).pending.empty();
@@ -512,6 +562,84 @@ TEST(Hammer, MovesOfABlockNeverRelevantAreDropped) {
   EXPECT_TRUE(was_pending);
   EXPECT_TRUE(hammer.Finish().empty());
   EXPECT_TRUE(hammer.actions().empty()) << hammer.actions().front().ToString();
+}
+
+// A bump (the empty hand brushes a block, which slides 4 cm along the
+// table in 0.3 s) is an impulse, not a manipulation, even when it pushes
+// the block's TRV over the threshold: task 1 with an untouched block
+// bumped between the steps records task 1 only; with the impulse rule off
+// the slide becomes a move.
+TEST(Hammer, BumpOfAnUntouchedBlockRecordsNothing) {
+  SyntheticDemo demo = Task1Desk();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Bump(3, 0.04, 0.0);
+  demo.Grasp(4);
+  demo.Lift(0.1);
+  demo.CarryRightOf(1);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+  Hammer hammer;
+  std::vector<ImpulseEvent> impulses;
+  for (const HammerFrame& h : synthetic::RunWithLookahead(hammer, demo.Render(44))) {
+    impulses.insert(impulses.end(), h.impulses.begin(), h.impulses.end());
+  }
+  hammer.Finish();
+  EXPECT_EQ(Names(hammer.actions()), kTask1) << Join(Names(hammer.actions()));
+  ASSERT_EQ(impulses.size(), 1u);
+  EXPECT_EQ(impulses[0].block, 3);
+  EXPECT_TRUE(impulses[0].had_actions);
+  EXPECT_NEAR(impulses[0].displacement_m, 0.04, 0.01) << impulses[0].duration_s << " s";
+  EXPECT_EQ(hammer.impulses().size(), 1u);
+
+  HammerOptions options;
+  options.impulse_max_s = 0;
+  const auto got = Recognize(demo, 44, 0.002, options);
+  EXPECT_EQ(std::count(got.begin(), got.end(), "moveRight(3)"), 1) << Join(got);
+}
+
+// A bump of a task block after its place (its TRV is high from its carry):
+// no action, and the block is afterwards where the bump left it, so the
+// next set-down beside it refers to its new spot.
+TEST(Hammer, BumpedTaskBlockIsAReferenceWhereItNowIs) {
+  SyntheticDemo demo = Task1Desk();
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Bump(1, 0.0, 0.07, 0.4);  // towards the back of the desk
+  demo.Grasp(4);
+  demo.Lift(0.1);
+  demo.CarryRightOf(1);  // right of 1's new spot, 7 cm from the old one
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+  Hammer hammer;
+  synthetic::RunWithLookahead(hammer, demo.Render(45));
+  hammer.Finish();
+  EXPECT_EQ(Names(hammer.actions()), kTask1) << Join(Names(hammer.actions()));
+}
+
+// A slide along the table that lasts (a deliberate push, > impulse_max_s)
+// is a manipulation: its move stands.
+TEST(Hammer, LongSlideAlongTheTableIsAMove) {
+  SyntheticDemo demo = Task1Desk();
+  demo.Bump(3, -0.06, 0.0, 2.5);
+  demo.Still(1.0);
+  Hammer hammer;
+  synthetic::RunWithLookahead(hammer, demo.Render(46));
+  hammer.Finish();
+  const auto got = Names(hammer.actions());
+  EXPECT_EQ(got, std::vector<std::string>{"moveLeft(3)"}) << Join(got);
+  for (const ImpulseEvent& e : hammer.impulses()) {
+    // (A jitter of a resting block may count as a tiny impulse; the slide must not.)
+    EXPECT_NE(e.block, 3) << "impulse of block 3: " << e.duration_s << " s, " << e.displacement_m << " m";
+  }
 }
 
 // Block 1 is set down right of block 4, which nobody touches (no spill);

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "engine/hammer/hammer.h"
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
 
@@ -191,6 +192,20 @@ class SyntheticDemo {
     Still(0.2);
   }
 
+  // The empty hand brushes block `id` (no grasp; the hand is elsewhere
+  // otherwise): it slides by (dx, dy) on the table in `duration_s`, the
+  // scenario spec's `bump` step. With `raises_trv` the fake relevance stage
+  // counts it as touched from then on (a TRV that the impulse pushed over
+  // the threshold); otherwise its relevance is left as it was.
+  void Bump(int id, double dx, double dy, double duration_s = 0.3, bool raises_trv = true) {
+    const int held = held_;
+    held_ = id;
+    if (raises_trv) touched_.insert(id);
+    MoveHeldTo(Held() + Eigen::Vector3d(dx, dy, 0), duration_s);
+    held_ = held;
+    Still(0.3 + persona_.pause_s);
+  }
+
   // The noisy per-frame output of perception and the fake relevance stage.
   // `noise_m` is the 1-sigma position noise per axis.
   std::vector<DemoFrame> Render(unsigned seed, double noise_m = 0.002) const {
@@ -339,6 +354,29 @@ class SyntheticDemo {
   std::set<int> touched_, registered_, stale_now_, shaking_now_;
   std::vector<RawFrame> frames_;
 };
+
+// Runs HAMMER over `frames` as the lagged recogniser feeds it: each frame
+// with the blocks relevant at any of the next `ahead_frames` frames (those
+// it has seen by the time it decides; HammerOptions::gate_models). Returns
+// every HammerFrame.
+inline std::vector<HammerFrame> RunWithLookahead(Hammer& hammer, const std::vector<DemoFrame>& frames,
+                                                 int ahead_frames = 300) {
+  std::vector<HammerFrame> out;
+  std::map<int, int> counts;
+  size_t next = 0;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    for (; next < frames.size() && next <= f + ahead_frames; ++next) {
+      for (int id : frames[next].relevance.relevant) ++counts[id];
+    }
+    std::set<int> ahead;
+    for (const auto& [id, n] : counts) {
+      if (n > 0) ahead.insert(id);
+    }
+    out.push_back(hammer.Update(frames[f].world, frames[f].relevance, ahead));
+    for (int id : frames[f].relevance.relevant) --counts[id];
+  }
+  return out;
+}
 
 // The paper's task 2 (resources/scenarios/task2-example.json): block 4 is
 // registered by a shake, block 3 is moved (its TRV stays high), block 1 is

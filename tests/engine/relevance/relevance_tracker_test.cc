@@ -21,10 +21,19 @@ bool Contains(const std::vector<int>& ids, int id) {
   return std::find(ids.begin(), ids.end(), id) != ids.end();
 }
 
-// Eq. (1) alone: the attribution rule (a block seen standing still gains
-// nothing) is off, so still test blocks see the full saliency.
-RelevanceOptions Eq1Options() {
+// Eq. (1) read literally (every frame's I_m / S credited: no persistence
+// or displacement rule, TrvIntegrator), with the attribution rule.
+RelevanceOptions LiteralForm() {
   RelevanceOptions options;
+  options.persist_s = 0;
+  options.confirm_by_displacement = false;
+  return options;
+}
+
+// Eq. (1) alone: the attribution rule (a block seen standing still gains
+// nothing) is off too, so still test blocks see the full saliency.
+RelevanceOptions Eq1Options() {
+  RelevanceOptions options = LiteralForm();
   options.attribute_to_moving_blocks = false;
   return options;
 }
@@ -110,7 +119,7 @@ TEST(RelevanceTracker, SaliencyOverABlockSeenStandingStillIsNotItsOwn) {
   // Three blocks under full saliency for a second: 1 is seen and still (the
   // arm passes over it), 2 is hidden (held in the hand), 3 is seen moving
   // 1 cm per frame.
-  RelevanceTracker tracker;
+  RelevanceTracker tracker(LiteralForm());
   RelevanceFrame out;
   for (int frame = 0; frame < 30; ++frame) {
     TrackedBlock still = BlockAt(1, 10, 10);
@@ -127,7 +136,7 @@ TEST(RelevanceTracker, SaliencyOverABlockSeenStandingStillIsNotItsOwn) {
   EXPECT_NEAR(tracker.last_mean_saliency().at(1), 0.0, 1e-12);
   EXPECT_NEAR(out.trv.at(2), 30 * 9.98, 1e-6);
   EXPECT_NEAR(out.trv.at(3), 30 * 9.98, 1e-6);
-  RelevanceOptions off;
+  RelevanceOptions off = LiteralForm();
   off.attribute_to_moving_blocks = false;
   RelevanceTracker plain(off);
   for (int frame = 0; frame < 30; ++frame) {

@@ -1,0 +1,62 @@
+#include "engine/relevance/trv_integrator.h"
+
+#include <algorithm>
+
+#include "engine/relevance/relevance_tracker.h"
+
+namespace heed {
+
+TrvIntegrator::TrvIntegrator(const RelevanceOptions& options)
+    : alpha_(options.alpha),
+      gamma_(options.gamma),
+      persist_s_(options.persist_s),
+      run_gap_s_(options.run_gap_s),
+      still_m_(options.still_displacement_m),
+      still_one_camera_m_(options.still_displacement_one_camera_m),
+      confirm_by_displacement_(options.confirm_by_displacement) {}
+
+double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double t_s) {
+  Run& run = runs_[block.id];
+  const bool seen = !block.stale && block.seen_by > 0;
+  if (stimulus > 0) {
+    if (!run.active) {
+      run = Run{true, t_s, t_s, 0.0, false, false, run.has_anchor, run.anchor_m, run.anchor_seen_by};
+    }
+    run.last_stimulus_t_s = t_s;
+    run.held += alpha_ * stimulus;
+  } else if (run.active && t_s - run.last_stimulus_t_s > run_gap_s_) {
+    run.active = false;  // ended: what was held back is not credited
+    run.held = 0;
+  }
+  if (stimulus <= 0 && seen && !run.active) {
+    run.has_anchor = true;
+    run.anchor_m = block.position_in_world;
+    run.anchor_seen_by = block.seen_by;
+  }
+  if (run.active && !run.confirmed) {
+    if (!confirm_by_displacement_ || !run.has_anchor) {
+      run.confirmed = true;  // nothing to compare with: a block first seen moving
+    } else if (seen) {
+      const double tolerance_m = (block.seen_by < 2 || run.anchor_seen_by < 2)
+                                     ? still_one_camera_m_
+                                     : still_m_;
+      run.confirmed = (block.position_in_world - run.anchor_m).norm() > tolerance_m;
+    }
+  }
+  if (run.active && run.confirmed && t_s - run.start_t_s >= persist_s_ - 1e-9) run.released = true;
+  double credit = 0;
+  if (run.active && run.released) {
+    credit = run.held;
+    run.held = 0;
+  }
+  double& trv = trv_[block.id];
+  trv = std::max(0.0, trv + credit - gamma_);
+  return trv;
+}
+
+void TrvIntegrator::Decay(int id) {
+  auto it = trv_.find(id);
+  if (it != trv_.end()) it->second = std::max(0.0, it->second - gamma_);
+}
+
+}  // namespace heed

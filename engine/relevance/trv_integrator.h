@@ -1,0 +1,65 @@
+#pragma once
+
+#include <map>
+
+#include <Eigen/Core>
+
+#include "engine/perception/world_state.h"
+
+namespace heed {
+
+struct RelevanceOptions;
+
+// Eq. (1), TRV_t = TRV_{t-1} + alpha * I_m / S - gamma (floored at 0), with
+// Heed's form of when the I_m / S term is credited (docs/recognition.md,
+// "TRV form"). The paper leaves the increase rate open; read literally, a
+// bump's brief slide or an arm passing over a block raises the TRV as much
+// as the start of a grasp. Here the term of a *run* of attributable motion
+// (consecutive frames with a stimulus, gaps under run_gap_s bridged) is
+// held back, and credited at once when
+//   - the run has lasted persist_s (motion that persists: a manipulation,
+//     not an impulse), and
+//   - with confirm_by_displacement, the block has been seen displaced from
+//     where it last stood still (the motion moved it: an arm that merely
+//     hides a block as it passes over leaves it where it was);
+// from then on the run is credited frame by frame. A run that ends first
+// adds nothing. With persist_s 0 and confirmation off this is eq. (1) bit
+// for bit. Shared by RelevanceTracker and the re-decision of a recorded
+// demonstration (ApplyRelevanceChanges), which feed it the same inputs.
+class TrvIntegrator {
+ public:
+  explicit TrvIntegrator(const RelevanceOptions& options);
+
+  // One frame of a block perception lists: its I_m / S after attribution
+  // (`stimulus`, RelevanceFrame::stimulus) and how perception sees it.
+  // Returns its TRV.
+  double Update(const TrackedBlock& block, double stimulus, double t_s);
+  // A block perception no longer lists decays (I_m = 0); no effect on a
+  // block never seen.
+  void Decay(int id);
+
+  const std::map<int, double>& trv() const { return trv_; }
+
+ private:
+  struct Run {
+    bool active = false;
+    double start_t_s = 0;
+    double last_stimulus_t_s = 0;
+    double held = 0;         // alpha * stimulus not yet credited
+    bool confirmed = false;  // seen displaced in this run
+    bool released = false;   // credited frame by frame from now on
+    // Where the block last stood still (seen, no stimulus), and by how
+    // many cameras.
+    bool has_anchor = false;
+    Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();
+    int anchor_seen_by = 0;
+  };
+  // The fields of RelevanceOptions it reads (copied: the integrator may
+  // outlive or be copied apart from the options it was made with).
+  double alpha_, gamma_, persist_s_, run_gap_s_, still_m_, still_one_camera_m_;
+  bool confirm_by_displacement_;
+  std::map<int, double> trv_;
+  std::map<int, Run> runs_;
+};
+
+}  // namespace heed
