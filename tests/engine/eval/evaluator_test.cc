@@ -17,8 +17,8 @@ TEST(Evaluator, ScoresGroupsAndReportsFailures) {
   const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
                                           "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
   const ScenarioRunner runner = [&](const std::string& file) {
-    if (file.find("task1") != std::string::npos) return RecognitionRun{task1, {}, 10};
-    if (file.find("task2") != std::string::npos) return RecognitionRun{{"moveUp(3)"}, {4, 3}, 10};
+    if (file.find("task1") != std::string::npos) return RecognitionRun{task1, {}, 10, {}};
+    if (file.find("task2") != std::string::npos) return RecognitionRun{{"moveUp(3)"}, {4, 3}, 10, {}};
     throw std::runtime_error("camera 1 gave no frames");
   };
   EvaluatorOptions options;
@@ -41,6 +41,48 @@ TEST(Evaluator, ScoresGroupsAndReportsFailures) {
   EXPECT_EQ(j["summary"]["task1"]["correct"], 2);
   EXPECT_EQ(j["scenarios"][1]["errors"]["missing"], 10);
   EXPECT_NE(report.FormatTable().find("task1: 2 of 2 correct"), std::string::npos) << report.FormatTable();
+}
+
+// Issue 14: the questions a run asked are kept per scenario, and each task
+// counts the demonstrations asked about among the wrong and the right ones.
+TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
+  const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
+                                          "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
+  int call = 0;
+  const ScenarioRunner runner = [&](const std::string&) {
+    // Run 1 right and asked twice, run 2 wrong and asked, run 3 wrong, not asked.
+    const int n = ++call;
+    if (n == 1) return RecognitionRun{task1, {}, 10, {"place question a", "action question b"}};
+    if (n == 2) return RecognitionRun{{"moveUp(1)"}, {}, 10, {"bump question"}};
+    return RecognitionRun{{"moveUp(4)"}, {}, 10, {}};
+  };
+  const std::string file = Example("task1-example.json");
+  const EvalReport report = Evaluate({file, file, file}, runner, {});
+  const TaskSummary t = report.Summary().at("task1");
+  EXPECT_EQ(t.correct, 1);
+  EXPECT_EQ(t.questions, 3);
+  EXPECT_EQ(t.asked_right, 1);
+  EXPECT_EQ(t.asked_wrong, 1);
+  const std::string table = report.FormatTable();
+  EXPECT_NE(table.find("asked on 1 of 2 wrong, 1 of 1 right"), std::string::npos) << table;
+  EXPECT_NE(table.find("bump question"), std::string::npos) << table;
+  EvalReport back;
+  ASSERT_TRUE(EvalReportFromJson(report.ToJson(), "report", &back).ok());
+  EXPECT_EQ(back.scenarios[0].questions, report.scenarios[0].questions);
+  EXPECT_EQ(back.Summary().at("task1").asked_wrong, 1);
+}
+
+TEST(Evaluator, AcceptsKnownAblationsAlsoCombined) {
+  EvaluatorOptions options;
+  std::string error;
+  for (const char* name : {"trv", "impulse", "trv,impulse", "gate,trv-persist"}) {
+    options.ablation = name;
+    EXPECT_TRUE(options.Check(&error)) << name << ": " << error;
+  }
+  for (const char* name : {"trv,", "frobnicate", "trv,frobnicate"}) {
+    options.ablation = name;
+    EXPECT_FALSE(options.Check(&error)) << name;
+  }
 }
 
 TEST(Evaluator, RunnerExceptionBecomesAFailedScenario) {
@@ -96,8 +138,8 @@ TEST(Evaluator, ShardsCoverEveryFileOnce) {
 
 TEST(Evaluator, MergedShardReportsGiveTheWholeTable) {
   const ScenarioRunner runner = [&](const std::string& file) {
-    if (file.find("task1") != std::string::npos) return RecognitionRun{{"moveUp(1)"}, {}, 10};
-    return RecognitionRun{{"moveUp(3)"}, {4}, 10};
+    if (file.find("task1") != std::string::npos) return RecognitionRun{{"moveUp(1)"}, {}, 10, {}};
+    return RecognitionRun{{"moveUp(3)"}, {4}, 10, {}};
   };
   const std::vector<std::string> files = {Example("task1-example.json"), Example("task2-example.json")};
   const EvalReport whole = Evaluate(files, runner, {});
