@@ -271,6 +271,8 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   questions_view_->setObjectName(QStringLiteral("review_questions"));
   questions_view_->setHeaderLabels({tr("Step"), tr("Question"), tr("Answer")});
   questions_view_->setRootIsDecorated(false);
+  questions_view_->setToolTip(tr("Where the recogniser was unsure: answer each with one click; the task "
+                                 "keeps the recogniser's best reading until you do"));
   question_layout->addWidget(questions_view_);
   layout->addWidget(question_box, 1);
 
@@ -747,6 +749,16 @@ bool ReviewPanel::AnswerQuestion(int index, int reading) {
 }
 
 void ReviewPanel::RebuildQuestions() {
+  // The answer buttons go with their rows; one of them may be the sender
+  // of the click being handled, so they are deleted later (and renamed now:
+  // nothing finds a stale answer button).
+  for (int row = 0; row < questions_view_->topLevelItemCount(); ++row) {
+    if (QWidget* w = questions_view_->itemWidget(questions_view_->topLevelItem(row), 2)) {
+      for (QWidget* child : w->findChildren<QWidget*>()) child->setObjectName(QString());
+      questions_view_->removeItemWidget(questions_view_->topLevelItem(row), 2);
+      w->hide();
+    }
+  }
   questions_view_->clear();
   // The step list marks the steps asked about.
   std::map<int, QString> asked_steps;
@@ -785,6 +797,7 @@ void ReviewPanel::RebuildQuestions() {
       auto* b = new QPushButton(Text(q.readings[r]), answers);
       b->setObjectName(QStringLiteral("review_answer_%1_%2").arg(i).arg(r));
       b->setEnabled(reviewing_);
+      b->setToolTip(r == 0 ? tr("Keep the recogniser's reading") : tr("Answer with this reading"));
       const int index = static_cast<int>(i), reading = static_cast<int>(r);
       connect(b, &QPushButton::clicked, this, [this, index, reading] { AnswerQuestion(index, reading); });
       row_layout->addWidget(b);

@@ -431,3 +431,60 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+namespace heed::ui {
+namespace {
+
+// The recogniser's questions are listed with one button per reading, their
+// steps marked "?", and one click answers each: the other place reading
+// relabels the step (Fig. 5(d)), "bump" agrees and changes nothing, an
+// action read from a bump is inserted where the bump was; undo takes an
+// answer's edit back.
+TEST_F(ReviewPanelTest, QuestionsAreAnsweredWithOneClick) {
+  Question place;
+  place.kind = "place";
+  place.step = 3;
+  place.begin_frame = 100;
+  place.end_frame = 120;
+  place.readings = {"placeRightOf(1,4)", "placeLeftOf(1,3)"};
+  place.why = "close";
+  Question bump;
+  bump.kind = "bump";
+  bump.block = 2;
+  bump.begin_frame = 60;
+  bump.end_frame = 70;
+  bump.readings = {"bump", "moveLeft(2)"};
+  bump.why = "slid";
+  panel_.SetQuestions({bump, place});
+  auto* view = panel_.findChild<QTreeWidget*>("review_questions");
+  ASSERT_NE(view, nullptr);
+  ASSERT_EQ(view->topLevelItemCount(), 2);
+  EXPECT_EQ(panel_.open_questions(), 2);
+  EXPECT_TRUE(steps_->topLevelItem(3)->text(0).endsWith("?"));
+
+  Click("review_answer_1_1");  // placeLeftOf(1,3)
+  EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeLeftOf(1,3)");
+  EXPECT_EQ(panel_.open_questions(), 1);
+  EXPECT_FALSE(steps_->topLevelItem(3)->text(0).endsWith("?"));
+  EXPECT_EQ(panel_.findChild<QPushButton*>("review_answer_1_0"), nullptr);  // answered: no buttons
+
+  Click("review_answer_0_0");  // it was a bump: nothing changes
+  EXPECT_EQ(Actions(panel_.draft()).size(), 4u);
+  EXPECT_EQ(panel_.open_questions(), 0);
+
+  panel_.undo_stack()->undo();
+  EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
+
+  // A fresh question set: the bump's action goes in after the steps that
+  // began before frame 60 (moveUp(1) at 10, moveRight(1) at 40).
+  panel_.SetQuestions({bump});
+  Click("review_answer_0_1");
+  const auto actions = Actions(panel_.draft());
+  ASSERT_EQ(actions.size(), 5u);
+  EXPECT_EQ(actions[2], "moveLeft(2)");
+  EXPECT_FALSE(panel_.AnswerQuestion(0, 0));  // answered already
+  EXPECT_FALSE(panel_.AnswerQuestion(5, 0));
+}
+
+}  // namespace
+}  // namespace heed::ui
