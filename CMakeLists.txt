@@ -17,12 +17,47 @@ if(HEED_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${HEED_CCACHE})
 endif()
 
-option(HEED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# HEED_SANITIZE: OFF, ON (= address,undefined), or a comma list of sanitizers
+# for -fsanitize= (address,undefined | thread | undefined). scripts/sanitize.sh
+# configures build-asan / build-tsan with it; docs/fuzzing.md has the results.
+set(HEED_SANITIZE OFF CACHE STRING
+  "Sanitizers: OFF, ON (address,undefined), address,undefined, thread")
+# HEED_FUZZ: build the libFuzzer targets in tests/fuzz (clang only); every
+# library is then instrumented for coverage with ASan+UBSan. scripts/fuzz.sh
+# configures build-fuzz with it.
+option(HEED_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 option(HEED_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HEED_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  if(HEED_SANITIZE STREQUAL "ON" OR HEED_SANITIZE STREQUAL "1" OR HEED_SANITIZE STREQUAL "TRUE")
+    set(HEED_SANITIZERS address,undefined)
+  else()
+    string(TOLOWER "${HEED_SANITIZE}" HEED_SANITIZERS)
+  endif()
+  if(HEED_SANITIZERS MATCHES "thread" AND HEED_SANITIZERS MATCHES "address")
+    message(FATAL_ERROR "HEED_SANITIZE=${HEED_SANITIZE}: ThreadSanitizer cannot be combined with AddressSanitizer")
+  endif()
+  message(STATUS "Sanitizers: ${HEED_SANITIZERS}")
+  # Frame pointers give the sanitizers' reports whole stacks; UBSan stops at
+  # the first finding so a test fails instead of printing and passing.
+  add_compile_options(-fsanitize=${HEED_SANITIZERS} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HEED_SANITIZERS})
+  if(HEED_SANITIZERS MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+if(HEED_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HEED_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  if(HEED_SANITIZE)
+    message(FATAL_ERROR "HEED_FUZZ=ON brings its own sanitizers (address,undefined); leave HEED_SANITIZE off")
+  endif()
+  # fuzzer-no-link: coverage instrumentation in every library; only the fuzz
+  # targets link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -49,4 +84,7 @@ if(HEED_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(HEED_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Builds Heed under a sanitizer and runs its tests (docs/fuzzing.md).
+#   bash scripts/sanitize.sh [address|thread] [extra ctest args...]
+# address (default): AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer)
+#   in build-asan, the whole test suite.
+# thread: ThreadSanitizer in build-tsan, the tests of the threaded stages only
+#   (WorkerThread, Pipeline, Perception, Evaluator, session recording, robot link).
+# Both are CPU-heavy: they run under nice so other builds on the machine go first.
+# Not part of CI's test run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$(pwd)"
+mode="${1:-address}"
+shift || true
+jobs="${HEED_SANITIZE_JOBS:-2}"
+supp="$root/tests/sanitizers"
+
+case "$mode" in
+  address|asan)
+    build=build-asan
+    sanitize=ON
+    # halt_on_error: UBSan's first finding fails the test (the build also uses
+    # -fno-sanitize-recover=undefined). detect_leaks: LeakSanitizer at exit,
+    # with the suppressions of leaks that are not ours (lsan.supp says why).
+    export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0:check_initialization_order=1:${ASAN_OPTIONS:-}"
+    export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
+    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp:${UBSAN_OPTIONS:-}"
+    ctest_filter=()
+    ;;
+  thread|tsan)
+    build=build-tsan
+    sanitize=thread
+    export TSAN_OPTIONS="suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1:${TSAN_OPTIONS:-}"
+    # The threaded stages: worker threads, the pipeline's stage threads, the
+    # two cameras' perception threads, the evaluator's workers, the session
+    # recorder's writer and the robot link's server thread.
+    ctest_filter=(-R 'WorkerThread|Pipeline|Perception|Evaluator|SessionRecord|Recording|RobotLink|Rosbridge|Simon|LiveRecogn|Lagged')
+    ;;
+  *)
+    echo "sanitize.sh: unknown mode '$mode' (address or thread)" >&2
+    exit 2
+    ;;
+esac
+
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEED_SANITIZE="$sanitize"
+nice -n 10 cmake --build "$build" -j "$jobs"
+# The rendering tests need no display: EGL on Mesa's surfaceless platform.
+nice -n 10 ctest --test-dir "$build" --output-on-failure -j "$jobs" "${ctest_filter[@]}" "$@"
