@@ -10,14 +10,24 @@ namespace heed {
 
 namespace {
 
+// Larger than any camera's image side; refuses nonsense before it is cast.
+constexpr int kMaxImageSidePx = 100000;
+
 Status ReadInt(const cv::FileStorage& fs, const std::string& path, const char* key, int* value) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return Status::Error(path + ": missing field '" + key + "'");
   if (!node.isInt() && !node.isReal()) {
     return Status::Error(path + ": field '" + key + "' must be a number");
   }
-  *value = static_cast<int>(node.real());
-  if (*value <= 0) return Status::Error(path + ": field '" + key + "' must be positive");
+  // Range first: converting a double outside int's range (1e30, inf, NaN)
+  // is undefined behaviour (UBSan: float-cast-overflow).
+  const double real = node.real();
+  if (!(real > 0)) return Status::Error(path + ": field '" + key + "' must be positive");
+  if (real > kMaxImageSidePx || real != std::floor(real)) {
+    return Status::Error(path + ": field '" + key + "' must be a whole pixel count up to " +
+                         std::to_string(kMaxImageSidePx));
+  }
+  *value = static_cast<int>(real);
   return Status::Ok();
 }
 
@@ -31,6 +41,10 @@ Status ReadMat(const cv::FileStorage& fs, const std::string& path, const char* k
   }
   if (m->empty()) {
     return Status::Error(path + ": field '" + key + "' is not an OpenCV matrix (!!opencv-matrix)");
+  }
+  if (m->channels() != 1) {
+    return Status::Error(path + ": field '" + key + "' must be a one-channel matrix, has " +
+                         std::to_string(m->channels()) + " channels");
   }
   m->convertTo(*m, CV_64F);
   return Status::Ok();
@@ -75,7 +89,9 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   in.fy = k.at<double>(1, 1);
   in.cx = k.at<double>(0, 2);
   in.cy = k.at<double>(1, 2);
-  if (!(in.fx > 0) || !(in.fy > 0) || !std::isfinite(in.cx) || !std::isfinite(in.cy)) {
+  // isfinite(fx): YAML's .Inf reads as a number and would pass "> 0".
+  if (!(in.fx > 0) || !(in.fy > 0) || !std::isfinite(in.fx) || !std::isfinite(in.fy) || !std::isfinite(in.cx) ||
+      !std::isfinite(in.cy)) {
     result.status = Status::Error(path + ": field 'camera_matrix' needs positive fx, fy and finite cx, cy");
     return result;
   }

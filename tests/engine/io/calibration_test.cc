@@ -1,5 +1,6 @@
 #include "engine/io/calibration.h"
 
+#include <cstdio>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -75,6 +76,63 @@ TEST(Calibration, MissingOrMalformedFieldsAreNamed) {
   r = LoadCalibrationFile(path);
   ASSERT_FALSE(r.status.ok());
   EXPECT_NE(r.status.message().find("image_width"), std::string::npos) << r.status.message();
+}
+
+// Inputs found while writing tests/fuzz/calibration_fuzzer (docs/fuzzing.md): each must
+// be refused with a message naming the field, not cast or accepted.
+// The file is removed when the test ends.
+struct TempYaml {
+  TempYaml(const std::string& name, const std::string& text) : path(Temp(name)) { std::ofstream(path) << text; }
+  ~TempYaml() { std::remove(path.c_str()); }
+  operator const std::string&() const { return path; }
+  std::string path;
+};
+
+const char kMatrices[] =
+    "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+    "   data: [ 480., 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
+    "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+    "   data: [ 0., 0., 0., 0., 0. ]\n";
+
+TEST(Calibration, AnImageSizeBeyondAnIntIsRefusedNotCast) {
+  const TempYaml path("huge.yaml", std::string("%YAML:1.0\n---\nimage_width: 1.0e+30\nimage_height: 480\n") + kMatrices);
+  const CalibrationLoadResult r = LoadCalibrationFile(path);
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("'image_width' must be a whole pixel count"), std::string::npos)
+      << r.status.message();
+  const TempYaml frac("frac.yaml", std::string("%YAML:1.0\n---\nimage_width: 640\nimage_height: 479.5\n") + kMatrices);
+  const CalibrationLoadResult f = LoadCalibrationFile(frac);
+  ASSERT_FALSE(f.status.ok());
+  EXPECT_NE(f.status.message().find("'image_height' must be a whole pixel count"), std::string::npos)
+      << f.status.message();
+}
+
+TEST(Calibration, AnInfiniteFocalLengthIsRefused) {
+  const TempYaml path(
+      "inf.yaml",
+      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+      "   data: [ .Inf, 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
+      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+      "   data: [ 0., 0., 0., 0., 0. ]\n");
+  const CalibrationLoadResult r = LoadCalibrationFile(path);
+  ASSERT_FALSE(r.status.ok()) << "accepted fx = " << r.intrinsics.fx;
+  EXPECT_NE(r.status.message().find("camera_matrix"), std::string::npos) << r.status.message();
+}
+
+TEST(Calibration, AThreeChannelCameraMatrixIsRefused) {
+  const TempYaml path(
+      "channels.yaml",
+      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: \"3d\"\n"
+      "   data: [ 480., 0., 320., 0., 480., 240., 0., 0., 1., 480., 0., 320., 0., 480., 240., 0., 0., 1.,\n"
+      "           480., 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
+      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+      "   data: [ 0., 0., 0., 0., 0. ]\n");
+  const CalibrationLoadResult r = LoadCalibrationFile(path);
+  ASSERT_FALSE(r.status.ok()) << "accepted fx " << r.intrinsics.fx << " cx " << r.intrinsics.cx;
+  EXPECT_NE(r.status.message().find("'camera_matrix' must be a one-channel matrix"), std::string::npos)
+      << r.status.message();
 }
 
 }  // namespace
