@@ -549,6 +549,14 @@ ScenarioLoadResult ParseScenario(const std::string& text, const std::string& sou
     if (colon != std::string::npos) what = what.substr(colon + 2);
     result.status = Status::Error(source + ": not valid JSON at " + LineColumn(text, e.byte) + ": " + what);
     return result;
+  } catch (const json::out_of_range& e) {
+    // A number beyond a double ("1e400") is nlohmann's out_of_range.406, not
+    // a parse_error (found by tests/fuzz/scenario_loader_fuzzer).
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    result.status = Status::Error(source + ": not valid JSON: " + what);
+    return result;
   }
   try {
     result.scenario = ReadScenario(doc, source, &result.warnings);

@@ -246,7 +246,9 @@ Status ParseTaskDeskJson(const std::string& text, const std::string& source, Tas
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // exception, not parse_error: a number beyond a double ("1e400") is
+    // out_of_range.406 (found by tests/fuzz/task_script_fuzzer).
     return Status::Error(source + ": not valid JSON: " + e.what());
   }
   Reader r(source);
@@ -304,7 +306,7 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error or out_of_range.406 (1e400)
     return Fail(source, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) return Fail(source, "(top level)", std::string("expected an object, got ") + j.type_name());

@@ -78,6 +78,16 @@ TEST(ScenarioLoader, InvalidJsonGivesLineAndColumn) {
       << r.status.message();
 }
 
+// Found by tests/fuzz/scenario_loader_fuzzer: nlohmann_json reports a number
+// beyond a double as out_of_range, not parse_error; it escaped the loader.
+TEST(ScenarioLoader, ANumberBeyondADoubleIsRefusedNotThrown) {
+  ScenarioLoadResult r;
+  ASSERT_NO_THROW(r = ParseScenario("{\"format\": \"heed-scenario/1\", \"fps\": 9e8880}", "huge.json"));
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("huge.json: not valid JSON: number overflow parsing '9e8880'"), std::string::npos)
+      << r.status.message();
+}
+
 TEST(ScenarioLoader, MissingRequiredKeyNamesItsPath) {
   const std::string m = RefusalAfter([](json& d) { d["cameras"][1].erase("fx"); });
   EXPECT_NE(m.find("edited.json: cameras[1].fx: missing required key"), std::string::npos) << m;

@@ -85,6 +85,23 @@ TEST(TaskScript, JsonErrorsNameFilePathAndReason) {
   EXPECT_NE(JsonError("{\"format\": ").find("task.json: not valid JSON"), std::string::npos);
 }
 
+// Found by tests/fuzz/task_script_fuzzer: a number beyond a double is
+// nlohmann_json's out_of_range, which escaped both JSON readers.
+TEST(TaskScript, ANumberBeyondADoubleIsRefusedNotThrown) {
+  TaskScriptResult r;
+  ASSERT_NO_THROW(r = ParseTaskScriptJson(
+                      "{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[1e400]}]}",
+                      "task.json"));
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("task.json: not valid JSON"), std::string::npos) << r.status.message();
+  EXPECT_NE(r.status.message().find("number overflow"), std::string::npos) << r.status.message();
+  TaskDesk desk;
+  Status s;
+  ASSERT_NO_THROW(s = ParseTaskDeskJson("{\"blocks\":[{\"id\":1,\"size\":1e400}]}", "desk.json", &desk));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("desk.json: not valid JSON"), std::string::npos) << s.message();
+}
+
 TEST(TaskScript, TextErrorsNameTheLine) {
   const TaskScriptResult r = ParseTaskScriptText("# task: t\nmoveUp(1)\nplaceLeftOf(2,2)\n", "task.txt");
   ASSERT_FALSE(r.status.ok());
