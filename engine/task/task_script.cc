@@ -26,6 +26,42 @@ std::string Join(const std::string& path, const std::string& key) {
 }
 std::string Index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
+// Well-formed UTF-8 (no overlong forms, surrogates or code points past
+// U+10FFFF). The JSON form is UTF-8 by definition and nlohmann_json throws
+// when it writes anything else, so the text reader refuses a name that the
+// JSON writer could not save (found writing tests/fuzz/task_script_fuzzer).
+bool IsUtf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return false;
+    }
+    if (i + n >= s.size()) return false;  // truncated sequence
+    for (size_t k = 1; k <= n; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
 // Reads typed fields of one JSON value; the first failure is kept with its
 // JSON path, the way engine/sim/scenario_loader.cc reports them.
 class Reader {
@@ -442,6 +478,7 @@ TaskScriptResult ParseTaskScriptText(const std::string& text, const std::string&
     const std::string where = "line " + std::to_string(line_no);
     line = trim(line);
     if (line.empty()) continue;
+    if (!IsUtf8(line)) return Fail(source, where, "not UTF-8 text (save the script as UTF-8)");
     if (line[0] == '#') {
       const std::string body = trim(line.substr(1));
       if (body.rfind("task:", 0) == 0) {

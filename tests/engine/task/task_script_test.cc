@@ -102,6 +102,23 @@ TEST(TaskScript, ANumberBeyondADoubleIsRefusedNotThrown) {
   EXPECT_NE(s.message().find("desk.json: not valid JSON"), std::string::npos) << s.message();
 }
 
+// Found writing tests/fuzz/task_script_fuzzer: a text script in Latin-1 read in,
+// then saved as JSON, threw nlohmann_json's type_error.316 (invalid UTF-8).
+TEST(TaskScript, TextThatIsNotUtf8IsRefusedWithItsLine) {
+  const TaskScriptResult r = ParseTaskScriptText("# task: caf\xe9\nmoveUp(1)\n", "task.txt");
+  ASSERT_FALSE(r.status.ok()) << "accepted; saving it as JSON would throw";
+  EXPECT_EQ(r.status.message(), "task.txt: line 1: not UTF-8 text (save the script as UTF-8)");
+  // Well-formed UTF-8 (2-, 3- and 4-byte forms) is read and saved as JSON.
+  const TaskScriptResult ok = ParseTaskScriptText("# task: caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa7\xb1\nmoveUp(1)\n", "task.txt");
+  ASSERT_TRUE(ok.status.ok()) << ok.status.message();
+  EXPECT_EQ(ok.task.name, "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa7\xb1");
+  EXPECT_NO_THROW(TaskScriptToJson(ok.task));
+  // Truncated, overlong and surrogate forms are refused too.
+  for (const char* bad : {"# task: \xc3\n", "# task: \xc0\xaf\n", "# task: \xed\xa0\x80\n", "# task: \xf4\x90\x80\x80\n"}) {
+    EXPECT_FALSE(ParseTaskScriptText(bad, "task.txt").status.ok()) << bad;
+  }
+}
+
 TEST(TaskScript, TextErrorsNameTheLine) {
   const TaskScriptResult r = ParseTaskScriptText("# task: t\nmoveUp(1)\nplaceLeftOf(2,2)\n", "task.txt");
   ASSERT_FALSE(r.status.ok());
