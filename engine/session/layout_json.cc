@@ -1,8 +1,26 @@
 #include "engine/session/layout_json.h"
 
+#include <limits>
 #include <stdexcept>
 
 namespace heed {
+
+namespace {
+
+// j[key] as an int. nlohmann's get<int>() casts a float (1e30: undefined
+// behaviour) and narrows a 64-bit integer (4294967306 became tag 10), so
+// both are refused here (found writing tests/fuzz/session_meta_fuzzer).
+int IntAt(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < std::numeric_limits<int>::min() ||
+      v.get<long long>() > std::numeric_limits<int>::max() ||
+      (v.is_number_unsigned() && v.get<unsigned long long>() > std::numeric_limits<int>::max())) {
+    throw std::runtime_error(std::string(key) + ": expected an integer, got " + v.dump());
+  }
+  return v.get<int>();
+}
+
+}  // namespace
 
 nlohmann::json DeskLayoutToJson(const DeskLayout& layout) {
   nlohmann::json markers = nlohmann::json::array();
@@ -40,7 +58,7 @@ Status DeskLayoutFromJson(const nlohmann::json& j, const std::string& source, De
       at = "markers[" + std::to_string(i) + "]";
       const nlohmann::json& m = j.at("markers").at(i);
       TableMarker marker;
-      marker.tag = m.at("tag").get<int>();
+      marker.tag = IntAt(m, "tag");
       marker.center_on_table = {m.at("center").at(0).get<double>(), m.at("center").at(1).get<double>()};
       marker.size_m = m.at("size").get<double>();
       out.markers.push_back(marker);
@@ -49,11 +67,11 @@ Status DeskLayoutFromJson(const nlohmann::json& j, const std::string& source, De
       at = "blocks[" + std::to_string(i) + "]";
       const nlohmann::json& b = j.at("blocks").at(i);
       BlockLayout block;
-      block.id = b.at("id").get<int>();
+      block.id = IntAt(b, "id");
       block.size_m = b.at("size").get<double>();
       for (const nlohmann::json& t : b.at("tags")) {
         BlockTag tag;
-        tag.tag = t.at("tag").get<int>();
+        tag.tag = IntAt(t, "tag");
         tag.size_m = t.at("size").get<double>();
         const std::string face = t.at("face").get<std::string>();
         bool found = false;
@@ -74,8 +92,8 @@ Status DeskLayoutFromJson(const nlohmann::json& j, const std::string& source, De
       const nlohmann::json& k = j.at("cameras").at(c);
       out.camera_names[c] = k.at("name").get<std::string>();
       CameraIntrinsics& in = out.intrinsics[c];
-      in.width_px = k.at("width").get<int>();
-      in.height_px = k.at("height").get<int>();
+      in.width_px = IntAt(k, "width");
+      in.height_px = IntAt(k, "height");
       in.fx = k.at("fx").get<double>();
       in.fy = k.at("fy").get<double>();
       in.cx = k.at("cx").get<double>();
