@@ -6,7 +6,8 @@
 # thread: ThreadSanitizer in build-tsan, the tests of the threaded stages only
 #   (WorkerThread, Pipeline, Perception, Evaluator, session recording, robot link).
 # Both are CPU-heavy: they run under nice so other builds on the machine go first.
-# Not part of CI's test run.
+# HEED_SANITIZE_TARGETS="a_test b_test" builds only those targets (ctest then
+# runs what was built; pass -R to pick). Not part of CI's test run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
@@ -43,6 +44,8 @@ case "$mode" in
 esac
 
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEED_SANITIZE="$sanitize"
-nice -n 10 cmake --build "$build" -j "$jobs"
+targets=()
+for t in ${HEED_SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
+nice -n 10 cmake --build "$build" -j "$jobs" "${targets[@]}"
 # The rendering tests need no display: EGL on Mesa's surfaceless platform.
 nice -n 10 ctest --test-dir "$build" --output-on-failure -j "$jobs" "${ctest_filter[@]}" "$@"

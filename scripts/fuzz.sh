@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz, docs/fuzzing.md) with Debian's
+# clang in build-fuzz and runs each for a bounded time over its corpus.
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]
+#     SECONDS  per target, default 60
+#     TARGET   scenario_loader desk_layout calibration task_script session_meta
+#              (default: all)
+#   HEED_FUZZ_MERGE=1 bash scripts/fuzz.sh ...  afterwards minimises what the
+#     run found into the committed corpus (tests/fuzz/corpus/<target>/, -merge=1).
+# New inputs go to build-fuzz/found/<target>/, crashes and hangs to
+# build-fuzz/artifacts/<target>/; the committed corpus is only read. Not part
+# of CI's test run. CPU-heavy: runs under nice.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$(pwd)"
+seconds="${1:-60}"
+shift || true
+all_targets=(scenario_loader desk_layout calibration task_script session_meta)
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
+
+if ! command -v clang++ >/dev/null 2>&1 || \
+   ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
+  echo "fuzz: installing clang (libFuzzer comes with it)"
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends clang
+fi
+
+build=build-fuzz
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DHEED_FUZZ=ON -DHEED_BUILD_TESTS=OFF
+nice -n 10 cmake --build "$build" -j "${HEED_FUZZ_JOBS:-2}" --target "${targets[@]/%/_fuzzer}"
+
+# The readers that take a path write their input to a scratch file: on a
+# RAM disk when there is one.
+if [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+# Leaks fail a run too; halt at UBSan's first finding.
+export ASAN_OPTIONS="detect_leaks=1:${ASAN_OPTIONS:-}"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
+
+summary="$build/fuzz-summary.txt"
+: > "$summary"
+status=0
+for t in "${targets[@]}"; do
+  corpus="$root/tests/fuzz/corpus/$t"
+  found="$build/found/$t"
+  artifacts="$build/artifacts/$t"
+  log="$build/logs/$t.log"
+  mkdir -p "$found" "$artifacts" "$(dirname "$log")"
+  dict=()
+  [ -f "$root/tests/fuzz/$t.dict" ] && dict=(-dict="$root/tests/fuzz/$t.dict")
+  echo "fuzz: $t for ${seconds} s (log: $log)"
+  # -timeout: an input taking over 10 s is a hang; -rss_limit_mb: a reader
+  # that allocates without bound is a finding too.
+  set +e
+  nice -n 10 "$build/tests/fuzz/${t}_fuzzer" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+    "$found" "$corpus" > "$log" 2>&1
+  rc=$?
+  set -e
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
+  last=$(grep -E '^#[0-9]+' "$log" | tail -1 | grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+/[0-9]+[a-zA-Z]*' || true)
+  if [ $rc -eq 0 ]; then result=ok; else result="FINDING (exit $rc, see $artifacts)"; status=1; fi
+  line="$t: ${execs:-?} executions in ${seconds} s, ${last:-no coverage line}, $result"
+  echo "fuzz: $line"
+  echo "$line" >> "$summary"
+  if [ "${HEED_FUZZ_MERGE:-0}" = 1 ] && [ $rc -eq 0 ]; then
+    merged="$build/merged/$t"
+    rm -rf "$merged" && mkdir -p "$merged"
+    nice -n 10 "$build/tests/fuzz/${t}_fuzzer" -merge=1 -max_len=65536 "$merged" "$corpus" "$found" \
+      > "$build/logs/$t.merge.log" 2>&1
+    rm -rf "$corpus" && mv "$merged" "$corpus"
+    echo "fuzz: $t corpus minimised to $(ls "$corpus" | wc -l) files"
+  fi
+done
+echo "fuzz: summary in $summary"
+cat "$summary"
+exit $status

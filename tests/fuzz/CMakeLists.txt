@@ -1,0 +1,18 @@
+# libFuzzer targets (HEED_FUZZ=ON, clang only; docs/fuzzing.md). Not part of
+# the test suite: scripts/fuzz.sh builds them in build-fuzz and runs each for
+# a bounded time over its corpus in tests/fuzz/corpus/<target>/.
+function(heed_add_fuzzer name)
+  cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
+  add_executable(${name}_fuzzer ${name}_fuzzer.cc)
+  target_link_libraries(${name}_fuzzer PRIVATE ${F_LIBS})
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+heed_add_fuzzer(scenario_loader LIBS heed_sim)
+heed_add_fuzzer(desk_layout LIBS heed_perception)
+heed_add_fuzzer(calibration LIBS heed_io)
+heed_add_fuzzer(task_script LIBS heed_task)
+heed_add_fuzzer(session_meta LIBS heed_session)
+
+add_custom_target(heed_fuzzers DEPENDS
+  scenario_loader_fuzzer desk_layout_fuzzer calibration_fuzzer task_script_fuzzer session_meta_fuzzer)
