@@ -133,7 +133,11 @@ bool GetNumber(const json& j, const std::string& path, double* v, std::string* e
   return true;
 }
 bool GetInt(const json& j, const std::string& path, int* v, std::string* error) {
-  if (!j.is_number_integer()) return *error = path + ": expected an integer", false;
+  // In int's range: get<int>() would narrow 4294967306 to 10, another tag.
+  if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<unsigned long long>() > 2147483647ULL) ||
+      j.get<long long>() < -2147483648LL || j.get<long long>() > 2147483647LL) {
+    return *error = path + ": expected an integer", false;
+  }
   *v = j.get<int>();
   return true;
 }
@@ -209,7 +213,7 @@ bool ParseLayoutJson(const json& root, DeskLayout* layout, std::string* error) {
         return *error = tag_path + ": unknown face (top, front, right, back, left)", false;
       }
       if (it->is_number_integer()) {
-        tag.tag = it->get<int>();
+        if (!GetInt(*it, tag_path, &tag.tag, error)) return false;
         tag.size_m = tag_fraction * block.size_m;
       } else if (it->is_object()) {
         const json* tid = Member(*it, "id", tag_path, error);

@@ -29,6 +29,21 @@ const char* kLayout = R"({
   ]
 })";
 
+// Found writing tests/fuzz/desk_layout_fuzzer: a 64-bit tag id was narrowed
+// to an int, so 4294967306 silently became tag 10.
+TEST(DeskLayout, ATagIdBeyondAnIntIsRefusedNotWrapped) {
+  std::string text = kLayout;
+  text.replace(text.find("\"front\": 11"), 11, "\"front\": 4294967307");
+  DeskLayoutLoadResult r = ParseDeskLayout(text, "desk.json", SomeIntrinsics());
+  ASSERT_FALSE(r.status.ok()) << "read as tag " << r.layout.blocks.at(0).tags.at(0).tag;
+  EXPECT_EQ(r.status.message(), "desk.json: blocks[0].tags.front: expected an integer");
+  text = kLayout;
+  text.replace(text.find("\"tag\": 1,"), 9, "\"tag\": 18446744073709551615,");
+  r = ParseDeskLayout(text, "desk.json", SomeIntrinsics());
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_EQ(r.status.message(), "desk.json: markers[1].tag: expected an integer");
+}
+
 TEST(DeskLayout, ParsesMarkersBlocksAndTagSizes) {
   const DeskLayoutLoadResult r = ParseDeskLayout(kLayout, "desk.json", SomeIntrinsics());
   ASSERT_TRUE(r.status.ok()) << r.status.message();
