@@ -71,6 +71,12 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
     result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file");
     return result;
   }
+  // fs[key] asserts (throws cv::Exception) when the top level is a sequence
+  // or a scalar (found by tests/fuzz/calibration_fuzzer).
+  if (!fs.root().isMap()) {
+    result.status = Status::Error(path + ": not a calibration file (the top level is not a map of fields)");
+    return result;
+  }
   CameraIntrinsics in;
   cv::Mat k, d;
   Status s = ReadInt(fs, path, "image_width", &in.width_px);

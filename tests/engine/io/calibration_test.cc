@@ -94,6 +94,18 @@ const char kMatrices[] =
     "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
     "   data: [ 0., 0., 0., 0., 0. ]\n";
 
+// Found by tests/fuzz/calibration_fuzzer: a file whose top level is not a map
+// made OpenCV's FileStorage::operator[] throw out of the reader.
+TEST(Calibration, AFileWhoseTopLevelIsNotAMapIsRefused) {
+  for (const char* text : {"%YAML:1.0\n---\n- 640\n- 480\n", "%YAML:1.0\n---\n640\n", "[640, 480]\n"}) {
+    const TempYaml path("notmap.yaml", text);
+    CalibrationLoadResult r;
+    ASSERT_NO_THROW(r = LoadCalibrationFile(path)) << text;
+    ASSERT_FALSE(r.status.ok()) << text;
+    EXPECT_NE(r.status.message().find(path.path + ": not a"), std::string::npos) << r.status.message();
+  }
+}
+
 TEST(Calibration, AnImageSizeBeyondAnIntIsRefusedNotCast) {
   const TempYaml path("huge.yaml", std::string("%YAML:1.0\n---\nimage_width: 1.0e+30\nimage_height: 480\n") + kMatrices);
   const CalibrationLoadResult r = LoadCalibrationFile(path);
