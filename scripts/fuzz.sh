@@ -5,8 +5,9 @@
 #     SECONDS  per target, default 60
 #     TARGET   scenario_loader desk_layout calibration task_script session_meta
 #              (default: all)
-#   HEED_FUZZ_MERGE=1 bash scripts/fuzz.sh ...  afterwards minimises what the
-#     run found into the committed corpus (tests/fuzz/corpus/<target>/, -merge=1).
+#   HEED_FUZZ_MERGE=1 bash scripts/fuzz.sh ...  afterwards merges what the run
+#     found into the committed corpus (tests/fuzz/corpus/<target>/, -merge=1),
+#     only the inputs that reach code the corpus does not.
 # New inputs go to build-fuzz/found/<target>/, crashes and hangs to
 # build-fuzz/artifacts/<target>/; the committed corpus is only read. Not part
 # of CI's test run. CPU-heavy: runs under nice.
@@ -68,12 +69,12 @@ for t in "${targets[@]}"; do
   echo "fuzz: $line"
   echo "$line" >> "$summary"
   if [ "${HEED_FUZZ_MERGE:-0}" = 1 ] && [ $rc -eq 0 ]; then
-    merged="$build/merged/$t"
-    rm -rf "$merged" && mkdir -p "$merged"
-    nice -n 10 "$build/tests/fuzz/${t}_fuzzer" -merge=1 -max_len=65536 "$merged" "$corpus" "$found" \
+    # Adds to the committed corpus only the finds that reach a new edge
+    # (-use_counters=0: edges, not hit counts, keeps it to a few hundred
+    # small files); the named seeds and crash inputs already there stay.
+    nice -n 10 "$build/tests/fuzz/${t}_fuzzer" -merge=1 -use_counters=0 -max_len=65536 "$corpus" "$found" \
       > "$build/logs/$t.merge.log" 2>&1
-    rm -rf "$corpus" && mv "$merged" "$corpus"
-    echo "fuzz: $t corpus minimised to $(ls "$corpus" | wc -l) files"
+    echo "fuzz: $t corpus now $(ls "$corpus" | wc -l) files"
   fi
 done
 echo "fuzz: summary in $summary"
