@@ -12,6 +12,8 @@ namespace {
 
 // Larger than any camera's image side; refuses nonsense before it is cast.
 constexpr int kMaxImageSidePx = 100000;
+// Rows or columns of a calibration matrix (3x3, or 1x4 to 1x14).
+constexpr int kMaxMatrixSide = 16;
 
 Status ReadInt(const cv::FileStorage& fs, const std::string& path, const char* key, int* value) {
   const cv::FileNode node = fs[key];
@@ -34,6 +36,14 @@ Status ReadInt(const cv::FileStorage& fs, const std::string& path, const char* k
 Status ReadMat(const cv::FileStorage& fs, const std::string& path, const char* key, cv::Mat* m) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return Status::Error(path + ": missing field '" + key + "'");
+  // OpenCV allocates rows x cols from the header before it reads the data:
+  // a header of 3 x 2^30 asked for 48 GB (found by tests/fuzz/calibration_fuzzer).
+  // A calibration matrix is at most 3x3 or 1x14, so the sides are bounded.
+  if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt() || node["rows"].real() < 1 ||
+      node["rows"].real() > kMaxMatrixSide || node["cols"].real() < 1 || node["cols"].real() > kMaxMatrixSide) {
+    return Status::Error(path + ": field '" + key + "' is not an OpenCV matrix (!!opencv-matrix) of 1 to " +
+                         std::to_string(kMaxMatrixSide) + " rows and columns");
+  }
   try {
     node >> *m;
   } catch (const cv::Exception&) {

@@ -106,6 +106,24 @@ TEST(Calibration, AFileWhoseTopLevelIsNotAMapIsRefused) {
   }
 }
 
+// Found by tests/fuzz/calibration_fuzzer: OpenCV allocates a matrix's
+// rows x cols from its header before reading the data, so a header claiming
+// 3 x 2^30 doubles asked for 24 GB and ran out of memory.
+TEST(Calibration, AMatrixHeaderClaimingHugeSizeIsRefusedBeforeAllocating) {
+  const TempYaml path("hugemat.yaml",
+                      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 1073741824\n   dt: d\n"
+                      "   data: [ 480., 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
+                      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+                      "   data: [ 0., 0., 0., 0., 0. ]\n");
+  CalibrationLoadResult r;
+  ASSERT_NO_THROW(r = LoadCalibrationFile(path));
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("'camera_matrix' is not an OpenCV matrix (!!opencv-matrix) of 1 to 16 rows"),
+            std::string::npos)
+      << r.status.message();
+}
+
 TEST(Calibration, AnImageSizeBeyondAnIntIsRefusedNotCast) {
   const TempYaml path("huge.yaml", std::string("%YAML:1.0\n---\nimage_width: 1.0e+30\nimage_height: 480\n") + kMatrices);
   const CalibrationLoadResult r = LoadCalibrationFile(path);
