@@ -76,6 +76,11 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
     result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file (" +
                                   std::string(e.err) + ")");
     return result;
+  } catch (const std::exception& e) {
+    // OpenCV's parsers also throw standard exceptions on some malformed
+    // files (std::length_error; found by tests/fuzz/calibration_fuzzer).
+    result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file (" + e.what() + ")");
+    return result;
   }
   if (!fs.isOpened()) {
     result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file");

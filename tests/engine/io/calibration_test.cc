@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -122,6 +123,27 @@ TEST(Calibration, AMatrixHeaderClaimingHugeSizeIsRefusedBeforeAllocating) {
   EXPECT_NE(r.status.message().find("'camera_matrix' is not an OpenCV matrix (!!opencv-matrix) of 1 to 16 rows"),
             std::string::npos)
       << r.status.message();
+}
+
+// The fuzzer's crash inputs, kept in its corpus: each is refused with a
+// message naming the file; none throws (before the fixes: std::length_error
+// out of OpenCV's YAML parser, cv::Exception out of FileStorage::operator[],
+// an allocation of tens of GB).
+TEST(Calibration, TheFuzzersCrashInputsAreRefused) {
+  const std::string dir = std::string(HEED_SOURCE_DIR) + "/tests/fuzz/corpus/calibration/";
+  for (const char* name : {"crash-length-error.yaml", "crash-top-level-not-a-map.yaml", "crash-huge-matrix-header.xml"}) {
+    // The reader tells the format by content; copy without the extension
+    // the way the fuzzer wrote it.
+    std::ifstream in(dir + name, std::ios::binary);
+    ASSERT_TRUE(in) << dir + name;
+    std::ostringstream text;
+    text << in.rdbuf();
+    const TempYaml path("fuzzcrash", text.str());
+    CalibrationLoadResult r;
+    ASSERT_NO_THROW(r = LoadCalibrationFile(path)) << name;
+    ASSERT_FALSE(r.status.ok()) << name;
+    EXPECT_EQ(r.status.message().rfind(path.path + ": ", 0), 0u) << name << ": " << r.status.message();
+  }
 }
 
 TEST(Calibration, AnImageSizeBeyondAnIntIsRefusedNotCast) {
