@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
@@ -68,6 +70,18 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     result.status = Status::Error(path + ": calibration file not found");
     return result;
+  }
+  {
+    // YAML, XML and JSON are text: a NUL byte is never valid, and Debian's
+    // OpenCV 4.6 XML parser dereferences null on one in the prolog (SEGV,
+    // found by tests/fuzz/calibration_fuzzer), so such files stop here.
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (const size_t nul = text.find('\0'); nul != std::string::npos) {
+      result.status = Status::Error(path + ": not a text file (a NUL byte at offset " + std::to_string(nul) +
+                                    "); expected OpenCV YAML/XML/JSON");
+      return result;
+    }
   }
   cv::FileStorage fs;
   try {

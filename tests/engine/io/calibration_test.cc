@@ -128,10 +128,11 @@ TEST(Calibration, AMatrixHeaderClaimingHugeSizeIsRefusedBeforeAllocating) {
 // The fuzzer's crash inputs, kept in its corpus: each is refused with a
 // message naming the file; none throws (before the fixes: std::length_error
 // out of OpenCV's YAML parser, cv::Exception out of FileStorage::operator[],
-// an allocation of tens of GB).
+// an allocation of tens of GB, a SEGV in OpenCV's XML parser on NUL bytes).
 TEST(Calibration, TheFuzzersCrashInputsAreRefused) {
   const std::string dir = std::string(HEED_SOURCE_DIR) + "/tests/fuzz/corpus/calibration/";
-  for (const char* name : {"crash-length-error.yaml", "crash-top-level-not-a-map.yaml", "crash-huge-matrix-header.xml"}) {
+  for (const char* name : {"crash-length-error.yaml", "crash-top-level-not-a-map.yaml", "crash-huge-matrix-header.xml",
+                           "crash-nul-in-xml-prolog.xml"}) {
     // The reader tells the format by content; copy without the extension
     // the way the fuzzer wrote it.
     std::ifstream in(dir + name, std::ios::binary);
