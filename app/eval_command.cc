@@ -128,7 +128,7 @@ int MergeEval(const std::vector<std::string>& reports, const std::string& report
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
       std::fprintf(stderr, "heed eval --merge: %s: not JSON (%s)\n", path.c_str(), e.what());
       return 2;
     }

@@ -213,7 +213,7 @@ Status ReadSessionTrace(const std::string& path, std::vector<RecordedFrame>* fra
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     return Status::Error(path + ": not JSON (" + e.what() + ")");
   }
   // doc.value() throws when "format" is there but not a string: check the

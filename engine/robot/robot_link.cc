@@ -32,7 +32,7 @@ void Pause(double seconds) {
 bool ParseMessage(const QString& text, Json* out, std::string* why) {
   try {
     *out = Json::parse(text.toStdString());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     *why = std::string("not JSON (") + e.what() + "): " + text.left(80).toStdString();
     return false;
   }

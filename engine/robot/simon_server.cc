@@ -298,7 +298,7 @@ struct SimonServer::Impl {
     Json m;
     try {
       m = Json::parse(text.toStdString());
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
       Reply(socket, Json{{"op", "status"}, {"level", "error"}, {"msg", std::string("not JSON: ") + e.what()}});
       return;
     }

@@ -63,7 +63,7 @@ Status ReadJsonFile(const std::string& path, nlohmann::json* json) {
   if (!status.ok()) return status;
   try {
     *json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     return Status::Error(path + ": not JSON: " + e.what());
   }
   if (!json->is_object()) return Status::Error(path + ": expected a JSON object");
@@ -268,7 +268,7 @@ Status ReviewFolder::Open(const std::string& dir, ReviewFolder* out, TaskDraft* 
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(content);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
       return Status::Error(where + ": not a JSON edit: " + e.what());
     }
     TaskEdit edit;

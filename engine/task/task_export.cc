@@ -121,7 +121,7 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     return Refuse(source, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) return Refuse(source, "(top level)", "expected the object `heed recognize --json` writes");

@@ -153,6 +153,15 @@ TEST(SessionTrace, RefusesFilesThatAreNotTracesNamingWhereTheyAreWrong) {
   EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message().find("not a session trace"), std::string::npos) << st.message();
 
+  // A number beyond a double is nlohmann's out_of_range, not a parse_error:
+  // it escaped the reader's catch and ended the program.
+  const std::string huge = TempPath("huge_number.trace.json");
+  WriteText(huge, "{\"format\": \"heed-trace/1\", \"frames\": [{\"t\": 1e400}]}");
+  EXPECT_NO_THROW(st = ReadSessionTrace(huge, &frames));
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("huge_number.trace.json"), std::string::npos) << st.message();
+  std::remove(huge.c_str());
+
   FrameResult r = ToFrameResult(Task2Frames().front());
   nlohmann::json frame = FrameResultToTraceJson(r);
   frame.erase("t");
