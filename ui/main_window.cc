@@ -408,26 +408,37 @@ void MainWindow::MirrorEditsToSession() {
   }
 }
 
-void MainWindow::RestoreSessionReview(const RecognitionSummary& replayed) {
-  const ReopenedSession session = *reopened_;
-  // The task as recorded is the draft's origin (the frames processed again
-  // give the same one, heed replay checks that); a session cut off by a
-  // crash has none, so the re-run's stands in.
-  const nlohmann::json origin = session.summary.is_null() ? RecognitionSummaryToJson(replayed) : session.summary;
+ReviewInfo MainWindow::NewReviewInfo(const std::string& source_spec) const {
   ReviewInfo info;
-  info.source_spec = session.dir;
+  info.source_spec = source_spec;
   info.name = runner_->name();
   const PipelineOptions used = runner_->pipeline_options();
   info.options = {{"alpha", used.relevance.alpha},
                   {"gamma", used.relevance.gamma},
                   {"threshold", used.relevance.threshold},
                   {"epsilon", used.hammer.epsilon}};
-  std::string safe = info.name;
+  return info;
+}
+
+std::string MainWindow::NewReviewDir(const std::string& name, const char* separator) const {
+  // The demonstration's name made safe for a folder name, and the time, so
+  // two reviews of one demonstration never share a folder.
+  std::string safe = name;
   for (char& c : safe) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
-  const std::string dir = ReviewsRoot() + "/" + safe + "-reopened-" +
-                          QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+  return ReviewsRoot() + "/" + safe + separator +
+         QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+}
+
+void MainWindow::RestoreSessionReview(const RecognitionSummary& replayed) {
+  const ReopenedSession session = *reopened_;
+  // The task as recorded is the draft's origin (the frames processed again
+  // give the same one, heed replay checks that); a session cut off by a
+  // crash has none, so the re-run's stands in.
+  const nlohmann::json origin = session.summary.is_null() ? RecognitionSummaryToJson(replayed) : session.summary;
+  const ReviewInfo info = NewReviewInfo(session.dir);
+  const std::string dir = NewReviewDir(info.name, "-reopened-");
   auto folder = std::make_unique<ReviewFolder>();
   TaskDraft draft;
   const Status created = ReviewFolder::Create(dir, info, origin, folder.get(), &draft);
@@ -573,20 +584,8 @@ void MainWindow::OnFinished() {
     // A new demonstration gets its review folder now, with the
     // recogniser's output as the draft's origin: from here on every edit is
     // journalled before it shows.
-    ReviewInfo info;
-    info.source_spec = spec_;
-    info.name = runner_->name();
-    const PipelineOptions used = runner_->pipeline_options();
-    info.options = {{"alpha", used.relevance.alpha},
-                    {"gamma", used.relevance.gamma},
-                    {"threshold", used.relevance.threshold},
-                    {"epsilon", used.hammer.epsilon}};
-    std::string safe = info.name;
-    for (char& c : safe) {
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-    }
-    const std::string dir = ReviewsRoot() + "/" + safe + "-" +
-                            QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+    const ReviewInfo info = NewReviewInfo(spec_);
+    const std::string dir = NewReviewDir(info.name, "-");
     auto folder = std::make_unique<ReviewFolder>();
     TaskDraft draft;
     const Status created = ReviewFolder::Create(dir, info, RecognitionSummaryToJson(*summary), folder.get(), &draft);

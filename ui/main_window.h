@@ -163,6 +163,10 @@ class MainWindow : public QMainWindow {
   void OpenDialog();
   void ExportDialog();
   std::string ReviewsRoot() const;
+  // A new review's header (source, name, the parameters the run used) and
+  // its folder under ReviewsRoot().
+  ReviewInfo NewReviewInfo(const std::string& source_spec) const;
+  std::string NewReviewDir(const std::string& name, const char* separator) const;
   // The desk of the source on screen: where the blocks stand at its start
   // or (final_layout) at its end, for a scenario; without positions else.
   TaskDesk SourceDesk(bool final_layout) const;
