@@ -41,8 +41,8 @@ TEST(PerceptionWindowed, FollowsAFastLiftAndLoweringAsTheWholeFrameSearchDoes) {
   PerceptionOptions whole_options;
   whole_options.windowed_detection = false;
   whole_options.parallel_cameras = false;
-  PerceptionOptions windowed_options;  // the default
-  ASSERT_TRUE(windowed_options.windowed_detection);
+  PerceptionOptions windowed_options;
+  windowed_options.windowed_detection = true;
   windowed_options.parallel_cameras = false;
   const DeskLayout layout = DeskLayoutFromScenario(scenario);
   Perception whole(layout, whole_options);
