@@ -17,6 +17,7 @@
 #include "app/option_values.h"
 #include "app/scenario_args.h"
 #include "engine/eval/evaluator.h"
+#include "engine/hammer/recognized_action_json.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognize_source.h"
 #include "engine/pipeline/recorded_replay.h"
@@ -43,8 +44,8 @@ void PrintEvalHelp() {
       "  --json REPORT   also write the report as JSON\n"
       "  --jobs N        scenarios run at once (default 1)\n"
       "  --ablate X      rerun with a mechanism off: trv (every block relevant),\n"
-      "                  registration (shaking registers nothing), trv-persist (the\n"
-      "                  candidate TRV form, on), gate (models for every moved block), impulse\n"
+      "                  registration (shaking registers nothing), trv-persist (eq. 1\n"
+      "                  credited frame by frame, Heed's TRV form off), gate (models for every moved block), impulse\n"
       "                  (a bump's slide is a move); several comma-separated\n"
       "  --require-correct exit with status 3 unless every scenario is correct\n"
       "  --trace-dir DIR also write each scenario's session trace (every frame's\n"
@@ -68,6 +69,8 @@ void PrintEvalHelp() {
 RecognitionRun RunOf(const RecognitionSummary& summary) {
   RecognitionRun run{summary.script, summary.registered, summary.frames, {}};
   for (const Question& q : summary.questions) run.questions.push_back(DescribeQuestion(q));
+  run.actions = nlohmann::json::array();
+  for (const RecognizedAction& a : summary.actions) run.actions.push_back(RecognizedActionToJson(a));
   return run;
 }
 

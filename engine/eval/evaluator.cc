@@ -82,6 +82,7 @@ ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {
     o.registered = run.registered;
     o.frames = run.frames;
     o.questions = run.questions;
+    o.actions = run.actions;
   } catch (const std::exception& e) {
     o.failure = e.what();
   } catch (...) {

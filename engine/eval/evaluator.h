@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/eval/report.h"
 
 namespace heed {
@@ -16,6 +18,9 @@ struct RecognitionRun {
   // The recogniser's questions (RecognitionSummary::questions), as
   // DescribeQuestion prints them.
   std::vector<std::string> questions;
+  // Each action with its frames and confidences (RecognizedActionToJson),
+  // for looking into a wrong demonstration; null when the runner gives none.
+  nlohmann::json actions;
 };
 
 // Runs a scenario file from pixels to task; throws with a message on failure.

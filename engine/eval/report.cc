@@ -54,6 +54,7 @@ nlohmann::json EvalReport::ToJson() const {
                         {"questions", s.questions},
                         {"wall_s", s.wall_s}};
     if (!s.failure.empty()) e["failure"] = s.failure;
+    if (!s.actions.is_null()) e["actions"] = s.actions;
     j["scenarios"].push_back(e);
   }
   j["summary"] = nlohmann::json::object();
@@ -96,6 +97,7 @@ Status EvalReportFromJson(const nlohmann::json& j, const std::string& source, Ev
       o.frames = e.value("frames", 0);
       o.wall_s = e.value("wall_s", 0.0);
       o.questions = e.value("questions", std::vector<std::string>());
+      if (e.contains("actions")) o.actions = e["actions"];
     } catch (const nlohmann::json::exception& ex) {
       return Status::Error(source + ": scenarios[" + std::to_string(i) + "]: " + ex.what());
     }

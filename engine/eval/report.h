@@ -31,6 +31,8 @@ struct ScenarioOutcome {
   int frames = 0;
   // What the recogniser asked the teacher about (one line per question).
   std::vector<std::string> questions;
+  // RecognitionRun::actions (null when not given).
+  nlohmann::json actions;
 };
 
 // Scores a finished run; fills errors, registration_errors and correct.

@@ -294,6 +294,15 @@ struct Hammer::Impl {
     tracks.at(actor).candidate = -1;
   }
 
+  // Whether the demonstrator handled the block (lifted or shook it) in an
+  // episode before the current one (HammerOptions::impulse_handled_only).
+  static bool HandledBefore(const BlockTrack& track) {
+    for (size_t i = 0; i + 1 < track.episodes.size(); ++i) {
+      if (track.episodes[i].elevated || track.episodes[i].shaken) return true;
+    }
+    return false;
+  }
+
   // At the end of an episode: one that never left the table and moved for
   // less than impulse_max_s was a bump (HammerOptions::impulse_max_s); like
   // a shake, its candidates and pending actions go. The block stays where
@@ -302,6 +311,7 @@ struct Hammer::Impl {
     Episode& ep = track.episodes.back();
     if (options.impulse_max_s <= 0 || ep.elevated || ep.shaken) return;
     if (ep.last_moving_t_s - ep.start_t_s >= options.impulse_max_s) return;
+    if (options.impulse_handled_only && !HandledBefore(track)) return;
     ep.impulse = true;
     ImpulseEvent event;
     event.block = id;
@@ -855,6 +865,34 @@ struct Hammer::Impl {
     return best;
   }
 
+  // RecognizedAction::place_choice: which rule of PreferReference put
+  // `best` before the next relevant alternative of the set-down.
+  void SetPlaceChoice(const Entry& e, int from_frame, const PlaceAlternative& best, RecognizedAction* a) const {
+    const PlaceAlternative* next = nullptr;
+    bool other_tied = false;
+    for (const auto& [key, alt] : e.alternatives) {
+      if (key == best.key) continue;
+      other_tied = true;
+      if (!Relevant(key.reference, from_frame)) continue;
+      if (!next || PreferReference(alt.key, alt.spot_distance_m, next->key, next->spot_distance_m)) next = &alt;
+    }
+    a->place_gap_m = 0;
+    if (!next) {
+      a->place_choice = other_tied ? "relevance" : "";
+      return;
+    }
+    a->place_gap_m = next->spot_distance_m - best.spot_distance_m;
+    if ((registered.count(best.key.reference) > 0) != (registered.count(next->key.reference) > 0)) {
+      a->place_choice = "registered";
+    } else if (std::abs(a->place_gap_m) > options.place_distance_tie_m) {
+      a->place_choice = "closer";
+    } else if (Trv(best.key.reference) != Trv(next->key.reference)) {
+      a->place_choice = "trv";
+    } else {
+      a->place_choice = "id";
+    }
+  }
+
   // Records or drops the pending entries whose relevance is settled
   // (all of them with `force`, at the end of the stream).
   void Resolve(bool force, HammerFrame* out) {
@@ -885,6 +923,7 @@ struct Hammer::Impl {
         e.action.name = PrimitiveName(best->key.primitive);
         e.action.peak_confidence = best->peak;
         SetRunnerUp(e.peak_readings, &e.action);
+        SetPlaceChoice(e, start, *best, &e.action);
       }
       e.recorded = true;
       const int index = ActionIndex(serial);

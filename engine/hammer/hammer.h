@@ -102,6 +102,15 @@ struct HammerOptions {
   // move of the tasks lifts the block, and a drag along the table lasts
   // longer (s, default 0.7; 0 turns the rule off).
   double impulse_max_s = 0.7;
+  // The impulse rule covers only blocks the demonstrator has handled (lifted
+  // or shaken) in an earlier episode. Their TRV is high from that handling,
+  // so relevance cannot tell a knock from a deliberate nudge; a block never
+  // handled is left to the paper's means (its TRV stays under the threshold
+  // through a brief slide, RelevanceOptions::persist_s, and gate_models
+  // gives it no models). With TRV ablated such a slide is recorded as a
+  // move, which is what `heed eval --ablate trv` measures. False applies the
+  // rule to every block (default true).
+  bool impulse_handled_only = true;
 
   bool Check(std::string* error) const;
 };
@@ -127,6 +136,15 @@ struct RecognizedAction {
   // the air implies the lift before it, and a place after it the lowering);
   // confidence and ratio are 0.
   bool implied = false;
+  // Places: what chose this reference over the next reading of the same
+  // set-down whose reference was relevant too (the Fig. 5(d) tie-break):
+  // "registered", "closer" (its spot nearer by place_gap_m), "trv" (the
+  // more task-relevant reference), "id" (nothing else told them apart);
+  // "relevance" when the other tied readings' references were not relevant;
+  // empty when no other reading tied. What a question about the place
+  // reads (engine/hammer/questions.h).
+  std::string place_choice;
+  double place_gap_m = 0;
   // "moveUp(1)", "placeRightOf(1,4)".
   std::string ToString() const;
 };

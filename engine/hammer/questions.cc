@@ -18,6 +18,7 @@ bool QuestionOptions::Check(std::string* error) const {
   if (!(place_margin_fraction >= 0 && place_margin_fraction <= 1)) {
     return fail("QuestionOptions.place_margin_fraction must be in [0, 1]");
   }
+  if (!(place_doubt_gap_m >= 0)) return fail("QuestionOptions.place_doubt_gap_m must be >= 0 m");
   if (!(relevance_threshold >= 0)) return fail("QuestionOptions.relevance_threshold must be >= 0");
   if (!(relevance_band >= 1)) return fail("QuestionOptions.relevance_band must be >= 1");
   if (!(bump_doubt_s >= 0)) return fail("QuestionOptions.bump_doubt_s must be >= 0 s");
@@ -68,6 +69,8 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       // Fig. 5(d): another place of the same block read about as high.
       if (a.runner_up.empty() || !IsPlaceName(a.runner_up) || ActorOf(a.runner_up) != a.args.front()) continue;
       if (a.margin >= options.place_margin_fraction * own) continue;
+      if (a.place_choice == "registered" || a.place_choice == "relevance") continue;
+      if (a.place_choice == "closer" && std::abs(a.place_gap_m) >= options.place_doubt_gap_m) continue;
       Question q;
       q.kind = "place";
       q.step = i;
@@ -76,6 +79,12 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       q.readings = {name, a.runner_up};
       q.why = a.margin < 0 ? Format("the tie-break chose it over a reading %.0f higher (Fig. 5(d))", -a.margin)
                            : Format("its place model led the other by %.0f of %.0f only", a.margin, own);
+      if (a.place_choice == "closer") {
+        q.why += Format("; its spot is only %.1f cm nearer", 100 * std::abs(a.place_gap_m));
+      } else if (!a.place_choice.empty()) {
+        q.why += "; nothing but the " + std::string(a.place_choice == "trv" ? "references' TRV" : "block ids") +
+                 " told them apart";
+      }
       questions.push_back(q);
     } else if (!a.runner_up.empty() && a.margin < options.move_margin_fraction * own) {
       Question q;

@@ -21,6 +21,12 @@ struct QuestionOptions {
   // fraction of its confidence (or above it, when the tie-break of Fig.
   // 5(d) chose it): the two readings are close, asked (default 0.25).
   double place_margin_fraction = 0.25;
+  // ... unless the reading was chosen over the other by a rule the paper
+  // gives a reason for (RecognizedAction::place_choice): a registered
+  // reference, the other reference not relevant, or a spot nearer by at
+  // least this much (m, default 0.01: a fifth of a block, beyond where a
+  // careless set-down lands). Closer than that, by TRV or by id, it is asked.
+  double place_doubt_gap_m = 0.01;
   // The relevance threshold of eq. (1) in use (RelevanceOptions::threshold;
   // default 10).
   double relevance_threshold = 10.0;

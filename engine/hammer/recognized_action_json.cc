@@ -3,7 +3,7 @@
 namespace heed {
 
 nlohmann::json RecognizedActionToJson(const RecognizedAction& a) {
-  return {{"name", a.name},
+  nlohmann::json j = {{"name", a.name},
           {"args", a.args},
           {"begin", a.begin_frame},
           {"end", a.end_frame},
@@ -13,6 +13,11 @@ nlohmann::json RecognizedActionToJson(const RecognizedAction& a) {
           {"runner_up", a.runner_up},
           {"margin", a.margin},
           {"implied", a.implied}};
+  if (!a.place_choice.empty()) {
+    j["place_choice"] = a.place_choice;
+    j["place_gap_m"] = a.place_gap_m;
+  }
+  return j;
 }
 
 }  // namespace heed

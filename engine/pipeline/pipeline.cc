@@ -59,10 +59,10 @@ bool ApplyAblation(const std::string& name, PipelineOptions* options) {
     return true;
   }
   if (name == "trv-persist") {
-    // Not an ablation: the candidate TRV form (TrvIntegrator), off by
-    // default until it is measured on pixels.
-    options->relevance.persist_s = 1.0;
-    options->relevance.confirm_by_displacement = true;
+    // Heed's TRV form off (TrvIntegrator): eq. (1) credited frame by
+    // frame, as the paper reads literally.
+    options->relevance.persist_s = 0.0;
+    options->relevance.confirm_by_displacement = false;
     return true;
   }
   if (name == "gate") {

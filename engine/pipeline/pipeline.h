@@ -61,8 +61,8 @@ struct PipelineOptions {
 
 // Turns an ablation name of `heed eval --ablate` into the option change:
 // "trv" (every block relevant), "registration" (shaking registers
-// nothing), "trv-persist" (not an ablation: turns on the candidate TRV
-// form, persist_s 1 s with confirm_by_displacement), "gate" (HAMMER makes models for every manipulated
+// nothing), "trv-persist" (Heed's TRV form off: eq. 1 credited frame
+// by frame, persist_s 0 and no confirm_by_displacement), "gate" (HAMMER makes models for every manipulated
 // block), "impulse" (no impulse rule: a bump's slide is a move), or
 // several comma-separated; false for an unknown name.
 bool ApplyAblation(const std::string& name, PipelineOptions* options);

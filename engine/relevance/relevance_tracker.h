@@ -79,11 +79,13 @@ struct RelevanceOptions {
   // "TRV form"): the I_m / S of a run of attributable motion is credited
   // only once the run has lasted this long, then at once; a shorter run
   // (a bump's 0.2-0.5 s slide plus still_window_s until it is seen still
-  // again) adds nothing. 0 credits every frame, as eq. (1) reads literally.
-  // Default 0 until measured on pixels (the candidate is 1.0 with
-  // confirm_by_displacement; `heed eval --ablate trv-persist` turns both on,
-  // docs/recognition.md "Distractions") (s).
-  double persist_s = 0.0;
+  // again) adds nothing. 0 credits every frame, as eq. (1) reads literally
+  // (`heed eval --ablate trv-persist` sets 0 and confirm_by_displacement
+  // false). Measured from pixels on the distraction set with the impulse
+  // rule off: a bumped untouched block's TRV crossed the threshold with
+  // 0 and stayed under it with 1.0 (docs/evaluation.md, "Distractions")
+  // (s, default 1.0).
+  double persist_s = 1.0;
   // A run's frames without stimulus shorter than this do not end it (a
   // frame where the block's region is not measurable, a brief pause of the
   // hand) (s, default 0.3).
@@ -92,8 +94,8 @@ struct RelevanceOptions {
   // still_displacement_m, or still_displacement_one_camera_m with one
   // camera) from where it last stood still: a forearm passing over a block
   // hides it (and its region takes the arm's saliency) without moving it
-  // (default false until measured, as persist_s).
-  bool confirm_by_displacement = false;
+  // (default true, measured with persist_s).
+  bool confirm_by_displacement = true;
   // Ablation: when false, every block is relevant (TRVs are still
   // computed and reported). Default true.
   bool use_trv = true;

@@ -352,8 +352,13 @@ TEST(Hammer, Task2RegisteredBlockWinsEvenWhenTheOtherSpotIsCloser) {
   demo.SetTrv(3, 80);
   demo.SetTrv(4, 15);
   ScriptTask2(demo, 0.012);
-  const auto got = Recognize(demo, 16);
-  EXPECT_EQ(got, kTask2) << Join(got);
+  const auto actions = RecognizeActions(demo, 16);
+  EXPECT_EQ(Names(actions), kTask2) << Join(Names(actions));
+  // The place says what settled the tie, for the question rule: the
+  // registration, though block 3's spot was the nearer one.
+  ASSERT_FALSE(actions.empty());
+  EXPECT_EQ(actions.back().place_choice, "registered");
+  EXPECT_LT(actions.back().place_gap_m, 0) << "block 3's spot is nearer";
 }
 
 // What a frame reports: every model's confidence, the updated ones, and
@@ -564,26 +569,37 @@ TEST(Hammer, MovesOfABlockNeverRelevantAreDropped) {
   EXPECT_TRUE(hammer.actions().empty()) << hammer.actions().front().ToString();
 }
 
-// A bump (the empty hand brushes a block, which slides 4 cm along the
-// table in 0.3 s) is an impulse, not a manipulation, even when it pushes
-// the block's TRV over the threshold: task 1 with an untouched block
-// bumped between the steps records task 1 only; with the impulse rule off
-// the slide becomes a move.
-TEST(Hammer, BumpOfAnUntouchedBlockRecordsNothing) {
+// Task 1 with an untouched block 3 bumped between the steps: the empty
+// hand brushes it and it slides 4 cm along the table in 0.3 s; with
+// `raises_trv` the relevance stage counts block 3 relevant from then on;
+// without, nothing makes it relevant (no saliency spill either).
+SyntheticDemo Task1WithBumpOf3(bool raises_trv = true) {
   SyntheticDemo demo = Task1Desk();
+  if (!raises_trv) demo.SetSpill(0, 0);
   demo.Grasp(1);
   demo.Lift(0.1);
   demo.CarryRightOf(4);
   demo.Lower();
   demo.Release();
-  demo.Bump(3, 0.04, 0.0);
+  demo.Bump(3, 0.04, 0.0, 0.3, raises_trv);
   demo.Grasp(4);
   demo.Lift(0.1);
   demo.CarryRightOf(1);
   demo.Lower();
   demo.Release();
   demo.Still(1.0);
-  Hammer hammer;
+  return demo;
+}
+
+// With the impulse rule over every block (impulse_handled_only false), the
+// bump is an impulse, not a manipulation, even when it pushes the block's
+// TRV over the threshold: task 1 only; with the rule off the slide becomes
+// a move.
+TEST(Hammer, BumpOfAnUntouchedBlockIsAnImpulseForTheRuleOverEveryBlock) {
+  const SyntheticDemo demo = Task1WithBumpOf3();
+  HammerOptions every_block;
+  every_block.impulse_handled_only = false;
+  Hammer hammer(every_block);
   std::vector<ImpulseEvent> impulses;
   for (const HammerFrame& h : synthetic::RunWithLookahead(hammer, demo.Render(44))) {
     impulses.insert(impulses.end(), h.impulses.begin(), h.impulses.end());
@@ -596,10 +612,27 @@ TEST(Hammer, BumpOfAnUntouchedBlockRecordsNothing) {
   EXPECT_NEAR(impulses[0].displacement_m, 0.04, 0.01) << impulses[0].duration_s << " s";
   EXPECT_EQ(hammer.impulses().size(), 1u);
 
-  HammerOptions options;
+  HammerOptions options = every_block;
   options.impulse_max_s = 0;
   const auto got = Recognize(demo, 44, 0.002, options);
   EXPECT_EQ(std::count(got.begin(), got.end(), "moveRight(3)"), 1) << Join(got);
+}
+
+// By default the impulse rule covers only blocks handled before, so a
+// block never handled is left to relevance: when the bump leaves its TRV
+// under the threshold (Heed's TRV form), it gets no models and records
+// nothing; when the TRV says relevant anyway (as with `--ablate trv`), its
+// slide is a move. That is what makes the TRV ablation show the mechanism.
+TEST(Hammer, BumpOfANeverHandledBlockIsLeftToRelevance) {
+  {
+    const auto got = Recognize(Task1WithBumpOf3(true), 44, 0.002, HammerOptions{});
+    EXPECT_EQ(std::count(got.begin(), got.end(), "moveRight(3)"), 1) << Join(got);
+  }
+  Hammer hammer;
+  synthetic::RunWithLookahead(hammer, Task1WithBumpOf3(false).Render(44));
+  hammer.Finish();
+  EXPECT_EQ(Names(hammer.actions()), kTask1) << Join(Names(hammer.actions()));
+  EXPECT_TRUE(hammer.impulses().empty()) << "the impulse rule reached block " << hammer.impulses()[0].block;
 }
 
 // A bump of a task block after its place (its TRV is high from its carry):

@@ -44,7 +44,12 @@ RelevanceOptions Persisting() {
 }
 
 TEST(TrvIntegrator, LiteralFormIsEquationOne) {
-  const RelevanceOptions options;  // the default, until the form is measured
+  // What `--ablate trv-persist` sets; the default is Heed's form.
+  RelevanceOptions options;
+  EXPECT_GT(options.persist_s, 0);
+  EXPECT_TRUE(options.confirm_by_displacement);
+  options.persist_s = 0;
+  options.confirm_by_displacement = false;
   TrvIntegrator integrator(options);
   double expected = 0;
   const double stimuli[] = {0, 0.3, 0.5, 0, 0, 0.1, 0, 0, 0, 0};
