@@ -12,6 +12,7 @@
 #include <string>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/options_check.h"
@@ -189,55 +190,96 @@ const std::vector<float>& NormalQuantiles() {
   return table;
 }
 
-// out = round(image + noise) saturated to 8 bits, where image is `base`
-// except inside `box`, where it is `region`, and noise is sigma times a
-// normal deviate per channel drawn from a SplitMix64 stream started at
-// `seed` (four 16-bit quantile indices per draw), in row-major order over
-// the whole image so that the noise does not depend on the box. One pass,
-// no temporary images.
-void AddNoiseAndQuantize(const cv::Mat& base, const cv::Mat* region, const cv::Rect& box,
-                         double sigma, uint64_t seed, cv::Mat* out) {
+// Between the exposure's average and the noise, gray levels are carried as
+// 16-bit fixed point, kFixedOne units a level (CV_16UC3): the average of
+// up to 16 8-bit samples keeps its fractions, a static 8-bit pixel is
+// exact, and the composite-and-noise pass is integer arithmetic on half the
+// bytes of the float images it replaced.
+constexpr int kFixedShift = 8;
+constexpr double kFixedOne = 1 << kFixedShift;
+
+// sigma * kFixedOne times each normal quantile, rounded: the noise in the
+// fixed-point unit, one table lookup per channel value. Empty for sigma 0.
+std::vector<int32_t> FixedNoiseTable(double sigma) {
+  std::vector<int32_t> table;
+  if (!(sigma > 0)) return table;
   const std::vector<float>& quantiles = NormalQuantiles();
-  const float scale = static_cast<float>(sigma);
-  uint64_t state = seed;
-  uint64_t bits = 0;
-  int bits_left = 0;
-  auto next_noise = [&]() {
-    if (bits_left == 0) {
-      state += 0x9E3779B97F4A7C15ull;
-      uint64_t z = state;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      bits = z ^ (z >> 31);
-      bits_left = 4;
-    }
-    const float q = quantiles[static_cast<size_t>(bits & 0xFFFF)];
-    bits >>= 16;
-    --bits_left;
-    return scale * q;
-  };
+  table.resize(quantiles.size());
+  for (size_t i = 0; i < quantiles.size(); ++i) {
+    table[i] = static_cast<int32_t>(std::lround(sigma * kFixedOne * quantiles[i]));
+  }
+  return table;
+}
+
+// o[i] = clamp(round(s[i] / kFixedOne + noise[i] / kFixedOne), 0, 255):
+// the fixed-point average plus its noise, rounded half up to 8 bits.
+void QuantizeRun(const uint16_t* s, const int32_t* noise, uint8_t* o, int n) {
+  int i = 0;
+#if CV_SIMD
+  const int lanes = cv::v_uint16::nlanes;
+  const cv::v_int32 half = cv::vx_setall_s32(1 << (kFixedShift - 1));
+  for (; i + lanes <= n; i += lanes) {
+    cv::v_uint32 s0, s1;
+    cv::v_expand(cv::vx_load(s + i), s0, s1);
+    const cv::v_int32 r0 =
+        (cv::v_reinterpret_as_s32(s0) + cv::vx_load(noise + i) + half) >> kFixedShift;
+    const cv::v_int32 r1 =
+        (cv::v_reinterpret_as_s32(s1) + cv::vx_load(noise + i + lanes / 2) + half) >> kFixedShift;
+    cv::v_pack_u_store(o + i, cv::v_pack(r0, r1));
+  }
+#endif
+  for (; i < n; ++i) {
+    const int v = (static_cast<int>(s[i]) + noise[i] + (1 << (kFixedShift - 1))) >> kFixedShift;
+    o[i] = static_cast<uint8_t>(std::clamp(v, 0, 255));
+  }
+}
+
+// out = round(image + noise) saturated to 8 bits, where image is the
+// fixed-point `base` (CV_16UC3) except inside `box`, where it is `region`,
+// and noise is a normal deviate times sigma per channel (`noise_table`,
+// FixedNoiseTable; empty for none) drawn from a SplitMix64 stream started
+// at `seed` (four 16-bit quantile indices per draw), in row-major order
+// over the whole image so that the noise does not depend on the box. One
+// pass over the image: a row of noise, then the vectorised sum, rounding
+// and saturation (`row_noise` is the caller's buffer, kept between frames).
+void AddNoiseAndQuantize(const cv::Mat& base, const cv::Mat* region, const cv::Rect& box,
+                         const std::vector<int32_t>& noise_table, uint64_t seed,
+                         std::vector<int32_t>* row_noise, cv::Mat* out) {
   const int channels = base.channels();
   const int width = base.cols * channels;
-  auto emit = [&](const float* in, uint8_t* o, int n) {
-    if (sigma > 0) {
-      for (int i = 0; i < n; ++i) o[i] = cv::saturate_cast<uint8_t>(in[i] + next_noise());
-    } else {
-      for (int i = 0; i < n; ++i) o[i] = cv::saturate_cast<uint8_t>(in[i]);
-    }
-  };
+  row_noise->assign(static_cast<size_t>(width) + 3, 0);
+  int32_t* noise = row_noise->data();
+  uint64_t state = seed;
+  const bool with_noise = !noise_table.empty();
   const bool with_region = region != nullptr && !box.empty();
   for (int v = 0; v < base.rows; ++v) {
-    const float* b = base.ptr<float>(v);
+    if (with_noise) {
+      // Four values per draw; a row's last draw may spill into the padding,
+      // and the next row starts a new draw, so the stream is the same for
+      // every box.
+      for (int i = 0; i < width; i += 4) {
+        state += 0x9E3779B97F4A7C15ull;
+        uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        z ^= z >> 31;
+        noise[i] = noise_table[z & 0xFFFF];
+        noise[i + 1] = noise_table[(z >> 16) & 0xFFFF];
+        noise[i + 2] = noise_table[(z >> 32) & 0xFFFF];
+        noise[i + 3] = noise_table[z >> 48];
+      }
+    }
+    const uint16_t* b = base.ptr<uint16_t>(v);
     uint8_t* o = out->ptr<uint8_t>(v);
     if (!with_region || v < box.y || v >= box.y + box.height) {
-      emit(b, o, width);
+      QuantizeRun(b, noise, o, width);
       continue;
     }
     const int r0 = box.x * channels;
     const int r1 = (box.x + box.width) * channels;
-    emit(b, o, r0);
-    emit(region->ptr<float>(v - box.y), o + r0, r1 - r0);
-    emit(b + r1, o + r1, width - r1);
+    QuantizeRun(b, noise, o, r0);
+    QuantizeRun(region->ptr<uint16_t>(v - box.y), noise + r0, o + r0, r1 - r0);
+    QuantizeRun(b + r1, noise + r1, o + r1, width - r1);
   }
 }
 
@@ -349,21 +391,27 @@ struct CameraTarget {
   bool static_valid = false;
   std::vector<bool> static_block_moving;
   std::vector<BlockState> static_blocks;
-  cv::Mat static_canvas;  // CV_32FC3, canvas size, resolved static layer
-  cv::Mat static_image;   // CV_32FC3, output size (distortion applied)
+  cv::Mat static_canvas;  // CV_16UC3 fixed point, canvas size, resolved static layer
+  cv::Mat static_image;   // CV_16UC3 fixed point, output size (distortion applied)
 
   // Per-frame buffers, kept so that a frame allocates only its output.
-  cv::Mat canvas;    // CV_32FC3 canvas, equal to static_canvas outside the moving box
+  cv::Mat canvas;    // CV_16UC3 canvas, equal to static_canvas outside the moving box
   // Storage (see Scratch) of: one sample's moving box as glReadPixels gives
-  // it (CV_8UC3); the box averaged over the exposure (CV_32FC3); the
-  // output pixels that see the box (CV_32FC3).
+  // it (CV_8UC3); the box's samples summed (CV_16UC3); the box averaged
+  // over the exposure (CV_16UC3 fixed point); the output pixels that see
+  // the box (CV_16UC3 fixed point).
   cv::Mat readback_storage;
   cv::Mat sum_storage;
+  cv::Mat mean_storage;
   cv::Mat region_storage;
   cv::Mat readback;
   cv::Mat sum;
+  cv::Mat mean;
   cv::Mat region;
-  std::vector<std::vector<RenderVertex>> sample_vertices;  // moving layer per sample
+  // The moving layer of every sample of the frame, one after the other
+  // (uploaded in one go); sample k's triangles start at sample_first[k].
+  std::vector<RenderVertex> moving_vertices;
+  std::vector<size_t> sample_first;
 };
 
 namespace {
@@ -377,12 +425,13 @@ bool SamePose(const BlockState& a, const BlockState& b) {
 // canvas rows) that `vertices` can cover, with a 2 px margin for the
 // multisample footprint; the whole canvas when a vertex is near or behind
 // the camera (its projection is unbounded there). Empty for no vertices.
-cv::Rect CanvasBox(const CameraTarget& target, const std::vector<RenderVertex>& vertices,
+cv::Rect CanvasBox(const CameraTarget& target, const RenderVertex* begin, const RenderVertex* end,
                    double near_m) {
   const cv::Rect whole(0, 0, target.canvas_width_px, target.canvas_height_px);
-  if (vertices.empty()) return cv::Rect();
+  if (begin == end) return cv::Rect();
   float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
-  for (const RenderVertex& v : vertices) {
+  for (const RenderVertex* p = begin; p != end; ++p) {
+    const RenderVertex& v = *p;
     const Eigen::Vector4f clip =
         target.clip_from_world * Eigen::Vector4f(v.position[0], v.position[1], v.position[2], 1.0f);
     if (!(clip.w() > near_m)) return whole;
@@ -481,26 +530,47 @@ struct DeskRenderer::Impl {
   GLint id_clip_location = -1;
   int static_layer_renders = 0;
   std::vector<RenderVertex> static_vertices;  // reused between cache rebuilds
+  std::vector<int32_t> noise_table;           // FixedNoiseTable of the scenario's sigma
+  std::vector<int32_t> row_noise;             // AddNoiseAndQuantize's row buffer
 
-  Impl(const Scenario& s, const DeskRendererOptions& o) : scenario(s), options(o), scene(s) {}
+  Impl(const Scenario& s, const DeskRendererOptions& o)
+      : scenario(s), options(o), scene(s),
+        noise_table(FixedNoiseTable(std::max(s.imaging.noise_sigma, 0.0))) {}
   ~Impl();
 
   void Setup();
   void SetupCamera(CameraTarget* target, const CameraSpec& spec);
   CameraTarget& Camera(int camera);
+  // Puts `vertices` into the one vertex buffer (the vertex array bound).
+  void Upload(const std::vector<RenderVertex>& vertices);
+  // The state every pass shares (viewport, depth test, no culling or
+  // blending), `fbo` bound, and the colour or ID program with the camera's
+  // projection.
+  void BindPass(const CameraTarget& target, GLuint fbo, bool ids);
+  // Uploads `vertices` and draws them into the camera's colour target
+  // (msaa_fbo, cleared) or its ID buffer.
   void Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices, bool ids);
-  // Colour pass into `fbo` (whole canvas, or the scissor box when the
-  // caller enabled it); clear=false draws over what is there.
-  void DrawColor(const CameraTarget& target, GLuint fbo, const std::vector<RenderVertex>& vertices,
-                 bool clear);
+  // Colour pass of the uploaded vertices [first, first + count) into `fbo`
+  // (whole canvas, or the scissor box when the caller enabled it);
+  // clear=false draws over what is there.
+  void DrawColor(const CameraTarget& target, GLuint fbo, size_t first, size_t count, bool clear);
   cv::Mat RenderCanvas(const CameraTarget& target, const DeskState& state);
   // Draws the static layer of `state` into the camera's cache.
   void RenderStaticLayer(CameraTarget* target, const DeskState& state,
                          const std::vector<bool>& block_moving);
-  // One sample of the moving layer inside `box`, over the static layer,
-  // read back into target->readback.
-  void RenderMovingBox(CameraTarget* target, const cv::Rect& box,
-                       const std::vector<RenderVertex>& vertices);
+  // One sample of the moving layer (the uploaded vertices [first, first +
+  // count)) inside `box`, over the static layer, read back into
+  // target->readback.
+  void RenderMovingBox(CameraTarget* target, const cv::Rect& box, size_t first, size_t count);
+  // The framebuffer to read `fbo`'s colour in the box from: `fbo` itself
+  // without MSAA (a resolve would be a copy of the same pixels), else the
+  // resolve target after resolving the box into it.
+  GLuint ReadTarget(const CameraTarget& target, GLuint fbo, GLint x0, GLint y0, GLint x1,
+                    GLint y1) const;
+  // The bound read framebuffer's colour in the box (x, y, w, h) as 8-bit
+  // BGR into `bgr` (allocated when it does not have that size).
+  void ReadColor(GLint x, GLint y, GLsizei w, GLsizei h, cv::Mat* bgr);
+  cv::Mat rgba_storage;  // ReadColor's four-channel readback
   // Remaps a canvas to the output image (or copies it without distortion).
   static void Distort(const CameraTarget& target, const cv::Mat& canvas, cv::Mat* image);
   cv::Mat RenderIds(const CameraTarget& target, const DeskState& state);
@@ -749,54 +819,56 @@ CameraTarget& DeskRenderer::Impl::Camera(int camera) {
   return cameras[static_cast<size_t>(camera)];
 }
 
-void DeskRenderer::Impl::Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices,
-                              bool ids) {
-  if (!ids) {
-    DrawColor(target, target.msaa_fbo, vertices, true);
-    return;
-  }
+void DeskRenderer::Impl::Upload(const std::vector<RenderVertex>& vertices) {
   glBindVertexArray(vertex_array);
   glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(RenderVertex)),
                vertices.data(), GL_STREAM_DRAW);
-  glViewport(0, 0, target.canvas_width_px, target.canvas_height_px);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glBindFramebuffer(GL_FRAMEBUFFER, target.id_fbo);
-  glDisable(GL_MULTISAMPLE);
-  const GLuint zero[4] = {0, 0, 0, 0};
-  glClearBufferuiv(GL_COLOR, 0, zero);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glUseProgram(id_program);
-  glUniformMatrix4fv(id_clip_location, 1, GL_FALSE, target.clip_from_world.data());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
-  ThrowOnGlError("glDrawArrays(object ids)");
 }
 
-void DeskRenderer::Impl::DrawColor(const CameraTarget& target, GLuint fbo,
-                                   const std::vector<RenderVertex>& vertices, bool clear) {
-  glBindVertexArray(vertex_array);
-  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(RenderVertex)),
-               vertices.data(), GL_STREAM_DRAW);
+void DeskRenderer::Impl::BindPass(const CameraTarget& target, GLuint fbo, bool ids) {
   glViewport(0, 0, target.canvas_width_px, target.canvas_height_px);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glEnable(GL_MULTISAMPLE);
+  if (ids) {
+    glDisable(GL_MULTISAMPLE);
+    glUseProgram(id_program);
+    glUniformMatrix4fv(id_clip_location, 1, GL_FALSE, target.clip_from_world.data());
+  } else {
+    glEnable(GL_MULTISAMPLE);
+    glUseProgram(color_program);
+    glUniformMatrix4fv(color_clip_location, 1, GL_FALSE, target.clip_from_world.data());
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
+  }
+}
+
+void DeskRenderer::Impl::Draw(const CameraTarget& target, const std::vector<RenderVertex>& vertices,
+                              bool ids) {
+  Upload(vertices);
+  if (!ids) {
+    DrawColor(target, target.msaa_fbo, 0, vertices.size(), true);
+    return;
+  }
+  BindPass(target, target.id_fbo, true);
+  const GLuint zero[4] = {0, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 0, zero);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+  ThrowOnGlError("glDrawArrays(object ids)");
+}
+
+void DeskRenderer::Impl::DrawColor(const CameraTarget& target, GLuint fbo, size_t first, size_t count,
+                                   bool clear) {
+  BindPass(target, fbo, false);
   if (clear) {
     glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
-  glUseProgram(color_program);
-  glUniformMatrix4fv(color_clip_location, 1, GL_FALSE, target.clip_from_world.data());
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+  glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first), static_cast<GLsizei>(count));
   ThrowOnGlError("glDrawArrays(colour)");
 }
 
@@ -804,13 +876,9 @@ cv::Mat DeskRenderer::Impl::RenderCanvas(const CameraTarget& target, const DeskS
   Draw(target, scene.Triangles(state), false);
   const GLsizei w = target.canvas_width_px;
   const GLsizei h = target.canvas_height_px;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target.msaa_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.resolve_fbo);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target.resolve_fbo);
-  cv::Mat canvas(h, w, CV_8UC3);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, canvas.data);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, ReadTarget(target, target.msaa_fbo, 0, 0, w, h));
+  cv::Mat canvas;
+  ReadColor(0, 0, w, h, &canvas);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   ThrowOnGlError("glReadPixels(colour)");
   return canvas;
@@ -837,23 +905,39 @@ void DeskRenderer::Impl::Distort(const CameraTarget& target, const cv::Mat& canv
             cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
 }
 
+GLuint DeskRenderer::Impl::ReadTarget(const CameraTarget& target, GLuint fbo, GLint x0, GLint y0,
+                                      GLint x1, GLint y1) const {
+  if (options.msaa_samples == 1) return fbo;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.resolve_fbo);
+  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  return target.resolve_fbo;
+}
+
+void DeskRenderer::Impl::ReadColor(GLint x, GLint y, GLsizei w, GLsizei h, cv::Mat* bgr) {
+  // GL_RGBA is the renderbuffer's own layout, which Mesa copies out as it
+  // is; GL_BGR made it convert per pixel (render_bench: about 0.15 ms of
+  // CPU per camera frame more). OpenCV swaps the channels instead.
+  const cv::Mat rgba = Scratch(&rgba_storage, cv::Size(w, h), CV_8UC4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+  cv::cvtColor(rgba, *bgr, cv::COLOR_RGBA2BGR);
+}
+
 void DeskRenderer::Impl::RenderStaticLayer(CameraTarget* target, const DeskState& state,
                                            const std::vector<bool>& block_moving) {
   static_vertices.clear();
   scene.AppendTriangles(state, SceneLayer::kStatic, block_moving, &static_vertices);
-  DrawColor(*target, target->static_fbo, static_vertices, true);
+  Upload(static_vertices);
+  DrawColor(*target, target->static_fbo, 0, static_vertices.size(), true);
   const GLsizei w = target->canvas_width_px;
   const GLsizei h = target->canvas_height_px;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->static_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->resolve_fbo);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->resolve_fbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, ReadTarget(*target, target->static_fbo, 0, 0, w, h));
   target->readback = Scratch(&target->readback_storage, cv::Size(w, h), CV_8UC3);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, target->readback.data);
+  ReadColor(0, 0, w, h, &target->readback);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   ThrowOnGlError("glReadPixels(static layer)");
-  target->readback.convertTo(target->static_canvas, CV_32FC3);
+  target->readback.convertTo(target->static_canvas, CV_16UC3, kFixedOne);
   target->static_canvas.copyTo(target->canvas);
   Distort(*target, target->static_canvas, &target->static_image);
   target->static_valid = true;
@@ -862,8 +946,8 @@ void DeskRenderer::Impl::RenderStaticLayer(CameraTarget* target, const DeskState
   ++static_layer_renders;
 }
 
-void DeskRenderer::Impl::RenderMovingBox(CameraTarget* target, const cv::Rect& box,
-                                         const std::vector<RenderVertex>& vertices) {
+void DeskRenderer::Impl::RenderMovingBox(CameraTarget* target, const cv::Rect& box, size_t first,
+                                         size_t count) {
   const GLint x0 = box.x, y0 = box.y, x1 = box.x + box.width, y1 = box.y + box.height;
   // The static layer's samples (colour and depth) under the box, then the
   // moving layer over them: the depth test hides what a static object in
@@ -874,15 +958,13 @@ void DeskRenderer::Impl::RenderMovingBox(CameraTarget* target, const cv::Rect& b
                     GL_NEAREST);
   glEnable(GL_SCISSOR_TEST);
   glScissor(x0, y0, box.width, box.height);
-  DrawColor(*target, target->msaa_fbo, vertices, false);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->msaa_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->resolve_fbo);
-  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  DrawColor(*target, target->msaa_fbo, first, count, false);
+  // Mesa turns a scissored blit into a shader draw, an unscissored one of
+  // the same format into a copy: the scissor goes off before the resolve.
   glDisable(GL_SCISSOR_TEST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->resolve_fbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, ReadTarget(*target, target->msaa_fbo, x0, y0, x1, y1));
   target->readback = Scratch(&target->readback_storage, box.size(), CV_8UC3);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(x0, y0, box.width, box.height, GL_BGR, GL_UNSIGNED_BYTE, target->readback.data);
+  ReadColor(x0, y0, box.width, box.height, &target->readback);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   ThrowOnGlError("glReadPixels(moving layer)");
 }
@@ -936,22 +1018,24 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
                                  [&](const DeskState& s) { return SameScene(s, states.front()); });
   const int renders = still ? 1 : samples;
 
-  // The exposure's average as a float image of the output size: `base`
+  // The exposure's average as a fixed-point image of the output size: `base`
   // everywhere, except inside `box` where it is `region`.
   const cv::Mat* base = nullptr;
   const cv::Mat* region = nullptr;
   cv::Rect box;
   cv::Mat whole;
   if (!impl_->options.cache_static_layer) {
-    cv::Mat sum;
+    // Integer sums of the 8-bit samples, then their mean in fixed point,
+    // exactly as the cached path computes its box.
+    cv::Mat mean;
     if (still) {
-      impl_->RenderCanvas(target, states.front()).convertTo(sum, CV_32FC3);
+      impl_->RenderCanvas(target, states.front()).convertTo(mean, CV_16UC3, kFixedOne);
     } else {
-      sum = cv::Mat::zeros(target.canvas_height_px, target.canvas_width_px, CV_32FC3);
-      for (const auto& s : states) cv::accumulate(impl_->RenderCanvas(target, s), sum);
-      sum *= 1.0 / samples;
+      cv::Mat sum = cv::Mat::zeros(target.canvas_height_px, target.canvas_width_px, CV_16UC3);
+      for (const auto& s : states) cv::add(sum, impl_->RenderCanvas(target, s), sum, cv::noArray(), CV_16U);
+      sum.convertTo(mean, CV_16UC3, kFixedOne / samples);
     }
-    Impl::Distort(target, sum, &whole);
+    Impl::Distort(target, mean, &whole);
     base = &whole;
   } else {
     // Moving this frame: every held block and every block whose pose is
@@ -986,34 +1070,49 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
     }
     if (!cache_holds) impl_->RenderStaticLayer(&target, first, block_moving);
 
-    target.sample_vertices.resize(static_cast<size_t>(renders));
+    std::vector<RenderVertex>& vertices = target.moving_vertices;
+    std::vector<size_t>& first_of = target.sample_first;
+    vertices.clear();
+    first_of.assign(1, 0);
     cv::Rect canvas_box;
     for (int k = 0; k < renders; ++k) {
-      std::vector<RenderVertex>& vertices = target.sample_vertices[static_cast<size_t>(k)];
-      vertices.clear();
       impl_->scene.AppendTriangles(states[static_cast<size_t>(k)], SceneLayer::kMoving, block_moving,
                                    &vertices);
-      canvas_box |= CanvasBox(target, vertices, impl_->options.near_m);
+      first_of.push_back(vertices.size());
+      canvas_box |= CanvasBox(target, vertices.data() + first_of[k], vertices.data() + first_of[k + 1],
+                              impl_->options.near_m);
     }
     base = &target.static_image;
     if (!canvas_box.empty()) {
-      target.sum = Scratch(&target.sum_storage, canvas_box.size(), CV_32FC3);
-      target.sum.setTo(cv::Scalar::all(0));
-      for (int k = 0; k < renders; ++k) {
-        impl_->RenderMovingBox(&target, canvas_box, target.sample_vertices[static_cast<size_t>(k)]);
-        cv::accumulate(target.readback, target.sum);
+      // Every sample's triangles in one upload, one draw call per sample.
+      impl_->Upload(vertices);
+      auto render_sample = [&](int k) {
+        impl_->RenderMovingBox(&target, canvas_box, first_of[k], first_of[k + 1] - first_of[k]);
+      };
+      // The samples' integer sum, then its mean in fixed point.
+      target.mean = Scratch(&target.mean_storage, canvas_box.size(), CV_16UC3);
+      if (renders == 1) {
+        render_sample(0);
+        target.readback.convertTo(target.mean, CV_16UC3, kFixedOne);
+      } else {
+        target.sum = Scratch(&target.sum_storage, canvas_box.size(), CV_16UC3);
+        target.sum.setTo(cv::Scalar::all(0));
+        for (int k = 0; k < renders; ++k) {
+          render_sample(k);
+          cv::add(target.sum, target.readback, target.sum, cv::noArray(), CV_16U);
+        }
+        target.sum.convertTo(target.mean, CV_16UC3, kFixedOne / renders);
       }
-      if (renders > 1) target.sum *= 1.0 / renders;
       if (target.map_x.empty()) {
         box = canvas_box;
-        region = &target.sum;
+        region = &target.mean;
       } else {
         // Only the output pixels that see the box are remapped; the rest
         // is the static layer's distorted image.
-        target.sum.copyTo(target.canvas(canvas_box));
+        target.mean.copyTo(target.canvas(canvas_box));
         box = OutputBox(target, canvas_box);
         if (!box.empty()) {
-          target.region = Scratch(&target.region_storage, box.size(), CV_32FC3);
+          target.region = Scratch(&target.region_storage, box.size(), CV_16UC3);
           cv::remap(target.canvas, target.region, target.remap_xy(box), target.remap_fraction(box),
                     cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
           region = &target.region;
@@ -1029,7 +1128,7 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
                                    SplitMix64((static_cast<uint64_t>(camera) << 40) ^
                                               static_cast<uint64_t>(frame)));
   cv::Mat out(base->size(), CV_8UC3);
-  AddNoiseAndQuantize(*base, region, box, std::max(imaging.noise_sigma, 0.0), seed, &out);
+  AddNoiseAndQuantize(*base, region, box, impl_->noise_table, seed, &impl_->row_noise, &out);
   return out;
 }
 

@@ -2,7 +2,9 @@
 // (EGL, Mesa llvmpipe here), at the example scenario's 640x480 and at
 // 1280x720, with the example's motion blur (6 sub-frame samples over the
 // exposure) and without, with and without the static-layer cache; and the
-// cost and tag-corner accuracy of each multisampling level.
+// cost and tag-corner accuracy of each multisampling level. Every benchmark
+// reports wall time and the process's CPU time (llvmpipe rasterises on its
+// own threads, so the CPU column is what a busy machine pays).
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
@@ -66,6 +68,38 @@ BENCHMARK(BM_RenderFrame)
     ->Args({1280, 720, 0, 1})
     ->Args({1280, 720, 0, 0})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// What an evaluation pays: every frame of the example demonstration from
+// both cameras, in recording order, blur and noise as the scenario asks
+// (cache on). One iteration is the whole demonstration; the counters give
+// the CPU time of the process (llvmpipe's threads included) and the wall
+// time per camera frame, and how many frames were rendered.
+void BM_RenderDemonstration(benchmark::State& state) {
+  const Scenario scenario = BenchScenario(static_cast<int>(state.range(0)),
+                                          static_cast<int>(state.range(1)), true);
+  const Demonstrator demonstrator(scenario);
+  DeskRenderer renderer(scenario);
+  const int frames = demonstrator.frame_count();
+  for (auto _ : state) {
+    for (int f = 0; f < frames; ++f) {
+      for (int camera = 0; camera < 2; ++camera) {
+        benchmark::DoNotOptimize(renderer.RenderFrame(camera, f, demonstrator).data);
+      }
+    }
+  }
+  state.counters["camera_frames"] = 2.0 * frames;
+  state.counters["frames_per_s"] = benchmark::Counter(2.0 * frames * static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel(renderer.gl_renderer());
+}
+BENCHMARK(BM_RenderDemonstration)
+    ->ArgNames({"width", "height"})
+    ->Args({640, 480})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // A single clean render (no blur, no noise) of a moving desk state.
@@ -84,6 +118,7 @@ BENCHMARK(BM_RenderState)
     ->Args({640, 480})
     ->Args({1280, 720})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // What multisampling costs and what it buys: frames of the moving desk at
@@ -190,6 +225,7 @@ BENCHMARK(BM_RenderFrameMsaa)
     ->Args({1280, 720, 2})
     ->Args({1280, 720, 4})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 }  // namespace
