@@ -743,7 +743,7 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
   // at +0.5, so u_gl = u_cv + 0.5. The rows are laid out top-down (image
   // row v is GL row v counting from the framebuffer's bottom), so
   // glReadPixels returns the image the right way up without a flip; the
-  // mirrored winding does not matter because nothing is culled.
+  // mirrored winding is why the front faces are counter-clockwise (BindPass).
   const double w = target->canvas_width_px;
   const double h = target->canvas_height_px;
   const double n = options.near_m;
@@ -830,7 +830,13 @@ void DeskRenderer::Impl::BindPass(const CameraTarget& target, GLuint fbo, bool i
   glViewport(0, 0, target.canvas_width_px, target.canvas_height_px);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);
+  // Every solid is closed and convex and its faces wind clockwise seen
+  // from outside (RenderScene), which the projection's mirrored rows make
+  // counter-clockwise in window coordinates: the faces turned away from
+  // the camera are hidden behind its front faces and need not be shaded.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glDisable(GL_BLEND);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   if (ids) {

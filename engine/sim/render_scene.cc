@@ -111,12 +111,19 @@ class TriangleSink {
     const std::array<Eigen::Vector2d, 4> uv{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
                                           Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
     for (const auto& f : faces) {
-      const std::array<Eigen::Vector3d, 4> p{c[f[0]], c[f[1]], c[f[2]], c[f[3]]};
+      std::array<Eigen::Vector3d, 4> p{c[f[0]], c[f[1]], c[f[2]], c[f[3]]};
       Eigen::Vector3d normal = (p[2] - p[0]).cross(p[3] - p[1]);
       if (normal.norm() < 1e-12) continue;
       normal.normalize();
       const Eigen::Vector3d face_center = (p[0] + p[1] + p[2] + p[3]) / 4.0;
-      if (normal.dot(face_center - centroid) < 0) normal = -normal;
+      if (normal.dot(face_center - centroid) < 0) {
+        normal = -normal;
+      } else {
+        // Every face winds the same way about its outward normal as Face
+        // does (clockwise seen from outside), so that the renderer can cull
+        // the faces turned away from the camera.
+        std::swap(p[1], p[3]);
+      }
       Quad(p, uv, normal, m);
     }
   }

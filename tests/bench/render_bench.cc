@@ -71,6 +71,24 @@ BENCHMARK(BM_RenderFrame)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
+// The floor of a recorded frame: frame 0, where nothing moves, so after the
+// first call no GL work is left, only the composite of the cached static
+// layer and the sensor noise.
+void BM_RenderStillFrame(benchmark::State& state) {
+  const Scenario scenario = BenchScenario(static_cast<int>(state.range(0)),
+                                          static_cast<int>(state.range(1)), true);
+  const Demonstrator demonstrator(scenario);
+  DeskRenderer renderer(scenario);
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderFrame(0, 0, demonstrator).data);
+  state.counters["static_layer_renders"] = renderer.static_layer_renders();
+}
+BENCHMARK(BM_RenderStillFrame)
+    ->ArgNames({"width", "height"})
+    ->Args({640, 480})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
 // What an evaluation pays: every frame of the example demonstration from
 // both cameras, in recording order, blur and noise as the scenario asks
 // (cache on). One iteration is the whole demonstration; the counters give
