@@ -532,6 +532,7 @@ struct DeskRenderer::Impl {
   std::vector<RenderVertex> static_vertices;  // reused between cache rebuilds
   std::vector<int32_t> noise_table;           // FixedNoiseTable of the scenario's sigma
   std::vector<int32_t> row_noise;             // AddNoiseAndQuantize's row buffer
+  cv::Mat rgba_storage;                       // ReadColor's four-channel readback
 
   Impl(const Scenario& s, const DeskRendererOptions& o)
       : scenario(s), options(o), scene(s),
@@ -570,7 +571,6 @@ struct DeskRenderer::Impl {
   // The bound read framebuffer's colour in the box (x, y, w, h) as 8-bit
   // BGR into `bgr` (allocated when it does not have that size).
   void ReadColor(GLint x, GLint y, GLsizei w, GLsizei h, cv::Mat* bgr);
-  cv::Mat rgba_storage;  // ReadColor's four-channel readback
   // Remaps a canvas to the output image (or copies it without distortion).
   static void Distort(const CameraTarget& target, const cv::Mat& canvas, cv::Mat* image);
   cv::Mat RenderIds(const CameraTarget& target, const DeskState& state);
