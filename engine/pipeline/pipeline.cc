@@ -149,8 +149,11 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   }
   // The flow goes along: a block shaken in the hand is often hidden from
   // the tag detector, and its shake shows in the flow inside its outline.
+  // MotionSaliency makes the input-resolution flow only when asked: asked
+  // here, before the TRV's clock, and counted in the saliency stage below.
+  const std::array<cv::Mat, 2> flows = {saliency_[0]->flow(), saliency_[1]->flow()};
   const double trv_start_s = ThreadCpuSeconds();
-  result.relevance = relevance_.Update(result.world, maps, {saliency_[0]->flow(), saliency_[1]->flow()});
+  result.relevance = relevance_.Update(result.world, maps, flows);
   stage_times_.trv_s = ThreadCpuSeconds() - trv_start_s;
   result.hammer = recognizer_.Push(result.world, result.relevance);
   double live_hammer_s = 0;
@@ -170,7 +173,8 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   stage_times_.pose_fusion_s = seen.pose_fusion_cpu_s;
   stage_times_.tracking_s = seen.tracking_cpu_s;
   stage_times_.flow_s = saliency_[0]->last_flow_cpu_s() + saliency_[1]->last_flow_cpu_s();
-  stage_times_.saliency_s = saliency_[0]->last_cpu_s() + saliency_[1]->last_cpu_s() - stage_times_.flow_s;
+  stage_times_.saliency_s = saliency_[0]->last_cpu_s() + saliency_[1]->last_cpu_s() - stage_times_.flow_s +
+                            saliency_[0]->last_flow_upsample_cpu_s() + saliency_[1]->last_flow_upsample_cpu_s();
   stage_times_.bridge_s = recognizer_.last_bridge_cpu_s();
   // Both HAMMERs: the lagged one and the zero-lag one of the live view.
   stage_times_.hammer_s = recognizer_.last_hammer_cpu_s() + live_hammer_s;

@@ -64,8 +64,24 @@ bool MotionSaliencyOptions::Check(std::string* error) const {
     *error = "MotionSaliencyOptions.flow_level must be -1 (automatic) or in [0, centre_level_min]";
     return false;
   }
+  if (flow_crop_margin_px < -1) {
+    *error = "MotionSaliencyOptions.flow_crop_margin_px must be -1 (whole frame) or >= 0";
+    return false;
+  }
   if (flow_max_width_px < 16) {
     *error = "MotionSaliencyOptions.flow_max_width_px must be >= 16";
+    return false;
+  }
+  if (dis_variational_iterations < -1) {
+    *error = "MotionSaliencyOptions.dis_variational_iterations must be -1 (preset) or >= 0";
+    return false;
+  }
+  if (dis_gradient_descent_iterations < -1 || dis_gradient_descent_iterations == 0) {
+    *error = "MotionSaliencyOptions.dis_gradient_descent_iterations must be -1 (preset) or >= 1";
+    return false;
+  }
+  if (dis_patch_stride < -1 || dis_patch_stride == 0) {
+    *error = "MotionSaliencyOptions.dis_patch_stride must be -1 (preset) or >= 1";
     return false;
   }
   if (!(reference_motion_px > 0)) {
@@ -92,6 +108,19 @@ int MotionSaliencyOptions::FlowLevelFor(int width_px) const {
 }
 
 namespace {
+
+// The smallest side of the box the flow is computed over, pixels at the
+// flow level: four of DIS's 8 px patches.
+constexpr int kMinFlowCropSidePx = 32;
+
+// Grows the interval [*start, *start + *length) about its centre to at
+// least `min_length`, kept inside [0, limit).
+void GrowToAtLeast(int min_length, int limit, int* start, int* length) {
+  const int target = std::min(min_length, limit);
+  if (*length >= target) return;
+  *start = std::clamp(*start - (target - *length) / 2, 0, limit - target);
+  *length = target;
+}
 
 // Makes `*m` a buffer of `size` and `type` that nothing else holds: the
 // same memory as last frame when only this object holds it (no allocation
@@ -221,6 +250,16 @@ MotionSaliency::MotionSaliency(const MotionSaliencyOptions& options) : options_(
                                           ? cv::DISOpticalFlow::PRESET_ULTRAFAST
                                           : cv::DISOpticalFlow::PRESET_FAST);
     dis_finest_scale_ = dis_->getFinestScale();
+    if (options_.dis_variational_iterations >= 0) {
+      dis_->setVariationalRefinementIterations(options_.dis_variational_iterations);
+    }
+    if (options_.dis_gradient_descent_iterations > 0) {
+      dis_->setGradientDescentIterations(options_.dis_gradient_descent_iterations);
+    }
+    if (options_.dis_patch_stride > 0) {
+      // The stride must not exceed the patch size (OpenCV's requirement).
+      dis_->setPatchStride(std::min(options_.dis_patch_stride, dis_->getPatchSize()));
+    }
   }
 }
 
@@ -235,7 +274,28 @@ void MotionSaliency::SetLevelFor(const cv::Size& size) {
 
 void MotionSaliency::Reset() {
   previous_gray_.release();
+  kept_level_flow_.release();
   flow_.release();
+  flow_valid_ = false;
+}
+
+const cv::Mat& MotionSaliency::flow() const {
+  if (flow_valid_) return flow_;
+  flow_valid_ = true;
+  if (kept_level_flow_.empty()) {
+    flow_.release();
+    return flow_;
+  }
+  const double start_s = ThreadCpuSeconds();
+  OwnedBuffer(&flow_, previous_size_, CV_32FC2);
+  if (kept_level_flow_.size() == previous_size_) {
+    kept_level_flow_.copyTo(flow_);
+  } else {
+    // Already in input pixels: the upsampling only spreads it.
+    cv::resize(kept_level_flow_, flow_, previous_size_, 0, 0, cv::INTER_LINEAR);
+  }
+  last_flow_upsample_cpu_s_ = ThreadCpuSeconds() - start_s;
+  return flow_;
 }
 
 double MotionSaliency::ReferenceMax(const cv::Size& image_size) {
@@ -275,12 +335,14 @@ void MotionSaliency::ToGray(const cv::Mat& frame) {
   } else {
     frame.copyTo(full);
   }
-  if (options_.preblur_sigma_px > 0) {
-    cv::GaussianBlur(full, full, cv::Size(0, 0), options_.preblur_sigma_px);
-  }
   for (int level = 1; level <= level_; ++level) {
     cv::pyrDown(gray_levels_[level - 1], level == level_ ? gray_ : gray_levels_[level]);
   }
+  // Blurred at the flow level: pyrDown low-passes already, and a sigma in
+  // input pixels is 2^-level pixels there, so the blur touches 4^-level of
+  // the pixels it did at the input resolution.
+  const double sigma = options_.preblur_sigma_px / static_cast<double>(1 << level_);
+  if (sigma > 0) cv::GaussianBlur(gray_, gray_, cv::Size(0, 0), sigma);
 }
 
 void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current,
@@ -324,8 +386,10 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
           std::to_string(previous_size_.width) + "x" + std::to_string(previous_size_.height) +
           " to " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
           "; the motion estimate restarts from this frame");
-      flow_.release();
     }
+    kept_level_flow_.release();
+    flow_.release();
+    flow_valid_ = false;
     SetLevelFor(frame.size());
     ToGray(frame);
     std::swap(previous_gray_, gray_);
@@ -334,19 +398,15 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
   }
   ToGray(frame);
 
-  const double flow_start_s = ThreadCpuSeconds();
-  // Released first: DIS takes a flow of the right size on input as its
-  // initial estimate, and last frame's (gated) flow would change the result.
-  level_flow_.release();
-  ComputeFlow(previous_gray_, gray_, &level_flow_);
-  last_flow_cpu_s_ = ThreadCpuSeconds() - flow_start_s;
   // The gate's sizes are in input pixels; at flow level L one pixel is 2^L.
+  // The gate comes first: it needs only the frames, and the flow is only
+  // computed over where it is open.
   const int level = level_;
   const bool gated = options_.change_threshold_gray > 0;
   if (gated) {
     cv::absdiff(previous_gray_, gray_, difference_);
     const int window = std::max(1, (options_.change_window_px >> level) | 1);
-    cv::blur(difference_, difference_, cv::Size(window, window));
+    if (window > 1) cv::blur(difference_, difference_, cv::Size(window, window));
     // Where nothing changed; eroding it is dilating the changed area (the
     // gate grows by dilate_px around what changed).
     cv::compare(difference_, options_.change_threshold_gray, unchanged_, cv::CMP_LE);
@@ -357,6 +417,43 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
       cv::erode(unchanged_, unchanged_, gate_kernel_);
     }
   }
+
+  const double flow_start_s = ThreadCpuSeconds();
+  // The flow counts only inside the gate, so it is computed over the gate's
+  // bounding box grown by flow_crop_margin_px (DIS needs context around the
+  // moving part), and not at all when nothing changed. -1: the whole frame.
+  const cv::Rect whole(0, 0, gray_.cols, gray_.rows);
+  cv::Rect box = whole;
+  if (gated && options_.flow_crop_margin_px >= 0) {
+    cv::bitwise_not(unchanged_, changed_);
+    box = cv::boundingRect(changed_);
+    if (!box.empty()) {
+      const int margin = (options_.flow_crop_margin_px + (1 << level) - 1) >> level;
+      box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin,
+                     box.height + 2 * margin) & whole;
+      // DIS needs a few patches to work with; a small box is grown to them.
+      GrowToAtLeast(kMinFlowCropSidePx, whole.width, &box.x, &box.width);
+      GrowToAtLeast(kMinFlowCropSidePx, whole.height, &box.y, &box.height);
+    }
+  }
+  level_flow_.create(gray_.size(), CV_32FC2);
+  if (box.empty()) {
+    level_flow_.setTo(cv::Scalar(0.0f, 0.0f));
+  } else if (box == whole) {
+    // Released first: DIS takes a flow of the right size on input as its
+    // initial estimate, and last frame's (gated) flow would change the result.
+    level_flow_.release();
+    ComputeFlow(previous_gray_, gray_, &level_flow_);
+  } else {
+    level_flow_.setTo(cv::Scalar(0.0f, 0.0f));
+    // DIS takes continuous images only: the box is copied out.
+    previous_gray_(box).copyTo(box_previous_);
+    gray_(box).copyTo(box_current_);
+    box_flow_.release();  // no initial estimate, as above
+    ComputeFlow(box_previous_, box_current_, &box_flow_);
+    box_flow_.copyTo(level_flow_(box));
+  }
+  last_flow_cpu_s_ = ThreadCpuSeconds() - flow_start_s;
   std::swap(previous_gray_, gray_);
 
   // Feature map: flow magnitude minus the noise floor (px/frame), so noise
@@ -367,19 +464,17 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
   // In px/frame at the input resolution, less the noise floor, at least 0.
   magnitude_.convertTo(magnitude_, CV_32F, to_input_px, -options_.noise_floor_px);
   cv::max(magnitude_, 0.0, magnitude_);
-  if (gated) {
-    magnitude_.setTo(0.0f, unchanged_);
-    level_flow_.setTo(cv::Scalar(0.0f, 0.0f), unchanged_);
-  }
+  if (gated) magnitude_.setTo(0.0f, unchanged_);
+  flow_valid_ = false;
+  last_flow_upsample_cpu_s_ = 0;
   if (options_.keep_flow) {
-    OwnedBuffer(&flow_, frame.size(), CV_32FC2);
-    if (level > 0) {
-      // Callers read the flow at the input resolution, in its pixels.
-      cv::resize(level_flow_, flow_, frame.size(), 0, 0, cv::INTER_LINEAR);
-      flow_ *= to_input_px;
-    } else {
-      level_flow_.copyTo(flow_);
-    }
+    // Callers read the flow in input pixels; flow() brings it to the input
+    // resolution when one asks.
+    OwnedBuffer(&kept_level_flow_, level_flow_.size(), CV_32FC2);
+    level_flow_.convertTo(kept_level_flow_, CV_32FC2, to_input_px);
+    if (gated) kept_level_flow_.setTo(cv::Scalar(0.0f, 0.0f), unchanged_);
+  } else {
+    kept_level_flow_.release();
   }
 
   const double reference_max = ReferenceMax(frame.size());

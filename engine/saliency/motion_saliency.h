@@ -41,8 +41,10 @@ struct MotionSaliencyOptions {
   // contributes nothing. Default 0.4 px/frame (measured, docs/saliency.md).
   double noise_floor_px = 0.4;
   // Standard deviation of the Gaussian blur applied to the gray frames
-  // before the flow, in pixels; 0 disables it. It takes the edge off sensor
-  // noise in textureless areas. Default 1.0 px.
+  // before the flow, in pixels at the input resolution; 0 disables it. It
+  // takes the edge off sensor noise in textureless areas. It is applied at
+  // the flow level, after the pyrDown (which low-passes already), with the
+  // sigma divided by 2^level. Default 1.0 px.
   double preblur_sigma_px = 1.0;
   // Change gate. DIS flow on textureless, noisy areas (a plain desk) runs
   // away to tens of px/frame (measured, docs/saliency.md), so the flow counts
@@ -94,13 +96,35 @@ struct MotionSaliencyOptions {
   // and 1280x720 (docs/saliency.md, docs/performance.md).
   int flow_level = -1;
   // With flow_level -1: the flow is computed at the finest level whose
-  // width is at most this, pixels (capped at centre_level_min). Default 320:
-  // level 0 up to 320 px wide, 1 at 640x480, 2 at 1280x720.
-  int flow_max_width_px = 320;
+  // width is at most this, pixels (capped at centre_level_min). Default 160:
+  // level 0 up to 160 px wide, 1 at 320x240, 2 (= centre_level_min) at
+  // 640x480 and 1280x720.
+  int flow_max_width_px = 160;
   // The flow level used for frames `width_px` wide (flow_level, or the
   // automatic choice above). Options are assumed checked.
   int FlowLevelFor(int width_px) const;
-  // Keep the last flow field so callers (overlays, shake aid) can read it.
+  // DIS settings at the flow level (FlowMethod kDis*), -1 = the preset's.
+  // DIS's finest scale is always the preset's lowered by the flow level, so
+  // its patches cover the same part of the scene at every level. The
+  // defaults were chosen for the cost per frame against the saliency maps
+  // and TRV of the shared examples (docs/saliency.md):
+  // Variational refinement iterations per scale (FAST: 5). Default 0: the
+  // refinement cost more than the rest of the flow and the map, read at 4 px
+  // per level-2 pixel and smoothed by the pyramid, does not need it.
+  int dis_variational_iterations = 0;
+  // Gradient descent iterations of each patch (FAST: 16). Default -1.
+  int dis_gradient_descent_iterations = -1;
+  // Patch stride at the finest scale, pixels of that scale (FAST: 4).
+  // Default -1.
+  int dis_patch_stride = -1;
+  // The flow is computed only over the bounding box of the change gate
+  // (the flow outside it is zeroed anyway), grown by this margin in input
+  // pixels for DIS's context, and skipped when the gate is closed
+  // everywhere (a still scene). -1: always over the whole frame. Default 64
+  // (two DIS patches at the flow level 2).
+  int flow_crop_margin_px = 64;
+  // Keep the last flow field so callers (overlays, shake aid) can read it
+  // (flow(), made at the input resolution only when a caller asks).
   // Default true.
   bool keep_flow = true;
 
@@ -181,8 +205,19 @@ class MotionSaliency {
 
   // The flow of the last processed pair (CV_32FC2, pixels per frame, input
   // resolution), zero outside the change gate (where DIS output is not
-  // motion); empty before the second frame or when keep_flow is off.
-  const cv::Mat& flow() const { return flow_; }
+  // motion); empty before the second frame or when keep_flow is off. Made
+  // from level_flow() on the first call after each Process (bilinear
+  // upsampling), so a frame nobody reads the flow of does not pay for it;
+  // its CPU time is last_flow_upsample_cpu_s(). Not thread-safe against a
+  // concurrent Process (one thread per instance, as for Process).
+  const cv::Mat& flow() const;
+  // The same flow at the flow level (flow_level(): 2^level input pixels a
+  // pixel), already in input pixels per frame; empty as flow() is.
+  const cv::Mat& level_flow() const { return kept_level_flow_; }
+  int flow_level() const { return level_; }
+  // CPU seconds the last flow() upsampling took (0 when it was not asked
+  // for since the last Process).
+  double last_flow_upsample_cpu_s() const { return last_flow_upsample_cpu_s_; }
   const MotionSaliencyOptions& options() const { return options_; }
   // CPU seconds the last Process spent in the optical flow, and in all of
   // it (flow included), on the calling thread: `heed bench`'s stage times.
@@ -210,11 +245,18 @@ class MotionSaliency {
   std::vector<cv::Mat> gray_levels_;
   cv::Size previous_size_;  // of the input frame
   // Per-frame scratch at level_: the flow, the change gate, the feature map.
-  cv::Mat level_flow_, difference_, unchanged_, gate_kernel_, magnitude_;
+  // box_*: the gate's box copied out for the flow.
+  cv::Mat box_previous_, box_current_;
+  cv::Mat level_flow_, box_flow_, difference_, unchanged_, changed_, gate_kernel_, magnitude_;
   cv::Mat components_[2];
   cv::Mat channel_;
   MotionChannelBuffers channel_buffers_;
-  cv::Mat flow_;
+  // The gated flow in input px/frame at level_, and the input-resolution
+  // flow made from it on demand (flow_valid_: made for this frame).
+  cv::Mat kept_level_flow_;
+  mutable cv::Mat flow_;
+  mutable bool flow_valid_ = false;
+  mutable double last_flow_upsample_cpu_s_ = 0;
   cv::Mat saliency_;  // the returned map, reused when no caller holds it
   cv::Size reference_size_;
   double reference_sum_max_ = 0;  // sum before the channel N(.), reference motion

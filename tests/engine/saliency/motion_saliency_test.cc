@@ -235,10 +235,16 @@ TEST(MotionSaliencyOptions, CheckNamesTheField) {
 }
 
 TEST(MotionSaliencyOptions, FlowLevelFollowsTheImageWidth) {
-  // Automatic (-1): the same flow width at 640x480 and 1280x720.
+  // Automatic (-1): the finest level at most flow_max_width_px wide, capped
+  // at the finest level the channel reads (centre_level_min).
   MotionSaliencyOptions automatic;
   ASSERT_EQ(automatic.flow_level, -1);
+  automatic.flow_max_width_px = 160;
   EXPECT_EQ(automatic.FlowLevelFor(160), 0);
+  EXPECT_EQ(automatic.FlowLevelFor(320), 1);
+  EXPECT_EQ(automatic.FlowLevelFor(640), 2);
+  EXPECT_EQ(automatic.FlowLevelFor(1280), automatic.centre_level_min);  // capped
+  automatic.flow_max_width_px = 320;
   EXPECT_EQ(automatic.FlowLevelFor(320), 0);
   EXPECT_EQ(automatic.FlowLevelFor(640), 1);
   EXPECT_EQ(automatic.FlowLevelFor(1280), 2);
@@ -252,14 +258,15 @@ TEST(MotionSaliencyOptions, FlowLevelFollowsTheImageWidth) {
   EXPECT_NE(error.find("flow_max_width_px"), std::string::npos);
 }
 
-TEST(MotionSaliency, AutomaticLevelAtVgaIsLevelOne) {
-  // At 640x480 the automatic choice computes exactly what flow_level 1 does.
+TEST(MotionSaliency, AutomaticLevelAtVgaIsTheCentreLevel) {
+  // At 640x480 the automatic choice computes exactly what flow_level 2 (the
+  // finest level the channel reads) does.
   const cv::Size size(640, 480);
   const cv::Mat background = Texture(size, 6, 2.0);
   const cv::Mat square = Texture(cv::Size(64, 64), 7, 1.5);
-  MotionSaliencyOptions level1;
-  level1.flow_level = 1;
-  MotionSaliency automatic, fixed(level1);
+  MotionSaliencyOptions level2;
+  level2.flow_level = 2;
+  MotionSaliency automatic, fixed(level2);
   cv::RNG rng(3);
   for (int frame = 0; frame < 4; ++frame) {
     const cv::Mat image =
@@ -270,6 +277,86 @@ TEST(MotionSaliency, AutomaticLevelAtVgaIsLevelOne) {
     EXPECT_EQ(cv::norm(a.saliency, b.saliency, cv::NORM_INF), 0.0) << "frame " << frame;
   }
   EXPECT_EQ(cv::norm(automatic.flow(), fixed.flow(), cv::NORM_INF), 0.0);
+  EXPECT_EQ(automatic.flow_level(), 2);
+}
+
+TEST(MotionSaliency, FlowIsMadeAtTheInputSizeWhenAskedAndMatchesTheLevelFlow) {
+  // flow() is the level flow (already in input px/frame) brought to the
+  // input resolution on the first call after Process; a still frame after a
+  // moving one gives a zero flow, not the last frame's.
+  const cv::Size size(640, 480);
+  const cv::Mat background = Texture(size, 6, 2.0);
+  const cv::Mat square = Texture(cv::Size(64, 64), 7, 1.5);
+  MotionSaliency saliency;
+  cv::RNG rng(5);
+  cv::Point top_left(200, 200);
+  for (int frame = 0; frame < 4; ++frame) {
+    saliency.Process(AddNoise(SceneWithSquare(background, square, top_left), 2.0, &rng));
+    top_left.x += 6;
+  }
+  const cv::Mat& level_flow = saliency.level_flow();
+  ASSERT_EQ(level_flow.size(), cv::Size(size.width >> 2, size.height >> 2));
+  const cv::Mat flow = saliency.flow();
+  ASSERT_EQ(flow.size(), size);
+  ASSERT_EQ(flow.type(), CV_32FC2);
+  cv::Mat expected;
+  cv::resize(level_flow, expected, size, 0, 0, cv::INTER_LINEAR);
+  EXPECT_EQ(cv::norm(flow, expected, cv::NORM_INF), 0.0);
+  EXPECT_EQ(saliency.flow().data, flow.data);  // made once per frame
+  const cv::Rect inside(top_left.x - 6 + 16, top_left.y + 16, 32, 32);
+  EXPECT_NEAR(cv::mean(flow(inside))[0], 6.0, 1.5);  // input px/frame
+  EXPECT_EQ(cv::norm(flow(cv::Rect(0, 0, 100, 100)), cv::NORM_INF), 0.0);  // outside the gate
+  // The square stops: nothing changed, so the flow is zero everywhere.
+  top_left.x -= 6;
+  saliency.Process(AddNoise(SceneWithSquare(background, square, top_left), 2.0, &rng));
+  EXPECT_LT(cv::norm(saliency.flow(), cv::NORM_INF), 1.0);
+  EXPECT_LT(cv::mean(saliency.flow()(inside))[0], 0.5);
+  MotionSaliencyOptions no_flow;
+  no_flow.keep_flow = false;
+  MotionSaliency without(no_flow);
+  without.Process(background);
+  without.Process(background);
+  EXPECT_TRUE(without.flow().empty());
+}
+
+TEST(MotionSaliency, FlowOverTheGatesBoxFindsWhatTheWholeFrameFlowFinds) {
+  // The flow computed over the change gate's box only (the default) gives
+  // the same map as over the whole frame where it counts: the peak on the
+  // square, the same motion in input pixels, nothing elsewhere.
+  const cv::Size size(640, 480);
+  const cv::Mat desk(size, CV_8U, cv::Scalar(180));
+  const cv::Mat square = Texture(cv::Size(64, 64), 11, 1.5);
+  MotionSaliencyOptions whole_frame;
+  whole_frame.flow_crop_margin_px = -1;
+  MotionSaliency cropped, whole(whole_frame);
+  cv::RNG rng(12);
+  cv::Point top_left(300, 150);
+  SaliencyResult a, b;
+  for (int frame = 0; frame < 5; ++frame) {
+    const cv::Mat image = AddNoise(SceneWithSquare(desk, square, top_left), 2.0, &rng);
+    a = cropped.Process(image);
+    b = whole.Process(image);
+    ASSERT_TRUE(a.status.ok()) << a.status.message();
+    top_left += cv::Point(5, 3);
+  }
+  const cv::Rect square_at(top_left - cv::Point(5, 3), square.size());
+  const cv::Rect around(square_at.x - 16, square_at.y - 16, square_at.width + 32,
+                        square_at.height + 32);  // the map's level-4 (16 px) resolution
+  cv::Point peak_a, peak_b;
+  cv::minMaxLoc(a.saliency, nullptr, nullptr, nullptr, &peak_a);
+  cv::minMaxLoc(b.saliency, nullptr, nullptr, nullptr, &peak_b);
+  EXPECT_TRUE(around.contains(peak_a)) << peak_a;
+  EXPECT_TRUE(around.contains(peak_b)) << peak_b;
+  const cv::Rect last(square_at.x + 16, square_at.y + 16, 32, 32);
+  EXPECT_GT(MeanIn(a.saliency, last), 0.5);
+  EXPECT_GT(MeanIn(b.saliency, last), 0.5);
+  EXPECT_NEAR(cv::mean(cropped.flow()(last))[0], cv::mean(whole.flow()(last))[0], 0.5);
+  EXPECT_LT(MeanIn(a.saliency, cv::Rect(0, 300, 150, 150)), 0.05);
+  // A still frame closes the gate everywhere: no flow, a zero map.
+  const cv::Mat still = AddNoise(SceneWithSquare(desk, square, top_left - cv::Point(5, 3)), 2.0, &rng);
+  const SaliencyResult none = cropped.Process(still);
+  EXPECT_EQ(cv::norm(none.saliency, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(cropped.flow(), cv::NORM_INF), 0.0);
 }
 
 TEST(MotionSaliency, AMapTheCallerKeepsIsNotOverwrittenAndADroppedOneIsReused) {
