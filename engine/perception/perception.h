@@ -49,11 +49,13 @@ struct PerceptionOptions {
   // so a block that left its window is never reported late; when the
   // windows would cover more than window_max_area_fraction of the image,
   // the whole frame is searched instead. false = the whole frame every
-  // frame. Defaults false, 10, 0.5, 12 px, 1.0 m/s, 0.5: windowed
-  // detection is off until it loses nothing on the development set (with it,
-  // task1-sloppy-r4 of resources/devset lost its last placeRightOf(4,1),
-  // docs/performance.md).
-  bool windowed_detection = false;
+  // frame. The windows start and end on the detector's threshold tile
+  // grid (TagDetector::DetectInRegions), so they see the whole frame's
+  // binary image. Defaults true, 10, 0.5, 12 px, 1.0 m/s, 0.5 (true since
+  // the grid alignment: before it, windows found a half-covered face the
+  // whole frame does not, and task1-sloppy-r4 lost its last
+  // placeLeftOf(4,1); docs/performance.md).
+  bool windowed_detection = true;
   int full_frame_every = 10;
   double window_margin_fraction = 0.5;
   int window_margin_px = 12;

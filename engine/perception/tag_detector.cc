@@ -1,6 +1,7 @@
 #include "engine/perception/tag_detector.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <apriltag/apriltag.h>
@@ -81,6 +82,10 @@ void TagDetector::DetectIn(const cv::Rect& region, std::vector<TagDetection>* ou
 
 namespace {
 
+// The library's threshold tile, in pixels of the decimated image
+// (apriltag.c, threshold(): tilesz = 4).
+constexpr int kTilePx = 4;
+
 // Sorted by id; a tag id seen twice keeps the larger decision margin.
 void SortAndDeduplicate(std::vector<TagDetection>* out) {
   std::sort(out->begin(), out->end(), [](const TagDetection& a, const TagDetection& b) {
@@ -116,10 +121,21 @@ std::vector<TagDetection> TagDetector::DetectInRegions(const cv::Mat& image, con
   if (image.empty()) return out;
   ToGray(image);
   const cv::Rect whole(0, 0, gray_.cols, gray_.rows);
+  // The library thresholds the (decimated) image by the min and max of
+  // 4x4-pixel tiles counted from the image's corner. A window whose corner
+  // is not on that grid sees other tiles, so a different binary image: it
+  // then finds quads the whole frame does not (task1-sloppy-r4: a half
+  // covered block face read at hamming 2, 17 mm off) and misses some it
+  // finds. Windows start and end on the whole frame's tile grid, so inside
+  // them the thresholds are the whole frame's.
+  const int grid = kTilePx * std::max(1, static_cast<int>(std::lround(detector_->quad_decimate)));
   std::vector<cv::Rect> windows;
   for (const cv::Rect& r : regions) {
     const cv::Rect clipped = r & whole;
-    if (clipped.area() > 0) windows.push_back(clipped);
+    if (clipped.area() <= 0) continue;
+    const int x0 = clipped.x / grid * grid, y0 = clipped.y / grid * grid;
+    const int x1 = (clipped.br().x + grid - 1) / grid * grid, y1 = (clipped.br().y + grid - 1) / grid * grid;
+    windows.push_back(cv::Rect(x0, y0, x1 - x0, y1 - y0) & whole);
   }
   // Merge overlapping windows until none overlap (a tag in the overlap
   // would otherwise be searched, and found, twice).

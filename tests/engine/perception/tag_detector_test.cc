@@ -72,6 +72,38 @@ TEST(TagDetector, RegionsFindOnlyTheTagsInsideWithWholeImageCorners) {
   EXPECT_TRUE(detector.DetectInRegions(view, {}).empty());
 }
 
+TEST(TagDetector, AWindowAtAnyOffsetThresholdsAsTheWholeImage) {
+  // A blurred, noisy, low-contrast tag: its binary image depends on the
+  // library's 4x4 threshold tiles. Windows whose corner falls anywhere
+  // relative to those tiles must find it with the whole image's corners
+  // (to the library's float precision). Unaligned windows moved them by up
+  // to a few hundredths of a pixel here, and on task1-sloppy-r4 found a
+  // half-covered face the whole frame does not.
+  const std::array<cv::Point2f, 4> corners = {cv::Point2f(301.3, 262.7), cv::Point2f(335.9, 258.1),
+                                              cv::Point2f(333.2, 223.4), cv::Point2f(299.6, 227.9)};
+  cv::Mat view = SyntheticTagView(91, corners);
+  cv::GaussianBlur(view, view, cv::Size(0, 0), 1.2);
+  view.convertTo(view, CV_8U, 0.4, 90);
+  cv::Mat noise(view.size(), CV_8U);
+  cv::randn(noise, 0, 6);
+  cv::Mat noisy;
+  cv::add(view, noise, noisy, cv::noArray(), CV_8U);
+  cv::subtract(noisy, cv::Scalar(3), noisy);
+  TagDetector detector;
+  const std::vector<TagDetection> whole = detector.Detect(noisy);
+  ASSERT_EQ(whole.size(), 1u);
+  for (int dy = 0; dy < 8; ++dy) {
+    for (int dx = 0; dx < 8; ++dx) {
+      const std::vector<TagDetection> found = detector.DetectInRegions(noisy, {cv::Rect(270 + dx, 195 + dy, 95, 95)});
+      ASSERT_EQ(found.size(), 1u) << "offset " << dx << "," << dy;
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_NEAR(found[0].corners_px[k].x(), whole[0].corners_px[k].x(), 1e-3) << dx << "," << dy << " corner " << k;
+        EXPECT_NEAR(found[0].corners_px[k].y(), whole[0].corners_px[k].y(), 1e-3) << dx << "," << dy << " corner " << k;
+      }
+    }
+  }
+}
+
 TEST(TagDetector, AcceptsBgrAndReturnsNothingForAnEmptyImage) {
   const std::array<cv::Point2f, 4> corners = {cv::Point2f(100, 200), cv::Point2f(200, 200),
                                               cv::Point2f(200, 100), cv::Point2f(100, 100)};
