@@ -118,6 +118,7 @@ struct Episode {
   int start_frame = 0;
   double start_t_s = 0;
   double end_t_s = kOpen;  // +inf while open
+  int end_frame = 0;       // the frame it ended (while open: 0)
   bool departed = false;   // travelled place_min_travel_m
   bool shaken = false;
   // For the impulse rule: ever in the air, the last frame seen moving, and
@@ -391,8 +392,10 @@ struct Hammer::Impl {
       } else if (track.in_episode && !elevated && settled) {
         track.in_episode = false;
         track.episodes.back().end_t_s = world.t_s;
+        track.episodes.back().end_frame = world.frame;
         FinishCandidate(track);
         EndImpulse(block.id, track, m, out);
+        ImplyEndLowering(block.id, track.episode);
       }
       if (!track.in_episode && settled) track.resting_m = m.position_m;
       if (track.in_episode) {
@@ -503,9 +506,10 @@ struct Hammer::Impl {
       // A new episode of lead: the model becomes a candidate action.
       FinishCandidate(track);
       Candidate c;
-      // Serials go in twos: the odd one before a carry is kept for the lift
-      // it may imply (AddImpliedLift).
-      next_serial += 2;
+      // Serials go in threes: the one before a candidate is kept for the
+      // lift or lowering it may imply (AddImplied), the one after it for
+      // the lowering that ends its manipulation (ImplyEndLowering).
+      next_serial += 3;
       c.serial = next_serial;
       c.key = leader->key;
       c.episode = track.episode;
@@ -587,8 +591,46 @@ struct Hammer::Impl {
                          t_s - c.lead_t_s >= options.shake_grace_s;
       if (!ready) break;
       Accept(c, track, out);
+      const int actor = c.key.actor, episode = c.episode;
       queue.pop_front();
+      if (EpisodeEnd(actor, episode) < kOpen) ImplyEndLowering(actor, episode);
     }
+  }
+
+  // A manipulation that ended with the block at rest on the table, whose
+  // last move since its last place was a carry in the air, was lowered at
+  // its end though no lowering was seen (the hand hid it, or it was too
+  // short or quick for its model, as the lifts AddImpliedLift covers): the
+  // moveDown is implied, as before a place (AddImpliedLowering). Waits
+  // until the episode's candidates are all accepted.
+  void ImplyEndLowering(int actor, int episode) {
+    for (const Candidate& q : queue) {
+      if (q.key.actor == actor && q.episode == episode && !q.dropped) return;
+    }
+    const BlockTrack& track = tracks.at(actor);
+    if (episode < 1 || episode > static_cast<int>(track.episodes.size())) return;
+    const Episode& ep = track.episodes[episode - 1];
+    if (ep.shaken || ep.impulse) return;
+    const std::vector<Entry*> moves = MovesSinceSetDown(actor, episode);
+    if (moves.empty()) return;
+    const Entry& last = *moves.front();
+    if (last.primitive == Primitive::kMoveUp || last.primitive == Primitive::kMoveDown) return;
+    if (last.height_m < options.min_move_m) return;  // carried along the table
+    if (entries.count(last.serial + 1)) return;
+    Entry e;
+    e.serial = last.serial + 1;
+    e.actor = actor;
+    e.episode = episode;
+    e.primitive = Primitive::kMoveDown;
+    e.travel_m = last.height_m;
+    e.action.name = PrimitiveName(Primitive::kMoveDown);
+    e.action.args = {actor};
+    e.action.begin_frame = last.action.end_frame;
+    e.action.end_frame = std::max(ep.end_frame, last.action.end_frame);
+    e.action.lead_frame = e.action.end_frame;
+    e.action.implied = true;
+    entries[e.serial] = e;
+    tracks.at(actor).last_entry = std::max(tracks.at(actor).last_entry, e.serial);
   }
 
   // The Table I checks; a candidate that passes becomes a pending entry
@@ -611,16 +653,7 @@ struct Hammer::Impl {
         return;
       }
     }
-    if (!place && track.last_entry >= 0) {
-      Entry* last = FindEntry(track.last_entry);
-      if (last && !last->dropped && last->episode == c.episode && !last->place &&
-          MoveDirection(last->primitive).dot(MoveDirection(c.key.primitive)) < -0.5 &&
-          c.max_along_m < options.settle_fraction * last->travel_m) {
-        // Straight back a short way after a move: settling after an
-        // overshoot or a bob at the top of a lift, an adjustment (Table I).
-        return;
-      }
-    }
+    if (!place && SettlesBack(c)) return;
     if (!place) {
       if (Entry* resumed = MoveResumed(c)) {
         resumed->travel_m += c.max_along_m;
@@ -690,14 +723,30 @@ struct Hammer::Impl {
     return nullptr;
   }
 
+  // Straight back a short way after a move of this manipulation (less than
+  // settle_fraction of its travel): settling after an overshoot or a bob at
+  // the top of a lift, an adjustment (Table I), not an action. Moves at
+  // right angles in between do not hide the move it settles: an overshoot
+  // is often taken back while the lowering has begun.
+  bool SettlesBack(const Candidate& c) {
+    const Eigen::Vector3d direction = MoveDirection(c.key.primitive);
+    for (const Entry* e : MovesSinceSetDown(c)) {
+      const double along = MoveDirection(e->primitive).dot(direction);
+      if (along > 0.5) return false;  // the same way: not back
+      if (along < -0.5) return c.max_along_m < options.settle_fraction * e->travel_m;
+    }
+    return false;
+  }
+
   // The moves of c's actor in c's manipulation since its last place, newest
   // first (not dropped ones).
-  std::vector<Entry*> MovesSinceSetDown(const Candidate& c) {
+  std::vector<Entry*> MovesSinceSetDown(const Candidate& c) { return MovesSinceSetDown(c.key.actor, c.episode); }
+  std::vector<Entry*> MovesSinceSetDown(int actor, int episode) {
     std::vector<Entry*> moves;
     for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
       Entry& e = it->second;
-      if (e.actor != c.key.actor || e.dropped) continue;
-      if (e.episode != c.episode || e.place) break;
+      if (e.actor != actor || e.dropped) continue;
+      if (e.episode != episode || e.place) break;
       moves.push_back(&e);
     }
     return moves;
@@ -769,14 +818,7 @@ struct Hammer::Impl {
         if (best) shown_key = best->key;
       } else {
         if (c.max_along_m < options.min_move_m) continue;
-        if (track.last_entry >= 0) {
-          const Entry* last = FindEntry(track.last_entry);
-          if (last && !last->dropped && last->episode == c.episode && !last->place &&
-              MoveDirection(last->primitive).dot(MoveDirection(c.key.primitive)) < -0.5 &&
-              c.max_along_m < options.settle_fraction * last->travel_m) {
-            continue;
-          }
-        }
+        if (SettlesBack(c)) continue;
         if (MoveResumed(c)) continue;
       }
       RecognizedAction a;

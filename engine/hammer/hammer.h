@@ -52,10 +52,11 @@ struct HammerOptions {
   // shorter motions (nudges, aligning, settling after an overshoot) are
   // adjustments (Table I) (m, default 0.02).
   double min_move_m = 0.02;
-  // A move straight back the way the block's previous move of the same
-  // manipulation went, shorter than this fraction of that move, is settling
-  // after an overshoot (or a bob at the top of a lift): an adjustment, not
-  // an action (Table I) (default 0.35).
+  // A move straight back the way the block's previous move along that line
+  // in the same manipulation went (moves at right angles in between, such
+  // as a lowering begun, do not count), shorter than this fraction of that
+  // move, is settling after an overshoot (or a bob at the top of a lift):
+  // an adjustment, not an action (Table I) (default 0.35).
   double settle_fraction = 0.35;
   // A place action needs the block to have been still, at the spot, on at
   // least this many frames (default 3).

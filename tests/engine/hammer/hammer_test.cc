@@ -129,6 +129,30 @@ TEST(Hammer, OvershootAndSettleIsNotAMoveBack) {
   }
 }
 
+// The overshoot taken back after the lowering has begun (the demonstrator
+// goes 2.5 cm past the spot, starts down, then settles back while still in
+// the air): the moveDown recorded in between does not make the settle a
+// moveRight, and no second lowering is implied before the place.
+TEST(Hammer, OvershootTakenBackAfterTheLoweringBeganIsNotAMoveBack) {
+  SyntheticDemo demo = Task1Desk();
+  const double target_x = demo.TruthOf(4).x() + 0.06 + 0.02;
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.Carry(target_x - 0.025, demo.TruthOf(4).y());
+  demo.Lift(-0.04);
+  demo.Carry(target_x, demo.TruthOf(4).y());
+  demo.Lower();
+  demo.Release();
+  demo.Grasp(4);
+  demo.Lift(0.1);
+  demo.CarryRightOf(1);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+  const auto got = Recognize(demo, 9);
+  EXPECT_EQ(got, kTask1) << Join(got);
+}
+
 std::vector<std::string> RecognizeFrames(const std::vector<synthetic::DemoFrame>& frames,
                                         const HammerOptions& options = HammerOptions()) {
   Hammer hammer(options);
@@ -271,6 +295,37 @@ TEST(Hammer, APlaceAfterACarryInTheAirImpliesTheLoweringBeforeIt) {
     EXPECT_TRUE(actions[2].implied);
     EXPECT_FALSE(actions[3].implied);
   }
+}
+
+// A carry that ends with no place (task 2's block 3 set down at a spot of
+// its own) and whose lowering the hand hides: the block at rest on the
+// table was lowered, so the moveDown is implied at the manipulation's end.
+// A carry along the table (never lifted) implies none.
+TEST(Hammer, ACarryInTheAirEndingOnTheTableImpliesTheLowering) {
+  for (unsigned seed : {17u, 18u}) {
+    SyntheticDemo demo = Task2Desk();
+    demo.SetAlwaysRelevant({3});
+    demo.Grasp(3);
+    demo.Lift(0.08);
+    demo.Carry(0.1, 0.05);
+    demo.WhileHidden([&] { demo.Lower(); });
+    demo.Release();
+    demo.Still(1.0);
+    const std::vector<RecognizedAction> actions = RecognizeActions(demo, seed);
+    const std::vector<std::string> got = Names(actions);
+    ASSERT_EQ(got, (std::vector<std::string>{"moveUp(3)", "moveLeft(3)", "moveDown(3)"})) << "seed " << seed << ": "
+                                                                                        << Join(got);
+    EXPECT_TRUE(actions[2].implied);
+    EXPECT_GE(actions[2].begin_frame, actions[1].end_frame);
+  }
+  SyntheticDemo pushed = Task2Desk();
+  pushed.SetAlwaysRelevant({3});
+  pushed.Grasp(3);
+  pushed.Carry(0.1, 0.05);
+  pushed.Release();
+  pushed.Still(1.0);
+  const auto got = Recognize(pushed, 19);
+  EXPECT_TRUE(std::find(got.begin(), got.end(), "moveDown(3)") == got.end()) << Join(got);
 }
 
 // A hesitant demonstrator goes on lifting once the carry has begun: up,
