@@ -56,6 +56,17 @@ SyntheticDemo Task1Desk() {
   return SyntheticDemo({{4, {-0.3, 0.05}}, {2, {-0.09, 0.05}}, {3, {0.08, 0.05}}, {1, {0.15, 0.05}}});
 }
 
+// Task 1's second step, plainly: block 4 set down right of block 1, then
+// a second of stillness.
+void Block4RightOf1(SyntheticDemo& demo) {
+  demo.Grasp(4);
+  demo.Lift(0.1);
+  demo.CarryRightOf(1);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.0);
+}
+
 struct Task1Style {
   double hesitate_at = 0;
   double hesitate_s = 0;
@@ -143,12 +154,7 @@ TEST(Hammer, OvershootTakenBackAfterTheLoweringBeganIsNotAMoveBack) {
   demo.Carry(target_x, demo.TruthOf(4).y());
   demo.Lower();
   demo.Release();
-  demo.Grasp(4);
-  demo.Lift(0.1);
-  demo.CarryRightOf(1);
-  demo.Lower();
-  demo.Release();
-  demo.Still(1.0);
+  Block4RightOf1(demo);
   const auto got = Recognize(demo, 9);
   EXPECT_EQ(got, kTask1) << Join(got);
 }
@@ -637,12 +643,7 @@ SyntheticDemo Task1WithBumpOf3(bool raises_trv = true) {
   demo.Lower();
   demo.Release();
   demo.Bump(3, 0.04, 0.0, 0.3, raises_trv);
-  demo.Grasp(4);
-  demo.Lift(0.1);
-  demo.CarryRightOf(1);
-  demo.Lower();
-  demo.Release();
-  demo.Still(1.0);
+  Block4RightOf1(demo);
   return demo;
 }
 
