@@ -231,18 +231,24 @@ struct Hammer::Impl {
 
   // Place tie-break (Fig. 5(d)): true when reference a is preferred to b:
   // a registered reference first, then the closer spot, then the more
-  // task-relevant (higher TRV) reference, then the lower id.
-  bool PreferReference(const ModelKey& a, double a_distance_m, const ModelKey& b,
-                       double b_distance_m) const {
+  // task-relevant (higher TRV) reference, then the lower id. `rule`, when
+  // given, gets the name of the one that decided (RecognizedAction::
+  // place_choice).
+  bool PreferReference(const ModelKey& a, double a_distance_m, const ModelKey& b, double b_distance_m,
+                       std::string* rule = nullptr) const {
+    auto decided = [rule](const char* name, bool a_first) {
+      if (rule) *rule = name;
+      return a_first;
+    };
     const bool ra = registered.count(a.reference) > 0;
     const bool rb = registered.count(b.reference) > 0;
-    if (ra != rb) return ra;
+    if (ra != rb) return decided("registered", ra);
     if (std::abs(a_distance_m - b_distance_m) > options.place_distance_tie_m) {
-      return a_distance_m < b_distance_m;
+      return decided("closer", a_distance_m < b_distance_m);
     }
     const double ta = Trv(a.reference), tb = Trv(b.reference);
-    if (ta != tb) return ta > tb;
-    return a < b;
+    if (ta != tb) return decided("trv", ta > tb);
+    return decided("id", a < b);
   }
   bool PreferPlace(const ModelState& a, const ModelState& b) const {
     return PreferReference(a.key, a.spot_distance_m, b.key, b.spot_distance_m);
@@ -617,20 +623,9 @@ struct Hammer::Impl {
     if (last.primitive == Primitive::kMoveUp || last.primitive == Primitive::kMoveDown) return;
     if (last.height_m < options.min_move_m) return;  // carried along the table
     if (entries.count(last.serial + 1)) return;
-    Entry e;
-    e.serial = last.serial + 1;
-    e.actor = actor;
-    e.episode = episode;
-    e.primitive = Primitive::kMoveDown;
-    e.travel_m = last.height_m;
-    e.action.name = PrimitiveName(Primitive::kMoveDown);
-    e.action.args = {actor};
-    e.action.begin_frame = last.action.end_frame;
-    e.action.end_frame = std::max(ep.end_frame, last.action.end_frame);
-    e.action.lead_frame = e.action.end_frame;
-    e.action.implied = true;
-    entries[e.serial] = e;
-    tracks.at(actor).last_entry = std::max(tracks.at(actor).last_entry, e.serial);
+    const int end_frame = std::max(ep.end_frame, last.action.end_frame);
+    AddImpliedEntry(last.serial + 1, actor, episode, Primitive::kMoveDown, last.height_m, last.action.end_frame,
+                    end_frame, end_frame);
   }
 
   // The Table I checks; a candidate that passes becomes a pending entry
@@ -671,9 +666,9 @@ struct Hammer::Impl {
       }
     }
     if (!place && c.key.primitive != Primitive::kMoveUp && c.key.primitive != Primitive::kMoveDown) {
-      AddImpliedLift(c, track);
+      AddImpliedLift(c);
     }
-    if (place) AddImpliedLowering(c, track);
+    if (place) AddImpliedLowering(c);
     Entry e;
     e.serial = c.serial;
     e.actor = c.key.actor;
@@ -759,42 +754,49 @@ struct Hammer::Impl {
   // one camera, or a slow one, stays inside the forward models' noise
   // margin (task 2's 4-7 cm moveUp(3)), but the block cannot be carried at
   // that height without it.
-  void AddImpliedLift(const Candidate& c, BlockTrack& track) {
+  void AddImpliedLift(const Candidate& c) {
     if (c.rise_height_m < options.min_move_m) return;
     for (const auto& [serial, e] : entries) {
       if (e.actor == c.key.actor && e.episode == c.episode && !e.dropped) return;  // not the first move
     }
-    AddImplied(c, track, Primitive::kMoveUp, EpisodeStart(c.key.actor, c.episode), c.rise_height_m);
+    AddImplied(c, Primitive::kMoveUp, EpisodeStart(c.key.actor, c.episode), c.rise_height_m);
   }
 
   // The same the other way: a place that follows a carry in the air, with
   // no moveDown since, was lowered onto the table before it.
-  void AddImpliedLowering(const Candidate& c, BlockTrack& track) {
+  void AddImpliedLowering(const Candidate& c) {
     const std::vector<Entry*> moves = MovesSinceSetDown(c);
     if (moves.empty()) return;
     const Entry& last = *moves.front();
     if (last.primitive == Primitive::kMoveUp || last.primitive == Primitive::kMoveDown) return;
     if (last.height_m < options.min_move_m) return;  // carried along the table
-    AddImplied(c, track, Primitive::kMoveDown, last.action.end_frame, last.height_m);
+    AddImplied(c, Primitive::kMoveDown, last.action.end_frame, last.height_m);
   }
 
-  // An implied move of c's actor just before c in the script (the odd
-  // serial before c's), from begin_frame to c's rise.
-  void AddImplied(const Candidate& c, BlockTrack& track, Primitive primitive, int begin_frame, double travel_m) {
+  // An implied move of c's actor just before c in the script (the serial
+  // before c's), from begin_frame to c's rise.
+  void AddImplied(const Candidate& c, Primitive primitive, int begin_frame, double travel_m) {
+    AddImpliedEntry(c.serial - 1, c.key.actor, c.episode, primitive, travel_m, begin_frame, c.begin_frame,
+                    c.lead_frame);
+  }
+  // An implied move (no model led it: confidence 0) at `serial`.
+  void AddImpliedEntry(int serial, int actor, int episode, Primitive primitive, double travel_m, int begin_frame,
+                       int end_frame, int lead_frame) {
     Entry e;
-    e.serial = c.serial - 1;
-    e.actor = c.key.actor;
-    e.episode = c.episode;
+    e.serial = serial;
+    e.actor = actor;
+    e.episode = episode;
     e.primitive = primitive;
     e.travel_m = travel_m;
     e.action.name = PrimitiveName(primitive);
-    e.action.args = {c.key.actor};
+    e.action.args = {actor};
     e.action.begin_frame = begin_frame;
-    e.action.end_frame = c.begin_frame;
-    e.action.lead_frame = c.lead_frame;
+    e.action.end_frame = end_frame;
+    e.action.lead_frame = lead_frame;
     e.action.implied = true;
-    entries[e.serial] = e;
-    track.last_entry = e.serial;
+    entries[serial] = e;
+    BlockTrack& track = tracks.at(actor);
+    track.last_entry = std::max(track.last_entry, serial);
   }
 
   // HammerFrame::leading: the open candidates as they stand, for display.
@@ -924,15 +926,7 @@ struct Hammer::Impl {
       return;
     }
     a->place_gap_m = next->spot_distance_m - best.spot_distance_m;
-    if ((registered.count(best.key.reference) > 0) != (registered.count(next->key.reference) > 0)) {
-      a->place_choice = "registered";
-    } else if (std::abs(a->place_gap_m) > options.place_distance_tie_m) {
-      a->place_choice = "closer";
-    } else if (Trv(best.key.reference) != Trv(next->key.reference)) {
-      a->place_choice = "trv";
-    } else {
-      a->place_choice = "id";
-    }
+    PreferReference(best.key, best.spot_distance_m, next->key, next->spot_distance_m, &a->place_choice);
   }
 
   // Records or drops the pending entries whose relevance is settled
