@@ -63,9 +63,11 @@ void PrintStages(const char* who, const std::map<std::string, StageStats>& stage
   std::printf("  %-6s", who);
   for (const char* name : kOrder) {
     const auto it = stages.find(name);
-    if (it != stages.end()) std::printf(" %s %.2f/%.2f", name, it->second.median_ms, it->second.p95_ms);
+    if (it != stages.end()) {
+      std::printf(" %s %.2f/%.2f/%.2f", name, it->second.median_ms, it->second.p95_ms, it->second.mean_ms);
+    }
   }
-  std::printf("  (ms median/p95 per pair)\n");
+  std::printf("  (ms median/p95/mean per pair)\n");
 }
 
 }  // namespace
@@ -89,7 +91,7 @@ int RunBench(const std::vector<std::string>& args) {
     } else if (a == "--threads") {
       options.threads = static_cast<int>(WholeNumberOption(a, value(), 1, 256));
     } else if (a == "--frames") {
-      options.frames = static_cast<int>(WholeNumberOption(a, value(), 1, 1000000));
+      options.frames = static_cast<int>(WholeNumberOption(a, value(), 0, 1000000));
     } else if (a == "--resolutions") {
       const std::string text = value();
       if (!ParseResolutions(text, &resolutions)) {
@@ -142,6 +144,9 @@ int RunBench(const std::vector<std::string>& args) {
                 bench.peak_rss_mb);
     PrintStages("heed", bench.stages);
     PrintStages("plain", bench.plain_stages);
+    std::printf("  heed tag searches (camera-frames):");
+    for (const auto& [kind, count] : bench.tag_searches) std::printf(" %s %d", kind.c_str(), count);
+    std::printf("\n");
     std::fflush(stdout);
   }
   if (!json_path.empty()) {

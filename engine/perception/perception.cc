@@ -23,6 +23,7 @@ bool PerceptionOptions::Check(std::string* error) const {
   if (!(window_margin_fraction >= 0)) return *error = "window_margin_fraction must be >= 0", false;
   if (window_margin_px < 0) return *error = "window_margin_px must be >= 0", false;
   if (!(window_max_speed_mps >= 0)) return *error = "window_max_speed_mps must be >= 0", false;
+  if (!(window_rest_speed_mps >= 0)) return *error = "window_rest_speed_mps must be >= 0", false;
   if (!(window_max_area_fraction > 0 && window_max_area_fraction <= 1)) {
     return *error = "window_max_area_fraction must be in (0, 1]", false;
   }
@@ -30,6 +31,10 @@ bool PerceptionOptions::Check(std::string* error) const {
 }
 
 namespace {
+
+void SortById(std::vector<TagDetection>* tags) {
+  std::sort(tags->begin(), tags->end(), [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
+}
 
 const DeskLayout& ValidatedOrThrow(const DeskLayout& layout) {
   if (Status s = layout.Validate(); !s.ok()) {
@@ -63,40 +68,99 @@ std::optional<Rigid3d> Perception::camera_from_world(int camera) const {
   return registrations_[camera].camera_from_world();
 }
 
-bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows) const {
+const char* TagSearchName(TagSearch search) {
+  switch (search) {
+    case TagSearch::kWindows: return "windows";
+    case TagSearch::kWindowsAndMarkers: return "windows_and_markers";
+    case TagSearch::kWindowsAndCoarse: return "windows_and_coarse";
+    case TagSearch::kWholeNoWindows: return "whole_no_windows";
+    case TagSearch::kWholePeriodic: return "whole_periodic";
+    case TagSearch::kWindowsAndLost: return "windows_and_lost";
+    case TagSearch::kWholeWideWindows: return "whole_wide_windows";
+  }
+  return "unknown";
+}
+
+bool SearchedWholeFrame(TagSearch search) {
+  return search == TagSearch::kWholeNoWindows || search == TagSearch::kWholePeriodic ||
+         search == TagSearch::kWholeWideWindows;
+}
+
+bool Perception::BlockWindow(int c, size_t i, double t_s, double reach_m, int margin_px, cv::Rect* window) const {
+  const TrackedBlock& b = tracker_.blocks()[i];
+  const cv::Rect& last_rect = b.image_rect[c];
+  if (!b.ever_seen || last_rect.area() <= 0) return false;
+  const double dt = std::max(0.0, t_s - last_t_s_);
+  cv::Rect rect = last_rect;
+  cv::Rect predicted;
+  std::vector<cv::Point2f> hull;
+  if (BlockImageRegion(layout_.intrinsics[c], registrations_[c].camera_from_world(),
+                       b.position_in_world + b.velocity_mps * dt, b.size_m + 2 * reach_m, &hull, &predicted)) {
+    rect |= predicted;
+  }
+  *window = cv::Rect(rect.x - margin_px, rect.y - margin_px, rect.width + 2 * margin_px, rect.height + 2 * margin_px);
+  return true;
+}
+
+bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows, TagSearch* why) const {
   windows->clear();
+  *why = TagSearch::kWholeNoWindows;
   if (!options_.windowed_detection || !registrations_[c].valid() || !has_frame_) return false;
-  const Rigid3d& camera_from_world = registrations_[c].camera_from_world();
   const CameraIntrinsics& intrinsics = layout_.intrinsics[c];
   const double dt = std::max(0.0, t_s - last_t_s_);
   const std::vector<TrackedBlock>& blocks = tracker_.blocks();
   double area = 0;
-  std::vector<cv::Point2f> hull;
   for (size_t i = 0; i < blocks.size(); ++i) {
     const TrackedBlock& b = blocks[i];
-    const cv::Rect& last_rect = b.image_rect[c];
-    if (!b.ever_seen || last_rect.area() <= 0) continue;
     // Where the block may be now: moved by its velocity for one frame (the
     // tracker zeroes the velocity of an unseen block), give or take half of
     // that (the hand speeds up and stops), or anywhere it could have been
     // carried since it was last seen.
     const double unseen_s = std::max(0.0, t_s - last_seen_t_s_[i]);
-    const double reach_m = b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * b.velocity_mps.norm() * dt;
-    cv::Rect rect = last_rect;
-    cv::Rect predicted;
-    if (BlockImageRegion(intrinsics, camera_from_world, b.position_in_world + b.velocity_mps * dt,
-                         b.size_m + 2 * reach_m, &hull, &predicted)) {
-      rect |= predicted;
-    }
-    const int margin = options_.window_margin_px +
-                       static_cast<int>(options_.window_margin_fraction * std::max(last_rect.width, last_rect.height));
-    windows->emplace_back(rect.x - margin, rect.y - margin, rect.width + 2 * margin, rect.height + 2 * margin);
-    area += static_cast<double>(windows->back().area());
+    const double speed = b.velocity_mps.norm();
+    const double reach_m = b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * speed * dt;
+    const bool at_rest = !b.stale && speed < options_.window_rest_speed_mps;
+    const cv::Rect& last_rect = b.image_rect[c];
+    const int margin =
+        options_.window_margin_px +
+        (at_rest ? 0 : static_cast<int>(options_.window_margin_fraction * std::max(last_rect.width, last_rect.height)));
+    cv::Rect window;
+    if (!BlockWindow(c, i, t_s, reach_m, margin, &window)) continue;
+    windows->push_back(window);
+    area += static_cast<double>(window.area());
   }
+  if (windows->empty()) return false;
   // Windows that cover much of the image cost as much as the whole frame
   // (and the merged windows can miss nothing then).
   const double image_area = static_cast<double>(intrinsics.width_px) * intrinsics.height_px;
-  return !windows->empty() && area <= options_.window_max_area_fraction * image_area;
+  if (area > options_.window_max_area_fraction * image_area) {
+    *why = TagSearch::kWholeWideWindows;
+    return false;
+  }
+  *why = TagSearch::kWindows;
+  return true;
+}
+
+void Perception::AddMarkerWindows(int c, std::vector<cv::Rect>* windows) const {
+  const Rigid3d& camera_from_world = registrations_[c].camera_from_world();
+  std::vector<cv::Point2f> hull;
+  for (const TableMarker& marker : layout_.markers) {
+    // The box of a cube of the marker's edge centred on it holds the flat
+    // square whatever the view; the margin is the blocks' (blur, corners).
+    cv::Rect box;
+    const Eigen::Vector3d center(marker.center_on_table.x(), marker.center_on_table.y(), 0.0);
+    if (!BlockImageRegion(layout_.intrinsics[c], camera_from_world, center, marker.size_m, &hull, &box)) continue;
+    const int margin = options_.window_margin_px +
+                       static_cast<int>(options_.window_margin_fraction * std::max(box.width, box.height));
+    windows->emplace_back(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin);
+  }
+}
+
+bool Perception::SawEveryBlock(int c) const {
+  for (const BlockLayout& block : layout_.blocks) {
+    if (std::find(seen_blocks_[c].begin(), seen_blocks_[c].end(), block.id) == seen_blocks_[c].end()) return false;
+  }
+  return true;
 }
 
 std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, double t_s) {
@@ -104,33 +168,73 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
   // and the layout are read, not written, until both cameras are done).
   std::vector<cv::Rect> windows;
   std::vector<TagDetection> found;
-  bool full = !BlockWindows(c, t_s, &windows);
-  // The periodic whole-frame pass, for the table markers and blocks not
-  // yet seen; with full_frame_quad_decimate above 1 it is decimated and the
-  // windows are searched as well (the block tags are too small for it).
+  TagSearch search = TagSearch::kWindows;
+  bool full = !BlockWindows(c, t_s, &windows, &search);
+  // The periodic pass, for the table markers (the pose re-estimated) and
+  // blocks not yet seen. When this camera found every block last frame,
+  // only the markers can be new: their windows are searched with the
+  // blocks' (marker_windows). Otherwise the whole frame, or with
+  // full_frame_quad_decimate above 1 the windows plus a decimated whole
+  // frame (the block tags are too small for it).
   const bool periodic = options_.windowed_detection && frames_since_full_[c] + 1 >= options_.full_frame_every;
-  const bool decimated_pass = periodic && !full && options_.full_frame_quad_decimate > detectors_[c]->options().quad_decimate;
-  if (periodic && !decimated_pass) full = true;
+  const bool marker_pass = periodic && !full && options_.marker_windows && SawEveryBlock(c);
+  const bool decimated_pass = periodic && !full && !marker_pass &&
+                              options_.full_frame_quad_decimate > detectors_[c]->options().quad_decimate;
+  if (periodic && !marker_pass && !decimated_pass && !full) {
+    full = true;
+    search = TagSearch::kWholePeriodic;
+  }
+  if (marker_pass) {
+    AddMarkerWindows(c, &windows);
+    search = TagSearch::kWindowsAndMarkers;
+  }
   lost_recheck_[c] = false;
   if (!full) {
     found = detectors_[c]->DetectInRegions(image, windows);
     // A block this camera saw last frame and not now may have left its
-    // window (or the hand covers it): search the whole frame at once, so
-    // that a fast lowering is not seen only when the next whole-frame pass
-    // comes (task2-fast-r3's moveDown(3) was lost that way).
+    // window, or the hand covers it: it is searched for at once in a window
+    // reaching as far as it could have gone in one frame, so that a fast
+    // lowering is not seen only at the next whole-frame pass (task2-fast-r3's
+    // moveDown(3) was lost that way when nothing searched for it).
+    const double dt = std::max(0.0, t_s - last_t_s_);
+    std::vector<cv::Rect> lost_windows;
     for (int id : seen_blocks_[c]) {
       const bool still = std::any_of(found.begin(), found.end(), [&](const TagDetection& d) {
         const auto it = block_of_tag_.find(d.id);
         return it != block_of_tag_.end() && it->second == id;
       });
-      if (!still) full = lost_recheck_[c] = true;
+      if (still) continue;
+      for (size_t i = 0; i < layout_.blocks.size(); ++i) {
+        if (layout_.blocks[i].id != id) continue;
+        const cv::Rect& last_rect = tracker_.blocks()[i].image_rect[c];
+        const int margin = options_.window_margin_px +
+                           static_cast<int>(options_.window_margin_fraction * std::max(last_rect.width, last_rect.height));
+        cv::Rect window;
+        if (BlockWindow(c, i, t_s, options_.window_max_speed_mps * dt, margin, &window)) lost_windows.push_back(window);
+      }
+    }
+    if (!lost_windows.empty()) {
+      lost_recheck_[c] = true;
+      search = TagSearch::kWindowsAndLost;
+      // A tag found by both searches keeps the first window's reading.
+      for (TagDetection& d : detectors_[c]->DetectInRegions(image, lost_windows)) {
+        if (std::none_of(found.begin(), found.end(), [&](const TagDetection& w) { return w.id == d.id; })) {
+          found.push_back(std::move(d));
+        }
+      }
+      SortById(&found);
     }
   }
+  markers_searched_[c] = full || marker_pass;
   if (full) {
     frames_since_full_[c] = 0;
     found = detectors_[c]->Detect(image);
+  } else if (marker_pass) {
+    frames_since_full_[c] = 0;
   } else if (decimated_pass) {
     frames_since_full_[c] = 0;
+    markers_searched_[c] = true;
+    search = TagSearch::kWindowsAndCoarse;
     std::vector<TagDetection> coarse = detectors_[c]->Detect(image, options_.full_frame_quad_decimate);
     // A tag found by both keeps the windows' full-resolution corners.
     for (TagDetection& d : coarse) {
@@ -138,10 +242,11 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
         found.push_back(std::move(d));
       }
     }
-    std::sort(found.begin(), found.end(), [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
+    SortById(&found);
   } else {
     ++frames_since_full_[c];
   }
+  tag_search_[c] = search;
   seen_blocks_[c].clear();
   for (const TagDetection& d : found) {
     const auto it = block_of_tag_.find(d.id);
@@ -183,13 +288,16 @@ WorldState Perception::Process(const StereoFrame& frame) {
 
   std::array<std::optional<Rigid3d>, 2> poses;
   for (int c = 0; c < 2; ++c) {
-    diag.full_frame[c] = frames_since_full_[c] == 0;
+    diag.tag_search[c] = tag_search_[c];
+    diag.full_frame[c] = SearchedWholeFrame(tag_search_[c]);
     diag.lost_recheck[c] = lost_recheck_[c];
+    diag.markers_searched[c] = markers_searched_[c];
   }
   for (int c = 0; c < 2; ++c) {
-    // Windows hold no table markers: the held pose stays (the cameras are
-    // static) until the next whole-frame pass re-checks it.
-    if (diag.full_frame[c]) diag.registration[c] = registrations_[c].Update(diag.detections[c]);
+    // The blocks' windows hold no table markers: the held pose stays (the
+    // cameras are static) until the next pass that searched the markers
+    // re-checks it.
+    if (diag.markers_searched[c]) diag.registration[c] = registrations_[c].Update(diag.detections[c]);
     poses[c] = camera_from_world(c);
     if (poses[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c], last_observations_[c]);
     last_observations_[c] = diag.observations[c];

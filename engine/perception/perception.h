@@ -55,7 +55,17 @@ struct PerceptionOptions {
   // the grid alignment: before it, windows found a half-covered face the
   // whole frame does not, and task1-sloppy-r4 lost its last
   // placeLeftOf(4,1); docs/performance.md).
+  //
+  // A block at rest (tracked, slower than window_rest_speed_mps) keeps
+  // only window_margin_px: its box is where it is, and it cannot leave it
+  // before the hand has started it moving, which the lost-block recheck
+  // below catches. A block seen last frame and not found in its window is
+  // searched for again in the same frame, in a window reaching as far as
+  // window_max_speed_mps could have taken it in one frame: the whole frame
+  // would find it nowhere else under that speed (and it is usually under
+  // the hand). Default 0.05 m/s.
   bool windowed_detection = true;
+  double window_rest_speed_mps = 0.05;
   int full_frame_every = 10;
   double window_margin_fraction = 0.5;
   int window_margin_px = 12;
@@ -66,8 +76,30 @@ struct PerceptionOptions {
   // seen; a block lost in its window is searched for at the detector's own
   // decimation). Default 1 (as the detector).
   double full_frame_quad_decimate = 1.0;
+  // When the periodic pass is due and this camera found every block of the
+  // layout in its window last frame, the whole frame can hold nothing new
+  // but the table markers: they are searched in windows around their known
+  // image boxes (the camera pose is re-estimated from them as after a
+  // whole-frame pass) and the whole frame is not searched. Windows on the
+  // tile grid see what the whole frame sees, so the markers' corners are
+  // the same. false = the whole frame on every periodic pass. Default true.
+  bool marker_windows = true;
   bool Check(std::string* error) const;
 };
+
+// How one camera's tags were searched in one frame (`heed bench` counts them).
+enum class TagSearch {
+  kWindows,            // only in windows around the tracked blocks
+  kWindowsAndMarkers,  // the periodic pass as windows: blocks and table markers
+  kWindowsAndCoarse,   // windows plus a decimated whole-frame pass
+  kWholeNoWindows,     // the whole frame: no pose held yet, no block seen yet, or windowing off
+  kWholePeriodic,      // the whole frame: the periodic pass, some block not in view
+  kWindowsAndLost,     // windows, then a wider window for a block seen last frame and not found
+  kWholeWideWindows,   // the whole frame: the windows would have covered most of it
+};
+const char* TagSearchName(TagSearch search);
+bool SearchedWholeFrame(TagSearch search);
+inline constexpr int kTagSearchKinds = 7;
 
 // What perception saw in one frame, for overlays, logs and tests.
 struct PerceptionDiagnostics {
@@ -79,9 +111,14 @@ struct PerceptionDiagnostics {
   // Whether each camera's tags were searched over the whole frame this
   // frame (false: only in windows around the blocks).
   std::array<bool, 2> full_frame{true, true};
-  // Whether that whole-frame search came after the windows, because a
+  // Whether a wider window was searched after the windows, because a
   // block seen last frame was not found in its window.
   std::array<bool, 2> lost_recheck{false, false};
+  // How each camera's tags were searched this frame.
+  std::array<TagSearch, 2> tag_search{TagSearch::kWholeNoWindows, TagSearch::kWholeNoWindows};
+  // Whether each camera's table markers were searched this frame (the
+  // whole frame or their windows): the camera pose was re-estimated.
+  std::array<bool, 2> markers_searched{true, true};
   // Blocks whose two camera lines disagreed this frame.
   std::vector<int> fusion_disagreements;
   // What the tracker was given this frame: one estimate per block seen.
@@ -127,6 +164,8 @@ class Perception {
   std::array<int, 2> frames_since_full_{0, 0};
   std::array<std::vector<int>, 2> seen_blocks_;
   std::array<bool, 2> lost_recheck_{false, false};
+  std::array<TagSearch, 2> tag_search_{TagSearch::kWholeNoWindows, TagSearch::kWholeNoWindows};
+  std::array<bool, 2> markers_searched_{true, true};
   // Last frame's block observations per camera (warm starts of the block
   // estimator).
   std::array<std::vector<BlockObservation>, 2> last_observations_;
@@ -138,8 +177,17 @@ class Perception {
   bool has_frame_ = false;
 
   // The windows to search in camera c at time t_s; false when the whole
-  // frame is to be searched instead (see windowed_detection).
-  bool BlockWindows(int camera, double t_s, std::vector<cv::Rect>* windows) const;
+  // frame is to be searched instead (see windowed_detection), with *why.
+  bool BlockWindows(int camera, double t_s, std::vector<cv::Rect>* windows, TagSearch* why) const;
+  // The window of block i in camera c at t_s: its box at its last
+  // position joined with its box at the predicted one, the cube grown by
+  // reach_m each way, plus margin_px. False when it projects nowhere.
+  bool BlockWindow(int camera, size_t i, double t_s, double reach_m, int margin_px, cv::Rect* window) const;
+  // Appends the image boxes of the table markers in camera c (the held
+  // pose) to *windows.
+  void AddMarkerWindows(int camera, std::vector<cv::Rect>* windows) const;
+  // Whether camera c found every block of the layout last frame.
+  bool SawEveryBlock(int camera) const;
   // This frame's tags in camera c, by the whole frame or in windows.
   std::vector<TagDetection> DetectTags(int camera, const cv::Mat& image, double t_s);
 };

@@ -92,6 +92,9 @@ StageStats Stats(std::vector<double> seconds) {
   auto at = [&](double q) { return 1e3 * seconds[static_cast<size_t>(q * (seconds.size() - 1) + 0.5)]; };
   s.median_ms = at(0.5);
   s.p95_ms = at(0.95);
+  double sum = 0;
+  for (double v : seconds) sum += v;
+  s.mean_ms = 1e3 * sum / static_cast<double>(seconds.size());
   return s;
 }
 
@@ -170,6 +173,7 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
       heed["trv"].push_back(t.trv_s);
       heed["bridge"].push_back(t.bridge_s);
       heed["hammer"].push_back(t.hammer_s);
+      for (TagSearch search : pipeline.perception().diagnostics().tag_search) ++bench.tag_searches[TagSearchName(search)];
 
       std::array<double, 2> detect{0, 0}, flow{0, 0};
       start_s = now();
@@ -195,7 +199,9 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
 nlohmann::json ResolutionBenchToJson(const ResolutionBench& bench) {
   auto stages = [](const std::map<std::string, StageStats>& m) {
     nlohmann::json j = nlohmann::json::object();
-    for (const auto& [name, s] : m) j[name] = {{"median_ms", s.median_ms}, {"p95_ms", s.p95_ms}};
+    for (const auto& [name, s] : m) {
+      j[name] = {{"median_ms", s.median_ms}, {"p95_ms", s.p95_ms}, {"mean_ms", s.mean_ms}};
+    }
     return j;
   };
   return {{"stages", stages(bench.stages)},
@@ -203,7 +209,8 @@ nlohmann::json ResolutionBenchToJson(const ResolutionBench& bench) {
           {"pairs_per_s", {{"heed", bench.heed_pairs_per_s}, {"plain", bench.plain_pairs_per_s}}},
           {"ratio", bench.plain_pairs_per_s > 0 ? bench.heed_pairs_per_s / bench.plain_pairs_per_s : 0.0},
           {"peak_rss_mb", bench.peak_rss_mb},
-          {"pairs", bench.pairs}};
+          {"pairs", bench.pairs},
+          {"tag_searches", bench.tag_searches}};
 }
 
 }  // namespace heed

@@ -31,6 +31,9 @@ struct ThroughputBenchOptions {
 struct StageStats {
   double median_ms = 0;
   double p95_ms = 0;
+  // The mean sets the throughput: a rare costly frame (a whole-frame tag
+  // search) barely moves the median.
+  double mean_ms = 0;
 };
 
 // One resolution's figures.
@@ -46,6 +49,9 @@ struct ResolutionBench {
   // The plain approach: full-frame AprilTag at quad_decimate 1 and DIS FAST
   // flow on both cameras (tag_detection, flow, total).
   std::map<std::string, StageStats> plain_stages;
+  // How heed searched each camera's tags, camera-frames per kind
+  // (TagSearchName): what the tag_detection figures are made of.
+  std::map<std::string, int> tag_searches;
   double heed_pairs_per_s = 0;
   double plain_pairs_per_s = 0;
   // Peak resident memory of the process so far, MB (getrusage).
@@ -65,7 +71,7 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
                                    const ThroughputBenchOptions& options);
 
 // {"stages": {...}, "plain_stages": {...}, "pairs_per_s": {"heed", "plain"},
-//  "ratio", "peak_rss_mb", "pairs"}
+//  "ratio", "peak_rss_mb", "pairs", "tag_searches"}
 nlohmann::json ResolutionBenchToJson(const ResolutionBench& bench);
 
 }  // namespace heed

@@ -108,5 +108,58 @@ TEST(PerceptionWindowed, FollowsAFastLiftAndLoweringAsTheWholeFrameSearchDoes) {
   EXPECT_NEAR(windowed_top_z, whole_top_z, 0.002);
 }
 
+// A still desk: every block is found in its window, so the periodic pass
+// searches only the table markers' windows, and the camera pose it
+// re-estimates is the one a whole-frame periodic pass gives.
+TEST(PerceptionWindowed, ThePeriodicPassOverAStillDeskSearchesOnlyTheMarkersWindows) {
+  const std::string path = std::string(HEED_RESOURCE_DIR) + "/devset/task2-fast-r3.json";
+  ScenarioLoadResult loaded = LoadScenarioFile(path);
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
+  Scenario scenario = loaded.scenario;
+  StepSpec pause;
+  pause.kind = StepSpec::Kind::kPause;
+  pause.value = 2.0;
+  scenario.script = {pause};
+
+  PerceptionOptions marker_options;
+  marker_options.parallel_cameras = false;
+  PerceptionOptions whole_options = marker_options;
+  whole_options.marker_windows = false;
+  const DeskLayout layout = DeskLayoutFromScenario(scenario);
+  Perception with_markers(layout, marker_options);
+  Perception whole(layout, whole_options);
+
+  SimulatorSource source(scenario);
+  ASSERT_TRUE(source.status().streaming()) << source.status().message;
+  StereoFrame frame;
+  std::map<TagSearch, int> searches;
+  int frames = 0, pose_updates = 0;
+  double worst_translation_m = 0;
+  while (source.Next(&frame)) {
+    with_markers.Process(frame);
+    whole.Process(frame);
+    for (int c = 0; c < 2; ++c) {
+      const PerceptionDiagnostics& d = with_markers.diagnostics();
+      ++searches[d.tag_search[c]];
+      // Both searched the markers on the same frames (the same cadence).
+      EXPECT_EQ(d.markers_searched[c], whole.diagnostics().markers_searched[c]) << "frame " << frame.index;
+      if (d.tag_search[c] == TagSearch::kWindowsAndMarkers && d.registration[c].ok()) ++pose_updates;
+      ASSERT_TRUE(with_markers.camera_from_world(c) && whole.camera_from_world(c));
+      const Eigen::Vector3d a = with_markers.camera_from_world(c)->translation();
+      const Eigen::Vector3d b = whole.camera_from_world(c)->translation();
+      worst_translation_m = std::max(worst_translation_m, (a - b).norm());
+    }
+    ++frames;
+  }
+  ASSERT_GT(frames, 40);
+  // After the first frame (the whole frame: no pose yet) only windows.
+  EXPECT_EQ(searches[TagSearch::kWholePeriodic], 0);
+  EXPECT_EQ(searches[TagSearch::kWholeNoWindows], 2);
+  EXPECT_GE(searches[TagSearch::kWindowsAndMarkers], 2 * (frames / 10) - 2);
+  EXPECT_GE(pose_updates, searches[TagSearch::kWindowsAndMarkers] - 2);
+  // The markers' windows are on the tile grid: the same corners, the same pose.
+  EXPECT_LT(worst_translation_m, 1e-6);
+}
+
 }  // namespace
 }  // namespace heed
