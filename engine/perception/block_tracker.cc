@@ -17,6 +17,7 @@ bool BlockTrackerOptions::Check(std::string* error) const {
   if (max_rejections < 0) return *error = "max_rejections must be >= 0", false;
   if (!(depth_prior_max_age_s >= 0)) return *error = "depth_prior_max_age_s must be >= 0", false;
   if (!(max_depth_jump_m >= 0)) return *error = "max_depth_jump_m must be >= 0", false;
+  if (!(max_lift_prior_depth_gap_m >= 0)) return *error = "max_lift_prior_depth_gap_m must be >= 0", false;
   if (!(single_camera_depth_weight >= 0 && single_camera_depth_weight <= 1)) {
     return *error = "single_camera_depth_weight must be in [0, 1]", false;
   }
@@ -42,6 +43,30 @@ std::optional<Eigen::Vector3d> BlockTracker::LastPosition(int id) const {
   }
   return std::nullopt;
 }
+
+namespace {
+
+// Where the camera's line meets the vertical line through `point` (the
+// point of the camera's line nearest it), when they pass within margin_m of
+// each other and that point is in front of the camera.
+bool OnVerticalThrough(const Ray3d& ray, const Eigen::Vector3d& point, double margin_m, Eigen::Vector3d* out) {
+  const Eigen::Vector3d d = ray.direction.normalized();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const double b = d.dot(up);
+  const double denom = 1.0 - b * b;
+  if (denom < 1e-6) return false;  // the camera looks straight down the vertical
+  const Eigen::Vector3d w = ray.origin - point;
+  const double s = (b * up.dot(w) - d.dot(w)) / denom;  // along the camera's line
+  const double t = (up.dot(w) - b * d.dot(w)) / denom;  // along the vertical
+  if (s <= 0) return false;  // behind the camera
+  if (ray.origin.z() + s * d.z() <= 0) return false;  // below the table top
+  const Eigen::Vector3d on_ray = ray.origin + s * d;
+  if ((on_ray - (point + t * up)).norm() > margin_m) return false;
+  *out = on_ray;
+  return true;
+}
+
+}  // namespace
 
 void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measurements) {
   for (size_t i = 0; i < blocks_.size(); ++i) {
@@ -74,9 +99,15 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
         accept = false;
         ++track.rejections_in_a_row;
         ++rejected_total_;
+      } else if (!fresh && m->ray_in_world) {
+        // The block moved while unseen (lifted or carried under the hand).
+        Eigen::Vector3d lifted;
+        if (OnVerticalThrough(*m->ray_in_world, b.position_in_world, options_.gate_margin_m, &lifted) &&
+            (m->position_in_world - lifted).norm() <= options_.max_lift_prior_depth_gap_m) {
+          measured = lifted;
+        }
+        // Otherwise the camera's own estimate is all there is.
       }
-      // Otherwise the block moved while unseen (carried under the hand):
-      // the camera's own estimate is all there is.
     }
     if (!accept) {
       b.seen_by = 0;

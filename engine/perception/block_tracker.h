@@ -56,6 +56,19 @@ struct BlockTrackerOptions {
   // outlier. Older tracks (the hand covers a held block while carrying it)
   // allow only gate_margin_m. Default 0.2 s.
   double depth_prior_max_age_s = 0.2;
+  // A block hidden since before it was picked up and then seen by one
+  // camera: the track's point is no prior any more (it was lifted or
+  // carried), but a hand lifts a block before it carries it, so while the
+  // camera's line passes within gate_margin_m of the vertical line through
+  // the last position, the block is taken where the camera's line meets
+  // that vertical (lifted or lowered in place) when the camera's own depth
+  // lies within max_lift_prior_depth_gap_m of it; farther, the block was
+  // carried along the camera's line of sight and the camera's depth is
+  // taken. On the development set the one-camera depth of a block whose
+  // tags the grasping hand half covers was 7-9 cm too near the camera at
+  // the lift (task1-sloppy-r1, task2-slow-r2), which cut the carry short
+  // or reversed it. Default 0.12 m; 0 = off.
+  double max_lift_prior_depth_gap_m = 0.12;
   bool Check(std::string* error) const;
 };
 

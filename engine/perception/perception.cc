@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "engine/core/cpu_clock.h"
 #include "engine/core/options_check.h"
 
@@ -24,6 +27,7 @@ bool PerceptionOptions::Check(std::string* error) const {
   if (window_margin_px < 0) return *error = "window_margin_px must be >= 0", false;
   if (!(window_max_speed_mps >= 0)) return *error = "window_max_speed_mps must be >= 0", false;
   if (!(window_rest_speed_mps >= 0)) return *error = "window_rest_speed_mps must be >= 0", false;
+  if (!(still_window_max_change >= 0)) return *error = "still_window_max_change must be >= 0", false;
   if (!(window_max_area_fraction > 0 && window_max_area_fraction <= 1)) {
     return *error = "window_max_area_fraction must be in (0, 1]", false;
   }
@@ -76,6 +80,7 @@ const char* TagSearchName(TagSearch search) {
     case TagSearch::kWholeNoWindows: return "whole_no_windows";
     case TagSearch::kWholePeriodic: return "whole_periodic";
     case TagSearch::kWindowsAndLost: return "windows_and_lost";
+    case TagSearch::kStillWindows: return "still_windows";
     case TagSearch::kWholeWideWindows: return "whole_wide_windows";
   }
   return "unknown";
@@ -102,8 +107,10 @@ bool Perception::BlockWindow(int c, size_t i, double t_s, double reach_m, int ma
   return true;
 }
 
-bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows, TagSearch* why) const {
+bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows, std::vector<size_t>* window_blocks,
+                              TagSearch* why) const {
   windows->clear();
+  window_blocks->clear();
   *why = TagSearch::kWholeNoWindows;
   if (!options_.windowed_detection || !registrations_[c].valid() || !has_frame_) return false;
   const CameraIntrinsics& intrinsics = layout_.intrinsics[c];
@@ -127,6 +134,7 @@ bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows,
     cv::Rect window;
     if (!BlockWindow(c, i, t_s, reach_m, margin, &window)) continue;
     windows->push_back(window);
+    window_blocks->push_back(i);
     area += static_cast<double>(window.area());
   }
   if (windows->empty()) return false;
@@ -163,13 +171,85 @@ bool Perception::SawEveryBlock(int c) const {
   return true;
 }
 
+namespace {
+
+constexpr int kCellPx = 4;
+
+// The cells (kCellPx squares) that cover `window`, clipped to the image.
+cv::Rect CellsOf(const cv::Rect& window, const cv::Size& cells_size) {
+  const int x0 = window.x / kCellPx, y0 = window.y / kCellPx;
+  const int x1 = (window.br().x + kCellPx - 1) / kCellPx, y1 = (window.br().y + kCellPx - 1) / kCellPx;
+  return cv::Rect(x0, y0, x1 - x0, y1 - y0) & cv::Rect(0, 0, cells_size.width, cells_size.height);
+}
+
+bool Inside(const cv::Rect& window, const Eigen::Vector2d& p) {
+  return p.x() >= window.x && p.y() >= window.y && p.x() < window.br().x && p.y() < window.br().y;
+}
+
+}  // namespace
+
+std::vector<TagDetection> Perception::SearchWindows(int c, const cv::Mat& image, const std::vector<cv::Rect>& windows,
+                                                    const std::vector<size_t>& window_blocks,
+                                                    const std::vector<cv::Rect>& extra) {
+  std::vector<cv::Rect> search = extra;
+  std::vector<TagDetection> reused;
+  std::vector<size_t> searched_blocks;
+  windows_reused_[c] = 0;
+  std::vector<WindowMemory>& memory = window_memory_[c];
+  if (memory.size() != layout_.blocks.size()) memory.assign(layout_.blocks.size(), WindowMemory{});
+  if (options_.reuse_still_windows) {
+    cv::resize(image, cells_[c], cv::Size(image.cols / kCellPx, image.rows / kCellPx), 0, 0, cv::INTER_AREA);
+  }
+  for (size_t k = 0; k < windows.size(); ++k) {
+    const size_t i = window_blocks[k];
+    const TrackedBlock& b = tracker_.blocks()[i];
+    WindowMemory& m = memory[i];
+    const bool at_rest = !b.stale && b.velocity_mps.norm() < options_.window_rest_speed_mps;
+    if (options_.reuse_still_windows && at_rest && m.valid && m.window == windows[k]) {
+      const cv::Mat now = cells_[c](CellsOf(windows[k], cells_[c].size()));
+      if (now.size() == m.cells.size() && cv::norm(now, m.cells, cv::NORM_INF) <= options_.still_window_max_change) {
+        reused.insert(reused.end(), m.tags.begin(), m.tags.end());
+        ++windows_reused_[c];
+        continue;
+      }
+    }
+    search.push_back(windows[k]);
+    searched_blocks.push_back(k);
+  }
+  windows_searched_[c] = static_cast<int>(search.size());
+  std::vector<TagDetection> found;
+  if (!search.empty()) found = detectors_[c]->DetectInRegions(image, search);
+  if (options_.reuse_still_windows) {
+    // Remember each searched block window: its cells now and its tags.
+    for (size_t k : searched_blocks) {
+      WindowMemory& m = memory[window_blocks[k]];
+      m.valid = true;
+      m.window = windows[k];
+      m.cells = cells_[c](CellsOf(windows[k], cells_[c].size())).clone();
+      m.tags.clear();
+      for (const TagDetection& d : found) {
+        if (Inside(m.window, d.center_px)) m.tags.push_back(d);
+      }
+    }
+  }
+  // A tag both reused and found (overlapping windows) keeps the new reading.
+  for (TagDetection& d : reused) {
+    if (std::none_of(found.begin(), found.end(), [&](const TagDetection& w) { return w.id == d.id; })) {
+      found.push_back(std::move(d));
+    }
+  }
+  SortById(&found);
+  return found;
+}
+
 std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, double t_s) {
   // Runs on camera c's thread: touches only camera c's state (the tracker
   // and the layout are read, not written, until both cameras are done).
-  std::vector<cv::Rect> windows;
+  std::vector<cv::Rect> windows, marker_windows;
+  std::vector<size_t> window_blocks;
   std::vector<TagDetection> found;
   TagSearch search = TagSearch::kWindows;
-  bool full = !BlockWindows(c, t_s, &windows, &search);
+  bool full = !BlockWindows(c, t_s, &windows, &window_blocks, &search);
   // The periodic pass, for the table markers (the pose re-estimated) and
   // blocks not yet seen. When this camera found every block last frame,
   // only the markers can be new: their windows are searched with the
@@ -185,12 +265,14 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
     search = TagSearch::kWholePeriodic;
   }
   if (marker_pass) {
-    AddMarkerWindows(c, &windows);
+    AddMarkerWindows(c, &marker_windows);
     search = TagSearch::kWindowsAndMarkers;
   }
   lost_recheck_[c] = false;
+  windows_searched_[c] = windows_reused_[c] = 0;
   if (!full) {
-    found = detectors_[c]->DetectInRegions(image, windows);
+    found = SearchWindows(c, image, windows, window_blocks, marker_windows);
+    if (windows_searched_[c] == 0) search = TagSearch::kStillWindows;
     // A block this camera saw last frame and not now may have left its
     // window, or the hand covers it: it is searched for at once in a window
     // reaching as far as it could have gone in one frame, so that a fast
@@ -229,6 +311,9 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
   if (full) {
     frames_since_full_[c] = 0;
     found = detectors_[c]->Detect(image);
+    // The windows' memory is of searches that may have missed what the
+    // whole frame found: each window is searched afresh next time.
+    for (WindowMemory& m : window_memory_[c]) m.valid = false;
   } else if (marker_pass) {
     frames_since_full_[c] = 0;
   } else if (decimated_pass) {
@@ -292,6 +377,8 @@ WorldState Perception::Process(const StereoFrame& frame) {
     diag.full_frame[c] = SearchedWholeFrame(tag_search_[c]);
     diag.lost_recheck[c] = lost_recheck_[c];
     diag.markers_searched[c] = markers_searched_[c];
+    diag.windows_searched[c] = windows_searched_[c];
+    diag.windows_reused[c] = windows_reused_[c];
   }
   for (int c = 0; c < 2; ++c) {
     // The blocks' windows hold no table markers: the held pose stays (the

@@ -84,6 +84,17 @@ struct PerceptionOptions {
   // tile grid see what the whole frame sees, so the markers' corners are
   // the same. false = the whole frame on every periodic pass. Default true.
   bool marker_windows = true;
+  // A still window is not searched again: when a block at rest has the same
+  // window as when it was last searched and no pixel of the window, averaged
+  // over 4x4-pixel cells, has changed by more than still_window_max_change
+  // gray levels since (the hand is not in it, nothing moved), the tags found
+  // in it then are this frame's. What is unchanged would give the same
+  // detections; the cells' average keeps the sensor noise (a few gray
+  // levels a pixel, under one level averaged) well below the threshold,
+  // while a tag edge moving by half a pixel changes its cells by 10-20.
+  // false = every window searched every frame. Defaults true, 6.
+  bool reuse_still_windows = true;
+  double still_window_max_change = 6.0;
   bool Check(std::string* error) const;
 };
 
@@ -95,11 +106,12 @@ enum class TagSearch {
   kWholeNoWindows,     // the whole frame: no pose held yet, no block seen yet, or windowing off
   kWholePeriodic,      // the whole frame: the periodic pass, some block not in view
   kWindowsAndLost,     // windows, then a wider window for a block seen last frame and not found
+  kStillWindows,       // every window still: the tags found there before, no search
   kWholeWideWindows,   // the whole frame: the windows would have covered most of it
 };
 const char* TagSearchName(TagSearch search);
 bool SearchedWholeFrame(TagSearch search);
-inline constexpr int kTagSearchKinds = 7;
+inline constexpr int kTagSearchKinds = 8;
 
 // What perception saw in one frame, for overlays, logs and tests.
 struct PerceptionDiagnostics {
@@ -119,6 +131,10 @@ struct PerceptionDiagnostics {
   // Whether each camera's table markers were searched this frame (the
   // whole frame or their windows): the camera pose was re-estimated.
   std::array<bool, 2> markers_searched{true, true};
+  // Per camera: windows searched and windows whose earlier tags were reused
+  // (reuse_still_windows).
+  std::array<int, 2> windows_searched{0, 0};
+  std::array<int, 2> windows_reused{0, 0};
   // Blocks whose two camera lines disagreed this frame.
   std::vector<int> fusion_disagreements;
   // What the tracker was given this frame: one estimate per block seen.
@@ -166,6 +182,19 @@ class Perception {
   std::array<bool, 2> lost_recheck_{false, false};
   std::array<TagSearch, 2> tag_search_{TagSearch::kWholeNoWindows, TagSearch::kWholeNoWindows};
   std::array<bool, 2> markers_searched_{true, true};
+  std::array<int, 2> windows_searched_{0, 0};
+  std::array<int, 2> windows_reused_{0, 0};
+  // reuse_still_windows: per camera and block (layout order), the window
+  // last searched for it, its 4x4-cell averaged pixels then and the tags
+  // found in it; and this frame's averaged image.
+  struct WindowMemory {
+    bool valid = false;
+    cv::Rect window;
+    cv::Mat cells;
+    std::vector<TagDetection> tags;
+  };
+  std::array<std::vector<WindowMemory>, 2> window_memory_;
+  std::array<cv::Mat, 2> cells_;
   // Last frame's block observations per camera (warm starts of the block
   // estimator).
   std::array<std::vector<BlockObservation>, 2> last_observations_;
@@ -178,7 +207,14 @@ class Perception {
 
   // The windows to search in camera c at time t_s; false when the whole
   // frame is to be searched instead (see windowed_detection), with *why.
-  bool BlockWindows(int camera, double t_s, std::vector<cv::Rect>* windows, TagSearch* why) const;
+  // *blocks: the block index (layout order) of each window.
+  bool BlockWindows(int camera, double t_s, std::vector<cv::Rect>* windows, std::vector<size_t>* blocks,
+                    TagSearch* why) const;
+  // Searches camera c's block windows, reusing the tags of those still
+  // since they were last searched (reuse_still_windows), and the extra
+  // windows (the markers'); fills the window counts.
+  std::vector<TagDetection> SearchWindows(int camera, const cv::Mat& image, const std::vector<cv::Rect>& windows,
+                                          const std::vector<size_t>& blocks, const std::vector<cv::Rect>& extra);
   // The window of block i in camera c at t_s: its box at its last
   // position joined with its box at the predicted one, the cube grown by
   // reach_m each way, plus margin_px. False when it projects nowhere.

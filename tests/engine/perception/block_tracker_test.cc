@@ -81,6 +81,43 @@ TEST(BlockTracker, OneCameraEstimateTakesItsDepthFromTheTrack) {
   EXPECT_LT((Block(tracker, 1).position_in_world - truth).norm(), 0.0015);
 }
 
+// Hidden by the grasping hand from before the lift, then seen by one camera
+// whose depth is 8 cm too near it (task1-sloppy-r1's lift): the block is
+// where that camera's line meets the vertical through its last position.
+TEST(BlockTracker, ABlockSeenByOneCameraAfterAHiddenLiftIsPutAboveWhereItRested) {
+  BlockTracker tracker(TwoBlocks());
+  const Eigen::Vector3d rest(0.2, 0.03, 0.03);
+  tracker.Update(0.0, {M(1, rest, 2)});
+  tracker.Update(0.5, {});  // hidden under the hand
+  const Eigen::Vector3d lifted = rest + Eigen::Vector3d(0, 0, 0.1);
+  const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
+  const Eigen::Vector3d view = (lifted - camera).normalized();
+  const BlockMeasurement m{1, lifted - 0.08 * view, 1, Ray3d{lifted - 0.08 * view, view}};
+  tracker.Update(1.0, {m});
+  EXPECT_FALSE(Block(tracker, 1).stale);
+  EXPECT_LT((Block(tracker, 1).position_in_world - lifted).norm(), 0.001);
+
+  // Off (max_lift_prior_depth_gap_m 0): the camera's own depth, 8 cm off.
+  BlockTrackerOptions off;
+  off.max_lift_prior_depth_gap_m = 0;
+  BlockTracker camera_only(TwoBlocks(), off);
+  camera_only.Update(0.0, {M(1, rest, 2)});
+  camera_only.Update(1.0, {m});
+  EXPECT_NEAR((Block(camera_only, 1).position_in_world - lifted).norm(), 0.08, 1e-9);
+}
+
+// Carried 25 cm while hidden: the camera's line passes nowhere near the
+// vertical through where the block rested, and its estimate is taken as it is.
+TEST(BlockTracker, ABlockCarriedWhileHiddenKeepsTheCamerasOwnEstimate) {
+  const Eigen::Vector3d rest(0.2, 0.03, 0.03);
+  const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
+  const Eigen::Vector3d seen(-0.05, 0.03, 0.13);
+  BlockTracker tracker(TwoBlocks());
+  tracker.Update(0.0, {M(1, rest, 2)});
+  tracker.Update(1.0, {BlockMeasurement{1, seen, 1, Ray3d{seen, (seen - camera).normalized()}}});
+  EXPECT_LT((Block(tracker, 1).position_in_world - seen).norm(), 1e-9);
+}
+
 TEST(BlockTracker, AcceptsAPersistentOneCameraEstimateAfterMaxRejections) {
   BlockTrackerOptions options;
   options.max_rejections = 3;
