@@ -26,6 +26,7 @@
 #include "engine/pipeline/session_trace.h"
 #include "engine/session/session.h"
 #include "engine/session/session_recording.h"
+#include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::app {
@@ -265,6 +266,22 @@ int RunEval(const std::vector<std::string>& args) {
                      trace.c_str(), SessionPath(replay_dir, loaded.scenario.name).c_str(), file.c_str());
         return 2;
       }
+    }
+  }
+  if (replay_dir.empty() && options.jobs > 1) {
+    // Longest first (EvaluatorOptions::cost): a demonstration's frame count
+    // is known from its script without rendering it. One that fails to load
+    // costs nothing here and is reported when its turn comes.
+    for (const std::string& file : files) {
+      const ScenarioLoadResult loaded = LoadScenarioFile(file);
+      double frames = 0;
+      if (loaded.status.ok()) {
+        try {
+          frames = Demonstrator(loaded.scenario).frame_count();
+        } catch (const std::exception&) {
+        }
+      }
+      options.cost.push_back(frames);
     }
   }
   PipelineOptions pipeline_options;

@@ -6,6 +6,7 @@
 #include <exception>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "engine/core/options_check.h"
@@ -102,6 +103,15 @@ EvalReport Evaluate(const std::vector<std::string>& files, const ScenarioRunner&
   EvalReport report;
   report.ablation = options.ablation;
   report.scenarios.resize(files.size());
+  if (!options.cost.empty() && options.cost.size() != files.size()) {
+    throw std::invalid_argument("Evaluate: " + std::to_string(options.cost.size()) + " costs for " +
+                                std::to_string(files.size()) + " files");
+  }
+  std::vector<size_t> order(files.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (!options.cost.empty()) {
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return options.cost[a] > options.cost[b]; });
+  }
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;
   int done = 0;
@@ -112,7 +122,8 @@ EvalReport Evaluate(const std::vector<std::string>& files, const ScenarioRunner&
   std::atomic<bool> stop{false};
   auto worker = [&]() {
     try {
-      for (size_t i = next++; i < files.size() && !stop; i = next++) {
+      for (size_t k = next++; k < files.size() && !stop; k = next++) {
+        const size_t i = order[k];
         report.scenarios[i] = RunOne(files[i], runner);
         std::lock_guard<std::mutex> lock(progress_mutex);
         ++done;

@@ -32,6 +32,11 @@ struct EvaluatorOptions {
   int jobs = 1;
   // Named in the report ("", "trv" or "registration").
   std::string ablation;
+  // Each file's expected cost (say its frame count), in the files' order:
+  // the costliest start first, so that with several jobs the last to
+  // finish is a short one and no job runs alone for long at the end (the
+  // longest-first rule). The report keeps the files' order. Empty: in order.
+  std::vector<double> cost;
   bool Check(std::string* error) const;
 };
 

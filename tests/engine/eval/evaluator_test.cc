@@ -43,6 +43,29 @@ TEST(Evaluator, ScoresGroupsAndReportsFailures) {
   EXPECT_NE(report.FormatTable().find("task1: 2 of 2 correct"), std::string::npos) << report.FormatTable();
 }
 
+// With costs the costliest scenario starts first (one job: exactly in
+// descending cost), and the report keeps the files' order.
+TEST(Evaluator, StartsTheCostliestFirstAndReportsInTheGivenOrder) {
+  const std::vector<std::string> files = {Example("task1-example.json"), Example("task2-example.json"),
+                                          std::string(HEED_RESOURCE_DIR) + "/devset/task1-fast-r1.json"};
+  std::vector<std::string> started;
+  const ScenarioRunner runner = [&](const std::string& file) {
+    started.push_back(file);
+    return RecognitionRun{{}, {}, 10, {}};
+  };
+  EvaluatorOptions options;
+  options.cost = {1, 3, 2};
+  const EvalReport report = Evaluate(files, runner, options);
+  ASSERT_EQ(started.size(), 3u);
+  EXPECT_EQ(started[0], files[1]);
+  EXPECT_EQ(started[1], files[2]);
+  EXPECT_EQ(started[2], files[0]);
+  ASSERT_EQ(report.scenarios.size(), 3u);
+  for (size_t i = 0; i < files.size(); ++i) EXPECT_EQ(report.scenarios[i].file, files[i]);
+  options.cost = {1, 2};
+  EXPECT_THROW(Evaluate(files, runner, options), std::invalid_argument);
+}
+
 // Issue 14: the questions a run asked are kept per scenario, and each task
 // counts the demonstrations asked about among the wrong and the right ones.
 TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
