@@ -17,3 +17,11 @@ add_test(NAME heed_export_send_cli
 add_test(NAME heed_numeric_option_named COMMAND heed eval --jobs x ${CMAKE_SOURCE_DIR}/resources/scenarios/task1-example.json)
 set_tests_properties(heed_numeric_option_named PROPERTIES
   PASS_REGULAR_EXPRESSION "--jobs: expected a whole number from 1 to 256, got 'x'")
+# A report with a number beyond a double (nlohmann's out_of_range.406, not a
+# parse_error) is refused naming the file; before `heed eval --merge` caught
+# every json::exception it ended the program (issue 13).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge_number_report.json "{\"scenarios\": [], \"wall_s\": 1e400}\n")
+add_test(NAME heed_eval_merge_refuses_number_beyond_double
+  COMMAND heed eval --merge ${CMAKE_CURRENT_BINARY_DIR}/huge_number_report.json)
+set_tests_properties(heed_eval_merge_refuses_number_beyond_double PROPERTIES
+  PASS_REGULAR_EXPRESSION "heed eval --merge: [^\n]*huge_number_report.json: not JSON \\([^\n]*number overflow")

@@ -8,6 +8,7 @@
 #include <QTcpServer>
 #include <QTimer>
 #include <QWebSocket>
+#include <QWebSocketServer>
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -191,6 +192,45 @@ TEST(RobotLink, MalformedReplyIsReportedAsSuch) {
   ExpectSendWorksAgain(&link, simon.get());
 }
 
+// A robot that answers every message with `reply` (a fake rosbridge server
+// on a free loopback port).
+class FixedReplyRobot {
+ public:
+  explicit FixedReplyRobot(std::string reply) : reply_(std::move(reply)) {
+    App();
+    EXPECT_TRUE(server_.listen(QHostAddress::LocalHost, 0));
+    QObject::connect(&server_, &QWebSocketServer::newConnection, &server_, [this] {
+      while (QWebSocket* socket = server_.nextPendingConnection()) {
+        QObject::connect(socket, &QWebSocket::textMessageReceived, socket,
+                         [this, socket](const QString&) { socket->sendTextMessage(QString::fromStdString(reply_)); });
+        QObject::connect(socket, &QWebSocket::disconnected, socket, &QObject::deleteLater);
+      }
+    });
+  }
+  std::string url() const { return "ws://127.0.0.1:" + std::to_string(server_.serverPort()); }
+
+ private:
+  std::string reply_;
+  QWebSocketServer server_{"fixed-reply robot", QWebSocketServer::NonSecureMode};
+};
+
+// A number beyond a double is nlohmann's out_of_range.406, not a
+// parse_error: before the link's catch took every json::exception, such a
+// reply escaped the socket's slot and ended the program (std::terminate).
+TEST(RobotLink, AReplyWithANumberBeyondADoubleIsMalformedNotACrash) {
+  FixedReplyRobot robot(R"({"op": "service_response", "id": "x", "values": {"ok": 1e400}, "result": true})");
+  RobotLink link(Options(robot.url()));
+  CheckResult c;
+  ASSERT_NO_THROW(c = link.Check(Task1()));
+  EXPECT_EQ(c.status, LinkStatus::kMalformedReply);
+  EXPECT_EQ(c.message.rfind("malformed reply from the robot: not JSON", 0), 0u) << c.message;
+  EXPECT_NE(c.message.find("number overflow"), std::string::npos) << c.message;
+  SendResult r;
+  ASSERT_NO_THROW(r = link.Send(Task1()));
+  EXPECT_EQ(r.status, LinkStatus::kMalformedReply);
+  EXPECT_EQ(r.message.rfind("malformed reply from the robot: not JSON", 0), 0u) << r.message;
+}
+
 TEST(RobotLink, ReplyPastTheTimeoutIsATimeout) {
   auto simon = StartSimon({SimonFault::Kind::kSlow, 0, 1.5});
   RobotLink link(Options(simon->url(), 0.4));
@@ -257,6 +297,36 @@ TEST(SimonServer, SendsFeedbackOnlyWhenTheGoalAsksForIt) {
   EXPECT_EQ(received[0]["id"], "g1");
   EXPECT_EQ(received[0]["status"], rosbridge::kStatusSucceeded);
   EXPECT_EQ(received[0]["values"]["success"], true);
+}
+
+// Simon's server reads a client's message the same way: a number beyond a
+// double (out_of_range.406) is answered with an error status, and the
+// server goes on serving; before its catch took every json::exception the
+// exception escaped the socket's slot and ended `heed simon-sim`.
+TEST(SimonServer, AMessageWithANumberBeyondADoubleGetsAnErrorStatus) {
+  auto simon = StartSimon();
+  QWebSocket raw;
+  std::vector<nlohmann::json> received;
+  QEventLoop loop;
+  QObject::connect(&raw, &QWebSocket::connected, &loop, [&] {
+    raw.sendTextMessage(QStringLiteral(R"({"op": "call_service", "id": "c1", "args": {"x": 1e400}})"));
+  });
+  QObject::connect(&raw, &QWebSocket::textMessageReceived, &loop, [&](const QString& text) {
+    received.push_back(nlohmann::json::parse(text.toStdString()));
+    loop.quit();
+  });
+  QTimer::singleShot(5000, &loop, &QEventLoop::quit);
+  raw.open(QUrl(QString::fromStdString(simon->url())));
+  loop.exec();
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0]["op"], "status");
+  EXPECT_EQ(received[0]["level"], "error");
+  EXPECT_EQ(received[0]["msg"].get<std::string>().rfind("not JSON: ", 0), 0u) << received[0].dump();
+  raw.close();
+  // Still serving.
+  RobotLink link(Options(simon->url()));
+  const SendResult r = link.Send(Task1());
+  EXPECT_EQ(r.status, LinkStatus::kOk) << r.message;
 }
 
 TEST(RobotLink, OptionsAreChecked) {

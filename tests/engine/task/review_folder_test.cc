@@ -201,6 +201,48 @@ TEST(ReviewFolder, TornLastLineIsDroppedWithAWarningAndCut) {
   fs::remove_all(dir);
 }
 
+// A number beyond a double is nlohmann's out_of_range.406, not a
+// parse_error: before the catch took every json::exception it escaped
+// ReviewFolder::Open and ended the program, from the journal and from the
+// folder's JSON files alike.
+TEST(ReviewFolder, ANumberBeyondADoubleIsRefusedNotThrown) {
+  const std::string dir = FreshDir("huge");
+  {
+    ReviewFolder folder;
+    TaskDraft draft;
+    ASSERT_TRUE(ReviewFolder::Create(dir, Info(), Recognition(), &folder, &draft).ok());
+    ASSERT_TRUE(folder.Apply(Edit(EditKind::kConfirm, draft.steps()[0].id), &draft).ok());
+  }
+  const std::string journal = dir + "/edits.jsonl";
+  const std::string good = ReadFile(journal);
+  std::ofstream(journal, std::ios::binary | std::ios::trunc) << good << R"({"kind":"confirm","step":1e400})" << "\n";
+  {
+    ReviewFolder folder;
+    TaskDraft draft;
+    Status s;
+    ASSERT_NO_THROW(s = ReviewFolder::Open(dir, &folder, &draft));
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message().find(journal + ":2: not a JSON edit"), std::string::npos) << s.message();
+  }
+  std::ofstream(journal, std::ios::binary | std::ios::trunc) << good;
+  for (const char* file : {"review.json", "recognition.json"}) {
+    const std::string path = dir + "/" + file;
+    const std::string before = ReadFile(path);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << R"({"format": "heed-review/1", "frames": 1e400})";
+    ReviewFolder folder;
+    TaskDraft draft;
+    Status s;
+    ASSERT_NO_THROW(s = ReviewFolder::Open(dir, &folder, &draft)) << file;
+    ASSERT_FALSE(s.ok()) << file;
+    EXPECT_NE(s.message().find(path + ": not JSON"), std::string::npos) << s.message();
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << before;
+  }
+  ReviewFolder folder;
+  TaskDraft draft;
+  ASSERT_TRUE(ReviewFolder::Open(dir, &folder, &draft).ok());  // restored, it opens again
+  fs::remove_all(dir);
+}
+
 TEST(ReviewFolder, BadLineRefusesTheFolderNamingFileAndLine) {
   const std::string dir = FreshDir("bad");
   {

@@ -218,5 +218,16 @@ TEST(TaskExport, RecognitionJsonRefusalsNamePath) {
   EXPECT_NE(refusal("[1,").find("rec.json: not valid JSON"), std::string::npos);
 }
 
+// A number beyond a double is nlohmann's out_of_range.406, not a
+// parse_error: before the catch took every json::exception it escaped
+// ParseRecognitionJson and ended `heed export`.
+TEST(TaskExport, ANumberBeyondADoubleIsRefusedNotThrown) {
+  RecognitionRead r;
+  ASSERT_NO_THROW(r = ParseRecognitionJson("{\"actions\":[], \"frames\": 1e400}", "rec.json"));
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("rec.json: not valid JSON"), std::string::npos) << r.status.message();
+  EXPECT_NE(r.status.message().find("number overflow"), std::string::npos) << r.status.message();
+}
+
 }  // namespace
 }  // namespace heed
