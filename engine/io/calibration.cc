@@ -1,9 +1,13 @@
 #include "engine/io/calibration.h"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
@@ -62,6 +66,121 @@ Status ReadMat(const cv::FileStorage& fs, const std::string& path, const char* k
   return Status::Ok();
 }
 
+// The line of byte `pos`, for messages.
+int LineOf(const std::string& text, size_t pos) {
+  int line = 1;
+  for (size_t i = 0; i < pos && i < text.size(); ++i) line += text[i] == '\n';
+  return line;
+}
+
+bool StartsWith(const std::string& text, size_t pos, const char* prefix) {
+  return text.compare(pos, std::strlen(prefix), prefix) == 0;
+}
+
+// Debian's OpenCV 4.6 XML parser dereferences null when the file ends inside
+// a tag (its skipSpaces() returns null at the end of the stream and parseTag()
+// does not check it after an attribute's '='; found by
+// tests/fuzz/calibration_fuzzer: the 14 bytes `<?xml version=` SEGV, and so
+// does every calibration file cut off after `type_id=`). A signal cannot be
+// caught, so an XML file is handed to OpenCV only when it is structurally
+// complete, which keeps OpenCV's parser from ever reaching the end of the
+// stream inside a construct:
+//   - the declaration `<?xml ... ?>` is closed;
+//   - every comment is closed by `-->`, every tag by `>` outside quotes, and
+//     every quoted attribute value by its quote;
+//   - no other `<!...>` or `<?...?>` constructs (OpenCV writes none, and
+//     refuses them anyway: "Directive tags are not allowed here");
+//   - one root element, <opencv_storage>, whose elements are balanced and
+//     which is closed; after it only white space and comments.
+// Everything else (attribute syntax, values, empty tags) is left to OpenCV,
+// which refuses what it does not read with an exception.
+// Files that do not start with `<?xml` (after an optional UTF-8 BOM) are not
+// XML to OpenCV (it tells the format by those bytes) and pass unchecked.
+// Returns the reason a file is not complete, or "" when it is.
+std::string IncompleteXmlReason(const std::string& text) {
+  size_t pos = StartsWith(text, 0, "\xEF\xBB\xBF") ? 3 : 0;
+  if (!StartsWith(text, pos, "<?xml")) return "";
+  const size_t n = text.size();
+  auto at = [&](size_t p) { return " (line " + std::to_string(LineOf(text, p)) + ")"; };
+  // The declaration: up to "?>" outside quotes.
+  {
+    size_t q = pos + 5;
+    while (q < n && !StartsWith(text, q, "?>")) {
+      if (text[q] == '"' || text[q] == '\'') {
+        const size_t close = text.find(text[q], q + 1);
+        if (close == std::string::npos) return "the declaration's quoted value is not closed" + at(q);
+        q = close;
+      }
+      ++q;
+    }
+    if (q >= n) return "the declaration <?xml ... ?> is not closed" + at(pos);
+    pos = q + 2;
+  }
+  std::vector<std::pair<std::string, size_t>> open;  // element names and where they start
+  bool root_seen = false;
+  bool root_closed = false;
+  while (pos < n) {
+    const char c = text[pos];
+    if (c != '<') {
+      if (open.empty() && c != ' ' && c != '\t' && c != '\r' && c != '\n') {
+        return std::string(root_closed ? "text after </opencv_storage>" : "text before <opencv_storage>") + at(pos);
+      }
+      ++pos;
+      continue;
+    }
+    if (StartsWith(text, pos, "<!--")) {
+      const size_t close = text.find("-->", pos + 4);
+      if (close == std::string::npos) return "a comment is not closed by -->" + at(pos);
+      pos = close + 3;
+      continue;
+    }
+    if (StartsWith(text, pos, "<!")) return "a <!...> directive, which OpenCV's XML files do not have" + at(pos);
+    if (StartsWith(text, pos, "<?")) return "a second <?...?> declaration" + at(pos);
+    const bool closing = pos + 1 < n && text[pos + 1] == '/';
+    size_t q = pos + 1 + (closing ? 1 : 0);
+    const size_t name_begin = q;
+    while (q < n && (std::isalnum(static_cast<unsigned char>(text[q])) || text[q] == '_' || text[q] == '-')) ++q;
+    const std::string name = text.substr(name_begin, q - name_begin);
+    if (name.empty()) return "a tag without a name" + at(pos);
+    // The tag's end: '>' outside quotes; a '<' first means it never closed.
+    while (q < n && text[q] != '>') {
+      if (text[q] == '"' || text[q] == '\'') {
+        const size_t close = text.find(text[q], q + 1);
+        if (close == std::string::npos) return "an attribute value of <" + name + "> is not closed" + at(q);
+        q = close;
+      } else if (text[q] == '<') {
+        return "the tag <" + name + "> is not closed by '>'" + at(pos);
+      }
+      ++q;
+    }
+    if (q >= n) return "the file ends inside the tag <" + std::string(closing ? "/" : "") + name + ">" + at(pos);
+    const bool empty_element = !closing && text[q - 1] == '/';
+    if (closing) {
+      if (open.empty() || open.back().first != name) {
+        return "</" + name + "> closes " + (open.empty() ? std::string("nothing") : "<" + open.back().first + ">") +
+               at(pos);
+      }
+      open.pop_back();
+      root_closed = open.empty();
+    } else {
+      if (root_closed) return "a second root element <" + name + "> after </opencv_storage>" + at(pos);
+      if (open.empty() && name != "opencv_storage") return "the root element is <" + name + ">, not <opencv_storage>" + at(pos);
+      root_seen = true;
+      if (empty_element) {
+        root_closed = root_closed || open.empty();
+      } else {
+        open.emplace_back(name, pos);
+      }
+    }
+    pos = q + 1;
+  }
+  if (!open.empty()) {
+    return "the file ends inside <" + open.back().first + ">, opened" + at(open.back().second) + ", which is not closed";
+  }
+  if (!root_seen) return "no <opencv_storage> root element";
+  return "";
+}
+
 }  // namespace
 
 CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
@@ -71,21 +190,45 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
     result.status = Status::Error(path + ": calibration file not found");
     return result;
   }
+  std::string text;
   {
-    // YAML, XML and JSON are text: a NUL byte is never valid, and Debian's
-    // OpenCV 4.6 XML parser dereferences null on one in the prolog (SEGV,
-    // found by tests/fuzz/calibration_fuzzer), so such files stop here.
     std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (const size_t nul = text.find('\0'); nul != std::string::npos) {
-      result.status = Status::Error(path + ": not a text file (a NUL byte at offset " + std::to_string(nul) +
-                                    "); expected OpenCV YAML/XML/JSON");
+    if (!in) {
+      result.status = Status::Error(path + ": cannot read the calibration file: " + std::strerror(errno));
+      return result;
+    }
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+      result.status = Status::Error(path + ": cannot read the calibration file: " + std::strerror(errno));
       return result;
     }
   }
+  // gzip's magic bytes: OpenCV decompresses a file whose name ends in .gz;
+  // Heed checks and parses the text itself (below), so it says what to do.
+  if (StartsWith(text, 0, "\x1f\x8b")) {
+    result.status = Status::Error(path + ": a gzip-compressed file; decompress it first (calibration files are read as "
+                                         "OpenCV YAML/XML/JSON text)");
+    return result;
+  }
+  // YAML, XML and JSON are text: a NUL byte is never valid, and Debian's
+  // OpenCV 4.6 XML parser dereferences null on one in the prolog (SEGV,
+  // found by tests/fuzz/calibration_fuzzer), so such files stop here.
+  if (const size_t nul = text.find('\0'); nul != std::string::npos) {
+    result.status = Status::Error(path + ": not a text file (a NUL byte at offset " + std::to_string(nul) +
+                                  "); expected OpenCV YAML/XML/JSON");
+    return result;
+  }
+  if (const std::string why = IncompleteXmlReason(text); !why.empty()) {
+    result.status = Status::Error(path + ": not a complete OpenCV XML file: " + why);
+    return result;
+  }
   cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    // OpenCV parses the bytes checked above (MEMORY), not the file again:
+    // given a path it would decompress a name ending in .gz (past the checks
+    // on the text), cut the path at its last '?' (OpenCV's "file?params"),
+    // and read whatever the file holds by then.
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file (" +
                                   std::string(e.err) + ")");

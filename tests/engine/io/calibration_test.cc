@@ -128,11 +128,12 @@ TEST(Calibration, AMatrixHeaderClaimingHugeSizeIsRefusedBeforeAllocating) {
 // The fuzzer's crash inputs, kept in its corpus: each is refused with a
 // message naming the file; none throws (before the fixes: std::length_error
 // out of OpenCV's YAML parser, cv::Exception out of FileStorage::operator[],
-// an allocation of tens of GB, a SEGV in OpenCV's XML parser on NUL bytes).
+// an allocation of tens of GB, a SEGV in OpenCV's XML parser on NUL bytes
+// and another on the 14 bytes `<?xml version=`).
 TEST(Calibration, TheFuzzersCrashInputsAreRefused) {
   const std::string dir = std::string(HEED_SOURCE_DIR) + "/tests/fuzz/corpus/calibration/";
   for (const char* name : {"crash-length-error.yaml", "crash-top-level-not-a-map.yaml", "crash-huge-matrix-header.xml",
-                           "crash-nul-in-xml-prolog.xml"}) {
+                           "crash-nul-in-xml-prolog.xml", "crash-xml-truncated-prolog.xml"}) {
     // The reader tells the format by content; copy without the extension
     // the way the fuzzer wrote it.
     std::ifstream in(dir + name, std::ios::binary);
@@ -186,6 +187,86 @@ TEST(Calibration, AThreeChannelCameraMatrixIsRefused) {
   ASSERT_FALSE(r.status.ok()) << "accepted fx " << r.intrinsics.fx << " cx " << r.intrinsics.cx;
   EXPECT_NE(r.status.message().find("'camera_matrix' must be a one-channel matrix"), std::string::npos)
       << r.status.message();
+}
+
+// An XML calibration as OpenCV writes it, with a comment and the type_id
+// attributes whose '=' the 4.6 parser trips over when the file ends there.
+std::string XmlCalibration() {
+  return "<?xml version=\"1.0\"?>\n<opencv_storage>\n<!-- left camera -->\n"
+         "<image_width>640</image_width>\n<image_height>480</image_height>\n"
+         "<camera_matrix type_id=\"opencv-matrix\">\n  <rows>3</rows>\n  <cols>3</cols>\n  <dt>d</dt>\n"
+         "  <data>\n    480. 0. 320. 0. 481. 240. 0. 0. 1.</data></camera_matrix>\n"
+         "<distortion_coefficients type_id=\"opencv-matrix\">\n  <rows>1</rows>\n  <cols>5</cols>\n  <dt>d</dt>\n"
+         "  <data>\n    0.1 -0.2 0. 0. 0.</data></distortion_coefficients>\n"
+         "</opencv_storage>\n";
+}
+
+// Debian's OpenCV 4.6 XML parser dereferences null when the file ends inside
+// a tag (a SEGV, which no catch can stop: before the fix this test crashed at
+// the cut after the first `type_id=`). Every cut of a complete file is
+// refused with the file's name; the whole file still reads.
+TEST(Calibration, AnXmlFileCutOffAnywhereIsRefusedNotParsed) {
+  const std::string full = XmlCalibration();
+  const size_t root_end = full.find("</opencv_storage>") + std::string("</opencv_storage>").size();
+  for (size_t cut = 1; cut < root_end; ++cut) {
+    const TempYaml path("cut.xml", full.substr(0, cut));
+    CalibrationLoadResult r;
+    ASSERT_NO_THROW(r = LoadCalibrationFile(path)) << cut;
+    ASSERT_FALSE(r.status.ok()) << "cut at " << cut << ": " << full.substr(0, cut);
+    EXPECT_EQ(r.status.message().rfind(path.path + ": ", 0), 0u) << r.status.message();
+  }
+  const TempYaml whole("whole.xml", full);
+  const CalibrationLoadResult r = LoadCalibrationFile(whole);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_DOUBLE_EQ(r.intrinsics.fy, 481);
+  EXPECT_DOUBLE_EQ(r.intrinsics.distortion[1], -0.2);
+}
+
+// What the XML check refuses is said with the line it is on.
+TEST(Calibration, AnIncompleteXmlFileSaysWhatIsMissingAndWhere) {
+  auto refusal = [](const std::string& text) {
+    const TempYaml path("incomplete.xml", text);
+    const CalibrationLoadResult r = LoadCalibrationFile(path);
+    EXPECT_FALSE(r.status.ok()) << text;
+    return r.status.message();
+  };
+  EXPECT_NE(refusal("<?xml version=").find("not a complete OpenCV XML file: the declaration <?xml ... ?> is not closed"),
+            std::string::npos);
+  const std::string head = "<?xml version=\"1.0\"?>\n<opencv_storage>\n";
+  EXPECT_NE(refusal(head + "<camera_matrix type_id=").find("the file ends inside the tag <camera_matrix> (line 3)"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "<image_width>640</image_width>\n")
+                .find("the file ends inside <opencv_storage>, opened (line 2), which is not closed"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "<!-- a comment\n</opencv_storage>\n").find("a comment is not closed by --> (line 3)"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "<a>1</b>\n</opencv_storage>\n").find("</b> closes <a> (line 3)"), std::string::npos);
+  EXPECT_NE(refusal("<?xml version=\"1.0\"?>\n<calibration></calibration>\n")
+                .find("the root element is <calibration>, not <opencv_storage>"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "<!DOCTYPE x>\n</opencv_storage>\n").find("a <!...> directive"), std::string::npos);
+}
+
+// OpenCV is handed the bytes that were checked, not the path: given a path
+// it cuts it at the last '?' (its "file?params" syntax) and decompresses a
+// name ending in .gz, past every check made on the file's text. Before the
+// fix the first file was refused as unreadable (OpenCV opened "cam") and the
+// second, a gzip of the 14 bytes `<?xml version=`, crashed the program.
+TEST(Calibration, OpenCvParsesTheCheckedBytesNotThePathAgain) {
+  const TempYaml question("cam?left.xml", XmlCalibration());
+  const CalibrationLoadResult r = LoadCalibrationFile(question);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_DOUBLE_EQ(r.intrinsics.fx, 480);
+
+  const unsigned char gz[] = {0x1f, 0x8b, 0x08, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x03, 0xb3, 0xb1, 0xaf, 0xc8,
+                              0xcd, 0x51, 0x28, 0x4b, 0x2d, 0x2a, 0xce, 0xcc, 0xcf, 0xb3, 0x05, 0x00, 0x00, 0x2d,
+                              0x27, 0x6d, 0x0e, 0x00, 0x00, 0x00};
+  const TempYaml packed("prolog.xml.gz", std::string(reinterpret_cast<const char*>(gz), sizeof(gz)));
+  CalibrationLoadResult z;
+  ASSERT_NO_THROW(z = LoadCalibrationFile(packed));
+  ASSERT_FALSE(z.status.ok());
+  EXPECT_NE(z.status.message().find(packed.path + ": a gzip-compressed file; decompress it first"), std::string::npos)
+      << z.status.message();
 }
 
 }  // namespace
