@@ -203,28 +203,15 @@ TEST(ReviewFolder, TornLastLineIsDroppedWithAWarningAndCut) {
 
 // A number beyond a double is nlohmann's out_of_range.406, not a
 // parse_error: before the catch took every json::exception it escaped
-// ReviewFolder::Open and ended the program, from the journal and from the
-// folder's JSON files alike.
-TEST(ReviewFolder, ANumberBeyondADoubleIsRefusedNotThrown) {
+// ReviewFolder::Open and ended the program (the journal's line is checked in
+// BadLineRefusesTheFolderNamingFileAndLine).
+TEST(ReviewFolder, ANumberBeyondADoubleInItsJsonFilesIsRefusedNotThrown) {
   const std::string dir = FreshDir("huge");
   {
     ReviewFolder folder;
     TaskDraft draft;
     ASSERT_TRUE(ReviewFolder::Create(dir, Info(), Recognition(), &folder, &draft).ok());
-    ASSERT_TRUE(folder.Apply(Edit(EditKind::kConfirm, draft.steps()[0].id), &draft).ok());
   }
-  const std::string journal = dir + "/edits.jsonl";
-  const std::string good = ReadFile(journal);
-  std::ofstream(journal, std::ios::binary | std::ios::trunc) << good << R"({"kind":"confirm","step":1e400})" << "\n";
-  {
-    ReviewFolder folder;
-    TaskDraft draft;
-    Status s;
-    ASSERT_NO_THROW(s = ReviewFolder::Open(dir, &folder, &draft));
-    ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.message().find(journal + ":2: not a JSON edit"), std::string::npos) << s.message();
-  }
-  std::ofstream(journal, std::ios::binary | std::ios::trunc) << good;
   for (const char* file : {"review.json", "recognition.json"}) {
     const std::string path = dir + "/" + file;
     const std::string before = ReadFile(path);
@@ -262,6 +249,12 @@ TEST(ReviewFolder, BadLineRefusesTheFolderNamingFileAndLine) {
     return s.message();
   };
   EXPECT_NE(open_with("garbage\n" + good).find(journal + ":2: not a JSON edit"), std::string::npos);
+  // A number beyond a double (out_of_range.406, not a parse_error) escaped
+  // the journal reader's catch and ended the program.
+  EXPECT_NE(open_with(R"({"kind":"confirm","step":1e400})"
+                      "\n")
+                .find(journal + ":2: not a JSON edit"),
+            std::string::npos);
   EXPECT_NE(open_with(R"({"kind":"confirm"})"
                       "\n")
                 .find(journal + ":2: step: missing"),
