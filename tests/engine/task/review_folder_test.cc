@@ -201,6 +201,35 @@ TEST(ReviewFolder, TornLastLineIsDroppedWithAWarningAndCut) {
   fs::remove_all(dir);
 }
 
+// A number beyond a double is nlohmann's out_of_range.406, not a
+// parse_error: before the catch took every json::exception it escaped
+// ReviewFolder::Open and ended the program (the journal's line is checked in
+// BadLineRefusesTheFolderNamingFileAndLine).
+TEST(ReviewFolder, ANumberBeyondADoubleInItsJsonFilesIsRefusedNotThrown) {
+  const std::string dir = FreshDir("huge");
+  {
+    ReviewFolder folder;
+    TaskDraft draft;
+    ASSERT_TRUE(ReviewFolder::Create(dir, Info(), Recognition(), &folder, &draft).ok());
+  }
+  for (const char* file : {"review.json", "recognition.json"}) {
+    const std::string path = dir + "/" + file;
+    const std::string before = ReadFile(path);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << R"({"format": "heed-review/1", "frames": 1e400})";
+    ReviewFolder folder;
+    TaskDraft draft;
+    Status s;
+    ASSERT_NO_THROW(s = ReviewFolder::Open(dir, &folder, &draft)) << file;
+    ASSERT_FALSE(s.ok()) << file;
+    EXPECT_NE(s.message().find(path + ": not JSON"), std::string::npos) << s.message();
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << before;
+  }
+  ReviewFolder folder;
+  TaskDraft draft;
+  ASSERT_TRUE(ReviewFolder::Open(dir, &folder, &draft).ok());  // restored, it opens again
+  fs::remove_all(dir);
+}
+
 TEST(ReviewFolder, BadLineRefusesTheFolderNamingFileAndLine) {
   const std::string dir = FreshDir("bad");
   {
@@ -220,6 +249,12 @@ TEST(ReviewFolder, BadLineRefusesTheFolderNamingFileAndLine) {
     return s.message();
   };
   EXPECT_NE(open_with("garbage\n" + good).find(journal + ":2: not a JSON edit"), std::string::npos);
+  // A number beyond a double (out_of_range.406, not a parse_error) escaped
+  // the journal reader's catch and ended the program.
+  EXPECT_NE(open_with(R"({"kind":"confirm","step":1e400})"
+                      "\n")
+                .find(journal + ":2: not a JSON edit"),
+            std::string::npos);
   EXPECT_NE(open_with(R"({"kind":"confirm"})"
                       "\n")
                 .find(journal + ":2: step: missing"),
