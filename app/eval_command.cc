@@ -10,8 +10,11 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <thread>
 #include <string>
 #include <vector>
+
+#include <opencv2/core/utility.hpp>
 
 #include "app/command_list.h"
 #include "app/option_values.h"
@@ -286,6 +289,16 @@ int RunEval(const std::vector<std::string>& args) {
   }
   PipelineOptions pipeline_options;
   pipeline_options.keep_saliency = false;
+  // With as many scenarios at once as there are cores, each scenario's
+  // stage and camera threads (and OpenCV's pool) only make the jobs take
+  // the cores from one another: each then runs on its own thread. The
+  // pipeline is a deterministic function of the frames either way.
+  const bool cores_taken = options.jobs >= static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (cores_taken) {
+    pipeline_options.parallel = false;
+    pipeline_options.perception.parallel_cameras = false;
+    cv::setNumThreads(1);
+  }
   if (!ApplyAblation(options.ablation, &pipeline_options)) {
     std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv, registration, trv-persist, gate, impulse)\n", options.ablation.c_str());
     return 2;
