@@ -36,8 +36,15 @@ bool PerceptionOptions::Check(std::string* error) const {
 
 namespace {
 
-void SortById(std::vector<TagDetection>* tags) {
-  std::sort(tags->begin(), tags->end(), [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
+// Adds to *found the tags of `more` whose id it does not hold yet (a tag
+// found by two searches keeps *found's reading), sorted by id.
+void AddNewTags(std::vector<TagDetection> more, std::vector<TagDetection>* found) {
+  for (TagDetection& d : more) {
+    if (std::none_of(found->begin(), found->end(), [&](const TagDetection& w) { return w.id == d.id; })) {
+      found->push_back(std::move(d));
+    }
+  }
+  std::sort(found->begin(), found->end(), [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
 }
 
 const DeskLayout& ValidatedOrThrow(const DeskLayout& layout) {
@@ -91,6 +98,15 @@ bool SearchedWholeFrame(TagSearch search) {
          search == TagSearch::kWholeWideWindows;
 }
 
+bool Perception::AtRest(const TrackedBlock& b) const {
+  return !b.stale && b.velocity_mps.norm() < options_.window_rest_speed_mps;
+}
+
+int Perception::MovingMargin(const cv::Rect& box) const {
+  return options_.window_margin_px +
+         static_cast<int>(options_.window_margin_fraction * std::max(box.width, box.height));
+}
+
 bool Perception::BlockWindow(int c, size_t i, double t_s, double reach_m, int margin_px, cv::Rect* window) const {
   const TrackedBlock& b = tracker_.blocks()[i];
   const cv::Rect& last_rect = b.image_rect[c];
@@ -124,13 +140,8 @@ bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows,
     // that (the hand speeds up and stops), or anywhere it could have been
     // carried since it was last seen.
     const double unseen_s = std::max(0.0, t_s - last_seen_t_s_[i]);
-    const double speed = b.velocity_mps.norm();
-    const double reach_m = b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * speed * dt;
-    const bool at_rest = !b.stale && speed < options_.window_rest_speed_mps;
-    const cv::Rect& last_rect = b.image_rect[c];
-    const int margin =
-        options_.window_margin_px +
-        (at_rest ? 0 : static_cast<int>(options_.window_margin_fraction * std::max(last_rect.width, last_rect.height)));
+    const double reach_m = b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * b.velocity_mps.norm() * dt;
+    const int margin = AtRest(b) ? options_.window_margin_px : MovingMargin(b.image_rect[c]);
     cv::Rect window;
     if (!BlockWindow(c, i, t_s, reach_m, margin, &window)) continue;
     windows->push_back(window);
@@ -158,8 +169,7 @@ void Perception::AddMarkerWindows(int c, std::vector<cv::Rect>* windows) const {
     cv::Rect box;
     const Eigen::Vector3d center(marker.center_on_table.x(), marker.center_on_table.y(), 0.0);
     if (!BlockImageRegion(layout_.intrinsics[c], camera_from_world, center, marker.size_m, &hull, &box)) continue;
-    const int margin = options_.window_margin_px +
-                       static_cast<int>(options_.window_margin_fraction * std::max(box.width, box.height));
+    const int margin = MovingMargin(box);
     windows->emplace_back(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin);
   }
 }
@@ -204,8 +214,7 @@ std::vector<TagDetection> Perception::SearchWindows(int c, const cv::Mat& image,
     const size_t i = window_blocks[k];
     const TrackedBlock& b = tracker_.blocks()[i];
     WindowMemory& m = memory[i];
-    const bool at_rest = !b.stale && b.velocity_mps.norm() < options_.window_rest_speed_mps;
-    if (options_.reuse_still_windows && at_rest && m.valid && m.window == windows[k]) {
+    if (options_.reuse_still_windows && AtRest(b) && m.valid && m.window == windows[k]) {
       const cv::Mat now = cells_[c](CellsOf(windows[k], cells_[c].size()));
       if (now.size() == m.cells.size() && cv::norm(now, m.cells, cv::NORM_INF) <= options_.still_window_max_change) {
         reused.insert(reused.end(), m.tags.begin(), m.tags.end());
@@ -233,12 +242,7 @@ std::vector<TagDetection> Perception::SearchWindows(int c, const cv::Mat& image,
     }
   }
   // A tag both reused and found (overlapping windows) keeps the new reading.
-  for (TagDetection& d : reused) {
-    if (std::none_of(found.begin(), found.end(), [&](const TagDetection& w) { return w.id == d.id; })) {
-      found.push_back(std::move(d));
-    }
-  }
-  SortById(&found);
+  AddNewTags(std::move(reused), &found);
   return found;
 }
 
@@ -288,9 +292,7 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
       if (still) continue;
       for (size_t i = 0; i < layout_.blocks.size(); ++i) {
         if (layout_.blocks[i].id != id) continue;
-        const cv::Rect& last_rect = tracker_.blocks()[i].image_rect[c];
-        const int margin = options_.window_margin_px +
-                           static_cast<int>(options_.window_margin_fraction * std::max(last_rect.width, last_rect.height));
+        const int margin = MovingMargin(tracker_.blocks()[i].image_rect[c]);
         cv::Rect window;
         if (BlockWindow(c, i, t_s, options_.window_max_speed_mps * dt, margin, &window)) lost_windows.push_back(window);
       }
@@ -299,12 +301,7 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
       lost_recheck_[c] = true;
       search = TagSearch::kWindowsAndLost;
       // A tag found by both searches keeps the first window's reading.
-      for (TagDetection& d : detectors_[c]->DetectInRegions(image, lost_windows)) {
-        if (std::none_of(found.begin(), found.end(), [&](const TagDetection& w) { return w.id == d.id; })) {
-          found.push_back(std::move(d));
-        }
-      }
-      SortById(&found);
+      AddNewTags(detectors_[c]->DetectInRegions(image, lost_windows), &found);
     }
   }
   markers_searched_[c] = full || marker_pass;
@@ -320,14 +317,8 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
     frames_since_full_[c] = 0;
     markers_searched_[c] = true;
     search = TagSearch::kWindowsAndCoarse;
-    std::vector<TagDetection> coarse = detectors_[c]->Detect(image, options_.full_frame_quad_decimate);
     // A tag found by both keeps the windows' full-resolution corners.
-    for (TagDetection& d : coarse) {
-      if (std::none_of(found.begin(), found.end(), [&](const TagDetection& w) { return w.id == d.id; })) {
-        found.push_back(std::move(d));
-      }
-    }
-    SortById(&found);
+    AddNewTags(detectors_[c]->Detect(image, options_.full_frame_quad_decimate), &found);
   } else {
     ++frames_since_full_[c];
   }

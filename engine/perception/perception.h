@@ -215,6 +215,11 @@ class Perception {
   // windows (the markers'); fills the window counts.
   std::vector<TagDetection> SearchWindows(int camera, const cv::Mat& image, const std::vector<cv::Rect>& windows,
                                           const std::vector<size_t>& blocks, const std::vector<cv::Rect>& extra);
+  // A tracked block slower than window_rest_speed_mps.
+  bool AtRest(const TrackedBlock& b) const;
+  // The margin of a window around `box` for something that may move:
+  // window_margin_px plus window_margin_fraction of its larger side.
+  int MovingMargin(const cv::Rect& box) const;
   // The window of block i in camera c at t_s: its box at its last
   // position joined with its box at the predicted one, the cube grown by
   // reach_m each way, plus margin_px. False when it projects nowhere.
