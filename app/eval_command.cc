@@ -49,7 +49,9 @@ void PrintEvalHelp() {
       "  --jobs N        scenarios run at once (default 1)\n"
       "  --ablate X      rerun with a mechanism off: trv (every block relevant),\n"
       "                  registration (shaking registers nothing), trv-persist (eq. 1\n"
-      "                  credited frame by frame, Heed's TRV form off), gate (models for every moved block), impulse\n"
+      "                  credited frame by frame, Heed's TRV form off), trv-knock (a knock's\n"
+      "                  slide confirms a TRV run as a lift does), gate (models for every\n"
+      "                  moved block), impulse\n"
       "                  (a bump's slide is a move); several comma-separated\n"
       "  --require-correct exit with status 3 unless every scenario is correct\n"
       "  --trace-dir DIR also write each scenario's session trace (every frame's\n"
@@ -300,7 +302,7 @@ int RunEval(const std::vector<std::string>& args) {
     cv::setNumThreads(1);
   }
   if (!ApplyAblation(options.ablation, &pipeline_options)) {
-    std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv, registration, trv-persist, gate, impulse)\n", options.ablation.c_str());
+    std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv, registration, trv-persist, trv-knock, gate, impulse)\n", options.ablation.c_str());
     return 2;
   }
   const ScenarioRunner runner = [&](const std::string& file) {

@@ -38,7 +38,7 @@ void PrintRecognizeHelp() {
       "  --trace FILE           also write every frame's stages (tracked blocks,\n"
       "                         relevance, HAMMER confidences) as JSON\n"
       "  --ablate X             run with a mechanism off: trv, registration,\n"
-      "                         trv-persist, gate or impulse (heed eval --help)\n"
+      "                         trv-persist, trv-knock, gate or impulse (heed eval --help)\n"
       "  --quiet                no progress on stderr\n",
       kSourceHelp);
 }
@@ -86,7 +86,7 @@ int RunRecognize(const std::vector<std::string>& args) {
   PipelineOptions options;
   options.keep_saliency = false;
   if (!ApplyAblation(ablation, &options)) {
-    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (trv, registration, trv-persist, gate, impulse)\n", ablation.c_str());
+    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (trv, registration, trv-persist, trv-knock, gate, impulse)\n", ablation.c_str());
     return 2;
   }
   OpenedSource opened;

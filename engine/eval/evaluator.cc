@@ -20,12 +20,12 @@ bool EvaluatorOptions::Check(std::string* error) const {
     return false;
   }
   // The names of ApplyAblation (engine/pipeline/pipeline.h), comma-separated.
-  static const std::set<std::string> kNames = {"trv", "registration", "trv-persist", "gate", "impulse"};
+  static const std::set<std::string> kNames = {"trv", "registration", "trv-persist", "trv-knock", "gate", "impulse"};
   size_t from = 0;
   while (!ablation.empty() && from <= ablation.size()) {
     const size_t comma = std::min(ablation.find(',', from), ablation.size());
     if (!kNames.count(ablation.substr(from, comma - from))) {
-      *error = "ablation must be empty or comma-separated names of trv, registration, trv-persist, gate, impulse";
+      *error = "ablation must be empty or comma-separated names of trv, registration, trv-persist, trv-knock, gate, impulse";
       return false;
     }
     from = comma + 1;

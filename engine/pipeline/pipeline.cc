@@ -65,6 +65,12 @@ bool ApplyAblation(const std::string& name, PipelineOptions* options) {
     options->relevance.confirm_by_displacement = false;
     return true;
   }
+  if (name == "trv-knock") {
+    // Confirmation by any displacement: a knock's slide counts as one a
+    // grasp gives (RelevanceOptions::confirm_deliberate off).
+    options->relevance.confirm_deliberate = false;
+    return true;
+  }
   if (name == "gate") {
     options->hammer.gate_models = false;
     return true;

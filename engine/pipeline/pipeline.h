@@ -62,7 +62,9 @@ struct PipelineOptions {
 // Turns an ablation name of `heed eval --ablate` into the option change:
 // "trv" (every block relevant), "registration" (shaking registers
 // nothing), "trv-persist" (Heed's TRV form off: eq. 1 credited frame
-// by frame, persist_s 0 and no confirm_by_displacement), "gate" (HAMMER makes models for every manipulated
+// by frame, persist_s 0 and no confirm_by_displacement), "trv-knock"
+// (any displacement confirms a run, not only a lift or one beyond a
+// knock's reach: confirm_deliberate off), "gate" (HAMMER makes models for every manipulated
 // block), "impulse" (no impulse rule: a bump's slide is a move), or
 // several comma-separated; false for an unknown name.
 bool ApplyAblation(const std::string& name, PipelineOptions* options);

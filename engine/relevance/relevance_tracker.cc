@@ -39,6 +39,14 @@ bool RelevanceOptions::Check(std::string* error) const {
     *error = "RelevanceOptions.still_window_s must be > 0";
     return false;
   }
+  if (!(deliberate_lift_m > 0 && deliberate_lift_one_camera_m >= deliberate_lift_m)) {
+    *error = "RelevanceOptions.deliberate_lift_m must be > 0 and deliberate_lift_one_camera_m >= it";
+    return false;
+  }
+  if (!(knock_reach_m > 0 && knock_reach_one_camera_m >= knock_reach_m)) {
+    *error = "RelevanceOptions.knock_reach_m must be > 0 and knock_reach_one_camera_m >= it";
+    return false;
+  }
   if (!(persist_s >= 0)) {
     *error = "RelevanceOptions.persist_s must be >= 0";
     return false;

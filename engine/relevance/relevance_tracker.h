@@ -96,6 +96,21 @@ struct RelevanceOptions {
   // hides it (and its region takes the arm's saliency) without moving it
   // (default true, measured with persist_s).
   bool confirm_by_displacement = true;
+  // ... and only by a displacement that the back of a hand brushing past
+  // cannot give (issue 14): the block lifted at least deliberate_lift_m
+  // above where it stood (deliberate_lift_one_camera_m when either sighting
+  // is one camera's, whose depth is unsure by a few centimetres), or moved
+  // farther than knock_reach_m along the table (knock_reach_one_camera_m).
+  // A knock slides a block a few centimetres without lifting it; a grasp
+  // lifts it, or slides it farther. Without this a bumped untouched block
+  // became relevant (TRV 31 for a 4 cm knock, devset task1-fast-r1-distract)
+  // and could close a place's decision before its reference was (default
+  // true, with confirm_by_displacement).
+  bool confirm_deliberate = true;
+  double deliberate_lift_m = 0.02;
+  double deliberate_lift_one_camera_m = 0.04;
+  double knock_reach_m = 0.08;
+  double knock_reach_one_camera_m = 0.10;
   // Ablation: when false, every block is relevant (TRVs are still
   // computed and reported). Default true.
   bool use_trv = true;

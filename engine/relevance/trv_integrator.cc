@@ -13,7 +13,28 @@ TrvIntegrator::TrvIntegrator(const RelevanceOptions& options)
       run_gap_s_(options.run_gap_s),
       still_m_(options.still_displacement_m),
       still_one_camera_m_(options.still_displacement_one_camera_m),
-      confirm_by_displacement_(options.confirm_by_displacement) {}
+      confirm_by_displacement_(options.confirm_by_displacement),
+      confirm_deliberate_(options.confirm_deliberate),
+      lift_m_(options.deliberate_lift_m),
+      lift_one_camera_m_(options.deliberate_lift_one_camera_m),
+      reach_m_(options.knock_reach_m),
+      reach_one_camera_m_(options.knock_reach_one_camera_m) {}
+
+bool TrvIntegrator::HeldUp(const Run& run, const TrackedBlock& block) const {
+  if (!confirm_deliberate_ || !run.has_anchor) return false;
+  const bool one_camera = block.seen_by < 2 || run.anchor_seen_by < 2;
+  return block.position_in_world.z() - run.anchor_m.z() > (one_camera ? lift_one_camera_m_ : lift_m_);
+}
+
+bool TrvIntegrator::Displaced(const Run& run, const TrackedBlock& block) const {
+  const bool one_camera = block.seen_by < 2 || run.anchor_seen_by < 2;
+  const Eigen::Vector3d d = block.position_in_world - run.anchor_m;
+  if (d.norm() <= (one_camera ? still_one_camera_m_ : still_m_)) return false;
+  if (!confirm_deliberate_) return true;
+  const bool lifted = d.z() > (one_camera ? lift_one_camera_m_ : lift_m_);
+  const bool beyond_a_knock = d.head<2>().norm() > (one_camera ? reach_one_camera_m_ : reach_m_);
+  return lifted || beyond_a_knock;
+}
 
 double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double t_s) {
   Run& run = runs_[block.id];
@@ -24,7 +45,7 @@ double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double 
     }
     run.last_stimulus_t_s = t_s;
     run.held += alpha_ * stimulus;
-  } else if (run.active && t_s - run.last_stimulus_t_s > run_gap_s_) {
+  } else if (run.active && t_s - run.last_stimulus_t_s > run_gap_s_ && !HeldUp(run, block)) {
     run.active = false;  // ended: what was held back is not credited
     run.held = 0;
   }
@@ -37,10 +58,7 @@ double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double 
     if (!confirm_by_displacement_ || !run.has_anchor) {
       run.confirmed = true;  // nothing to compare with: a block first seen moving
     } else if (seen) {
-      const double tolerance_m = (block.seen_by < 2 || run.anchor_seen_by < 2)
-                                     ? still_one_camera_m_
-                                     : still_m_;
-      run.confirmed = (block.position_in_world - run.anchor_m).norm() > tolerance_m;
+      run.confirmed = Displaced(run, block);
     }
   }
   if (run.active && run.confirmed && t_s - run.start_t_s >= persist_s_ - 1e-9) run.released = true;

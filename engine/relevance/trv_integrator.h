@@ -21,9 +21,15 @@ struct RelevanceOptions;
 //     not an impulse), and
 //   - with confirm_by_displacement, the block has been seen displaced from
 //     where it last stood still (the motion moved it: an arm that merely
-//     hides a block as it passes over leaves it where it was);
+//     hides a block as it passes over leaves it where it was), and with
+//     confirm_deliberate displaced as a knock cannot do it: lifted, or
+//     moved farther along the table than a knock sends a block;
 // from then on the run is credited frame by frame. A run that ends first
-// adds nothing. With persist_s 0 and confirmation off this is eq. (1) bit
+// adds nothing. With confirm_deliberate a run does not end while the block
+// is held up in the air (lifted as above, a stale block where it was last
+// seen): a hesitant teacher lifts, stops, carries, stops and lowers in
+// bursts shorter than persist_s with pauses longer than run_gap_s between
+// them (devset task1-hesitant-r4-distract: no burst reached 1 s). With persist_s 0 and confirmation off this is eq. (1) bit
 // for bit. Shared by RelevanceTracker and the re-decision of a recorded
 // demonstration (ApplyRelevanceChanges), which feed it the same inputs.
 class TrvIntegrator {
@@ -54,10 +60,17 @@ class TrvIntegrator {
     Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();
     int anchor_seen_by = 0;
   };
+  // Whether a seen block is displaced from the run's anchor as only a
+  // manipulation displaces it (confirm_by_displacement, confirm_deliberate).
+  bool Displaced(const Run& run, const TrackedBlock& block) const;
+  // Whether the block is lifted above the run's anchor (confirm_deliberate).
+  bool HeldUp(const Run& run, const TrackedBlock& block) const;
+
   // The fields of RelevanceOptions it reads (copied: the integrator may
   // outlive or be copied apart from the options it was made with).
   double alpha_, gamma_, persist_s_, run_gap_s_, still_m_, still_one_camera_m_;
-  bool confirm_by_displacement_;
+  bool confirm_by_displacement_, confirm_deliberate_;
+  double lift_m_, lift_one_camera_m_, reach_m_, reach_one_camera_m_;
   std::map<int, double> trv_;
   std::map<int, Run> runs_;
 };

@@ -98,7 +98,7 @@ TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
 TEST(Evaluator, AcceptsKnownAblationsAlsoCombined) {
   EvaluatorOptions options;
   std::string error;
-  for (const char* name : {"trv", "impulse", "trv,impulse", "gate,trv-persist"}) {
+  for (const char* name : {"trv", "impulse", "trv,impulse", "gate,trv-persist", "trv-knock"}) {
     options.ablation = name;
     EXPECT_TRUE(options.Check(&error)) << name << ": " << error;
   }

@@ -116,6 +116,73 @@ TEST(TrvIntegrator, OcclusionWithoutDisplacementAddsNothing) {
   EXPECT_EQ(Feed(&one, &f, 5, Seen(0.02, 1), 0.6), 0.0);
 }
 
+TrackedBlock SeenAt(const Eigen::Vector3d& p, int seen_by = 2) {
+  TrackedBlock b = Seen(0, seen_by);
+  b.position_in_world = p;
+  return b;
+}
+
+// The hand's motion over a block lasts 1.5 s (longer than persist_s), and
+// the block ends `to` from where it stood. A knock (4 cm along the table,
+// or a one-camera sighting 2.5 cm high, within its depth noise) is not
+// confirmed; a lift of 3 cm or a slide of 12 cm is. With confirm_deliberate
+// off (`--ablate trv-knock`) the knock is credited too.
+double AfterMotionTo(const RelevanceOptions& options, const Eigen::Vector3d& to, int seen_by = 2) {
+  TrvIntegrator integrator(options);
+  const Eigen::Vector3d from(0, 0.05, 0.025);
+  int f = 0;
+  Feed(&integrator, &f, 15, SeenAt(from), 0);
+  for (int i = 0; i < 45; ++i, ++f) {
+    const double s = std::min(1.0, i / 10.0);
+    integrator.Update(SeenAt(from + s * to, seen_by), 0.5, f / kFps);
+  }
+  return Feed(&integrator, &f, 30, SeenAt(from + to, seen_by), 0);
+}
+
+TEST(TrvIntegrator, AKnocksSlideIsNotConfirmedALiftOrALongSlideIs) {
+  const RelevanceOptions options;  // the defaults: Heed's form
+  EXPECT_TRUE(options.confirm_deliberate);
+  EXPECT_EQ(AfterMotionTo(options, {0.04, 0.0, 0.0}), 0.0);
+  EXPECT_EQ(AfterMotionTo(options, {0.0, 0.03, 0.0}), 0.0);
+  EXPECT_EQ(AfterMotionTo(options, {0.03, 0.0, 0.025}, 1), 0.0);
+  EXPECT_GT(AfterMotionTo(options, {0.0, 0.0, 0.03}), 100.0);
+  EXPECT_GT(AfterMotionTo(options, {0.12, 0.0, 0.0}), 100.0);
+  EXPECT_GT(AfterMotionTo(options, {0.03, 0.0, 0.06}, 1), 100.0);
+  RelevanceOptions any = options;
+  any.confirm_deliberate = false;  // what `--ablate trv-knock` sets
+  EXPECT_GT(AfterMotionTo(any, {0.04, 0.0, 0.0}), 100.0);
+}
+
+// A hesitant manipulation: lift 6 cm in 0.5 s, stop in the air 0.7 s,
+// carry 10 cm in 0.5 s, stop 0.7 s, lower in 0.5 s. No burst of stimulus
+// lasts persist_s and every pause is longer than run_gap_s, yet the block
+// is held up the whole time: one run, credited. Without confirm_deliberate
+// (`--ablate trv-knock`, the form before) each burst is a run of its own
+// and nothing is credited.
+double AfterHesitantManipulation(const RelevanceOptions& options) {
+  TrvIntegrator integrator(options);
+  const Eigen::Vector3d from(0, 0.05, 0.025);
+  int f = 0;
+  Feed(&integrator, &f, 15, SeenAt(from), 0);
+  Eigen::Vector3d p = from;
+  double v = 0;
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 0.06), Eigen::Vector3d(0.10, 0, 0),
+                                   Eigen::Vector3d(0, 0, -0.06)}) {
+    const Eigen::Vector3d start = p;
+    for (int i = 1; i <= 15; ++i, ++f) integrator.Update(SeenAt(start + d * (i / 15.0)), 0.5, f / kFps);
+    p = start + d;
+    v = Feed(&integrator, &f, 21, SeenAt(p), 0);
+  }
+  return v;
+}
+
+TEST(TrvIntegrator, PausesWhileTheBlockIsHeldUpDoNotEndItsRun) {
+  RelevanceOptions options;
+  EXPECT_GT(AfterHesitantManipulation(options), 100.0);
+  options.confirm_deliberate = false;
+  EXPECT_EQ(AfterHesitantManipulation(options), 0.0);
+}
+
 TEST(TrvIntegrator, OptionsAreChecked) {
   RelevanceOptions options;
   std::string error;
@@ -126,6 +193,14 @@ TEST(TrvIntegrator, OptionsAreChecked) {
   options.run_gap_s = -0.1;
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("run_gap_s"), std::string::npos);
+  options.run_gap_s = 0.3;
+  options.knock_reach_one_camera_m = 0.5 * options.knock_reach_m;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("knock_reach"), std::string::npos);
+  options.knock_reach_one_camera_m = options.knock_reach_m;
+  options.deliberate_lift_m = 0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("deliberate_lift_m"), std::string::npos);
 }
 
 }  // namespace
