@@ -875,14 +875,18 @@ struct Hammer::Impl {
   }
 
   // When the relevance of a place's reference is settled: the end of the
-  // next manipulation of another block (one that travelled, not a shake)
-  // starting after the set-down; +inf until then.
+  // next manipulation of another block starting after the set-down; +inf
+  // until then. Only a manipulation of the task counts: one that travelled,
+  // not a shake, not an impulse, of a block relevant in it. A knock of a
+  // block nobody handled (devset task1-fast-r1-distract) would otherwise
+  // settle the place before its reference, grasped next, became relevant.
   double PlaceDeadline(const Entry& e) const {
     double deadline = kOpen;
     for (const auto& [id, track] : tracks) {
       if (id == e.actor) continue;
       for (const Episode& ep : track.episodes) {
-        if (ep.start_frame > e.set_down_frame && ep.departed && !ep.shaken) {
+        if (ep.start_frame > e.set_down_frame && ep.departed && !ep.shaken && !ep.impulse &&
+            track.RelevantBetween(ep.start_frame, ep.end_t_s + options.relevance_grace_s)) {
           deadline = std::min(deadline, ep.end_t_s);
         }
       }

@@ -691,6 +691,30 @@ TEST(Hammer, BumpOfANeverHandledBlockIsLeftToRelevance) {
   EXPECT_TRUE(hammer.impulses().empty()) << "the impulse rule reached block " << hammer.impulses()[0].block;
 }
 
+// The knock of a block nobody handled does not settle a place: block 1 is
+// set down right of block 4, then the empty hand knocks block 3 5.5 cm
+// along the table (far enough to count as travel) while block 4 is not yet
+// relevant (no spill; it becomes relevant when grasped). Block 3 is not
+// relevant in its slide, so the place waits for block 4's manipulation
+// (devset task1-fast-r1-distract lost placeRightOf(1,4) this way).
+TEST(Hammer, AKnockOfAnIrrelevantBlockDoesNotSettleAPlace) {
+  SyntheticDemo demo = Task1Desk();
+  demo.SetSpill(0, 0);
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+  demo.Still(1.5);
+  demo.Bump(3, 0.0, 0.055, 0.3, false);
+  demo.Still(1.5);
+  Block4RightOf1(demo);
+  Hammer hammer;
+  synthetic::RunWithLookahead(hammer, demo.Render(47));
+  hammer.Finish();
+  EXPECT_EQ(Names(hammer.actions()), kTask1) << Join(Names(hammer.actions()));
+}
+
 // A bump of a task block after its place (its TRV is high from its carry):
 // no action, and the block is afterwards where the bump left it, so the
 // next set-down beside it refers to its new spot.
