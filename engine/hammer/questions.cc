@@ -112,6 +112,40 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
     q.why = Format("its TRV (eq. 1) peaked at %.0f, near the threshold %.0f", value, options.relevance_threshold);
     questions.push_back(q);
   }
+  if (options.ask_reversals) {
+    std::set<int> asked;
+    for (const Question& q : questions) asked.insert(q.step);
+    // Per block, its previous action (index).
+    std::map<int, int> previous;
+    for (int i = 0; i < static_cast<int>(actions.size()); ++i) {
+      const RecognizedAction& b = actions[i];
+      if (b.args.empty()) continue;
+      const auto it = previous.find(b.args.front());
+      const int before = it == previous.end() ? -1 : it->second;
+      previous[b.args.front()] = i;
+      if (before < 0) continue;
+      const RecognizedAction& a = actions[before];
+      const bool turned_back = (a.name == "moveLeft" && b.name == "moveRight") ||
+                               (a.name == "moveRight" && b.name == "moveLeft");
+      if (!turned_back) continue;
+      const int weaker = a.peak_confidence <= b.peak_confidence ? before : i;
+      const int stronger = weaker == i ? before : i;
+      if (asked.count(weaker)) continue;
+      Question q;
+      q.kind = "reversal";
+      q.step = weaker;
+      q.block = b.args.front();
+      q.begin_frame = actions[weaker].begin_frame;
+      q.end_frame = actions[weaker].end_frame;
+      q.readings = {actions[weaker].ToString(), "none"};
+      q.why = a.ToString() + " then " + b.ToString() +
+              Format(" with no lowering between: a carry does not turn back; the weaker (confidence %.0f against "
+                     "%.0f) may be the hand's wobble",
+                     actions[weaker].peak_confidence, actions[stronger].peak_confidence);
+      questions.push_back(q);
+      asked.insert(weaker);
+    }
+  }
   if (options.ask_impulses) {
     for (const ImpulseEvent& e : impulses) {
       if (!e.had_actions || e.duration_s < options.bump_doubt_s) continue;

@@ -41,6 +41,13 @@ struct QuestionOptions {
   // have been a deliberate push. A quick knock is not asked about
   // (s, default 0.45, with impulse_max_s 0.7).
   double bump_doubt_s = 0.45;
+  // Ask about a carry that turns back: a horizontal move of a block whose
+  // next action is the opposite horizontal move, with no lowering or place
+  // between. A carry to a spot does not turn back; the weaker of the two is
+  // more likely the hand's wobble over a hidden block (devset
+  // task2-slow-r3/-r4-distract) than a step of the task. Asked about the
+  // weaker one (default true).
+  bool ask_reversals = true;
 
   bool Check(std::string* error) const;
 };
@@ -51,7 +58,7 @@ struct QuestionOptions {
 struct Question {
   // "action" (a move that barely led), "place" (two close references),
   // "relevance" (a block near the threshold), "bump" (a motion that may
-  // have been a bump).
+  // have been a bump), "reversal" (a carry that turned back).
   std::string kind;
   int begin_frame = 0;
   int end_frame = 0;

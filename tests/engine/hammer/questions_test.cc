@@ -158,5 +158,33 @@ TEST(Questions, OptionsAreChecked) {
   EXPECT_NE(error.find("relevance_band"), std::string::npos);
 }
 
+// A carry that turns back with no lowering between (devset
+// task2-slow-r3-distract: moveRight(1) at confidence 55, then moveLeft(1)
+// at 6328): the weaker move is asked about, "none" among the readings. A
+// move back after a place is a new carry, not asked; nor with the option
+// off.
+TEST(Questions, ACarryThatTurnsBackIsAskedAboutItsWeakerMove) {
+  const std::vector<RecognizedAction> actions = {
+      Action("moveUp", {1}, 150, "", 150, 100, 130),
+      Action("moveRight", {1}, 55, "", 55, 140, 150),
+      Action("moveLeft", {1}, 6328, "", 6328, 160, 260),
+      Action("moveDown", {1}, 400, "placeLeftOf(1,4)", 340, 300, 330),
+      Action("placeLeftOf", {1, 4}, 435, "", 435, 320, 350),
+      Action("moveUp", {1}, 150, "", 150, 500, 530),
+      Action("moveRight", {1}, 1378, "", 1378, 540, 600),
+  };
+  const auto questions = AskQuestions(actions, {}, kHighTrv, {4});
+  ASSERT_EQ(questions.size(), 1u);
+  EXPECT_EQ(questions[0].kind, "reversal");
+  EXPECT_EQ(questions[0].step, 1);
+  EXPECT_EQ(questions[0].block, 1);
+  EXPECT_EQ(questions[0].begin_frame, 140);
+  EXPECT_EQ(questions[0].readings, (std::vector<std::string>{"moveRight(1)", "none"}));
+  EXPECT_NE(questions[0].why.find("moveLeft(1)"), std::string::npos) << questions[0].why;
+  QuestionOptions off;
+  off.ask_reversals = false;
+  EXPECT_TRUE(AskQuestions(actions, {}, kHighTrv, {4}, off).empty());
+}
+
 }  // namespace
 }  // namespace heed
