@@ -486,5 +486,26 @@ TEST_F(ReviewPanelTest, QuestionsAreAnsweredWithOneClick) {
   EXPECT_FALSE(panel_.AnswerQuestion(5, 0));
 }
 
+// A carry that turned back (engine/hammer/questions.h, "reversal"): one
+// click on "none" rejects the weaker move, so the approved task leaves it
+// out; undo brings it back.
+TEST_F(ReviewPanelTest, AReversalQuestionsNoneRejectsTheMove) {
+  Question reversal;
+  reversal.kind = "reversal";
+  reversal.step = 1;
+  reversal.block = 1;
+  reversal.begin_frame = 40;
+  reversal.end_frame = 60;
+  reversal.readings = {"moveRight(1)", "none"};
+  reversal.why = "moveRight(1) then moveLeft(1) with no lowering between";
+  panel_.SetQuestions({reversal});
+  EXPECT_TRUE(steps_->topLevelItem(1)->text(0).endsWith("?"));
+  Click("review_answer_0_1");  // none
+  EXPECT_EQ(panel_.draft().steps()[1].review, ReviewState::kRejected);
+  EXPECT_EQ(panel_.open_questions(), 0);
+  panel_.undo_stack()->undo();
+  EXPECT_NE(panel_.draft().steps()[1].review, ReviewState::kRejected);
+}
+
 }  // namespace
 }  // namespace heed::ui
