@@ -23,7 +23,16 @@ case "$mode" in
     # halt_on_error: UBSan's first finding fails the test (the build also uses
     # -fno-sanitize-recover=undefined). detect_leaks: LeakSanitizer at exit,
     # with the suppressions of leaks that are not ours (lsan.supp says why).
-    export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0:check_initialization_order=1:${ASAN_OPTIONS:-}"
+    # No strict_string_checks: it wants every string argument NUL-terminated,
+    # which C does not ask of strndup's; libxkbcommon-x11 (the Xvfb window
+    # test) passes it X atom names that are not, a report in Debian's code.
+    export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=0:check_initialization_order=1:${ASAN_OPTIONS:-}"
+    # OpenCV's gPhoto2 backend, the last one tried for a video file no other
+    # backend opens (VideoFileSource's undecodable-file test), has libgphoto2
+    # list USB cameras: its camera drivers leak libusb device lists and are
+    # unloaded before exit, so LeakSanitizer cannot name them for a
+    # suppression. Heed reads and writes video through FFmpeg; gPhoto2 stays out.
+    export OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp:${UBSAN_OPTIONS:-}"
     ctest_filter=()
