@@ -4,7 +4,8 @@
 # address (default): AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer)
 #   in build-asan, the whole test suite.
 # thread: ThreadSanitizer in build-tsan, the tests of the threaded stages only
-#   (WorkerThread, Pipeline, Perception, Evaluator, session recording, robot link).
+#   (worker threads, perception, the evaluator, session recording and replay,
+#   live recognition, the robot link; their binaries only).
 # Both are CPU-heavy: they run under nice so other builds on the machine go first.
 # HEED_SANITIZE_TARGETS="a_test b_test" builds only those targets (ctest then
 # runs what was built; pass -R to pick). Not part of CI's test run.
@@ -41,10 +42,14 @@ case "$mode" in
     build=build-tsan
     sanitize=thread
     export TSAN_OPTIONS="suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1:${TSAN_OPTIONS:-}"
-    # The threaded stages: worker threads, the pipeline's stage threads, the
-    # two cameras' perception threads, the evaluator's workers, the session
-    # recorder's writer and the robot link's server thread.
-    ctest_filter=(-R 'WorkerThread|Pipeline|Perception|Evaluator|SessionRecord|Recording|RobotLink|Rosbridge|Simon|LiveRecogn|Lagged')
+    # The threaded stages: worker threads, the pipeline's stage and camera
+    # threads (perception on the shared examples, session recording and
+    # replay), the evaluator's workers (eval_shared_examples runs heed eval
+    # --jobs 2), live recognition, and the robot link's server thread. Only
+    # their test binaries are built unless HEED_SANITIZE_TARGETS says
+    # otherwise.
+    : "${HEED_SANITIZE_TARGETS:=worker_thread_test perception_scenario_test perception_windowed_test evaluator_test session_test session_replay_test live_recognition_test heed_robot_test heed_robot_end_to_end_test heed}"
+    ctest_filter=(-R 'WorkerThread|Perception|Evaluator|Session|LiveReconciler|RecognizeAgain|RecordedReplay|Robot|Simon|eval_shared_examples')
     ;;
   *)
     echo "sanitize.sh: unknown mode '$mode' (address or thread)" >&2
