@@ -20,14 +20,22 @@ TrvIntegrator::TrvIntegrator(const RelevanceOptions& options)
       reach_m_(options.knock_reach_m),
       reach_one_camera_m_(options.knock_reach_one_camera_m) {}
 
+namespace {
+
+// Either the sighting or the anchor it is compared with is one camera's (a
+// stale block counts as unseen): its depth is unsure by a few centimetres.
+bool OneCamera(int anchor_seen_by, const TrackedBlock& block) { return block.seen_by < 2 || anchor_seen_by < 2; }
+
+}  // namespace
+
 bool TrvIntegrator::HeldUp(const Run& run, const TrackedBlock& block) const {
   if (!confirm_deliberate_ || !run.has_anchor) return false;
-  const bool one_camera = block.seen_by < 2 || run.anchor_seen_by < 2;
+  const bool one_camera = OneCamera(run.anchor_seen_by, block);
   return block.position_in_world.z() - run.anchor_m.z() > (one_camera ? lift_one_camera_m_ : lift_m_);
 }
 
 bool TrvIntegrator::Displaced(const Run& run, const TrackedBlock& block) const {
-  const bool one_camera = block.seen_by < 2 || run.anchor_seen_by < 2;
+  const bool one_camera = OneCamera(run.anchor_seen_by, block);
   const Eigen::Vector3d d = block.position_in_world - run.anchor_m;
   if (d.norm() <= (one_camera ? still_one_camera_m_ : still_m_)) return false;
   if (!confirm_deliberate_) return true;
