@@ -56,6 +56,16 @@ SyntheticDemo Task1Desk() {
   return SyntheticDemo({{4, {-0.3, 0.05}}, {2, {-0.09, 0.05}}, {3, {0.08, 0.05}}, {1, {0.15, 0.05}}});
 }
 
+// Task 1's first step, plainly: block 1 lifted 10 cm, carried right of
+// block 4 and set down there (no stillness after it).
+void Block1RightOf4(SyntheticDemo& demo) {
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4);
+  demo.Lower();
+  demo.Release();
+}
+
 // Task 1's second step, plainly: block 4 set down right of block 1, then
 // a second of stillness.
 void Block4RightOf1(SyntheticDemo& demo) {
@@ -637,11 +647,7 @@ TEST(Hammer, MovesOfABlockNeverRelevantAreDropped) {
 SyntheticDemo Task1WithBumpOf3(bool raises_trv = true) {
   SyntheticDemo demo = Task1Desk();
   if (!raises_trv) demo.SetSpill(0, 0);
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4);
-  demo.Lower();
-  demo.Release();
+  Block1RightOf4(demo);
   demo.Bump(3, 0.04, 0.0, 0.3, raises_trv);
   Block4RightOf1(demo);
   return demo;
@@ -700,11 +706,7 @@ TEST(Hammer, BumpOfANeverHandledBlockIsLeftToRelevance) {
 TEST(Hammer, AKnockOfAnIrrelevantBlockDoesNotSettleAPlace) {
   SyntheticDemo demo = Task1Desk();
   demo.SetSpill(0, 0);
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4);
-  demo.Lower();
-  demo.Release();
+  Block1RightOf4(demo);
   demo.Still(1.5);
   demo.Bump(3, 0.0, 0.055, 0.3, false);
   demo.Still(1.5);
@@ -720,11 +722,7 @@ TEST(Hammer, AKnockOfAnIrrelevantBlockDoesNotSettleAPlace) {
 // next set-down beside it refers to its new spot.
 TEST(Hammer, BumpedTaskBlockIsAReferenceWhereItNowIs) {
   SyntheticDemo demo = Task1Desk();
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4);
-  demo.Lower();
-  demo.Release();
+  Block1RightOf4(demo);
   demo.Bump(1, 0.0, 0.07, 0.4);  // towards the back of the desk
   demo.Grasp(4);
   demo.Lift(0.1);
@@ -761,11 +759,7 @@ TEST(Hammer, LongSlideAlongTheTableIsAMove) {
 TEST(Hammer, PlaceWhoseReferenceNeverBecomesRelevantIsDropped) {
   SyntheticDemo demo = Task1Desk();
   demo.SetSpill(0, 0);
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4);
-  demo.Lower();
-  demo.Release();
+  Block1RightOf4(demo);
   demo.Grasp(3);
   demo.Lift(0.08);
   demo.Carry(0.3, 0.05);
@@ -801,11 +795,7 @@ SyntheticDemo AmbiguousTask1(bool block2_relevant) {
   SyntheticDemo demo({{4, {-0.3, 0.05}}, {2, {-0.052, 0.05}}, {3, {0.08, 0.05}}, {1, {0.15, 0.05}}});
   demo.SetSpill(0, 0);
   if (block2_relevant) demo.SetAlwaysRelevant({2});
-  demo.Grasp(1);
-  demo.Lift(0.1);
-  demo.CarryRightOf(4);
-  demo.Lower();
-  demo.Release();
+  Block1RightOf4(demo);
   demo.Grasp(4);
   demo.Lift(0.1);
   demo.CarryRightOf(1, 0.028);
