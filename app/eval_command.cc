@@ -302,7 +302,7 @@ int RunEval(const std::vector<std::string>& args) {
     cv::setNumThreads(1);
   }
   if (!ApplyAblation(options.ablation, &pipeline_options)) {
-    std::fprintf(stderr, "heed eval: unknown ablation '%s' (trv, registration, trv-persist, trv-knock, gate, impulse)\n", options.ablation.c_str());
+    std::fprintf(stderr, "heed eval: unknown ablation '%s' (%s)\n", options.ablation.c_str(), kAblationNames);
     return 2;
   }
   const ScenarioRunner runner = [&](const std::string& file) {

@@ -86,7 +86,7 @@ int RunRecognize(const std::vector<std::string>& args) {
   PipelineOptions options;
   options.keep_saliency = false;
   if (!ApplyAblation(ablation, &options)) {
-    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (trv, registration, trv-persist, trv-knock, gate, impulse)\n", ablation.c_str());
+    std::fprintf(stderr, "heed recognize: unknown ablation '%s' (%s)\n", ablation.c_str(), kAblationNames);
     return 2;
   }
   OpenedSource opened;

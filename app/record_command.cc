@@ -79,7 +79,7 @@ int RunRecord(const std::vector<std::string>& args) {
   }
   PipelineOptions check;
   if (!ApplyAblation(ablation, &check)) {
-    std::fprintf(stderr, "heed record: unknown ablation '%s' (trv or registration)\n", ablation.c_str());
+    std::fprintf(stderr, "heed record: unknown ablation '%s' (%s)\n", ablation.c_str(), kAblationNames);
     return 2;
   }
   OpenedSource opened;

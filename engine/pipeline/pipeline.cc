@@ -43,6 +43,8 @@ bool PipelineOptions::Check(std::string* error) const {
   return true;
 }
 
+const char kAblationNames[] = "trv, registration, trv-persist, trv-knock, gate, impulse";
+
 bool ApplyAblation(const std::string& name, PipelineOptions* options) {
   if (name.empty()) return true;
   // Several at once, comma-separated ("trv,impulse").

@@ -68,6 +68,10 @@ struct PipelineOptions {
 // block), "impulse" (no impulse rule: a bump's slide is a move), or
 // several comma-separated; false for an unknown name.
 bool ApplyAblation(const std::string& name, PipelineOptions* options);
+// The names ApplyAblation knows, for messages: "trv, registration, ...".
+// (EvaluatorOptions::Check keeps its own set: engine/eval does not link the
+// pipeline.)
+extern const char kAblationNames[];
 
 // Everything the stages produced for one frame pair.
 struct FrameResult {
