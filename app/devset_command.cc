@@ -6,17 +6,21 @@
 #include "app/command_list.h"
 #include "app/option_values.h"
 #include "engine/eval/devset.h"
+#include "engine/eval/novel_devset.h"
 
 namespace heed::app {
 
 int RunDevset(const std::vector<std::string>& args) {
   std::string out;
   DevsetOptions options;
+  NovelDevsetOptions novel_options;
+  bool novel = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: heed devset --out DIR [--seed N] [--repetitions N] [--distraction]\n\n"
+          "usage: heed devset --out DIR [--seed N] [--repetitions N] [--distraction]\n"
+          "       heed devset --novel --out DIR [--seed N] [--count N]\n\n"
           "Writes the development set: both tasks of the paper, five demonstrator\n"
           "personas (%s), N repetitions each (default 5), on varied desks with\n"
           "mirrored layouts and untouched extra blocks. Deterministic from --seed\n"
@@ -24,7 +28,14 @@ int RunDevset(const std::vector<std::string>& args) {
           "--distraction writes the distraction part instead: the same desks and\n"
           "scripts with bumps of untouched and of task blocks between steps and a\n"
           "bystander's arm crossing the row of blocks (names end in -distract);\n"
-          "resources/devset-distraction holds the default one.\n",
+          "resources/devset-distraction holds the default one.\n\n"
+          "--novel writes random tasks from the six primitives instead: 2-5\n"
+          "manipulations on desks of 4-6 blocks (places on either side, carries to\n"
+          "free spots, slides, nudges, blocks moved again, references registered\n"
+          "by shaking), every persona, mirrored desks, 720p cameras, bumps and\n"
+          "bystanders on a third; --count N demonstrations (default 40), split\n"
+          "into noveltune-* (odd) and novelcheck-* (even); seed default 2026;\n"
+          "resources/devset-novel holds the default one.\n",
           "fast, slow, hesitant, sloppy, careful");
       return 0;
     }
@@ -35,7 +46,12 @@ int RunDevset(const std::vector<std::string>& args) {
     if (a == "--out") {
       out = value();
     } else if (a == "--seed") {
-      options.seed = WholeNumberOption(a, value(), 0, std::numeric_limits<long long>::max());
+      options.seed = WholeNumberOption(a, value(), 0, std::numeric_limits<long long>::max() / 100000 - 1);
+      novel_options.seed = options.seed;
+    } else if (a == "--novel") {
+      novel = true;
+    } else if (a == "--count") {
+      novel_options.count = static_cast<int>(WholeNumberOption(a, value(), 2, 1000));
     } else if (a == "--distraction") {
       options.distraction = true;
     } else if (a == "--repetitions") {
@@ -49,7 +65,11 @@ int RunDevset(const std::vector<std::string>& args) {
     std::fprintf(stderr, "heed devset: --out DIR is required\n");
     return 2;
   }
-  const auto set = GenerateDevset(options);
+  if (novel && (options.distraction || options.repetitions != DevsetOptions().repetitions)) {
+    std::fprintf(stderr, "heed devset: --novel takes --count and --seed, not --distraction or --repetitions\n");
+    return 2;
+  }
+  const auto set = novel ? GenerateNovelDevset(novel_options) : GenerateDevset(options);
   const Status st = WriteDevset(set, out);
   if (!st.ok()) {
     std::fprintf(stderr, "heed devset: %s\n", st.message().c_str());

@@ -1,5 +1,7 @@
 add_library(heed_eval
   devset.cc
+  devset_parts.cc
+  novel_devset.cc
   score.cc
   report.cc
   evaluator.cc
