@@ -8,6 +8,7 @@ add_library(heed_ui STATIC
   transport.cc
   parameters_panel.cc
   qt_convert.cc
+  label_layout.cc
   view_painter.cc
   camera_view.cc
   trv_bars.cc

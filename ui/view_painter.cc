@@ -8,6 +8,7 @@
 #include <QPainterPath>
 #include <QPolygonF>
 
+#include "ui/label_layout.h"
 #include "ui/qt_convert.h"
 
 namespace heed::ui {
@@ -26,8 +27,7 @@ QColor Mix(const QColor& a, const QColor& b, double t) {
 }
 
 // Where a label whose bottom centre sits at `anchor` goes: a box around the
-// text, kept inside `bounds` so labels of blocks near the edge stay
-// readable.
+// text, kept inside `bounds` so labels near the edge stay readable.
 QRectF LabelBox(const QFontMetricsF& metrics, const QPointF& anchor, const QString& text,
                 const QRectF& bounds) {
   const QSizeF size(metrics.horizontalAdvance(text) + 8, metrics.height() + 2);
@@ -48,11 +48,13 @@ void DrawLabelIn(QPainter* painter, const QRectF& box, const QString& text, cons
   painter->drawText(box, Qt::AlignCenter, text);
 }
 
-QRectF DrawLabel(QPainter* painter, const QPointF& anchor, const QString& text, const QColor& color,
-                 const QRectF& bounds) {
-  const QRectF box = LabelBox(QFontMetricsF(painter->font()), anchor, text, bounds);
-  DrawLabelIn(painter, box, text, color);
-  return box;
+constexpr double kBadgeRadius = 7;  // the "R" badge's
+constexpr int kFontPixels = 12;
+
+QFont ViewFont(const QFont& base) {
+  QFont font = base;
+  font.setPixelSize(kFontPixels);
+  return font;
 }
 
 // Image pixels to target pixels for an image of image_size fitted in fit.
@@ -66,82 +68,127 @@ bool Contains(const std::vector<int>& sorted_or_not, int id) {
   return std::find(sorted_or_not.begin(), sorted_or_not.end(), id) != sorted_or_not.end();
 }
 
-void PaintBlocks(QPainter* painter, const FrameResult& frame, int camera, const ViewStyle& style,
-                 const ImageToTarget& map) {
-  struct Label {
-    QRectF region;  // the block's region on screen
-    QString text;
-    QColor color;
-    bool registered = false;
-  };
-  std::vector<Label> labels;
+// The size the overlays' pixel coordinates refer to: the camera image's,
+// else the calibrated one, else the saliency map's.
+QSize ImageSize(const FrameResult& frame, int camera, const ViewStyle& style, const QRect& target) {
+  const cv::Mat& image = frame.image[camera];
+  if (!image.empty()) return QSize(image.cols, image.rows);
+  if (style.intrinsics[camera].width_px > 0)
+    return QSize(style.intrinsics[camera].width_px, style.intrinsics[camera].height_px);
+  if (!frame.saliency[camera].empty()) return QSize(frame.saliency[camera].cols, frame.saliency[camera].rows);
+  return target.size();
+}
+
+// A block as drawn in one view.
+struct BlockLook {
+  int id = -1;
+  QPolygonF polygon;
+  double trv = 0;
+  bool relevant = false;
+  bool registered = false;
+  bool hidden = false;
+  bool one_camera = false;
+  QColor color;
+};
+
+std::vector<BlockLook> LookOfBlocks(const FrameResult& frame, int camera, const ViewStyle& style,
+                                    const ImageToTarget& map) {
+  std::vector<BlockLook> out;
   for (const TrackedBlock& block : frame.world.blocks) {
     const auto& hull = block.image_hull[camera];
     if (!block.ever_seen || hull.size() < 3) continue;
-    QPolygonF polygon;
-    for (const auto& p : hull) polygon << map(p.x, p.y);
+    BlockLook look;
+    look.id = block.id;
+    for (const auto& p : hull) look.polygon << map(p.x, p.y);
     const auto trv_it = frame.relevance.trv.find(block.id);
-    const double trv = trv_it == frame.relevance.trv.end() ? 0.0 : trv_it->second;
-    const bool relevant = Contains(frame.relevance.relevant, block.id);
-    const bool registered = Contains(frame.relevance.registered, block.id);
-    const bool hidden = block.stale || block.seen_by == 0;
-    const bool one_camera = !hidden && block.seen_by == 1;
-    const QColor color = TrvColor(trv, style.trv_threshold);
-    QColor fill = color;
-    fill.setAlpha(hidden ? 40 : 90);
+    look.trv = trv_it == frame.relevance.trv.end() ? 0.0 : trv_it->second;
+    look.relevant = Contains(frame.relevance.relevant, block.id);
+    look.registered = Contains(frame.relevance.registered, block.id);
+    look.hidden = block.stale || block.seen_by == 0;
+    look.one_camera = !look.hidden && block.seen_by == 1;
+    look.color = TrvColor(look.trv, style.trv_threshold);
+    out.push_back(look);
+  }
+  return out;
+}
+
+// A label's texts, longest first: the full one, without "TRV", without how
+// it is seen (the dotted outline still says it), the id alone.
+std::vector<QString> LabelTexts(const BlockLook& b) {
+  const QString id = QString::number(b.id);
+  const QString trv = QString::number(b.trv, 'f', 1);
+  const QString seen = b.hidden ? QString("  hidden") : b.one_camera ? QString("  1 cam") : QString();
+  std::vector<QString> texts = {QString("%1  TRV %2%3").arg(id, trv, seen), QString("%1  %2%3").arg(id, trv, seen)};
+  if (!seen.isEmpty()) texts.push_back(QString("%1  %2").arg(id, trv));
+  texts.push_back(id);
+  return texts;
+}
+
+QSizeF TextBoxSize(const QFontMetricsF& metrics, const QString& text, bool registered) {
+  return QSizeF(metrics.horizontalAdvance(text) + 8 + (registered ? 2 * kBadgeRadius + 2 : 0), metrics.height() + 2);
+}
+
+QString CaptionText(const FrameResult& frame, int camera, const ViewStyle& style) {
+  return QString("%1 · frame %2 · %3 s")
+      .arg(QString::fromStdString(style.camera_names[camera]))
+      .arg(frame.frame)
+      .arg(frame.t_s, 0, 'f', 2);
+}
+
+QRectF CaptionBox(const QFontMetricsF& metrics, const QRectF& fit, const QString& caption) {
+  return QRectF(fit.left() + 6, fit.top() + 6, metrics.horizontalAdvance(caption) + 10, metrics.height() + 4);
+}
+
+const char kNoPose[] = "table markers not found: no camera pose";
+
+bool NoPose(const FrameResult& frame, int camera) {
+  return !frame.image[camera].empty() && !frame.camera_from_world[camera];
+}
+
+// A tag's id goes beside its outline, not over it: block tags are 20-40 px
+// wide and a label on top would hide the outline it names.
+QPointF TagIdAt(const QRectF& outline) { return QPointF(outline.right() + 2, outline.top() + 2); }
+
+void PaintBlocks(QPainter* painter, const std::vector<BlockLook>& blocks) {
+  for (const BlockLook& b : blocks) {
+    QColor fill = b.color;
+    fill.setAlpha(b.hidden ? 40 : 90);
     // Outline: thickness says relevant, the dash says how well it is seen
     // (solid by both cameras, dotted by one or none).
-    QPen pen(relevant ? color.lighter(120) : color, relevant ? 3.0 : 1.5);
-    pen.setStyle(hidden || one_camera ? Qt::DotLine : Qt::SolidLine);
+    QPen pen(b.relevant ? b.color.lighter(120) : b.color, b.relevant ? 3.0 : 1.5);
+    pen.setStyle(b.hidden || b.one_camera ? Qt::DotLine : Qt::SolidLine);
     pen.setJoinStyle(Qt::RoundJoin);
     painter->setPen(pen);
     painter->setBrush(fill);
-    painter->drawPolygon(polygon);
-
-    QString text = QString("%1  TRV %2").arg(block.id).arg(trv, 0, 'f', 1);
-    if (hidden) text += "  hidden";
-    if (one_camera) text += "  1 cam";
-    labels.push_back({polygon.boundingRect(), text, color.lighter(130), registered});
+    painter->drawPolygon(b.polygon);
   }
+}
 
-  // Labels after every region, so none is painted over; a label that would
-  // cover one already placed (blocks side by side or stacked) moves up a
-  // line, then below its block, with a leader line back to it.
-  const QFontMetricsF metrics(painter->font());
-  const double r = 7;  // the "R" badge's radius
-  std::vector<QRectF> placed;
-  auto overlaps = [&](const QRectF& box) {
-    for (const QRectF& other : placed) {
-      if (box.intersects(other)) return true;
-    }
-    return false;
-  };
-  for (const Label& label : labels) {
+// After everything else over the image, so nothing covers a label.
+void PaintLabels(QPainter* painter, const std::vector<BlockLook>& blocks, const ViewLayout& layout) {
+  // Leader lines first, then every label over them.
+  for (const ViewLabel& label : layout.labels) {
+    if (!label.leader) continue;
+    const auto it = std::find_if(blocks.begin(), blocks.end(), [&](const BlockLook& b) { return b.id == label.block; });
+    const QColor color = it == blocks.end() ? QColor(Qt::white) : it->color.lighter(130);
+    painter->setPen(QPen(QColor(20, 20, 24, 200), 3.0, Qt::SolidLine, Qt::RoundCap));
+    painter->drawLine(label.leader_from, label.leader_to);
+    painter->setPen(QPen(color, 1.2, Qt::SolidLine, Qt::RoundCap));
+    painter->drawLine(label.leader_from, label.leader_to);
+    painter->setBrush(color);
+    painter->setPen(Qt::NoPen);
+    painter->drawEllipse(label.leader_to, 2.0, 2.0);
+  }
+  for (const ViewLabel& label : layout.labels) {
+    const auto it = std::find_if(blocks.begin(), blocks.end(), [&](const BlockLook& b) { return b.id == label.block; });
+    const QColor color = it == blocks.end() ? QColor(Qt::white) : it->color.lighter(130);
+    const double r = kBadgeRadius;
     const double badge = label.registered ? 2 * r + 2 : 0;
-    auto box_at = [&](const QPointF& anchor) {
-      QRectF box = LabelBox(metrics, anchor, label.text, map.fit);
-      return QRectF(box.left(), box.top(), box.width() + badge, box.height());
-    };
-    const QPointF above(label.region.center().x(), label.region.top() - 2);
-    QRectF box = box_at(above);
-    for (int step = 1; step <= 3 && overlaps(box); ++step) {
-      box = box_at(above - QPointF(0, step * (metrics.height() + 3)));
-    }
-    if (overlaps(box))
-      box = box_at(QPointF(label.region.center().x(), label.region.bottom() + metrics.height() + 4));
-    if (box.bottom() < label.region.top() - 4 || box.top() > label.region.bottom()) {
-      painter->setPen(QPen(label.color, 1));
-      const double y = box.top() > label.region.bottom() ? label.region.bottom() : label.region.top();
-      painter->drawLine(
-          QPointF(box.center().x(), box.top() > label.region.bottom() ? box.top() : box.bottom()),
-          QPointF(label.region.center().x(), y));
-    }
-    placed.push_back(box);
-    const QRectF text_box(box.left(), box.top(), box.width() - badge, box.height());
-    DrawLabelIn(painter, text_box, label.text, label.color);
+    const QRectF text_box(label.box.left(), label.box.top(), label.box.width() - badge, label.box.height());
+    DrawLabelIn(painter, text_box, label.text, color);
     if (label.registered) {
       // Registered by a shake (paper, III-C): always relevant, whatever the
-      // TRV. The badge ends the label, where it covers neither text nor tags.
+      // TRV. The badge ends the label, inside its box.
       const QPointF c(text_box.right() + r + 1, text_box.center().y());
       painter->setPen(QPen(Qt::black, 1));
       painter->setBrush(kRegistered);
@@ -166,11 +213,8 @@ void PaintTags(QPainter* painter, const FrameResult& frame, int camera, const Vi
     painter->setPen(QPen(color, 1.5));
     painter->setBrush(Qt::NoBrush);
     painter->drawPolygon(polygon);
-    // The id beside the tag, not over it: block tags are 20-40 px wide and a
-    // label on top would hide the outline it names.
-    const QRectF box = polygon.boundingRect();
     painter->setPen(color);
-    painter->drawText(QPointF(box.right() + 2, box.top() + 2), QString::number(tag.id));
+    painter->drawText(TagIdAt(polygon.boundingRect()), QString::number(tag.id));
   }
 }
 
@@ -249,32 +293,85 @@ QRectF FitRect(const QSize& image_size, const QRect& target) {
                 target.top() + (target.height() - size.height()) / 2, size.width(), size.height());
 }
 
+ViewLayout LayoutCameraView(const QRect& target, const FrameResult& frame, int camera, const ViewStyle& style,
+                            const QFont& font) {
+  ViewLayout layout;
+  if (camera != 0 && camera != 1) return layout;
+  layout.image_size = ImageSize(frame, camera, style, target);
+  layout.fit = FitRect(layout.image_size, target);
+  const ImageToTarget map{layout.fit, layout.fit.width() / layout.image_size.width(),
+                          layout.fit.height() / layout.image_size.height()};
+  const QFontMetricsF metrics(ViewFont(font));
+  if (style.show_tags) {
+    for (const TagDetection& tag : frame.detections[camera]) {
+      QPolygonF polygon;
+      for (const auto& c : tag.corners_px) polygon << map(c.x(), c.y());
+      const QRectF outline = polygon.boundingRect();
+      layout.keep_clear.push_back(outline.adjusted(-1, -1, 1, 1));
+      const QPointF at = TagIdAt(outline);
+      const QString id = QString::number(tag.id);
+      layout.keep_clear.push_back(
+          QRectF(at.x(), at.y() - metrics.ascent(), metrics.horizontalAdvance(id), metrics.height()));
+    }
+  }
+  if (style.show_caption) {
+    layout.keep_clear.push_back(CaptionBox(metrics, layout.fit, CaptionText(frame, camera, style)));
+    if (NoPose(frame, camera)) {
+      layout.keep_clear.push_back(
+          LabelBox(metrics, QPointF(layout.fit.center().x(), layout.fit.bottom() - 6), kNoPose, layout.fit));
+    }
+  }
+  if (!style.show_blocks) return layout;
+  std::vector<BlockLook> blocks = LookOfBlocks(frame, camera, style, map);
+  // The relevant blocks choose their place first (registered, then by TRV):
+  // they are what the teacher reads during a demonstration.
+  std::stable_sort(blocks.begin(), blocks.end(), [](const BlockLook& a, const BlockLook& b) {
+    if (a.relevant != b.relevant) return a.relevant;
+    if (a.registered != b.registered) return a.registered;
+    return a.trv > b.trv;
+  });
+  std::vector<LabelRequest> requests;
+  std::vector<std::vector<QString>> texts;
+  for (const BlockLook& b : blocks) {
+    LabelRequest request;
+    request.target = b.polygon.boundingRect();
+    texts.push_back(LabelTexts(b));
+    for (const QString& text : texts.back()) request.sizes.push_back(TextBoxSize(metrics, text, b.registered));
+    requests.push_back(request);
+  }
+  const std::vector<PlacedLabel> placed = LayoutLabels(requests, layout.keep_clear, layout.fit);
+  for (size_t i = 0; i < placed.size(); ++i) {
+    if (!placed[i].placed) continue;
+    ViewLabel label;
+    label.block = blocks[i].id;
+    label.text = texts[i][placed[i].text];
+    label.box = placed[i].box;
+    label.registered = blocks[i].registered;
+    label.leader = placed[i].leader;
+    label.leader_from = placed[i].leader_from;
+    label.leader_to = placed[i].leader_to;
+    layout.labels.push_back(label);
+  }
+  return layout;
+}
+
 void PaintCameraView(QPainter* painter, const QRect& target, const FrameResult& frame, int camera,
                      const ViewStyle& style) {
   painter->save();
   painter->setClipRect(target);
   painter->fillRect(target, kBackground);
-  QFont font = painter->font();
-  font.setPixelSize(12);
-  painter->setFont(font);
+  const QFont base = painter->font();
+  painter->setFont(ViewFont(base));
   if (camera != 0 && camera != 1) {
     painter->setPen(Qt::white);
     painter->drawText(target, Qt::AlignCenter, QString("no camera %1 (0 or 1)").arg(camera));
     painter->restore();
     return;
   }
+  const ViewLayout layout = LayoutCameraView(target, frame, camera, style, base);
   const cv::Mat& image = frame.image[camera];
-  QSize image_size;
-  if (!image.empty()) {
-    image_size = QSize(image.cols, image.rows);
-  } else if (style.intrinsics[camera].width_px > 0) {
-    image_size = QSize(style.intrinsics[camera].width_px, style.intrinsics[camera].height_px);
-  } else if (!frame.saliency[camera].empty()) {
-    image_size = QSize(frame.saliency[camera].cols, frame.saliency[camera].rows);
-  } else {
-    image_size = target.size();
-  }
-  const QRectF fit = FitRect(image_size, target);
+  const QRectF fit = layout.fit;
+  const QSize image_size = layout.image_size;
   ImageToTarget map{fit, fit.width() / image_size.width(), fit.height() / image_size.height()};
   painter->setRenderHint(QPainter::Antialiasing, true);
   painter->setRenderHint(QPainter::SmoothPixmapTransform, true);
@@ -294,27 +391,27 @@ void PaintCameraView(QPainter* painter, const QRect& target, const FrameResult& 
     const QImage overlay = SaliencyToOverlay(frame.saliency[camera], style.saliency_opacity);
     if (!overlay.isNull()) painter->drawImage(fit, overlay);
   }
-  if (style.show_blocks) PaintBlocks(painter, frame, camera, style, map);
+  std::vector<BlockLook> blocks;
+  if (style.show_blocks) {
+    blocks = LookOfBlocks(frame, camera, style, map);
+    PaintBlocks(painter, blocks);
+  }
   if (style.show_tags) PaintTags(painter, frame, camera, style, map);
   if (style.show_axes) PaintAxes(painter, frame, camera, style, image_size, map);
+  if (style.show_blocks) PaintLabels(painter, blocks, layout);
   if (style.show_caption) {
-    QString caption = QString("%1 · frame %2 · %3 s")
-                          .arg(QString::fromStdString(style.camera_names[camera]))
-                          .arg(frame.frame)
-                          .arg(frame.t_s, 0, 'f', 2);
-    const bool no_pose = !image.empty() && !frame.camera_from_world[camera];
+    const QString caption = CaptionText(frame, camera, style);
     const QFontMetricsF metrics(painter->font());
-    const QRectF box(fit.left() + 6, fit.top() + 6, metrics.horizontalAdvance(caption) + 10,
-                     metrics.height() + 4);
+    const QRectF box = CaptionBox(metrics, fit, caption);
     painter->setPen(Qt::NoPen);
     painter->setBrush(kLabelBackground);
     painter->drawRoundedRect(box, 3, 3);
     painter->setPen(Qt::white);
     painter->drawText(box, Qt::AlignCenter, caption);
-    if (no_pose) {
+    if (NoPose(frame, camera)) {
       // Without the table pose there are no block regions or axes; say why.
-      DrawLabel(painter, QPointF(fit.center().x(), fit.bottom() - 6),
-                "table markers not found: no camera pose", kMarkerTag, fit);
+      DrawLabelIn(painter, LabelBox(metrics, QPointF(fit.center().x(), fit.bottom() - 6), kNoPose, fit), kNoPose,
+                  kMarkerTag);
     }
   }
   painter->restore();

@@ -5,7 +5,9 @@
 #include <vector>
 
 #include <QColor>
+#include <QFont>
 #include <QRect>
+#include <QString>
 
 #include "engine/core/camera_model.h"
 #include "engine/perception/desk_layout.h"
@@ -65,11 +67,48 @@ QColor TrvColor(double trv, double threshold);
 // its aspect ratio, centred.
 QRectF FitRect(const QSize& image_size, const QRect& target);
 
+// A block's label in a camera view, as PaintCameraView lays it out.
+struct ViewLabel {
+  int block = -1;
+  // The text drawn: "4  TRV 92.4  1 cam" in full, shortened to "4  92.4  1
+  // cam", "4  92.4" or "4" when the full one finds no free place.
+  QString text;
+  // The whole label on screen, the "R" badge of a registered block included.
+  QRectF box;
+  bool registered = false;
+  // A leader line back to the block, when the label does not touch it.
+  bool leader = false;
+  QPointF leader_from, leader_to;
+};
+
+// Where PaintCameraView puts what it draws over the camera image.
+struct ViewLayout {
+  // Where the image lands in the target.
+  QRectF fit;
+  // The size of the image the overlays' pixel coordinates refer to.
+  QSize image_size;
+  // One per block label placed, the relevant blocks first. A block whose
+  // label fits nowhere (a view far too small) has none.
+  std::vector<ViewLabel> labels;
+  // What no label may cover: each tag's outline box and its id beside it,
+  // the caption and the no-pose message.
+  std::vector<QRectF> keep_clear;
+};
+
+// The layout of camera `camera`'s view of `frame` in `target` with `font`
+// (PaintCameraView's font is `font` at 12 px): labels moved off their
+// blocks, apart from each other and from every tag (LayoutLabels), with a
+// leader line when moved away and a shorter text when crowded. The one
+// layout code: PaintCameraView draws what this returns.
+ViewLayout LayoutCameraView(const QRect& target, const FrameResult& frame, int camera, const ViewStyle& style,
+                            const QFont& font);
+
 // Draws camera `camera` (0 or 1) of `frame` into `target`: the camera image
 // scaled to fit keeping its aspect ratio, then (per `style`) the saliency
 // overlay, tag outlines and ids, block regions coloured by TRV (relevant
 // thick, registered with an "R" badge, hidden or one-camera blocks dotted and
-// labelled "hidden" / "1 cam"), the world axes and a caption. Without an
+// labelled "hidden" / "1 cam"; labels laid out by LayoutCameraView), the
+// world axes and a caption. Without an
 // image (PipelineOptions::keep_view off) the panel says so and still draws
 // the overlays in the layout's image size. The one drawing code of the
 // camera views: CameraView and headless rendering both call it.

@@ -12,11 +12,14 @@ gtest_discover_tests(heed_review_panel_test DISCOVERY_TIMEOUT 60
 add_executable(heed_views_test views_test_main.cc
   qt_convert_test.cc
   view_painter_test.cc
+  label_layout_test.cc
   camera_view_test.cc
   trv_bars_test.cc
   confidence_plot_test.cc
 )
 target_link_libraries(heed_views_test PRIVATE heed_ui Qt5::Test GTest::gtest)
+# The label layout is tested on the shared examples' final desks.
+target_compile_definitions(heed_views_test PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
 gtest_discover_tests(heed_views_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 
