@@ -5,7 +5,13 @@
 #include <stdexcept>
 
 #include <qcustomplot.h>
+#include <QCheckBox>
 #include <QEvent>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QSettings>
+#include <QTextDocument>
 #include <QTimer>
 #include <QVBoxLayout>
 
@@ -27,6 +33,19 @@ QFont PlotFont(int pixel_size, bool bold = false) {
   return font;
 }
 
+// The log axis's floor: confidences under it (the zeros between actions)
+// are drawn on it. Eq. (2)'s confidences of a recognised action are well
+// over its epsilon (10), so nothing readable lies under 1.
+constexpr double kLogFloor = 1.0;
+
+constexpr char kLogKey[] = "plot/log_scale";
+constexpr char kLegendKey[] = "plot/legend";
+
+double OverlapArea(const QRectF& a, const QRectF& b) {
+  const QRectF i = a.intersected(b);
+  return i.isValid() ? i.width() * i.height() : 0;
+}
+
 }  // namespace
 
 bool ConfidencePlotOptions::Check(std::string* error) const {
@@ -44,10 +63,45 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
     : QWidget(parent), options_(options) {
   std::string error;
   if (!options_.Check(&error)) throw std::invalid_argument(error);
+  log_scale_ = options_.log_scale;
+  legend_shown_ = options_.show_legend;
+  if (options_.use_settings) {
+    QSettings settings;
+    log_scale_ = settings.value(kLogKey, log_scale_).toBool();
+    legend_shown_ = settings.value(kLegendKey, legend_shown_).toBool();
+  }
   plot_ = new QCustomPlot(this);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(plot_);
+  layout->setSpacing(0);
+  // The switches and the readout: a row above the plot, so they cover
+  // nothing drawn.
+  auto* header = new QHBoxLayout();
+  header->setContentsMargins(6, 1, 6, 1);
+  header->setSpacing(10);
+  log_box_ = new QCheckBox(tr("log scale"), this);
+  log_box_->setObjectName("PlotLogScale");
+  log_box_->setChecked(log_scale_);
+  log_box_->setToolTip(tr("Confidence on a logarithmic axis, so small and large models read side by side "
+                          "(remembered)"));
+  legend_box_ = new QCheckBox(tr("legend"), this);
+  legend_box_->setObjectName("PlotLegend");
+  legend_box_->setChecked(legend_shown_);
+  legend_box_->setToolTip(tr("Show the models' legend above the plot (remembered)"));
+  readout_ = new QLabel(this);
+  readout_->setObjectName("PlotReadout");
+  readout_->setTextFormat(Qt::RichText);
+  readout_->setToolTip(tr("Every model's confidence at the frame under the mouse (at the frame on screen when "
+                          "the mouse is elsewhere)"));
+  readout_->setMinimumWidth(0);
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  header->addWidget(log_box_);
+  header->addWidget(legend_box_);
+  header->addWidget(readout_, 1);
+  layout->addLayout(header);
+  layout->addWidget(plot_, 1);
+  connect(log_box_, &QCheckBox::toggled, this, &ConfidencePlot::SetLogScale);
+  connect(legend_box_, &QCheckBox::toggled, this, &ConfidencePlot::SetLegendShown);
 
   // Zoom and pan along time only: confidence keeps its own scale.
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
@@ -63,13 +117,28 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   plot_->yAxis->setRange(0, 20);
   plot_->xAxis->setRange(0, options_.view_frames);
 
+  // The legend in a row of the plot's layout above the axis rect, wrapped
+  // into as many columns as the width holds: it never covers a curve or a
+  // label.
   plot_->legend->setVisible(true);
   plot_->legend->setFont(PlotFont(10));
-  plot_->legend->setBrush(QColor(255, 255, 255, 215));
-  plot_->legend->setBorderPen(QPen(QColor(200, 200, 200)));
+  plot_->legend->setBrush(Qt::NoBrush);
+  plot_->legend->setBorderPen(Qt::NoPen);
+  plot_->legend->setIconSize(16, 8);
+  plot_->legend->setColumnSpacing(10);
+  plot_->legend->setRowSpacing(0);
+  plot_->legend->setMargins(QMargins(4, 0, 4, 0));
   plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
-  plot_->legend->setWrap(4);
-  plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
+  plot_->axisRect()->insetLayout()->take(plot_->legend);
+  plot_->axisRect()->insetLayout()->simplify();
+  plot_->legend->setLayer("legend");
+  if (legend_shown_) {
+    plot_->plotLayout()->insertRow(0);
+    plot_->plotLayout()->addElement(0, 0, plot_->legend);
+    plot_->plotLayout()->setRowStretchFactor(0, 0.001);
+  } else {
+    plot_->legend->setVisible(false);
+  }
 
   provisional_span_ = new QCPItemRect(plot_);
   provisional_span_->setLayer("grid");
@@ -99,9 +168,33 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   implied_marks_ = marks(QCPScatterStyle::ssDiamond, QPen(QColor(106, 27, 154), 1.5), QBrush(Qt::white), 10);
   pending_marks_ = marks(QCPScatterStyle::ssCircle, QPen(QColor(150, 150, 150), 1.5), QBrush(Qt::white), 9);
 
-  cursor_ = new QCPItemStraightLine(plot_);
-  cursor_->setPen(QPen(QColor(40, 40, 40, 200), 1.5, Qt::DashLine));
-  cursor_->setVisible(false);
+  // Vertical lines from the axis rect's bottom to its top, whatever the
+  // scale.
+  auto vertical = [this](const QPen& pen) {
+    auto* line = new QCPItemStraightLine(plot_);
+    line->setPen(pen);
+    line->setVisible(false);
+    for (QCPItemPosition* p : {line->point1, line->point2}) {
+      p->setTypeX(QCPItemPosition::ptPlotCoords);
+      p->setTypeY(QCPItemPosition::ptAxisRectRatio);
+      p->setAxisRect(plot_->axisRect());
+    }
+    return line;
+  };
+  cursor_ = vertical(QPen(QColor(40, 40, 40, 200), 1.5, Qt::DashLine));
+  hover_line_ = vertical(QPen(QColor(120, 120, 120, 150), 1.0, Qt::DotLine));
+
+  // The labels are placed once the layout is known, in every replot.
+  connect(plot_, &QCustomPlot::afterLayout, this, &ConfidencePlot::LayoutPeakLabels);
+  plot_->setMouseTracking(true);
+  connect(plot_, &QCustomPlot::mouseMove, this, [this](QMouseEvent* event) {
+    const QRect area = plot_->axisRect()->rect();
+    if (!area.contains(event->pos())) {
+      SetHover(-1);
+      return;
+    }
+    SetHover(static_cast<int>(std::lround(plot_->xAxis->pixelToCoord(event->pos().x()))));
+  });
 
   // Any zoom or pan by the teacher stops following the newest frame; a
   // double click resumes it.
@@ -110,6 +203,12 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   connect(plot_, &QCustomPlot::mouseDoubleClick, this, [this] { Follow(); });
   plot_->installEventFilter(this);
   setToolTip(tr("Wheel: zoom in time; drag: pan; double click: follow the newest frame"));
+  plot_->yAxis->setLabel(log_scale_ ? tr("confidence (eq. 2, log)") : tr("confidence (eq. 2)"));
+  if (log_scale_) {
+    plot_->yAxis->setScaleType(QCPAxis::stLogarithmic);
+    plot_->yAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  }
+  UpdateReadout();
 }
 
 ConfidencePlot::~ConfidencePlot() = default;
@@ -169,6 +268,7 @@ void ConfidencePlot::SetCursorFrame(int frame) {
   if (frame >= 0) {
     cursor_->point1->setCoords(frame, 0);
     cursor_->point2->setCoords(frame, 1);
+    UpdateReadout();
     const QCPRange range = plot_->xAxis->range();
     const bool newest = frame >= last_frame();
     if (!range.contains(frame) && !(following_ && newest)) {
@@ -196,7 +296,112 @@ void ConfidencePlot::Clear() {
   cursor_frame_ = -1;
   cursor_->setVisible(false);
   following_ = true;
+  SetHover(-1);
   ScheduleFlush();
+}
+
+void ConfidencePlot::SetLogScale(bool log) {
+  if (log_box_->isChecked() != log) {
+    log_box_->setChecked(log);  // comes back here through toggled
+    return;
+  }
+  if (options_.use_settings) QSettings().setValue(kLogKey, log);
+  if (log == log_scale_) return;
+  log_scale_ = log;
+  plot_->yAxis->setScaleType(log ? QCPAxis::stLogarithmic : QCPAxis::stLinear);
+  if (log) {
+    plot_->yAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  } else {
+    plot_->yAxis->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
+  }
+  plot_->yAxis->setLabel(log ? tr("confidence (eq. 2, log)") : tr("confidence (eq. 2)"));
+  // Every series is drawn again with the new floor.
+  ScheduleFlush();
+}
+
+void ConfidencePlot::SetLegendShown(bool shown) {
+  if (legend_box_->isChecked() != shown) {
+    legend_box_->setChecked(shown);
+    return;
+  }
+  if (options_.use_settings) QSettings().setValue(kLegendKey, shown);
+  if (shown == legend_shown_) return;
+  legend_shown_ = shown;
+  QCPLayoutGrid* grid = plot_->plotLayout();
+  if (shown) {
+    grid->insertRow(0);
+    grid->addElement(0, 0, plot_->legend);
+    grid->setRowStretchFactor(0, 0.001);
+    UpdateLegendWrap();
+  } else {
+    grid->take(plot_->legend);
+    grid->simplify();
+  }
+  plot_->legend->setVisible(shown);
+  plot_->replot();
+}
+
+void ConfidencePlot::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  UpdateLegendWrap();
+}
+
+void ConfidencePlot::UpdateLegendWrap() {
+  // As many columns as the widest entry allows in the plot's width.
+  const QFontMetrics metrics(plot_->legend->font());
+  int widest = 40;
+  for (const auto& [name, graph] : graphs_) widest = std::max(widest, metrics.horizontalAdvance(QString::fromStdString(name)));
+  const int entry = widest + plot_->legend->iconSize().width() + plot_->legend->iconTextPadding() +
+                    plot_->legend->columnSpacing() + 8;
+  const int columns = std::max(1, (plot_->width() - 60) / entry);
+  if (plot_->legend->wrap() != columns) {
+    plot_->legend->setWrap(columns);
+    plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, true);
+  }
+}
+
+double ConfidencePlot::Drawn(double value) const { return log_scale_ ? std::max(value, kLogFloor) : value; }
+
+void ConfidencePlot::SetHover(int frame) {
+  if (frame == hover_frame_) return;
+  hover_frame_ = frame;
+  hover_line_->setVisible(frame >= 0);
+  if (frame >= 0) {
+    hover_line_->point1->setCoords(frame, 0);
+    hover_line_->point2->setCoords(frame, 1);
+  }
+  UpdateReadout();
+  plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+QString ConfidencePlot::readout() const {
+  QTextDocument document;
+  document.setHtml(readout_->text());
+  return document.toPlainText();
+}
+
+void ConfidencePlot::UpdateReadout() {
+  const int frame = hover_frame_ >= 0 ? hover_frame_ : cursor_frame_;
+  if (frame < 0 || frames_.empty()) {
+    readout_->setText(tr("<span style='color:#707070'>hover over the plot for every model's value</span>"));
+    return;
+  }
+  std::vector<std::pair<double, std::string>> values;
+  if (frame >= first_ && frame <= last_frame()) {
+    for (const auto& [name, value] : frames_[frame - first_].confidence) values.emplace_back(value, name);
+  }
+  std::sort(values.begin(), values.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  QStringList parts;
+  for (const auto& [value, name] : values) {
+    const auto it = colors_.find(name);
+    const QColor colour = it == colors_.end() ? QColor(Qt::black) : it->second.darker(120);
+    parts << QString("<span style='color:%1'>%2</span> %3")
+                 .arg(colour.name(), QString::fromStdString(name).toHtmlEscaped())
+                 .arg(value, 0, 'f', 1);
+  }
+  QString text = tr("<b>frame %1</b>: ").arg(frame);
+  text += parts.isEmpty() ? tr("no model above 0") : parts.join(", ");
+  if (readout_->text() != text) readout_->setText(text);
 }
 
 void ConfidencePlot::ScheduleFlush() {
@@ -273,15 +478,19 @@ void ConfidencePlot::Rebuild() {
       const double next = i + 1 < n ? value(i + 1) : 0;
       if (v != 0 || previous != 0 || next != 0 || i == 0 || i == n - 1) {
         keys.push_back(first_ + i);
-        values.push_back(v);
+        values.push_back(Drawn(v));
       }
       previous = v;
     }
     graph->setData(keys, values, true);
   }
 
-  const double y_max = std::max(20.0, top * 1.18);
-  plot_->yAxis->setRange(0, y_max);
+  // Headroom over the highest peak for its label: a fifth of the height on
+  // either scale.
+  const double y_min = log_scale_ ? kLogFloor : 0.0;
+  const double y_max = log_scale_ ? std::max(20.0, top) * std::pow(std::max(20.0, top) / kLogFloor, 0.25)
+                                  : std::max(20.0, top * 1.25);
+  plot_->yAxis->setRange(y_min, y_max);
   if (following_ && n > 0) {
     const int last = last_frame();
     const double lo = std::max<double>(first_, last - options_.view_frames);
@@ -293,15 +502,19 @@ void ConfidencePlot::Rebuild() {
   if (provisional) {
     const double x0 = std::max(first_, last_confirmed_ + 1);
     provisional_span_->topLeft->setCoords(x0, y_max);
-    provisional_span_->bottomRight->setCoords(last_frame(), 0);
+    provisional_span_->bottomRight->setCoords(last_frame(), y_min);
     static_cast<QCPItemText*>(provisional_caption_)->position->setCoords(last_frame(), y_max);
   }
+  UpdateLegendWrap();
   RebuildMarks();
+  UpdateReadout();
 }
 
 void ConfidencePlot::RebuildMarks() {
   for (QCPAbstractItem* item : labels_) plot_->removeItem(item);
   labels_.clear();
+  peak_labels_.clear();
+  label_boxes_.clear();
   marks_.clear();
   if (frames_.empty()) {
     for (QCPGraph* g : {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_})
@@ -345,16 +558,13 @@ void ConfidencePlot::RebuildMarks() {
 
   QVector<double> xs[4], ys[4];
   QCPGraph* graphs[4] = {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_};
-  const double line_px = 15;
-  double previous_x_px = -1e9;
-  int stagger = 0;
   for (const ActionMark& mark : marks_) {
     const int kind = mark.implied                                    ? 2
                      : mark.pending                                  ? 3
                      : mark.status == LiveActionStatus::kProvisional ? 1
                                                                      : 0;
     xs[kind].push_back(mark.frame);
-    ys[kind].push_back(mark.confidence);
+    ys[kind].push_back(Drawn(mark.confidence));
     QString text = QString::fromStdString(mark.label);
     if (mark.implied) text = tr("implied %1").arg(text);
     if (mark.pending) {
@@ -362,17 +572,14 @@ void ConfidencePlot::RebuildMarks() {
     } else if (mark.status == LiveActionStatus::kProvisional) {
       text += " ?";
     }
-    // Labels of actions close in time go up a line each, so they do not
-    // cover one another.
-    const double x_px = plot_->xAxis->coordToPixel(mark.frame);
-    stagger = std::abs(x_px - previous_x_px) < 110 ? (stagger + 1) % 3 : 0;
-    previous_x_px = x_px;
     // An invisible tracer holds the mark's place in plot coordinates; the
-    // label hangs a fixed number of pixels above it, whatever the zoom.
+    // label hangs a number of pixels from it that LayoutPeakLabels chooses
+    // at each replot, whatever the zoom.
+    PeakLabel peak;
     auto* anchor = new QCPItemTracer(plot_);
     anchor->setStyle(QCPItemTracer::tsNone);
-    anchor->position->setCoords(mark.frame, mark.confidence);
-    labels_.push_back(anchor);
+    anchor->position->setCoords(mark.frame, Drawn(mark.confidence));
+    peak.anchor = anchor;
     auto* label = new QCPItemText(plot_);
     label->setLayer("overlay");
     label->setClipToAxisRect(true);
@@ -382,14 +589,100 @@ void ConfidencePlot::RebuildMarks() {
                          : kind == 3  ? QColor(140, 140, 140)
                                       : ColorOf(mark.label).darker(130);
     label->setColor(color);
-    label->setBrush(QColor(255, 255, 255, 200));
+    label->setBrush(QColor(255, 255, 255, 215));
     label->setPadding(QMargins(2, 0, 2, 0));
     label->setPositionAlignment(Qt::AlignBottom | Qt::AlignHCenter);
     label->position->setParentAnchor(anchor->position);
-    label->position->setCoords(0, -(7 + stagger * line_px));
-    labels_.push_back(label);
+    label->position->setCoords(0, -7);
+    peak.text = label;
+    // A thin line from a label moved off its peak back to the marker.
+    auto* leader = new QCPItemLine(plot_);
+    leader->setLayer("overlay");
+    leader->setClipToAxisRect(true);
+    leader->setPen(QPen(color.lighter(130), 1.0));
+    leader->start->setParentAnchor(label->bottom);
+    leader->end->setParentAnchor(anchor->position);
+    leader->setVisible(false);
+    peak.leader = leader;
+    labels_.insert(labels_.end(), {anchor, label, leader});
+    peak_labels_.push_back(peak);
   }
   for (int k = 0; k < 4; ++k) graphs[k]->setData(xs[k], ys[k]);
+}
+
+void ConfidencePlot::LayoutPeakLabels() {
+  // In pixels, the marks in time order: each label takes the first free
+  // place of a fixed list (over its marker, then beside it, then a line
+  // higher, ...; under it only when nothing above is free), free meaning
+  // inside the plot area, off every label placed before and off every
+  // marker and the "provisional" caption. With no free place it takes the
+  // one it overlaps least.
+  label_boxes_.assign(peak_labels_.size(), QRectF());
+  const QRectF area = plot_->axisRect()->rect();
+  std::vector<QPointF> markers;
+  for (const ActionMark& mark : marks_) {
+    markers.emplace_back(plot_->xAxis->coordToPixel(mark.frame), plot_->yAxis->coordToPixel(Drawn(mark.confidence)));
+  }
+  std::vector<QRectF> taken;
+  auto* caption = static_cast<QCPItemText*>(provisional_caption_);
+  if (caption->visible()) {
+    const QFontMetricsF metrics(caption->font());
+    const QPointF at = caption->position->pixelPosition();
+    const double w = metrics.horizontalAdvance(caption->text()) + 4;
+    taken.push_back(QRectF(at.x() - w, at.y(), w, metrics.height()));
+  }
+  constexpr double kMarkerRadius = 6;
+  constexpr double kGap = 2;
+  for (size_t i = 0; i < peak_labels_.size() && i < markers.size(); ++i) {
+    const PeakLabel& peak = peak_labels_[i];
+    const QPointF p = markers[i];
+    if (!area.adjusted(-1, -1, 1, 1).contains(QPointF(p.x(), std::min(p.y(), area.bottom())))) {
+      peak.leader->setVisible(false);
+      continue;  // out of view: clipped anyway
+    }
+    const QFontMetricsF metrics(peak.text->font());
+    const double w = metrics.horizontalAdvance(peak.text->text()) + 4, h = metrics.height();
+    // (dx, dy): the label's bottom centre from the marker.
+    std::vector<QPointF> offsets;
+    for (int line = 0; line < 6; ++line) {
+      const double dy = -(7 + line * (h + 2));
+      offsets.emplace_back(0, dy);
+      offsets.emplace_back(-(w / 2 + 8), dy);
+      offsets.emplace_back(w / 2 + 8, dy);
+    }
+    offsets.emplace_back(0, 9 + h);
+    offsets.emplace_back(-(w / 2 + 8), 9 + h);
+    offsets.emplace_back(w / 2 + 8, 9 + h);
+    auto box_at = [&](const QPointF& d) { return QRectF(p.x() + d.x() - w / 2, p.y() + d.y() - h, w, h); };
+    auto badness = [&](const QRectF& box) {
+      double bad = 0;
+      if (!area.contains(box)) bad += 1e6 + w * h - OverlapArea(box, area);
+      const QRectF grown = box.adjusted(-kGap, -kGap, kGap, kGap);
+      for (const QRectF& other : taken) bad += OverlapArea(grown, other);
+      for (const QPointF& m : markers) {
+        bad += OverlapArea(grown, QRectF(m.x() - kMarkerRadius, m.y() - kMarkerRadius, 2 * kMarkerRadius,
+                                         2 * kMarkerRadius));
+      }
+      return bad;
+    };
+    QPointF best = offsets.front();
+    double best_bad = badness(box_at(best));
+    for (const QPointF& d : offsets) {
+      if (best_bad == 0) break;
+      const double bad = badness(box_at(d));
+      if (bad < best_bad) {
+        best = d;
+        best_bad = bad;
+      }
+    }
+    const QRectF box = box_at(best);
+    taken.push_back(box);
+    label_boxes_[i] = box;
+    peak.text->position->setCoords(best.x(), best.y());
+    // From the label's edge nearer the marker.
+    peak.leader->start->setParentAnchor(best.y() > 0 ? peak.text->top : peak.text->bottom);
+    peak.leader->setVisible(best != offsets.front());
+  }
 }
 
 }  // namespace heed::ui

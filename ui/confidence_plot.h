@@ -10,11 +10,15 @@
 #include "engine/pipeline/live_recognition.h"
 #include "engine/pipeline/pipeline.h"
 
+class QCheckBox;
 class QCustomPlot;
 class QCPAbstractItem;
 class QCPGraph;
+class QCPItemLine;
 class QCPItemRect;
 class QCPItemStraightLine;
+class QCPItemText;
+class QLabel;
 
 namespace heed::ui {
 
@@ -27,6 +31,19 @@ struct ConfidencePlotOptions {
   // 30 s at 30 fps). Zoom (wheel) and pan (drag) leave following; a
   // double click returns to it.
   int view_frames = 900;
+  // The confidence axis: logarithmic (default), so a model peaking at 45
+  // reads beside one peaking at 3741 (eq. 2's confidences span three
+  // decades within one task), or linear. The teacher switches it with the
+  // plot's "log scale" box.
+  bool log_scale = true;
+  // The legend, in a row above the plot area (default shown); the plot's
+  // "legend" box hides it.
+  bool show_legend = true;
+  // Remember the teacher's choice of scale and legend between sessions
+  // (QSettings keys "plot/log_scale" and "plot/legend", which then win over
+  // the two fields above). Off by default, for tests and headless
+  // rendering, so they do not depend on what a person chose before.
+  bool use_settings = false;
   // False, naming the field, unless 0 < view_frames <= history_frames.
   bool Check(std::string* error) const;
 };
@@ -39,8 +56,14 @@ struct ConfidencePlotOptions {
 // there, and the span still provisional is shaded. Each action is marked at
 // its model's peak and labelled; implied actions sit apart on the axis as
 // hollow diamonds, provisional ones are hollow circles labelled "?", pending
-// ones grey. A vertical cursor shows the frame on screen. Drawn with
-// QCustomPlot (docs/plotting.md has the measurements behind the choice).
+// ones grey; labels are placed apart from each other and from every marker,
+// with a leader line when moved off their peak. A vertical cursor shows the
+// frame on screen. Above the plot, a row holds the scale switch (log or
+// linear), the legend switch and a readout of every model's value at the
+// frame under the mouse (at the cursor's frame when the mouse is not over
+// the plot); the legend is a row of its own between them and the plot area,
+// never over the curves. Drawn with QCustomPlot (docs/plotting.md has the
+// measurements behind the choice).
 class ConfidencePlot : public QWidget {
   Q_OBJECT
 
@@ -73,6 +96,18 @@ class ConfidencePlot : public QWidget {
   bool following() const { return following_; }
   // The plot itself, for tests that map values to pixels.
   QCustomPlot* custom_plot() const { return plot_; }
+  bool log_scale() const { return log_scale_; }
+  bool legend_shown() const { return legend_shown_; }
+  QCheckBox* log_scale_box() const { return log_box_; }
+  QCheckBox* legend_box() const { return legend_box_; }
+  // The frame under the mouse (-1 when the mouse is not over the plot).
+  int hover_frame() const { return hover_frame_; }
+  // The readout's text, plain: "frame 412: moveLeft(3) 1035.0, moveUp(3)
+  // 12.4" (the hovered frame, else the cursor's).
+  QString readout() const;
+  // Each peak label's box in the plot's pixels, as last laid out (one per
+  // mark in view, in marks() order; empty boxes for marks out of view).
+  const std::vector<QRectF>& label_boxes() const { return label_boxes_; }
 
   QSize sizeHint() const override { return QSize(800, 260); }
   QSize minimumSizeHint() const override { return QSize(300, 160); }
@@ -90,12 +125,17 @@ class ConfidencePlot : public QWidget {
   // Back to following the newest frame (what a double click does).
   void Follow();
   void Clear();
+  // The confidence axis logarithmic or linear; remembered when use_settings.
+  void SetLogScale(bool log);
+  // The legend row shown or hidden; remembered when use_settings.
+  void SetLegendShown(bool shown);
   // Applies pending changes and repaints now (normally done at the next
   // event loop turn, coalescing many AddFrame calls into one redraw).
   void Flush();
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
   struct FrameValues {
@@ -106,6 +146,14 @@ class ConfidencePlot : public QWidget {
   void ScheduleFlush();
   void Rebuild();
   void RebuildMarks();
+  // Places the peak labels in pixels, once the plot's layout is known
+  // (QCustomPlot::afterLayout, inside every replot).
+  void LayoutPeakLabels();
+  void UpdateLegendWrap();
+  void UpdateReadout();
+  void SetHover(int frame);
+  // A value as drawn: on the log axis, values under its floor sit on it.
+  double Drawn(double value) const;
   QColor ColorOf(const std::string& model);
 
   ConfidencePlotOptions options_;
@@ -123,9 +171,23 @@ class ConfidencePlot : public QWidget {
   QCPGraph* pending_marks_ = nullptr;
   QCPItemRect* provisional_span_ = nullptr;
   QCPAbstractItem* provisional_caption_ = nullptr;
-  std::vector<QCPAbstractItem*> labels_;  // an anchor and a label per mark
+  std::vector<QCPAbstractItem*> labels_;  // every item of the marks' labels
+  struct PeakLabel {
+    QCPAbstractItem* anchor = nullptr;  // at the mark, in plot coordinates
+    QCPItemText* text = nullptr;
+    QCPItemLine* leader = nullptr;
+  };
+  std::vector<PeakLabel> peak_labels_;  // one per mark
+  std::vector<QRectF> label_boxes_;
   QCPItemStraightLine* cursor_ = nullptr;
+  QCPItemStraightLine* hover_line_ = nullptr;
   int cursor_frame_ = -1;
+  int hover_frame_ = -1;
+  bool log_scale_ = true;
+  bool legend_shown_ = true;
+  QCheckBox* log_box_ = nullptr;
+  QCheckBox* legend_box_ = nullptr;
+  QLabel* readout_ = nullptr;
   bool following_ = true;
   bool dirty_ = false;
   bool flush_scheduled_ = false;

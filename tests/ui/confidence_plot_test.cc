@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 #include <qcustomplot.h>
+#include <QApplication>
+#include <QCheckBox>
+#include <QCoreApplication>
+#include <QDir>
 #include <QImage>
+#include <QMouseEvent>
+#include <QSettings>
 
 namespace heed::ui {
 namespace {
@@ -94,8 +100,9 @@ TEST(ConfidencePlot, MarksARecordedActionAtItsPeak) {
   EXPECT_DOUBLE_EQ(mark.confidence, 60);
   // A filled black marker is painted there.
   QCustomPlot* cp = plot.custom_plot();
-  const QPoint at(static_cast<int>(std::lround(cp->xAxis->coordToPixel(40))),
-                  static_cast<int>(std::lround(cp->yAxis->coordToPixel(60))));
+  // In the widget's image: the plot sits under the row of switches.
+  const QPoint at = cp->pos() + QPoint(static_cast<int>(std::lround(cp->xAxis->coordToPixel(40))),
+                                       static_cast<int>(std::lround(cp->yAxis->coordToPixel(60))));
   const QColor c = image.pixelColor(at);
   EXPECT_LT(c.lightness(), 60) << c.name().toStdString() << " at " << at.x() << "," << at.y();
   // The label sits just above the marker.
@@ -154,6 +161,167 @@ TEST(ConfidencePlot, ClearForgetsEverything) {
   EXPECT_TRUE(plot.marks().empty());
   EXPECT_TRUE(plot.LegendModels().empty());
   EXPECT_THROW(ConfidencePlot(nullptr, ConfidencePlotOptions{10, 20}), std::invalid_argument);
+}
+
+
+// Two models of one task as eq. (2) gives them: a lift peaking at 45 and a
+// carry peaking at 3741 (the second shared example's moveUp and moveLeft).
+FrameResult TwoModels(int frame) {
+  FrameResult f;
+  f.frame = frame;
+  f.live.frame = frame;
+  const double up = frame >= 20 && frame <= 40 ? 45.0 - 2.0 * std::abs(frame - 30) : 0.0;
+  const double left = frame >= 60 && frame <= 100 ? 3741.0 - 180.0 * std::abs(frame - 80) : 0.0;
+  f.live.confidence = {{"moveUp(3)", std::max(0.0, up)}, {"moveLeft(3)", std::max(0.0, left)}};
+  f.hammer.frame = -1;
+  return f;
+}
+
+// Pixels from the plot area's bottom to a value, as a share of its height.
+double HeightShare(ConfidencePlot& plot, double value) {
+  QCustomPlot* cp = plot.custom_plot();
+  const QRect area = cp->axisRect()->rect();
+  return (area.bottom() - cp->yAxis->coordToPixel(value)) / area.height();
+}
+
+TEST(ConfidencePlot, LogScaleShowsTheSmallestModelBesideTheBiggest) {
+  ConfidencePlot plot;
+  plot.resize(800, 300);
+  for (int f = 0; f < 120; ++f) plot.AddFrame(TwoModels(f));
+  plot.Flush();
+  plot.grab();
+  EXPECT_TRUE(plot.log_scale());  // the default
+  // moveUp's peak stands well clear of the axis, at more than a third of
+  // the height; on the linear axis it is a flat line under 2 %.
+  EXPECT_GT(HeightShare(plot, 45), 0.35);
+  EXPECT_LT(HeightShare(plot, 3741), 1.0);
+  plot.log_scale_box()->setChecked(false);
+  EXPECT_FALSE(plot.log_scale());
+  plot.grab();
+  EXPECT_LT(HeightShare(plot, 45), 0.02);
+  EXPECT_EQ(plot.custom_plot()->yAxis->scaleType(), QCPAxis::stLinear);
+}
+
+TEST(ConfidencePlot, TheScaleAndLegendChoicesAreRemembered) {
+  const QString dir = QDir::tempPath() + "/heed-confidence-plot-settings";
+  QDir(dir).removeRecursively();
+  QSettings::setDefaultFormat(QSettings::IniFormat);
+  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, dir);
+  QCoreApplication::setOrganizationName("heed-test");
+  QCoreApplication::setApplicationName("confidence-plot-test");
+  ConfidencePlotOptions options;
+  options.use_settings = true;
+  {
+    ConfidencePlot plot(nullptr, options);
+    EXPECT_TRUE(plot.log_scale());
+    plot.log_scale_box()->setChecked(false);
+    plot.legend_box()->setChecked(false);
+  }
+  {
+    ConfidencePlot plot(nullptr, options);
+    EXPECT_FALSE(plot.log_scale());
+    EXPECT_FALSE(plot.legend_shown());
+    EXPECT_FALSE(plot.log_scale_box()->isChecked());
+    plot.SetLogScale(true);
+  }
+  ConfidencePlot again(nullptr, options);
+  EXPECT_TRUE(again.log_scale());
+  // Without use_settings nothing is read: the options' defaults.
+  ConfidencePlot plain;
+  EXPECT_TRUE(plain.legend_shown());
+  QCoreApplication::setOrganizationName("");
+  QDir(dir).removeRecursively();
+}
+
+TEST(ConfidencePlot, TheLegendIsOutsideThePlotAreaAndCanBeHidden) {
+  ConfidencePlot plot;
+  plot.resize(800, 300);
+  for (int f = 0; f < 120; ++f) plot.AddFrame(TwoModels(f));
+  plot.Flush();
+  plot.grab();
+  QCustomPlot* cp = plot.custom_plot();
+  ASSERT_EQ(cp->legend->itemCount(), 2);
+  const QRect legend = cp->legend->outerRect();
+  const QRect area = cp->axisRect()->rect();
+  EXPECT_GT(legend.height(), 5);
+  EXPECT_FALSE(legend.intersects(area)) << "legend over the curves";
+  EXPECT_LE(legend.bottom(), area.top());
+  const int height_with_legend = area.height();
+  plot.legend_box()->setChecked(false);
+  plot.grab();
+  EXPECT_FALSE(plot.legend_shown());
+  EXPECT_FALSE(cp->legend->visible());
+  EXPECT_GT(cp->axisRect()->rect().height(), height_with_legend);  // the room goes to the curves
+}
+
+LiveAction Action(const std::string& name, std::vector<int> args, int begin, int end) {
+  LiveAction a;
+  a.action.name = name;
+  a.action.args = std::move(args);
+  a.action.begin_frame = begin;
+  a.action.end_frame = end;
+  a.action.lead_frame = begin;
+  a.action.peak_confidence = 50;
+  a.status = LiveActionStatus::kConfirmed;
+  return a;
+}
+
+TEST(ConfidencePlot, PeakLabelsAvoidEachOtherAndTheMarkers) {
+  // moveDown(1) and placeLeftOf(1,4) peak three frames apart at nearly the
+  // same height, and two more actions crowd beside them.
+  ConfidencePlot plot;
+  plot.resize(700, 260);
+  for (int f = 0; f < 300; ++f) {
+    FrameResult r;
+    r.frame = f;
+    r.live.frame = f;
+    auto bump = [f](int at, double peak) { return std::max(0.0, peak - 6.0 * std::abs(f - at)); };
+    r.live.confidence = {{"moveDown(1)", bump(200, 80)},
+                         {"placeLeftOf(1,4)", bump(203, 78)},
+                         {"moveLeft(1)", bump(190, 120)},
+                         {"moveUp(4)", bump(210, 60)}};
+    r.hammer.frame = -1;
+    plot.AddFrame(r);
+  }
+  plot.SetActions({Action("moveLeft", {1}, 180, 198), Action("moveDown", {1}, 199, 201),
+                   Action("placeLeftOf", {1, 4}, 202, 205), Action("moveUp", {4}, 206, 215)});
+  plot.grab();
+  ASSERT_EQ(plot.marks().size(), 4u);
+  const auto& boxes = plot.label_boxes();
+  ASSERT_EQ(boxes.size(), 4u);
+  QCustomPlot* cp = plot.custom_plot();
+  const QRectF area = cp->axisRect()->rect();
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    ASSERT_FALSE(boxes[i].isEmpty()) << i;
+    EXPECT_TRUE(area.contains(boxes[i])) << i;
+    for (size_t j = 0; j < i; ++j) EXPECT_FALSE(boxes[i].intersects(boxes[j])) << plot.marks()[i].label << " on " << plot.marks()[j].label;
+    for (const auto& mark : plot.marks()) {
+      const QPointF p(cp->xAxis->coordToPixel(mark.frame), cp->yAxis->coordToPixel(mark.confidence));
+      EXPECT_FALSE(boxes[i].contains(p)) << plot.marks()[i].label << " covers the marker of " << mark.label;
+    }
+  }
+}
+
+TEST(ConfidencePlot, HoverShowsEveryModelsValueAtThatFrame) {
+  ConfidencePlot plot;
+  plot.resize(800, 300);
+  for (int f = 0; f < 120; ++f) plot.AddFrame(TwoModels(f));
+  plot.Flush();
+  plot.grab();
+  QCustomPlot* cp = plot.custom_plot();
+  const QPoint at(static_cast<int>(std::lround(cp->xAxis->coordToPixel(80))), cp->axisRect()->rect().center().y());
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(cp, &move);
+  EXPECT_EQ(plot.hover_frame(), 80);
+  EXPECT_TRUE(plot.readout().contains("frame 80")) << plot.readout().toStdString();
+  EXPECT_TRUE(plot.readout().contains("moveLeft(3) 3741.0")) << plot.readout().toStdString();
+  // Off the plot area: the readout goes back to the frame on screen.
+  plot.SetCursorFrame(30);
+  QMouseEvent away(QEvent::MouseMove, QPoint(2, 2), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(cp, &away);
+  EXPECT_EQ(plot.hover_frame(), -1);
+  EXPECT_TRUE(plot.readout().contains("frame 30")) << plot.readout().toStdString();
+  EXPECT_TRUE(plot.readout().contains("moveUp(3) 45.0")) << plot.readout().toStdString();
 }
 
 }  // namespace
