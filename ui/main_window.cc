@@ -19,7 +19,6 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
 #include <QStandardPaths>
@@ -109,7 +108,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   if (options_.use_settings) {
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
-    restoreState(settings.value("window/state").toByteArray());
+    // Version 1: the robot panel is a tab beside the review; a layout saved
+    // before, with it under the parameters, is not restored.
+    restoreState(settings.value("window/state").toByteArray(), 1);
   }
 }
 
@@ -141,7 +142,9 @@ void MainWindow::BuildWidgets() {
   auto* charts = new QSplitter(Qt::Horizontal, lower);
   trv_bars_ = new TrvBars(charts);
   trv_bars_->setToolTip(tr("Each block's task relevance value (eq. 1); the line is the threshold"));
-  plot_ = new ConfidencePlot(charts);
+  ConfidencePlotOptions plot_options;
+  plot_options.use_settings = options_.use_settings;  // the scale and legend switches
+  plot_ = new ConfidencePlot(charts, plot_options);
   plot_->setToolTip(tr("Each inverse model's confidence (eq. 2) over time, actions marked at their "
                        "peak (Fig. 5); wheel to zoom, drag to pan"));
   charts->setStretchFactor(0, 1);
@@ -177,16 +180,15 @@ void MainWindow::BuildWidgets() {
   connect(review_, &ReviewPanel::DraftChanged, robot_panel_, &RobotPanel::ReviewChanged);
   robot_dock_ = new QDockWidget(tr("Robot"), this);
   robot_dock_->setObjectName("RobotDock");
-  // Scrolled, so the panel's full height does not squeeze the review dock
-  // above it at 1280x800.
-  auto* robot_scroll = new QScrollArea(this);
-  robot_scroll->setWidgetResizable(true);
-  robot_scroll->setFrameShape(QFrame::NoFrame);
-  robot_scroll->setWidget(robot_panel_);
-  robot_dock_->setWidget(robot_scroll);
+  // A tab beside the review, with the review's height: every control and
+  // the step list are on screen at 1280x800 without scrolling, and nothing
+  // moves under the teacher's pointer. The tabs sit on top, where they are
+  // seen.
+  robot_dock_->setWidget(robot_panel_);
   addDockWidget(Qt::RightDockWidgetArea, robot_dock_);
-  tabifyDockWidget(parameters_dock_, robot_dock_);
-  parameters_dock_->raise();
+  tabifyDockWidget(review_dock_, robot_dock_);
+  setTabPosition(Qt::RightDockWidgetArea, QTabWidget::North);
+  review_dock_->raise();
   resizeDocks({review_dock_}, {500}, Qt::Horizontal);
   resizeDocks({review_dock_, parameters_dock_}, {600, 200}, Qt::Vertical);
 
@@ -821,7 +823,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   if (options_.use_settings) {
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());
-    settings.setValue("window/state", saveState());
+    settings.setValue("window/state", saveState(1));
   }
   runner_->Stop();
   QMainWindow::closeEvent(event);

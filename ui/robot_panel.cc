@@ -249,12 +249,24 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   approval_ = new QLabel(this);
   approval_->setWordWrap(true);
   approval_->setStyleSheet("color: #707070;");
+  approval_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  // Two lines whatever it says, for the same reason as the outcome line.
+  approval_->setFixedHeight(2 * approval_->fontMetrics().lineSpacing() + 2);
   layout->addWidget(approval_);
 
+  // The outcome line is always there, two lines high, so an outcome
+  // appearing moves no button: a click aimed at Dry run after Connect lands
+  // on Dry run.
   message_ = new QLabel(this);
+  message_->setObjectName("RobotMessage");
   message_->setWordWrap(true);
   message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  message_->hide();  // until there is an outcome to show
+  message_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  message_->setMinimumHeight(2 * message_->fontMetrics().lineSpacing() + 2);
+  message_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
+  message_->setFixedHeight(message_->minimumHeight());
+  message_->setText(QString("<span style='color:%1'>%2</span>")
+                        .arg(kQuietColour.name(), tr("No robot call yet: Connect, then Dry run.")));
   layout->addWidget(message_);
 
   list_title_ = new QLabel(tr("Steps"), this);
@@ -402,8 +414,8 @@ void RobotPanel::ShowOutcome(LinkStatus status, const std::string& given) {
   const QColor colour = status == LinkStatus::kOk ? kOkColour : kFailColour;
   message_->setText(QString("<b style='color:%1'>%2:</b> %3")
                         .arg(colour.name(), StatusHeading(status).toHtmlEscaped(), Q(message).toHtmlEscaped()));
+  // The whole message in the tooltip: two lines may cut a long one.
   message_->setToolTip(message_text_);
-  message_->show();
   if (link_) {
     connection_->setText(link_->connected() ? tr("connected to %1").arg(Q(link_->options().url))
                                             : tr("not connected"));
@@ -528,7 +540,6 @@ void RobotPanel::Cancel() {
   if (busy_ && link_) {
     link_->Cancel();
     message_->setText(tr("Asking the robot to stop after the current step ..."));
-    message_->show();
   }
 }
 

@@ -18,6 +18,7 @@
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTcpServer>
@@ -388,6 +389,82 @@ TEST(RobotPanelInWindow, ExportAndThePanelTakeTheReviewThroughExportDraft) {
   EXPECT_FALSE(panel->approve_box()->isChecked());
   EXPECT_FALSE(panel->send_button()->isEnabled());
 }
+
+
+// The panel's place in the window (issue 26): a tab beside the review with
+// the review's height, never scrolled, every control and the step list on
+// screen at 1600x900 and 1280x800; an outcome appearing after Connect moves
+// no button, so the next click lands on Dry run.
+void ExpectRobotPanelFits(QSize size) {
+  SCOPED_TRACE(std::to_string(size.width()) + "x" + std::to_string(size.height()));
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  MainWindow window(options);
+  window.resize(size);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  RobotPanel* panel = window.robot_panel();
+  auto* dock = window.findChild<QDockWidget*>("RobotDock");
+  auto* review = window.findChild<QDockWidget*>("ReviewDock");
+  ASSERT_NE(dock, nullptr);
+  ASSERT_NE(review, nullptr);
+  // Tabbed with the review, not with the parameters.
+  const auto beside = window.tabifiedDockWidgets(dock);
+  EXPECT_TRUE(beside.contains(review));
+  EXPECT_FALSE(beside.contains(window.findChild<QDockWidget*>("ParametersDock")));
+  EXPECT_EQ(dock->widget(), panel) << "the panel sits in its dock unscrolled";
+  for (QWidget* w = panel; w != nullptr; w = w->parentWidget()) EXPECT_EQ(qobject_cast<QScrollArea*>(w), nullptr);
+  dock->raise();
+  QApplication::processEvents();
+  ASSERT_TRUE(panel->isVisible());
+  const QRect shown = panel->rect();
+  auto expect_on_screen = [&](QWidget* w, const char* what) {
+    ASSERT_TRUE(w->isVisible()) << what;
+    const QRect r(w->mapTo(panel, QPoint(0, 0)), w->size());
+    EXPECT_TRUE(shown.contains(r)) << what << " at " << r.x() << "," << r.y() << " " << r.width() << "x"
+                                   << r.height() << " outside the panel's " << shown.width() << "x"
+                                   << shown.height();
+    const QRect in_window(w->mapTo(&window, QPoint(0, 0)), w->size());
+    EXPECT_TRUE(window.rect().contains(in_window)) << what;
+    EXPECT_GE(w->height(), w->minimumSizeHint().height()) << what << " squeezed";
+  };
+  expect_on_screen(panel->url_edit(), "URL");
+  expect_on_screen(panel->connect_button(), "Connect");
+  expect_on_screen(panel->dry_run_button(), "Dry run");
+  expect_on_screen(panel->approve_box(), "approval");
+  expect_on_screen(panel->send_button(), "Send");
+  expect_on_screen(panel->cancel_button(), "Cancel");
+  expect_on_screen(panel->progress_bar(), "progress");
+  expect_on_screen(panel->step_list(), "steps");
+  expect_on_screen(panel->desk_view(), "desks");
+  // Room for a task's steps: eight rows of the list at once.
+  EXPECT_GE(panel->step_list()->viewport()->height(), 8 * panel->step_list()->fontMetrics().height())
+      << "the step list is " << panel->step_list()->viewport()->height() << " px";
+
+  // Connect to nobody: the outcome appears, and Dry run stays where it was.
+  const QPoint dry_run_before = panel->dry_run_button()->mapTo(&window, QPoint(0, 0));
+  QTcpServer probe;
+  ASSERT_TRUE(probe.listen(QHostAddress::LocalHost, 0));
+  const int port = probe.serverPort();
+  probe.close();
+  panel->url_edit()->setText(QString("ws://127.0.0.1:%1").arg(port));
+  QTest::mouseClick(panel->connect_button(), Qt::LeftButton);
+  QApplication::processEvents();
+  ASSERT_EQ(panel->last_status(), LinkStatus::kUnreachable);
+  EXPECT_EQ(panel->dry_run_button()->mapTo(&window, QPoint(0, 0)), dry_run_before);
+  // The click meant for Dry run lands on it: nothing to check yet, said so.
+  const QPoint aim = dry_run_before + panel->dry_run_button()->rect().center();
+  QWidget* under = window.childAt(aim);
+  ASSERT_EQ(under, panel->dry_run_button());
+  QTest::mouseClick(under, Qt::LeftButton, Qt::NoModifier, under->mapFrom(&window, aim));
+  EXPECT_EQ(panel->last_status(), LinkStatus::kBadRequest);
+  EXPECT_TRUE(Contains(panel->message().toStdString(), "no task to check")) << panel->message().toStdString();
+}
+
+TEST(RobotPanelInWindow, FitsBesideTheReviewAt1600x900) { ExpectRobotPanelFits(QSize(1600, 900)); }
+
+TEST(RobotPanelInWindow, FitsBesideTheReviewAt1280x800) { ExpectRobotPanelFits(QSize(1280, 800)); }
 
 }  // namespace
 }  // namespace heed::ui
