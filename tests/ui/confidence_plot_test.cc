@@ -103,7 +103,14 @@ TEST(ConfidencePlot, MarksARecordedActionAtItsPeak) {
   // In the widget's image: the plot sits under the row of switches.
   const QPoint at = cp->pos() + QPoint(static_cast<int>(std::lround(cp->xAxis->coordToPixel(40))),
                                        static_cast<int>(std::lround(cp->yAxis->coordToPixel(60))));
-  const QColor c = image.pixelColor(at);
+  // The darkest pixel around the marker's centre (antialiased edges).
+  QColor c = image.pixelColor(at);
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const QColor p = image.pixelColor(at + QPoint(dx, dy));
+      if (p.lightness() < c.lightness()) c = p;
+    }
+  }
   EXPECT_LT(c.lightness(), 60) << c.name().toStdString() << " at " << at.x() << "," << at.y();
   // The label sits just above the marker.
   bool label = false;

@@ -72,20 +72,19 @@ TEST(LayoutLabels, BlocksSideBySideGetLabelsApartWithLeaders) {
   EXPECT_DOUBLE_EQ(placed[0].box.bottom(), requests[0].target.top());
 }
 
-// A fifth block between four crowded ones: no place touches it, so its
-// label goes further and a leader line leads back.
+// A block ringed by what must stay clear (tags all round it): no place
+// touches it, so its label goes further and a leader line leads back.
 TEST(LayoutLabels, ALabelMovedAwayGetsALeaderLine) {
-  auto requests = Row(5);
-  std::swap(requests[0], requests[2]);  // the middle block chooses last
-  std::swap(requests[2], requests[4]);
-  const auto placed = LayoutLabels(requests, {}, QRectF(0, 0, 640, 480));
-  int leaders = 0;
-  for (size_t i = 0; i < placed.size(); ++i) {
-    ASSERT_TRUE(placed[i].placed) << i;
-    for (size_t j = 0; j < i; ++j) EXPECT_FALSE(Overlap(placed[i].box, placed[j].box)) << i << " on " << j;
-    leaders += placed[i].leader;
-  }
-  EXPECT_GE(leaders, 1);
+  LabelRequest r;
+  r.target = QRectF(100, 100, 20, 20);
+  r.sizes = {QSizeF(60, 16)};
+  const std::vector<QRectF> ring = {QRectF(40, 60, 140, 38), QRectF(40, 122, 140, 38), QRectF(40, 98, 58, 24),
+                                    QRectF(122, 98, 58, 24)};
+  const auto placed = LayoutLabels({r}, ring, QRectF(0, 0, 640, 480));
+  ASSERT_TRUE(placed[0].placed);
+  EXPECT_TRUE(placed[0].leader);
+  for (const QRectF& k : ring) EXPECT_FALSE(Overlap(placed[0].box, k));
+  EXPECT_TRUE(r.target.adjusted(-0.01, -0.01, 0.01, 0.01).contains(placed[0].leader_to));
 }
 
 TEST(LayoutLabels, ShortensWhenCrowdedAndNeverCoversWhatMustStayClear) {
