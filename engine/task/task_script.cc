@@ -318,6 +318,7 @@ std::string TaskScriptToJson(const ApprovedTask& task) {
       s["confidence"] = rec.confidence;
       s["conf_ratio"] = rec.conf_ratio;
       if (!rec.recognized.name.empty()) s["recognized"] = rec.recognized.ToString();
+      if (rec.agreement_of > 0) s["agreement"] = {{"agree", rec.agreement}, {"of", rec.agreement_of}};
     }
     j["steps"].push_back(s);
   }
@@ -455,6 +456,23 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
       if (!r.String(s["recognized"], at + ".recognized", &recognized)) return {r.status(), {}};
       Status parsed = ParseAction(recognized, &rec.recognized);
       if (!parsed.ok()) return Fail(source, at + ".recognized", parsed.message());
+    }
+    if (s.contains("agreement")) {
+      // Optional (a task voted from several demonstrations); readers
+      // before it ignore it.
+      const Json& g = s["agreement"];
+      const std::string gp = at + ".agreement";
+      if (!r.Object(g, gp)) return {r.status(), {}};
+      const Json* agree = r.Member(g, "agree", gp, "how many demonstrations read the step");
+      const Json* of = r.Member(g, "of", gp, "how many demonstrations there were");
+      if (!agree || !of || !r.Int(*of, gp + ".of", &rec.agreement_of, 1) ||
+          !r.Int(*agree, gp + ".agree", &rec.agreement, 0)) {
+        return {r.status(), {}};
+      }
+      if (rec.agreement > rec.agreement_of) {
+        return Fail(source, gp + ".agree",
+                    "expected at most " + std::to_string(rec.agreement_of) + " (of), got " + std::to_string(rec.agreement));
+      }
     }
     result.task.steps.push_back(action);
     result.task.records.push_back(rec);

@@ -87,10 +87,16 @@ struct StepRecord {
   double conf_ratio = 0;  // eq. (3) ratio while leading
   // What the recogniser said, for a corrected step (name empty otherwise).
   TaskAction recognized;
+  // A task voted from several demonstrations (engine/consensus): this step
+  // was read by `agreement` of `agreement_of` of them; 0 of 0 when the
+  // task comes from one demonstration.
+  int agreement = 0;
+  int agreement_of = 0;
   bool operator==(const StepRecord& o) const {
     return origin == o.origin && begin_frame == o.begin_frame && end_frame == o.end_frame &&
            lead_frame == o.lead_frame && confidence == o.confidence &&
-           conf_ratio == o.conf_ratio && recognized == o.recognized;
+           conf_ratio == o.conf_ratio && recognized == o.recognized && agreement == o.agreement &&
+           agreement_of == o.agreement_of;
   }
 };
 
@@ -119,7 +125,7 @@ struct ApprovedTask {
 //    "desk":{...},"registered":[4],"registrations":[{"block":4,"frame":30}],
 //    "steps":[{"action":"moveUp","args":[1],"text":"moveUp(1)",
 //              "provenance":"confirmed","frames":{"begin":..,"end":..,"lead":..},
-//              "confidence":57,"conf_ratio":1.6}, ...],
+//              "confidence":57,"conf_ratio":1.6,"agreement":{"agree":2,"of":3}}, ...],
 //    "script":["moveUp(1)", ...]}
 std::string TaskScriptToJson(const ApprovedTask& task);
 
