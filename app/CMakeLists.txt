@@ -14,6 +14,7 @@ add_executable(heed
   gui_command.cc
   render_command.cc
   export_command.cc
+  consensus_command.cc
   simon_sim_command.cc
   send_command.cc
   record_command.cc
@@ -21,4 +22,4 @@ add_executable(heed
   export_csv_command.cc
 )
 target_compile_definitions(heed PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
-target_link_libraries(heed PRIVATE heed_ui heed_robot heed_session heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval ${OpenCV_LIBS})
+target_link_libraries(heed PRIVATE heed_consensus heed_ui heed_robot heed_session heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval ${OpenCV_LIBS})

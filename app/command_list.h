@@ -15,6 +15,7 @@ int RunEval(const std::vector<std::string>& args);
 int RunGui(const std::vector<std::string>& args);
 int RunRender(const std::vector<std::string>& args);
 int RunExport(const std::vector<std::string>& args);
+int RunConsensus(const std::vector<std::string>& args);
 int RunSimonSim(const std::vector<std::string>& args);
 int RunSend(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);

@@ -12,6 +12,7 @@ const std::vector<Command>& Commands() {
       {"recognize", "recognise the demonstrated task from two camera streams (JSON)", RunRecognize},
       {"run", "the main job: recognise the default simulated demonstration, headless", RunRun},
       {"eval", "run scenarios from pixels and score them against their expected task (Table I)", RunEval},
+      {"consensus", "combine several recognitions of one task into one script, each step's agreement", RunConsensus},
       {"export", "write the approved task script (heed-task/1) of a recognised demonstration", RunExport},
       {"simon-sim", "Simon's stand-in: a rosbridge server that carries out task scripts", RunSimonSim},
       {"send", "send a task script to the robot over rosbridge, step by step", RunSend},

@@ -6,11 +6,14 @@
 #include <cstring>
 #include <sys/stat.h>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/command_list.h"
+#include "engine/consensus/consensus_export.h"
+#include "engine/consensus/consensus_json.h"
 #include "engine/perception/desk_layout.h"
 #include "engine/task/review_folder.h"
 #include "engine/task/task_export.h"
@@ -29,6 +32,9 @@ void PrintExportHelp() {
       "\"implied\" for a lift or lowering no model led). REVIEW is a review folder of\n"
       "the teaching station (docs/review-folder.md): the task as the teacher left it,\n"
       "every journalled edit replayed; it is refused while a step is still pending.\n"
+      "A consensus (`heed consensus --json`, heed-consensus/1) is approved as voted,\n"
+      "each step with its agreement (k of n demonstrations); its open questions are\n"
+      "printed as warnings.\n"
       "The desk comes from --scenario or --layout; a review of a scenario file takes\n"
       "its desk from that scenario when neither is given.\n\n"
       "options:\n"
@@ -143,6 +149,7 @@ int RunExport(const std::vector<std::string>& args) {
     approved_by = user && *user ? user : "teacher";
   }
   TaskDraft draft;
+  std::optional<ApprovedTask> consensus_task;
   if (is_review) {
     draft = std::move(reviewed);
   } else {
@@ -151,15 +158,36 @@ int RunExport(const std::vector<std::string>& args) {
       std::fprintf(stderr, "heed export: %s\n", error.c_str());
       return 1;
     }
-    const RecognitionRead recognition = ParseRecognitionJson(text, input);
-    if (!recognition.status.ok()) {
-      std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
-      return 1;
+    const nlohmann::json probe = nlohmann::json::parse(text, nullptr, false);
+    if (probe.is_object() && probe.value("format", std::string()) == kConsensusFormat) {
+      // A consensus of several demonstrations: every step as voted, with
+      // its agreement (docs/consensus.md).
+      Consensus consensus;
+      if (Status s = ParseConsensusJson(text, input, &consensus); !s.ok()) {
+        std::fprintf(stderr, "heed export: %s\n", s.message().c_str());
+        return 1;
+      }
+      for (const ConsensusQuestion& q : consensus.questions) {
+        std::fprintf(stderr, "warning: %s: open question (%s): %s\n", input.c_str(), q.kind.c_str(), q.why.c_str());
+      }
+      consensus_task.emplace();
+      if (Status s = ExportConsensus(consensus, name, desk, Approval{approved_by, ""}, &*consensus_task); !s.ok()) {
+        std::fprintf(stderr, "heed export: %s: %s\n", input.c_str(), s.message().c_str());
+        return 1;
+      }
+    } else {
+      const RecognitionRead recognition = ParseRecognitionJson(text, input);
+      if (!recognition.status.ok()) {
+        std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
+        return 1;
+      }
+      draft = DraftApprovedAsRecognized(name, recognition);
     }
-    draft = DraftApprovedAsRecognized(name, recognition);
   }
   ApprovedTask task;
-  if (Status s = ExportDraft(draft, desk, Approval{approved_by, ""}, &task); !s.ok()) {
+  if (consensus_task) {
+    task = std::move(*consensus_task);
+  } else if (Status s = ExportDraft(draft, desk, Approval{approved_by, ""}, &task); !s.ok()) {
     std::fprintf(stderr, "heed export: %s: %s\n", input.c_str(), s.message().c_str());
     return 1;
   }

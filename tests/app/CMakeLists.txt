@@ -25,3 +25,8 @@ add_test(NAME heed_eval_merge_refuses_number_beyond_double
   COMMAND heed eval --merge ${CMAKE_CURRENT_BINARY_DIR}/huge_number_report.json)
 set_tests_properties(heed_eval_merge_refuses_number_beyond_double PROPERTIES
   PASS_REGULAR_EXPRESSION "heed eval --merge: [^\n]*huge_number_report.json: not JSON \\([^\n]*number overflow")
+# `heed consensus` on hand-made recognitions, its refusals, and `heed export`
+# of a consensus (issue 27).
+add_test(NAME heed_consensus_cli
+  COMMAND ${CMAKE_COMMAND} -DHEED=$<TARGET_FILE:heed> -DDATA=${CMAKE_SOURCE_DIR}/tests/data/robot
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consensus_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/consensus_cli.cmake)
