@@ -202,9 +202,10 @@ std::string ConsensusToText(const Consensus& c) {
   }
   text += "# registered:";
   for (const ConsensusRegistration& r : c.registrations) {
-    if (r.registered) text += " " + std::to_string(r.block) + " (" + std::to_string(r.agreement) + " of " + std::to_string(r.of) + ")";
+    if (!r.registered) continue;
+    text += " " + std::to_string(r.block) + " (" + std::to_string(r.agreement) + " of " + std::to_string(r.of) + ")";
   }
-  text += "\n";
+  text += c.registered.empty() ? " none\n" : "\n";
   for (const ConsensusRegistration& r : c.registrations) {
     if (!r.registered) {
       text += "#   block " + std::to_string(r.block) + " registered by " + std::to_string(r.agreement) + " of " +

@@ -57,7 +57,7 @@ if(NOT format STREQUAL "heed-consensus/1" OR NOT steps EQUAL 8 OR NOT agreement 
    OR NOT questions EQUAL 0 OR NOT outvoted EQUAL 2)
   message(FATAL_ERROR "unexpected consensus JSON:\n${json}")
 endif()
-if(NOT script MATCHES "\"moveUp\\(1\\)\", *\"moveLeft\\(1\\)\", *\"moveDown\\(1\\)\", *\"placeRightOf\\(1,4\\)\"")
+if(NOT script MATCHES "\"moveUp\\(1\\)\",[ \n]*\"moveLeft\\(1\\)\",[ \n]*\"moveDown\\(1\\)\",[ \n]*\"placeRightOf\\(1,4\\)\"")
   message(FATAL_ERROR "unexpected consensus script: ${script}")
 endif()
 

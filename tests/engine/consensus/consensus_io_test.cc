@@ -78,7 +78,7 @@ TEST(DemonstrationReader, RefusesWhatIsNotARecognitionNamingTheFile) {
   s = ReadDemonstration(garbage, &d);
   EXPECT_NE(s.message().find(garbage + ": not valid JSON"), std::string::npos) << s.message();
   s = ReadDemonstration(TempPath("missing.json"), &d);
-  EXPECT_NE(s.message().find("missing.json: cannot open"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(TempPath("missing.json") + ": cannot open"), std::string::npos) << s.message();
   const std::string dir = TempPath("plain-dir");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   s = ReadDemonstration(dir, &d);
