@@ -5,6 +5,17 @@ add_library(heed_hammer
   confidence.cc
   block_motion.cc
   forward_models.cc
+  hammer_options.cc
+  place_rule.cc
+  recognized_action.cc
+  reference_preference.cc
+  block_episodes.cc
+  model_bank.cc
+  lead_candidates.cc
+  action_script.cc
+  action_filter.cc
+  place_resolver.cc
+  pending_resolver.cc
   hammer.cc
   recognized_action_json.cc
   questions.cc

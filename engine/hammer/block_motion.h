@@ -27,14 +27,15 @@ struct MotionOptions {
   // (m, default 0.002).
   double noise_two_cameras_m = 0.002;
   // Position noise (1 sigma, per axis) of a block seen by one camera
-  // (m, default 0.004). Measured on pipeline traces: under 1 mm frame to
-  // frame, but a single camera's depth can jump by 2-5 cm when the tags it
-  // sees change, which at 0.002 made a spurious moveRight(1) in
-  // task1-sloppy-r1. Larger values widen the motion margin (about 14 mm over
-  // the window at 0.004) until a lift seen by one camera is too slow to
-  // count as motion: with the stale-gap bridge (pipeline), 0.004 keeps both
-  // examples and fixes task1-sloppy-r1; 0.006 loses task 2's first
-  // moveUp(1), 0.008 task 1's moveUp(1).
+  // (m, default 0.004). Measured on the development set's pipeline traces:
+  // under 1 mm frame to frame, but a single camera's depth can jump by 2-5
+  // cm when the tags it sees change, which at 0.002 read as a spurious
+  // lateral move during a sloppy demonstrator's carry. Larger values widen
+  // the motion margin (about 14 mm over the window at 0.004) until a lift
+  // seen by one camera is too slow to count as motion: with the stale-gap
+  // bridge (pipeline), 0.004 keeps the lifts of both shared examples and
+  // loses the spurious move; 0.006 loses task 2's first lift of block 1,
+  // 0.008 task 1's.
   double noise_one_camera_m = 0.004;
   // Position noise of a block the stale-gap bridge interpolated while it
   // was hidden (m, default 0.001): a straight line between two sightings

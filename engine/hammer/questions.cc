@@ -69,8 +69,8 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       // Fig. 5(d): another place of the same block read about as high.
       if (a.runner_up.empty() || !IsPlaceName(a.runner_up) || ActorOf(a.runner_up) != a.args.front()) continue;
       if (a.margin >= options.place_margin_fraction * own) continue;
-      if (a.place_choice == "registered" || a.place_choice == "relevance") continue;
-      if (a.place_choice == "closer" && std::abs(a.place_gap_m) >= options.place_doubt_gap_m) continue;
+      if (a.place_choice == PlaceRule::kRegistered || a.place_choice == PlaceRule::kRelevance) continue;
+      if (a.place_choice == PlaceRule::kCloser && std::abs(a.place_gap_m) >= options.place_doubt_gap_m) continue;
       Question q;
       q.kind = "place";
       q.step = i;
@@ -79,10 +79,11 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       q.readings = {name, a.runner_up};
       q.why = a.margin < 0 ? Format("the tie-break chose it over a reading %.0f higher (Fig. 5(d))", -a.margin)
                            : Format("its place model led the other by %.0f of %.0f only", a.margin, own);
-      if (a.place_choice == "closer") {
+      if (a.place_choice == PlaceRule::kCloser) {
         q.why += Format("; its spot is only %.1f cm nearer", 100 * std::abs(a.place_gap_m));
-      } else if (!a.place_choice.empty()) {
-        q.why += "; nothing but the " + std::string(a.place_choice == "trv" ? "references' TRV" : "block ids") +
+      } else if (a.place_choice != PlaceRule::kNone) {
+        q.why += "; nothing but the " +
+                 std::string(a.place_choice == PlaceRule::kTrv ? "references' TRV" : "block ids") +
                  " told them apart";
       }
       questions.push_back(q);

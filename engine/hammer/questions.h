@@ -44,9 +44,9 @@ struct QuestionOptions {
   // Ask about a carry that turns back: a horizontal move of a block whose
   // next action is the opposite horizontal move, with no lowering or place
   // between. A carry to a spot does not turn back; the weaker of the two is
-  // more likely the hand's wobble over a hidden block (devset
-  // task2-slow-r3/-r4-distract) than a step of the task. Asked about the
-  // weaker one (default true).
+  // more likely the wobble of a carry the hand hides (its track, bridged
+  // over the hidden frames, turns back and forth) than a step of the task.
+  // Asked about the weaker one (default true).
   bool ask_reversals = true;
 
   bool Check(std::string* error) const;

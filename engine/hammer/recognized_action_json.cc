@@ -13,8 +13,8 @@ nlohmann::json RecognizedActionToJson(const RecognizedAction& a) {
           {"runner_up", a.runner_up},
           {"margin", a.margin},
           {"implied", a.implied}};
-  if (!a.place_choice.empty()) {
-    j["place_choice"] = a.place_choice;
+  if (a.place_choice != PlaceRule::kNone) {
+    j["place_choice"] = PlaceRuleName(a.place_choice);
     j["place_gap_m"] = a.place_gap_m;
   }
   return j;

@@ -428,7 +428,7 @@ TEST(Hammer, Task2RegisteredBlockWinsEvenWhenTheOtherSpotIsCloser) {
   // The place says what settled the tie, for the question rule: the
   // registration, though block 3's spot was the nearer one.
   ASSERT_FALSE(actions.empty());
-  EXPECT_EQ(actions.back().place_choice, "registered");
+  EXPECT_EQ(actions.back().place_choice, PlaceRule::kRegistered);
   EXPECT_LT(actions.back().place_gap_m, 0) << "block 3's spot is nearer";
 }
 

@@ -54,25 +54,26 @@ TEST(Questions, CloseOrTieBrokenPlaceIsAsked) {
 // a spot clearly nearer. A tie settled by the TRV, by the ids, or by a spot
 // nearer by less than place_doubt_gap_m is.
 TEST(Questions, TiedPlaceIsAskedOnlyWhenNoRuleWithAReasonSettledIt) {
-  auto tied = [](const std::string& choice, double gap_m) {
+  auto tied = [](PlaceRule choice, double gap_m) {
     RecognizedAction a = Action("placeRightOf", {1, 4}, 30, "placeLeftOf(1,3)", 0, 100, 130);
     a.place_choice = choice;
     a.place_gap_m = gap_m;
     return std::vector<RecognizedAction>{a};
   };
-  EXPECT_TRUE(AskQuestions(tied("registered", 0), {}, kHighTrv, {4}).empty());
-  EXPECT_TRUE(AskQuestions(tied("relevance", 0), {}, kHighTrv, {}).empty());
-  EXPECT_TRUE(AskQuestions(tied("closer", 0.03), {}, kHighTrv, {}).empty());
-  for (const auto& [choice, gap_m] : std::vector<std::pair<std::string, double>>{
-           {"closer", 0.004}, {"closer", -0.006}, {"trv", 0}, {"id", 0}}) {
+  EXPECT_TRUE(AskQuestions(tied(PlaceRule::kRegistered, 0), {}, kHighTrv, {4}).empty());
+  EXPECT_TRUE(AskQuestions(tied(PlaceRule::kRelevance, 0), {}, kHighTrv, {}).empty());
+  EXPECT_TRUE(AskQuestions(tied(PlaceRule::kCloser, 0.03), {}, kHighTrv, {}).empty());
+  for (const auto& [choice, gap_m] : std::vector<std::pair<PlaceRule, double>>{
+           {PlaceRule::kCloser, 0.004}, {PlaceRule::kCloser, -0.006}, {PlaceRule::kTrv, 0}, {PlaceRule::kId, 0}}) {
     const auto q = AskQuestions(tied(choice, gap_m), {}, kHighTrv, {});
-    ASSERT_EQ(q.size(), 1u) << choice << " " << gap_m;
+    ASSERT_EQ(q.size(), 1u) << PlaceRuleName(choice) << " " << gap_m;
     EXPECT_EQ(q[0].kind, "place");
-    EXPECT_NE(q[0].why.find(choice == "closer" ? "nearer" : "told them apart"), std::string::npos) << q[0].why;
+    EXPECT_NE(q[0].why.find(choice == PlaceRule::kCloser ? "nearer" : "told them apart"), std::string::npos)
+        << q[0].why;
   }
   QuestionOptions strict;
   strict.place_doubt_gap_m = 0.05;
-  EXPECT_EQ(AskQuestions(tied("closer", 0.03), {}, kHighTrv, {}, strict).size(), 1u);
+  EXPECT_EQ(AskQuestions(tied(PlaceRule::kCloser, 0.03), {}, kHighTrv, {}, strict).size(), 1u);
 }
 
 TEST(Questions, MoveThatBarelyLedIsAskedWithNoneAsAnAnswer) {
