@@ -16,7 +16,9 @@ packages=(
   libqcustomplot-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
-  # the roslibjs conformance test of the robot link (tests/robot/js)
+  # the roslibjs conformance test of the robot link (tests/robot/js): node 18
+  # on Debian 12; roslib 2.1's packages ask for 20, so npm ci below warns
+  # EBADENGINE, but they work on 18 (tests/robot/CMakeLists.txt)
   nodejs
 )
 # Debian's npm; a node.js that ships its own npm needs no package for it.
