@@ -4,7 +4,6 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include <QAction>
@@ -74,6 +73,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   setWindowTitle(tr("Heed teaching station"));
   setObjectName("MainWindow");
   runner_ = new PipelineRunner(this);
+  review_session_ = std::make_unique<ReviewSession>();
   BuildWidgets();
   BuildMenus();
   connect(runner_, &PipelineRunner::Opened, this, &MainWindow::OnOpened);
@@ -116,6 +116,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
 MainWindow::~MainWindow() {
   // The worker publishes into the runner: stop it before the widgets go.
   runner_->Stop();
+  // The panel observes the review: detach it before the review goes.
+  review_->SetSession(nullptr);
 }
 
 void MainWindow::BuildWidgets() {
@@ -157,6 +159,7 @@ void MainWindow::BuildWidgets() {
   setCentralWidget(central);
 
   review_ = new ReviewPanel(this);
+  review_->SetSession(review_session_.get());
   review_dock_ = new QDockWidget(tr("Task review"), this);
   review_dock_->setObjectName("ReviewDock");
   review_dock_->setWidget(review_);
@@ -225,11 +228,15 @@ void MainWindow::BuildWidgets() {
       actions.push_back(a);
     }
     if (review_->reviewing()) plot_->SetActions(Confirmed(actions));
-    MirrorEditsToSession();
+    // What the last export said belonged to the review as it was.
+    if (!review_message_.isEmpty()) {
+      review_message_.clear();
+      UpdateStatus();
+    }
   });
-  review_->SetRedecider([this](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
-                               std::vector<RecognizedAction>* actions, std::string* error) {
-    return Redecide(removed, added, actions, error);
+  review_session_->SetRecognizer([this](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                                        std::vector<RecognizedAction>* actions) {
+    return Redecide(removed, added, actions);
   });
   connect(parameters_, &ParametersPanel::ParametersChanged, this, &MainWindow::OnParametersChanged);
   UpdateStatus();
@@ -287,6 +294,9 @@ void MainWindow::BuildMenus() {
   review->addAction(tr("Move step up\tCtrl+Up"), review_, [this] { review_->MoveSelected(-1); });
   review->addAction(tr("Move step down\tCtrl+Down"), review_, [this] { review_->MoveSelected(1); });
   review->addSeparator();
+  review->addAction(tr("Next step to check\tF8"), review_, &ReviewPanel::SelectNextNeedingAttention);
+  review->addAction(tr("Confirm the remaining steps\tCtrl+Enter"), review_, &ReviewPanel::ConfirmRemaining);
+  review->addSeparator();
   review->addAction(tr("Remove registration"), review_, &ReviewPanel::RemoveSelectedRegistration);
   review->addAction(tr("Add registration"), review_, &ReviewPanel::AddRegistration);
 
@@ -326,8 +336,7 @@ bool MainWindow::OpenSource(const std::string& spec, int last_frame) {
   }
   pending_review_.clear();
   reopened_.reset();
-  folder_.reset();
-  review_->ClearDraft();
+  review_session_->End();
   StartRun(std::move(opener), spec, last_frame);
   return true;
 }
@@ -342,70 +351,43 @@ std::string MainWindow::SessionsRoot() const {
 bool MainWindow::OpenSession(const std::string& dir, int last_frame) {
   // Read on this thread first, so a folder that is not a session is said
   // at once; the worker opens its own reader for the frames.
-  SessionReader reader;
-  const Status opened = reader.Open(dir);
-  if (!opened.ok()) {
-    ShowError(tr("Cannot open the session"), Q(opened.message()));
-    return false;
-  }
-  std::vector<SessionEdit> edits;
-  if (const Status read = reader.ReadEdits(&edits); !read.ok()) {
-    ShowError(tr("Cannot read the session's edit log"), Q(read.message()));
-    return false;
-  }
-  PipelineOptions options;
-  if (!SessionPipelineOptions(reader.metadata(), &options)) {
-    ShowError(tr("Cannot open the session"),
-              Q(dir + ": unknown ablation or invalid parameters " + reader.metadata().parameters.dump()));
-    return false;
-  }
   ReopenedSession session;
   session.dir = dir;
-  session.summary = reader.finished() ? reader.summary() : nlohmann::json();
-  for (const SessionEdit& e : edits) {
-    nlohmann::json detail = nlohmann::json::parse(e.detail, nullptr, false);
-    if (detail.is_discarded()) {
-      ShowError(tr("Cannot read the session's edit log"),
-                Q(dir + "/" + kSessionDatabaseName + ": edit " + std::to_string(e.seq) + " is not JSON"));
-      return false;
-    }
-    session.edits.push_back(std::move(detail));
+  if (const Status read = ReadSessionReview(dir, &session.review); !read.ok()) {
+    ShowError(tr("Cannot open the session"), Q(read.message()));
+    return false;
   }
+  const PipelineOptions options = session.review.options;
+  const QString message = Q(session.review.message);
   pending_review_.clear();
-  folder_.reset();
-  review_->ClearDraft();
+  review_session_->End();
   reopened_ = std::move(session);
-  statusBar()->showMessage(Q(reader.message()), 10000);
-  qInfo("heed gui: reopening %s", qUtf8Printable(Q(reader.message())));
+  statusBar()->showMessage(message, 10000);
+  qInfo("heed gui: reopening %s", qUtf8Printable(message));
   SourceOpener opener = SessionOpener(dir);
   StartRun(std::move(opener), dir, last_frame, options);
   session_dir_ = dir;
   return true;
 }
 
-void MainWindow::MirrorEditsToSession() {
-  if (session_dir_.empty() || !folder_ || !review_->reviewing()) return;
-  // The review folder's journal is every edit, undo and redo in order; the
-  // lines after the ones already mirrored are new.
-  std::ifstream in(folder_->dir() + "/edits.jsonl");
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (n++ < mirrored_lines_) continue;
-    const nlohmann::json edit = nlohmann::json::parse(line, nullptr, false);
-    if (edit.is_discarded() || !edit.is_object()) break;  // a torn last line: the journal's own problem
-    const Status written = AppendSessionEdit(session_dir_, edit.value("kind", std::string("?")), edit);
-    if (!written.ok()) {
-      const QString message = tr("the edit is kept in the review folder but not in the session: %1")
-                                  .arg(Q(written.message()));
-      qWarning("heed gui: %s", qUtf8Printable(message));
-      statusBar()->showMessage(message, 15000);
-      return;
-    }
-    ++mirrored_lines_;
-    ++session_edits_written_;
+void MainWindow::AddSessionSink(const std::string& dir) {
+  auto sink = std::make_unique<SessionEditSink>();
+  const Status opened = sink->Open(dir);
+  if (!opened.ok()) {
+    const QString message = tr("the review's edits are not kept in the session: %1").arg(Q(opened.message()));
+    qWarning("heed gui: %s", qUtf8Printable(message));
+    statusBar()->showMessage(message, 15000);
+    return;
   }
+  review_session_->AddSink(std::move(sink));
+}
+
+int MainWindow::session_edits_written() const {
+  int written = 0;
+  for (int i = 0; i < review_session_->sink_count(); ++i) {
+    if (const auto* sink = dynamic_cast<const SessionEditSink*>(review_session_->sink(i))) written += sink->written();
+  }
+  return written;
 }
 
 ReviewInfo MainWindow::NewReviewInfo(const std::string& source_spec) const {
@@ -432,61 +414,46 @@ std::string MainWindow::NewReviewDir(const std::string& name, const char* separa
 }
 
 void MainWindow::RestoreSessionReview(const RecognitionSummary& replayed) {
-  const ReopenedSession session = *reopened_;
+  const ReopenedSession& session = *reopened_;
   // The task as recorded is the draft's origin (the frames processed again
   // give the same one, heed replay checks that); a session cut off by a
   // crash has none, so the re-run's stands in.
-  const nlohmann::json origin = session.summary.is_null() ? RecognitionSummaryToJson(replayed) : session.summary;
+  const nlohmann::json origin =
+      session.review.summary.is_null() ? RecognitionSummaryToJson(replayed) : session.review.summary;
   const ReviewInfo info = NewReviewInfo(session.dir);
   const std::string dir = NewReviewDir(info.name, "-reopened-");
-  auto folder = std::make_unique<ReviewFolder>();
-  TaskDraft draft;
-  const Status created = ReviewFolder::Create(dir, info, origin, folder.get(), &draft);
-  if (!created.ok()) {
-    ShowError(tr("The session's review cannot be restored"), Q(created.message()));
+  const std::vector<std::string>& where = session.review.where;
+  const ReviewResult restored = review_session_->Restore(
+      dir, info, origin, session.review.edits, [&where](size_t i) { return i < where.size() ? where[i] : ""; });
+  if (!review_session_->reviewing()) {
+    ShowError(tr("The session's review cannot be restored"), Q(restored.status.message));
     return;
   }
-  // The session's edit log replayed in order (undo and redo included), so
-  // the draft is where the teacher left it.
-  for (size_t i = 0; i < session.edits.size(); ++i) {
-    TaskEdit edit;
-    const std::string where = session.dir + "/" + kSessionDatabaseName + ": edit " + std::to_string(i + 1);
-    Status st = TaskEditFromJson(session.edits[i], where, &edit);
-    if (st.ok()) st = folder->Apply(edit, &draft);
-    if (!st.ok()) {
-      ShowError(tr("The session's edit log does not replay"), Q(where + ": " + st.message()));
-      break;
-    }
-  }
-  folder_ = std::move(folder);
+  if (!restored.ok()) ShowError(tr("The session's edit log does not replay"), Q(restored.status.message));
   session_dir_ = session.dir;
-  // What is replayed is already in the session's log.
-  mirrored_lines_ = folder_->journal_lines();
-  review_->SetDraft(draft, folder_.get());
-  statusBar()->showMessage(tr("session %1 reopened with %2 edits").arg(Q(session.dir)).arg(session.edits.size()),
-                           10000);
+  // What is replayed is in the session's log already; edits from here on
+  // go there too.
+  AddSessionSink(session.dir);
+  statusBar()->showMessage(
+      tr("session %1 reopened with %2 edits").arg(Q(session.dir)).arg(session.review.edits.size()), 10000);
   emit ReviewReady(Q(dir));
 }
 
 bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
-  auto folder = std::make_unique<ReviewFolder>();
-  TaskDraft draft;
-  const Status opened = ReviewFolder::Open(dir, folder.get(), &draft);
+  const ReviewResult opened = review_session_->Open(dir);
   if (!opened.ok()) {
-    ShowError(tr("Cannot open the review"), Q(opened.message()));
+    ShowError(tr("Cannot open the review"), Q(opened.status.message));
     return false;
   }
-  for (const auto& w : folder->warnings()) statusBar()->showMessage(Q(w), 10000);
-  const std::string spec = folder->info().source_spec;
+  for (const auto& w : review_folder()->warnings()) statusBar()->showMessage(Q(w), 10000);
+  const std::string spec = review_folder()->info().source_spec;
   // The review of a reopened session names the session as its source.
   SourceOpener opener =
       IsSessionFolder(spec) ? SessionOpener(spec) : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
-  folder_ = std::move(folder);
   reopened_.reset();
   pending_review_ = dir;
   // The review shows the teacher's draft at once; the frames come back as
   // the source is processed again.
-  review_->SetDraft(draft, folder_.get());
   emit ReviewReady(Q(dir));
   if (!opener) {
     ShowError(tr("Cannot open the demonstration of the review"), Q(spec + ": not a source Heed can open"));
@@ -502,9 +469,8 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   session_dir_.clear();
   recording_ = false;
   recording_problem_.clear();
-  mirrored_lines_ = 0;
-  session_edits_written_ = 0;
-  last_error_.clear();
+  run_error_.clear();
+  review_message_.clear();
   shown_.reset();
   newest_ = -1;
   first_ = 0;
@@ -526,7 +492,8 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
                       QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
   }
   setWindowTitle(tr("Heed teaching station — %1").arg(QFileInfo(Q(spec)).fileName()));
-  state_label_->setText(tr("opening %1 ...").arg(Q(spec)));
+  run_state_ = tr("opening %1 ...").arg(Q(spec));
+  state_label_->setText(run_state_);
   runner_->Start(std::move(opener), run);
 }
 
@@ -540,7 +507,8 @@ void MainWindow::OnOpened() {
   for (const auto& b : runner_->layout().blocks) blocks.push_back(b.id);
   review_->SetBlocks(blocks);
   robot_panel_->SetDemonstratedDesk(SourceDesk(/*final_layout=*/true));
-  state_label_->setText(tr("processing %1 live").arg(Q(runner_->name())));
+  run_state_ = tr("processing %1 live").arg(Q(runner_->name()));
+  UpdateStatus();
 }
 
 void MainWindow::PullFrames() {
@@ -583,24 +551,21 @@ void MainWindow::OnFinished() {
   } else if (pending_review_.empty()) {
     // A new demonstration gets its review folder now, with the
     // recogniser's output as the draft's origin: from here on every edit is
-    // journalled before it shows.
+    // journalled before it shows, and kept in the session being recorded.
     const ReviewInfo info = NewReviewInfo(spec_);
     const std::string dir = NewReviewDir(info.name, "-");
-    auto folder = std::make_unique<ReviewFolder>();
-    TaskDraft draft;
-    const Status created = ReviewFolder::Create(dir, info, RecognitionSummaryToJson(*summary), folder.get(), &draft);
+    const ReviewResult created = review_session_->Create(dir, info, RecognitionSummaryToJson(*summary));
+    if (!created.ok()) {
+      // The review still works; it is just not kept on disk.
+      review_session_->Begin(TaskDraft::FromRecognition(info.name, summary->actions, summary->registrations));
+    }
+    if (recording_ && !session_dir_.empty()) AddSessionSink(session_dir_);
+    review_->SetQuestions(summary->questions);
     if (created.ok()) {
-      folder_ = std::move(folder);
-      mirrored_lines_ = 0;
-      review_->SetDraft(draft, folder_.get());
-      review_->SetQuestions(summary->questions);
       statusBar()->showMessage(tr("review kept in %1").arg(Q(dir)), 10000);
       emit ReviewReady(Q(dir));
     } else {
-      // The review still works; it is just not kept on disk.
-      review_->SetDraft(TaskDraft::FromRecognition(info.name, summary->actions, summary->registrations));
-      review_->SetQuestions(summary->questions);
-      ShowError(tr("The review is not kept on disk"), Q(created.message()));
+      ShowError(tr("The review is not kept on disk"), Q(created.status.message));
     }
   }
   UpdateStatus();
@@ -614,72 +579,50 @@ void MainWindow::OnFailed(const QString& message) {
   emit RunEnded();
 }
 
-bool MainWindow::Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
-                          std::vector<RecognizedAction>* actions, std::string* error) const {
+Status MainWindow::Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                            std::vector<RecognizedAction>* actions) const {
   // Only a demonstration processed to its end: deciding a part of it again
   // would drop every step after the part.
   if (!runner_->finished()) {
-    if (error) {
-      *error = runner_->running() ? "the demonstration is still being processed; try again when it has ended"
-                                  : "the demonstration was not processed to its end";
-    }
-    return false;
+    return Status::Error(runner_->running()
+                             ? "the demonstration is still being processed; try again when it has ended"
+                             : "the demonstration was not processed to its end");
   }
   const std::vector<RecordedFrame> frames = runner_->Recorded();
-  if (frames.empty()) {
-    if (error) *error = "no recorded frames to decide again";
-    return false;
-  }
+  if (frames.empty()) return Status::Error("no recorded frames to decide again");
   const PipelineOptions options = parameters_->Apply(runner_->pipeline_options());
   std::string why;
-  if (!options.Check(&why)) {
-    if (error) *error = "parameters: " + why;
-    return false;
-  }
+  if (!options.Check(&why)) return Status::Error("parameters: " + why);
   try {
     RegistrationOverride corrections;
     corrections.removed = removed;
     corrections.added = added;
     *actions = RecognizeAgain(frames, options, corrections).actions;
-    return true;
+    return Status::Ok();
   } catch (const std::exception& e) {
-    if (error) *error = e.what();
-    return false;
+    return Status::Error(e.what());
   }
 }
 
 void MainWindow::OnParametersChanged() {
   for (CameraView* v : views_) v->SetTrvThreshold(parameters_->threshold());
   if (shown_) trv_bars_->SetFrame(*shown_, parameters_->threshold());
-  if (!review_->reviewing()) {
+  if (!review_session_->reviewing()) {
     parameters_->SetResult(tr("The task is decided again with these values once the demonstration has "
                               "been processed."));
     return;
   }
-  std::vector<int> removed;
-  std::vector<RegistrationEvent> added;
-  review_->draft().RegistrationCorrections(&removed, &added);
-  std::vector<RecognizedAction> before;
-  std::vector<RecognizedAction> actions;
-  std::string error;
-  if (!Redecide(removed, added, &actions, &error)) {
-    parameters_->SetResult(tr("Not decided again: %1").arg(Q(error)));
+  const ReviewResult r = review_session_->Redecide();
+  if (r.status.code == ReviewCode::kNotRedecided) {
+    parameters_->SetResult(tr("Not decided again: %1").arg(Q(r.status.message)));
     return;
   }
-  for (const auto& step : review_->draft().steps()) {
-    if (step.provenance.recognized) {
-      RecognizedAction a;
-      a.name = step.recognized_action.name;
-      a.args = step.recognized_action.args;
-      before.push_back(a);
-    }
-  }
-  if (!review_->ApplyRecognition(actions)) {
-    parameters_->SetResult(tr("Not applied: %1").arg(review_->message()));
+  if (!r.ok()) {
+    parameters_->SetResult(tr("Not applied: %1").arg(Q(r.status.message)));
     return;
   }
-  const std::string was = Script(before);
-  const std::string now = Script(actions);
+  const std::string& was = r.change.recognized_before;
+  const std::string& now = r.change.recognized_after;
   parameters_->SetResult(was == now ? tr("Decided again: the same task (%1).").arg(Q(now))
                                     : tr("Decided again: now %1 (was %2).").arg(Q(now), Q(was)));
 }
@@ -698,10 +641,12 @@ TaskDesk MainWindow::SourceDesk(bool final_layout) const {
 }
 
 Status MainWindow::ApproveTask(ApprovedTask* task) const {
-  if (!review_->reviewing()) return Status::Error("nothing to approve: the demonstration has not been recognised yet");
+  if (!review_session_->reviewing()) {
+    return Status::Error("nothing to approve: the demonstration has not been recognised yet");
+  }
   const char* user = std::getenv("USER");
   const Approval approval{user && *user ? user : "teacher", ""};
-  return ExportDraft(review_->draft(), SourceDesk(/*final_layout=*/false), approval, task);
+  return ExportDraft(review_session_->draft(), SourceDesk(/*final_layout=*/false), approval, task);
 }
 
 Status MainWindow::ExportTask(const std::string& path_without_extension) {
@@ -737,31 +682,66 @@ void MainWindow::OpenDialog() {
   }
 }
 
-void MainWindow::ExportDialog() {
-  QSettings settings;
-  const QString start = options_.use_settings ? settings.value("files/last_folder", QDir::homePath()).toString()
-                                              : QDir::homePath();
-  const QString name = Q(review_->draft().name());
-  const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export the approved task (writes NAME.json and NAME.txt)"), start + "/" + name + ".json",
-      tr("Task script (*.json)"), nullptr, QFileDialog::DontUseNativeDialog);
-  if (path.isEmpty()) return;
-  QString base = path;
-  if (base.endsWith(".json") || base.endsWith(".txt")) base = base.left(base.lastIndexOf('.'));
-  if (options_.use_settings) settings.setValue("files/last_folder", QFileInfo(path).absolutePath());
-  const Status st = ExportTask(base.toStdString());
-  if (!st.ok()) {
-    ShowError(tr("The task is not exported"), Q(st.message()));
-  } else {
-    statusBar()->showMessage(tr("exported %1.json and %1.txt").arg(base), 10000);
+Status MainWindow::ExportChosen(const std::function<std::string()>& choose_path) {
+  // Pending steps are said before a file is asked for.
+  ApprovedTask task;
+  const Status approved = ApproveTask(&task);
+  if (!approved.ok()) {
+    SayReview(tr("The task is not exported: %1").arg(Q(approved.message())), true, tr("The task is not exported"));
+    return approved;
   }
+  std::string base = choose_path ? choose_path() : std::string();
+  if (base.empty()) return Status::Ok();  // cancelled
+  for (const char* ext : {".json", ".txt"}) {
+    const size_t n = std::char_traits<char>::length(ext);
+    if (base.size() > n && base.compare(base.size() - n, n, ext) == 0) {
+      base.resize(base.size() - n);
+      break;
+    }
+  }
+  const Status st = ExportTask(base);
+  if (!st.ok()) {
+    SayReview(tr("The task is not exported: %1").arg(Q(st.message())), true, tr("The task is not exported"));
+  } else {
+    SayReview(tr("exported %1.json and %1.txt").arg(Q(base)), false);
+  }
+  return st;
+}
+
+void MainWindow::ExportDialog() {
+  ExportChosen([this]() -> std::string {
+    QSettings settings;
+    const QString start = options_.use_settings ? settings.value("files/last_folder", QDir::homePath()).toString()
+                                                : QDir::homePath();
+    const QString name = Q(review_session_->draft().name());
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export the approved task (writes NAME.json and NAME.txt)"), start + "/" + name + ".json",
+        tr("Task script (*.json)"), nullptr, QFileDialog::DontUseNativeDialog);
+    if (path.isEmpty()) return std::string();
+    if (options_.use_settings) settings.setValue("files/last_folder", QFileInfo(path).absolutePath());
+    return path.toStdString();
+  });
 }
 
 void MainWindow::ShowError(const QString& title, const QString& message) {
-  last_error_ = message;
-  state_label_->setText(title + ": " + message);
+  run_error_ = title + ": " + message;
+  UpdateStatus();
   if (options_.message_boxes) QMessageBox::warning(this, title, message);
 }
+
+void MainWindow::SayReview(const QString& text, bool error, const QString& title) {
+  review_message_ = text;
+  review_message_error_ = error;
+  UpdateStatus();
+  if (error && options_.message_boxes) QMessageBox::warning(this, title, text);
+}
+
+QString MainWindow::last_error() const {
+  if (!run_error_.isEmpty()) return run_error_;
+  return review_message_error_ ? review_message_ : QString();
+}
+
+QString MainWindow::state_text() const { return state_label_->text(); }
 
 QString MainWindow::session_status() const { return session_label_->text(); }
 
@@ -793,14 +773,24 @@ void MainWindow::UpdateStatus() {
                            .arg(runner_->frame_count())
                            .arg(mb, 0, 'f', 1)
                            .arg(rate, 0, 'f', 1));
-  if (!runner_->running() && last_error_.isEmpty()) {
-    if (runner_->finished()) {
-      state_label_->setText(review_->reviewing() && folder_
-                                ? tr("%1 processed; review kept in %2").arg(Q(runner_->name()), Q(folder_->dir()))
-                                : tr("%1 processed").arg(Q(runner_->name())));
-    } else if (runner_->frame_count() > 0) {
-      state_label_->setText(tr("%1: stopped at frame %2").arg(Q(runner_->name())).arg(newest_));
-    }
+  // One state line: a failure of the run while it stands, else what the
+  // review's export said while the review is as it was, else what the run
+  // is doing.
+  if (!run_error_.isEmpty()) {
+    state_label_->setText(run_error_);
+  } else if (!review_message_.isEmpty()) {
+    state_label_->setText(review_message_);
+  } else if (runner_->running()) {
+    state_label_->setText(run_state_);
+  } else if (runner_->finished()) {
+    const ReviewFolder* folder = review_folder();
+    state_label_->setText(review_session_->reviewing() && folder
+                              ? tr("%1 processed; review kept in %2").arg(Q(runner_->name()), Q(folder->dir()))
+                              : tr("%1 processed").arg(Q(runner_->name())));
+  } else if (runner_->frame_count() > 0) {
+    state_label_->setText(tr("%1: stopped at frame %2").arg(Q(runner_->name())).arg(newest_));
+  } else {
+    state_label_->setText(run_state_);
   }
 }
 

@@ -15,7 +15,9 @@
 
 #include "engine/core/status.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/session/session_review.h"
 #include "engine/task/review_folder.h"
+#include "engine/task/review_session.h"
 #include "engine/task/task_script.h"
 #include "ui/pipeline_runner.h"
 
@@ -93,10 +95,15 @@ class MainWindow : public QMainWindow {
   // edits made from here on go into the session's edit log too. False, with
   // last_error(), for a folder that is not a readable session.
   bool OpenSession(const std::string& dir, int last_frame = -1);
-  // Writes the approved task (File > Export): PATH.json and PATH.txt (the
-  // paper's notation) through WriteTaskScriptFile. Fails while a step is
-  // pending.
+  // Writes the approved task: PATH.json and PATH.txt (the paper's
+  // notation) through WriteTaskScriptFile. Fails while a step is pending.
   Status ExportTask(const std::string& path_without_extension);
+  // File > Export: says in the status line, before anything is asked,
+  // that the task cannot be exported while steps are pending; else asks
+  // `choose_path` where (PATH.json or PATH without an extension; "" to
+  // cancel) and exports there. What it said stays in the status line until
+  // the review changes or the next export.
+  Status ExportChosen(const std::function<std::string()>& choose_path);
   // The reviewed task through ExportDraft, on the source's desk (the
   // scenario's initial layout, else the desk layout), approved by $USER:
   // what File > Export writes and the robot panel sends.
@@ -113,12 +120,20 @@ class MainWindow : public QMainWindow {
   Transport* transport() const { return transport_; }
   ParametersPanel* parameters_panel() const { return parameters_; }
   RobotPanel* robot_panel() const { return robot_panel_; }
+  // The review of the demonstration on screen (ReviewSession: the draft,
+  // its history, its journals); not reviewing before one.
+  ReviewSession* review_session() const { return review_session_.get(); }
   // The review folder of the demonstration on screen (nullptr before one).
-  ReviewFolder* review_folder() const { return folder_.get(); }
+  const ReviewFolder* review_folder() const { return review_session_->folder(); }
   // The frame on screen (-1 before the first).
   int frame_on_screen() const;
-  // The last error shown (a source that did not open, an export refused).
-  const QString& last_error() const { return last_error_; }
+  // The error on the status line now: the run's (a source that did not
+  // open, a review that could not be made) until the next run, else the
+  // review's (an export refused) until the review changes; "" when none.
+  QString last_error() const;
+  // The status line's state text (what is on screen, an export done or
+  // refused).
+  QString state_text() const;
   // The session of the demonstration on screen: being recorded, or
   // reopened ("" when none).
   const std::string& session_dir() const { return session_dir_; }
@@ -126,7 +141,7 @@ class MainWindow : public QMainWindow {
   // camera that stopped delivering).
   QString session_status() const;
   // Review edits written to the session's edit log so far.
-  int session_edits_written() const { return session_edits_written_; }
+  int session_edits_written() const;
 
  signals:
   // The review folder of the demonstration was made or reopened.
@@ -146,18 +161,21 @@ class MainWindow : public QMainWindow {
   void OnParametersChanged();
   // Re-decides the recorded demonstration with the panel's parameters and
   // the review's registration corrections (RecognizeAgain).
-  bool Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
-                std::vector<RecognizedAction>* actions, std::string* error) const;
+  Status Redecide(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                  std::vector<RecognizedAction>* actions) const;
+  // A failure of the run on screen: on the status line until the next run.
   void ShowError(const QString& title, const QString& message);
+  // What the review's last export said: on the status line until the
+  // review changes or the next export.
+  void SayReview(const QString& text, bool error, const QString& title = QString());
+  // Keeps the review's edits in the session `dir` too (its edit log).
+  void AddSessionSink(const std::string& dir);
   void UpdateStatus();
   // `fixed` (a reopened session's own parameters) replaces the parameters
   // panel's and turns recording off.
   void StartRun(SourceOpener opener, const std::string& spec, int last_frame,
                 std::optional<PipelineOptions> fixed = std::nullopt);
   std::string SessionsRoot() const;
-  // Writes the review folder's journal lines not yet in the session's edit
-  // log into it (each edit, undo and redo the teacher made).
-  void MirrorEditsToSession();
   // The review of a reopened session, at its end: its task and edit log.
   void RestoreSessionReview(const RecognitionSummary& replayed);
   void OpenDialog();
@@ -192,27 +210,29 @@ class MainWindow : public QMainWindow {
 
   std::string spec_;          // what is on screen, as opened
   std::string pending_review_;  // a review being reopened: its folder
-  std::unique_ptr<ReviewFolder> folder_;
+  std::unique_ptr<ReviewSession> review_session_;
   std::shared_ptr<const FrameResult> shown_;
   int newest_ = -1;
   // Registrations the relevance stage made while the source is processed
   // live (listed in the review before it begins).
   std::vector<RegistrationEvent> live_registrations_;
   int first_ = 0;
-  QString last_error_;
+  // The status line: what the run is doing, a failure of the run (until
+  // the next run), and what the review's export said (until the review
+  // changes).
+  QString run_state_;
+  QString run_error_;
+  QString review_message_;
+  bool review_message_error_ = false;
   // Sessions (issue 13).
   struct ReopenedSession {
     std::string dir;
-    nlohmann::json summary;  // null when the session was cut off
-    std::vector<nlohmann::json> edits;  // the edit log's details, oldest first
+    SessionReview review;
   };
   std::optional<ReopenedSession> reopened_;
   std::string session_dir_;
   bool recording_ = false;
   QString recording_problem_;
-  // Lines of the review folder's journal already in the session's log.
-  int mirrored_lines_ = 0;
-  int session_edits_written_ = 0;
 };
 
 // What `heed render` (and `heed run` without a display, and the screenshot

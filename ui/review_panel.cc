@@ -15,8 +15,6 @@
 #include <QShortcut>
 #include <QSpinBox>
 #include <QTreeWidget>
-#include <QUndoCommand>
-#include <QUndoStack>
 #include <QVBoxLayout>
 
 #include "engine/hammer/primitive.h"
@@ -76,93 +74,6 @@ TaskEdit MakeEdit(EditKind kind) {
 
 }  // namespace
 
-// One undo step: the edits it made, undone and redone through the draft's
-// own Undo / Redo (journalled as such), so the QUndoStack and the draft's
-// log walk together. The first redo() (QUndoStack::push) applies the
-// edits; the draft's edits were tried on a copy before, so they apply.
-class ReviewPanel::EditCommand : public QUndoCommand {
- public:
-  EditCommand(ReviewPanel* panel, const QString& text, std::vector<TaskEdit> edits, bool redecide,
-              bool registrations)
-      : QUndoCommand(text),
-        panel_(panel),
-        edits_(std::move(edits)),
-        redecide_(redecide),
-        registrations_(registrations) {}
-
-  // A command for an edit already in the draft (a reopened review).
-  static EditCommand* Done(ReviewPanel* panel, const TaskEdit& edit) {
-    const bool registrations = edit.kind == EditKind::kRegister || edit.kind == EditKind::kUndoRegistration;
-    auto* c = new EditCommand(panel, Text(std::string("journalled ") + EditKindName(edit.kind)), {}, false,
-                              registrations);
-    c->applied_ = 1;
-    c->first_ = false;
-    return c;
-  }
-
-  void redo() override {
-    if (panel_->replaying_) return;
-    if (first_) {
-      first_ = false;
-      for (const TaskEdit& e : edits_) {
-        Status s = panel_->ApplyEdit(e);
-        if (!s.ok()) {
-          panel_->ShowMessage(Text(s.message()), true);
-          break;
-        }
-        ++applied_;
-      }
-      if (redecide_ && applied_ == static_cast<int>(edits_.size()) && panel_->redecider_) {
-        std::vector<int> removed;
-        std::vector<RegistrationEvent> added;
-        panel_->draft_.RegistrationCorrections(&removed, &added);
-        std::vector<RecognizedAction> actions;
-        std::string error;
-        if (!panel_->redecider_(removed, added, &actions, &error)) {
-          panel_->ShowMessage(QStringLiteral("The task could not be re-decided: %1").arg(Text(error)), true);
-        } else {
-          TaskEdit e = MakeEdit(EditKind::kRecognition);
-          e.recognition = std::move(actions);
-          Status s = panel_->ApplyEdit(e);
-          if (s.ok()) {
-            ++applied_;
-          } else {
-            panel_->ShowMessage(Text(s.message()), true);
-          }
-        }
-      }
-      if (applied_ == 0) setObsolete(true);
-    } else {
-      Walk(EditKind::kRedo);
-    }
-    panel_->AfterChange(registrations_);
-  }
-
-  void undo() override {
-    if (panel_->replaying_) return;
-    Walk(EditKind::kUndo);
-    panel_->AfterChange(registrations_);
-  }
-
- private:
-  void Walk(EditKind kind) {
-    for (int i = 0; i < applied_; ++i) {
-      Status s = panel_->ApplyEdit(MakeEdit(kind));
-      if (!s.ok()) {
-        panel_->ShowMessage(Text(s.message()), true);
-        return;
-      }
-    }
-  }
-
-  ReviewPanel* panel_;
-  std::vector<TaskEdit> edits_;
-  bool redecide_;
-  bool registrations_;
-  bool first_ = true;
-  int applied_ = 0;
-};
-
 ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   qRegisterMetaType<std::vector<int>>();
   qRegisterMetaType<std::vector<heed::RegistrationEvent>>("std::vector<heed::RegistrationEvent>");
@@ -210,6 +121,16 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   button(step_buttons, &up_, tr("Up"), "review_up", tr("Move the selected step earlier (Ctrl+Up)"));
   button(step_buttons, &down_, tr("Down"), "review_down", tr("Move the selected step later (Ctrl+Down)"));
   layout->addLayout(step_buttons);
+
+  // What needs a look first, and the rest in one go once nothing does.
+  auto* attention_row = new QHBoxLayout;
+  button(attention_row, &next_attention_, tr("Next to check"), "review_next_attention",
+         tr("Select the next step that needs a look: questions first, then small margins and "
+            "place ties a rule settled (F8)"));
+  button(attention_row, &confirm_remaining_, tr("Confirm the rest"), "review_confirm_remaining",
+         tr("Confirm every pending step as one undoable edit, once nothing needs a look (Ctrl+Enter)"));
+  attention_row->addStretch(1);
+  layout->addLayout(attention_row);
 
   auto* edit_row = new QHBoxLayout;
   primitive_ = new QComboBox(this);
@@ -282,15 +203,16 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   message_->setToolTip(tr("What the last review action said"));
   layout->addWidget(message_);
 
-  undo_stack_ = new QUndoStack(this);
-  undo_action_ = undo_stack_->createUndoAction(this, tr("&Undo"));
+  undo_action_ = new QAction(tr("&Undo"), this);
   undo_action_->setShortcuts(QKeySequence::Undo);
   undo_action_->setShortcutContext(Qt::WindowShortcut);
   undo_action_->setToolTip(tr("Undo the last review edit (Ctrl+Z)"));
-  redo_action_ = undo_stack_->createRedoAction(this, tr("&Redo"));
+  redo_action_ = new QAction(tr("&Redo"), this);
   redo_action_->setShortcuts({QKeySequence(Qt::CTRL + Qt::SHIFT + Qt::Key_Z), QKeySequence::Redo});
   redo_action_->setShortcutContext(Qt::WindowShortcut);
   redo_action_->setToolTip(tr("Redo the last undone review edit (Ctrl+Shift+Z)"));
+  connect(undo_action_, &QAction::triggered, this, &ReviewPanel::Undo);
+  connect(redo_action_, &QAction::triggered, this, &ReviewPanel::Redo);
   addAction(undo_action_);
   addAction(redo_action_);
 
@@ -305,6 +227,9 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   shortcut(QKeySequence(Qt::SHIFT + Qt::Key_Delete), &ReviewPanel::DeleteSelected);
   shortcut(QKeySequence(Qt::Key_Insert), &ReviewPanel::InsertAfterSelected);
   shortcut(QKeySequence(Qt::CTRL + Qt::Key_R), &ReviewPanel::RelabelSelected);
+  shortcut(QKeySequence(Qt::Key_F8), &ReviewPanel::SelectNextNeedingAttention);
+  shortcut(QKeySequence(Qt::CTRL + Qt::Key_Return), &ReviewPanel::ConfirmRemaining);
+  shortcut(QKeySequence(Qt::CTRL + Qt::Key_Enter), &ReviewPanel::ConfirmRemaining);
   auto* up = new QShortcut(QKeySequence(Qt::CTRL + Qt::Key_Up), this);
   up->setContext(Qt::WidgetWithChildrenShortcut);
   connect(up, &QShortcut::activated, this, [this] { MoveSelected(-1); });
@@ -322,6 +247,8 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   connect(confirm_registration_, &QPushButton::clicked, this, &ReviewPanel::ConfirmSelectedRegistration);
   connect(remove_registration_, &QPushButton::clicked, this, &ReviewPanel::RemoveSelectedRegistration);
   connect(add_registration_, &QPushButton::clicked, this, &ReviewPanel::AddRegistration);
+  connect(next_attention_, &QPushButton::clicked, this, &ReviewPanel::SelectNextNeedingAttention);
+  connect(confirm_remaining_, &QPushButton::clicked, this, &ReviewPanel::ConfirmRemaining);
   connect(steps_, &QTreeWidget::itemSelectionChanged, this, &ReviewPanel::OnStepSelected);
   connect(registrations_, &QTreeWidget::itemSelectionChanged, this, &ReviewPanel::OnRegistrationSelected);
   connect(primitive_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
@@ -331,45 +258,62 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
 }
 
 ReviewPanel::~ReviewPanel() {
-  // The commands call back into the panel; none may run once it is going.
-  replaying_ = true;
-  undo_stack_->clear();
+  if (session_) session_->SetObserver(nullptr);
 }
 
-void ReviewPanel::SetDraft(const TaskDraft& draft, ReviewFolder* folder) {
-  questions_.clear();
-  replaying_ = true;
-  undo_stack_->clear();
-  draft_ = draft;
-  folder_ = folder;
-  reviewing_ = true;
-  // A reopened review keeps its history: one undo step per journalled
-  // edit, then the redo tail (the next to redo first), undone again.
-  for (const TaskEdit& e : draft_.edit_log()) undo_stack_->push(EditCommand::Done(this, e));
-  const std::vector<TaskEdit>& redo = draft_.redo_stack();
-  for (auto it = redo.rbegin(); it != redo.rend(); ++it) {
-    undo_stack_->push(EditCommand::Done(this, *it));
+const TaskDraft& ReviewPanel::draft() const {
+  static const TaskDraft kNone;
+  return session_ ? session_->draft() : kNone;
+}
+
+bool ReviewPanel::reviewing() const { return session_ && session_->reviewing(); }
+
+void ReviewPanel::SetSession(ReviewSession* session) {
+  if (session_) session_->SetObserver(nullptr);
+  session_ = session;
+  if (session_) session_->SetObserver([this](const ReviewChange& change) { OnSessionChanged(change); });
+  ReviewChange began;
+  began.began = true;
+  OnSessionChanged(began);
+}
+
+void ReviewPanel::OnSessionChanged(const ReviewChange& change) {
+  if (change.began) {
+    if (reviewing()) {
+      const ReviewFolder* folder = session_->folder();
+      ShowMessage(folder ? tr("Reviewing; every edit is saved in %1").arg(Text(folder->dir()))
+                         : tr("Reviewing (edits are not saved to a review folder)"),
+                  false);
+    } else {
+      message_->clear();
+    }
   }
-  undo_stack_->setIndex(static_cast<int>(draft_.edit_log().size()));
-  undo_stack_->setClean();
-  replaying_ = false;
-  ShowMessage(folder_ ? tr("Reviewing; every edit is saved in %1").arg(Text(folder_->dir()))
-                      : tr("Reviewing (edits are not saved to a review folder)"),
-              false);
   Rebuild();
+  UpdateHistoryActions();
+  if (change.registrations && !change.began) {
+    std::vector<int> removed;
+    std::vector<RegistrationEvent> added;
+    draft().RegistrationCorrections(&removed, &added);
+    emit RegistrationsChanged(removed, added);
+  }
   emit DraftChanged();
 }
 
-void ReviewPanel::ClearDraft() {
-  questions_.clear();
-  replaying_ = true;
-  undo_stack_->clear();
-  replaying_ = false;
-  draft_ = TaskDraft();
-  folder_ = nullptr;
-  reviewing_ = false;
-  Rebuild();
-  emit DraftChanged();
+void ReviewPanel::UpdateHistoryActions() {
+  const bool can_undo = session_ && session_->CanUndo();
+  const bool can_redo = session_ && session_->CanRedo();
+  undo_action_->setEnabled(can_undo);
+  redo_action_->setEnabled(can_redo);
+  undo_action_->setText(can_undo ? tr("&Undo %1").arg(Text(session_->undo_text())) : tr("&Undo"));
+  redo_action_->setText(can_redo ? tr("&Redo %1").arg(Text(session_->redo_text())) : tr("&Redo"));
+}
+
+void ReviewPanel::Undo() {
+  if (session_ && session_->CanUndo()) Say(session_->Undo());
+}
+
+void ReviewPanel::Redo() {
+  if (session_ && session_->CanRedo()) Say(session_->Redo());
 }
 
 void ReviewPanel::SetLiveActions(const std::vector<LiveAction>& actions) {
@@ -384,13 +328,13 @@ void ReviewPanel::SetLiveActions(const std::vector<LiveAction>& actions) {
   const bool unchanged =
       actions.size() == live_.size() && std::equal(actions.begin(), actions.end(), live_.begin(), same);
   live_ = actions;
-  if (!reviewing_ && !unchanged) Rebuild();
+  if (!reviewing() && !unchanged) Rebuild();
 }
 
 void ReviewPanel::SetLiveRegistrations(const std::vector<RegistrationEvent>& registrations) {
   const bool unchanged = registrations.size() == live_registrations_.size();
   live_registrations_ = registrations;
-  if (!reviewing_ && !unchanged) RebuildRegistrations();
+  if (!reviewing() && !unchanged) RebuildRegistrations();
 }
 
 void ReviewPanel::SetBlocks(const std::vector<int>& block_ids) {
@@ -405,17 +349,14 @@ void ReviewPanel::SetCurrentFrame(int frame) {
   if (frame >= 0 && !registration_frame_->hasFocus()) registration_frame_->setValue(frame);
 }
 
-void ReviewPanel::SetRedecider(Redecider redecider) { redecider_ = std::move(redecider); }
-
 bool ReviewPanel::ApplyRecognition(const std::vector<RecognizedAction>& actions) {
-  TaskEdit e = MakeEdit(EditKind::kRecognition);
-  e.recognition = actions;
-  return Push(tr("Re-decide the task"), {e}, false);
+  if (!session_) return Say(ReviewResult{ReviewStatus{ReviewCode::kNotReviewing, "the review has not begun yet"}, {}});
+  return Say(session_->ApplyRecognition(actions));
 }
 
 int ReviewPanel::selected_step_id() const {
   const QList<QTreeWidgetItem*> items = steps_->selectedItems();
-  if (items.isEmpty() || !reviewing_) return -1;
+  if (items.isEmpty() || !reviewing()) return -1;
   return items.front()->data(kIndex, kIdRole).toInt();
 }
 
@@ -431,44 +372,21 @@ void ReviewPanel::SelectStep(int step_id) {
   }
 }
 
-Status ReviewPanel::ApplyEdit(const TaskEdit& edit) {
-  if (folder_) return folder_->Apply(edit, &draft_);
-  return draft_.Apply(edit);
+bool ReviewPanel::Say(const ReviewResult& result) {
+  const ReviewStatus& st = result.status;
+  if (st.code == ReviewCode::kNotRedecided) {
+    ShowMessage(tr("The task could not be re-decided: %1").arg(Text(st.message)), true);
+  } else {
+    QString text = Text(st.message);
+    if (!text.isEmpty()) text[0] = text[0].toUpper();
+    ShowMessage(text, !st.ok());
+  }
+  return st.ok() || (st.code == ReviewCode::kNotRedecided && result.change.edits > 0);
 }
 
 bool ReviewPanel::Push(const QString& text, const std::vector<TaskEdit>& edits, bool redecide) {
-  if (!reviewing_) {
-    ShowMessage(tr("The review has not begun yet"), true);
-    return false;
-  }
-  // Refused edits push nothing: try them on a copy first.
-  TaskDraft trial = draft_;
-  for (const TaskEdit& e : edits) {
-    Status s = trial.Apply(e);
-    if (!s.ok()) {
-      ShowMessage(Text(s.message()), true);
-      return false;
-    }
-  }
-  const bool registrations = std::any_of(edits.begin(), edits.end(), [](const TaskEdit& e) {
-    return e.kind == EditKind::kRegister || e.kind == EditKind::kUndoRegistration;
-  });
-  message_->clear();
-  const int before = undo_stack_->index();
-  undo_stack_->push(new EditCommand(this, text, edits, redecide, registrations));
-  if (message_->text().isEmpty()) ShowMessage(text, false);
-  return undo_stack_->index() > before;
-}
-
-void ReviewPanel::AfterChange(bool registrations_changed) {
-  Rebuild();
-  if (registrations_changed) {
-    std::vector<int> removed;
-    std::vector<RegistrationEvent> added;
-    draft_.RegistrationCorrections(&removed, &added);
-    emit RegistrationsChanged(removed, added);
-  }
-  emit DraftChanged();
+  if (!session_) return Say(ReviewResult{ReviewStatus{ReviewCode::kNotReviewing, "the review has not begun yet"}, {}});
+  return Say(session_->Apply(text.toStdString(), edits, redecide));
 }
 
 void ReviewPanel::ShowMessage(const QString& text, bool error) {
@@ -477,13 +395,13 @@ void ReviewPanel::ShowMessage(const QString& text, bool error) {
 }
 
 void ReviewPanel::ConfirmSelected() {
-  const TaskStep* s = draft_.Find(selected_step_id());
+  const TaskStep* s = draft().Find(selected_step_id());
   if (!s) return;
   TaskEdit e = MakeEdit(EditKind::kConfirm);
   e.step_id = s->id;
   // The next step takes the selection, so Enter walks down the list.
   int next = -1;
-  const auto& steps = draft_.steps();
+  const auto& steps = draft().steps();
   for (size_t i = 0; i + 1 < steps.size(); ++i) {
     if (steps[i].id == s->id) next = steps[i + 1].id;
   }
@@ -493,7 +411,7 @@ void ReviewPanel::ConfirmSelected() {
 }
 
 void ReviewPanel::RejectOrDeleteSelected() {
-  const TaskStep* s = draft_.Find(selected_step_id());
+  const TaskStep* s = draft().Find(selected_step_id());
   if (!s) return;
   if (!s->provenance.recognized || s->review == ReviewState::kRejected) {
     DeleteSelected();
@@ -505,13 +423,13 @@ void ReviewPanel::RejectOrDeleteSelected() {
 }
 
 void ReviewPanel::DeleteSelected() {
-  const TaskStep* s = draft_.Find(selected_step_id());
+  const TaskStep* s = draft().Find(selected_step_id());
   if (!s) return;
   TaskEdit e = MakeEdit(EditKind::kDelete);
   e.step_id = s->id;
   // The row below takes the selection, so Delete can be pressed again.
   int next = -1;
-  const auto& steps = draft_.steps();
+  const auto& steps = draft().steps();
   for (size_t i = 0; i < steps.size(); ++i) {
     if (steps[i].id == s->id) {
       if (i + 1 < steps.size())
@@ -540,7 +458,7 @@ bool ReviewPanel::ChosenAction(TaskAction* action) const {
 }
 
 void ReviewPanel::RelabelSelected() {
-  const TaskStep* s = draft_.Find(selected_step_id());
+  const TaskStep* s = draft().Find(selected_step_id());
   if (!s) return;
   TaskAction a;
   if (!ChosenAction(&a)) {
@@ -556,29 +474,29 @@ void ReviewPanel::RelabelSelected() {
 }
 
 void ReviewPanel::InsertAfterSelected() {
-  if (!reviewing_) return;
+  if (!reviewing()) return;
   TaskAction a;
   if (!ChosenAction(&a)) {
     ShowMessage(tr("Choose a primitive and its blocks first"), true);
     return;
   }
-  int index = static_cast<int>(draft_.steps().size());
+  int index = static_cast<int>(draft().steps().size());
   const int selected = selected_step_id();
-  for (size_t i = 0; i < draft_.steps().size(); ++i) {
-    if (draft_.steps()[i].id == selected) index = static_cast<int>(i) + 1;
+  for (size_t i = 0; i < draft().steps().size(); ++i) {
+    if (draft().steps()[i].id == selected) index = static_cast<int>(i) + 1;
   }
   TaskEdit e = MakeEdit(EditKind::kInsert);
   e.index = index;
   e.action = a;
   if (Push(tr("Insert %1").arg(Text(a.ToString())), {e}, false) &&
-      index < static_cast<int>(draft_.steps().size())) {
-    SelectStep(draft_.steps()[index].id);
+      index < static_cast<int>(draft().steps().size())) {
+    SelectStep(draft().steps()[index].id);
   }
 }
 
 void ReviewPanel::MoveSelected(int delta) {
   const int id = selected_step_id();
-  const auto& steps = draft_.steps();
+  const auto& steps = draft().steps();
   int at = -1;
   for (size_t i = 0; i < steps.size(); ++i) {
     if (steps[i].id == id) at = static_cast<int>(i);
@@ -594,10 +512,10 @@ void ReviewPanel::MoveSelected(int delta) {
 
 const Registration* ReviewPanel::SelectedRegistration() const {
   const QList<QTreeWidgetItem*> items = registrations_->selectedItems();
-  if (items.isEmpty() || !reviewing_) return nullptr;
+  if (items.isEmpty() || !reviewing()) return nullptr;
   const int index = items.front()->data(0, kIdRole).toInt();
-  if (index < 0 || index >= static_cast<int>(draft_.registrations().size())) return nullptr;
-  return &draft_.registrations()[index];
+  if (index < 0 || index >= static_cast<int>(draft().registrations().size())) return nullptr;
+  return &draft().registrations()[index];
 }
 
 void ReviewPanel::ConfirmSelectedRegistration() {
@@ -621,7 +539,7 @@ void ReviewPanel::RemoveSelectedRegistration() {
 }
 
 void ReviewPanel::AddRegistration() {
-  if (!reviewing_ || registration_block_->currentIndex() < 0) return;
+  if (!reviewing() || registration_block_->currentIndex() < 0) return;
   TaskEdit e = MakeEdit(EditKind::kRegister);
   e.block = registration_block_->currentData().toInt();
   e.frame = registration_frame_->value();
@@ -634,7 +552,7 @@ void ReviewPanel::OnStepSelected() {
   if (items.isEmpty()) return;
   const int frame = items.front()->data(kIndex, kFrameRole).toInt();
   // The chosen action follows the selection, so a relabel is a small change.
-  if (const TaskStep* s = draft_.Find(selected_step_id())) {
+  if (const TaskStep* s = draft().Find(selected_step_id())) {
     const QSignalBlocker block(primitive_);
     primitive_->setCurrentText(Text(s->action.name));
     OnPrimitiveChosen();
@@ -655,7 +573,7 @@ void ReviewPanel::OnRegistrationSelected() {
 void ReviewPanel::OnPrimitiveChosen() {
   Primitive p;
   const bool place = PrimitiveFromName(primitive_->currentText().toStdString(), &p) && PrimitiveArity(p) == 2;
-  block_b_->setEnabled(place && reviewing_);
+  block_b_->setEnabled(place && reviewing());
 }
 
 void ReviewPanel::Rebuild() {
@@ -667,85 +585,40 @@ void ReviewPanel::Rebuild() {
 }
 
 void ReviewPanel::SetQuestions(const std::vector<Question>& questions) {
-  questions_.clear();
-  const auto& steps = draft_.steps();
-  for (const Question& q : questions) {
-    AskedQuestion asked;
-    asked.question = q;
-    if (reviewing_ && q.step >= 0 && q.step < static_cast<int>(steps.size())) asked.step_id = steps[q.step].id;
-    questions_.push_back(asked);
-  }
-  Rebuild();
+  if (session_) session_->SetQuestions(questions);
 }
 
-int ReviewPanel::open_questions() const {
-  return static_cast<int>(std::count_if(questions_.begin(), questions_.end(),
-                                        [](const AskedQuestion& q) { return !q.answered; }));
-}
+int ReviewPanel::open_questions() const { return session_ ? session_->open_questions() : 0; }
 
 bool ReviewPanel::AnswerQuestion(int index, int reading) {
-  if (index < 0 || index >= static_cast<int>(questions_.size())) return false;
-  AskedQuestion& asked = questions_[index];
-  const Question& q = asked.question;
-  if (reading < 0 || reading >= static_cast<int>(q.readings.size())) return false;
-  if (asked.answered) {
-    ShowMessage(tr("That question is answered already"), true);
-    return false;
+  if (!session_) return false;
+  return Say(session_->Answer(index, reading));
+}
+
+void ReviewPanel::SelectNextNeedingAttention() {
+  if (!reviewing()) return;
+  Attention next;
+  if (!session_->NextNeedingAttention(selected_step_id(), &next)) {
+    ShowMessage(draft().steps().empty() ? tr("Nothing to check")
+                                        : tr("Nothing needs a look: Ctrl+Enter confirms the remaining steps"),
+                false);
+    return;
   }
-  const std::string& answer = q.readings[reading];
-  std::vector<TaskEdit> edits;
-  const TaskStep* step = draft_.Find(asked.step_id);
-  if (q.kind == "bump") {
-    if (reading > 0) {
-      // Not a bump after all: the action it would have made goes in where
-      // the slide was, after the steps that began before it.
-      TaskEdit e = MakeEdit(EditKind::kInsert);
-      if (Status s = ParseAction(answer, &e.action); !s.ok()) {
-        ShowMessage(Text(s.message()), true);
-        return false;
-      }
-      const auto& steps = draft_.steps();
-      e.index = 0;
-      for (size_t i = 0; i < steps.size(); ++i) {
-        if (steps[i].provenance.recognized && steps[i].provenance.begin_frame <= q.begin_frame) e.index = static_cast<int>(i + 1);
-      }
-      edits.push_back(e);
-    }
-  } else if (q.kind == "relevance") {
-    if (answer == "not relevant") {
-      for (const TaskStep& s : draft_.steps()) {
-        const auto& args = s.action.args;
-        if (s.review != ReviewState::kRejected && std::find(args.begin(), args.end(), q.block) != args.end()) {
-          TaskEdit e = MakeEdit(EditKind::kReject);
-          e.step_id = s.id;
-          edits.push_back(e);
-        }
-      }
-    } else if (step) {
-      TaskEdit e = MakeEdit(EditKind::kConfirm);
-      e.step_id = step->id;
-      edits.push_back(e);
-    }
-  } else {
-    if (!step) {
-      ShowMessage(tr("The step this question is about is no longer in the task"), true);
-      return false;
-    }
-    TaskEdit e = MakeEdit(reading == 0 ? EditKind::kConfirm : answer == "none" ? EditKind::kReject : EditKind::kRelabel);
-    e.step_id = step->id;
-    if (e.kind == EditKind::kRelabel) {
-      if (Status s = ParseAction(answer, &e.action); !s.ok()) {
-        ShowMessage(Text(s.message()), true);
-        return false;
-      }
-    }
-    edits.push_back(e);
+  if (next.step_id >= 0) {
+    SelectStep(next.step_id);
+    steps_->setFocus();
+  } else if (next.question >= 0) {
+    // A question about a block, not a step: its row, and its frames.
+    if (QTreeWidgetItem* item = questions_view_->topLevelItem(next.question)) questions_view_->setCurrentItem(item);
+    if (next.frame >= 0) emit SeekRequested(next.frame);
   }
-  if (!edits.empty() && !Push(tr("Answer: %1").arg(Text(answer)), edits, false)) return false;
-  asked.answered = true;
-  if (edits.empty()) ShowMessage(tr("Answer: %1").arg(Text(answer)), false);
-  Rebuild();
-  return true;
+  ShowMessage(tr("Check: %1 (%2)").arg(Text(AttentionReasonName(next.reason)), Text(next.why)), false);
+}
+
+void ReviewPanel::ConfirmRemaining() {
+  if (!session_) return;
+  const int keep = selected_step_id();
+  if (Say(session_->ConfirmRemaining()) && keep >= 0) SelectStep(keep);
 }
 
 void ReviewPanel::RebuildQuestions() {
@@ -761,8 +634,10 @@ void ReviewPanel::RebuildQuestions() {
   }
   questions_view_->clear();
   // The step list marks the steps asked about.
+  static const std::vector<ReviewSession::AskedQuestion> kNone;
+  const std::vector<ReviewSession::AskedQuestion>& questions = session_ ? session_->questions() : kNone;
   std::map<int, QString> asked_steps;
-  for (const AskedQuestion& a : questions_) {
+  for (const ReviewSession::AskedQuestion& a : questions) {
     if (a.step_id >= 0 && !a.answered) asked_steps[a.step_id] = Text(a.question.why);
   }
   for (int row = 0; row < steps_->topLevelItemCount(); ++row) {
@@ -772,12 +647,12 @@ void ReviewPanel::RebuildQuestions() {
     item->setText(kIndex, item->text(kIndex) + QStringLiteral(" ?"));
     item->setToolTip(kIndex, tr("The recogniser asks: %1").arg(found->second));
   }
-  for (size_t i = 0; i < questions_.size(); ++i) {
-    const AskedQuestion& a = questions_[i];
+  for (size_t i = 0; i < questions.size(); ++i) {
+    const ReviewSession::AskedQuestion& a = questions[i];
     const Question& q = a.question;
     auto* item = new QTreeWidgetItem(questions_view_);
     int row = -1;
-    const auto& steps = draft_.steps();
+    const auto& steps = draft().steps();
     for (size_t k = 0; k < steps.size(); ++k) {
       if (steps[k].id == a.step_id) row = static_cast<int>(k);
     }
@@ -796,7 +671,7 @@ void ReviewPanel::RebuildQuestions() {
     for (size_t r = 0; r < q.readings.size(); ++r) {
       auto* b = new QPushButton(Text(q.readings[r]), answers);
       b->setObjectName(QStringLiteral("review_answer_%1_%2").arg(i).arg(r));
-      b->setEnabled(reviewing_);
+      b->setEnabled(reviewing());
       b->setToolTip(r == 0 ? tr("Keep the recogniser's reading") : tr("Answer with this reading"));
       const int index = static_cast<int>(i), reading = static_cast<int>(r);
       connect(b, &QPushButton::clicked, this, [this, index, reading] { AnswerQuestion(index, reading); });
@@ -809,11 +684,11 @@ void ReviewPanel::RebuildQuestions() {
 void ReviewPanel::RebuildBlockLists() {
   std::set<int> ids(blocks_.begin(), blocks_.end());
   if (ids.empty()) {
-    for (const TaskStep& s : draft_.steps()) {
+    for (const TaskStep& s : draft().steps()) {
       ids.insert(s.action.args.begin(), s.action.args.end());
       ids.insert(s.recognized_action.args.begin(), s.recognized_action.args.end());
     }
-    for (const Registration& r : draft_.registrations()) ids.insert(r.block);
+    for (const Registration& r : draft().registrations()) ids.insert(r.block);
   }
   for (QComboBox* combo : {block_a_, block_b_, registration_block_}) {
     const QVariant keep = combo->currentData();
@@ -836,7 +711,7 @@ void ReviewPanel::RebuildSteps() {
   const QSignalBlocker block(steps_);
   steps_->clear();
   const QColor grey(128, 128, 128);
-  if (!reviewing_) {
+  if (!reviewing()) {
     title_->setText(live_.empty() ? tr("Task review: no actions yet")
                                   : tr("Live: %1 actions so far (the review begins when the "
                                        "demonstration ends)")
@@ -876,7 +751,7 @@ void ReviewPanel::RebuildSteps() {
     return;
   }
   int pending = 0;
-  const auto& steps = draft_.steps();
+  const auto& steps = draft().steps();
   for (size_t i = 0; i < steps.size(); ++i) {
     const TaskStep& s = steps[i];
     if (s.review == ReviewState::kPending) ++pending;
@@ -915,7 +790,24 @@ void ReviewPanel::RebuildSteps() {
       }
     }
   }
-  title_->setText(tr("Task review: %1 steps, %2 pending").arg(steps.size()).arg(pending));
+  // The steps that want a look before the rest is confirmed in one go.
+  const std::vector<Attention> attention = session_->NeedingAttention();
+  for (const Attention& at : attention) {
+    if (at.reason == AttentionReason::kQuestion) continue;  // marked "?" with its question
+    for (int row = 0; row < steps_->topLevelItemCount(); ++row) {
+      QTreeWidgetItem* item = steps_->topLevelItem(row);
+      if (item->data(kIndex, kIdRole).toInt() != at.step_id) continue;
+      item->setText(kIndex, item->text(kIndex) + QStringLiteral(" !"));
+      item->setToolTip(kIndex, tr("Check this step: %1 (%2)").arg(Text(AttentionReasonName(at.reason)), Text(at.why)));
+      item->setForeground(kMargin, QColor(170, 90, 0));
+    }
+  }
+  title_->setText(attention.empty()
+                      ? tr("Task review: %1 steps, %2 pending").arg(steps.size()).arg(pending)
+                      : tr("Task review: %1 steps, %2 pending, %3 to check (F8)")
+                            .arg(steps.size())
+                            .arg(pending)
+                            .arg(attention.size()));
   if (keep >= 0) {
     for (int i = 0; i < steps_->topLevelItemCount(); ++i) {
       if (steps_->topLevelItem(i)->data(kIndex, kIdRole).toInt() == keep) {
@@ -930,7 +822,7 @@ void ReviewPanel::RebuildRegistrations() {
   const int keep = selected.isEmpty() ? -1 : selected.front()->data(0, kIdRole).toInt();
   const QSignalBlocker block(registrations_);
   registrations_->clear();
-  if (!reviewing_) {
+  if (!reviewing()) {
     // Live: what the relevance stage registered so far, for the teacher to
     // review once the demonstration ends.
     for (const RegistrationEvent& e : live_registrations_) {
@@ -943,7 +835,7 @@ void ReviewPanel::RebuildRegistrations() {
     }
     return;
   }
-  const auto& regs = draft_.registrations();
+  const auto& regs = draft().registrations();
   for (size_t i = 0; i < regs.size(); ++i) {
     const Registration& r = regs[i];
     auto* item = new QTreeWidgetItem(registrations_);
@@ -960,28 +852,34 @@ void ReviewPanel::RebuildRegistrations() {
 }
 
 void ReviewPanel::UpdateButtons() {
-  const TaskStep* s = reviewing_ ? draft_.Find(selected_step_id()) : nullptr;
+  const TaskStep* s = reviewing() ? draft().Find(selected_step_id()) : nullptr;
   int at = -1;
-  for (size_t i = 0; s && i < draft_.steps().size(); ++i) {
-    if (draft_.steps()[i].id == s->id) at = static_cast<int>(i);
+  for (size_t i = 0; s && i < draft().steps().size(); ++i) {
+    if (draft().steps()[i].id == s->id) at = static_cast<int>(i);
   }
-  const int n = static_cast<int>(draft_.steps().size());
+  const int n = static_cast<int>(draft().steps().size());
   confirm_->setEnabled(s != nullptr);
   reject_->setEnabled(s != nullptr);
   delete_->setEnabled(s != nullptr);
   relabel_->setEnabled(s != nullptr);
-  insert_->setEnabled(reviewing_);
+  insert_->setEnabled(reviewing());
   up_->setEnabled(s != nullptr && at > 0);
   down_->setEnabled(s != nullptr && at >= 0 && at + 1 < n);
-  primitive_->setEnabled(reviewing_);
-  block_a_->setEnabled(reviewing_);
+  primitive_->setEnabled(reviewing());
+  block_a_->setEnabled(reviewing());
   OnPrimitiveChosen();
   const Registration* r = SelectedRegistration();
   confirm_registration_->setEnabled(r != nullptr && !r->undone);
   remove_registration_->setEnabled(r != nullptr && !r->undone);
-  registration_block_->setEnabled(reviewing_);
-  registration_frame_->setEnabled(reviewing_);
-  add_registration_->setEnabled(reviewing_ && registration_block_->count() > 0);
+  registration_block_->setEnabled(reviewing());
+  registration_frame_->setEnabled(reviewing());
+  add_registration_->setEnabled(reviewing() && registration_block_->count() > 0);
+  const bool attention = reviewing() && !session_->NeedingAttention().empty();
+  const bool pending = reviewing() && std::any_of(draft().steps().begin(), draft().steps().end(), [](const TaskStep& t) {
+                         return t.review == ReviewState::kPending;
+                       });
+  next_attention_->setEnabled(attention);
+  confirm_remaining_->setEnabled(!attention && pending);
 }
 
 }  // namespace heed::ui

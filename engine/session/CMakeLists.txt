@@ -10,6 +10,7 @@ add_library(heed_session
   session_recording.cc
   session_csv.cc
   session_source.cc
+  session_review.cc
 )
-target_link_libraries(heed_session PUBLIC heed_pipeline heed_io heed_core SQLite::SQLite3 ${OpenCV_LIBS}
+target_link_libraries(heed_session PUBLIC heed_pipeline heed_task heed_io heed_core SQLite::SQLite3 ${OpenCV_LIBS}
   nlohmann_json::nlohmann_json)

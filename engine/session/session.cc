@@ -116,8 +116,12 @@ Status AppendSessionEdit(const std::string& dir, const std::string& kind, const 
   // The recorder may be committing a batch: wait for it rather than fail.
   sqlite3_busy_timeout(db.handle(), 5000);
   if (Status s = db.Exec("PRAGMA synchronous=FULL;"); !s.ok()) return s;
+  return InsertSessionEdit(db, kind, detail);
+}
+
+Status InsertSessionEdit(const SqliteDb& db, const std::string& kind, const nlohmann::json& detail) {
   SqliteStatement st(db, "INSERT INTO edits(time_utc, kind, detail) VALUES(?, ?, ?)");
-  if (!st.ok()) return Status::Error(db_path + ": not a session database (" + st.status().message() + ")");
+  if (!st.ok()) return Status::Error(db.path() + ": not a session database (" + st.status().message() + ")");
   st.Bind(1, UtcNow());
   st.Bind(2, kind);
   st.Bind(3, detail.dump());
@@ -395,12 +399,7 @@ Status SessionWriter::Finish(const RecognitionSummary& summary, const std::vecto
 
 Status SessionWriter::AppendEdit(const std::string& kind, const nlohmann::json& detail) {
   if (!db_.is_open()) return Status::Error("SessionWriter::AppendEdit before Create");
-  SqliteStatement st(db_, "INSERT INTO edits(time_utc, kind, detail) VALUES(?, ?, ?)");
-  if (!st.ok()) return st.status();
-  st.Bind(1, UtcNow());
-  st.Bind(2, kind);
-  st.Bind(3, detail.dump());
-  return st.Run();
+  return InsertSessionEdit(db_, kind, detail);
 }
 
 Status SessionReader::Open(const std::string& dir) {

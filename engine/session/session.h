@@ -49,6 +49,13 @@ bool IsSessionFolder(const std::string& dir);
 // connection; SQLite serialises it with the recorder's batches).
 Status AppendSessionEdit(const std::string& dir, const std::string& kind, const nlohmann::json& detail);
 
+// Inserts one teacher edit into the edit log of the open session database
+// `db`, with the wall-clock time: the one place an edit row is written
+// (AppendSessionEdit, SessionWriter::AppendEdit and the review's
+// SessionEditSink, engine/session/session_review.h, all come here). Inside
+// the caller's transaction when it has one.
+Status InsertSessionEdit(const SqliteDb& db, const std::string& kind, const nlohmann::json& detail);
+
 struct SessionWriterOptions {
   // A batch (one SQLite transaction, one video chunk per camera) holds the
   // frames of at most this many seconds of capture time, so a crash loses

@@ -3,6 +3,7 @@
 add_library(heed_task
   task_action.cc
   review_folder.cc
+  review_session.cc
   task_draft.cc
   task_script.cc
   task_export.cc

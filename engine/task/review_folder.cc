@@ -157,6 +157,8 @@ ReviewFolder& ReviewFolder::operator=(ReviewFolder&& other) noexcept {
     fd_ = other.fd_;
     size_ = other.size_;
     lines_ = other.lines_;
+    prepared_bytes_ = other.prepared_bytes_;
+    prepared_lines_ = other.prepared_lines_;
     other.fd_ = -1;
   }
   return *this;
@@ -285,12 +287,22 @@ Status ReviewFolder::Open(const std::string& dir, ReviewFolder* out, TaskDraft* 
 }
 
 Status ReviewFolder::Append(const TaskEdit& edit) {
-  const std::string journal = Join(dir_, kJournalFile);
+  Status status = Prepare({edit});
+  if (!status.ok()) return status;
+  return Commit();
+}
+
+std::string ReviewFolder::where() const { return Join(dir_, kJournalFile); }
+
+Status ReviewFolder::Prepare(const std::vector<TaskEdit>& edits) {
+  const std::string journal = where();
   if (fd_ < 0) return Status::Error(journal + ": the review folder is not open");
-  const std::string line = TaskEditToJson(edit).dump() + "\n";
+  if (prepared_lines_ > 0) return Status::Error(journal + ": an earlier edit is neither kept nor taken back");
+  std::string lines;
+  for (const TaskEdit& edit : edits) lines += TaskEditToJson(edit).dump() + "\n";
   size_t written = 0;
-  while (written < line.size()) {
-    const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
+  while (written < lines.size()) {
+    const ssize_t n = ::write(fd_, lines.data() + written, lines.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
       const std::string why = Errno();
@@ -303,10 +315,36 @@ Status ReviewFolder::Append(const TaskEdit& edit) {
     }
     written += static_cast<size_t>(n);
   }
-  if (::fsync(fd_) != 0) return Status::Error(journal + ": cannot flush an edit: " + Errno());
-  size_ += static_cast<long long>(line.size());
-  ++lines_;
+  if (::fsync(fd_) != 0) {
+    const std::string why = Errno();
+    if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
+      return Status::Error(journal + ": cannot flush an edit (" + why + ") nor cut what was written: " + Errno());
+    }
+    return Status::Error(journal + ": cannot flush an edit: " + why);
+  }
+  prepared_bytes_ = static_cast<long long>(lines.size());
+  prepared_lines_ = static_cast<int>(edits.size());
   return Status::Ok();
+}
+
+Status ReviewFolder::Commit() {
+  size_ += prepared_bytes_;
+  lines_ += prepared_lines_;
+  prepared_bytes_ = 0;
+  prepared_lines_ = 0;
+  return Status::Ok();
+}
+
+void ReviewFolder::Abort() {
+  if (prepared_lines_ == 0 || fd_ < 0) return;
+  // Cut back to the whole lines kept before Prepare. Should the cut fail,
+  // the lines stay counted as prepared and the next Prepare refuses: the
+  // journal would hold edits the draft does not.
+  if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0) {
+    ::fsync(fd_);
+    prepared_bytes_ = 0;
+    prepared_lines_ = 0;
+  }
 }
 
 Status ReviewFolder::Apply(const TaskEdit& edit, TaskDraft* draft) {

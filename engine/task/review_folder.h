@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/status.h"
+#include "engine/task/review_sink.h"
 #include "engine/task/task_draft.h"
 
 namespace heed {
@@ -38,11 +39,12 @@ struct ReviewInfo {
 //                         fsync'd as each edit is made (undo and redo too)
 // Reopening replays the journal on the origin, so the draft is exactly the
 // state the teacher left, redo stack included. Move-only; the journal stays
-// open for appending while the object lives.
-class ReviewFolder {
+// open for appending while the object lives. As a ReviewSink it is what a
+// ReviewSession journals into (engine/task/review_session.h).
+class ReviewFolder : public ReviewSink {
  public:
   ReviewFolder() = default;
-  ~ReviewFolder();
+  ~ReviewFolder() override;
   ReviewFolder(ReviewFolder&& other) noexcept;
   ReviewFolder& operator=(ReviewFolder&& other) noexcept;
   ReviewFolder(const ReviewFolder&) = delete;
@@ -76,6 +78,13 @@ class ReviewFolder {
   // does not change when the edit fails or cannot be written.
   Status Apply(const TaskEdit& edit, TaskDraft* draft);
 
+  // ReviewSink: Prepare writes the edits' lines in one write and fsyncs
+  // them; Commit counts them; Abort cuts them off the journal again.
+  Status Prepare(const std::vector<TaskEdit>& edits) override;
+  Status Commit() override;
+  void Abort() override;
+  std::string where() const override;
+
   bool is_open() const { return fd_ >= 0; }
   const std::string& dir() const { return dir_; }
   const ReviewInfo& info() const { return info_; }
@@ -96,6 +105,9 @@ class ReviewFolder {
   int fd_ = -1;
   long long size_ = 0;  // bytes of whole lines in the journal
   int lines_ = 0;
+  // What Prepare wrote and Commit has not counted yet: bytes and lines.
+  long long prepared_bytes_ = 0;
+  int prepared_lines_ = 0;
 };
 
 }  // namespace heed

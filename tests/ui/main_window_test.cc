@@ -15,10 +15,12 @@
 #include <string>
 
 #include <QImage>
+#include <QTest>
 #include <gtest/gtest.h>
 
 #include "engine/pipeline/recognition_json.h"
 #include "engine/task/review_folder.h"
+#include "engine/task/review_session.h"
 #include "ui/review_panel.h"
 
 namespace heed::ui {
@@ -260,5 +262,76 @@ TEST(MainWindowReview, AKilledReviewReopensWithEveryEdit) {
   EXPECT_EQ(shown_after_seek, 1);
 }
 
+
+// Export says that steps are pending before it asks where to write (issue
+// 26), and what it said belongs to that state: once the review changes and
+// an export succeeds, the refusal is gone from the status line.
+TEST(MainWindowReview, ExportSaysPendingStepsBeforeAskingAndTheMessageGoesWithTheState) {
+  const std::string dir = kOut + "/export-review";
+  fs::remove_all(dir);
+  std::vector<RecognizedAction> actions(2);
+  actions[0].name = "moveUp";
+  actions[0].args = {1};
+  actions[0].begin_frame = 40, actions[0].end_frame = 70, actions[0].lead_frame = 60;
+  actions[1].name = "placeRightOf";
+  actions[1].args = {1, 4};
+  actions[1].begin_frame = 70, actions[1].end_frame = 130, actions[1].lead_frame = 110;
+  ReviewInfo info;
+  info.source_spec = kScenarios + "task1-example.json";
+  info.name = "export";
+  {
+    ReviewFolder folder;
+    TaskDraft draft;
+    ASSERT_TRUE(ReviewFolder::Create(dir, info, RecognitionSummaryToJson(SummarizeRecognition(actions, {}, 200)),
+                                     &folder, &draft)
+                    .ok());
+  }
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  options.reviews_root = kOut + "/reviews";
+  MainWindow window(options);
+  bool ended = false;
+  QObject::connect(&window, &MainWindow::RunEnded, [&] { ended = true; });
+  ASSERT_TRUE(window.OpenReview(dir, 2));
+  for (int i = 0; i < 6000 && !ended; ++i) QTest::qWait(50);
+  ASSERT_TRUE(ended);
+  ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
+
+  int asked = 0;
+  const std::string out = kOut + "/exported-task";
+  fs::remove(out + ".json");
+  const auto choose = [&] {
+    ++asked;
+    return out + ".json";
+  };
+  Status st = window.ExportChosen(choose);
+  EXPECT_FALSE(st.ok());
+  EXPECT_EQ(asked, 0) << "the file dialog opened before saying that steps are pending";
+  EXPECT_TRUE(window.state_text().contains("The task is not exported")) << window.state_text().toStdString();
+  EXPECT_TRUE(window.state_text().contains("pending")) << window.state_text().toStdString();
+  EXPECT_FALSE(window.last_error().isEmpty());
+
+  // The review changes: the refusal was about the review as it was.
+  ASSERT_TRUE(window.review_session()->ConfirmRemaining().ok());
+  EXPECT_FALSE(window.state_text().contains("not exported")) << window.state_text().toStdString();
+  EXPECT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
+
+  st = window.ExportChosen(choose);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(asked, 1);
+  EXPECT_TRUE(fs::exists(out + ".json"));
+  EXPECT_TRUE(fs::exists(out + ".txt"));
+  EXPECT_TRUE(window.state_text().contains("exported")) << window.state_text().toStdString();
+  EXPECT_FALSE(window.state_text().contains("not exported")) << window.state_text().toStdString();
+
+  // A refusal after a success, then a success again: never the stale one.
+  ASSERT_TRUE(window.review_session()->Undo().ok());
+  EXPECT_FALSE(window.ExportChosen(choose).ok());
+  EXPECT_TRUE(window.state_text().contains("not exported"));
+  ASSERT_TRUE(window.review_session()->Redo().ok());
+  ASSERT_TRUE(window.ExportChosen(choose).ok());
+  EXPECT_FALSE(window.state_text().contains("not exported")) << window.state_text().toStdString();
+}
 }  // namespace
 }  // namespace heed::ui

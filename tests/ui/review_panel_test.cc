@@ -8,12 +8,12 @@
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTest>
 #include <QTreeWidget>
-#include <QUndoStack>
 
 #include "engine/pipeline/review_recognition.h"
 #include "tests/engine/hammer/synthetic_demo.h"
@@ -59,7 +59,8 @@ class ReviewPanelTest : public ::testing::Test {
   void SetUp() override {
     panel_.resize(900, 600);
     panel_.SetBlocks({1, 2, 3, 4});
-    panel_.SetDraft(Task2Draft());
+    session_.Begin(Task2Draft());
+    panel_.SetSession(&session_);
     panel_.show();
     QApplication::setActiveWindow(&panel_);
     ASSERT_TRUE(QTest::qWaitForWindowActive(&panel_));
@@ -93,6 +94,8 @@ class ReviewPanelTest : public ::testing::Test {
     combo->setCurrentIndex(at);
   }
 
+  // Declared first: the panel observes it to the end.
+  ReviewSession session_;
   ReviewPanel panel_;
   QTreeWidget* steps_ = nullptr;
   QTreeWidget* registrations_ = nullptr;
@@ -176,8 +179,6 @@ TEST_F(ReviewPanelTest, ReorderByButtonAndKey) {
 TEST_F(ReviewPanelTest, UndoAndRedoWalkTheDraftAndItsJournal) {
   const std::string dir = ::testing::TempDir() + "heed_review_panel_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
-  ReviewFolder folder;
-  TaskDraft origin;
   ReviewInfo info;
   info.source_spec = "task2.json";
   nlohmann::json recognition = {{"actions", nlohmann::json::array()},
@@ -187,14 +188,14 @@ TEST_F(ReviewPanelTest, UndoAndRedoWalkTheDraftAndItsJournal) {
     RecognizedAction a = Rec(s.action.name, s.action.args, s.provenance.begin_frame);
     recognition["actions"].push_back(RecognizedActionToJson(a));
   }
-  ASSERT_TRUE(ReviewFolder::Create(dir, info, recognition, &folder, &origin).ok());
-  panel_.SetDraft(origin, &folder);
+  ASSERT_TRUE(session_.Create(dir, info, recognition).ok());
 
   ClickStep(0);
   QTest::keyClick(steps_, Qt::Key_Return);  // confirm moveUp(1)
   ClickStep(1);
   QTest::keyClick(steps_, Qt::Key_Delete);  // reject moveRight(1)
-  EXPECT_EQ(panel_.undo_stack()->count(), 2);
+  EXPECT_EQ(session_.history_size(), 2);
+  EXPECT_EQ(panel_.undo_action()->text(), "&Undo Reject moveRight(1)");
   QTest::keyClick(steps_, Qt::Key_Z, Qt::ControlModifier);
   EXPECT_EQ(panel_.draft().steps()[1].review, ReviewState::kPending);
   EXPECT_EQ(panel_.draft().steps()[0].review, ReviewState::kConfirmed);
@@ -205,24 +206,24 @@ TEST_F(ReviewPanelTest, UndoAndRedoWalkTheDraftAndItsJournal) {
   EXPECT_EQ(panel_.draft().steps()[0].review, ReviewState::kConfirmed);
   EXPECT_EQ(panel_.draft().steps()[1].review, ReviewState::kPending);
   EXPECT_TRUE(panel_.draft().CanRedo());
-  EXPECT_EQ(folder.journal_lines(), 5);  // confirm, reject, undo, undo, redo
+  EXPECT_EQ(session_.folder()->journal_lines(), 5);  // confirm, reject, undo, undo, redo
 
   // The window closed here: the folder reopens to the same draft, and the
-  // undo stack holds the journalled history, redo included.
-  ReviewFolder reopened;
-  TaskDraft draft;
-  ASSERT_TRUE(ReviewFolder::Open(dir, &reopened, &draft).ok());
+  // history holds the journalled edits, redo included.
+  ReviewSession reopened;
+  ASSERT_TRUE(reopened.Open(dir).ok());
   ReviewPanel again;
-  again.SetDraft(draft, &reopened);
+  again.SetSession(&reopened);
   EXPECT_EQ(again.draft().steps()[0].review, ReviewState::kConfirmed);
-  EXPECT_EQ(again.undo_stack()->index(), 1);
-  EXPECT_TRUE(again.undo_stack()->canRedo());
+  EXPECT_EQ(reopened.history_index(), 1);
+  EXPECT_TRUE(again.redo_action()->isEnabled());
   again.redo_action()->trigger();
   EXPECT_EQ(again.draft().steps()[1].review, ReviewState::kRejected);
   again.undo_action()->trigger();
   again.undo_action()->trigger();
   EXPECT_EQ(again.draft().steps()[0].review, ReviewState::kPending);
-  EXPECT_EQ(reopened.journal_lines(), 8);
+  EXPECT_EQ(reopened.folder()->journal_lines(), 8);
+  again.SetSession(nullptr);
   std::filesystem::remove_all(dir);
 }
 
@@ -230,14 +231,14 @@ TEST_F(ReviewPanelTest, RemovingARegistrationReDecidesThePlace) {
   // LIVE's RecognizeAgain in miniature: with block 4 registered the
   // eq. (3) tie-break reads placeRightOf(1,4), without it placeLeftOf(1,3).
   int calls = 0;
-  panel_.SetRedecider([&calls](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
-                               std::vector<RecognizedAction>* actions, std::string*) {
+  session_.SetRecognizer([&calls](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                                  std::vector<RecognizedAction>* actions) {
     ++calls;
     bool four = std::find(removed.begin(), removed.end(), 4) == removed.end();
     for (const RegistrationEvent& r : added) four = four || r.block == 4;
     *actions = {Rec("moveUp", {1}, 10), Rec("moveRight", {1}, 40), Rec("moveDown", {1}, 80),
                 four ? Rec("placeRightOf", {1, 4}, 100) : Rec("placeLeftOf", {1, 3}, 101)};
-    return true;
+    return Status::Ok();
   });
   QSignalSpy changed(&panel_, &ReviewPanel::RegistrationsChanged);
   QSignalSpy seeks(&panel_, &ReviewPanel::SeekRequested);
@@ -300,7 +301,7 @@ TEST_F(ReviewPanelTest, ARefusedEditSaysWhyAndPushesNothing) {
   Choose("review_block_b", "block 1");
   Click("review_relabel");
   EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
-  EXPECT_EQ(panel_.undo_stack()->count(), 0);
+  EXPECT_EQ(session_.history_size(), 0);
   EXPECT_TRUE(panel_.message().contains("two different blocks")) << panel_.message().toStdString();
 }
 
@@ -326,12 +327,14 @@ TEST(ReviewPanelRedecide, RemovingTheShakenRegistrationDecidesFig5dAgain) {
   ASSERT_FALSE(recorded.actions.empty());
   ASSERT_EQ(recorded.actions.back().ToString(), "placeRightOf(1,4)");
 
+  ReviewSession session;
   ReviewPanel panel;
-  panel.SetDraft(TaskDraft::FromRecognition("task2", recorded.actions, recorded.registrations));
-  panel.SetRedecider([&](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
-                         std::vector<RecognizedAction>* actions, std::string*) {
+  session.Begin(TaskDraft::FromRecognition("task2", recorded.actions, recorded.registrations));
+  panel.SetSession(&session);
+  session.SetRecognizer([&](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                            std::vector<RecognizedAction>* actions) {
     *actions = RecognizeAgain(frames, options, RegistrationOverride{removed, added}).actions;
-    return true;
+    return Status::Ok();
   });
   const std::vector<std::string> before = Actions(panel.draft());
   auto* registrations = panel.findChild<QTreeWidget*>("review_registrations");
@@ -359,7 +362,9 @@ TEST(ReviewPanelRedecide, RemovingTheShakenRegistrationDecidesFig5dAgain) {
 }
 
 TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
+  ReviewSession session;
   ReviewPanel panel;
+  panel.SetSession(&session);
   LiveAction confirmed{Rec("moveUp", {1}, 10), LiveActionStatus::kConfirmed, false};
   LiveAction provisional{Rec("moveRight", {1}, 40), LiveActionStatus::kProvisional, true};
   panel.SetLiveActions({confirmed, provisional});
@@ -384,14 +389,16 @@ TEST(ReviewPanelLive, LiveActionsAreGreyedAndNotEditable) {
   EXPECT_FALSE(panel.ApplyRecognition({Rec("moveUp", {1}, 10)}));
 
   // The review begins: the draft replaces the live list.
-  panel.SetDraft(Task2Draft());
+  session.Begin(Task2Draft());
   EXPECT_EQ(steps->topLevelItemCount(), 4);
   panel.SetLiveActions({confirmed});
   EXPECT_EQ(steps->topLevelItemCount(), 4);
 }
 
 TEST(ReviewPanelLive, RecognisedShakesAreListedBeforeTheReviewBegins) {
+  ReviewSession session;
   ReviewPanel panel;
+  panel.SetSession(&session);
   auto* registrations = panel.findChild<QTreeWidget*>("review_registrations");
   ASSERT_NE(registrations, nullptr);
   EXPECT_EQ(registrations->topLevelItemCount(), 0);
@@ -405,7 +412,7 @@ TEST(ReviewPanelLive, RecognisedShakesAreListedBeforeTheReviewBegins) {
   EXPECT_EQ(registrations->topLevelItem(0)->text(3), "live");
   EXPECT_FALSE(panel.findChild<QPushButton*>("review_remove_registration")->isEnabled());
   // The review begins: the draft's registrations replace the live ones.
-  panel.SetDraft(TaskDraft::FromRecognition("t", {}, {}));
+  session.Begin(TaskDraft::FromRecognition("t", {}, {}));
   EXPECT_EQ(registrations->topLevelItemCount(), 0);
   panel.SetLiveRegistrations({shaken, shaken});
   EXPECT_EQ(registrations->topLevelItemCount(), 0);
@@ -421,6 +428,86 @@ TEST(ReviewPanelTooltips, EveryControlHasOne) {
   }
 }
 
+
+// Review navigation (issue 26, "Eleven Enters"): F8 goes to the steps that
+// need a look, questions first, then small margins and a place tie a rule
+// settled; Ctrl+Enter confirms the rest as one undo step, but only once
+// nothing needs a look.
+TEST(ReviewPanelNavigation, F8GoesToWhatNeedsALookAndCtrlEnterConfirmsTheRest) {
+  auto with = [](RecognizedAction a, const std::string& runner_up, double margin) {
+    a.runner_up = runner_up;
+    a.margin = margin;
+    return a;
+  };
+  // moveRight(1) led by 12 of 57, the place by 0.0 (Fig. 5(d)'s tie).
+  ReviewSession session;
+  session.Begin(TaskDraft::FromRecognition(
+      "task2",
+      {with(Rec("moveUp", {1}, 10), "moveRight(1)", 50), with(Rec("moveRight", {1}, 40), "moveUp(1)", 12),
+       with(Rec("moveDown", {1}, 80), "moveLeft(1)", 50), with(Rec("placeRightOf", {1, 4}, 100), "placeLeftOf(1,3)", 0)},
+      {RegistrationEvent{4, 30, 1.0}}));
+  ReviewPanel panel;
+  panel.SetSession(&session);
+  Question question;
+  question.kind = "action";
+  question.step = 2;
+  question.begin_frame = 80;
+  question.end_frame = 100;
+  question.readings = {"moveDown(1)", "moveLeft(1)", "none"};
+  question.why = "its model barely led";
+  panel.SetQuestions({question});
+  panel.resize(900, 600);
+  panel.show();
+  QApplication::setActiveWindow(&panel);
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&panel));
+  auto* steps = panel.findChild<QTreeWidget*>("review_steps");
+  auto* confirm_rest = panel.findChild<QPushButton*>("review_confirm_remaining");
+  auto* next = panel.findChild<QPushButton*>("review_next_attention");
+  ASSERT_NE(confirm_rest, nullptr);
+  ASSERT_NE(next, nullptr);
+  steps->setFocus();
+  EXPECT_TRUE(panel.findChild<QLabel*>("review_title")->text().contains("3 to check"));
+  EXPECT_TRUE(steps->topLevelItem(1)->text(0).endsWith("!"));
+  EXPECT_TRUE(steps->topLevelItem(3)->text(0).endsWith("!"));
+  EXPECT_TRUE(next->isEnabled());
+  EXPECT_FALSE(confirm_rest->isEnabled());
+
+  QSignalSpy seeks(&panel, &ReviewPanel::SeekRequested);
+  QTest::keyClick(steps, Qt::Key_F8);
+  EXPECT_EQ(panel.selected_step_id(), session.draft().steps()[2].id) << "the question first";
+  ASSERT_GE(seeks.count(), 1);
+  EXPECT_EQ(seeks.back().at(0).toInt(), 80);
+  QTest::keyClick(steps, Qt::Key_F8);
+  EXPECT_EQ(panel.selected_step_id(), session.draft().steps()[1].id) << "then the small margin";
+  QTest::keyClick(steps, Qt::Key_F8);
+  EXPECT_EQ(panel.selected_step_id(), session.draft().steps()[3].id) << "then the tie";
+  EXPECT_TRUE(panel.message().contains("+0.0 over placeLeftOf(1,3)")) << panel.message().toStdString();
+
+  // Not yet: three steps need a look.
+  QTest::keyClick(steps, Qt::Key_Return, Qt::ControlModifier);
+  EXPECT_EQ(session.draft().steps()[0].review, ReviewState::kPending);
+  EXPECT_TRUE(panel.message().contains("need a look first")) << panel.message().toStdString();
+
+  // Each looked at: the question answered, the others confirmed by Enter.
+  QTest::mouseClick(panel.findChild<QPushButton*>("review_answer_0_0"), Qt::LeftButton);
+  steps->setFocus();
+  panel.SelectStep(session.draft().steps()[1].id);
+  QTest::keyClick(steps, Qt::Key_Return);
+  panel.SelectStep(session.draft().steps()[3].id);
+  QTest::keyClick(steps, Qt::Key_Return);
+  EXPECT_FALSE(next->isEnabled());
+  EXPECT_TRUE(confirm_rest->isEnabled());
+  const int before = session.history_index();
+  QTest::keyClick(steps, Qt::Key_Return, Qt::ControlModifier);
+  for (const TaskStep& s : session.draft().steps()) EXPECT_EQ(s.review, ReviewState::kConfirmed);
+  EXPECT_EQ(session.history_index(), before + 1) << "one undo step";
+  EXPECT_FALSE(confirm_rest->isEnabled());
+  ApprovedTask task;
+  EXPECT_TRUE(session.draft().Approve(&task).ok());
+  panel.undo_action()->trigger();
+  EXPECT_EQ(session.draft().steps()[0].review, ReviewState::kPending);
+  EXPECT_EQ(session.draft().steps()[3].review, ReviewState::kConfirmed);
+}
 }  // namespace
 }  // namespace heed::ui
 
@@ -472,7 +559,7 @@ TEST_F(ReviewPanelTest, QuestionsAreAnsweredWithOneClick) {
   EXPECT_EQ(Actions(panel_.draft()).size(), 4u);
   EXPECT_EQ(panel_.open_questions(), 0);
 
-  panel_.undo_stack()->undo();
+  panel_.undo_action()->trigger();
   EXPECT_EQ(panel_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
 
   // A fresh question set: the bump's action goes in after the steps that
@@ -503,7 +590,7 @@ TEST_F(ReviewPanelTest, AReversalQuestionsNoneRejectsTheMove) {
   Click("review_answer_0_1");  // none
   EXPECT_EQ(panel_.draft().steps()[1].review, ReviewState::kRejected);
   EXPECT_EQ(panel_.open_questions(), 0);
-  panel_.undo_stack()->undo();
+  panel_.undo_action()->trigger();
   EXPECT_NE(panel_.draft().steps()[1].review, ReviewState::kRejected);
 }
 

@@ -358,7 +358,7 @@ TEST(RobotPanelInWindow, ExportAndThePanelTakeTheReviewThroughExportDraft) {
   }
   recognition.registrations.push_back(RegistrationEvent{4, 30, 1.0});
   window.review_panel()->SetBlocks({1, 2, 3, 4});
-  window.review_panel()->SetDraft(DraftApprovedAsRecognized("task2", recognition));
+  window.review_session()->Begin(DraftApprovedAsRecognized("task2", recognition));
 
   const std::string base = ::testing::TempDir() + "/robot_panel_export_task2";
   const Status exported = window.ExportTask(base);
@@ -383,7 +383,7 @@ TEST(RobotPanelInWindow, ExportAndThePanelTakeTheReviewThroughExportDraft) {
   ASSERT_TRUE(panel->approved()) << panel->message().toStdString();
   EXPECT_EQ(panel->approved_task().steps, read.task.steps);
   // The review moves on: the approval is withdrawn.
-  window.review_panel()->SetDraft(DraftApprovedAsRecognized("task2", recognition));
+  window.review_session()->Begin(DraftApprovedAsRecognized("task2", recognition));
   EXPECT_FALSE(panel->approved());
   EXPECT_FALSE(panel->approve_box()->isChecked());
   EXPECT_FALSE(panel->send_button()->isEnabled());
