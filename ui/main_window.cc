@@ -18,6 +18,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
@@ -60,12 +61,6 @@ std::vector<LiveAction> Confirmed(const std::vector<RecognizedAction>& actions) 
   return out;
 }
 
-std::string Script(const std::vector<RecognizedAction>& actions) {
-  std::string s;
-  for (const auto& a : actions) s += (s.empty() ? "" : " ") + a.ToString();
-  return s.empty() ? "(no actions)" : s;
-}
-
 }  // namespace
 
 MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
@@ -83,6 +78,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(runner_, &PipelineRunner::Stopped, this, [this] {
     PullFrames();
     UpdateStatus();
+    UpdateDemonstrationControls();
     emit RunEnded();
   });
   // Sessions: said in the status bar and the log as they happen.
@@ -105,6 +101,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     statusBar()->showMessage(line, 15000);
     UpdateStatus();
   });
+  connect(transport_->demonstration_button(), &QPushButton::clicked, this, &MainWindow::ToggleDemonstration);
+  UpdateDemonstrationControls();
+  RebuildDemonstrationsMenu();
   resize(1600, 900);
   if (options_.use_settings) {
     QSettings settings;
@@ -231,6 +230,7 @@ void MainWindow::BuildWidgets() {
     // What the last export said belonged to the review as it was.
     if (!review_message_.isEmpty()) {
       review_message_.clear();
+      review_error_.clear();
       UpdateStatus();
     }
   });
@@ -249,6 +249,13 @@ void MainWindow::BuildMenus() {
   open->setToolTip(tr("A scenario file, a `heed simulate` folder, or a review folder"));
   QAction* export_action = file->addAction(tr("&Export approved task..."), this, &MainWindow::ExportDialog);
   export_action->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_E));
+  file->addSeparator();
+  demonstration_action_ = file->addAction(tr("Start / end demonstration"), this, &MainWindow::ToggleDemonstration);
+  demonstration_action_->setShortcut(QKeySequence(Qt::Key_F5));
+  demonstration_action_->setShortcutContext(Qt::WindowShortcut);
+  demonstration_action_->setToolTip(tr("With live cameras: end the demonstration and review it, or start the next"));
+  demonstrations_menu_ = file->addMenu(tr("Today's demonstrations"));
+  demonstrations_menu_->setToolTip(tr("The demonstrations ended in this window: reopen one to review it again"));
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -341,6 +348,59 @@ bool MainWindow::OpenSource(const std::string& spec, int last_frame) {
   return true;
 }
 
+void MainWindow::ToggleDemonstration() {
+  if (runner_->running() && runner_->live()) {
+    EndDemonstration();
+  } else {
+    StartDemonstration();
+  }
+}
+
+bool MainWindow::StartDemonstration() {
+  if (live_spec_.empty() || runner_->running()) return false;
+  const std::string spec = live_spec_;
+  return OpenSource(spec);
+}
+
+void MainWindow::EndDemonstration() {
+  if (!runner_->running() || !runner_->live()) return;
+  runner_->EndDemonstration();
+  run_state_ = tr("ending the demonstration of %1 ...").arg(Q(runner_->name()));
+  UpdateStatus();
+}
+
+bool MainWindow::ReopenDemonstration(int index) {
+  if (index < 0 || index >= static_cast<int>(demonstrations_.size())) return false;
+  if (runner_->running()) {
+    ShowError(tr("Cannot reopen the demonstration"), tr("end the demonstration under way first (F5)"));
+    return false;
+  }
+  return OpenReview(demonstrations_[index].review_dir);
+}
+
+void MainWindow::UpdateDemonstrationControls() {
+  QPushButton* button = transport_->demonstration_button();
+  const bool live_now = runner_->running() && runner_->live();
+  const bool can_start = !live_spec_.empty() && !runner_->running();
+  button->setVisible(!live_spec_.empty());
+  button->setText(live_now ? tr("End demonstration") : tr("Start demonstration"));
+  button->setEnabled(live_now || can_start);
+  demonstration_action_->setText(live_now ? tr("End demonstration") : tr("Start demonstration"));
+  demonstration_action_->setEnabled(live_now || can_start);
+}
+
+void MainWindow::RebuildDemonstrationsMenu() {
+  demonstrations_menu_->clear();
+  for (size_t i = 0; i < demonstrations_.size(); ++i) {
+    const DayDemonstration& d = demonstrations_[i];
+    const int index = static_cast<int>(i);
+    demonstrations_menu_->addAction(
+        tr("%1. %2, ended %3 UTC, %4 steps").arg(index + 1).arg(Q(d.name), Q(d.ended_utc)).arg(d.steps), this,
+        [this, index] { ReopenDemonstration(index); });
+  }
+  demonstrations_menu_->setEnabled(!demonstrations_.empty());
+}
+
 std::string MainWindow::SessionsRoot() const {
   if (!options_.sessions_root.empty()) return options_.sessions_root;
   // GenericDataLocation is $XDG_DATA_HOME (else ~/.local/share) on Linux.
@@ -392,7 +452,9 @@ int MainWindow::session_edits_written() const {
 
 ReviewInfo MainWindow::NewReviewInfo(const std::string& source_spec) const {
   ReviewInfo info;
-  info.source_spec = source_spec;
+  // A live source cannot be opened again for the same frames: its review
+  // names the session they were recorded into.
+  info.source_spec = runner_->live() && recording_ && !session_dir_.empty() ? session_dir_ : source_spec;
   info.name = runner_->name();
   const PipelineOptions used = runner_->pipeline_options();
   info.options = {{"alpha", used.relevance.alpha},
@@ -452,6 +514,8 @@ bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
       IsSessionFolder(spec) ? SessionOpener(spec) : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
   reopened_.reset();
   pending_review_ = dir;
+  // A review of a recorded session keeps its edits in the session too.
+  if (IsSessionFolder(spec)) AddSessionSink(spec);
   // The review shows the teacher's draft at once; the frames come back as
   // the source is processed again.
   emit ReviewReady(Q(dir));
@@ -470,7 +534,9 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   recording_ = false;
   recording_problem_.clear();
   run_error_.clear();
+  run_error_line_.clear();
   review_message_.clear();
+  review_error_.clear();
   shown_.reset();
   newest_ = -1;
   first_ = 0;
@@ -508,7 +574,10 @@ void MainWindow::OnOpened() {
   review_->SetBlocks(blocks);
   robot_panel_->SetDemonstratedDesk(SourceDesk(/*final_layout=*/true));
   run_state_ = tr("processing %1 live").arg(Q(runner_->name()));
+  // A live source is the day's: Start demonstration opens it again.
+  if (runner_->live()) live_spec_ = spec_;
   UpdateStatus();
+  UpdateDemonstrationControls();
 }
 
 void MainWindow::PullFrames() {
@@ -521,6 +590,24 @@ void MainWindow::PullFrames() {
   }
   const FrameResult& last = *frames.back();
   newest_ = last.frame;
+  if (options_.end_when_still_s > 0 && runner_->running() && runner_->live()) {
+    // Still after the last set-down: an action recognised, none under way
+    // (provisional), and the frames since it ended span the option's time.
+    const auto& live = last.live.actions;
+    const bool under_way = std::any_of(live.begin(), live.end(), [](const LiveAction& a) {
+      return a.status == LiveActionStatus::kProvisional;
+    });
+    if (!live.empty() && !under_way) {
+      int ended = -1;
+      for (const LiveAction& a : live) ended = std::max(ended, a.action.end_frame);
+      const double still_s = (newest_ - ended) / std::max(runner_->source_fps(), 1.0);
+      if (ended >= 0 && still_s >= options_.end_when_still_s) {
+        qInfo("heed gui: the desk has been still for %.1f s since the last set-down: ending the demonstration",
+              still_s);
+        EndDemonstration();
+      }
+    }
+  }
   if (!review_->reviewing()) {
     review_->SetLiveActions(last.live.actions);
     review_->SetLiveRegistrations(live_registrations_);
@@ -563,17 +650,29 @@ void MainWindow::OnFinished() {
     review_->SetQuestions(summary->questions);
     if (created.ok()) {
       statusBar()->showMessage(tr("review kept in %1").arg(Q(dir)), 10000);
+      if (!live_spec_.empty()) {
+        DayDemonstration day;
+        day.name = info.name;
+        day.review_dir = dir;
+        day.session_dir = recording_ ? session_dir_ : std::string();
+        day.ended_utc = QDateTime::currentDateTimeUtc().toString("HH:mm:ss").toStdString();
+        day.steps = static_cast<int>(review_session_->draft().steps().size());
+        demonstrations_.push_back(day);
+        RebuildDemonstrationsMenu();
+      }
       emit ReviewReady(Q(dir));
     } else {
       ShowError(tr("The review is not kept on disk"), Q(created.status.message));
     }
   }
   UpdateStatus();
+  UpdateDemonstrationControls();
   emit RunEnded();
 }
 
 void MainWindow::OnFailed(const QString& message) {
   PullFrames();
+  UpdateDemonstrationControls();
   ShowError(tr("The demonstration cannot be processed"), message);
   UpdateStatus();
   emit RunEnded();
@@ -687,7 +786,7 @@ Status MainWindow::ExportChosen(const std::function<std::string()>& choose_path)
   ApprovedTask task;
   const Status approved = ApproveTask(&task);
   if (!approved.ok()) {
-    SayReview(tr("The task is not exported: %1").arg(Q(approved.message())), true, tr("The task is not exported"));
+    SayReview(tr("The task is not exported"), Q(approved.message()), true);
     return approved;
   }
   std::string base = choose_path ? choose_path() : std::string();
@@ -701,9 +800,9 @@ Status MainWindow::ExportChosen(const std::function<std::string()>& choose_path)
   }
   const Status st = ExportTask(base);
   if (!st.ok()) {
-    SayReview(tr("The task is not exported: %1").arg(Q(st.message())), true, tr("The task is not exported"));
+    SayReview(tr("The task is not exported"), Q(st.message()), true);
   } else {
-    SayReview(tr("exported %1.json and %1.txt").arg(Q(base)), false);
+    SayReview(QString(), tr("exported %1.json and %1.txt").arg(Q(base)), false);
   }
   return st;
 }
@@ -724,22 +823,20 @@ void MainWindow::ExportDialog() {
 }
 
 void MainWindow::ShowError(const QString& title, const QString& message) {
-  run_error_ = title + ": " + message;
+  run_error_ = message;
+  run_error_line_ = title + ": " + message;
   UpdateStatus();
   if (options_.message_boxes) QMessageBox::warning(this, title, message);
 }
 
-void MainWindow::SayReview(const QString& text, bool error, const QString& title) {
-  review_message_ = text;
-  review_message_error_ = error;
+void MainWindow::SayReview(const QString& title, const QString& message, bool error) {
+  review_message_ = title.isEmpty() ? message : title + ": " + message;
+  review_error_ = error ? message : QString();
   UpdateStatus();
-  if (error && options_.message_boxes) QMessageBox::warning(this, title, text);
+  if (error && options_.message_boxes) QMessageBox::warning(this, title, message);
 }
 
-QString MainWindow::last_error() const {
-  if (!run_error_.isEmpty()) return run_error_;
-  return review_message_error_ ? review_message_ : QString();
-}
+QString MainWindow::last_error() const { return !run_error_.isEmpty() ? run_error_ : review_error_; }
 
 QString MainWindow::state_text() const { return state_label_->text(); }
 
@@ -777,7 +874,7 @@ void MainWindow::UpdateStatus() {
   // review's export said while the review is as it was, else what the run
   // is doing.
   if (!run_error_.isEmpty()) {
-    state_label_->setText(run_error_);
+    state_label_->setText(run_error_line_);
   } else if (!review_message_.isEmpty()) {
     state_label_->setText(review_message_);
   } else if (runner_->running()) {

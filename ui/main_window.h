@@ -24,6 +24,7 @@
 class QAction;
 class QDockWidget;
 class QLabel;
+class QMenu;
 class QTimer;
 
 namespace heed::ui {
@@ -62,6 +63,21 @@ struct MainWindowOptions {
   // Where: ROOT/<name>-<UTC time>. Empty: the platform's data folder
   // ($XDG_DATA_HOME/heed/sessions, ~/.local/share/heed/sessions).
   std::string sessions_root;
+  // A live demonstration (camera:L,R, which never ends by itself) ends by
+  // itself once the desk has been still this long after the last set-down:
+  // no action under way and none provisional for this many seconds of
+  // frames since the last recognised action ended. 0 (the default): only
+  // the teacher ends it (End demonstration, F5).
+  double end_when_still_s = 0;
+};
+
+// One demonstration of the day in this window: its review and session.
+struct DayDemonstration {
+  std::string name;
+  std::string review_dir;
+  std::string session_dir;  // "" when not recorded
+  std::string ended_utc;    // "14:32:07"
+  int steps = 0;
 };
 
 // The teaching station's main window (issue 10): both camera views side by
@@ -109,6 +125,21 @@ class MainWindow : public QMainWindow {
   // what File > Export writes and the robot panel sends.
   Status ApproveTask(ApprovedTask* task) const;
 
+  // A teacher's day at the station (issue 26): with a live source on
+  // screen, End demonstration finishes it and begins its review; Start
+  // demonstration opens the same live source again for the next one, with
+  // a new recording and review. Each finished demonstration joins
+  // demonstrations() (File > Today's demonstrations), which reopens any of
+  // them from its recorded session.
+  void ToggleDemonstration();
+  bool StartDemonstration();
+  // MainWindowOptions::end_when_still_s from here on.
+  void SetEndWhenStill(double seconds) { options_.end_when_still_s = seconds; }
+  void EndDemonstration();
+  const std::vector<DayDemonstration>& demonstrations() const { return demonstrations_; }
+  // Reopens demonstration `index` of demonstrations() for review.
+  bool ReopenDemonstration(int index);
+
   // Takes every frame the runner published since last time into the plot
   // and the lists, and refreshes the frame on screen.
   void PullFrames();
@@ -127,9 +158,10 @@ class MainWindow : public QMainWindow {
   const ReviewFolder* review_folder() const { return review_session_->folder(); }
   // The frame on screen (-1 before the first).
   int frame_on_screen() const;
-  // The error on the status line now: the run's (a source that did not
-  // open, a review that could not be made) until the next run, else the
-  // review's (an export refused) until the review changes; "" when none.
+  // The error on the status line now, without its heading: the run's (a
+  // source that did not open, a review that could not be made) until the
+  // next run, else the review's (an export refused) until the review
+  // changes; "" when none.
   QString last_error() const;
   // The status line's state text (what is on screen, an export done or
   // refused).
@@ -165,9 +197,10 @@ class MainWindow : public QMainWindow {
                   std::vector<RecognizedAction>* actions) const;
   // A failure of the run on screen: on the status line until the next run.
   void ShowError(const QString& title, const QString& message);
-  // What the review's last export said: on the status line until the
-  // review changes or the next export.
-  void SayReview(const QString& text, bool error, const QString& title = QString());
+  // What the review's last export said ("TITLE: MESSAGE", or MESSAGE alone
+  // when there is no title): on the status line until the review changes
+  // or the next export.
+  void SayReview(const QString& title, const QString& message, bool error);
   // Keeps the review's edits in the session `dir` too (its edit log).
   void AddSessionSink(const std::string& dir);
   void UpdateStatus();
@@ -207,6 +240,13 @@ class MainWindow : public QMainWindow {
   QLabel* session_label_ = nullptr;
   QTimer* status_timer_ = nullptr;
   QAction* saliency_action_ = nullptr;
+  QAction* demonstration_action_ = nullptr;
+  QMenu* demonstrations_menu_ = nullptr;
+  // The live source of the day: what Start demonstration opens again.
+  std::string live_spec_;
+  std::vector<DayDemonstration> demonstrations_;
+  void UpdateDemonstrationControls();
+  void RebuildDemonstrationsMenu();
 
   std::string spec_;          // what is on screen, as opened
   std::string pending_review_;  // a review being reopened: its folder
@@ -221,9 +261,10 @@ class MainWindow : public QMainWindow {
   // the next run), and what the review's export said (until the review
   // changes).
   QString run_state_;
-  QString run_error_;
-  QString review_message_;
-  bool review_message_error_ = false;
+  QString run_error_;       // the message alone (last_error())
+  QString run_error_line_;  // "TITLE: MESSAGE" as the status line shows it
+  QString review_message_;  // the line as shown
+  QString review_error_;    // the message alone when it is an error, else ""
   // Sessions (issue 13).
   struct ReopenedSession {
     std::string dir;

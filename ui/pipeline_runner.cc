@@ -103,12 +103,21 @@ void PipelineRunner::Start(SourceOpener open, RunnerOptions options) {
     session_dir_.clear();
     session_frames_ = 0;
     camera_status_.clear();
+    live_ = false;
     pipeline_options_ = options.pipeline;
   }
   stop_ = false;
+  end_ = false;
   notified_ = false;
   running_ = true;
   worker_ = std::thread(&PipelineRunner::Work, this, std::move(open), std::move(options));
+}
+
+void PipelineRunner::EndDemonstration() { end_ = true; }
+
+bool PipelineRunner::live() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return live_;
 }
 
 void PipelineRunner::Stop() {
@@ -138,6 +147,7 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       layout_ = opened.layout;
       name_ = opened.name.empty() ? opened.source->description() : opened.name;
       fps_ = opened.source->fps() > 0 ? opened.source->fps() : 30;
+      live_ = opened.source->frame_count() < 0;
     }
     QMetaObject::invokeMethod(this, [this] { emit Opened(); }, Qt::QueuedConnection);
 
@@ -193,7 +203,7 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       running_ = false;
       QMetaObject::invokeMethod(this, [this] { emit Stopped(); }, Qt::QueuedConnection);
     };
-    while (!stop_ && opened.source->Next(&frame)) {
+    while (!stop_ && !end_ && opened.source->Next(&frame)) {
       for (const std::string& line : gaps.Update(frame)) {
         queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
       }
@@ -218,7 +228,7 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       if (options.last_frame >= 0 && index >= options.last_frame) return stopped();
     }
     if (stop_) return stopped();
-    if (opened.source->status().failed()) {
+    if (!end_ && opened.source->status().failed()) {
       if (writer) end_session(&pipeline, pipeline.Finish());
       return fail(opened.source->description() + ": " + opened.source->status().message);
     }

@@ -89,6 +89,11 @@ class PipelineRunner : public QObject {
   // Asks the worker to stop after the frame it is processing and joins it.
   // The frames processed stay; the stream is not finished (no summary).
   void Stop();
+  // Ends the demonstration: the worker reads no further frame after the
+  // one it is processing and finishes the stream as if the source had
+  // ended (the summary, the session finished, Finished()). What a live
+  // source, which never ends by itself, needs. Does not wait.
+  void EndDemonstration();
 
   // True from Start until the worker ended (end of stream, error, stop).
   bool running() const { return running_.load(); }
@@ -96,6 +101,9 @@ class PipelineRunner : public QObject {
   bool finished() const;
   // The summary of a finished run.
   std::optional<RecognitionSummary> summary() const;
+  // True when the source does not know how many frames it has (live
+  // cameras; valid after Opened).
+  bool live() const;
   // The source's layout and name (valid after Opened).
   DeskLayout layout() const;
   std::string name() const;
@@ -160,6 +168,7 @@ class PipelineRunner : public QObject {
   mutable std::mutex mutex_;
   std::thread worker_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> end_{false};
   std::atomic<bool> running_{false};
   std::atomic<bool> notified_{false};
   // Guarded by mutex_.
@@ -172,6 +181,7 @@ class PipelineRunner : public QObject {
   DeskLayout layout_;
   std::string name_;
   double fps_ = 30;
+  bool live_ = false;
   PipelineOptions pipeline_options_;
   std::vector<double> publish_times_s_;
   std::string session_dir_;

@@ -6,6 +6,7 @@
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QPushButton>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QStyle>
@@ -54,6 +55,13 @@ Transport::Transport(QWidget* parent) : QWidget(parent) {
   connect(speed_box_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           [this](int i) { speed_ = speed_box_->itemData(i).toDouble(); });
   layout->addWidget(speed_box_);
+
+  demonstration_ = new QPushButton(tr("End demonstration"), this);
+  demonstration_->setObjectName("demonstration_button");
+  demonstration_->setToolTip(tr("End the live demonstration and review it, or start the next one (F5)"));
+  demonstration_->setAutoDefault(false);
+  demonstration_->hide();
+  layout->addWidget(demonstration_);
 
   position_ = new QLabel(this);
   position_->setToolTip(tr("Frame on screen / newest processed frame, and its time"));

@@ -5,6 +5,7 @@
 
 class QComboBox;
 class QLabel;
+class QPushButton;
 class QSlider;
 class QTimer;
 class QToolButton;
@@ -39,6 +40,10 @@ class Transport : public QWidget {
   bool playing() const { return playing_; }
   double speed() const { return speed_; }
   int newest() const { return newest_; }
+  // Start / End demonstration (a live source's, which never ends by
+  // itself): hidden until the window shows it; clicked is the window's to
+  // connect.
+  QPushButton* demonstration_button() const { return demonstration_; }
 
  public slots:
   void TogglePlay() { SetPlaying(!playing_); }
@@ -61,6 +66,7 @@ class Transport : public QWidget {
   QSlider* slider_ = nullptr;
   QComboBox* speed_box_ = nullptr;
   QLabel* position_ = nullptr;
+  QPushButton* demonstration_ = nullptr;
   QTimer* timer_ = nullptr;
   QElapsedTimer clock_;
   int first_ = 0;
