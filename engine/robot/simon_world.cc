@@ -197,6 +197,38 @@ TaskDesk SimonWorld::Desk() const {
   return desk;
 }
 
+Status CheckSimonDesk(const TaskDesk& desk, const SimonWorldOptions& options) {
+  if (!(std::isfinite(desk.table_width_m) && desk.table_width_m > 0 && std::isfinite(desk.table_depth_m) &&
+        desk.table_depth_m > 0)) {
+    return Status::Error("the table must have a finite positive width and depth, got " + Metres(desk.table_width_m) +
+                         " x " + Metres(desk.table_depth_m) + " m");
+  }
+  for (size_t i = 0; i < desk.blocks.size(); ++i) {
+    const DeskBlock& b = desk.blocks[i];
+    const std::string name = "block " + std::to_string(b.id);
+    if (!b.has_position) return Status::Error(name + " has no position");
+    if (!(std::isfinite(b.size_m) && b.size_m > 0)) return Status::Error(name + " has no finite positive size");
+    if (!std::isfinite(b.x_m) || !std::isfinite(b.y_m)) return Status::Error(name + " has a position that is not finite");
+    const double half = b.size_m / 2;
+    if (std::abs(b.x_m) + half > desk.table_width_m / 2 + 1e-9 ||
+        std::abs(b.y_m) + half > desk.table_depth_m / 2 + 1e-9) {
+      return Status::Error(name + " at (" + Metres(b.x_m) + ", " + Metres(b.y_m) + ") m stands off the table (" +
+                           Metres(desk.table_width_m) + " x " + Metres(desk.table_depth_m) + " m)");
+    }
+    for (size_t j = 0; j < i; ++j) {
+      const DeskBlock& o = desk.blocks[j];
+      if (o.id == b.id) return Status::Error("block " + std::to_string(b.id) + " is on the desk twice");
+      const double reach = (b.size_m + o.size_m) / 2 - options.overlap_tolerance_m;
+      if (std::abs(o.x_m - b.x_m) < reach && std::abs(o.y_m - b.y_m) < reach) {
+        return Status::Error(name + " at (" + Metres(b.x_m) + ", " + Metres(b.y_m) + ") m overlaps block " +
+                             std::to_string(o.id) + " at (" + Metres(o.x_m) + ", " + Metres(o.y_m) +
+                             ") m: two blocks cannot stand in one place");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 DryRunResult DryRun(const SimonWorld& world, const std::vector<TaskAction>& steps) {
   SimonWorld copy = world;
   DryRunResult result;

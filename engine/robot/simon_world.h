@@ -85,6 +85,13 @@ class SimonWorld {
   bool raised_ = false;
 };
 
+// Whether Simon can start from `desk`: every block has a position and a
+// finite positive size, ids are unique, every block stands wholly on the
+// table, and no two footprints overlap by more than the options' tolerance
+// (the rule a moveDown or place is refused by). A desk that breaks one is
+// not a desk a robot can stand in front of; the reason names the block(s).
+Status CheckSimonDesk(const TaskDesk& desk, const SimonWorldOptions& options);
+
 // A dry run: carries the whole task out on a copy of the world. `failed_step`
 // is 1-based (0 when the task can be done).
 struct DryRunResult {

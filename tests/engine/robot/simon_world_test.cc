@@ -150,5 +150,26 @@ TEST(SimonWorld, OptionsAndDeskAreChecked) {
   EXPECT_THROW(SimonWorld{no_positions}, std::invalid_argument);
 }
 
+// Issue 23: an impossible desk (two blocks in one place, a block off the
+// table) was taken as Simon's start; CheckSimonDesk refuses it, naming the
+// blocks (SimonServerOptions::Check and every goal's desk go through it).
+TEST(SimonWorld, AnImpossibleDeskIsRefusedNamingTheBlocks) {
+  const SimonWorldOptions o;
+  EXPECT_TRUE(CheckSimonDesk(Row({{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}), o).ok());
+  // Set down a centimetre into a neighbour, as a teacher's hand does: allowed.
+  EXPECT_TRUE(CheckSimonDesk(Row({{1, 0.0}, {2, 0.05}}), o).ok());
+  EXPECT_EQ(CheckSimonDesk(Row({{1, 0.0}, {2, 0.02}}), o).message(),
+            "block 2 at (0.020, 0.050) m overlaps block 1 at (0.000, 0.050) m: two blocks cannot stand in one place");
+  EXPECT_EQ(CheckSimonDesk(Row({{1, 0.0}, {2, 0.59}}), o).message(),
+            "block 2 at (0.590, 0.050) m stands off the table (1.200 x 0.800 m)");
+  EXPECT_EQ(CheckSimonDesk(Row({{1, 0.0}, {1, 0.3}}), o).message(), "block 1 is on the desk twice");
+  TaskDesk no_size = Row({{1, 0.0}});
+  no_size.blocks[0].size_m = 0;
+  EXPECT_EQ(CheckSimonDesk(no_size, o).message(), "block 1 has no finite positive size");
+  TaskDesk nan = Row({{1, 0.0}});
+  nan.blocks[0].x_m = std::nan("");
+  EXPECT_FALSE(CheckSimonDesk(nan, o).ok());
+}
+
 }  // namespace
 }  // namespace heed
