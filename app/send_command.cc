@@ -2,6 +2,7 @@
 // and follows it step by step.
 
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "app/command_list.h"
 #include "engine/robot/robot_link.h"
+#include "engine/robot/rosbridge.h"
 #include "engine/task/task_script.h"
 
 namespace heed::app {
@@ -25,6 +27,9 @@ constexpr int kExitRefused = 5;
 constexpr int kExitMalformed = 6;
 constexpr int kExitTimeout = 7;
 constexpr int kExitCanceled = 8;
+constexpr int kExitBridgeFailure = 9;
+constexpr int kExitCancelNotConfirmed = 10;
+constexpr int kExitCancelTooLate = 11;
 
 void PrintSendHelp() {
   std::printf(
@@ -46,8 +51,12 @@ void PrintSendHelp() {
       "  4  connection lost mid-task\n"
       "  5  a step refused, with the robot's reason (--dry-run: a step it cannot do)\n"
       "  6  malformed or unexpected reply\n"
-      "  7  no reply within the timeout\n"
-      "  8  canceled\n");
+      "  7  no reply within the timeout (Heed then asks the robot to cancel)\n"
+      "  8  canceled: the robot confirmed it, after the step the message names\n"
+      "  9  the robot's rosbridge server could not run the goal, with its reason\n"
+      "     (no action server, goal rejected by a busy robot, heed_interfaces missing)\n"
+      " 10  cancel not confirmed: no result within the wait; the robot may still move\n"
+      " 11  cancel too late: the robot had carried out every step\n");
 }
 
 int ExitFor(LinkStatus status) {
@@ -70,6 +79,12 @@ int ExitFor(LinkStatus status) {
       return kExitCanceled;
     case LinkStatus::kFailed:
       return kExitFailed;
+    case LinkStatus::kBridgeFailure:
+      return kExitBridgeFailure;
+    case LinkStatus::kCancelNotConfirmed:
+      return kExitCancelNotConfirmed;
+    case LinkStatus::kCancelTooLate:
+      return kExitCancelTooLate;
   }
   return kExitFailed;
 }
@@ -130,6 +145,17 @@ int RunSend(const std::vector<std::string>& args) {
   if (!options.Check(&error)) {
     std::fprintf(stderr, "heed send: %s\n", error.c_str());
     return kExitUsage;
+  }
+  // A file larger than a rosbridge message cannot go out as one; refused
+  // before it is read (a task script of a real desk is a few kilobytes).
+  {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(task_path, ec);
+    if (!ec && static_cast<long long>(bytes) > rosbridge::kMaxMessageBytes) {
+      std::fprintf(stderr, "heed send: %s: %llu bytes, over the %lld a rosbridge message may carry (max_message_size)\n",
+                   task_path.c_str(), static_cast<unsigned long long>(bytes), rosbridge::kMaxMessageBytes);
+      return kExitUsage;
+    }
   }
   const TaskScriptResult read = ReadTaskScriptFile(task_path);
   if (!read.status.ok()) {

@@ -314,6 +314,12 @@ QString RobotPanel::StatusHeading(LinkStatus status) {
       return tr("Canceled");
     case LinkStatus::kFailed:
       return tr("The robot failed");
+    case LinkStatus::kBridgeFailure:
+      return tr("Not run by the robot's bridge");
+    case LinkStatus::kCancelNotConfirmed:
+      return tr("Cancel not confirmed");
+    case LinkStatus::kCancelTooLate:
+      return tr("Cancel came too late");
   }
   return tr("Failed");
 }

@@ -1,9 +1,11 @@
 # heed_robot: Simon's desk model, the rosbridge v2 robot link (client) and
 # Simon's stand-in server. Qt Core + Qt WebSockets only (no Widgets).
-find_package(Qt5 5.12 REQUIRED COMPONENTS Core WebSockets)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Core WebSockets)
 add_library(heed_robot
   simon_world.cc
   robot_link.cc
   simon_server.cc
+  rosbridge_json.cc
+  bridge_reply.cc
 )
 target_link_libraries(heed_robot PUBLIC heed_task heed_core Qt5::Core Qt5::WebSockets nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/robot/rosbridge.h"
+#include "engine/robot/rosbridge_json.h"
 
 namespace heed {
 
@@ -27,26 +28,6 @@ void Pause(double seconds) {
   loop.exec();
 }
 
-// Parses one incoming text frame; false with the reason when it is not a
-// rosbridge message (a JSON object with a string "op").
-bool ParseMessage(const QString& text, Json* out, std::string* why) {
-  try {
-    *out = Json::parse(text.toStdString());
-  } catch (const nlohmann::json::exception& e) {
-    *why = std::string("not JSON (") + e.what() + "): " + text.left(80).toStdString();
-    return false;
-  }
-  if (!out->is_object() || !out->contains("op") || !(*out)["op"].is_string()) {
-    *why = "not a rosbridge message (no \"op\"): " + text.left(80).toStdString();
-    return false;
-  }
-  return true;
-}
-
-std::string Str(const Json& j, const char* key) {
-  return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
-}
-
 // One wait for the robot's answer on the event loop: it ends when the reply
 // handler calls Done(), when the connection drops (lost) or when the robot
 // stays silent for the reply timeout (timed_out). The reply handlers connect
@@ -55,8 +36,13 @@ class ReplyWait {
  public:
   explicit ReplyWait(QWebSocket* socket) {
     silence_.setSingleShot(true);
+    deadline_.setSingleShot(true);
     QObject::connect(&silence_, &QTimer::timeout, &loop_, [this] {
       timed_out = true;
+      loop_.quit();
+    });
+    QObject::connect(&deadline_, &QTimer::timeout, &loop_, [this] {
+      deadline_passed = true;
       loop_.quit();
     });
     QObject::connect(socket, &QWebSocket::disconnected, &loop_, [this] {
@@ -65,24 +51,52 @@ class ReplyWait {
     });
   }
   QObject* context() { return &loop_; }
-  // Runs the loop until an end; the silence clock starts at timeout_ms.
-  void Run(int timeout_ms) {
-    silence_.start(timeout_ms);
+  // Runs the loop until an end; the silence clock starts at silence_ms
+  // (none when 0: then only the deadline, the result or a loss ends it).
+  void Run(int silence_ms) {
+    if (silence_ms > 0) silence_.start(silence_ms);
     loop_.exec();
     silence_.stop();
   }
-  // A message arrived: the robot is not silent.
-  void Heard() { silence_.start(); }
+  // A message of this request arrived: the robot is not silent.
+  void Heard() {
+    if (silence_.isActive()) silence_.start();
+  }
+  // From now on only the deadline ends the wait: a cancel waits for the
+  // result however much feedback comes meanwhile.
+  void StartDeadline(int ms) {
+    silence_.stop();
+    deadline_.start(ms);
+  }
   void Done() {
     done = true;
     loop_.quit();
   }
-  bool done = false, lost = false, timed_out = false;
+  bool done = false, lost = false, timed_out = false, deadline_passed = false;
 
  private:
   QEventLoop loop_;
   QTimer silence_;
+  QTimer deadline_;
 };
+
+std::string Seconds(double s) { return QString::number(s).toStdString(); }
+
+// What a bridge's failure string most likely means, for the person reading
+// it (the texts rosbridge 2.x's send_action_goal.py and call_service.py send).
+std::string BridgeFailureHint(const std::string& reason, const std::string& what) {
+  if (reason.find("rejected") != std::string::npos) {
+    return " (the robot's action server rejected the goal, as one busy with another goal does)";
+  }
+  if (reason.find("No action server") != std::string::npos || reason.find("does not exist") != std::string::npos) {
+    return " (is the robot's " + what + " up? docs/robot-link.md, \"The robot side\")";
+  }
+  if (reason.find("No module named") != std::string::npos || reason.find("heed_interfaces") != std::string::npos) {
+    return " (the robot's workspace lacks the package heed_interfaces: build and source it before starting "
+           "rosbridge, docs/robot-link.md)";
+  }
+  return std::string();
+}
 
 }  // namespace
 
@@ -106,6 +120,12 @@ const char* LinkStatusName(LinkStatus status) {
       return "canceled";
     case LinkStatus::kFailed:
       return "failed";
+    case LinkStatus::kBridgeFailure:
+      return "bridge failure";
+    case LinkStatus::kCancelNotConfirmed:
+      return "cancel not confirmed";
+    case LinkStatus::kCancelTooLate:
+      return "cancel too late";
   }
   return "unknown";
 }
@@ -124,6 +144,7 @@ bool RobotLinkOptions::Check(std::string* error) const {
   if (connect_attempts < 1) return fail("connect_attempts must be >= 1");
   if (!(retry_delay_s >= 0)) return fail("retry_delay_s must be >= 0");
   if (!(reply_timeout_s > 0)) return fail("reply_timeout_s must be > 0");
+  if (!(cancel_wait_s > 0)) return fail("cancel_wait_s must be > 0");
   return true;
 }
 
@@ -135,8 +156,43 @@ struct RobotLink::Impl {
   std::string NextId(const std::string& what) {
     return what + ":heed:" + std::to_string(QCoreApplication::applicationPid()) + ":" + std::to_string(++serial);
   }
-  void SendJson(const Json& j) { socket.sendTextMessage(QString::fromStdString(j.dump())); }
+  void SendText(const std::string& text) { socket.sendTextMessage(QString::fromStdString(text)); }
+
+  Impl() {
+    // What the robot may send is bounded as what Heed sends is: Qt refuses a
+    // larger frame or message from its header, before buffering it, and
+    // closes the link (close code 1009).
+    socket.setMaxAllowedIncomingFrameSize(static_cast<quint64>(rosbridge::kMaxMessageBytes));
+    socket.setMaxAllowedIncomingMessageSize(static_cast<quint64>(rosbridge::kMaxMessageBytes));
+  }
 };
+
+// The request as a WebSocket text, or the reason it cannot go out: a task
+// script that does not serialise, or a message over the bridge's limit.
+static bool Outgoing(const ApprovedTask& task, const std::function<Json(const std::string&)>& build,
+                     std::string* text, std::string* why) {
+  std::string task_json;
+  try {
+    task_json = TaskScriptToJson(task);
+  } catch (const std::exception& e) {
+    *why = std::string("the task script does not serialise: ") + e.what();
+    return false;
+  }
+  if (static_cast<long long>(task_json.size()) > rosbridge::kMaxMessageBytes) {
+    *why = "the task script is " + std::to_string(task_json.size()) + " bytes as JSON, over the " +
+           std::to_string(rosbridge::kMaxMessageBytes) + " a rosbridge message may carry (max_message_size)";
+    return false;
+  }
+  *text = WriteRosbridgeMessage(build(task_json));
+  if (static_cast<long long>(text->size()) > rosbridge::kMaxMessageBytes) {
+    *why = "the message is " + std::to_string(text->size()) + " bytes, over the " +
+           std::to_string(rosbridge::kMaxMessageBytes) + " a rosbridge message may carry (max_message_size)";
+    text->clear();
+    return false;
+  }
+  return true;
+}
+
 
 RobotLink::RobotLink(RobotLinkOptions options) : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
   std::string error;
@@ -188,59 +244,63 @@ LinkStatus RobotLink::Connect(std::string* message) {
 
 CheckResult RobotLink::Check(const ApprovedTask& task) {
   CheckResult result;
+  const std::string id = impl_->NextId(std::string("call_service:") + rosbridge::kCheckTaskService);
+  std::string text, why;
+  if (!Outgoing(task,
+                [&](const std::string& task_json) {
+                  return Json{{"op", "call_service"},
+                              {"id", id},
+                              {"service", rosbridge::kCheckTaskService},
+                              {"type", rosbridge::kCheckTaskType},
+                              {"args", {{rosbridge::kFieldTaskJson, task_json}}}};
+                },
+                &text, &why)) {
+    result.status = LinkStatus::kBadRequest;
+    result.message = "dry run not asked: " + why;
+    return result;
+  }
   if (Connect(&result.message) != LinkStatus::kOk) {
     result.status = LinkStatus::kUnreachable;
     return result;
   }
-  const std::string id = impl_->NextId(std::string("call_service:") + rosbridge::kCheckTaskService);
-  impl_->SendJson({{"op", "call_service"},
-                   {"id", id},
-                   {"service", rosbridge::kCheckTaskService},
-                   {"type", rosbridge::kCheckTaskType},
-                   {"args", {{"task_json", TaskScriptToJson(task)}}}});
+  impl_->SendText(text);
+  text.clear();
   ReplyWait wait(&impl_->socket);
   auto finish = [&](LinkStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
     wait.Done();
   };
-  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, wait.context(), [&](const QString& text) {
+  auto on_message = [&](const std::string& message) {
     if (wait.done) return;
-    Json m;
-    std::string why;
-    if (!ParseMessage(text, &m, &why)) return finish(LinkStatus::kMalformedReply, "malformed reply from the robot: " + why);
-    const std::string op = m["op"].get<std::string>();
-    if (op == "status" && Str(m, "level") == "error") {
-      return finish(LinkStatus::kFailed, "the robot's rosbridge server reported an error: " + Str(m, "msg"));
+    const ServiceReply r = ReadServiceReply(message, id);
+    switch (r.kind) {
+      case ServiceReply::Kind::kOther:
+        return;
+      case ServiceReply::Kind::kMalformed:
+        return finish(LinkStatus::kMalformedReply, r.text);
+      case ServiceReply::Kind::kBridgeError:
+        return finish(LinkStatus::kFailed, r.text);
+      case ServiceReply::Kind::kBridgeFailure:
+        return finish(LinkStatus::kBridgeFailure, "the robot's rosbridge server could not run the dry run: " + r.text +
+                                                      BridgeFailureHint(r.text, "service /simon/check_task"));
+      case ServiceReply::Kind::kVerdict:
+        break;
     }
-    if (op != "service_response") {
-      if (op == "status") return;
-      return finish(LinkStatus::kMalformedReply, "unexpected reply from the robot to a dry run: op \"" + op + "\"");
-    }
-    if (Str(m, "id") != id) return;
-    if (!m.contains("result") || !m["result"].is_boolean()) {
-      return finish(LinkStatus::kMalformedReply, "malformed service_response: no boolean \"result\"");
-    }
-    const Json values = m.value("values", Json());
-    if (!m["result"].get<bool>()) {
-      return finish(LinkStatus::kFailed, "the robot could not run the dry run: " +
-                                             (values.is_string() ? values.get<std::string>() : values.dump()));
-    }
-    if (!values.is_object() || !values.contains("ok") || !values["ok"].is_boolean() ||
-        (values.contains("step") && !values["step"].is_number_integer()) ||
-        (values.contains("reason") && !values["reason"].is_string())) {
-      return finish(LinkStatus::kMalformedReply,
-                    "malformed CheckTask response: expected {ok: bool, step: int, reason: string}, got " + values.dump());
-    }
-    result.step = values.value("step", 0);
-    result.reason = values.value("reason", std::string());
-    if (values["ok"].get<bool>()) return finish(LinkStatus::kOk, "the robot can carry out the task");
+    result.step = r.step;
+    result.reason = r.reason;
+    if (r.ok) return finish(LinkStatus::kOk, "the robot can carry out the task");
     finish(LinkStatus::kRefused, "dry run: the robot cannot do step " + std::to_string(result.step) +
                                      (result.step >= 1 && result.step <= static_cast<int>(task.steps.size())
                                           ? " (" + task.steps[result.step - 1].ToString() + ")"
                                           : std::string()) +
                                      ": " + result.reason);
-  });
+  };
+  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, wait.context(),
+                   [&](const QString& t) { on_message(t.toStdString()); });
+  // rosbridge reads a binary frame's bytes as JSON too.
+  QObject::connect(&impl_->socket, &QWebSocket::binaryMessageReceived, wait.context(),
+                   [&](const QByteArray& b) { on_message(b.toStdString()); });
   wait.Run(Ms(options_.reply_timeout_s));
   if (wait.done) {
     if (result.status == LinkStatus::kMalformedReply) impl_->socket.abort();
@@ -248,11 +308,15 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
   }
   if (wait.lost) {
     result.status = LinkStatus::kConnectionLost;
-    result.message = "connection to the robot at " + options_.url + " lost during the dry run";
-  } else if (wait.timed_out) {
+    result.message = "connection to the robot at " + options_.url + " lost during the dry run" +
+                     (impl_->socket.closeCode() == QWebSocketProtocol::CloseCodeTooMuchData
+                          ? " (it sent a message over the " + std::to_string(rosbridge::kMaxMessageBytes) +
+                                " bytes Heed accepts)"
+                          : std::string());
+  } else {
     impl_->socket.abort();
     result.status = LinkStatus::kTimeout;
-    result.message = "the robot did not answer the dry run within " + QString::number(options_.reply_timeout_s).toStdString() + " s";
+    result.message = "the robot did not answer the dry run within " + Seconds(options_.reply_timeout_s) + " s";
   }
   return result;
 }
@@ -260,25 +324,46 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
 SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(const StepProgress&)>& on_step) {
   SendResult result;
   impl_->cancel = false;
+  const std::string id = impl_->NextId(std::string("send_action_goal:") + rosbridge::kExecuteTaskAction);
+  std::string text, why;
+  if (!Outgoing(task,
+                [&](const std::string& task_json) {
+                  return Json{{"op", "send_action_goal"},
+                              {"id", id},
+                              {"action", rosbridge::kExecuteTaskAction},
+                              {"action_type", rosbridge::kExecuteTaskType},
+                              {"args", {{rosbridge::kFieldTaskJson, task_json}}},
+                              {"feedback", true}};
+                },
+                &text, &why)) {
+    result.status = LinkStatus::kBadRequest;
+    result.message = "not sent: " + why;
+    return result;
+  }
   if (Connect(&result.message) != LinkStatus::kOk) {
     result.status = LinkStatus::kUnreachable;
     return result;
   }
-  const std::string id = impl_->NextId(std::string("send_action_goal:") + rosbridge::kExecuteTaskAction);
-  impl_->SendJson({{"op", "send_action_goal"},
-                   {"id", id},
-                   {"action", rosbridge::kExecuteTaskAction},
-                   {"action_type", rosbridge::kExecuteTaskType},
-                   {"args", {{"task_json", TaskScriptToJson(task)}}},
-                   {"feedback", true}});
+  impl_->SendText(text);
+  text.clear();
+  const std::string n_steps = std::to_string(task.steps.size());
   ReplyWait wait(&impl_->socket);
-  bool cancel_sent = false;
+  bool heard = false;           // any message of this goal
+  bool user_cancel = false;     // the cancel came from Cancel(), not from the timeout
   StepProgress last;
+  auto send_cancel = [&] {
+    result.cancel_sent = true;
+    result.cancel_after_step = result.steps_done;
+    impl_->SendText(WriteRosbridgeMessage(
+        Json{{"op", "cancel_action_goal"}, {"id", id}, {"action", rosbridge::kExecuteTaskAction}}));
+    impl_->socket.flush();
+    wait.StartDeadline(Ms(options_.cancel_wait_s));
+  };
   QTimer poll;
   QObject::connect(&poll, &QTimer::timeout, wait.context(), [&] {
-    if (impl_->cancel && !cancel_sent && !wait.done) {
-      cancel_sent = true;
-      impl_->SendJson({{"op", "cancel_action_goal"}, {"id", id}, {"action", rosbridge::kExecuteTaskAction}});
+    if (impl_->cancel && !result.cancel_sent && !wait.done) {
+      user_cancel = true;
+      send_cancel();
     }
   });
   auto finish = [&](LinkStatus status, std::string message) {
@@ -290,79 +375,98 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
     return k >= 1 && k <= static_cast<int>(task.steps.size()) ? " (" + task.steps[k - 1].ToString() + ")"
                                                                : std::string();
   };
-  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, wait.context(), [&](const QString& text) {
+  auto on_message = [&](const std::string& message) {
     if (wait.done) return;
-    wait.Heard();
-    Json m;
-    std::string why;
-    if (!ParseMessage(text, &m, &why)) return finish(LinkStatus::kMalformedReply, "malformed reply from the robot: " + why);
-    const std::string op = m["op"].get<std::string>();
-    if (op == "status") {
-      if (Str(m, "level") == "error") {
-        finish(LinkStatus::kFailed, "the robot's rosbridge server reported an error: " + Str(m, "msg"));
-      }
-      return;
+    GoalReply r = ReadGoalReply(message, id);
+    switch (r.kind) {
+      case GoalReply::Kind::kOther:
+        return;  // not this goal's: the silence clock goes on
+      case GoalReply::Kind::kMalformed:
+        return finish(LinkStatus::kMalformedReply, r.text);
+      case GoalReply::Kind::kBridgeError:
+        return finish(LinkStatus::kFailed, r.text);
+      case GoalReply::Kind::kBridgeFailure:
+        return finish(LinkStatus::kBridgeFailure, "the robot's rosbridge server could not run the goal: " + r.text +
+                                                      BridgeFailureHint(r.text, "action server /simon/execute_task"));
+      case GoalReply::Kind::kFeedback:
+        heard = true;
+        wait.Heard();
+        last = r.progress;
+        if (last.state == "done") result.steps_done = std::max(result.steps_done, last.step);
+        if (on_step) on_step(last);
+        return;
+      case GoalReply::Kind::kResult:
+        break;
     }
-    if (op != "action_feedback" && op != "action_result") {
-      return finish(LinkStatus::kMalformedReply, "unexpected reply from the robot to a goal: op \"" + op + "\"");
-    }
-    if (Str(m, "id") != id) return;  // another goal's message
-    if (op == "action_feedback") {
-      const Json v = m.value("values", Json());
-      if (!v.is_object() || !v.contains("step") || !v["step"].is_number_integer() || !v.contains("total") ||
-          !v["total"].is_number_integer() || !v.contains("state") || !v["state"].is_string() ||
-          (v.contains("action") && !v["action"].is_string())) {
-        return finish(LinkStatus::kMalformedReply,
-                      "malformed feedback: expected {step: int, total: int, action: string, state: string}, got " +
-                          v.dump());
-      }
-      last.step = v["step"].get<int>();
-      last.total = v["total"].get<int>();
-      last.action = v.value("action", std::string());
-      last.state = v["state"].get<std::string>();
-      if (last.state == "done") result.steps_done = std::max(result.steps_done, last.step);
-      if (on_step) on_step(last);
-      return;
-    }
-    // action_result
-    const Json v = m.value("values", Json());
-    if (!m.contains("status") || !m["status"].is_number_integer() || !v.is_object() ||
-        !v.contains("success") || !v["success"].is_boolean() ||
-        (v.contains("message") && !v["message"].is_string()) ||
-        (v.contains("failed_step") && !v["failed_step"].is_number_integer()) ||
-        (v.contains("desk_json") && !v["desk_json"].is_string())) {
-      return finish(LinkStatus::kMalformedReply,
-                    "malformed result: expected status and values {success: bool, message: string, failed_step: "
-                    "int, desk_json: string}, got " + m.dump().substr(0, 200));
-    }
-    const std::string desk_json = v.value("desk_json", std::string());
-    if (!desk_json.empty()) {
-      Status parsed = ParseTaskDeskJson(desk_json, "the robot's final desk", &result.desk);
-      if (!parsed.ok()) return finish(LinkStatus::kMalformedReply, parsed.message());
+    heard = true;
+    result.failed_step = r.failed_step;
+    if (r.has_desk) {
       result.has_desk = true;
+      result.desk = std::move(r.desk);
     }
-    result.failed_step = v.value("failed_step", 0);
-    const std::string robot_message = v.value("message", std::string());
-    const int status = m["status"].get<int>();
-    if (status == rosbridge::kStatusCanceled) {
+    if (r.status == rosbridge::kStatusCanceled) {
       // Simon says how far it got; another robot may not.
-      return finish(LinkStatus::kCanceled, !robot_message.empty()
-                                               ? robot_message
-                                               : "canceled after " + std::to_string(result.steps_done) + " of " +
-                                                     std::to_string(task.steps.size()) + " steps");
+      return finish(LinkStatus::kCanceled, !r.message.empty() ? r.message
+                                                              : "canceled after " + std::to_string(result.steps_done) +
+                                                                    " of " + n_steps + " steps");
     }
-    if (status == rosbridge::kStatusSucceeded && v["success"].get<bool>()) {
-      return finish(LinkStatus::kOk, "the robot carried out all " + std::to_string(task.steps.size()) + " steps");
+    if (r.status == rosbridge::kStatusSucceeded && r.success) {
+      if (result.cancel_sent) {
+        return finish(LinkStatus::kCancelTooLate,
+                      "the cancel came too late: the robot carried out all " + n_steps +
+                          " steps (the cancel went out after step " + std::to_string(result.cancel_after_step) +
+                          "; a rosbridge server with send_action_goals_in_new_thread:=false reads it only after "
+                          "the goal ends)");
+      }
+      return finish(LinkStatus::kOk, "the robot carried out all " + n_steps + " steps");
     }
     if (result.failed_step > 0) {
       return finish(LinkStatus::kRefused, "the robot refused step " + std::to_string(result.failed_step) +
-                                              step_name(result.failed_step) + ": " + robot_message);
+                                              step_name(result.failed_step) + ": " + r.message);
     }
-    finish(LinkStatus::kFailed, "the robot did not carry out the task: " + robot_message);
-  });
+    finish(LinkStatus::kFailed, "the robot did not carry out the task: " + r.message);
+  };
+  QObject::connect(&impl_->socket, &QWebSocket::textMessageReceived, wait.context(),
+                   [&](const QString& t) { on_message(t.toStdString()); });
+  QObject::connect(&impl_->socket, &QWebSocket::binaryMessageReceived, wait.context(),
+                   [&](const QByteArray& b) { on_message(b.toStdString()); });
   poll.start(20);
   wait.Run(Ms(options_.reply_timeout_s));
+  std::string timeout_message;
+  if (wait.timed_out && !wait.done && !wait.lost) {
+    // The robot fell silent: ask it to cancel and wait for its answer before
+    // closing (closing at once would drop the queued cancel, and rosbridge
+    // does not cancel a goal whose client left).
+    const std::string where = last.step > 0 ? " during step " + std::to_string(last.step) + " of " +
+                                                  std::to_string(last.total) + step_name(last.step) + ", " + last.state
+                                            : " before the first step";
+    timeout_message = "no reply from the robot within " + Seconds(options_.reply_timeout_s) + " s" + where;
+    if (!heard) {
+      timeout_message += " (no message at all for the goal: is the action server /simon/execute_task up? an older "
+                         "rosbridge server does not answer a goal the action server rejected, as a busy robot does)";
+    }
+    if (connected()) {
+      send_cancel();
+      wait.Run(0);
+    }
+  }
   poll.stop();
+  if (!timeout_message.empty()) {
+    std::string after;
+    if (wait.done) {
+      after = result.status == LinkStatus::kCanceled ? "; asked it to cancel: " + result.message
+                                                     : "; asked it to cancel; it then answered: " + result.message;
+    } else if (wait.lost) {
+      after = "; asked it to cancel, and the connection dropped";
+    } else {
+      after = "; asked it to cancel: no answer within " + Seconds(options_.cancel_wait_s) +
+              " s (the robot may still be moving)";
+    }
+    impl_->socket.abort();
+    result.status = LinkStatus::kTimeout;
+    result.message = timeout_message + after + "; closed the link";
+    return result;
+  }
   if (wait.done) {
     if (result.status == LinkStatus::kMalformedReply) impl_->socket.abort();
     return result;
@@ -371,19 +475,26 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
                                                 std::to_string(last.total) + step_name(last.step) + ", " + last.state
                                           : " before the first step";
   if (wait.lost) {
+    const bool too_big = impl_->socket.closeCode() == QWebSocketProtocol::CloseCodeTooMuchData;
     result.status = LinkStatus::kConnectionLost;
     result.message = "connection to the robot at " + options_.url + " lost" + where + "; " +
-                     std::to_string(result.steps_done) + " step(s) reported done (check the desk before resending)";
-  } else if (wait.timed_out) {
-    if (connected()) {
-      impl_->SendJson({{"op", "cancel_action_goal"}, {"id", id}, {"action", rosbridge::kExecuteTaskAction}});
-      impl_->socket.flush();
-    }
-    impl_->socket.abort();
-    result.status = LinkStatus::kTimeout;
-    result.message = "no reply from the robot within " + QString::number(options_.reply_timeout_s).toStdString() +
-                     " s" + where + " (asked it to cancel and closed the link)";
+                     std::to_string(result.steps_done) + " step(s) reported done" +
+                     (result.cancel_sent ? ", a cancel sent after step " + std::to_string(result.cancel_after_step)
+                                         : std::string()) +
+                     (too_big ? " (it sent a message over the " + std::to_string(rosbridge::kMaxMessageBytes) +
+                                    " bytes Heed accepts)"
+                              : std::string()) +
+                     " (check the desk before resending)";
+    return result;
   }
+  // The cancel's deadline passed with no result (user_cancel).
+  (void)user_cancel;
+  result.status = LinkStatus::kCancelNotConfirmed;
+  result.message = "asked the robot to cancel after step " + std::to_string(result.cancel_after_step) + " of " +
+                   n_steps + "; no result within " + Seconds(options_.cancel_wait_s) + " s, " +
+                   std::to_string(result.steps_done) +
+                   " step(s) reported done since: the robot may still be moving (a rosbridge server with "
+                   "send_action_goals_in_new_thread:=false reads a cancel only after the goal ends)";
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/robot/bridge_reply.h"
 #include "engine/task/task_script.h"
 
 namespace heed {
@@ -19,8 +20,14 @@ enum class LinkStatus {
   kRefused,         // the robot refused a step (or the dry run found one it cannot do)
   kMalformedReply,  // a reply that is not rosbridge JSON, or not what was asked for
   kTimeout,         // no reply within RobotLinkOptions::reply_timeout_s
-  kCanceled,        // the goal was canceled (Cancel())
+  kCanceled,        // the goal was canceled (Cancel()): the robot confirmed it
   kFailed,          // the robot reported a failure that is none of the above
+  kBridgeFailure,   // the robot's rosbridge server could not run the goal or the dry run, with its
+                    // reason: no action server, the goal rejected (a busy robot), heed_interfaces
+                    // not installed
+  kCancelNotConfirmed,  // Cancel() was sent, and no result came within cancel_wait_s: the robot may
+                        // still be moving
+  kCancelTooLate,   // Cancel() was sent, but the robot carried out every step before it read it
 };
 // "ok", "bad request", "unreachable", ...
 const char* LinkStatusName(LinkStatus status);
@@ -40,16 +47,14 @@ struct RobotLinkOptions {
   // for the first feedback of a goal and between any two messages of it
   // (s, default 10). It must exceed the robot's time per step.
   double reply_timeout_s = 10.0;
+  // Longest wait, after a cancel_action_goal, for the goal's result (s,
+  // default 5): after Cancel(), and after the reply timeout (the link cancels
+  // the silent goal and waits this long before closing). A rosbridge server
+  // with its default send_action_goals_in_new_thread:=false reads the cancel
+  // only when the goal has ended.
+  double cancel_wait_s = 5.0;
 
   bool Check(std::string* error) const;
-};
-
-// One feedback message of a running goal.
-struct StepProgress {
-  int step = 0;   // 1-based
-  int total = 0;
-  std::string action;  // "moveUp(1)"
-  std::string state;   // "started" or "done"
 };
 
 struct SendResult {
@@ -59,6 +64,8 @@ struct SendResult {
   int steps_done = 0;   // steps the robot reported "done"
   bool has_desk = false;
   TaskDesk desk;        // the robot's final desk, when it sent one
+  bool cancel_sent = false;  // a cancel_action_goal went out (Cancel(), or the reply timeout)
+  int cancel_after_step = 0;  // steps reported done when it went out
   bool ok() const { return status == LinkStatus::kOk; }
 };
 
@@ -94,7 +101,11 @@ class RobotLink {
   // Sends the task as a goal of /simon/execute_task and waits for its
   // result, calling `on_step` for every feedback message.
   SendResult Send(const ApprovedTask& task, const std::function<void(const StepProgress&)>& on_step = {});
-  // Asks the robot to cancel the running goal; Send then returns kCanceled.
+  // Asks the robot to cancel the running goal. Send then waits up to
+  // cancel_wait_s for the result and returns what happened: kCanceled (the
+  // robot stopped; the message says after which step), kCancelTooLate (it
+  // had carried out every step), kCancelNotConfirmed (no result in time), or
+  // the outcome it reported (a refused step) when that came first.
   void Cancel();
 
   const RobotLinkOptions& options() const { return options_; }

@@ -36,5 +36,28 @@ inline constexpr int kStatusAborted = 6;
 // The rosbridge server's default port.
 inline constexpr int kDefaultPort = 9090;
 
+// The largest WebSocket message either side accepts or sends (bytes): 10 MiB,
+// what rosbridge_websocket accepts unless its `max_message_size` parameter
+// says otherwise (tornado's default websocket_max_message_size). A task
+// script of a real desk is a few kilobytes; a message beyond this is refused
+// with the limit named (docs/robot-link.md, "Limits") before it is buffered
+// or parsed.
+inline constexpr long long kMaxMessageBytes = 10LL * 1024 * 1024;
+
+// The field names of heed_interfaces (heed_interfaces/action/ExecuteTask.action,
+// srv/CheckTask.srv); the test heed_robot_interface_test reads those files
+// and checks these, and what the client and simon-sim send, against them.
+inline constexpr char kFieldTaskJson[] = "task_json";        // goal, request: string
+inline constexpr char kFieldSuccess[] = "success";           // result: bool
+inline constexpr char kFieldMessage[] = "message";           // result: string
+inline constexpr char kFieldFailedStep[] = "failed_step";    // result: int32
+inline constexpr char kFieldDeskJson[] = "desk_json";        // result: string
+inline constexpr char kFieldStep[] = "step";                 // feedback, response: int32
+inline constexpr char kFieldTotal[] = "total";               // feedback: int32
+inline constexpr char kFieldAction[] = "action";             // feedback: string
+inline constexpr char kFieldState[] = "state";               // feedback: string
+inline constexpr char kFieldOk[] = "ok";                     // response: bool
+inline constexpr char kFieldReason[] = "reason";             // response: string
+
 }  // namespace rosbridge
 }  // namespace heed
