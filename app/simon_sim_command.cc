@@ -18,6 +18,7 @@ namespace {
 void PrintSimonSimHelp() {
   std::printf(
       "usage: heed simon-sim [--port N] [--scenario FILE [--initial|--final]] [--step-time S]\n"
+      "                      [--bridge-threads shared|new] [--lenient]\n"
       "                      [--fault drop-after:K|refuse:K|slow:S|malformed] [--quiet]\n\n"
       "Simon's stand-in: a rosbridge v2 server on 127.0.0.1 serving the action\n"
       "/simon/execute_task (heed_interfaces/action/ExecuteTask) and the service\n"
@@ -25,13 +26,24 @@ void PrintSimonSimHelp() {
       "its own model of the desk, carries out each primitive with the forward models'\n"
       "meaning, refuses a step it cannot do with the reason, streams feedback per step,\n"
       "honours cancel and reports the final desk. Every goal starts afresh from the\n"
-      "start desk. Prints \"simon-sim: listening on ws://127.0.0.1:PORT\" when ready.\n\n"
+      "start desk. It answers as rosbridge 2.x in front of a ROS 2 action server\n"
+      "does: a second goal is rejected, a bridge failure is result false with the\n"
+      "reason as a string, what a bridge only logs gets no reply, and a client that\n"
+      "leaves does not cancel its goal. Prints \"simon-sim: listening on\n"
+      "ws://127.0.0.1:PORT\" when ready.\n\n"
       "options:\n"
       "  --port N          TCP port (default %d; 0 = any free port)\n"
       "  --scenario FILE   start from this scenario's desk (default: each task's own desk)\n"
       "  --initial         ... its initial layout (the default)\n"
       "  --final           ... the layout at the end of its demonstration\n"
       "  --step-time S     seconds per step (default 0.5)\n"
+      "  --bridge-threads shared|new\n"
+      "                    shared (rosbridge's default, send_action_goals_in_new_thread:=false):\n"
+      "                    a goal occupies its client's one reader until its result, so a\n"
+      "                    cancel is read only after the goal has ended; new (:=true): a\n"
+      "                    cancel is read at once and stops the goal between steps\n"
+      "  --lenient         answer with a status message where a bridge only logs (not JSON,\n"
+      "                    unknown op, missing field) and name the goal a busy Simon runs\n"
       "  --fault F         inject a fault: drop-after:K (close the connection after step K),\n"
       "                    refuse:K (refuse step K), slow:S (every reply S seconds late),\n"
       "                    malformed (answer with a message that is not JSON)\n"
@@ -86,6 +98,18 @@ int RunSimonSim(const std::vector<std::string>& args) {
         std::fprintf(stderr, "heed simon-sim: %s\n", s.message().c_str());
         return 2;
       }
+    } else if (a == "--bridge-threads") {
+      const std::string v = value();
+      if (v == "shared") {
+        options.bridge_threads = SimonServerOptions::BridgeThreads::kShared;
+      } else if (v == "new") {
+        options.bridge_threads = SimonServerOptions::BridgeThreads::kNew;
+      } else {
+        std::fprintf(stderr, "heed simon-sim: --bridge-threads expects shared or new, got '%s'\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--lenient") {
+      options.lenient = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else {
@@ -105,6 +129,11 @@ int RunSimonSim(const std::vector<std::string>& args) {
     }
     options.use_start_desk = true;
     options.start_desk = SimonDeskFromScenario(loaded.scenario, final_layout);
+    if (Status s = CheckSimonDesk(options.start_desk, options.world); !s.ok()) {
+      std::fprintf(stderr, "heed simon-sim: %s: the %s desk is not one Simon can start from: %s\n",
+                   scenario_path.c_str(), final_layout ? "final" : "initial", s.message().c_str());
+      return 1;
+    }
   }
   if (!quiet) {
     options.log = [](const std::string& line) {

@@ -61,6 +61,9 @@ std::unique_ptr<SimonServer> StartSimon(SimonFault fault = {}, double step_time_
   o.port = 0;
   o.step_time_s = step_time_s;
   o.fault = fault;
+  // A goal thread per goal (rosbridge's send_action_goals_in_new_thread:=true):
+  // the panel's cancel tests need the cancel read at once.
+  o.bridge_threads = SimonServerOptions::BridgeThreads::kNew;
   auto server = std::make_unique<SimonServer>(o);
   const Status s = server->Listen();
   EXPECT_TRUE(s.ok()) << s.message();

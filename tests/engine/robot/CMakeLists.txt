@@ -1,7 +1,13 @@
 # Tests of engine/robot: Simon's desk model, and the robot link against
 # Simon's stand-in over loopback (free ports, bounded timeouts).
 heed_add_test(heed_robot_test
-  SOURCES simon_world_test.cc robot_link_test.cc
+  SOURCES simon_world_test.cc robot_link_test.cc bridge_faults_test.cc
+  LIBS heed_robot)
+
+# heed_interfaces/ (the ROS 2 package) read by a parser of the .action/.srv
+# grammar and checked against what the client and simon-sim send.
+heed_add_test(heed_robot_interface_test
+  SOURCES interface_test.cc
   LIBS heed_robot)
 
 # The one heavy robot test: the first shared example recognised from its

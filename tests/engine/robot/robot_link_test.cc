@@ -49,12 +49,16 @@ ApprovedTask Task1() {
 }
 
 // A Simon on a free loopback port (port 0: the system picks one).
-std::unique_ptr<SimonServer> StartSimon(SimonFault fault = {}, double step_time_s = 0.01) {
+std::unique_ptr<SimonServer> StartSimon(
+    SimonFault fault = {}, double step_time_s = 0.01,
+    SimonServerOptions::BridgeThreads threads = SimonServerOptions::BridgeThreads::kShared, bool lenient = false) {
   App();
   SimonServerOptions o;
   o.port = 0;
   o.step_time_s = step_time_s;
   o.fault = fault;
+  o.bridge_threads = threads;
+  o.lenient = lenient;
   auto server = std::make_unique<SimonServer>(o);
   Status s = server->Listen();
   EXPECT_TRUE(s.ok()) << s.message();
@@ -68,6 +72,7 @@ RobotLinkOptions Options(const std::string& url, double timeout_s = 2.0) {
   o.connect_timeout_s = 1.0;
   o.connect_attempts = 2;
   o.retry_delay_s = 0.05;
+  o.cancel_wait_s = 3.0;
   return o;
 }
 
@@ -236,15 +241,27 @@ TEST(RobotLink, ReplyPastTheTimeoutIsATimeout) {
   RobotLink link(Options(simon->url(), 0.4));
   const SendResult r = link.Send(Task1());
   EXPECT_EQ(r.status, LinkStatus::kTimeout);
-  EXPECT_EQ(r.message, "no reply from the robot within 0.4 s before the first step (asked it to cancel and closed the link)");
+  // It asked the robot to cancel and waited for its answer before closing:
+  // the (late) answer is that the goal had run to its end.
+  EXPECT_TRUE(r.cancel_sent);
+  EXPECT_EQ(r.message.rfind("no reply from the robot within 0.4 s before the first step (no message at all for the goal:", 0),
+            0u)
+      << r.message;
+  EXPECT_NE(r.message.find("; asked it to cancel; it then answered: the cancel came too late: the robot carried out all 8 "
+                           "steps"),
+            std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("; closed the link"), std::string::npos) << r.message;
   const CheckResult c = link.Check(Task1());
   EXPECT_EQ(c.status, LinkStatus::kTimeout);
   EXPECT_EQ(c.message, "the robot did not answer the dry run within 0.4 s");
   ExpectSendWorksAgain(&link, simon.get());
 }
 
+// With a goal on a thread of its own (rosbridge's
+// send_action_goals_in_new_thread:=true) the cancel is read at once.
 TEST(RobotLink, CancelMidTaskStopsTheRobot) {
-  auto simon = StartSimon({}, 0.05);
+  auto simon = StartSimon({}, 0.05, SimonServerOptions::BridgeThreads::kNew);
   RobotLink link(Options(simon->url()));
   const SendResult r = link.Send(Task1(), [&](const StepProgress& p) {
     if (p.step == 2 && p.state == "done") link.Cancel();
@@ -266,8 +283,12 @@ TEST(RobotLink, BusyRobotRefusesASecondGoalUntilTheFirstEnds) {
     if (p.step == 1 && p.state == "done") inner = second.Send(Task1());
   });
   EXPECT_EQ(outer.status, LinkStatus::kOk) << outer.message;
-  EXPECT_EQ(inner.status, LinkStatus::kFailed);
-  EXPECT_NE(inner.message.find("Simon is busy with goal"), std::string::npos) << inner.message;
+  // As a ROS 2 action server does: rejected, and the bridge says so in its
+  // failure shape.
+  EXPECT_EQ(inner.status, LinkStatus::kBridgeFailure);
+  EXPECT_EQ(inner.message,
+            "the robot's rosbridge server could not run the goal: Action goal was rejected (the robot's action server "
+            "rejected the goal, as one busy with another goal does)");
 }
 
 // The protocol's "feedback" flag defaults to false: a goal that does not ask
@@ -300,11 +321,12 @@ TEST(SimonServer, SendsFeedbackOnlyWhenTheGoalAsksForIt) {
 }
 
 // Simon's server reads a client's message the same way: a number beyond a
-// double (out_of_range.406) is answered with an error status, and the
-// server goes on serving; before its catch took every json::exception the
-// exception escaped the socket's slot and ended `heed simon-sim`.
+// double (out_of_range.406) is answered, when lenient, with an error status
+// (a rosbridge server only logs it), and the server goes on serving; before
+// its catch took every json::exception the exception escaped the socket's
+// slot and ended `heed simon-sim`.
 TEST(SimonServer, AMessageWithANumberBeyondADoubleGetsAnErrorStatus) {
-  auto simon = StartSimon();
+  auto simon = StartSimon({}, 0.01, SimonServerOptions::BridgeThreads::kShared, /*lenient=*/true);
   QWebSocket raw;
   std::vector<nlohmann::json> received;
   QEventLoop loop;
@@ -321,7 +343,7 @@ TEST(SimonServer, AMessageWithANumberBeyondADoubleGetsAnErrorStatus) {
   ASSERT_EQ(received.size(), 1u);
   EXPECT_EQ(received[0]["op"], "status");
   EXPECT_EQ(received[0]["level"], "error");
-  EXPECT_EQ(received[0]["msg"].get<std::string>().rfind("not JSON: ", 0), 0u) << received[0].dump();
+  EXPECT_EQ(received[0]["msg"].get<std::string>().rfind("not JSON (", 0), 0u) << received[0].dump();
   raw.close();
   // Still serving.
   RobotLink link(Options(simon->url()));
