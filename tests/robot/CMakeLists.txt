@@ -6,6 +6,9 @@
 set(HEED_ROSLIB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/js")
 find_program(HEED_NODE node)
 find_program(HEED_NPM npm)
+if(NOT DEFINED HEED_TEST_NODE)
+  set(HEED_TEST_NODE ${HEED_NODE})
+endif()
 if(HEED_NODE AND HEED_NPM)
   add_test(NAME roslib_npm
     COMMAND ${CMAKE_COMMAND} -DNPM=${HEED_NPM} -DJS_DIR=${HEED_ROSLIB_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/npm_install.cmake)
@@ -13,6 +16,13 @@ if(HEED_NODE AND HEED_NPM)
   add_test(NAME roslib_conformance COMMAND ${HEED_NODE} conformance.mjs $<TARGET_FILE:heed>
            WORKING_DIRECTORY ${HEED_ROSLIB_DIR})
   set_tests_properties(roslib_conformance PROPERTIES FIXTURES_REQUIRED roslib TIMEOUT 120)
+  # roslib against simon-sim answering as rosbridge 2.x does (issue 24): a
+  # refused step, a busy Simon and an unknown action reach roslib's failed
+  # callback as text; a cancel in the default threading comes too late.
+  add_test(NAME roslib_bridge_faults COMMAND ${HEED_TEST_NODE} bridge_faults.mjs $<TARGET_FILE:heed>
+           WORKING_DIRECTORY ${HEED_ROSLIB_DIR})
+  set_tests_properties(roslib_bridge_faults PROPERTIES FIXTURES_REQUIRED roslib TIMEOUT 120)
 else()
   add_test(NAME roslib_conformance COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/missing_node.cmake)
+  add_test(NAME roslib_bridge_faults COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/missing_node.cmake)
 endif()

@@ -50,7 +50,9 @@ const steps = ['moveUp(1)', 'moveLeft(1)', 'moveDown(1)', 'placeRightOf(1,4)',
 const task = { format: 'heed-task/1', name: 'task1', desk: { blocks }, registered: [], steps };
 const taskJson = JSON.stringify(task);
 
-const sim = spawn(heed, ['simon-sim', '--port', '0', '--step-time', '0.1', '--quiet'], { stdio: ['ignore', 'pipe', 'inherit'] });
+// With a goal thread per goal (rosbridge's send_action_goals_in_new_thread:=true),
+// so the cancel below is read at once; bridge_faults.mjs covers the default.
+const sim = spawn(heed, ['simon-sim', '--port', '0', '--step-time', '0.1', '--bridge-threads', 'new', '--quiet'], { stdio: ['ignore', 'pipe', 'inherit'] });
 const guard = setTimeout(() => {
   console.error('roslib conformance: FAILED: no end within 60 s');
   sim.kill();
