@@ -4,6 +4,7 @@
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]
 #     SECONDS  per target, default 60
 #     TARGET   scenario_loader desk_layout calibration task_script session_meta
+#              simon_message robot_reply
 #              (default: all)
 #   HEED_FUZZ_MERGE=1 bash scripts/fuzz.sh ...  afterwards merges what the run
 #     found into the committed corpus (tests/fuzz/corpus/<target>/, -merge=1),
@@ -17,6 +18,9 @@ root="$(pwd)"
 seconds="${1:-60}"
 shift || true
 all_targets=(scenario_loader desk_layout calibration task_script session_meta)
+# What comes over the network: simon-sim's message handler, RobotLink's
+# reply reader (one WebSocket message per input).
+all_targets+=(simon_message robot_reply)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 

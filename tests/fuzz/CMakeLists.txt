@@ -16,3 +16,9 @@ heed_add_fuzzer(session_meta LIBS heed_session)
 
 add_custom_target(heed_fuzzers DEPENDS
   scenario_loader_fuzzer desk_layout_fuzzer calibration_fuzzer task_script_fuzzer session_meta_fuzzer)
+
+# What comes over the network (issue 23): simon-sim's message handler and
+# RobotLink's reply reader, one WebSocket text message per input.
+heed_add_fuzzer(simon_message LIBS heed_robot)
+heed_add_fuzzer(robot_reply LIBS heed_robot)
+add_dependencies(heed_fuzzers simon_message_fuzzer robot_reply_fuzzer)
