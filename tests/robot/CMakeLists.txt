@@ -21,6 +21,13 @@ if(HEED_TEST_NODE AND HEED_NPM)
   add_test(NAME roslib_conformance COMMAND ${HEED_TEST_NODE} conformance.mjs $<TARGET_FILE:heed>
            WORKING_DIRECTORY ${HEED_ROSLIB_DIR})
   set_tests_properties(roslib_conformance PROPERTIES FIXTURES_REQUIRED roslib TIMEOUT 120)
+  # roslib against simon-sim answering as rosbridge 2.x does (issue 24): a
+  # refused step, a busy Simon and an unknown action reach roslib's failed
+  # callback as text; a cancel in the default threading comes too late.
+  add_test(NAME roslib_bridge_faults COMMAND ${HEED_TEST_NODE} bridge_faults.mjs $<TARGET_FILE:heed>
+           WORKING_DIRECTORY ${HEED_ROSLIB_DIR})
+  set_tests_properties(roslib_bridge_faults PROPERTIES FIXTURES_REQUIRED roslib TIMEOUT 120)
 else()
   add_test(NAME roslib_conformance COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/missing_node.cmake)
+  add_test(NAME roslib_bridge_faults COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/missing_node.cmake)
 endif()
