@@ -13,9 +13,12 @@ if (!heed) {
   console.error('usage: node bridge_faults.mjs HEED_BINARY');
   process.exit(2);
 }
+// roslib 2.1 and its locked dependencies ask for node >= 20 but work on
+// Debian 12's node 18.20.4, which this test runs under on a fresh machine.
 const nodeMajor = Number(process.versions.node.split('.')[0]);
-if (nodeMajor < 20) {
-  console.error(`roslib bridge faults: FAILED: roslib 2.1 needs node >= 20, this is node ${process.versions.node}`);
+if (nodeMajor < 18) {
+  console.error(`roslib bridge faults: FAILED: node ${process.versions.node} is older than 18, the oldest this test is ` +
+                'known to work on (Debian 12\'s 18.20.4; roslib 2.1 asks for 20)');
   process.exit(1);
 }
 let ROSLIB;
