@@ -4,7 +4,7 @@
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]
 #     SECONDS  per target, default 60
 #     TARGET   scenario_loader desk_layout calibration task_script session_meta
-#              (default: all)
+#              calibration_yaml (default: all)
 #   HEED_FUZZ_MERGE=1 bash scripts/fuzz.sh ...  afterwards merges what the run
 #     found into the committed corpus (tests/fuzz/corpus/<target>/, -merge=1),
 #     only the inputs that reach code the corpus does not.
@@ -17,6 +17,10 @@ root="$(pwd)"
 seconds="${1:-60}"
 shift || true
 all_targets=(scenario_loader desk_layout calibration task_script session_meta)
+# calibration_yaml: the calibration reader on YAML/JSON with nesting
+# (tests/fuzz/calibration_yaml_fuzzer.cc; inputs may repeat a unit up to
+# 262,140 times, so -max_len stays small and the files big).
+all_targets+=(calibration_yaml)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 
@@ -57,7 +61,10 @@ for t in "${targets[@]}"; do
   # -timeout: an input taking over 10 s is a hang; -rss_limit_mb: a reader
   # that allocates without bound is a finding too.
   set +e
-  nice -n 10 "$build/tests/fuzz/${t}_fuzzer" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  # HEED_FUZZ_RUNS=N: stop after N executions (or SECONDS, whichever first).
+  runs=()
+  [ -n "${HEED_FUZZ_RUNS:-}" ] && runs=(-runs="$HEED_FUZZ_RUNS")
+  nice -n 10 "$build/tests/fuzz/${t}_fuzzer" "${dict[@]}" "${runs[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
     "$found" "$corpus" > "$log" 2>&1
   rc=$?

@@ -1,5 +1,6 @@
 #include "engine/io/calibration.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -11,6 +12,9 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
+
+#include "engine/core/nesting_depth.h"
+
 
 namespace heed {
 
@@ -96,8 +100,10 @@ bool StartsWith(const std::string& text, size_t pos, const char* prefix) {
 // which refuses what it does not read with an exception.
 // Files that do not start with `<?xml` (after an optional UTF-8 BOM) are not
 // XML to OpenCV (it tells the format by those bytes) and pass unchecked.
-// Returns the reason a file is not complete, or "" when it is.
-std::string IncompleteXmlReason(const std::string& text) {
+// Returns the reason a file is not complete, or "" when it is; *deepest is
+// the deepest element nesting seen.
+std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
+  *deepest = 0;
   size_t pos = StartsWith(text, 0, "\xEF\xBB\xBF") ? 3 : 0;
   if (!StartsWith(text, pos, "<?xml")) return "";
   const size_t n = text.size();
@@ -170,6 +176,7 @@ std::string IncompleteXmlReason(const std::string& text) {
         root_closed = root_closed || open.empty();
       } else {
         open.emplace_back(name, pos);
+        *deepest = std::max(*deepest, open.size());
       }
     }
     pos = q + 1;
@@ -178,6 +185,97 @@ std::string IncompleteXmlReason(const std::string& text) {
     return "the file ends inside <" + open.back().first + ">, opened" + at(open.back().second) + ", which is not closed";
   }
   if (!root_seen) return "no <opencv_storage> root element";
+  return "";
+}
+
+// Debian's OpenCV 4.6 YAML (and JSON) reader recurses once per level of
+// nesting, in parseValue and convertToCollection: a file nested 50,000
+// levels overflows the stack (SIGSEGV). A calibration file nests three
+// levels (the top map, a matrix, its data), so the depth is bounded before
+// OpenCV sees the text. The count never falls below what OpenCV's parser
+// reaches, whatever it makes of quotes and comments:
+//   - block levels: each line indented deeper than the enclosing ones;
+//   - compact sequences: every "- " that starts a line's content ("- - x");
+//   - flow levels: every '[' and '{' opens one, even inside what looks like
+//     a quoted scalar or a comment (OpenCV reads a key up to its ':' with
+//     quotes in it, so `{"key: [[[...` nests: found by
+//     tests/fuzz/calibration_yaml_fuzzer); a ']' or '}' closes one only
+//     outside anything that may be a quoted scalar (from any quote to its
+//     closing quote, across lines) or a comment, so text can never lower
+//     the count below the real depth.
+// A file of more than max_depth collections (not nested) inside a quoted
+// scalar or comment is refused too; a calibration file has about six.
+// Returns why the text nests too deep, or "" when it does not.
+std::string YamlNestingProblem(const std::string& text, int max_depth) {
+  std::vector<size_t> indents;  // the enclosing block levels' indentation
+  int block_depth = 0;  // block levels (and dashes) of the last line with content
+  int flow = 0;
+  char quote = 0;  // the quote of a scalar that may be open (across lines)
+  size_t i = 0;
+  int line = 0;
+  const size_t n = text.size();
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  const bool json = first != std::string::npos && text[first] == '{';
+  auto too_deep = [&]() {
+    return "nested deeper than " + std::to_string(max_depth) + " levels (line " + std::to_string(line) + ")";
+  };
+  while (i < n) {
+    ++line;
+    const size_t end = std::min(text.find('\n', i), n);
+    size_t p = i;
+    // Every line, whatever may be open: inside a flow or a quote the
+    // indentation and dashes may mean nothing to OpenCV, but counting them
+    // can only over-count, and skipping them could let block nesting past.
+    // (JSON, which OpenCV tells by its first '{', has no block levels.)
+    if (!json) {
+      while (p < end && text[p] == ' ') ++p;
+      // YAML forbids tabs in indentation, and how deep a tab indents is
+      // the parser's guess: refused rather than guessed.
+      if (p < end && text[p] == '\t') {
+        size_t q = p;
+        while (q < end && (text[q] == ' ' || text[q] == '\t' || text[q] == '\r')) ++q;
+        if (q < end && text[q] != '#') return "a tab in the indentation (line " + std::to_string(line) + ")";
+      }
+      const size_t indent = p - i;
+      const bool content = p < end && text[p] != '#' && text[p] != '\r';
+      if (content) {
+        while (!indents.empty() && indents.back() > indent) indents.pop_back();
+        if (indents.empty() || indents.back() < indent) indents.push_back(indent);
+        int depth = static_cast<int>(indents.size());
+        // "- - - x": each dash opens a sequence inside the one before.
+        while (p < end && text[p] == '-' && (p + 1 == end || text[p + 1] == ' ' || text[p + 1] == '\r')) {
+          ++depth;
+          p += 1;
+          while (p < end && text[p] == ' ') ++p;
+        }
+        if (depth + flow > max_depth) return too_deep();
+        block_depth = depth;
+      }
+    }
+    bool comment = false;
+    for (; p < end; ++p) {
+      const char c = text[p];
+      if (c == '[' || c == '{') {
+        if (block_depth + ++flow > max_depth) return too_deep();
+        continue;
+      }
+      if (comment) continue;
+      if (quote != 0) {
+        if (c == '\\' && quote == '"' && p + 1 < end && text[p + 1] == '"') {
+          ++p;  // an escaped quote (never a bracket: those all count)
+        } else if (c == quote) {
+          quote = 0;
+        }
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '#' && (p == i || text[p - 1] == ' ' || text[p - 1] == '\t')) {
+        comment = true;
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      }
+    }
+    i = end + 1;
+  }
   return "";
 }
 
@@ -218,9 +316,24 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
                                   "); expected OpenCV YAML/XML/JSON");
     return result;
   }
-  if (const std::string why = IncompleteXmlReason(text); !why.empty()) {
+  size_t xml_depth = 0;
+  if (const std::string why = IncompleteXmlReason(text, &xml_depth); !why.empty()) {
     result.status = Status::Error(path + ": not a complete OpenCV XML file: " + why);
     return result;
+  }
+  // OpenCV's parsers recurse per level (above); a calibration file nests
+  // three levels, so anything deeper than kMaxJsonNestingDepth is refused
+  // before it can overflow the stack.
+  if (xml_depth > static_cast<size_t>(kMaxJsonNestingDepth)) {
+    result.status = Status::Error(path + ": XML elements nested deeper than " + std::to_string(kMaxJsonNestingDepth) +
+                                  " levels; a calibration file nests three");
+    return result;
+  }
+  if (xml_depth == 0) {
+    if (const std::string why = YamlNestingProblem(text, kMaxJsonNestingDepth); !why.empty()) {
+      result.status = Status::Error(path + ": " + why + "; a calibration file nests three");
+      return result;
+    }
   }
   cv::FileStorage fs;
   try {

@@ -3,9 +3,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include "engine/core/nesting_depth.h"
 
 namespace heed {
 
@@ -24,7 +27,12 @@ namespace {
 bool ReadFps(const fs::path& truth_path, double* fps, std::string* error) {
   std::ifstream in(truth_path);
   if (!in) return true;  // no truth.json: the default rate stands
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    *error = truth_path.string() + ": " + deep;
+    return false;
+  }
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) {
     *error = truth_path.string() + ": not a JSON object";
     return false;

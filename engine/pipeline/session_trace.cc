@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "engine/core/atomic_file.h"
+#include "engine/core/nesting_depth.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/relevance/relevance_json.h"
 
@@ -211,8 +213,12 @@ Status ReadSessionTrace(const std::string& path, std::vector<RecordedFrame>* fra
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open the trace");
   nlohmann::json doc;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    return Status::Error(path + ": not a trace: " + deep);
+  }
   try {
-    doc = nlohmann::json::parse(in);
+    doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     return Status::Error(path + ": not JSON (" + e.what() + ")");
   }

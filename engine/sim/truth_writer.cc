@@ -1,6 +1,7 @@
 #include "engine/sim/truth_writer.h"
 
 #include "engine/core/atomic_file.h"
+#include "engine/core/nesting_depth.h"
 
 #include <cerrno>
 #include <cmath>
@@ -156,6 +157,9 @@ Status ReadTruthJson(const std::string& path, Truth* truth) {
   std::stringstream text;
   text << in.rdbuf();
   json root;
+  if (const std::string deep = JsonNestingProblem(text.str()); !deep.empty()) {
+    return Status::Error(path + ": not a truth file: " + deep);
+  }
   try {
     root = json::parse(text.str());
   } catch (const json::exception& e) {

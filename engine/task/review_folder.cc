@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "engine/core/atomic_file.h"
+#include "engine/core/nesting_depth.h"
 
 namespace heed {
 
@@ -61,6 +62,9 @@ Status ReadJsonFile(const std::string& path, nlohmann::json* json) {
   std::string text;
   Status status = ReadWholeFile(path, &text);
   if (!status.ok()) return status;
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    return Status::Error(path + ": " + deep);
+  }
   try {
     *json = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
@@ -266,6 +270,9 @@ Status ReviewFolder::Open(const std::string& dir, ReviewFolder* out, TaskDraft* 
     const std::string content = text.substr(begin, end - begin);
     begin = end + 1;
     nlohmann::json j;
+    if (const std::string deep = JsonNestingProblem(content); !deep.empty()) {
+      return Status::Error(where + ": not a JSON edit: " + deep);
+    }
     try {
       j = nlohmann::json::parse(content);
     } catch (const nlohmann::json::exception& e) {

@@ -16,3 +16,10 @@ heed_add_fuzzer(session_meta LIBS heed_session)
 
 add_custom_target(heed_fuzzers DEPENDS
   scenario_loader_fuzzer desk_layout_fuzzer calibration_fuzzer task_script_fuzzer session_meta_fuzzer)
+
+# The calibration reader on YAML/JSON with nesting (issue 23): built from
+# calibration.cc and heed_core alone, so the fuzz build needs no renderer.
+add_executable(calibration_yaml_fuzzer calibration_yaml_fuzzer.cc ${CMAKE_SOURCE_DIR}/engine/io/calibration.cc)
+target_link_libraries(calibration_yaml_fuzzer PRIVATE heed_core opencv_core)
+target_link_options(calibration_yaml_fuzzer PRIVATE -fsanitize=fuzzer)
+add_dependencies(heed_fuzzers calibration_yaml_fuzzer)

@@ -269,5 +269,79 @@ TEST(Calibration, OpenCvParsesTheCheckedBytesNotThePathAgain) {
       << z.status.message();
 }
 
+
+// OpenCV's YAML/JSON/XML readers recurse once per level of nesting: 50,000
+// levels overflowed the stack (SIGSEGV) before the depth was bounded.
+std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = Temp(name);
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+void ExpectTooDeep(const std::string& path) {
+  const CalibrationLoadResult r = LoadCalibrationFile(path);
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find(path), std::string::npos) << r.status.message();
+  EXPECT_NE(r.status.message().find("nested deeper than 64"), std::string::npos) << r.status.message();
+}
+
+TEST(Calibration, AYamlFileNestedFiftyThousandFlowLevelsIsRefusedNotParsed) {
+  const int n = 50000;
+  ExpectTooDeep(WriteText("deep-flow.yaml", "%YAML:1.0\n---\nimage_width: " + std::string(n, '[') +
+                                                std::string(n, ']') + "\n"));
+  ExpectTooDeep(WriteText("deep-map.yaml", "%YAML:1.0\n---\na: " + [&] {
+    std::string t;
+    for (int i = 0; i < n; ++i) t += "{b: ";
+    return t + "1" + std::string(n, '}') + "\n";
+  }()));
+}
+
+TEST(Calibration, AYamlFileNestedByCompactSequencesOrIndentationIsRefused) {
+  std::string dashes = "%YAML:1.0\n---\na:\n  ";
+  for (int i = 0; i < 50000; ++i) dashes += "- ";
+  ExpectTooDeep(WriteText("deep-dashes.yaml", dashes + "1\n"));
+  std::string indented = "%YAML:1.0\n---\n";
+  for (int i = 0; i < 100; ++i) indented += std::string(i, ' ') + "k" + std::to_string(i) + ":\n";
+  ExpectTooDeep(WriteText("deep-indent.yaml", indented + std::string(100, ' ') + "v: 1\n"));
+}
+
+TEST(Calibration, JsonAndXmlNestedFiftyThousandLevelsAreRefused) {
+  const int n = 50000;
+  ExpectTooDeep(WriteText("deep.json", "{\"image_width\": " + std::string(n, '[') + std::string(n, ']') + "}"));
+  std::string xml = "<?xml version=\"1.0\"?>\n<opencv_storage>";
+  for (int i = 0; i < n; ++i) xml += "<a>";
+  for (int i = 0; i < n; ++i) xml += "</a>";
+  ExpectTooDeep(WriteText("deep.xml", xml + "</opencv_storage>\n"));
+}
+
+TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
+  // Found by tests/fuzz/calibration_yaml_fuzzer: OpenCV reads a key up to
+  // its ':' with a quote in it, so `{"image_width*: [[[...` nests 49,920
+  // levels; a count that skipped quoted text missed them (stack overflow).
+  ExpectTooDeep(WriteText("quoted-key.yaml", "%YAML:1.0\n---\n{\"image_width*: " + std::string(49920, '[') + "1]}\n"));
+  // Closing brackets in a quoted scalar or a comment do not close a level.
+  std::string lowered = "%YAML:1.0\n---\na: ";
+  for (int i = 0; i < 200; ++i) lowered += "[ \"]\", ";
+  ExpectTooDeep(WriteText("quoted-closers.yaml", lowered + "1\n"));
+  // Tabs in indentation (forbidden in YAML; their depth is a guess).
+  const CalibrationLoadResult tabs = LoadCalibrationFile(WriteText("tabs.yaml", "%YAML:1.0\n---\na:\n\tb: 1\n"));
+  ASSERT_FALSE(tabs.status.ok());
+  EXPECT_NE(tabs.status.message().find("a tab in the indentation (line 4)"), std::string::npos) << tabs.status.message();
+}
+
+TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {
+  const std::string path = WriteText("quoted.yaml",
+                                     "%YAML:1.0\n---\n# it's [the] left camera [[\n"
+                                     "calibration_time: \"2024-05-02 [10:14]\"\nnote: 'a ] b'\n"
+                                     "image_width: 640\nimage_height: 480\n"
+                                     "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                                     "   data: [ 480., 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
+                                     "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n"
+                                     "   dt: d\n   data: [ 0., 0., 0., 0. ]\n");
+  const CalibrationLoadResult r = LoadCalibrationFile(path);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_EQ(r.intrinsics.width_px, 640);
+}
+
 }  // namespace
 }  // namespace heed
