@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -650,7 +651,12 @@ Demonstrator::~Demonstrator() = default;
 double Demonstrator::duration_s() const { return impl_->duration_s; }
 
 int Demonstrator::frame_count() const {
-  return static_cast<int>(std::floor(impl_->duration_s * impl_->fps + 1e-9)) + 1;
+  // Saturates instead of overflowing: a cast of 1e8 s x 30 fps to int was
+  // undefined (it came out as 0 frames). The scenario loader refuses any
+  // demonstration longer than kMaxDemonstrationS, far below this.
+  const double frames = std::floor(impl_->duration_s * impl_->fps + 1e-9) + 1;
+  if (!(frames < static_cast<double>(std::numeric_limits<int>::max()))) return std::numeric_limits<int>::max();
+  return static_cast<int>(frames);
 }
 
 double Demonstrator::FrameTime(int frame) const { return frame / impl_->fps; }

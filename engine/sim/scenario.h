@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <map>
 #include <optional>
 #include <string>
@@ -134,6 +135,21 @@ constexpr double kBystanderReachS = 0.6;
 constexpr double kBystanderHandDepthM = 0.08;
 constexpr double kBystanderClearanceM = 0.01;
 const char* StepKindName(StepSpec::Kind kind);
+
+// Limits a real desk and demonstration never reach and a hostile or broken
+// file always does (docs/limits.md):
+// refused with the file and JSON path before anything is allocated for them.
+// A desk of 5 cm blocks on a 1.2 x 0.8 m table holds under 400 side by
+// side; tag36h11 has 587 ids for all their tags.
+constexpr size_t kMaxScenarioBlocks = 256;
+constexpr size_t kMaxScenarioObstacles = 256;
+// A teaching demonstration lasts minutes; an hour is far beyond one, and at
+// the highest frame rate (240 fps) is 864,000 frames.
+constexpr double kMaxDemonstrationS = 3600.0;
+constexpr size_t kMaxScriptSteps = 10000;
+// A scenario file is a few kilobytes; the parser needs about ten times a
+// file's size in memory.
+constexpr size_t kMaxScenarioFileBytes = 16u << 20;
 
 struct ExpectedSpec {
   std::vector<std::string> actions;  // e.g. "moveUp(1)", "placeRightOf(1,4)"

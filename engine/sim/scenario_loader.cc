@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/nesting_depth.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 
@@ -208,6 +209,16 @@ TableSpec ReadTable(const Node& n) {
     spec.tag = m.Child("tag").Id();
     spec.center = m.Child("center").Vec2();
     spec.size_m = m.Child("size").Positive();
+    // Markers lie flat on the table, each on its own spot: two that
+    // overlap cannot both be there (and no camera gets a table pose).
+    for (size_t k = 0; k < table.markers.size(); ++k) {
+      const Eigen::Vector2d d = spec.center - table.markers[k].center;
+      const double reach = (spec.size_m + table.markers[k].size_m) / 2;
+      if (std::abs(d.x()) < reach && std::abs(d.y()) < reach) {
+        m.Child("center").Refuse("overlaps table.markers[" + std::to_string(k) +
+                                 "] (each marker needs its own spot on the table)");
+      }
+    }
     table.markers.push_back(spec);
   }
   return table;
@@ -308,6 +319,18 @@ ImagingSpec ReadImaging(const Node& n) {
   return im;
 }
 
+// A duration in seconds, at most the longest demonstration: a pause of 1e8 s
+// overflowed the frame count (to 0 frames, "recognised" with exit 0).
+double Seconds(const Node& v, bool zero_ok) {
+  const double s = zero_ok ? v.NonNegative() : v.Positive();
+  if (s > kMaxDemonstrationS) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "at most %.0f s (the longest demonstration), got %g s", kMaxDemonstrationS, s);
+    v.Refuse(buf);
+  }
+  return s;
+}
+
 DemonstratorSpec ReadDemonstrator(const Node& n) {
   n.WarnUnknownKeys({"name", "speed", "pause", "hesitation", "path_noise", "overshoot", "linger",
                      "align", "shake_hz", "shake_amp"});
@@ -316,12 +339,13 @@ DemonstratorSpec ReadDemonstrator(const Node& n) {
   auto positive = [](const Node& v) { return v.Positive(); };
   auto non_negative = [](const Node& v) { return v.NonNegative(); };
   auto fraction = [](const Node& v) { return v.Fraction(); };
+  auto seconds = [](const Node& v) { return Seconds(v, /*zero_ok=*/true); };
   Optional(n, "speed", &d.speed_mps, positive);
-  Optional(n, "pause", &d.pause_s, non_negative);
+  Optional(n, "pause", &d.pause_s, seconds);
   Optional(n, "hesitation", &d.hesitation, fraction);
   Optional(n, "path_noise", &d.path_noise_m, non_negative);
   Optional(n, "overshoot", &d.overshoot_m, non_negative);
-  Optional(n, "linger", &d.linger_s, non_negative);
+  Optional(n, "linger", &d.linger_s, seconds);
   Optional(n, "align", &d.align, fraction);
   Optional(n, "shake_hz", &d.shake_hz, positive);
   Optional(n, "shake_amp", &d.shake_amp_m, positive);
@@ -442,6 +466,10 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
       "grasp, lift, carry, slide, lower, release, shake, pause, nudge or bump";
   const size_t count = n.ArraySize("an array of steps");
   if (count == 0) n.Fail("at least one step");
+  if (count > kMaxScriptSteps) {
+    n.Refuse(std::to_string(count) + " steps, more than a demonstration has (at most " +
+             std::to_string(kMaxScriptSteps) + ")");
+  }
   std::vector<StepSpec> steps;
   NominalDesk desk(s);
   int held = -1;
@@ -489,10 +517,10 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
     } else if (key == "shake") {
       st.kind = StepSpec::Kind::kShake;
       require_held();
-      st.value = arg.Positive();
+      st.value = Seconds(arg, /*zero_ok=*/false);
     } else if (key == "pause") {
       st.kind = StepSpec::Kind::kPause;
-      st.value = arg.NonNegative();
+      st.value = Seconds(arg, /*zero_ok=*/true);
     } else if (key == "nudge") {
       st.kind = StepSpec::Kind::kNudge;
       require_held();
@@ -522,6 +550,69 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
     steps.push_back(st);
   }
   return steps;
+}
+
+// The whole demonstration, as the default demonstrator carries the script
+// out (lead-in, steps, pauses, tail), lasts at most kMaxDemonstrationS: the
+// frame count (duration x fps, at most 864,000) then fits an int and the
+// frames fit memory. Names the first step that ends past the limit.
+void CheckDuration(const Node& script, const Scenario& s) {
+  const Demonstrator demonstrator(s);
+  const double total_s = demonstrator.duration_s();
+  if (total_s <= kMaxDemonstrationS) return;
+  char buf[200];
+  for (const auto& t : demonstrator.step_timings()) {
+    if (!(t.end_s <= kMaxDemonstrationS)) {
+      std::snprintf(buf, sizeof(buf),
+                    "the demonstration would pass %.0f s (the longest allowed; %.0f frames at %g fps) at this step",
+                    kMaxDemonstrationS, kMaxDemonstrationS * s.fps, s.fps);
+      script.At(static_cast<size_t>(t.step)).Refuse(buf);
+    }
+  }
+  std::snprintf(buf, sizeof(buf), "the demonstration would last %.0f s, more than the longest allowed (%.0f s)",
+                total_s, kMaxDemonstrationS);
+  script.Refuse(buf);
+}
+
+// A desk that cannot exist: a block standing off the table or inside
+// another block or an obstacle. (Every file the format page describes puts
+// blocks on the table, apart; these are refused as impossible, not as
+// unusual.) Blocks may touch: overlaps under 0.1 mm are rounding.
+void CheckDeskIsPossible(const Scenario& s) {
+  constexpr double kToleranceM = 1e-4;
+  const Eigen::Vector2d table_half = s.table.size_m / 2;
+  char buf[200];
+  for (size_t i = 0; i < s.blocks.size(); ++i) {
+    const BlockSpec& b = s.blocks[i];
+    const double half = b.size_m / 2;
+    const std::string at = "blocks[" + std::to_string(i) + "].position";
+    if (std::abs(b.position.x()) + half > table_half.x() + kToleranceM ||
+        std::abs(b.position.y()) + half > table_half.y() + kToleranceM) {
+      std::snprintf(buf, sizeof(buf),
+                    "block %d (edge %.3f m) at [%.3f, %.3f] stands off the %.3f x %.3f m table", b.id, b.size_m,
+                    b.position.x(), b.position.y(), s.table.size_m.x(), s.table.size_m.y());
+      throw ScenarioError(at, buf);
+    }
+    for (size_t k = 0; k < i; ++k) {
+      const BlockSpec& o = s.blocks[k];
+      const double reach = half + o.size_m / 2 - kToleranceM;
+      if (std::abs(b.position.x() - o.position.x()) < reach && std::abs(b.position.y() - o.position.y()) < reach) {
+        std::snprintf(buf, sizeof(buf), "block %d overlaps block %d (blocks[%zu], at [%.3f, %.3f])", b.id, o.id, k,
+                      o.position.x(), o.position.y());
+        throw ScenarioError(at, buf);
+      }
+    }
+    for (size_t k = 0; k < s.obstacles.size(); ++k) {
+      const ObstacleSpec& o = s.obstacles[k];
+      if (b.position.x() + half > o.min.x() + kToleranceM && b.position.x() - half < o.max.x() - kToleranceM &&
+          b.position.y() + half > o.min.y() + kToleranceM && b.position.y() - half < o.max.y() - kToleranceM &&
+          o.min.z() < b.size_m - kToleranceM && o.max.z() > kToleranceM) {
+        std::snprintf(buf, sizeof(buf), "block %d stands inside obstacle \"%s\" (obstacles[%zu])", b.id,
+                      o.name.c_str(), k);
+        throw ScenarioError(at, buf);
+      }
+    }
+  }
 }
 
 // Bystanders: each window inside the script's time (as the default
@@ -679,10 +770,17 @@ Scenario ReadScenario(const json& doc, const std::string& source, std::vector<st
   const Node blocks = root.Child("blocks");
   const size_t block_count = blocks.ArraySize("an array of blocks");
   if (block_count == 0) blocks.Fail("at least one block");
+  if (block_count > kMaxScenarioBlocks) {
+    blocks.Refuse(std::to_string(block_count) + " blocks, more than a desk holds (at most " +
+                  std::to_string(kMaxScenarioBlocks) + ")");
+  }
   for (size_t i = 0; i < block_count; ++i) s.blocks.push_back(ReadBlock(blocks.At(i)));
   if (root.Has("obstacles")) {
     const Node obstacles = root.Child("obstacles");
     const size_t oc = obstacles.ArraySize("an array of obstacles");
+    if (oc > kMaxScenarioObstacles) {
+      obstacles.Refuse(std::to_string(oc) + " obstacles, at most " + std::to_string(kMaxScenarioObstacles));
+    }
     for (size_t i = 0; i < oc; ++i) s.obstacles.push_back(ReadObstacle(obstacles.At(i)));
   }
   const Node cameras = root.Child("cameras");
@@ -691,7 +789,9 @@ Scenario ReadScenario(const json& doc, const std::string& source, std::vector<st
   if (root.Has("imaging")) s.imaging = ReadImaging(root.Child("imaging"));
   s.demonstrator = ReadDemonstrator(root.Child("demonstrator"));
   CheckUniqueIds(root, s);
+  CheckDeskIsPossible(s);
   s.script = ReadScript(root.Child("script"), s);
+  CheckDuration(root.Child("script"), s);
   if (root.Has("bystanders")) s.bystanders = ReadBystanders(root.Child("bystanders"), s);
   s.expected = ReadExpected(root.Child("expected"), s);
   return s;
@@ -715,7 +815,18 @@ std::string LineColumn(const std::string& text, size_t byte) {
 
 ScenarioLoadResult ParseScenario(const std::string& text, const std::string& source) {
   ScenarioLoadResult result;
+  if (text.size() > kMaxScenarioFileBytes) {
+    result.status = Status::Error(source + ": " + std::to_string(text.size()) +
+                                  " bytes, more than a scenario file has (at most " +
+                                  std::to_string(kMaxScenarioFileBytes >> 20) + " MiB)");
+    return result;
+  }
   json doc;
+  // Before the parser: the loader's messages dump values (recursively).
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    result.status = Status::Error(source + ": not a scenario: " + deep);
+    return result;
+  }
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
@@ -749,6 +860,16 @@ ScenarioLoadResult LoadScenarioFile(const std::string& path) {
   if (!in) {
     ScenarioLoadResult result;
     result.status = Status::Error(path + ": cannot open the scenario file");
+    return result;
+  }
+  // Refused before it is read: a file far larger than any scenario.
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > static_cast<std::streamoff>(kMaxScenarioFileBytes)) {
+    ScenarioLoadResult result;
+    result.status = Status::Error(path + ": " + std::to_string(size) + " bytes, more than a scenario file has (at most " +
+                                  std::to_string(kMaxScenarioFileBytes >> 20) + " MiB)");
     return result;
   }
   std::stringstream buffer;

@@ -1,5 +1,6 @@
 #include "engine/sim/scenario.h"
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -299,6 +300,120 @@ TEST(ScenarioLoader, BystanderWindowOutsideTheScriptIsRefused) {
   });
   EXPECT_NE(m2.find("bystanders[1].start: starts at 3.50 s, before bystander 0 has withdrawn"), std::string::npos)
       << m2;
+}
+
+
+// Limits a real desk never reaches and a hostile file always does
+// (docs/limits.md): each refused with the file and JSON path.
+
+TEST(ScenarioLoader, APauseOfAHundredMillionSecondsIsRefusedNotZeroFrames) {
+  // Before: the frame count overflowed an int and came out as 0 frames;
+  // `recognize` said "0 frames" with exit 0.
+  const std::string m = RefusalAfter([](json& d) { d["script"].push_back({{"pause", 1e8}}); });
+  EXPECT_NE(m.find("edited.json: script[18].pause"), std::string::npos) << m;
+  EXPECT_NE(m.find("at most 3600 s"), std::string::npos) << m;
+  const std::string persona = RefusalAfter([](json& d) { d["demonstrator"]["pause"] = 1e8; });
+  EXPECT_NE(persona.find("demonstrator.pause"), std::string::npos) << persona;
+}
+
+TEST(ScenarioLoader, AShakeOfTenMillionSecondsIsRefused) {
+  // Before: accepted, and `simulate` started on 300 million frames.
+  const std::string m = RefusalAfter([](json& d) { d["script"][1]["shake"] = 1e7; });
+  EXPECT_NE(m.find("script[1].shake"), std::string::npos) << m;
+}
+
+TEST(ScenarioLoader, AScriptLongerThanAnHourInTotalIsRefusedAtTheStepThatPassesIt) {
+  // Each pause is allowed; together they pass the hour.
+  const std::string m = RefusalAfter([](json& d) {
+    for (int i = 0; i < 5; ++i) d["script"].push_back({{"pause", 1000}});
+  });
+  EXPECT_NE(m.find("script[21]"), std::string::npos) << m;
+  EXPECT_NE(m.find("3600 s"), std::string::npos) << m;
+  // A speed so slow the carries take years is the same limit.
+  const std::string slow = RefusalAfter([](json& d) { d["demonstrator"]["speed"] = 1e-9; });
+  EXPECT_NE(slow.find("script["), std::string::npos) << slow;
+}
+
+TEST(ScenarioLoader, MoreBlocksThanADeskHoldsAreRefusedBeforeTheyAreRead) {
+  const std::string m = RefusalAfter([](json& d) {
+    json block = d["blocks"][0];
+    block.erase("tags");
+    block["tags"] = json::object();
+    for (int i = 0; i < 100000; ++i) {
+      block["id"] = 1000 + i;
+      d["blocks"].push_back(block);
+    }
+  });
+  EXPECT_NE(m.find("edited.json: blocks: 100004 blocks"), std::string::npos) << m;
+  EXPECT_NE(m.find("at most 256"), std::string::npos) << m;
+}
+
+TEST(ScenarioLoader, NestingDeeperThanAnyScenarioIsRefusedBeforeParsing) {
+  // Before: the loader's message dumped the nested value recursively and
+  // overflowed the stack.
+  json doc = ExampleJson();
+  std::string text = doc.dump();
+  const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+  text.replace(text.find("\"task2-example\""), std::string("\"task2-example\"").size(), deep);
+  const ScenarioLoadResult r = ParseScenario(text, "deep.json");
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("deep.json: not a scenario: nested deeper than 64 levels"), std::string::npos)
+      << r.status.message();
+}
+
+TEST(ScenarioLoader, AFileFarLargerThanAnyScenarioIsRefusedUnread) {
+  const std::string path = ::testing::TempDir() + "/huge-scenario.json";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "{\"name\": \"";
+    out << std::string(17u << 20, 'x');
+    out << "\"}";
+  }
+  const ScenarioLoadResult r = LoadScenarioFile(path);
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("more than a scenario file has (at most 16 MiB)"), std::string::npos)
+      << r.status.message();
+}
+
+TEST(ScenarioLoader, OverlappingBlocksAreRefusedAsImpossible) {
+  const std::string m = RefusalAfter([](json& d) { d["blocks"][1]["position"] = d["blocks"][0]["position"]; });
+  EXPECT_NE(m.find("blocks[1].position"), std::string::npos) << m;
+  EXPECT_NE(m.find("overlaps block"), std::string::npos) << m;
+  // Touching is allowed: side by side at exactly one edge apart.
+  json doc = ExampleJson();
+  const double edge = (doc["blocks"][0]["size"].get<double>() + doc["blocks"][1]["size"].get<double>()) / 2;
+  doc["blocks"][1]["position"] = {doc["blocks"][0]["position"][0].get<double>() + edge,
+                                  doc["blocks"][0]["position"][1]};
+  const ScenarioLoadResult touching = ParseScenario(doc.dump(), "touching.json");
+  EXPECT_EQ(touching.status.message().find("overlaps"), std::string::npos) << touching.status.message();
+}
+
+TEST(ScenarioLoader, ABlockOffTheTableIsRefusedAsImpossible) {
+  const std::string m = RefusalAfter([](json& d) { d["blocks"][2]["position"] = {0.59, 0.0}; });
+  EXPECT_NE(m.find("blocks[2].position"), std::string::npos) << m;
+  EXPECT_NE(m.find("stands off the"), std::string::npos) << m;
+}
+
+TEST(ScenarioLoader, TwoTableMarkersOnOneSpotAreRefused) {
+  const std::string m = RefusalAfter([](json& d) { d["table"]["markers"][1]["center"] = d["table"]["markers"][0]["center"]; });
+  EXPECT_NE(m.find("table.markers[1].center"), std::string::npos) << m;
+  EXPECT_NE(m.find("overlaps table.markers[0]"), std::string::npos) << m;
+}
+
+TEST(ScenarioLoader, EveryShippedScenarioIsWithinTheLimitsAndPossible) {
+  // The limits refuse only what no real desk has: every file the project
+  // ships (examples, both development sets) still loads.
+  int loaded = 0;
+  for (const char* sub : {"/scenarios", "/devset", "/devset-distraction"}) {
+    const std::string dir = std::string(HEED_RESOURCE_DIR) + sub;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+      if (e.path().extension() != ".json") continue;
+      const ScenarioLoadResult r = LoadScenarioFile(e.path().string());
+      EXPECT_TRUE(r.status.ok()) << r.status.message();
+      ++loaded;
+    }
+  }
+  EXPECT_GT(loaded, 50);
 }
 
 }  // namespace
