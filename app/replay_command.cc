@@ -24,8 +24,12 @@ int RunReplay(const std::vector<std::string>& args) {
           "compares every frame's stage outputs (blocks, relevance, HAMMER) and the\n"
           "task with what was recorded. The same build reproduces a recording\n"
           "exactly; any difference is listed (frame and JSON path). A session cut\n"
-          "off by a crash replays its recovered frames. Exit status 0 when\n"
-          "identical, 3 when something differs, 1 on an error.\n\n"
+          "off by a crash replays its recovered frames. Before comparing it checks\n"
+          "the database (SQLite's integrity check) and every image against the\n"
+          "digest stored with it, and says \"damaged\" (naming the file and frame)\n"
+          "instead of reporting damage as a difference; a session of no frames\n"
+          "has nothing to replay. Exit status 0 when identical, 3 when something\n"
+          "differs, 1 on an error (damage included).\n\n"
           "  --json OUT   write the report {\"frames\", \"differing_frames\",\n"
           "               \"differences\": [{\"frame\", \"paths\"}], \"task_equal\", ...}\n");
       return 0;

@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <cstring>
 #include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
 
 #include "engine/core/atomic_file.h"
+#include "engine/core/nesting_depth.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/session_trace.h"
 #include "engine/session/layout_json.h"
@@ -29,7 +31,8 @@ CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE chunks(chunk INTEGER PRIMARY KEY, first_frame INTEGER NOT NULL, frames INTEGER NOT NULL);
 CREATE TABLE frames(frame INTEGER PRIMARY KEY, t_s REAL NOT NULL, t_left_s REAL NOT NULL,
   t_right_s REAL NOT NULL, unsynced INTEGER NOT NULL, gap INTEGER NOT NULL DEFAULT 0,
-  chunk INTEGER NOT NULL, chunk_index INTEGER NOT NULL, trace TEXT NOT NULL);
+  chunk INTEGER NOT NULL, chunk_index INTEGER NOT NULL, trace TEXT NOT NULL,
+  digest_left INTEGER, digest_right INTEGER);
 CREATE TABLE detections(frame INTEGER NOT NULL, camera INTEGER NOT NULL, tag INTEGER NOT NULL,
   center_x REAL, center_y REAL, corners TEXT, decision_margin REAL, hamming INTEGER);
 CREATE TABLE blocks(frame INTEGER NOT NULL, block INTEGER NOT NULL, x REAL, y REAL, z REAL,
@@ -139,6 +142,7 @@ bool SessionWriterOptions::Check(std::string* error) const {
 struct SessionWriter::Pending {
   struct Row {
     StereoFrame times;  // images not kept: they are in the chunk writers
+    std::array<int64_t, 2> digest{0, 0};  // ImageDigest of each camera's image
     std::string trace;
     FrameResult result;
   };
@@ -225,6 +229,9 @@ Status SessionWriter::Add(const StereoFrame& frame, const FrameResult& result) {
     if (Status s = chunks_[c]->Write(frame.index, frame.image[c]); !s.ok()) return Fail(s);
   }
   Pending::Row row;
+  for (int c = 0; c < 2; ++c) {
+    if (!frame.missing[c]) row.digest[c] = ImageDigest(frame.image[c]);
+  }
   row.times.index = frame.index;
   row.times.t_s = frame.t_s;
   row.times.missing = frame.missing;
@@ -261,7 +268,7 @@ Status SessionWriter::CommitBatch() {
   SqliteStatement chunk(db_, "INSERT INTO chunks(chunk, first_frame, frames) VALUES(?, ?, ?)");
   SqliteStatement frame(db_,
                         "INSERT INTO frames(frame, t_s, t_left_s, t_right_s, unsynced, gap, chunk, chunk_index, "
-                        "trace) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                        "trace, digest_left, digest_right) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   SqliteStatement det(db_,
                       "INSERT INTO detections(frame, camera, tag, center_x, center_y, corners, decision_margin, "
                       "hamming) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
@@ -293,6 +300,13 @@ Status SessionWriter::CommitBatch() {
     frame.Bind(7, static_cast<int64_t>(chunk_));
     frame.Bind(8, static_cast<int64_t>(i));
     frame.Bind(9, row.trace);
+    for (int c = 0; c < 2; ++c) {
+      if (row.times.missing[c]) {
+        frame.BindNull(10 + c);
+      } else {
+        frame.Bind(10 + c, row.digest[c]);
+      }
+    }
     if (Status s = frame.Run(); !s.ok()) return rollback(s);
     for (int c = 0; c < 2; ++c) {
       for (const TagDetection& d : r.detections[c]) {
@@ -403,6 +417,55 @@ Status SessionWriter::AppendEdit(const std::string& kind, const nlohmann::json& 
   return st.Run();
 }
 
+namespace {
+
+// SQLite's own check of every page, index and record (PRAGMA
+// integrity_check): "ok", or the first problems it finds. A database too
+// damaged to run it at all (a ruined header or schema page) is damaged too.
+Status CheckIntegrity(const SqliteDb& db) {
+  SqliteStatement st(db, "PRAGMA integrity_check(5)");
+  if (!st.ok()) return Status::Error(db.path() + ": damaged (SQLite cannot read it: " + st.status().message() + ")");
+  std::vector<std::string> problems;
+  while (st.Step()) {
+    const std::string line = st.Text(0);
+    if (line != "ok") problems.push_back(line);
+  }
+  if (!st.status().ok()) {
+    return Status::Error(db.path() + ": damaged (SQLite's integrity check stops: " + st.status().message() + ")");
+  }
+  if (problems.empty()) return Status::Ok();
+  std::string text;
+  for (const std::string& p : problems) text += (text.empty() ? "" : "; ") + p;
+  return Status::Error(db.path() + ": damaged (SQLite's integrity check: " + text + ")");
+}
+
+}  // namespace
+
+int64_t ImageDigest(const cv::Mat& image) {
+  uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  auto mix = [&h](uint64_t word) {
+    h ^= word;
+    h *= 1099511628211ull;  // FNV prime
+  };
+  mix(static_cast<uint64_t>(image.rows));
+  mix(static_cast<uint64_t>(image.cols));
+  mix(static_cast<uint64_t>(image.type()));
+  const size_t row_bytes = image.cols * image.elemSize();
+  for (int r = 0; r < image.rows; ++r) {
+    const uchar* p = image.ptr<uchar>(r);
+    size_t i = 0;
+    for (; i + 8 <= row_bytes; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      mix(w);
+    }
+    uint64_t tail = 0;
+    std::memcpy(&tail, p + i, row_bytes - i);
+    mix(tail);
+  }
+  return static_cast<int64_t>(h);
+}
+
 Status SessionReader::Open(const std::string& dir) {
   dir_ = dir;
   std::error_code ec;
@@ -415,6 +478,9 @@ Status SessionReader::Open(const std::string& dir) {
   // write-ahead log, which SQLite folds in on open.
   const bool writable = ::access(dir.c_str(), W_OK) == 0 && ::access(db_path.c_str(), W_OK) == 0;
   if (Status s = db_.Open(db_path, false, !writable); !s.ok()) return s;
+  // Damage first: a page of random bytes in a table the replay does not
+  // compare (blocks) read as "identical" before the database was checked.
+  if (Status s = CheckIntegrity(db_); !s.ok()) return s;
   std::map<std::string, std::string> meta;
   {
     SqliteStatement st(db_, "SELECT key, value FROM meta");
@@ -423,12 +489,15 @@ Status SessionReader::Open(const std::string& dir) {
     if (!st.status().ok()) return Status::Error(db_path + ": not a session database (" + st.status().message() + ")");
   }
   if (!meta.count("schema_version")) return Status::Error(db_path + ": not a session database (no schema_version)");
+  // The whole value is a decimal number: std::stoi alone read "2abc" as 2.
+  const std::string& version_text = meta["schema_version"];
   int version = 0;
-  try {
-    version = std::stoi(meta["schema_version"]);
-  } catch (const std::exception&) {
-    return Status::Error(db_path + ": schema_version '" + meta["schema_version"] + "' is not a number");
+  const bool digits = !version_text.empty() && version_text.size() <= 9 &&
+                      version_text.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits) {
+    return Status::Error(db_path + ": schema_version '" + version_text + "' is not a number");
   }
+  version = std::stoi(version_text);
   if (version > kSessionSchemaVersion) {
     return Status::Error(db_path + ": schema version " + std::to_string(version) + " is newer than this build reads (" +
                          std::to_string(kSessionSchemaVersion) + "); open it with a newer heed");
@@ -441,6 +510,11 @@ Status SessionReader::Open(const std::string& dir) {
   }
   metadata_.source = meta["source"];
   metadata_.ablation = meta["ablation"];
+  for (const char* key : {"fps", "layout", "summary", "parameters"}) {
+    if (const std::string deep = JsonNestingProblem(meta[key]); !deep.empty()) {
+      return Status::Error(db_path + ": meta '" + key + "' is corrupt: " + deep);
+    }
+  }
   try {
     metadata_.fps = nlohmann::json::parse(meta["fps"]).get<double>();
     if (Status s = DeskLayoutFromJson(nlohmann::json::parse(meta["layout"]), db_path, &metadata_.layout); !s.ok()) {
@@ -464,7 +538,9 @@ Status SessionReader::Open(const std::string& dir) {
   frames_.clear();
   // Version 1 has no gaps: every frame holds both cameras' images.
   SqliteStatement st(db_, std::string("SELECT frame, t_s, t_left_s, t_right_s, unsynced, ") +
-                              (version >= 2 ? "gap" : "0") + ", chunk, chunk_index, trace FROM frames ORDER BY frame");
+                              (version >= 2 ? "gap" : "0") + ", chunk, chunk_index, trace, " +
+                              (version >= 3 ? "digest_left, digest_right" : "NULL, NULL") +
+                              " FROM frames ORDER BY frame");
   if (!st.ok()) return st.status();
   while (st.Step()) {
     SessionFrame f;
@@ -477,6 +553,9 @@ Status SessionReader::Open(const std::string& dir) {
     f.chunk = static_cast<int>(st.Int(6));
     f.chunk_index = static_cast<int>(st.Int(7));
     f.trace = st.Text(8);
+    for (int c = 0; c < 2; ++c) {
+      if (!st.IsNull(9 + c)) f.digest[c] = st.Int(9 + c);
+    }
     frames_.push_back(std::move(f));
   }
   if (!st.status().ok()) return st.status();
@@ -534,6 +613,15 @@ Status SessionReader::ReadFrame(size_t i, StereoFrame* frame) {
     if (held_at_[c] != at) {
       const SessionFrame& g = frames_[at];
       if (Status s = readers_[c]->Read(g.chunk, g.camera_index[c], g.frame, &held_[c]); !s.ok()) return s;
+      // A damaged video still decodes, to other pixels: the stored digest
+      // tells damage from a pipeline that changed.
+      if (g.digest[c] && ImageDigest(held_[c]) != *g.digest[c]) {
+        held_at_[c] = -1;
+        return Status::Error(dir_ + "/" + kCameraFolders[c] + "/" +
+                             (storage_ == FrameStorage::kPng ? PngFileName(g.frame) : ChunkFileName(g.chunk)) +
+                             ": damaged: frame " + std::to_string(g.frame) +
+                             " does not decode to the image that was recorded (its digest differs)");
+      }
       held_at_[c] = at;
     }
     out.image[c] = held_[c].clone();

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,8 +23,15 @@ namespace heed {
 //   DIR/left/, DIR/right/ the camera streams, lossless (frame_store.h)
 // The database's schema version; a session written by a newer build (a
 // larger number) is refused on open rather than misread. Version 2 added
-// camera gaps (frames.gap); version 1 sessions (no gaps) are still read.
-inline constexpr int kSessionSchemaVersion = 2;
+// camera gaps (frames.gap), version 3 each stored image's digest
+// (frames.digest_left, digest_right), which the reader checks every decoded
+// image against; version 1 and 2 sessions are still read (unchecked).
+inline constexpr int kSessionSchemaVersion = 3;
+
+// The digest of an image's pixels stored with each frame (64-bit FNV-1a
+// over the rows' bytes, 8 at a time): lossless storage decodes to exactly
+// these bytes, so any other value means the video file is damaged.
+int64_t ImageDigest(const cv::Mat& image);
 inline constexpr const char* kSessionDatabaseName = "session.sqlite";
 
 // What a session says about itself (the database's meta table).
@@ -136,6 +145,9 @@ struct SessionFrame {
   std::array<int, 2> camera_index{0, 0};
   // The frame's stages as FrameResultToTraceJson writes them.
   std::string trace;
+  // Each camera's ImageDigest as recorded (schema 3); nullopt when not
+  // stored (a gap, or an older session).
+  std::array<std::optional<int64_t>, 2> digest;
 };
 
 // One teacher edit of the log.

@@ -4,10 +4,13 @@
 
 #include <atomic>
 #include <filesystem>
+#include <stdexcept>
 
+#include "engine/core/nesting_depth.h"
 #include "engine/io/camera_gap_monitor.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/session_trace.h"
+#include "engine/pipeline/sight_monitor.h"
 
 namespace heed {
 
@@ -42,12 +45,18 @@ Status RecordSession(FrameSource* source, const SessionMetadata& metadata, Sessi
   }
   Pipeline pipeline(metadata.layout, options);
   CameraGapMonitor gaps;
+  SightMonitor sight(metadata.layout);
   StereoFrame frame;
+  int frames = 0;
   while (source->Next(&frame)) {
     for (const std::string& line : gaps.Update(frame)) {
       if (on_camera) on_camera(line);
     }
     const FrameResult result = pipeline.Process(frame);
+    ++frames;
+    for (const std::string& line : sight.Update(frame, result.world)) {
+      if (on_camera) on_camera("warning: " + line);
+    }
     if (Status s = writer->Add(frame, result); !s.ok()) return Status::Error("recording stopped: " + s.message());
     if (on_frame && !on_frame(result, *writer)) break;
   }
@@ -58,6 +67,12 @@ Status RecordSession(FrameSource* source, const SessionMetadata& metadata, Sessi
     if (Status s = writer->Finish(partial, pipeline.final_frames()); !s.ok()) return s;
     if (summary != nullptr) *summary = partial;
     return Status::Error("source failed: " + source->status().message);
+  }
+  // A session of no frames is not a recording: left unfinished, so that
+  // nothing reads it as a finished demonstration (replay refuses it).
+  if (frames == 0) return Status::Error("the source gave no frames: nothing was recorded");
+  for (const std::string& line : sight.Finish()) {
+    if (on_camera) on_camera("warning: " + line);
   }
   const RecognitionSummary result = pipeline.Finish();
   if (Status s = writer->Finish(result, pipeline.final_frames()); !s.ok()) return s;
@@ -72,7 +87,8 @@ Status ReadSessionRecordedFrames(const std::string& dir, std::vector<RecordedFra
   std::vector<nlohmann::json> traces;
   traces.reserve(reader.frames().size());
   for (const SessionFrame& f : reader.frames()) {
-    nlohmann::json j = nlohmann::json::parse(f.trace, nullptr, false);
+    nlohmann::json j = JsonNestingProblem(f.trace).empty() ? nlohmann::json::parse(f.trace, nullptr, false)
+                                                           : nlohmann::json(nlohmann::json::value_t::discarded);
     if (j.is_discarded()) {
       return Status::Error(dir + "/" + kSessionDatabaseName + ": frame " + std::to_string(f.frame) +
                            ": the recorded stages are not JSON");
@@ -118,6 +134,11 @@ Status ReplaySession(SessionReader* reader, ReplayReport* report, const std::fun
     return Status::Error(reader->dir() + ": unknown ablation '" + reader->metadata().ablation +
                          "' or invalid parameters " + reader->metadata().parameters.dump());
   }
+  // Nothing to compare is not "identical": a session of no frames (a
+  // source that gave none) has nothing a replay could confirm.
+  if (reader->frames().empty()) {
+    return Status::Error(reader->dir() + ": the session holds no frames; there is nothing to replay");
+  }
   ReplayReport out;
   out.gap_frames = reader->gap_frames();
   out.unsynced_frames = reader->unsynced_frames();
@@ -137,6 +158,9 @@ Status ReplaySession(SessionReader* reader, ReplayReport* report, const std::fun
         d.frame = reader->frames()[i].frame;
         nlohmann::json recorded;
         try {
+          // json::diff recurses per level: a trace nested past any real one
+          // is not read (the frames differ; the diff says why).
+          if (!JsonNestingProblem(recorded_text).empty()) throw std::runtime_error("nested too deep");
           recorded = nlohmann::json::parse(recorded_text);
         } catch (const std::exception&) {
           d.paths.push_back("(recorded trace is not JSON)");

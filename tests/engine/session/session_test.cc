@@ -13,11 +13,13 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "engine/session/session_csv.h"
+#include "engine/session/session_recording.h"
 #include "tests/engine/session/session_test_util.h"
 
 namespace heed {
@@ -222,6 +224,102 @@ TEST(SessionBadInput, NewerSchemaIsRefusedWithItsVersion) {
   ASSERT_FALSE(s.ok());
   EXPECT_TRUE(Has(s.message(), dir + "/session.sqlite")) << s.message();
   EXPECT_TRUE(Has(s.message(), "schema version 99 is newer")) << s.message();
+}
+
+TEST(SessionBadInput, ASchemaVersionWithTrailingLettersIsRefused) {
+  // Before: std::stoi read "2abc" as 2 and the session opened.
+  const std::string dir = TempDir("schema-letters");
+  ASSERT_TRUE(WriteTinySession(dir, 2).ok());
+  {
+    SqliteDb db;
+    ASSERT_TRUE(db.Open(dir + "/session.sqlite", false, false).ok());
+    ASSERT_TRUE(db.Exec("UPDATE meta SET value = '2abc' WHERE key = 'schema_version'").ok());
+  }
+  SessionReader reader;
+  const Status s = reader.Open(dir);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(Has(s.message(), "schema_version '2abc' is not a number")) << s.message();
+}
+
+// The page number of table `name`'s root and the database's page size.
+void RootPage(const std::string& db_path, const std::string& name, int64_t* page, int64_t* page_size) {
+  SqliteDb db;
+  ASSERT_TRUE(db.Open(db_path, false, true).ok());
+  SqliteStatement root(db, "SELECT rootpage FROM sqlite_master WHERE name = '" + name + "'");
+  ASSERT_TRUE(root.Step());
+  *page = root.Int(0);
+  SqliteStatement size(db, "PRAGMA page_size");
+  ASSERT_TRUE(size.Step());
+  *page_size = size.Int(0);
+}
+
+TEST(SessionBadInput, RandomBytesOnATablesPageAreDamageNotAnIdenticalReplay) {
+  // Before: 4 KiB of random bytes on the blocks table's page went unseen
+  // (replay compares the frames' traces, not that table): "0 differ; task
+  // identical", while SQLite's integrity check failed.
+  const std::string dir = TempDir("damaged-page");
+  ASSERT_TRUE(WriteTinySession(dir, 40).ok());
+  const std::string db_path = dir + "/session.sqlite";
+  int64_t page = 0, page_size = 0;
+  RootPage(db_path, "blocks", &page, &page_size);
+  ASSERT_GT(page, 1);
+  {
+    std::fstream f(db_path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp((page - 1) * page_size);
+    cv::RNG rng(7);
+    std::string junk(4096, '\0');
+    for (char& c : junk) c = static_cast<char>(rng.uniform(0, 256));
+    f.write(junk.data(), static_cast<std::streamsize>(std::min<int64_t>(4096, page_size)));
+  }
+  SessionReader reader;
+  const Status s = reader.Open(dir);
+  ASSERT_FALSE(s.ok()) << "a damaged database opened";
+  EXPECT_TRUE(Has(s.message(), db_path + ": damaged")) << s.message();
+}
+
+TEST(SessionBadInput, XoredBytesInAChunksVideoAreDamageNamingFileAndFrame) {
+  // Before: the damaged video decoded to other pixels without a word, and
+  // replay reported them as ordinary "frames differ".
+  const std::string dir = TempDir("damaged-video");
+  ASSERT_TRUE(WriteTinySession(dir, 30).ok());
+  SessionReader probe;
+  ASSERT_TRUE(probe.Open(dir).ok());
+  const std::string file = probe.storage() == FrameStorage::kFfv1Matroska ? dir + "/left/c000000.mkv"
+                                                                          : dir + "/left/" + PngFileName(15);
+  {
+    std::string bytes;
+    {
+      std::ifstream in(file, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    // Inside the frames' data, well past the container's headers.
+    for (size_t i = bytes.size() / 2; i < bytes.size() / 2 + 64; ++i) bytes[i] ^= 0x5a;
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  }
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  Status failure;
+  for (size_t i = 0; i < reader.frames().size() && failure.ok(); ++i) {
+    StereoFrame f;
+    failure = reader.ReadFrame(i, &f);
+  }
+  ASSERT_FALSE(failure.ok()) << "the damaged video read as it was recorded";
+  EXPECT_TRUE(Has(failure.message(), file)) << failure.message();
+  EXPECT_TRUE(Has(failure.message(), "damaged: frame ") || Has(failure.message(), "truncated") ||
+              Has(failure.message(), "does not decode"))
+      << failure.message();
+}
+
+TEST(SessionBadInput, ASessionOfNoFramesDoesNotReplayAsIdentical) {
+  // Before: ReplaySession compared nothing and reported "identical" (exit 0).
+  const std::string dir = TempDir("no-frames");
+  ASSERT_TRUE(WriteTinySession(dir, 0).ok());
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(dir).ok());
+  ReplayReport report;
+  const Status s = ReplaySession(&reader, &report);
+  ASSERT_FALSE(s.ok()) << "a session of no frames replayed";
+  EXPECT_TRUE(Has(s.message(), "holds no frames")) << s.message();
 }
 
 TEST(SessionBadInput, MissingStreamIsNamed) {
