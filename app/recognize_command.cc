@@ -31,7 +31,9 @@ void PrintRecognizeHelp() {
       "of the block at the action's peak, margin: how far ahead it was, negative\n"
       "when the place tie-break chose a lower reading; implied: a lift or lowering\n"
       "no model led, added because the block was carried in the air after or\n"
-      "before it; its confidence is 0)\n\n"
+      "before it; its confidence is 0), and \"tracked\" and \"warnings\": what it could\n"
+      "not see (no table pose for 2 s, a calibration that does not fit the frames,\n"
+      "a camera dropped from fusion), also printed on stderr as it happens\n\n"
       "%s\n"
       "options:\n"
       "  --json OUT             output file (required)\n"
@@ -39,7 +41,10 @@ void PrintRecognizeHelp() {
       "                         relevance, HAMMER confidences) as JSON\n"
       "  --ablate X             run with a mechanism off: trv, registration,\n"
       "                         trv-persist, trv-knock, gate or impulse (heed eval --help)\n"
-      "  --quiet                no progress on stderr\n",
+      "  --quiet                no progress on stderr (warnings still)\n\n"
+      "Exit status: 0 recognised, 4 nothing could be tracked (no table pose or no\n"
+      "block seen in any frame; OUT is written with \"tracked\": false), 1 error,\n"
+      "2 usage.\n",
       kSourceHelp);
 }
 
@@ -97,8 +102,16 @@ int RunRecognize(const std::vector<std::string>& args) {
   }
   std::vector<nlohmann::json> trace;
   const int total = opened.source->frame_count();
+  SightMonitor sight(opened.layout);
+  size_t warned = 0;
+  const auto print_warnings = [&] {
+    for (; warned < sight.warnings().size(); ++warned) {
+      std::fprintf(stderr, "heed recognize: warning: %s\n", sight.warnings()[warned].c_str());
+    }
+  };
   const RecognitionSummary summary =
       RecognizeSource(opened.source.get(), opened.layout, options, [&](const FrameResult& r) {
+        print_warnings();
         if (!trace_path.empty()) trace.push_back(FrameResultToTraceJson(r));
         if (!quiet) {
           // Labelled with the action's own frames: the lagged recogniser
@@ -109,8 +122,11 @@ int RunRecognize(const std::vector<std::string>& args) {
           if (r.frame % 100 == 0) std::fprintf(stderr, "heed recognize: frame %d of %d\n", r.frame, total);
         }
         return true;
-      });
-  if (Status s = WriteJsonFileAtomically(RecognitionSummaryToJson(summary), json_path); !s.ok()) {
+      }, &sight);
+  print_warnings();
+  nlohmann::json document = RecognitionSummaryToJson(summary);
+  AddSightToJson(sight, &document);
+  if (Status s = WriteJsonFileAtomically(document, json_path); !s.ok()) {
     std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
     return 1;
   }
@@ -130,7 +146,7 @@ int RunRecognize(const std::vector<std::string>& args) {
       std::fprintf(stderr, "heed recognize: asks: %s\n", DescribeQuestion(q).c_str());
     }
   }
-  return 0;
+  return sight.nothing_tracked() ? 4 : 0;
 }
 
 }  // namespace heed::app

@@ -12,6 +12,8 @@
 #include "app/command_list.h"
 #include "app/source_spec.h"
 #include "engine/perception/world_state_json.h"
+#include "engine/pipeline/recognition_json.h"
+#include "engine/pipeline/sight_monitor.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/relevance/relevance_json.h"
 
@@ -32,13 +34,18 @@ void PrintTrackHelp() {
       "seen_by is 2 (both cameras), 1 (one camera) or 0 (unseen: stale, last\n"
       "position kept; position is null until a block is first seen).\n\n"
       "Each frame also carries \"relevance\": {\"trv\": {\"1\": 0.7, ...}, \"relevant\": [1, 4],\n"
-      "\"registered\": [4]} (Task Relevance Values, eq. 1, and registration by shaking).\n\n"
+      "\"registered\": [4]} (Task Relevance Values, eq. 1, and registration by shaking).\n"
+      "The document's \"tracked\" and \"warnings\" say what it could not see (no table\n"
+      "pose for 2 s, a calibration that does not fit the frames, a camera dropped\n"
+      "from fusion); warnings are printed on stderr as they happen.\n\n"
       "%s\n"
       "options:\n"
       "  --json OUT             output file (required)\n"
       "  --max-frames N         stop after N frame pairs\n"
       "  --serial               detect the two cameras one after the other (one thread)\n"
-      "  --quiet                no progress on stderr\n",
+      "  --quiet                no progress on stderr (warnings still)\n\n"
+      "Exit status: 0 tracked, 4 nothing could be tracked (no table pose or no block\n"
+      "seen in any frame; OUT is written with \"tracked\": false), 1 error, 2 usage.\n",
       kSourceHelp);
 }
 
@@ -118,10 +125,15 @@ int RunTrack(const std::vector<std::string>& args) {
   options.keep_saliency = false;
   Pipeline pipeline(opened.layout, options);
   nlohmann::json frames = nlohmann::json::array();
+  SightMonitor sight(opened.layout);
+  const auto warn = [](const std::vector<std::string>& lines) {
+    for (const std::string& line : lines) std::fprintf(stderr, "heed track: warning: %s\n", line.c_str());
+  };
   StereoFrame frame;
   long count = 0;
   while ((max_frames < 0 || count < max_frames) && source->Next(&frame)) {
     const FrameResult result = pipeline.Process(frame);
+    warn(sight.Update(frame, result.world));
     nlohmann::json f = WorldStateToJson(result.world);
     f["relevance"] = RelevanceFrameToJson(result.relevance);
     frames.push_back(std::move(f));
@@ -133,7 +145,9 @@ int RunTrack(const std::vector<std::string>& args) {
     }
   }
   const SourceStatus end = source->status();
+  warn(sight.Finish());
   nlohmann::json document = {{"source", source->description()}, {"frames", frames}};
+  AddSightToJson(sight, &document);
   if (Status s = WriteJsonFileAtomically(document, json_path); !s.ok()) {
     std::fprintf(stderr, "heed track: %s\n", s.message().c_str());
     return 1;
@@ -147,7 +161,7 @@ int RunTrack(const std::vector<std::string>& args) {
     std::fprintf(stderr, "heed track: %ld frames -> %s%s%s\n", count, json_path.c_str(),
                  end.message.empty() ? "" : " (", end.message.empty() ? "" : (end.message + ")").c_str());
   }
-  return 0;
+  return sight.nothing_tracked() ? 4 : 0;
 }
 
 }  // namespace heed::app

@@ -13,6 +13,7 @@
 #include "engine/session/session.h"
 #include "engine/session/session_source.h"
 #include "engine/pipeline/review_recognition.h"
+#include "engine/pipeline/sight_monitor.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::ui {
@@ -187,6 +188,9 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
 
     Pipeline pipeline(opened.layout, options.pipeline);
     CameraGapMonitor gaps;
+    // What perception cannot see (no table pose, a calibration that does
+    // not fit, a camera dropped from fusion): in the status bar and the log.
+    SightMonitor sight(opened.layout);
     StereoFrame frame;
     const auto stopped = [&] {
       if (writer) end_session(&pipeline, pipeline.Finish());
@@ -198,6 +202,9 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
         queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
       }
       FrameResult result = pipeline.Process(frame);
+      for (const std::string& line : sight.Update(frame, result.world)) {
+        queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
+      }
       if (writer) {
         const Status added = writer->Add(frame, result);
         if (!added.ok()) {
@@ -221,6 +228,9 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
     if (opened.source->status().failed()) {
       if (writer) end_session(&pipeline, pipeline.Finish());
       return fail(opened.source->description() + ": " + opened.source->status().message);
+    }
+    for (const std::string& line : sight.Finish()) {
+      queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
     }
     RecognitionSummary summary = pipeline.Finish();
     end_session(&pipeline, summary);

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/nesting_depth.h"
+
 namespace heed {
 
 namespace {
@@ -50,6 +52,30 @@ const BlockLayout* DeskLayout::FindBlock(int id) const {
   return nullptr;
 }
 
+namespace {
+
+Status CheckMarkersApart(const std::vector<TableMarker>& markers) {
+  // Two markers on one spot (or overlapping) cannot both lie on the table;
+  // a layout saying so gives no camera a table pose (the two disagree), and
+  // nothing would be tracked.
+  char buf[200];
+  for (size_t i = 0; i < markers.size(); ++i) {
+    for (size_t k = 0; k < i; ++k) {
+      const Eigen::Vector2d d = markers[i].center_on_table - markers[k].center_on_table;
+      const double reach = (markers[i].size_m + markers[k].size_m) / 2;
+      if (std::abs(d.x()) < reach && std::abs(d.y()) < reach) {
+        std::snprintf(buf, sizeof buf, "markers[%zu] and markers[%zu] overlap (centres [%.3f, %.3f] and [%.3f, %.3f])",
+                      k, i, markers[k].center_on_table.x(), markers[k].center_on_table.y(),
+                      markers[i].center_on_table.x(), markers[i].center_on_table.y());
+        return Status::Error(std::string("desk layout: ") + buf + ": each marker needs its own spot on the table");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status DeskLayout::Validate() const {
   std::map<int, std::string> owner;  // tag id -> who names it
   auto claim = [&owner](int tag, const std::string& who) -> Status {
@@ -73,6 +99,7 @@ Status DeskLayout::Validate() const {
     if (!(markers[i].size_m > 0)) return Status::Error(who + ".size must be positive");
     if (Status s = claim(markers[i].tag, who); !s.ok()) return s;
   }
+  if (Status s = CheckMarkersApart(markers); !s.ok()) return s;
   std::set<int> block_ids;
   for (size_t i = 0; i < blocks.size(); ++i) {
     const BlockLayout& b = blocks[i];
@@ -242,6 +269,10 @@ bool ParseLayoutJson(const json& root, DeskLayout* layout, std::string* error) {
 DeskLayoutLoadResult ParseDeskLayout(const std::string& text, const std::string& source,
                                      const std::array<CameraIntrinsics, 2>& intrinsics) {
   DeskLayoutLoadResult result;
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    result.status = Status::Error(source + ": not a desk layout: " + deep);
+    return result;
+  }
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) {
     result.status = Status::Error(source + ": not valid JSON");

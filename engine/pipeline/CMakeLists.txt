@@ -7,6 +7,7 @@ add_library(heed_pipeline
   recognize_source.cc
   recognition_json.cc
   session_trace.cc
+  sight_monitor.cc
   throughput_bench.cc
 )
 target_link_libraries(heed_pipeline PUBLIC heed_perception heed_saliency heed_relevance heed_hammer heed_io Threads::Threads)

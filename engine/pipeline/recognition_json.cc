@@ -33,6 +33,11 @@ std::string DescribeQuestion(const Question& q) {
   return text;
 }
 
+void AddSightToJson(const SightMonitor& sight, nlohmann::json* j) {
+  (*j)["tracked"] = !sight.nothing_tracked();
+  (*j)["warnings"] = sight.warnings();
+}
+
 nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
   nlohmann::json j;
   j["script"] = s.script;

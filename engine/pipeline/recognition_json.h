@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/sight_monitor.h"
 
 namespace heed {
 
@@ -17,6 +18,11 @@ namespace heed {
 //  "step": 6, "readings": ["placeRightOf(1,4)", "placeLeftOf(1,3)"],
 //  "why": "..."}]} (engine/hammer/questions.h)
 nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& summary);
+
+// What the recognition could not see (engine/pipeline/sight_monitor.h),
+// added to that object: "tracked": false when nothing could be tracked, and
+// "warnings": ["no table pose since frame 0 (2.0 s): ...", ...].
+void AddSightToJson(const SightMonitor& sight, nlohmann::json* json);
 
 // One action as `heed run` and `heed recognize` print it, with its own
 // frames (not the frame the lagged recogniser recorded it at) and what a

@@ -132,5 +132,25 @@ TEST(DeskLayout, TagCornersFollowTheDetectorOrderOnEachFace) {
   EXPECT_TRUE(marker[3].isApprox(Eigen::Vector3d(-0.48, -0.25, 0)));
 }
 
+// Before: a layout with two markers on one spot loaded, and `track` and
+// `recognize` then tracked nothing with exit 0 and no word.
+TEST(DeskLayout, TwoMarkersOnOneSpotAreRefused) {
+  std::string text = kLayout;
+  text.replace(text.find("[0.45, -0.28]"), 13, "[-0.45, -0.28]");
+  const DeskLayoutLoadResult r = ParseDeskLayout(text, "desk.json", SomeIntrinsics());
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("desk.json: desk layout: markers[0] and markers[1] overlap"), std::string::npos)
+      << r.status.message();
+}
+
+TEST(DeskLayout, NestingDeeperThanAnyLayoutIsRefusedBeforeParsing) {
+  const DeskLayoutLoadResult r =
+      ParseDeskLayout("{\"markers\": " + std::string(100000, '[') + std::string(100000, ']') + "}", "desk.json",
+                      SomeIntrinsics());
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("desk.json: not a desk layout: nested deeper than 64 levels"), std::string::npos)
+      << r.status.message();
+}
+
 }  // namespace
 }  // namespace heed
