@@ -318,6 +318,18 @@ Status TaskDraft::Rebuild(const std::vector<TaskEdit>& log, State* out) const {
 Status TaskDraft::Apply(const TaskEdit& edit) {
   if (edit.kind == EditKind::kUndo) return Undo();
   if (edit.kind == EditKind::kRedo) return Redo();
+  // Confirm, reject and relabel change one step, and ApplyToState checks
+  // everything before it changes it: applied in place. (A copy of the whole
+  // draft per edit made approving n steps quadratic: `heed export` of
+  // 16,000 actions took 17 s.) Every other edit is applied to a copy, so a
+  // failure leaves the draft as it was.
+  if (edit.kind == EditKind::kConfirm || edit.kind == EditKind::kReject || edit.kind == EditKind::kRelabel) {
+    Status status = ApplyToState(edit, &current_);
+    if (!status.ok()) return status;
+    log_.push_back(edit);
+    redo_.clear();
+    return Status::Ok();
+  }
   State next = current_;
   Status status = ApplyToState(edit, &next);
   if (!status.ok()) return status;

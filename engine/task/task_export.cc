@@ -3,6 +3,8 @@
 #include <ctime>
 #include <set>
 
+#include "engine/core/nesting_depth.h"
+
 namespace heed {
 
 namespace {
@@ -109,6 +111,18 @@ Status ExportDraft(const TaskDraft& draft, const TaskDesk& desk, const Approval&
         }
       }
     }
+    // A registration names a block the robot must find on its desk, as a
+    // step does ("registered: [99]" was exported for a desk without 99).
+    for (int b : approved.registered) {
+      if (!desk.FindBlock(b)) return Status::Error("registered: block " + std::to_string(b) + " is not on the desk");
+    }
+    for (size_t i = 0; i < approved.registrations.size(); ++i) {
+      const int b = approved.registrations[i].block;
+      if (!desk.FindBlock(b)) {
+        return Status::Error("registration " + std::to_string(i + 1) + ": block " + std::to_string(b) +
+                             " is not on the desk");
+      }
+    }
   }
   approved.desk = desk;
   approved.approved_by = approval.by;
@@ -119,6 +133,9 @@ Status ExportDraft(const TaskDraft& draft, const TaskDesk& desk, const Approval&
 
 RecognitionRead ParseRecognitionJson(const std::string& text, const std::string& source) {
   Json j;
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    return Refuse(source, "", "not a recognition: " + deep);
+  }
   try {
     j = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {
@@ -175,7 +192,8 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
       const std::string at = At("registrations", i);
       const Json& r = regs[i];
       if (!r.is_object()) return Refuse(source, at, std::string("expected an object, got ") + r.type_name());
-      if (!r.contains("block") || !r["block"].is_number_integer() || r["block"].get<long long>() < 0) {
+      if (!r.contains("block") || !r["block"].is_number_integer() || r["block"].get<long long>() < 0 ||
+          r["block"].get<long long>() > 1000000000) {
         return Refuse(source, at + ".block", "expected a block id (integer >= 0)");
       }
       RegistrationEvent e;
@@ -195,7 +213,7 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
     const Json& reg = j["registered"];
     if (!reg.is_array()) return Refuse(source, "registered", "expected an array of block ids");
     for (size_t i = 0; i < reg.size(); ++i) {
-      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0) {
+      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0 || reg[i].get<long long>() > 1000000000) {
         return Refuse(source, At("registered", i), "expected a block id (integer >= 0), got " + reg[i].dump());
       }
       RegistrationEvent e;

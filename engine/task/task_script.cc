@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/nesting_depth.h"
+
 namespace heed {
 
 namespace {
@@ -280,6 +282,9 @@ std::string TaskDeskToJson(const TaskDesk& desk) { return DeskToJsonValue(desk).
 
 Status ParseTaskDeskJson(const std::string& text, const std::string& source, TaskDesk* desk) {
   Json j;
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    return Status::Error(source + ": not a desk: " + deep);
+  }
   try {
     j = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {
@@ -340,6 +345,9 @@ std::string TaskScriptToText(const ApprovedTask& task) {
 
 TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string& source) {
   Json j;
+  if (const std::string deep = JsonNestingProblem(text); !deep.empty()) {
+    return Fail(source, "", "not a task script: " + deep);
+  }
   try {
     j = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse_error or out_of_range.406 (1e400)
@@ -369,10 +377,14 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
     if (!reg.is_array()) return Fail(source, "registered", std::string("expected an array of block ids, got ") + reg.type_name());
     std::set<int> ids;
     for (size_t i = 0; i < reg.size(); ++i) {
-      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0) {
+      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0 || reg[i].get<long long>() > 1000000000) {
         return Fail(source, Index("registered", i), "expected a block id (integer >= 0), got " + reg[i].dump());
       }
-      ids.insert(reg[i].get<int>());
+      const int id = reg[i].get<int>();
+      if (!result.task.desk.empty() && !result.task.desk.FindBlock(id)) {
+        return Fail(source, Index("registered", i), "block " + std::to_string(id) + " is not on the task's desk");
+      }
+      ids.insert(id);
     }
     result.task.registered.assign(ids.begin(), ids.end());
   }
@@ -387,6 +399,9 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
       if (!block || !r.Int(*block, Join(at, "block"), &reg.block, 0)) return {r.status(), {}};
       if (regs[i].contains("frame") && !r.Int(regs[i]["frame"], Join(at, "frame"), &reg.frame, -1)) {
         return {r.status(), {}};
+      }
+      if (!result.task.desk.empty() && !result.task.desk.FindBlock(reg.block)) {
+        return Fail(source, Join(at, "block"), "block " + std::to_string(reg.block) + " is not on the task's desk");
       }
       result.task.registrations.push_back(reg);
     }
