@@ -18,8 +18,8 @@ seconds="${1:-60}"
 shift || true
 all_targets=(scenario_loader desk_layout calibration task_script session_meta)
 # calibration_yaml: the calibration reader on YAML/JSON with nesting
-# (tests/fuzz/calibration_yaml_fuzzer.cc; inputs may repeat a unit up to
-# 262,140 times, so -max_len stays small and the files big).
+# (tests/fuzz/calibration_yaml_fuzzer.cc; an input may repeat a unit up to
+# 128 KiB, so -max_len stays small and the files deep).
 all_targets+=(calibration_yaml)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")

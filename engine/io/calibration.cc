@@ -195,7 +195,9 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
 // OpenCV sees the text. The count never falls below what OpenCV's parser
 // reaches, whatever it makes of quotes and comments:
 //   - block levels: each line indented deeper than the enclosing ones;
-//   - compact sequences: every "- " that starts a line's content ("- - x");
+//   - on one line, every '-' but a number's sign and every ": " (compact
+//     sequences, "- - x" and "---x", and maps OpenCV nests on one line,
+//     "a: b: c: 1");
 //   - flow levels: every '[' and '{' opens one, even inside what looks like
 //     a quoted scalar or a comment (OpenCV reads a key up to its ':' with
 //     quotes in it, so `{"key: [[[...` nests: found by
@@ -242,11 +244,19 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
         while (!indents.empty() && indents.back() > indent) indents.pop_back();
         if (indents.empty() || indents.back() < indent) indents.push_back(indent);
         int depth = static_cast<int>(indents.size());
-        // "- - - x": each dash opens a sequence inside the one before.
-        while (p < end && text[p] == '-' && (p + 1 == end || text[p + 1] == ' ' || text[p + 1] == '\r')) {
-          ++depth;
-          p += 1;
-          while (p < end && text[p] == ' ') ++p;
+        // On one line OpenCV opens a level for every '-' of a sequence
+        // ("- - - x", and "a: ---...1" without spaces) and every ": " ("a:
+        // b: c: 1" nests maps, though YAML forbids it); both found by
+        // tests/fuzz/calibration_yaml_fuzzer. Counted anywhere on the line,
+        // quoted or not (at worst an over-count); a '-' before a digit or
+        // '.' is a number's sign, so a matrix's data does not count.
+        for (size_t q = p; q < end; ++q) {
+          const bool ends = q + 1 == end || text[q + 1] == ' ' || text[q + 1] == '\r';
+          if (text[q] == ':' && ends) ++depth;
+          if (text[q] == '-' && !(q + 1 < end && (std::isdigit(static_cast<unsigned char>(text[q + 1])) ||
+                                                  text[q + 1] == '.'))) {
+            ++depth;
+          }
         }
         if (depth + flow > max_depth) return too_deep();
         block_depth = depth;

@@ -323,6 +323,13 @@ TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
   std::string lowered = "%YAML:1.0\n---\na: ";
   for (int i = 0; i < 200; ++i) lowered += "[ \"]\", ";
   ExpectTooDeep(WriteText("quoted-closers.yaml", lowered + "1\n"));
+  // Keys on one line: OpenCV nests "a :sb: sb: sb: ..." a map per key
+  // (found by the fuzzer: 49,920 keys overflowed the stack).
+  std::string keys = "%YAML:1.0\n---\na :";
+  for (int i = 0; i < 49920; ++i) keys += "sb: ";
+  ExpectTooDeep(WriteText("keys.yaml", keys + "1\n"));
+  // Dashes without spaces: OpenCV nests "a: ---...1" a sequence per '-'.
+  ExpectTooDeep(WriteText("dashes.yaml", "%YAML:1.0\n---\na: " + std::string(49920, '-') + "1\n"));
   // Tabs in indentation (forbidden in YAML; their depth is a guess).
   const CalibrationLoadResult tabs = LoadCalibrationFile(WriteText("tabs.yaml", "%YAML:1.0\n---\na:\n\tb: 1\n"));
   ASSERT_FALSE(tabs.status.ok());

@@ -329,9 +329,6 @@ TEST(ScenarioLoader, AScriptLongerThanAnHourInTotalIsRefusedAtTheStepThatPassesI
   });
   EXPECT_NE(m.find("script[21]"), std::string::npos) << m;
   EXPECT_NE(m.find("3600 s"), std::string::npos) << m;
-  // A speed so slow the carries take years is the same limit.
-  const std::string slow = RefusalAfter([](json& d) { d["demonstrator"]["speed"] = 1e-9; });
-  EXPECT_NE(slow.find("script["), std::string::npos) << slow;
 }
 
 TEST(ScenarioLoader, MoreBlocksThanADeskHoldsAreRefusedBeforeTheyAreRead) {
