@@ -4,7 +4,7 @@
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]
 #     SECONDS  per target, default 60
 #     TARGET   scenario_loader desk_layout calibration task_script session_meta
-#              simon_message robot_reply
+#              simon_message robot_reply calibration_yaml
 #              (default: all)
 #   HEED_FUZZ_MERGE=1 bash scripts/fuzz.sh ...  afterwards merges what the run
 #     found into the committed corpus (tests/fuzz/corpus/<target>/, -merge=1),
@@ -21,6 +21,10 @@ all_targets=(scenario_loader desk_layout calibration task_script session_meta)
 # What comes over the network: simon-sim's message handler, RobotLink's
 # reply reader (one WebSocket message per input).
 all_targets+=(simon_message robot_reply)
+# calibration_yaml: the calibration reader on YAML/JSON with nesting
+# (tests/fuzz/calibration_yaml_fuzzer.cc; an input may repeat a unit up to
+# 128 KiB, so -max_len stays small and the files deep).
+all_targets+=(calibration_yaml)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 
@@ -61,7 +65,10 @@ for t in "${targets[@]}"; do
   # -timeout: an input taking over 10 s is a hang; -rss_limit_mb: a reader
   # that allocates without bound is a finding too.
   set +e
-  nice -n 10 "$build/tests/fuzz/${t}_fuzzer" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  # HEED_FUZZ_RUNS=N: stop after N executions (or SECONDS, whichever first).
+  runs=()
+  [ -n "${HEED_FUZZ_RUNS:-}" ] && runs=(-runs="$HEED_FUZZ_RUNS")
+  nice -n 10 "$build/tests/fuzz/${t}_fuzzer" "${dict[@]}" "${runs[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
     "$found" "$corpus" > "$log" 2>&1
   rc=$?
