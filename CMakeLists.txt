@@ -27,8 +27,15 @@ set(HEED_SANITIZE OFF CACHE STRING
 # configures build-fuzz with it.
 option(HEED_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 option(HEED_BUILD_TESTS "Build the GoogleTest suite" ON)
+# HEED_WERROR: warnings are errors. Off for a build by hand (a newer
+# compiler's new warning should not stop it); scripts/test.sh, CI's build,
+# turns it on so the tree stays warning-free.
+option(HEED_WERROR "Treat compiler warnings as errors (scripts/test.sh turns it on)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(HEED_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(HEED_SANITIZE)
   if(HEED_SANITIZE STREQUAL "ON" OR HEED_SANITIZE STREQUAL "1" OR HEED_SANITIZE STREQUAL "TRUE")
     set(HEED_SANITIZERS address,undefined)
@@ -73,7 +80,31 @@ find_package(Qt5 5.12 REQUIRED COMPONENTS Core Gui Widgets Charts Test)
 # uses the source copy so `build/app/heed` works without an install step.
 set(HEED_RESOURCE_DIR "${CMAKE_SOURCE_DIR}/resources")
 
-include_directories(${CMAKE_SOURCE_DIR})
+# Includes are rooted at the repository ("engine/perception/desk_layout.h"),
+# but no target sees the whole tree: each module's folder is reachable only
+# through an include root of its own, build/include/<folder>/<folder> (a link
+# to the source folder), which the module's library hands on with its other
+# usage requirements. A file can therefore include a module's headers only
+# where its target links that module (PUBLIC, or PRIVATE for the target's own
+# sources), and "the recogniser never sees engine/sim" (architecture.md,
+# "Dependencies point one way") is the build's to say: such an include does
+# not compile. The link_closure test (tests/cmake) checks the links.
+function(heed_module_headers target folder)
+  string(REPLACE "/" "_" name "${folder}")
+  set(root "${CMAKE_BINARY_DIR}/include/${name}")
+  if(NOT EXISTS "${root}/${folder}")
+    get_filename_component(parent "${root}/${folder}" DIRECTORY)
+    file(MAKE_DIRECTORY "${parent}")
+    file(CREATE_LINK "${CMAKE_SOURCE_DIR}/${folder}" "${root}/${folder}" SYMBOLIC)
+  endif()
+  target_include_directories(${target} PUBLIC "${root}")
+  set_property(TARGET ${target} PROPERTY HEED_FOLDER "${folder}")
+endfunction()
+
+# The whole tree as include root, for what may look at anything: the tests,
+# benchmarks and fuzzers.
+add_library(heed_whole_tree INTERFACE)
+target_include_directories(heed_whole_tree INTERFACE ${CMAKE_SOURCE_DIR})
 
 add_subdirectory(engine)
 add_subdirectory(ui)
@@ -88,3 +119,7 @@ endif()
 if(HEED_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# The link graph of every module, for the link_closure test (tests/cmake).
+include(cmake/link_closure.cmake)
+heed_write_link_graph("${CMAKE_BINARY_DIR}/link_graph.cmake")

@@ -21,4 +21,6 @@ add_executable(heed
   export_csv_command.cc
 )
 target_compile_definitions(heed PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
-target_link_libraries(heed PRIVATE heed_ui heed_robot heed_session heed_relevance heed_pipeline heed_task heed_io heed_perception heed_sim heed_render heed_eval ${OpenCV_LIBS})
+heed_module_headers(heed app)
+target_link_libraries(heed PRIVATE heed_ui heed_robot heed_session heed_relevance heed_pipeline heed_task heed_io
+  heed_perception heed_sim heed_render heed_scenario_bridge heed_eval ${OpenCV_LIBS})

@@ -12,8 +12,8 @@
 #include "app/command_list.h"
 #include "app/option_values.h"
 #include "app/scenario_args.h"
+#include "engine/eval/throughput_bench.h"
 #include "engine/perception/world_state_json.h"
-#include "engine/pipeline/throughput_bench.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::app {

@@ -12,6 +12,7 @@
 
 #include "app/command_list.h"
 #include "engine/perception/desk_layout.h"
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/task/review_folder.h"
 #include "engine/task/task_export.h"
 #include "engine/task/task_script.h"
@@ -29,13 +30,15 @@ void PrintExportHelp() {
       "\"implied\" for a lift or lowering no model led). REVIEW is a review folder of\n"
       "the teaching station (docs/review-folder.md): the task as the teacher left it,\n"
       "every journalled edit replayed; it is refused while a step is still pending.\n"
-      "The desk comes from --scenario or --layout; a review of a scenario file takes\n"
-      "its desk from that scenario when neither is given.\n\n"
+      "The desk's table, markers, blocks and tags come from --scenario or --layout (a\n"
+      "review of a scenario file takes that scenario when neither is given); its\n"
+      "blocks stand where Heed saw them when the demonstration started (the\n"
+      "recognition's \"desks\").\n\n"
       "options:\n"
       "  --out TASK.json     the JSON task script (required)\n"
       "  --text TASK.txt     also the plain text in the paper's notation, one action a line\n"
-      "  --scenario FILE     the desk (blocks, tags, markers, initial positions) of a scenario\n"
-      "  --layout FILE       the desk of a desk layout file (docs/desk-layout.md; no positions)\n"
+      "  --scenario FILE     the desk (table, blocks, tags, markers) of a scenario\n"
+      "  --layout FILE       the desk of a desk layout file (docs/desk-layout.md)\n"
       "  --approved-by NAME  who approves it (default: $USER, else \"teacher\")\n"
       "  --name NAME         the task's name (default: the scenario's name, else \"task\")\n\n"
       "exit status: 0 written, 1 a file could not be read or written, 2 usage\n");
@@ -120,7 +123,7 @@ int RunExport(const std::vector<std::string>& args) {
       std::fprintf(stderr, "heed export: %s\n", loaded.status.message().c_str());
       return 1;
     }
-    desk = TaskDeskFromScenario(loaded.scenario);
+    desk = DeskDescriptionFromScenario(loaded.scenario);
     if (name.empty()) name = loaded.scenario.name;
   } else {
     // The layout's camera part is not used here: any valid intrinsics do.
@@ -143,21 +146,32 @@ int RunExport(const std::vector<std::string>& args) {
     approved_by = user && *user ? user : "teacher";
   }
   TaskDraft draft;
+  // The recognition says where Heed saw the blocks; a review folder keeps
+  // it as its origin.
+  RecognitionRead recognition;
   if (is_review) {
     draft = std::move(reviewed);
+    recognition = ParseRecognitionJson(review.recognition().dump(), input + "/recognition.json");
   } else {
     std::string text, error;
     if (!ReadText(input, &text, &error)) {
       std::fprintf(stderr, "heed export: %s\n", error.c_str());
       return 1;
     }
-    const RecognitionRead recognition = ParseRecognitionJson(text, input);
-    if (!recognition.status.ok()) {
-      std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
-      return 1;
-    }
-    draft = DraftApprovedAsRecognized(name, recognition);
+    recognition = ParseRecognitionJson(text, input);
+    if (recognition.status.ok()) draft = DraftApprovedAsRecognized(name, recognition);
   }
+  if (!recognition.status.ok()) {
+    std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
+    return 1;
+  }
+  if (recognition.start_desk.empty()) {
+    std::fprintf(stderr,
+                 "warning: %s does not say where Heed saw the blocks (no \"desks\": written by an older "
+                 "heed, or no block was ever seen): the task's blocks have no positions\n",
+                 input.c_str());
+  }
+  desk = PerceivedTaskDesk(desk, recognition.start_desk);
   ApprovedTask task;
   if (Status s = ExportDraft(draft, desk, Approval{approved_by, ""}, &task); !s.ok()) {
     std::fprintf(stderr, "heed export: %s: %s\n", input.c_str(), s.message().c_str());

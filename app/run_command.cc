@@ -10,6 +10,7 @@
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/recognize_source.h"
+#include "engine/scenario_bridge/recognize_scenario.h"
 #include "engine/sim/scenario.h"
 #include "engine/task/task_draft.h"
 #include "engine/task/task_script.h"

@@ -6,7 +6,8 @@
 #include "engine/io/calibration.h"
 #include "engine/io/capture_source.h"
 #include "engine/io/image_folder_source.h"
-#include "engine/io/simulator_source.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
+#include "engine/scenario_bridge/simulator_source.h"
 
 namespace heed::app {
 namespace {

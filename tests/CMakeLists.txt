@@ -3,6 +3,10 @@
 # project is laid out) with copies in resources/scenarios.
 set(HEED_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
+# The tests may look at anything (truth included, to check against): every
+# target of the test tree has the whole repository as include root.
+include_directories(${CMAKE_SOURCE_DIR})
+
 function(heed_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -19,3 +23,4 @@ add_subdirectory(app)
 add_subdirectory(ui)
 add_subdirectory(bench)
 add_subdirectory(robot)
+add_subdirectory(cmake)

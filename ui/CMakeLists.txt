@@ -15,13 +15,15 @@ add_library(heed_ui STATIC
   review_panel.cc
   robot_panel.cc
 )
-target_link_libraries(heed_ui PUBLIC
-  Qt5::Widgets Qt5::Charts
-  heed_pipeline heed_relevance heed_task heed_robot heed_io heed_perception heed_sim heed_render heed_session
-  ${OpenCV_LIBS})
+heed_module_headers(heed_ui ui)
+target_link_libraries(heed_ui
+  PUBLIC Qt5::Widgets Qt5::Charts
+         heed_core heed_io heed_perception heed_relevance heed_hammer heed_pipeline heed_task heed_robot
+         ${OpenCV_LIBS} nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE heed_session heed_sim heed_scenario_bridge)
 target_compile_definitions(heed_ui PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
 # The confidence plot draws with QCustomPlot (docs/plotting.md: about 10x
 # cheaper per redraw than QtCharts here); its CMake package needs PrintSupport.
 find_package(Qt5 COMPONENTS PrintSupport REQUIRED)
 find_package(QCustomPlot REQUIRED)
-target_link_libraries(heed_ui PUBLIC QCustomPlot::QCustomPlot)
+target_link_libraries(heed_ui PRIVATE QCustomPlot::QCustomPlot)

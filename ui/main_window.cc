@@ -30,7 +30,7 @@
 
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/review_recognition.h"
-#include "engine/robot/simon_world.h"
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/session/session.h"
 #include "engine/session/session_recording.h"
 #include "engine/sim/scenario.h"
@@ -505,6 +505,8 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   mirrored_lines_ = 0;
   session_edits_written_ = 0;
   last_error_.clear();
+  perceived_start_ = {};
+  perceived_end_ = {};
   shown_.reset();
   newest_ = -1;
   first_ = 0;
@@ -539,7 +541,7 @@ void MainWindow::OnOpened() {
   std::vector<int> blocks;
   for (const auto& b : runner_->layout().blocks) blocks.push_back(b.id);
   review_->SetBlocks(blocks);
-  robot_panel_->SetDemonstratedDesk(SourceDesk(/*final_layout=*/true));
+  robot_panel_->SetDemonstratedDesk(PerceivedSourceDesk(perceived_end_));
   state_label_->setText(tr("processing %1 live").arg(Q(runner_->name())));
 }
 
@@ -577,6 +579,9 @@ void MainWindow::OnFinished() {
   PullFrames();
   const std::optional<RecognitionSummary> summary = runner_->summary();
   if (!summary) return;
+  perceived_start_ = summary->start_desk;
+  perceived_end_ = summary->end_desk;
+  robot_panel_->SetDemonstratedDesk(PerceivedSourceDesk(perceived_end_));
   plot_->SetActions(Confirmed(summary->actions));
   if (reopened_) {
     RestoreSessionReview(*summary);
@@ -684,24 +689,23 @@ void MainWindow::OnParametersChanged() {
                                     : tr("Decided again: now %1 (was %2).").arg(Q(now), Q(was)));
 }
 
-TaskDesk MainWindow::SourceDesk(bool final_layout) const {
-  // A scenario says where the blocks stand; any other source only has its
-  // desk layout (blocks, tags and markers, no positions).
+TaskDesk MainWindow::PerceivedSourceDesk(const PerceivedDesk& perceived) const {
+  // A scenario also says how big the table is; any other source has its
+  // desk layout (blocks, tags and markers). Where the blocks stand is what
+  // perception saw, for every source.
   const QFileInfo file(Q(spec_));
   if (file.isFile() && file.suffix() == "json") {
     const ScenarioLoadResult loaded = LoadScenarioFile(spec_);
-    if (loaded.status.ok()) {
-      return final_layout ? SimonDeskFromScenario(loaded.scenario, true) : TaskDeskFromScenario(loaded.scenario);
-    }
+    if (loaded.status.ok()) return PerceivedTaskDesk(DeskDescriptionFromScenario(loaded.scenario), perceived);
   }
-  return TaskDeskFromLayout(runner_->layout());
+  return PerceivedTaskDesk(TaskDeskFromLayout(runner_->layout()), perceived);
 }
 
 Status MainWindow::ApproveTask(ApprovedTask* task) const {
   if (!review_->reviewing()) return Status::Error("nothing to approve: the demonstration has not been recognised yet");
   const char* user = std::getenv("USER");
   const Approval approval{user && *user ? user : "teacher", ""};
-  return ExportDraft(review_->draft(), SourceDesk(/*final_layout=*/false), approval, task);
+  return ExportDraft(review_->draft(), PerceivedSourceDesk(perceived_start_), approval, task);
 }
 
 Status MainWindow::ExportTask(const std::string& path_without_extension) {

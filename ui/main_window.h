@@ -167,9 +167,10 @@ class MainWindow : public QMainWindow {
   // its folder under ReviewsRoot().
   ReviewInfo NewReviewInfo(const std::string& source_spec) const;
   std::string NewReviewDir(const std::string& name, const char* separator) const;
-  // The desk of the source on screen: where the blocks stand at its start
-  // or (final_layout) at its end, for a scenario; without positions else.
-  TaskDesk SourceDesk(bool final_layout) const;
+  // The desk of the source on screen (a scenario's table and layout, else
+  // the source's desk layout) with the blocks where perception saw them in
+  // `perceived`.
+  TaskDesk PerceivedSourceDesk(const PerceivedDesk& perceived) const;
 
   MainWindowOptions options_;
   SpecOpener spec_opener_;
@@ -207,6 +208,11 @@ class MainWindow : public QMainWindow {
     std::vector<nlohmann::json> edits;  // the edit log's details, oldest first
   };
   std::optional<ReopenedSession> reopened_;
+  // The desk perception saw when the demonstration on screen started and
+  // ended (RecognitionSummary): an approved task's desk and the robot
+  // panel's "end of demonstration". Empty until the run has finished.
+  PerceivedDesk perceived_start_;
+  PerceivedDesk perceived_end_;
   std::string session_dir_;
   bool recording_ = false;
   QString recording_problem_;

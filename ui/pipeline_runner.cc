@@ -9,10 +9,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/camera_gap_monitor.h"
-#include "engine/io/simulator_source.h"
+#include "engine/pipeline/review_recognition.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
+#include "engine/scenario_bridge/simulator_source.h"
 #include "engine/session/session.h"
 #include "engine/session/session_source.h"
-#include "engine/pipeline/review_recognition.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::ui {

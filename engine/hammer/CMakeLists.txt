@@ -9,4 +9,6 @@ add_library(heed_hammer
   recognized_action_json.cc
   questions.cc
 )
-target_link_libraries(heed_hammer PUBLIC heed_core Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json)
+heed_module_headers(heed_hammer engine/hammer)
+target_link_libraries(heed_hammer PUBLIC heed_perception heed_relevance Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE heed_core)

@@ -8,9 +8,12 @@ add_library(heed_perception
   block_estimator.cc
   block_tracker.cc
   perception.cc
+  perceived_desk.cc
+  perceived_desk_json.cc
   world_state_json.cc
   stale_gap_bridge.cc
 )
+heed_module_headers(heed_perception engine/perception)
 target_link_libraries(heed_perception
-  PUBLIC heed_core heed_sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC heed_core heed_io ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE apriltag::apriltag)

@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/block_face.h"
 #include "engine/core/camera_model.h"
 #include "engine/core/status.h"
-#include "engine/sim/scenario.h"
 
 namespace heed {
 
@@ -72,9 +72,5 @@ DeskLayoutLoadResult ParseDeskLayout(const std::string& text, const std::string&
                                      const std::array<CameraIntrinsics, 2>& intrinsics);
 DeskLayoutLoadResult LoadDeskLayoutFile(const std::string& path,
                                         const std::array<CameraIntrinsics, 2>& intrinsics);
-
-// The layout a scenario file describes (everything but the camera poses and
-// the script).
-DeskLayout DeskLayoutFromScenario(const Scenario& scenario);
 
 }  // namespace heed

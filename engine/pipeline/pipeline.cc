@@ -147,6 +147,7 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
     result.world = perception_.Process(frame);
   }
   result.measurements = perception_.diagnostics().measurements;
+  desk_watch_.Observe(result.world);
   std::array<cv::Mat, 2> maps;
   for (int c = 0; c < 2; ++c) {
     if (!saliency[c].status.ok()) {
@@ -224,6 +225,8 @@ RecognitionSummary Pipeline::Finish() {
   }
   RecognitionSummary summary = SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
   AskRecognitionQuestions(recognizer_, options_, &summary);
+  summary.start_desk = desk_watch_.start();
+  summary.end_desk = desk_watch_.end();
   return summary;
 }
 

@@ -13,12 +13,13 @@
 #include "engine/hammer/questions.h"
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/desk_layout.h"
+#include "engine/perception/perceived_desk.h"
 #include "engine/perception/perception.h"
 #include "engine/perception/stale_gap_bridge.h"
+#include "engine/perception/world_state.h"
 #include "engine/pipeline/lagged_recognizer.h"
 #include "engine/pipeline/live_reconciler.h"
 #include "engine/pipeline/live_recognition.h"
-#include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/relevance/relevance_tracker.h"
 #include "engine/saliency/motion_saliency.h"
@@ -120,6 +121,11 @@ struct RecognitionSummary {
   // Where the recogniser is unsure (engine/hammer/questions.h): the script
   // keeps its best reading, the teacher is asked.
   std::vector<Question> questions;
+  // The desk as perception saw it when the demonstration started and when
+  // it ended (DeskWatch): an exported task's desk and the "end of
+  // demonstration" drawing are these, for every frame source.
+  PerceivedDesk start_desk;
+  PerceivedDesk end_desk;
 };
 
 // The summary of a run: the actions' scripts and the registered set.
@@ -166,6 +172,7 @@ class Pipeline {
   std::array<std::unique_ptr<WorkerThread>, 2> saliency_workers_;
   RelevanceTracker relevance_;
   LaggedRecognizer recognizer_;
+  DeskWatch desk_watch_;
   // Zero-lag HAMMER for the live view, and what reconciles it with the
   // lagged one.
   Hammer live_hammer_;

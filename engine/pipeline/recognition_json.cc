@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "engine/hammer/recognized_action_json.h"
+#include "engine/perception/perceived_desk_json.h"
 
 namespace heed {
 
@@ -48,6 +49,7 @@ nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& s) {
   j["frames"] = s.frames;
   j["questions"] = nlohmann::json::array();
   for (const Question& q : s.questions) j["questions"].push_back(QuestionToJson(q));
+  j["desks"] = {{"start", PerceivedDeskToJson(s.start_desk)}, {"end", PerceivedDeskToJson(s.end_desk)}};
   return j;
 }
 

@@ -15,7 +15,10 @@ namespace heed {
 //  "registered": [4], "registrations": [{"block": 4, "frame": 30, "t": 1.0}],
 //  "frames": 787, "questions": [{"kind": "place", "frames": [400, 460],
 //  "step": 6, "readings": ["placeRightOf(1,4)", "placeLeftOf(1,3)"],
-//  "why": "..."}]} (engine/hammer/questions.h)
+//  "why": "..."}], "desks": {"start": [{"block": 1, "frame": 0,
+//  "position": [x, y, z]}, ...], "end": [...]}} (questions:
+//  engine/hammer/questions.h; desks: RecognitionSummary::start_desk and
+//  end_desk, engine/perception/perceived_desk_json.h)
 nlohmann::json RecognitionSummaryToJson(const RecognitionSummary& summary);
 
 // One action as `heed run` and `heed recognize` print it, with its own

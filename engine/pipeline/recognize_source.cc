@@ -2,8 +2,6 @@
 
 #include <stdexcept>
 
-#include "engine/io/simulator_source.h"
-
 namespace heed {
 
 RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
@@ -21,12 +19,6 @@ RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout
     throw std::runtime_error(source->description() + ": " + source->status().message);
   }
   return pipeline.Finish();
-}
-
-RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
-                                     const FrameCallback& on_frame) {
-  SimulatorSource source(scenario);
-  return RecognizeSource(&source, DeskLayoutFromScenario(scenario), options, on_frame);
 }
 
 }  // namespace heed

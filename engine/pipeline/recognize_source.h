@@ -6,7 +6,6 @@
 #include "engine/io/frame_source.h"
 #include "engine/perception/desk_layout.h"
 #include "engine/pipeline/pipeline.h"
-#include "engine/sim/scenario.h"
 
 namespace heed {
 
@@ -20,10 +19,5 @@ using FrameCallback = std::function<bool(const FrameResult&)>;
 // stream just ends the run.
 RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
                                    const PipelineOptions& options, const FrameCallback& on_frame = {});
-
-// The same for a scenario: renders it with the simulator (the recognizer
-// sees only the pixels and the desk layout, never the simulator's truth).
-RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
-                                     const FrameCallback& on_frame = {});
 
 }  // namespace heed

@@ -18,7 +18,9 @@ RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, c
   CheckOptionsOrThrow(options, "PipelineOptions");
   LaggedRecognizer recognizer(options.gap_bridge, options.hammer);
   std::vector<RegistrationEvent> registrations;
+  DeskWatch desk_watch;
   for (const RecordedFrame& f : frames) {
+    desk_watch.Observe(f.world);
     const RelevanceFrame relevance = ReapplyRelevanceOptions(f.relevance, options.relevance);
     for (const RegistrationEvent& e : relevance.new_registrations) registrations.push_back(e);
     recognizer.Push(f.world, relevance);
@@ -26,6 +28,8 @@ RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, c
   recognizer.Finish();
   RecognitionSummary summary = SummarizeRecognition(recognizer.actions(), registrations, static_cast<int>(frames.size()));
   AskRecognitionQuestions(recognizer, options, &summary);
+  summary.start_desk = desk_watch.start();
+  summary.end_desk = desk_watch.end();
   return summary;
 }
 

@@ -6,5 +6,6 @@ add_library(heed_relevance
   shake_detector.cc
   trv_integrator.cc
 )
-target_link_libraries(heed_relevance PUBLIC heed_core Eigen3::Eigen ${OpenCV_LIBS}
+heed_module_headers(heed_relevance engine/relevance)
+target_link_libraries(heed_relevance PUBLIC heed_core heed_perception Eigen3::Eigen ${OpenCV_LIBS}
   nlohmann_json::nlohmann_json)

@@ -6,4 +6,6 @@ add_library(heed_robot
   robot_link.cc
   simon_server.cc
 )
-target_link_libraries(heed_robot PUBLIC heed_task heed_core Qt5::Core Qt5::WebSockets nlohmann_json::nlohmann_json)
+heed_module_headers(heed_robot engine/robot)
+target_link_libraries(heed_robot PUBLIC heed_core heed_sim heed_task
+  PRIVATE heed_scenario_bridge Qt5::Core Qt5::WebSockets nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/task/task_export.h"
 

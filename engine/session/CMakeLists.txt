@@ -11,5 +11,6 @@ add_library(heed_session
   session_csv.cc
   session_source.cc
 )
-target_link_libraries(heed_session PUBLIC heed_pipeline heed_io heed_core SQLite::SQLite3 ${OpenCV_LIBS}
-  nlohmann_json::nlohmann_json)
+heed_module_headers(heed_session engine/session)
+target_link_libraries(heed_session PUBLIC heed_core heed_io heed_perception heed_pipeline SQLite::SQLite3
+  ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

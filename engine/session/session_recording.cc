@@ -158,7 +158,11 @@ Status ReplaySession(SessionReader* reader, ReplayReport* report, const std::fun
   if (reader->finished() && !reader->summary().is_null()) {
     out.task_compared = true;
     out.recorded_task = reader->summary();
-    out.task_equal = out.recorded_task == out.replayed_task;
+    // A session recorded before the summary carried the perceived desks
+    // ("desks") is compared on the rest.
+    nlohmann::json replayed = out.replayed_task;
+    if (out.recorded_task.is_object() && !out.recorded_task.contains("desks")) replayed.erase("desks");
+    out.task_equal = out.recorded_task == replayed;
   }
   *report = out;
   return Status::Ok();

@@ -5,7 +5,8 @@ add_library(heed_sim
   demonstrator.cc
   truth_writer.cc
 )
-target_link_libraries(heed_sim PUBLIC heed_core nlohmann_json::nlohmann_json)
+heed_module_headers(heed_sim engine/sim)
+target_link_libraries(heed_sim PUBLIC heed_core Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 
 # The EGL offscreen renderer of the simulated desk.
 add_library(heed_render
@@ -13,5 +14,6 @@ add_library(heed_render
   desk_renderer.cc
   render_scene.cc
 )
+heed_module_headers(heed_render engine/sim)
 target_link_libraries(heed_render PUBLIC heed_sim ${OpenCV_LIBS} PRIVATE OpenGL::OpenGL OpenGL::EGL apriltag::apriltag apriltag::apriltag-utils)
 target_compile_definitions(heed_render PRIVATE GL_GLEXT_PROTOTYPES)

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/block_face.h"
 #include "engine/core/camera_model.h"
 #include "engine/core/status.h"
 
@@ -17,16 +18,6 @@ namespace heed {
 // (shared/spec/scenario.md). Units: metres, seconds, pixels. World frame:
 // origin at the centre of the four table markers on the table top, +x to the
 // teacher's right, +y away from the teacher, +z up.
-
-// Faces of a block; front = -y, right = +x, back = +y, left = -x.
-enum class BlockFace { kTop, kFront, kRight, kBack, kLeft };
-const char* BlockFaceName(BlockFace face);
-// Outward unit normal of a face in the block's own frame (axis-aligned with
-// the world when the block is not rotated).
-Eigen::Vector3d BlockFaceNormal(BlockFace face);
-constexpr std::array<BlockFace, 5> kAllBlockFaces = {
-    BlockFace::kTop, BlockFace::kFront, BlockFace::kRight, BlockFace::kBack,
-    BlockFace::kLeft};
 
 struct TableMarkerSpec {
   int tag = -1;

@@ -7,4 +7,6 @@ add_library(heed_task
   task_script.cc
   task_export.cc
 )
-target_link_libraries(heed_task PUBLIC heed_hammer heed_perception heed_sim heed_core nlohmann_json::nlohmann_json)
+heed_module_headers(heed_task engine/task)
+target_link_libraries(heed_task PUBLIC heed_core heed_hammer heed_perception heed_relevance
+  nlohmann_json::nlohmann_json)

@@ -3,6 +3,8 @@
 #include <ctime>
 #include <set>
 
+#include "engine/perception/perceived_desk_json.h"
+
 namespace heed {
 
 namespace {
@@ -30,29 +32,6 @@ std::string NowUtcIso8601() {
   return buf;
 }
 
-TaskDesk TaskDeskFromScenario(const Scenario& scenario) {
-  TaskDesk desk = TaskDeskFromLayout(DeskLayoutFromScenario(scenario));
-  desk.table_width_m = scenario.table.size_m.x();
-  desk.table_depth_m = scenario.table.size_m.y();
-  for (DeskBlock& b : desk.blocks) {
-    const BlockSpec* spec = scenario.FindBlock(b.id);
-    if (!spec) continue;
-    b.has_position = true;
-    b.x_m = spec->position.x();
-    b.y_m = spec->position.y();
-  }
-  // The gap a place leaves is the scenario's: the first place target's gap,
-  // else the spec's default (0.02 m).
-  for (const StepSpec& s : scenario.script) {
-    if ((s.kind == StepSpec::Kind::kCarry || s.kind == StepSpec::Kind::kSlide) &&
-        s.target.kind != TargetSpec::Kind::kTo) {
-      desk.gap_m = s.target.gap_m;
-      break;
-    }
-  }
-  return desk;
-}
-
 TaskDesk TaskDeskFromLayout(const DeskLayout& layout) {
   TaskDesk desk;
   for (const TableMarker& m : layout.markers) {
@@ -64,6 +43,17 @@ TaskDesk TaskDeskFromLayout(const DeskLayout& layout) {
     block.size_m = b.size_m;
     for (const BlockTag& t : b.tags) block.tags[BlockFaceName(t.face)] = t.tag;
     desk.blocks.push_back(block);
+  }
+  return desk;
+}
+
+TaskDesk PerceivedTaskDesk(const TaskDesk& description, const PerceivedDesk& perceived) {
+  TaskDesk desk = description;
+  for (DeskBlock& b : desk.blocks) {
+    const PerceivedBlock* seen = perceived.Find(b.id);
+    b.has_position = seen != nullptr;
+    b.x_m = seen ? seen->position_in_world.x() : 0;
+    b.y_m = seen ? seen->position_in_world.y() : 0;
   }
   return desk;
 }
@@ -202,6 +192,16 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
       e.block = reg[i].get<int>();
       e.frame = -1;
       out.registrations.push_back(e);
+    }
+  }
+  if (j.contains("desks")) {
+    const Json& desks = j["desks"];
+    if (!desks.is_object()) return Refuse(source, "desks", "expected {\"start\": [...], \"end\": [...]}");
+    std::string error;
+    for (auto [key, desk] : {std::pair{"start", &out.start_desk}, std::pair{"end", &out.end_desk}}) {
+      if (desks.contains(key) && !PerceivedDeskFromJson(desks[key], std::string("desks.") + key, desk, &error)) {
+        return Refuse(source, "", error);
+      }
     }
   }
   return out;

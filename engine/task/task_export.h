@@ -8,8 +8,8 @@
 #include "engine/core/status.h"
 #include "engine/hammer/hammer.h"
 #include "engine/perception/desk_layout.h"
+#include "engine/perception/perceived_desk.h"
 #include "engine/relevance/relevance_frame.h"
-#include "engine/sim/scenario.h"
 #include "engine/task/task_draft.h"
 #include "engine/task/task_script.h"
 
@@ -24,11 +24,16 @@ struct Approval {
 // "2026-12-15T01:20:07Z".
 std::string NowUtcIso8601();
 
-// The desk of a scenario at its initial layout (positions from the file),
-// or of a desk layout file (no positions: a layout does not say where the
-// blocks stand).
-TaskDesk TaskDeskFromScenario(const Scenario& scenario);
+// The desk of a desk layout: its markers, blocks and tags, no positions (a
+// layout does not say where the blocks stand), the default table and gap.
 TaskDesk TaskDeskFromLayout(const DeskLayout& layout);
+
+// `description` (what was known of the desk before the cameras looked: a
+// desk layout, or a scenario's table and layout) with every block where
+// perception saw it in `perceived`, on the table (x, y); a block it never
+// saw has no position. The table, markers, tags and gap stay the
+// description's.
+TaskDesk PerceivedTaskDesk(const TaskDesk& description, const PerceivedDesk& perceived);
 
 // The approved task of a reviewed draft: its confirmed, relabelled and
 // inserted steps in order (rejected ones left out), each with its evidence
@@ -49,6 +54,10 @@ struct RecognitionRead {
   Status status;
   std::vector<RecognizedAction> actions;
   std::vector<RegistrationEvent> registrations;
+  // The desks perception saw at the demonstration's start and end (its
+  // "desks"; empty in a recognition written without them).
+  PerceivedDesk start_desk;
+  PerceivedDesk end_desk;
 };
 RecognitionRead ParseRecognitionJson(const std::string& text, const std::string& source);
 

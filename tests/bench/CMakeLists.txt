@@ -10,17 +10,17 @@ target_link_libraries(render_bench PRIVATE heed_render heed_sim apriltag::aprilt
 target_compile_definitions(render_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(track_bench track_bench.cc)
-target_link_libraries(track_bench PRIVATE heed_perception heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(track_bench PRIVATE heed_perception heed_scenario_bridge heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(track_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(pipeline_bench pipeline_bench.cc)
-target_link_libraries(pipeline_bench PRIVATE heed_pipeline heed_render heed_sim benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(pipeline_bench PRIVATE heed_pipeline heed_scenario_bridge heed_sim benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pipeline_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Not Google Benchmark: a table of the delay from each set-down to its
 # action appearing live (provisional) and confirmed (docs/recognition.md).
 add_executable(live_delay_bench live_delay_bench.cc)
-target_link_libraries(live_delay_bench PRIVATE heed_pipeline heed_sim)
+target_link_libraries(live_delay_bench PRIVATE heed_pipeline heed_scenario_bridge heed_sim)
 target_compile_definitions(live_delay_bench PRIVATE HEED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The confidence plot's candidates (docs/plotting.md): QtCharts, and Qwt and

@@ -24,6 +24,7 @@
 #include "engine/pipeline/live_reconciler.h"
 #include "engine/pipeline/recognize_source.h"
 #include "engine/pipeline/session_trace.h"
+#include "engine/scenario_bridge/recognize_scenario.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/truth_writer.h"

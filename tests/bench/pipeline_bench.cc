@@ -17,6 +17,7 @@
 
 #include "engine/io/stereo_frame.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
 
 namespace heed {
 namespace {

@@ -16,6 +16,7 @@
 
 #include "engine/io/stereo_frame.h"
 #include "engine/perception/perception.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/desk_renderer.h"
 #include "engine/sim/scenario.h"

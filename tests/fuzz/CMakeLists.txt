@@ -1,6 +1,8 @@
 # libFuzzer targets (HEED_FUZZ=ON, clang only; docs/fuzzing.md). Not part of
 # the test suite: scripts/fuzz.sh builds them in build-fuzz and runs each for
 # a bounded time over its corpus in tests/fuzz/corpus/<target>/.
+include_directories(${CMAKE_SOURCE_DIR})
+
 function(heed_add_fuzzer name)
   cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
   add_executable(${name}_fuzzer ${name}_fuzzer.cc)

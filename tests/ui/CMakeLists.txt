@@ -41,15 +41,15 @@ gtest_discover_tests(heed_window_test DISCOVERY_TIMEOUT 60
 # Sessions in the teaching station (issue 13): recorded, reopened with
 # their edits, a camera gap reported; short clips, no golden images.
 add_executable(heed_session_window_test window_test_main.cc session_window_test.cc)
-target_link_libraries(heed_session_window_test PRIVATE heed_ui heed_session Qt5::Test GTest::gtest)
-target_include_directories(heed_session_window_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(heed_session_window_test PRIVATE heed_ui heed_session heed_scenario_bridge heed_sim Qt5::Test GTest::gtest)
 target_compile_definitions(heed_session_window_test PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
 gtest_discover_tests(heed_session_window_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
 
 # The robot panel (issue 12): driven through its buttons against an
 # in-process Simon on a free loopback port.
+find_package(Qt5 5.12 REQUIRED COMPONENTS Network)
 add_executable(heed_robot_panel_test robot_panel_test.cc)
-target_link_libraries(heed_robot_panel_test PRIVATE heed_ui Qt5::Test GTest::gtest)
+target_link_libraries(heed_robot_panel_test PRIVATE heed_ui Qt5::Network Qt5::Test GTest::gtest)
 gtest_discover_tests(heed_robot_panel_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)

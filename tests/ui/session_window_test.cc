@@ -14,7 +14,8 @@
 #include <QSignalSpy>
 #include <gtest/gtest.h>
 
-#include "engine/io/simulator_source.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
+#include "engine/scenario_bridge/simulator_source.h"
 #include "engine/session/session.h"
 #include "engine/sim/scenario.h"
 #include "tests/engine/io/fake_capture_pair.h"

@@ -1,4 +1,5 @@
 #include "engine/perception/desk_layout.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
 
 #include <gtest/gtest.h>
 

@@ -19,10 +19,11 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/io/simulator_source.h"
 #include "engine/perception/perception.h"
 #include "engine/relevance/relevance_tracker.h"
 #include "engine/saliency/motion_saliency.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
+#include "engine/scenario_bridge/simulator_source.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 

@@ -1,8 +1,9 @@
 // End to end over loopback (issue 12): the first shared example recognised
 // from its pixels, approved, exported as a task script, sent to Simon's
 // stand-in; every place relation of the task must hold on Simon's final desk
-// exactly when it held at the end of the demonstration. The demonstration's
-// final layout comes from the simulator and is used only to check.
+// exactly when it held at the end of the demonstration. The task's desk is
+// the one Heed perceived; the scenario's layouts (initial and final) come
+// from the simulator and are used only to check.
 #include <cmath>
 
 #include <QCoreApplication>
@@ -13,6 +14,8 @@
 #include "engine/pipeline/recognize_source.h"
 #include "engine/robot/robot_link.h"
 #include "engine/robot/simon_server.h"
+#include "engine/scenario_bridge/recognize_scenario.h"
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/task/task_export.h"
 
 namespace heed {
@@ -59,9 +62,21 @@ ApprovedTask Task1FromPixels(const Scenario& scenario) {
   // Through the same path as `heed recognize --json` + `heed export`.
   const RecognitionRead read = ParseRecognitionJson(RecognitionSummaryToJson(summary).dump(), "recognition");
   EXPECT_TRUE(read.status.ok()) << read.status.message();
+  // The desk as `heed export --scenario` makes it: the scenario's table and
+  // layout, the blocks where Heed saw them when the demonstration started.
+  const TaskDesk desk = PerceivedTaskDesk(DeskDescriptionFromScenario(scenario), read.start_desk);
+  // Against the truth, here only: within a centimetre of the scenario's
+  // initial layout.
+  const TaskDesk truth = TaskDeskFromScenario(scenario);
+  for (const DeskBlock& b : truth.blocks) {
+    const DeskBlock* seen = desk.FindBlock(b.id);
+    EXPECT_TRUE(seen && seen->has_position) << "block " << b.id << " not seen";
+    if (!seen || !seen->has_position) continue;
+    EXPECT_NEAR(seen->x_m, b.x_m, 0.01) << "block " << b.id;
+    EXPECT_NEAR(seen->y_m, b.y_m, 0.01) << "block " << b.id;
+  }
   ApprovedTask task;
-  Status s = ExportDraft(DraftApprovedAsRecognized(scenario.name, read), TaskDeskFromScenario(scenario),
-                         Approval{"end_to_end_test", ""}, &task);
+  Status s = ExportDraft(DraftApprovedAsRecognized(scenario.name, read), desk, Approval{"end_to_end_test", ""}, &task);
   EXPECT_TRUE(s.ok()) << s.message();
   const TaskScriptResult file = ParseTaskScriptJson(TaskScriptToJson(task), "task.json");
   EXPECT_TRUE(file.status.ok()) << file.status.message();

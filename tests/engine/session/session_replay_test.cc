@@ -11,8 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/io/simulator_source.h"
 #include "engine/perception/desk_layout.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
+#include "engine/scenario_bridge/simulator_source.h"
 #include "tests/engine/io/fake_capture_pair.h"
 #include "tests/engine/session/session_test_util.h"
 

@@ -229,5 +229,59 @@ TEST(TaskExport, ANumberBeyondADoubleIsRefusedNotThrown) {
   EXPECT_NE(r.status.message().find("number overflow"), std::string::npos) << r.status.message();
 }
 
+// The exported desk is the one Heed perceived: the description's table,
+// markers and tags with each block where perception first saw it; a block
+// it never saw has no position, whatever the description said.
+TEST(TaskExport, PerceivedDeskPlacesTheBlocksWhereTheyWereSeen) {
+  PerceivedDesk seen;
+  seen.blocks = {{1, Eigen::Vector3d(0.11, -0.02, 0.03), 4}, {3, Eigen::Vector3d(-0.2, 0.07, 0.03), 9}};
+  const TaskDesk desk = PerceivedTaskDesk(Desk(), seen);
+  EXPECT_EQ(desk.markers, Desk().markers);
+  EXPECT_EQ(desk.table_width_m, 1.2);
+  EXPECT_EQ(desk.gap_m, 0.02);
+  ASSERT_EQ(desk.blocks.size(), 4u);
+  EXPECT_TRUE(desk.FindBlock(1)->has_position);
+  EXPECT_EQ(desk.FindBlock(1)->x_m, 0.11);
+  EXPECT_EQ(desk.FindBlock(1)->y_m, -0.02);
+  EXPECT_EQ(desk.FindBlock(3)->x_m, -0.2);
+  EXPECT_EQ(desk.FindBlock(1)->tags, Desk().FindBlock(1)->tags);
+  EXPECT_FALSE(desk.FindBlock(2)->has_position);
+  EXPECT_FALSE(desk.FindBlock(4)->has_position);
+  EXPECT_FALSE(desk.HasPositions());
+}
+
+TEST(TaskExport, RecognitionJsonCarriesThePerceivedDesks) {
+  RecognitionSummary summary = SummarizeRecognition({Rec("moveUp", {1}, 10)}, {}, 90);
+  summary.start_desk.blocks = {{1, Eigen::Vector3d(0.1, 0.2, 0.03), 0}, {4, Eigen::Vector3d(-0.1, 0.2, 0.03), 2}};
+  summary.end_desk.blocks = {{1, Eigen::Vector3d(0.1, 0.25, 0.03), 89}, {4, Eigen::Vector3d(-0.1, 0.2, 0.03), 89}};
+  const RecognitionRead read = ParseRecognitionJson(RecognitionSummaryToJson(summary).dump(), "rec.json");
+  ASSERT_TRUE(read.status.ok()) << read.status.message();
+  EXPECT_EQ(read.start_desk, summary.start_desk);
+  EXPECT_EQ(read.end_desk, summary.end_desk);
+  // Written before the desks were: read, without them.
+  const RecognitionRead old = ParseRecognitionJson("{\"actions\":[]}", "old.json");
+  ASSERT_TRUE(old.status.ok()) << old.status.message();
+  EXPECT_TRUE(old.start_desk.empty());
+}
+
+TEST(TaskExport, PerceivedDeskRefusalsNamePath) {
+  auto refusal = [](const std::string& desks) {
+    const RecognitionRead r = ParseRecognitionJson("{\"actions\":[],\"desks\":" + desks + "}", "rec.json");
+    EXPECT_FALSE(r.status.ok()) << desks;
+    return r.status.message();
+  };
+  EXPECT_EQ(refusal("[]"), "rec.json: desks: expected {\"start\": [...], \"end\": [...]}");
+  EXPECT_EQ(refusal("{\"start\":{}}"), "rec.json: desks.start: expected an array of {block, frame, position}");
+  EXPECT_EQ(refusal("{\"end\":[{\"block\":1,\"frame\":3,\"position\":[0,1]}]}"),
+            "rec.json: desks.end[0].position: expected [x, y, z] in metres");
+  EXPECT_EQ(refusal("{\"start\":[{\"block\":-1,\"frame\":3,\"position\":[0,1,2]}]}"),
+            "rec.json: desks.start[0].block: expected a block id (integer >= 0)");
+  EXPECT_EQ(refusal("{\"start\":[{\"block\":1,\"frame\":3,\"position\":[0,\"a\",2]}]}"),
+            "rec.json: desks.start[0].position[1]: expected a finite number of metres, got \"a\"");
+  EXPECT_EQ(refusal("{\"start\":[{\"block\":1,\"frame\":3,\"position\":[0,1,2]},"
+                    "{\"block\":1,\"frame\":4,\"position\":[0,1,2]}]}"),
+            "rec.json: desks.start[1].block: block 1 is named twice");
+}
+
 }  // namespace
 }  // namespace heed

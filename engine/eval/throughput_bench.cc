@@ -1,4 +1,4 @@
-#include "engine/pipeline/throughput_bench.h"
+#include "engine/eval/throughput_bench.h"
 
 #include <sys/resource.h>
 
@@ -15,10 +15,10 @@
 
 #include "engine/core/cpu_clock.h"
 #include "engine/core/options_check.h"
-#include "engine/io/simulator_source.h"
-#include "engine/perception/desk_layout.h"
 #include "engine/perception/tag_detector.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/scenario_bridge/desk_layout_from_scenario.h"
+#include "engine/scenario_bridge/simulator_source.h"
 
 namespace heed {
 

@@ -1,4 +1,4 @@
-#include "engine/io/simulator_source.h"
+#include "engine/scenario_bridge/simulator_source.h"
 
 #include <exception>
 

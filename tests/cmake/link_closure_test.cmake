@@ -1,0 +1,140 @@
+# The link_closure test:
+#   cmake -DLINK_GRAPH=build/link_graph.cmake -DSOURCE_DIR=. -P tests/cmake/link_closure_test.cmake
+# LINK_GRAPH is what configuring wrote (cmake/link_closure.cmake). Fails,
+# naming the path of links or the file and line, when
+#  1. a stage of the recogniser (io, perception, saliency, relevance, hammer,
+#     pipeline), task or session links, at any depth, the simulator
+#     (heed_sim), the renderer (heed_render, OpenGL) or the scenario bridge
+#     that brings both;
+#  2. an engine library links Qt Widgets;
+#  3. a file of a module's folder includes a header of another module
+#     (engine/<m>/, ui/, app/) that its target does not link, at any depth:
+#     the include a build would refuse (each module's headers are reachable
+#     only through the targets that link it, CMakeLists.txt), found before
+#     anything is compiled.
+cmake_minimum_required(VERSION 3.18)
+if(NOT LINK_GRAPH OR NOT SOURCE_DIR)
+  message(FATAL_ERROR "usage: cmake -DLINK_GRAPH=build/link_graph.cmake -DSOURCE_DIR=. -P ${CMAKE_CURRENT_LIST_FILE}")
+endif()
+if(NOT EXISTS "${LINK_GRAPH}")
+  message(FATAL_ERROR "${LINK_GRAPH}: not found (configure the build first)")
+endif()
+include("${LINK_GRAPH}")
+get_filename_component(SOURCE_DIR "${SOURCE_DIR}" ABSOLUTE)
+
+set(recogniser heed_io heed_perception heed_saliency heed_relevance heed_hammer heed_pipeline heed_task heed_session)
+set(truth heed_sim heed_render heed_scenario_bridge OpenGL::OpenGL OpenGL::EGL OpenGL::GL OpenGL::GLX)
+
+# closure_<target> and via_<target>_<lib> (the library through which lib
+# was first reached, for the message), breadth first.
+function(closure target)
+  string(MAKE_C_IDENTIFIER "${target}" id)
+  set(todo ${target})
+  set(seen)
+  while(todo)
+    list(POP_FRONT todo t)
+    string(MAKE_C_IDENTIFIER "${t}" tid)
+    foreach(lib IN LISTS HEED_LINKS_${tid})
+      if(lib IN_LIST seen OR lib STREQUAL target)
+        continue()
+      endif()
+      list(APPEND seen "${lib}")
+      list(APPEND todo "${lib}")
+      string(MAKE_C_IDENTIFIER "${lib}" lid)
+      set(via_${id}_${lid} "${t}" PARENT_SCOPE)
+      set(via_${id}_${lid} "${t}")
+    endforeach()
+  endwhile()
+  set(closure_${id} "${seen}" PARENT_SCOPE)
+endfunction()
+
+# "heed_pipeline -> heed_io -> heed_render"
+function(link_path target lib out_var)
+  string(MAKE_C_IDENTIFIER "${target}" id)
+  set(path "${lib}")
+  set(at "${lib}")
+  while(NOT at STREQUAL target)
+    string(MAKE_C_IDENTIFIER "${at}" aid)
+    set(at "${via_${id}_${aid}}")
+    set(path "${at} -> ${path}")
+  endwhile()
+  set(${out_var} "${path}" PARENT_SCOPE)
+endfunction()
+
+set(failures)
+foreach(t IN LISTS HEED_MODULE_TARGETS)
+  closure(${t})
+endforeach()
+
+# 1 and 2.
+foreach(t IN LISTS HEED_MODULE_TARGETS)
+  string(MAKE_C_IDENTIFIER "${t}" id)
+  set(banned)
+  if(t IN_LIST recogniser)
+    list(APPEND banned ${truth})
+  endif()
+  if(HEED_FOLDER_${id} MATCHES "^engine/")
+    list(APPEND banned Qt5::Widgets)
+  endif()
+  foreach(lib IN LISTS banned)
+    if(lib IN_LIST closure_${id})
+      link_path(${t} ${lib} path)
+      list(APPEND failures "${t} links ${lib}: ${path}")
+    endif()
+  endforeach()
+endforeach()
+
+# 3. Which targets own each folder (heed_sim and heed_render share engine/sim).
+set(folders)
+foreach(t IN LISTS HEED_MODULE_TARGETS)
+  string(MAKE_C_IDENTIFIER "${t}" id)
+  set(f "${HEED_FOLDER_${id}}")
+  string(MAKE_C_IDENTIFIER "${f}" fid)
+  list(APPEND owners_${fid} ${t})
+  if(NOT f IN_LIST folders)
+    list(APPEND folders "${f}")
+  endif()
+endforeach()
+foreach(f IN LISTS folders)
+  string(MAKE_C_IDENTIFIER "${f}" fid)
+  # A file of the folder may include what any of the folder's targets links.
+  set(reach ${owners_${fid}})
+  foreach(t IN LISTS owners_${fid})
+    string(MAKE_C_IDENTIFIER "${t}" id)
+    list(APPEND reach ${closure_${id}})
+  endforeach()
+  file(GLOB files RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/${f}/*.h" "${SOURCE_DIR}/${f}/*.cc")
+  if(NOT files)
+    list(APPEND failures "${SOURCE_DIR}/${f}: no source files (is SOURCE_DIR the repository?)")
+  endif()
+  foreach(file IN LISTS files)
+    file(STRINGS "${SOURCE_DIR}/${file}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+    foreach(line IN LISTS lines)
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]*)\".*" "\\1" header "${line}")
+      get_filename_component(dir "${header}" DIRECTORY)
+      if(dir STREQUAL f OR NOT dir IN_LIST folders)
+        continue()
+      endif()
+      string(MAKE_C_IDENTIFIER "${dir}" did)
+      set(linked FALSE)
+      foreach(owner IN LISTS owners_${did})
+        if(owner IN_LIST reach)
+          set(linked TRUE)
+        endif()
+      endforeach()
+      if(NOT linked)
+        string(REPLACE ";" " or " by "${owners_${fid}}")
+        string(REPLACE ";" " or " need "${owners_${did}}")
+        list(APPEND failures "${file} includes ${header}, but ${by} does not link ${need}")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+
+if(failures)
+  list(LENGTH failures n)
+  string(REPLACE ";" "\n  " text "${failures}")
+  message(FATAL_ERROR "link_closure: ${n} finding(s):\n  ${text}")
+endif()
+list(LENGTH HEED_MODULE_TARGETS n)
+message(STATUS "link_closure: ${n} module targets; the recogniser, task and session link neither the simulator nor the renderer")
