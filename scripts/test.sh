@@ -3,7 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# Warnings are errors here, in CI's build (HEED_WERROR; off by default for a
+# build by hand).
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEED_WERROR=ON
 cmake --build build -j "$(nproc)"
 # The rendering tests need no display: EGL on Mesa's surfaceless platform.
 ctest --test-dir build --output-on-failure -j "$(nproc)"

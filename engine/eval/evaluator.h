@@ -20,7 +20,7 @@ struct RecognitionRun {
   std::vector<std::string> questions;
   // Each action with its frames and confidences (RecognizedActionToJson),
   // for looking into a wrong demonstration; null when the runner gives none.
-  nlohmann::json actions;
+  nlohmann::json actions = nullptr;
 };
 
 // Runs a scenario file from pixels to task; throws with a message on failure.

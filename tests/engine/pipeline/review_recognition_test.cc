@@ -59,8 +59,6 @@ std::vector<RecordedFrame> WithRealTrv(const std::vector<synthetic::DemoFrame>& 
   return out;
 }
 
-std::vector<std::string> Scripts(const RecognitionSummary& s) { return s.script; }
-
 bool Mentions(const RecognitionSummary& s, int block) {
   for (const RecognizedAction& a : s.actions) {
     if (std::find(a.args.begin(), a.args.end(), block) != a.args.end()) return true;

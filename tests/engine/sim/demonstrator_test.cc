@@ -688,7 +688,7 @@ std::pair<double, double> MovingSpan(const Demonstrator& demo, int id) {
 }
 
 TEST(Demonstrator, BumpSlidesTheBlockByTheOffsetWithoutTurningOrBeingHeld) {
-  for (const Eigen::Vector2d by : {Eigen::Vector2d(0.03, 0.02), Eigen::Vector2d(-0.04, 0.0),
+  for (const Eigen::Vector2d& by : {Eigen::Vector2d(0.03, 0.02), Eigen::Vector2d(-0.04, 0.0),
                                    Eigen::Vector2d(0.0, -0.05), Eigen::Vector2d(0.0, 0.06)}) {
     SCOPED_TRACE(by.transpose());
     const Demonstrator demo(MakeScenario({Bump(3, by.x(), by.y())}));

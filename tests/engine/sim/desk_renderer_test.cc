@@ -245,7 +245,9 @@ TEST(DeskRenderer, ABystandersArmOccludesTheTagsItPassesOver) {
       // The arm only ever takes pixels away.
       EXPECT_LE(seen.visible_fraction, clear.visible_fraction + 1e-12);
       if (clear.unoccluded && !seen.unoccluded) ++hidden_by_bystander;
-      if (tau == 0.0 || tau == 1.0) EXPECT_EQ(seen.unoccluded, clear.unoccluded) << "tau " << tau;
+      if (tau == 0.0 || tau == 1.0) {
+        EXPECT_EQ(seen.unoccluded, clear.unoccluded) << "tau " << tau;
+      }
     }
     EXPECT_GE(hidden_by_bystander, 2) << "the bystander's hand never hid block 2's top tag";
     EXPECT_LE(hidden_by_bystander, 20) << "the bystander hid block 2's top tag all along the sweep";
