@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
+  # the formatter (scripts/format.sh)
+  clang-format
   # engine
   libeigen3-dev libopencv-dev libapriltag-dev nlohmann-json3-dev libsqlite3-dev
   # headless rendering: EGL on Mesa's surfaceless platform, OpenGL 3.3 core
