@@ -56,8 +56,8 @@ struct RecognitionRead {
   std::vector<RegistrationEvent> registrations;
   // The desks perception saw at the demonstration's start and end (its
   // "desks"; empty in a recognition written without them).
-  PerceivedDesk start_desk;
-  PerceivedDesk end_desk;
+  PerceivedDesk start_desk = {};
+  PerceivedDesk end_desk = {};
 };
 RecognitionRead ParseRecognitionJson(const std::string& text, const std::string& source);
 
