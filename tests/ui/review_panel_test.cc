@@ -17,6 +17,7 @@
 
 #include "engine/pipeline/review_recognition.h"
 #include "tests/engine/hammer/synthetic_demo.h"
+#include "tests/support/temp_dir.h"
 
 namespace heed::ui {
 namespace {
@@ -174,8 +175,7 @@ TEST_F(ReviewPanelTest, ReorderByButtonAndKey) {
 }
 
 TEST_F(ReviewPanelTest, UndoAndRedoWalkTheDraftAndItsJournal) {
-  const std::string dir = ::testing::TempDir() + "heed_review_panel_" + std::to_string(::getpid());
-  std::filesystem::remove_all(dir);
+  const std::string dir = testing::FreshTempDir("review_panel");
   ReviewFolder folder;
   TaskDraft origin;
   ReviewInfo info;

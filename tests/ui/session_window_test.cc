@@ -19,6 +19,7 @@
 #include "engine/session/session.h"
 #include "engine/sim/scenario.h"
 #include "tests/engine/io/fake_capture_pair.h"
+#include "tests/support/temp_dir.h"
 #include "ui/main_window.h"
 #include "ui/review_panel.h"
 
@@ -60,10 +61,7 @@ SpecOpener FirstFramesOpener(int frames) {
 class TempRoot {
  public:
   explicit TempRoot(const std::string& name)
-      : path_(fs::temp_directory_path() / ("heed_session_window_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
+      : path_(testing::FreshTempDir("session_window_" + name)) {}
   ~TempRoot() { fs::remove_all(path_); }
   std::string operator/(const std::string& sub) const { return (path_ / sub).string(); }
 

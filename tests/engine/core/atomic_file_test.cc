@@ -11,15 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/temp_dir.h"
+
 namespace heed {
 namespace {
-
-std::string TempFolder(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("heed_atomic_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path);
@@ -29,7 +24,7 @@ std::string ReadAll(const std::string& path) {
 }
 
 TEST(AtomicFile, WritesAndReplaces) {
-  const std::string path = TempFolder("replace") + "/out.json";
+  const std::string path = testing::FreshTempDir("atomic_replace") + "/out.json";
   ASSERT_TRUE(WriteFileAtomically(path, "first").ok());
   ASSERT_TRUE(WriteFileAtomically(path, "second").ok());
   EXPECT_EQ(ReadAll(path), "second");
@@ -39,7 +34,7 @@ TEST(AtomicFile, WritesAndReplaces) {
 // same path shared it: one truncated or renamed the other's file, and
 // calls failed ("cannot replace") or left a mixed file.
 TEST(AtomicFile, TwoThreadsWritingOnePathNeverCollide) {
-  const std::string dir = TempFolder("threads");
+  const std::string dir = testing::FreshTempDir("atomic_threads");
   const std::string path = dir + "/shared.json";
   const std::string a(256 * 1024, 'a');
   const std::string b(256 * 1024, 'b');

@@ -10,15 +10,17 @@
 #include "engine/io/capture_source.h"
 #include "engine/io/image_folder_source.h"
 #include "tests/engine/io/fake_capture_pair.h"
+#include "tests/support/temp_dir.h"
 
 namespace heed {
 namespace {
 
 namespace fs = std::filesystem;
 
+// Every file these tests write goes into one fresh folder of this process.
 std::string TempPath(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("heed_io_" + name);
-  return p.string();
+  static const std::string dir = testing::FreshTempDir("io");
+  return dir + "/" + name;
 }
 
 cv::Mat Numbered(int i) {

@@ -16,18 +16,12 @@
 #include "engine/scenario_bridge/simulator_source.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
+#include "tests/support/scenario_file.h"
 
 namespace heed {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-Scenario LoadExample(const std::string& name) {
-  const std::string path = std::string(HEED_RESOURCE_DIR) + "/scenarios/" + name + ".json";
-  ScenarioLoadResult loaded = LoadScenarioFile(path);
-  EXPECT_TRUE(loaded.status.ok()) << loaded.status.message();
-  return loaded.scenario;
-}
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -56,7 +50,8 @@ PoseError ComparePose(const Rigid3d& estimated_camera_from_world, const Rigid3d&
 // asks of tracking against truth. One test per scenario keeps each
 // demonstration to one render (each test runs in its own process).
 void CheckTrackingOnExample(const std::string& name) {
-  const Scenario scenario = LoadExample(name);
+  const Scenario scenario =
+      testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/" + name + ".json");
   const Demonstrator truth(scenario);
   SimulatorSource source(scenario);
   ASSERT_TRUE(source.status().streaming()) << source.status().message;

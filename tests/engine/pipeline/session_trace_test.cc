@@ -10,12 +10,15 @@
 #include "engine/pipeline/lagged_recognizer.h"
 #include "engine/pipeline/recorded_replay.h"
 #include "tests/engine/hammer/synthetic_demo.h"
+#include "tests/support/temp_dir.h"
 
 namespace heed {
 namespace {
 
+// Every trace these tests write goes into one fresh folder of this process.
 std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/" + name;
+  static const std::string dir = testing::FreshTempDir("trace");
+  return dir + "/" + name;
 }
 
 void WriteText(const std::string& path, const std::string& text) {

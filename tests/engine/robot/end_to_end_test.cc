@@ -17,6 +17,7 @@
 #include "engine/scenario_bridge/recognize_scenario.h"
 #include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/task/task_export.h"
+#include "tests/support/scenario_file.h"
 
 namespace heed {
 namespace {
@@ -27,12 +28,6 @@ QCoreApplication* App() {
   static char* argv[] = {name, nullptr};
   static QCoreApplication* app = new QCoreApplication(argc, argv);
   return app;
-}
-
-Scenario Load(const std::string& path) {
-  ScenarioLoadResult loaded = LoadScenarioFile(path);
-  EXPECT_TRUE(loaded.status.ok()) << loaded.status.message();
-  return loaded.scenario;
 }
 
 // placeLeftOf/RightOf(a, r) holds on a desk when a stands at the spot beside
@@ -85,7 +80,7 @@ ApprovedTask Task1FromPixels(const Scenario& scenario) {
 
 TEST(RobotEndToEnd, FirstExampleFromPixelsIsCarriedOutBySimon) {
   App();
-  const Scenario scenario = Load(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json");
   const ApprovedTask task = Task1FromPixels(scenario);
   std::vector<TaskAction> places;
   for (const TaskAction& a : task.steps) {
@@ -124,7 +119,7 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   const ApprovedTask task = [] {
     ApprovedTask t;
     t.name = "task1";
-    for (const std::string& s : Load(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json").expected.actions) {
+    for (const std::string& s : testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json").expected.actions) {
       TaskAction a;
       EXPECT_TRUE(ParseAction(s, &a).ok());
       t.steps.push_back(a);
@@ -135,7 +130,7 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   o.port = 0;
   o.step_time_s = 0.0;
   o.use_start_desk = true;
-  o.start_desk = SimonDeskFromScenario(Load(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-shifted.json"), false);
+  o.start_desk = SimonDeskFromScenario(testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-shifted.json"), false);
   SimonServer shifted(o);
   ASSERT_TRUE(shifted.Listen().ok());
   RobotLinkOptions lo;
@@ -150,7 +145,7 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   EXPECT_NEAR(r.desk.FindBlock(4)->y_m, 0.10, 1e-9);
   EXPECT_TRUE(PlaceHolds(r.desk, task.steps.back()));
 
-  o.start_desk = SimonDeskFromScenario(Load(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-blocked.json"), false);
+  o.start_desk = SimonDeskFromScenario(testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-blocked.json"), false);
   SimonServer blocked(o);
   ASSERT_TRUE(blocked.Listen().ok());
   lo.url = blocked.url();

@@ -34,7 +34,7 @@ SessionMetadata MetadataOf(const Scenario& scenario, const FrameSource& source) 
 
 TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
   const Scenario scenario = testing::ShortScenario();
-  const std::string dir = testing::TempDir("replay");
+  const std::string dir = testing::FreshTempDir("session_replay");
   SimulatorSource simulator(scenario);
   testing::FramesOf source(&simulator, kClipFrames);
   const SessionMetadata metadata = MetadataOf(scenario, source);
@@ -89,7 +89,7 @@ TEST(SessionReplay, ReplayReproducesTheRecordingExactly) {
 TEST(SessionReplay, ACameraGapIsStoredAsAGapAndReplaysExactly) {
   constexpr int kFrames = 48, kStop = 20, kResume = 36, kLagFrom = 40;
   const Scenario scenario = testing::ShortScenario();
-  const std::string dir = testing::TempDir("gap");
+  const std::string dir = testing::FreshTempDir("session_gap");
   SimulatorSource simulator(scenario);
   testing::FakeCapturePair source(
       [&](int i, StereoFrame* f) { return i < kFrames && simulator.Next(f); }, kStop, kResume, 30, kLagFrom, 0.05);
@@ -162,7 +162,7 @@ TEST(SessionReplay, Task2ExampleClipReplaysIdentically) {
   const ScenarioLoadResult loaded =
       LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
   ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
-  const std::string dir = testing::TempDir("task2");
+  const std::string dir = testing::FreshTempDir("session_task2");
   SimulatorSource simulator(loaded.scenario);
   testing::FramesOf source(&simulator, kFrames);
   const SessionMetadata metadata = MetadataOf(loaded.scenario, source);
@@ -188,7 +188,7 @@ TEST(SessionReplay, Task2ExampleClipReplaysIdentically) {
 }
 
 TEST(SessionReplay, ReplayReportsADifference) {
-  const std::string dir = testing::TempDir("replaydiff");
+  const std::string dir = testing::FreshTempDir("session_replaydiff");
   // Hand-made "recorded" outputs cannot be what the pipeline makes of
   // noise images: every frame must be reported as different.
   ASSERT_TRUE(testing::WriteTinySession(dir, 4).ok());
@@ -226,7 +226,7 @@ TEST(SessionReplay, SurvivesSigkillMidRecording) {
     });
     ::_exit(0);  // not reached when the parent kills it first
   }
-  const std::string dir = testing::TempDir("sigkill");
+  const std::string dir = testing::FreshTempDir("session_sigkill");
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   const pid_t child = ::fork();

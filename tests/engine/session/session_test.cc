@@ -25,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::MakeFrame;
-using testing::TempDir;
+using testing::FreshTempDir;
 using testing::WriteTinySession;
 
 bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
@@ -50,7 +50,7 @@ void ExpectFramesBitExact(const std::string& dir, int n) {
 }
 
 TEST(Session, StoresBothStreamsLosslessly) {
-  const std::string dir = TempDir("lossless");
+  const std::string dir = FreshTempDir("session_lossless");
   ASSERT_TRUE(WriteTinySession(dir, 40).ok());
   SessionReader reader;
   ASSERT_TRUE(reader.Open(dir).ok());
@@ -63,7 +63,7 @@ TEST(Session, StoresBothStreamsLosslessly) {
 }
 
 TEST(Session, PngFallbackIsLosslessToo) {
-  const std::string dir = TempDir("png");
+  const std::string dir = FreshTempDir("session_png");
   SessionWriterOptions options;
   options.force_png = true;
   ASSERT_TRUE(WriteTinySession(dir, 12, options).ok());
@@ -72,7 +72,7 @@ TEST(Session, PngFallbackIsLosslessToo) {
 }
 
 TEST(Session, CommitsInBatchesOfAtMostOneSecond) {
-  const std::string dir = TempDir("batches");
+  const std::string dir = FreshTempDir("session_batches");
   SessionWriter writer;
   ASSERT_TRUE(writer.Create(dir, testing::TinyMetadata()).ok());
   for (int i = 0; i < 65; ++i) {
@@ -92,7 +92,7 @@ TEST(Session, CommitsInBatchesOfAtMostOneSecond) {
 }
 
 TEST(Session, StoresPerFrameSeries) {
-  const std::string dir = TempDir("series");
+  const std::string dir = FreshTempDir("session_series");
   ASSERT_TRUE(WriteTinySession(dir, 5).ok());
   SessionReader reader;
   ASSERT_TRUE(reader.Open(dir).ok());
@@ -111,7 +111,7 @@ TEST(Session, StoresPerFrameSeries) {
 }
 
 TEST(Session, ExportsCsvWithTimeFirstAndOneColumnPerSeries) {
-  const std::string dir = TempDir("csv");
+  const std::string dir = FreshTempDir("session_csv");
   ASSERT_TRUE(WriteTinySession(dir, 3).ok());
   SessionReader reader;
   ASSERT_TRUE(reader.Open(dir).ok());
@@ -133,7 +133,7 @@ TEST(Session, ExportsCsvWithTimeFirstAndOneColumnPerSeries) {
 }
 
 TEST(Session, EditLogIsAppendOnlyWithTimes) {
-  const std::string dir = TempDir("edits");
+  const std::string dir = FreshTempDir("session_edits");
   SessionWriter writer;
   ASSERT_TRUE(writer.Create(dir, testing::TinyMetadata()).ok());
   ASSERT_TRUE(writer.AppendEdit("reject", {{"step", 2}}).ok());
@@ -158,7 +158,7 @@ TEST(Session, EditLogIsAppendOnlyWithTimes) {
 // A session of schema version 1 (before camera gaps: no frames.gap) is
 // still read, every frame with both cameras' images.
 TEST(Session, ReadsSchemaVersion1) {
-  const std::string dir = TempDir("v1");
+  const std::string dir = FreshTempDir("session_v1");
   ASSERT_TRUE(WriteTinySession(dir, 5).ok());
   {
     SqliteDb db;
@@ -188,7 +188,7 @@ TEST(Session, ReadsSchemaVersion1) {
 // The teaching station appends review edits to a finished session from
 // its own connection (a reopened session, or one just recorded).
 TEST(Session, EditsAreAppendedToAFinishedSession) {
-  const std::string dir = TempDir("append");
+  const std::string dir = FreshTempDir("session_append");
   ASSERT_TRUE(WriteTinySession(dir, 2).ok());
   EXPECT_TRUE(IsSessionFolder(dir));
   EXPECT_FALSE(IsSessionFolder(dir + "/left"));
@@ -210,7 +210,7 @@ TEST(Session, EditsAreAppendedToAFinishedSession) {
 }
 
 TEST(SessionBadInput, NewerSchemaIsRefusedWithItsVersion) {
-  const std::string dir = TempDir("newer");
+  const std::string dir = FreshTempDir("session_newer");
   ASSERT_TRUE(WriteTinySession(dir, 2).ok());
   {
     SqliteDb db;
@@ -225,7 +225,7 @@ TEST(SessionBadInput, NewerSchemaIsRefusedWithItsVersion) {
 }
 
 TEST(SessionBadInput, MissingStreamIsNamed) {
-  const std::string dir = TempDir("nostream");
+  const std::string dir = FreshTempDir("session_nostream");
   ASSERT_TRUE(WriteTinySession(dir, 2).ok());
   fs::remove_all(dir + "/right");
   SessionReader reader;
@@ -235,7 +235,7 @@ TEST(SessionBadInput, MissingStreamIsNamed) {
 }
 
 TEST(SessionBadInput, FolderThatIsNotASession) {
-  const std::string dir = TempDir("notasession");
+  const std::string dir = FreshTempDir("session_notasession");
   std::ofstream(dir + "/notes.txt") << "hello";
   SessionReader reader;
   Status s = reader.Open(dir);
@@ -252,7 +252,7 @@ TEST(SessionBadInput, FolderThatIsNotASession) {
 }
 
 TEST(SessionBadInput, RecordingIntoAFolderThatHoldsASessionIsRefused) {
-  const std::string dir = TempDir("twice");
+  const std::string dir = FreshTempDir("session_twice");
   ASSERT_TRUE(WriteTinySession(dir, 2).ok());
   SessionWriter writer;
   const Status s = writer.Create(dir, testing::TinyMetadata());
@@ -295,7 +295,7 @@ std::string CreateMessageAsUser(const std::string& dir) {
 }
 
 TEST(SessionBadInput, ReadOnlyFolderIsRefused) {
-  const std::string dir = TempDir("readonly");
+  const std::string dir = FreshTempDir("session_readonly");
   ASSERT_EQ(::chmod(dir.c_str(), 0555), 0);
   const std::string message = CreateMessageAsUser(dir);
   ::chmod(dir.c_str(), 0755);
@@ -304,7 +304,7 @@ TEST(SessionBadInput, ReadOnlyFolderIsRefused) {
 }
 
 TEST(SessionBadInput, TruncatedVideoNamesFileAndFrame) {
-  const std::string dir = TempDir("truncated");
+  const std::string dir = FreshTempDir("session_truncated");
   ASSERT_TRUE(WriteTinySession(dir, 30).ok());
   SessionReader probe;
   ASSERT_TRUE(probe.Open(dir).ok());
@@ -328,7 +328,7 @@ TEST(SessionBadInput, TruncatedVideoNamesFileAndFrame) {
 // process (writes then fail with EFBIG, as with ENOSPC): recording stops
 // with a message, and every batch committed before stays readable.
 TEST(SessionBadInput, FullDiskStopsRecordingCleanly) {
-  const std::string dir = TempDir("fulldisk");
+  const std::string dir = FreshTempDir("session_fulldisk");
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   const pid_t child = ::fork();

@@ -14,17 +14,9 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/session.h"
 #include "engine/sim/scenario.h"
+#include "tests/support/temp_dir.h"
 
 namespace heed::testing {
-
-// A fresh, empty folder under the system's temp folder, per test.
-inline std::string TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("heed_session_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
 
 // The first shared example cut to one lift and set-down, rendered only up to
 // FramesOf's limit, so a test renders a real demonstration quickly.

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/sim/truth_writer.h"
+#include "tests/support/scenario_file.h"
 
 namespace heed {
 namespace {
@@ -108,12 +109,6 @@ std::vector<double> SampleTimes(double t0_s, double t1_s) {
   std::vector<double> times;
   for (double t = t0_s; t <= t1_s + 1e-12; t += kDt) times.push_back(t);
   return times;
-}
-
-Scenario LoadExample(const std::string& name) {
-  const ScenarioLoadResult r = LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/" + name);
-  EXPECT_TRUE(r.status.ok()) << r.status.message();
-  return r.scenario;
 }
 
 // Checks that nothing teleports, velocities are continuous, no block goes
@@ -320,7 +315,7 @@ TEST(Demonstrator, ReleaseWithdrawsTheHandToTheTeachersEdge) {
 }
 
 TEST(Demonstrator, SameSeedGivesIdenticalMotionAndOtherSeedsDiffer) {
-  const Scenario a = LoadExample("task1-example.json");
+  const Scenario a = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
   Scenario b = a;
   b.seed = a.seed + 1;
   const Demonstrator one(a), two(a), other(b);
@@ -509,8 +504,8 @@ TEST(Demonstrator, MotionIsContinuousOnHandBuiltScenarios) {
 }
 
 TEST(Demonstrator, ExampleScenariosRunPhysicallyAndEndWhereTheScriptSays) {
-  const Scenario task1 = LoadExample("task1-example.json");
-  const Scenario task2 = LoadExample("task2-example.json");
+  const Scenario task1 = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
+  const Scenario task2 = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
   ExpectPhysical(task1);
   ExpectPhysical(task2);
 
@@ -566,7 +561,7 @@ TEST(DemonstratorOptions, CheckNamesTheOffendingField) {
 }
 
 TEST(TruthJson, RoundTripsEveryFrame) {
-  const Scenario scenario = LoadExample("task2-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
   const Demonstrator demo(scenario);
   const std::string path = ::testing::TempDir() + "/heed_truth_roundtrip.json";
   const Status written = WriteTruthJson(scenario, demo, path);

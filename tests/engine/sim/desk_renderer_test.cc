@@ -17,18 +17,13 @@
 
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
+#include "tests/support/scenario_file.h"
 
 namespace heed {
 namespace {
 
 std::string ScenarioPath(const std::string& name) {
   return std::string(HEED_SOURCE_DIR) + "/resources/scenarios/" + name;
-}
-
-Scenario LoadOrFail(const std::string& name) {
-  ScenarioLoadResult result = LoadScenarioFile(ScenarioPath(name));
-  if (!result.status.ok()) throw std::runtime_error(result.status.message());
-  return result.scenario;
 }
 
 // The desk before anything moves: blocks on the table where the scenario
@@ -128,7 +123,7 @@ int ExpectVisibleTagsDetected(const std::vector<TagView>& views, const cv::Mat& 
 }
 
 TEST(DeskRenderer, SameScenarioAndFrameRenderByteIdentical) {
-  const Scenario scenario = LoadOrFail("task1-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath("task1-example.json"));
   const Demonstrator demonstrator(scenario);
   const int frame = demonstrator.frame_count() / 3;
   cv::Mat first[2], second[2];
@@ -153,7 +148,7 @@ TEST(DeskRenderer, SameScenarioAndFrameRenderByteIdentical) {
 TEST(DeskRenderer, InitialTagsAreDetectedAtTheirTrueCorners) {
   Detector detector;
   for (const char* name : {"task1-example.json", "task2-example.json"}) {
-    const Scenario scenario = LoadOrFail(name);
+    const Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath(name));
     DeskRenderer renderer(scenario);
     const DeskState state = InitialState(scenario);
     for (int camera = 0; camera < 2; ++camera) {
@@ -170,7 +165,7 @@ TEST(DeskRenderer, InitialTagsAreDetectedAtTheirTrueCorners) {
 TEST(DeskRenderer, TagsInRecordedFramesAreDetectedAtTheirTrueCorners) {
   Detector detector;
   for (const char* name : {"task1-example.json", "task2-example.json"}) {
-    const Scenario scenario = LoadOrFail(name);
+    const Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath(name));
     const Demonstrator demonstrator(scenario);
     DeskRenderer renderer(scenario);
     const int frames = demonstrator.frame_count();
@@ -213,7 +208,7 @@ TEST(DeskRenderer, ABystandersArmOccludesTheTagsItPassesOver) {
   // A second person's hand sweeps along the row of task 1, a little in
   // front of it, at 18 cm: it comes between the cameras and block 2's top
   // tag (block 2 is never touched by the demonstrator).
-  Scenario scenario = LoadOrFail("task1-example.json");
+  Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath("task1-example.json"));
   BystanderSpec b;
   b.start_s = 0.2;
   b.duration_s = 2.0;
@@ -263,7 +258,7 @@ TEST(DeskRenderer, ABystandersArmOccludesTheTagsItPassesOver) {
 }
 
 TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
-  Scenario scenario = LoadOrFail("task1-example.json");
+  Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath("task1-example.json"));
   for (auto& camera : scenario.cameras) camera.intrinsics.distortion = {-0.18, 0.05, 0.001, -0.0015, 0.0};
   DeskRenderer renderer(scenario);
   Detector detector;
@@ -324,7 +319,7 @@ TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
 // cache's behaviour does not depend on the resolution, a test's run time
 // does).
 Scenario ScenarioWithDistortion(const std::string& name, bool half) {
-  Scenario scenario = LoadOrFail(name);
+  Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath(name));
   for (auto& camera : scenario.cameras) {
     if (!half) break;
     CameraIntrinsics& in = camera.intrinsics;
@@ -454,7 +449,7 @@ TEST(DeskRenderer, BlockSetDownIsDrawnAtItsNewPlaceWithTheCache) {
 }
 
 TEST(DeskRenderer, BadCameraIndexIsAClearError) {
-  const Scenario scenario = LoadOrFail("task1-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath("task1-example.json"));
   DeskRenderer renderer(scenario);
   const DeskState state = InitialState(scenario);
   try {
@@ -467,7 +462,7 @@ TEST(DeskRenderer, BadCameraIndexIsAClearError) {
 }
 
 TEST(DeskRenderer, NoiseSigmaOnAFlatRegionMatchesTheScenario) {
-  Scenario scenario = LoadOrFail("task1-example.json");
+  Scenario scenario = testing::LoadScenarioOrThrow(ScenarioPath("task1-example.json"));
   scenario.imaging.noise_sigma = 3.0;
   const Demonstrator demonstrator(scenario);
   DeskRenderer renderer(scenario);

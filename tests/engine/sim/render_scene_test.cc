@@ -8,16 +8,10 @@
 
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
+#include "tests/support/scenario_file.h"
 
 namespace heed {
 namespace {
-
-Scenario LoadOrFail(const std::string& name) {
-  ScenarioLoadResult result =
-      LoadScenarioFile(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/" + name);
-  if (!result.status.ok()) throw std::runtime_error(result.status.message());
-  return result.scenario;
-}
 
 bool SameVertex(const RenderVertex& a, const RenderVertex& b) {
   for (int k = 0; k < 3; ++k) {
@@ -37,7 +31,7 @@ bool IsSubsequence(const std::vector<RenderVertex>& part, const std::vector<Rend
 }
 
 TEST(RenderScene, StaticAndMovingLayersSplitTheWholeDesk) {
-  const Scenario scenario = LoadOrFail("task1-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
   const Demonstrator demonstrator(scenario);
   RenderScene scene(scenario);
   // A moment with the arm in view holding a block.
@@ -73,7 +67,7 @@ TEST(RenderScene, StaticAndMovingLayersSplitTheWholeDesk) {
 }
 
 TEST(RenderScene, LayerMaskOfTheWrongSizeIsAClearError) {
-  const Scenario scenario = LoadOrFail("task1-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
   RenderScene scene(scenario);
   const Demonstrator demonstrator(scenario);
   std::vector<RenderVertex> out;

@@ -1,6 +1,7 @@
 #include "engine/task/review_folder.h"
 
 #include "engine/pipeline/recognition_json.h"
+#include "tests/support/temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -15,13 +16,6 @@ namespace heed {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh folder for one test.
-std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "heed_review_" + name + "_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  return dir;
-}
 
 nlohmann::json Recognition() {
   auto action = [](const char* name, std::vector<int> args, int begin) {
@@ -86,7 +80,7 @@ TaskEdit Edit(EditKind kind, int step_id = -1) {
 }
 
 TEST(ReviewFolder, CreateWritesTheThreeFilesAndTheOrigin) {
-  const std::string dir = FreshDir("create");
+  const std::string dir = testing::FreshTempDir("review_create");
   ReviewFolder folder;
   TaskDraft draft;
   Status s = ReviewFolder::Create(dir, Info(), Recognition(), &folder, &draft);
@@ -115,7 +109,7 @@ TEST(ReviewFolder, CreateWritesTheThreeFilesAndTheOrigin) {
 }
 
 TEST(ReviewFolder, CreateRefusesARecognitionWithoutActions) {
-  const std::string dir = FreshDir("noactions");
+  const std::string dir = testing::FreshTempDir("review_noactions");
   ReviewFolder folder;
   TaskDraft draft;
   Status s = ReviewFolder::Create(dir, Info(), {{"frames", 3}}, &folder, &draft);
@@ -131,7 +125,7 @@ TEST(ReviewFolder, CreateRefusesARecognitionWithoutActions) {
 }
 
 TEST(ReviewFolder, ReopenReplaysEveryEditUndoAndRedo) {
-  const std::string dir = FreshDir("reopen");
+  const std::string dir = testing::FreshTempDir("review_reopen");
   std::string expected;
   {
     ReviewFolder folder;
@@ -171,7 +165,7 @@ TEST(ReviewFolder, ReopenReplaysEveryEditUndoAndRedo) {
 }
 
 TEST(ReviewFolder, TornLastLineIsDroppedWithAWarningAndCut) {
-  const std::string dir = FreshDir("torn");
+  const std::string dir = testing::FreshTempDir("review_torn");
   {
     ReviewFolder folder;
     TaskDraft draft;
@@ -206,7 +200,7 @@ TEST(ReviewFolder, TornLastLineIsDroppedWithAWarningAndCut) {
 // ReviewFolder::Open and ended the program (the journal's line is checked in
 // BadLineRefusesTheFolderNamingFileAndLine).
 TEST(ReviewFolder, ANumberBeyondADoubleInItsJsonFilesIsRefusedNotThrown) {
-  const std::string dir = FreshDir("huge");
+  const std::string dir = testing::FreshTempDir("review_huge");
   {
     ReviewFolder folder;
     TaskDraft draft;
@@ -231,7 +225,7 @@ TEST(ReviewFolder, ANumberBeyondADoubleInItsJsonFilesIsRefusedNotThrown) {
 }
 
 TEST(ReviewFolder, BadLineRefusesTheFolderNamingFileAndLine) {
-  const std::string dir = FreshDir("bad");
+  const std::string dir = testing::FreshTempDir("review_bad");
   {
     ReviewFolder folder;
     TaskDraft draft;
@@ -285,7 +279,7 @@ TaskEdit ChildEdit(int i) {
 }
 
 TEST(ReviewFolder, SigkilledWriterLosesNoAcknowledgedEdit) {
-  const std::string dir = FreshDir("sigkill");
+  const std::string dir = testing::FreshTempDir("review_sigkill");
   {
     ReviewFolder folder;
     TaskDraft draft;
@@ -334,11 +328,11 @@ TEST(ReviewFolder, SigkilledWriterLosesNoAcknowledgedEdit) {
   TaskDraft expected;
   ReviewFolder unused;
   ASSERT_TRUE(
-      ReviewFolder::Create(FreshDir("sigkill_expected"), Info(), Recognition(), &unused, &expected).ok());
+      ReviewFolder::Create(testing::FreshTempDir("review_sigkill_expected"), Info(), Recognition(), &unused, &expected).ok());
   for (int i = 0; i < folder.journal_lines(); ++i) ASSERT_TRUE(expected.Apply(ChildEdit(i)).ok());
   EXPECT_EQ(Describe(draft), Describe(expected));
   fs::remove_all(dir);
-  fs::remove_all(FreshDir("sigkill_expected"));
+  fs::remove_all(testing::FreshTempDir("review_sigkill_expected"));
 }
 
 TEST(ReviewFolder, OriginIsWhatRecognitionSummaryToJsonWrites) {
@@ -361,7 +355,7 @@ TEST(ReviewFolder, OriginIsWhatRecognitionSummaryToJsonWrites) {
   lift.implied = true;
   const RecognitionSummary summary =
       SummarizeRecognition({lift, place}, {RegistrationEvent{4, 30, 1.0}}, 400);
-  const std::string dir = FreshDir("summary");
+  const std::string dir = testing::FreshTempDir("review_summary");
   ReviewFolder folder;
   TaskDraft draft;
   Status s = ReviewFolder::Create(dir, Info(), RecognitionSummaryToJson(summary), &folder, &draft);
@@ -384,7 +378,7 @@ TEST(ReviewFolder, OriginIsWhatRecognitionSummaryToJsonWrites) {
 }
 
 TEST(ReviewFolder, AReDecisionIsJournalledAndReopensTheSame) {
-  const std::string dir = FreshDir("redecide");
+  const std::string dir = testing::FreshTempDir("review_redecide");
   std::string expected;
   {
     ReviewFolder folder;
