@@ -15,6 +15,7 @@
 #include "engine/consensus/consensus_export.h"
 #include "engine/consensus/consensus_json.h"
 #include "engine/perception/desk_layout.h"
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/task/review_folder.h"
 #include "engine/task/task_export.h"
 #include "engine/task/task_script.h"
@@ -34,14 +35,16 @@ void PrintExportHelp() {
       "every journalled edit replayed; it is refused while a step is still pending.\n"
       "A consensus (`heed consensus --json`, heed-consensus/1) is approved as voted,\n"
       "each step with its agreement (k of n demonstrations); its open questions are\n"
-      "printed as warnings.\n"
-      "The desk comes from --scenario or --layout; a review of a scenario file takes\n"
-      "its desk from that scenario when neither is given.\n\n"
+      "printed as warnings, and its desk is the one --scenario or --layout gives.\n"
+      "The desk's table, markers, blocks and tags come from --scenario or --layout (a\n"
+      "review of a scenario file takes that scenario when neither is given); its\n"
+      "blocks stand where Heed saw them when the demonstration started (the\n"
+      "recognition's \"desks\").\n\n"
       "options:\n"
       "  --out TASK.json     the JSON task script (required)\n"
       "  --text TASK.txt     also the plain text in the paper's notation, one action a line\n"
-      "  --scenario FILE     the desk (blocks, tags, markers, initial positions) of a scenario\n"
-      "  --layout FILE       the desk of a desk layout file (docs/desk-layout.md; no positions)\n"
+      "  --scenario FILE     the desk (table, blocks, tags, markers) of a scenario\n"
+      "  --layout FILE       the desk of a desk layout file (docs/desk-layout.md)\n"
       "  --approved-by NAME  who approves it (default: $USER, else \"teacher\")\n"
       "  --name NAME         the task's name (default: the scenario's name, else \"task\")\n\n"
       "exit status: 0 written, 1 a file could not be read or written, 2 usage\n");
@@ -126,7 +129,7 @@ int RunExport(const std::vector<std::string>& args) {
       std::fprintf(stderr, "heed export: %s\n", loaded.status.message().c_str());
       return 1;
     }
-    desk = TaskDeskFromScenario(loaded.scenario);
+    desk = DeskDescriptionFromScenario(loaded.scenario);
     if (name.empty()) name = loaded.scenario.name;
   } else {
     // The layout's camera part is not used here: any valid intrinsics do.
@@ -150,8 +153,12 @@ int RunExport(const std::vector<std::string>& args) {
   }
   TaskDraft draft;
   std::optional<ApprovedTask> consensus_task;
+  // The recognition says where Heed saw the blocks; a review folder keeps
+  // it as its origin.
+  RecognitionRead recognition;
   if (is_review) {
     draft = std::move(reviewed);
+    recognition = ParseRecognitionJson(review.recognition().dump(), input + "/recognition.json");
   } else {
     std::string text, error;
     if (!ReadText(input, &text, &error)) {
@@ -160,8 +167,9 @@ int RunExport(const std::vector<std::string>& args) {
     }
     const nlohmann::json probe = nlohmann::json::parse(text, nullptr, false);
     if (probe.is_object() && probe.value("format", std::string()) == kConsensusFormat) {
-      // A consensus of several demonstrations: every step as voted, with
-      // its agreement (docs/consensus.md).
+      // A consensus of several demonstrations, shown on several desks: every
+      // step as voted, with its agreement (docs/consensus.md), on the desk
+      // given.
       Consensus consensus;
       if (Status s = ParseConsensusJson(text, input, &consensus); !s.ok()) {
         std::fprintf(stderr, "heed export: %s\n", s.message().c_str());
@@ -176,14 +184,21 @@ int RunExport(const std::vector<std::string>& args) {
         return 1;
       }
     } else {
-      const RecognitionRead recognition = ParseRecognitionJson(text, input);
-      if (!recognition.status.ok()) {
-        std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
-        return 1;
-      }
-      draft = DraftApprovedAsRecognized(name, recognition);
+      recognition = ParseRecognitionJson(text, input);
+      if (recognition.status.ok()) draft = DraftApprovedAsRecognized(name, recognition);
     }
   }
+  if (!consensus_task && !recognition.status.ok()) {
+    std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
+    return 1;
+  }
+  if (!consensus_task && recognition.start_desk.empty()) {
+    std::fprintf(stderr,
+                 "warning: %s does not say where Heed saw the blocks (no \"desks\": written by an older "
+                 "heed, or no block was ever seen): the task's blocks have no positions\n",
+                 input.c_str());
+  }
+  if (!consensus_task) desk = PerceivedTaskDesk(desk, recognition.start_desk);
   ApprovedTask task;
   if (consensus_task) {
     task = std::move(*consensus_task);

@@ -29,7 +29,7 @@
 
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/review_recognition.h"
-#include "engine/robot/simon_world.h"
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/session/session.h"
 #include "engine/session/session_recording.h"
 #include "engine/sim/scenario.h"
@@ -539,6 +539,8 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   run_error_line_.clear();
   review_message_.clear();
   review_error_.clear();
+  perceived_start_ = {};
+  perceived_end_ = {};
   shown_.reset();
   newest_ = -1;
   first_ = 0;
@@ -574,7 +576,7 @@ void MainWindow::OnOpened() {
   std::vector<int> blocks;
   for (const auto& b : runner_->layout().blocks) blocks.push_back(b.id);
   review_->SetBlocks(blocks);
-  robot_panel_->SetDemonstratedDesk(SourceDesk(/*final_layout=*/true));
+  robot_panel_->SetDemonstratedDesk(PerceivedSourceDesk(perceived_end_));
   run_state_ = tr("processing %1 live").arg(Q(runner_->name()));
   // A live source is the day's: Start demonstration opens it again.
   if (runner_->live()) live_spec_ = spec_;
@@ -634,6 +636,9 @@ void MainWindow::OnFinished() {
   PullFrames();
   const std::optional<RecognitionSummary> summary = runner_->summary();
   if (!summary) return;
+  perceived_start_ = summary->start_desk;
+  perceived_end_ = summary->end_desk;
+  robot_panel_->SetDemonstratedDesk(PerceivedSourceDesk(perceived_end_));
   plot_->SetActions(Confirmed(summary->actions));
   if (reopened_) {
     RestoreSessionReview(*summary);
@@ -728,17 +733,16 @@ void MainWindow::OnParametersChanged() {
                                     : tr("Decided again: now %1 (was %2).").arg(Q(now), Q(was)));
 }
 
-TaskDesk MainWindow::SourceDesk(bool final_layout) const {
-  // A scenario says where the blocks stand; any other source only has its
-  // desk layout (blocks, tags and markers, no positions).
+TaskDesk MainWindow::PerceivedSourceDesk(const PerceivedDesk& perceived) const {
+  // A scenario also says how big the table is; any other source has its
+  // desk layout (blocks, tags and markers). Where the blocks stand is what
+  // perception saw, for every source.
   const QFileInfo file(Q(spec_));
   if (file.isFile() && file.suffix() == "json") {
     const ScenarioLoadResult loaded = LoadScenarioFile(spec_);
-    if (loaded.status.ok()) {
-      return final_layout ? SimonDeskFromScenario(loaded.scenario, true) : TaskDeskFromScenario(loaded.scenario);
-    }
+    if (loaded.status.ok()) return PerceivedTaskDesk(DeskDescriptionFromScenario(loaded.scenario), perceived);
   }
-  return TaskDeskFromLayout(runner_->layout());
+  return PerceivedTaskDesk(TaskDeskFromLayout(runner_->layout()), perceived);
 }
 
 Status MainWindow::ApproveTask(ApprovedTask* task) const {
@@ -747,7 +751,7 @@ Status MainWindow::ApproveTask(ApprovedTask* task) const {
   }
   const char* user = std::getenv("USER");
   const Approval approval{user && *user ? user : "teacher", ""};
-  return ExportDraft(review_session_->draft(), SourceDesk(/*final_layout=*/false), approval, task);
+  return ExportDraft(review_session_->draft(), PerceivedSourceDesk(perceived_start_), approval, task);
 }
 
 Status MainWindow::ExportTask(const std::string& path_without_extension) {

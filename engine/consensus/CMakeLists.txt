@@ -10,5 +10,6 @@ add_library(heed_consensus
   demonstration.cc
   demonstration_reader.cc
 )
+heed_module_headers(heed_consensus engine/consensus)
 target_link_libraries(heed_consensus PUBLIC heed_task heed_session heed_pipeline heed_hammer heed_core
   nlohmann_json::nlohmann_json)

@@ -2,8 +2,6 @@
 
 #include <stdexcept>
 
-#include "engine/io/simulator_source.h"
-
 namespace heed {
 
 RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
@@ -24,12 +22,6 @@ RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout
   }
   if (sight != nullptr) sight->Finish();
   return pipeline.Finish();
-}
-
-RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
-                                     const FrameCallback& on_frame) {
-  SimulatorSource source(scenario);
-  return RecognizeSource(&source, DeskLayoutFromScenario(scenario), options, on_frame);
 }
 
 }  // namespace heed

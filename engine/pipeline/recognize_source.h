@@ -7,7 +7,6 @@
 #include "engine/perception/desk_layout.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/sight_monitor.h"
-#include "engine/sim/scenario.h"
 
 namespace heed {
 
@@ -24,10 +23,5 @@ using FrameCallback = std::function<bool(const FrameResult&)>;
 RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
                                    const PipelineOptions& options, const FrameCallback& on_frame = {},
                                    SightMonitor* sight = nullptr);
-
-// The same for a scenario: renders it with the simulator (the recognizer
-// sees only the pixels and the desk layout, never the simulator's truth).
-RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
-                                     const FrameCallback& on_frame = {});
 
 }  // namespace heed

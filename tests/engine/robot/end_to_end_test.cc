@@ -1,8 +1,9 @@
 // End to end over loopback (issue 12): the first shared example recognised
 // from its pixels, approved, exported as a task script, sent to Simon's
 // stand-in; every place relation of the task must hold on Simon's final desk
-// exactly when it held at the end of the demonstration. The demonstration's
-// final layout comes from the simulator and is used only to check.
+// exactly when it held at the end of the demonstration. The task's desk is
+// the one Heed perceived; the scenario's layouts (initial and final) come
+// from the simulator and are used only to check.
 #include <cmath>
 
 #include <QCoreApplication>
@@ -13,7 +14,10 @@
 #include "engine/pipeline/recognize_source.h"
 #include "engine/robot/robot_link.h"
 #include "engine/robot/simon_server.h"
+#include "engine/scenario_bridge/recognize_scenario.h"
+#include "engine/scenario_bridge/task_desk_from_scenario.h"
 #include "engine/task/task_export.h"
+#include "tests/support/scenario_file.h"
 
 namespace heed {
 namespace {
@@ -24,12 +28,6 @@ QCoreApplication* App() {
   static char* argv[] = {name, nullptr};
   static QCoreApplication* app = new QCoreApplication(argc, argv);
   return app;
-}
-
-Scenario Load(const std::string& path) {
-  ScenarioLoadResult loaded = LoadScenarioFile(path);
-  EXPECT_TRUE(loaded.status.ok()) << loaded.status.message();
-  return loaded.scenario;
 }
 
 // placeLeftOf/RightOf(a, r) holds on a desk when a stands at the spot beside
@@ -59,9 +57,21 @@ ApprovedTask Task1FromPixels(const Scenario& scenario) {
   // Through the same path as `heed recognize --json` + `heed export`.
   const RecognitionRead read = ParseRecognitionJson(RecognitionSummaryToJson(summary).dump(), "recognition");
   EXPECT_TRUE(read.status.ok()) << read.status.message();
+  // The desk as `heed export --scenario` makes it: the scenario's table and
+  // layout, the blocks where Heed saw them when the demonstration started.
+  const TaskDesk desk = PerceivedTaskDesk(DeskDescriptionFromScenario(scenario), read.start_desk);
+  // Against the truth, here only: within a centimetre of the scenario's
+  // initial layout.
+  const TaskDesk truth = TaskDeskFromScenario(scenario);
+  for (const DeskBlock& b : truth.blocks) {
+    const DeskBlock* seen = desk.FindBlock(b.id);
+    EXPECT_TRUE(seen && seen->has_position) << "block " << b.id << " not seen";
+    if (!seen || !seen->has_position) continue;
+    EXPECT_NEAR(seen->x_m, b.x_m, 0.01) << "block " << b.id;
+    EXPECT_NEAR(seen->y_m, b.y_m, 0.01) << "block " << b.id;
+  }
   ApprovedTask task;
-  Status s = ExportDraft(DraftApprovedAsRecognized(scenario.name, read), TaskDeskFromScenario(scenario),
-                         Approval{"end_to_end_test", ""}, &task);
+  Status s = ExportDraft(DraftApprovedAsRecognized(scenario.name, read), desk, Approval{"end_to_end_test", ""}, &task);
   EXPECT_TRUE(s.ok()) << s.message();
   const TaskScriptResult file = ParseTaskScriptJson(TaskScriptToJson(task), "task.json");
   EXPECT_TRUE(file.status.ok()) << file.status.message();
@@ -70,7 +80,7 @@ ApprovedTask Task1FromPixels(const Scenario& scenario) {
 
 TEST(RobotEndToEnd, FirstExampleFromPixelsIsCarriedOutBySimon) {
   App();
-  const Scenario scenario = Load(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json");
+  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json");
   const ApprovedTask task = Task1FromPixels(scenario);
   std::vector<TaskAction> places;
   for (const TaskAction& a : task.steps) {
@@ -109,7 +119,7 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   const ApprovedTask task = [] {
     ApprovedTask t;
     t.name = "task1";
-    for (const std::string& s : Load(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json").expected.actions) {
+    for (const std::string& s : testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json").expected.actions) {
       TaskAction a;
       EXPECT_TRUE(ParseAction(s, &a).ok());
       t.steps.push_back(a);
@@ -120,7 +130,7 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   o.port = 0;
   o.step_time_s = 0.0;
   o.use_start_desk = true;
-  o.start_desk = SimonDeskFromScenario(Load(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-shifted.json"), false);
+  o.start_desk = SimonDeskFromScenario(testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-shifted.json"), false);
   SimonServer shifted(o);
   ASSERT_TRUE(shifted.Listen().ok());
   RobotLinkOptions lo;
@@ -135,7 +145,7 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   EXPECT_NEAR(r.desk.FindBlock(4)->y_m, 0.10, 1e-9);
   EXPECT_TRUE(PlaceHolds(r.desk, task.steps.back()));
 
-  o.start_desk = SimonDeskFromScenario(Load(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-blocked.json"), false);
+  o.start_desk = SimonDeskFromScenario(testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-blocked.json"), false);
   SimonServer blocked(o);
   ASSERT_TRUE(blocked.Listen().ok());
   lo.url = blocked.url();
