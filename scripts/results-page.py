@@ -95,7 +95,7 @@ def set_section(label, path, report):
                 lines.append(f"  - {q}")
         lines.append("")
     else:
-        lines += ["Every demonstration of the set is right.", ""]
+        lines += ["Every demonstration in the report is right.", ""]
     return lines
 
 

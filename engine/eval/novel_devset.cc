@@ -273,7 +273,7 @@ json NovelScenario(int index, long long seed, const devset::Persona& persona) {
   if (!task.desk().registered.empty() && !task.used_registered_reference()) return json();
   Desk& desk = task.desk();
   if (mirrored) devset::Mirror(&desk);
-  char number[8];
+  char number[16];
   std::snprintf(number, sizeof(number), "%02d", index);
   std::string name = std::string(index % 2 == 1 ? "noveltune" : "novelcheck") + "-" + number + "-" + persona.name;
   if (mirrored) name += "-m";
