@@ -81,8 +81,6 @@ class Node {
   void RequireObject() const {
     if (!value_.is_object()) Fail("an object");
   }
-  // A warning about this value: the file loads, but not as written.
-  void Warn(const std::string& what) const { warnings_->push_back(path_ + ": " + what); }
   // Warns about keys of an object that the format does not define.
   void WarnUnknownKeys(const std::set<std::string>& known) const {
     RequireObject();
@@ -554,10 +552,6 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
   return steps;
 }
 
-// The lowest underside of a bystander's hand a file may ask for
-// (shared/spec/scenario.md, "bystanders").
-constexpr double kMinBystanderHeightM = 0.10;
-
 // The whole demonstration, as the default demonstrator carries the script
 // out (lead-in, steps, pauses, tail), lasts at most kMaxDemonstrationS: the
 // frame count (duration x fps, at most 864,000) then fits an int and the
@@ -633,7 +627,7 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
   const double script_s = timings.empty() ? 0.0 : timings.back().end_s - timings.front().begin_s;
   double tallest_m = 0;
   for (const auto& b : s.blocks) tallest_m = std::max(tallest_m, b.size_m);
-  const double lowest_underside_m = tallest_m + kBystanderClearanceM;
+  const double lowest_height_m = tallest_m + kBystanderHandDepthM + kBystanderClearanceM;
   const Eigen::Vector2d table_half = s.table.size_m / 2;
   char buf[160];
   for (size_t i = 0; i < count; ++i) {
@@ -652,23 +646,14 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
       }
       (std::string(key) == "from" ? spec.from : spec.to) = xy;
     }
-    // `height` is the hand's underside above the table, a request: a sweep
-    // too low to clear the tallest block is raised just enough, with a
-    // warning, never refused (shared/spec/scenario.md). The demonstrator
-    // places the palm centre, kBystanderHandDepthM above the underside.
     const Node height = b.Child("height");
-    const double underside_m = height.Positive();
-    if (underside_m < kMinBystanderHeightM || underside_m > 1.0) {
-      std::snprintf(buf, sizeof(buf), "a height of the hand's underside from %.2f m to 1 m", kMinBystanderHeightM);
+    spec.height_m = height.Positive();
+    if (spec.height_m < lowest_height_m || spec.height_m > 1.0) {
+      std::snprintf(buf, sizeof(buf),
+                    "a height from %.3f m (the hand clears the tallest block, %.3f m) to 1 m", lowest_height_m,
+                    tallest_m);
       height.Fail(buf);
     }
-    if (underside_m < lowest_underside_m) {
-      std::snprintf(buf, sizeof(buf),
-                    "the hand at %.3f m would touch the tallest block (%.3f m): the sweep is raised to %.3f m",
-                    underside_m, tallest_m, lowest_underside_m);
-      height.Warn(buf);
-    }
-    spec.height_m = std::max(underside_m, lowest_underside_m) + kBystanderHandDepthM;
     if (spec.start_s + spec.duration_s > script_s + 1e-9) {
       std::snprintf(buf, sizeof(buf),
                     "the window %.2f..%.2f s ends after the script, which lasts %.2f s", spec.start_s,

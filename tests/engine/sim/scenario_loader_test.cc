@@ -271,33 +271,7 @@ TEST(ScenarioLoader, BystandersAreRead) {
   EXPECT_DOUBLE_EQ(b.duration_s, 1.5);
   EXPECT_DOUBLE_EQ(b.from.x(), 0.2);
   EXPECT_DOUBLE_EQ(b.to.y(), 0.0);
-  // `height` is the hand's underside; BystanderSpec::height_m the palm
-  // centre, the hand's depth above it.
-  EXPECT_DOUBLE_EQ(b.height_m, 0.25 + kBystanderHandDepthM);
-}
-
-TEST(ScenarioLoader, ABystanderTooLowToClearTheBlocksIsRaisedWithAWarningNotRefused) {
-  json doc = ExampleJson();
-  double tallest_m = 0;
-  for (const auto& b : doc["blocks"]) tallest_m = std::max(tallest_m, b["size"].get<double>());
-  ASSERT_LT(tallest_m + kBystanderClearanceM, 0.12) << "the example's blocks are taller than this test assumes";
-  // Low but clear of every block: loads as written, no warning.
-  doc["bystanders"] = {Bystander(1.0, 2.0, {-0.3, 0.02}, {0.3, 0.05}, 0.12)};
-  ScenarioLoadResult r = ParseScenario(doc.dump(), "low.json");
-  ASSERT_TRUE(r.status.ok()) << r.status.message();
-  EXPECT_TRUE(r.warnings.empty());
-  EXPECT_DOUBLE_EQ(r.scenario.bystanders[0].height_m, 0.12 + kBystanderHandDepthM);
-  // The format's lowest request, with a block taller than it: raised just
-  // enough to clear the block, and the file says so.
-  doc["blocks"][0]["size"] = 0.095;
-  doc["bystanders"] = {Bystander(1.0, 2.0, {-0.3, 0.02}, {0.3, 0.05}, 0.10)};
-  r = ParseScenario(doc.dump(), "low.json");
-  ASSERT_TRUE(r.status.ok()) << r.status.message();
-  ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("bystanders[0].height: the hand at 0.100 m would touch the tallest block (0.095 m)"),
-            std::string::npos)
-      << r.warnings[0];
-  EXPECT_NEAR(r.scenario.bystanders[0].height_m, 0.095 + kBystanderClearanceM + kBystanderHandDepthM, 1e-12);
+  EXPECT_DOUBLE_EQ(b.height_m, 0.25);
 }
 
 TEST(ScenarioLoader, BadBystandersAreRefusedNamingTheField) {
@@ -310,10 +284,8 @@ TEST(ScenarioLoader, BadBystandersAreRefusedNamingTheField) {
   EXPECT_NE(m3.find("bystanders[0].from: expected a point on the desk"), std::string::npos) << m3;
   const std::string m4 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, -0.5}, 0.2)));
   EXPECT_NE(m4.find("bystanders[0].to: expected a point on the desk"), std::string::npos) << m4;
-  const std::string m5 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.09)));
-  EXPECT_NE(m5.find("bystanders[0].height: expected a height of the hand's underside from 0.10 m"),
-            std::string::npos)
-      << m5;
+  const std::string m5 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.1)));
+  EXPECT_NE(m5.find("bystanders[0].height: expected a height from 0.150 m"), std::string::npos) << m5;
   const std::string m6 = RefusalAfter([](json& d) { d["bystanders"] = {{{"start", 1.0}}}; });
   EXPECT_NE(m6.find("bystanders[0].duration: missing required key"), std::string::npos) << m6;
   const std::string m7 = RefusalAfter([](json& d) { d["bystanders"] = 3; });
