@@ -510,7 +510,11 @@ Status SessionReader::Open(const std::string& dir) {
   metadata_.source = meta["source"];
   metadata_.ablation = meta["ablation"];
   for (const char* key : {"fps", "layout", "summary", "parameters"}) {
-    if (const std::string deep = JsonNestingProblem(meta[key]); !deep.empty()) {
+    // find, not [], so that a key an unfinished session has not written yet
+    // (summary, parameters) stays missing.
+    const auto it = meta.find(key);
+    if (it == meta.end()) continue;
+    if (const std::string deep = JsonNestingProblem(it->second); !deep.empty()) {
       return Status::Error(db_path + ": meta '" + key + "' is corrupt: " + deep);
     }
   }

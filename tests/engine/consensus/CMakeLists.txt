@@ -7,4 +7,4 @@ heed_add_test(heed_consensus_test
 # pixels (a few minutes of CPU), one of them wrong on its own.
 heed_add_test(heed_consensus_end_to_end_test
   SOURCES consensus_end_to_end_test.cc
-  LIBS heed_consensus heed_pipeline)
+  LIBS heed_consensus heed_pipeline heed_scenario_bridge heed_sim)

@@ -14,6 +14,8 @@
 #include "engine/consensus/demonstration_reader.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/recognize_source.h"
+#include "engine/scenario_bridge/recognize_scenario.h"
+#include "engine/sim/scenario.h"
 
 namespace heed {
 namespace {

@@ -75,10 +75,17 @@ std::vector<std::string> ActionsFromMotion(const Scenario& sc) {
 
 TEST(NovelDevset, EveryDemonstrationLoadsAndItsExpectedActionsAreWhatItsMotionShows) {
   ASSERT_EQ(DefaultSet().size(), 40u);
+  int checked = 0;
   for (const auto& s : DefaultSet()) {
     const Scenario sc = Load(s);
+    // A bump may move a place's reference after the place, so the end of a
+    // manipulation shows the place only on desks without bumps (the
+    // distraction generator checks its own desks keep the task).
+    if (s.file_name.find("-distract") != std::string::npos) continue;
     EXPECT_EQ(sc.expected.actions, ActionsFromMotion(sc)) << s.file_name;
+    ++checked;
   }
+  EXPECT_GE(checked, 20);
 }
 
 TEST(NovelDevset, CoversTheFormatsKindsOfTaskAndMotion) {

@@ -11,12 +11,13 @@
 #include "engine/session/session.h"
 #include "engine/task/review_session.h"
 #include "tests/engine/session/session_test_util.h"
+#include "tests/support/temp_dir.h"
 
 namespace heed {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using testing::FreshTempDir;
 using testing::WriteTinySession;
 
 nlohmann::json Recognition() {
@@ -48,7 +49,7 @@ std::vector<SessionEdit> EditsOf(const std::string& dir) {
 // Every undo step's edits reach the session's log and the review folder's
 // journal together, and the log reads back to the same draft.
 TEST(SessionEditSink, KeepsEachUndoStepWithTheReviewFolderAndReadsBack) {
-  const std::string root = TempDir("review_sink");
+  const std::string root = FreshTempDir("review_sink");
   const std::string session_dir = root + "/session";
   ASSERT_TRUE(WriteTinySession(session_dir, 2).ok());
   ReviewSession review;
@@ -83,7 +84,7 @@ TEST(SessionEditSink, KeepsEachUndoStepWithTheReviewFolderAndReadsBack) {
 // by another writer past the busy timeout is the same path) refuses the
 // edit, and the review folder's journal does not keep it either.
 TEST(SessionEditSink, AnEditTheSessionCannotKeepIsNotInTheReviewFolder) {
-  const std::string root = TempDir("review_sink_refused");
+  const std::string root = FreshTempDir("review_sink_refused");
   const std::string session_dir = root + "/session";
   ASSERT_TRUE(WriteTinySession(session_dir, 2).ok());
   ReviewSession review;
@@ -107,7 +108,7 @@ TEST(SessionEditSink, AnEditTheSessionCannotKeepIsNotInTheReviewFolder) {
 }
 
 TEST(SessionReview, AFolderThatIsNotASessionOrABadEditIsNamed) {
-  const std::string root = TempDir("review_read");
+  const std::string root = FreshTempDir("review_read");
   SessionReview read;
   Status st = ReadSessionReview(root, &read);
   ASSERT_FALSE(st.ok());

@@ -21,6 +21,7 @@
 #include "engine/session/session_csv.h"
 #include "engine/session/session_recording.h"
 #include "tests/engine/session/session_test_util.h"
+#include "tests/support/temp_dir.h"
 
 namespace heed {
 namespace {
@@ -34,7 +35,7 @@ bool Has(const std::string& text, const std::string& part) { return text.find(pa
 
 void ExpectFramesBitExact(const std::string& dir, int n) {
   SessionReader reader;
-  ASSERT_TRUE(reader.Open(dir).ok());
+  { const Status opened = reader.Open(dir); ASSERT_TRUE(opened.ok()) << opened.message(); }
   ASSERT_EQ(reader.frames().size(), static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     StereoFrame want, got;
@@ -87,7 +88,7 @@ TEST(Session, CommitsInBatchesOfAtMostOneSecond) {
   }
   // Not finished: a reader sees the committed batches only, as after a crash.
   SessionReader reader;
-  ASSERT_TRUE(reader.Open(dir).ok());
+  { const Status opened = reader.Open(dir); ASSERT_TRUE(opened.ok()) << opened.message(); }
   EXPECT_EQ(reader.frames().size(), 60u);
   EXPECT_TRUE(reader.recovered());
   EXPECT_TRUE(Has(reader.message(), "60 frames recovered")) << reader.message();
@@ -228,7 +229,7 @@ TEST(SessionBadInput, NewerSchemaIsRefusedWithItsVersion) {
 
 TEST(SessionBadInput, ASchemaVersionWithTrailingLettersIsRefused) {
   // Before: std::stoi read "2abc" as 2 and the session opened.
-  const std::string dir = TempDir("schema-letters");
+  const std::string dir = FreshTempDir("schema-letters");
   ASSERT_TRUE(WriteTinySession(dir, 2).ok());
   {
     SqliteDb db;
@@ -257,7 +258,7 @@ TEST(SessionBadInput, RandomBytesOnATablesPageAreDamageNotAnIdenticalReplay) {
   // Before: 4 KiB of random bytes on the blocks table's page went unseen
   // (replay compares the frames' traces, not that table): "0 differ; task
   // identical", while SQLite's integrity check failed.
-  const std::string dir = TempDir("damaged-page");
+  const std::string dir = FreshTempDir("damaged-page");
   ASSERT_TRUE(WriteTinySession(dir, 40).ok());
   const std::string db_path = dir + "/session.sqlite";
   int64_t page = 0, page_size = 0;
@@ -280,7 +281,7 @@ TEST(SessionBadInput, RandomBytesOnATablesPageAreDamageNotAnIdenticalReplay) {
 TEST(SessionBadInput, XoredBytesInAChunksVideoAreDamageNamingFileAndFrame) {
   // Before: the damaged video decoded to other pixels without a word, and
   // replay reported them as ordinary "frames differ".
-  const std::string dir = TempDir("damaged-video");
+  const std::string dir = FreshTempDir("damaged-video");
   ASSERT_TRUE(WriteTinySession(dir, 30).ok());
   SessionReader probe;
   ASSERT_TRUE(probe.Open(dir).ok());
@@ -312,7 +313,7 @@ TEST(SessionBadInput, XoredBytesInAChunksVideoAreDamageNamingFileAndFrame) {
 
 TEST(SessionBadInput, ASessionOfNoFramesDoesNotReplayAsIdentical) {
   // Before: ReplaySession compared nothing and reported "identical" (exit 0).
-  const std::string dir = TempDir("no-frames");
+  const std::string dir = FreshTempDir("no-frames");
   ASSERT_TRUE(WriteTinySession(dir, 0).ok());
   SessionReader reader;
   ASSERT_TRUE(reader.Open(dir).ok());
