@@ -66,7 +66,7 @@ struct BlockTrackerOptions {
   // carried along the camera's line of sight and the camera's depth is
   // taken. On the development set the one-camera depth of a block whose
   // tags the grasping hand half covers was 7-9 cm too near the camera at
-  // the lift (task1-sloppy-r1, task2-slow-r2), which cut the carry short
+  // the lift (a sloppy and a slow teacher's grasp), which cut the carry short
   // or reversed it. Default 0.12 m; 0 = off.
   double max_lift_prior_depth_gap_m = 0.12;
   bool Check(std::string* error) const;

@@ -280,8 +280,8 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
     // A block this camera saw last frame and not now may have left its
     // window, or the hand covers it: it is searched for at once in a window
     // reaching as far as it could have gone in one frame, so that a fast
-    // lowering is not seen only at the next whole-frame pass (task2-fast-r3's
-    // moveDown(3) was lost that way when nothing searched for it).
+    // lowering is not seen only at the next whole-frame pass (a fast
+    // lowering's moveDown was lost that way when nothing searched for it).
     const double dt = std::max(0.0, t_s - last_t_s_);
     std::vector<cv::Rect> lost_windows;
     for (int id : seen_blocks_[c]) {

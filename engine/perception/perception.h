@@ -53,7 +53,7 @@ struct PerceptionOptions {
   // grid (TagDetector::DetectInRegions), so they see the whole frame's
   // binary image. Defaults true, 10, 0.5, 12 px, 1.0 m/s, 0.5 (true since
   // the grid alignment: before it, windows found a half-covered face the
-  // whole frame does not, and task1-sloppy-r4 lost its last
+  // whole frame does not, and a sloppy teacher's demonstration lost its last
   // placeLeftOf(4,1); docs/performance.md).
   //
   // A block at rest (tracked, slower than window_rest_speed_mps) keeps

@@ -15,16 +15,17 @@ struct StaleGapBridgeOptions {
   // (10 s at 30 fps): a fast lift or set-down under the hand, with motion
   // blur on the tags, hides a block for up to about a second, and hesitant
   // and slow demonstrators hold a block hidden in the hand for 3-8.5 s from
-  // the grasp (on the development set 300 recovers task2-slow-r1, hidden
-  // 8.5 s, over 150, and loses nothing; 150 recovered task2-hesitant-r1
-  // over 90). Recognition runs this far behind the cameras.
+  // the grasp (on the development set 300 recovers a slow teacher's block
+  // hidden 8.5 s, which 150 loses, and loses nothing; 150 recovered a
+  // hesitant teacher's that 90 lost). Recognition runs this far behind the
+  // cameras.
   int lag_frames = 300;
   // A gap is filled only when the block moved at least this far across it
   // (metres, default 0: every gap within the window). A frozen (stale)
   // position is no evidence to recognition, so filling even a gap where the
   // block stayed put lets a block hidden by the hand that sets it down, or
   // a reference hidden by the hand beside it, still count as at rest
-  // (task1-sloppy-r2 lost its placeLeftOf(1,4) at 0.005 m).
+  // (at 0.005 m a sloppy teacher's hidden set-down lost its place).
   double min_gap_motion_m = 0.0;
   // One-camera depth: while only one camera sees a block, the tracker keeps
   // the depth along that camera's line from the track, so a block that
@@ -44,7 +45,7 @@ struct StaleGapBridgeOptions {
   // this per frame is the camera's noise. Default 0.0005 m. A linear ramp
   // in time, tried first, spread the descent of a block set down in the
   // line of sight over the seconds it then lay still, too slow for
-  // moveDown (task2-sloppy-r2, slow-r2 and hesitant-r3 lost theirs).
+  // moveDown (three set-downs in the line of sight lost theirs).
   double across_line_noise_m = 0.0005;
   // A block cannot be inside the table: a one-camera position lower than
   // resting on it (centre below half the block's size) is moved along the
@@ -62,7 +63,7 @@ struct StaleGapBridgeOptions {
   // development set a straight line across such gaps lost a moveUp or
   // moveDown in five demonstrations (a diagonal looks like a carry alone),
   // and taking only gaps that start or end on the table one more (a slow
-  // lift hidden half-way up, task2-hesitant-r5).
+  // lift hidden half-way up).
   double min_leg_m = 0.02;
   bool Check(std::string* error) const;
 };

@@ -124,7 +124,7 @@ std::vector<TagDetection> TagDetector::DetectInRegions(const cv::Mat& image, con
   // The library thresholds the (decimated) image by the min and max of
   // 4x4-pixel tiles counted from the image's corner. A window whose corner
   // is not on that grid sees other tiles, so a different binary image: it
-  // then finds quads the whole frame does not (task1-sloppy-r4: a half
+  // then finds quads the whole frame does not (measured: a half
   // covered block face read at hamming 2, 17 mm off) and misses some it
   // finds. Windows start and end on the whole frame's tile grid, so inside
   // them the thresholds are the whole frame's.

@@ -280,7 +280,8 @@ Eigen::Vector3d RelevanceTracker::ShakeSample(const TrackedBlock& block, const B
   // the one-camera sample keeps the previous sample's depth along the line
   // and only its motion across the line counts. On the development set the
   // depth flips registered an untouched block, a block being lifted and a
-  // block being carried (task2-hesitant-r5, slow-r2, slow-r3); with this
+  // block being carried (three demonstrations by hesitant and slow
+  // teachers); with this
   // rule none, and every 3-D recognition of the shaken block 4 stays.
   const Eigen::Vector3d& p = block.position_in_world;
   if (block.seen_by != 1 || block.single_camera_line.isZero() || !shake.last_world_sample) return p;

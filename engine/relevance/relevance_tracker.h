@@ -103,7 +103,7 @@ struct RelevanceOptions {
   // farther than knock_reach_m along the table (knock_reach_one_camera_m).
   // A knock slides a block a few centimetres without lifting it; a grasp
   // lifts it, or slides it farther. Without this a bumped untouched block
-  // became relevant (TRV 31 for a 4 cm knock, devset task1-fast-r1-distract)
+  // became relevant (TRV 31 for a 4 cm knock between two steps)
   // and could close a place's decision before its reference was (default
   // true, with confirm_by_displacement).
   bool confirm_deliberate = true;

@@ -29,7 +29,8 @@ struct RelevanceOptions;
 // is held up in the air (lifted as above, a stale block where it was last
 // seen): a hesitant teacher lifts, stops, carries, stops and lowers in
 // bursts shorter than persist_s with pauses longer than run_gap_s between
-// them (devset task1-hesitant-r4-distract: no burst reached 1 s). With persist_s 0 and confirmation off this is eq. (1) bit
+// them (measured on a hesitant teacher's stop-and-go carry: no burst
+// reached 1 s). With persist_s 0 and confirmation off this is eq. (1) bit
 // for bit. Shared by RelevanceTracker and the re-decision of a recorded
 // demonstration (ApplyRelevanceChanges), which feed it the same inputs.
 class TrvIntegrator {
