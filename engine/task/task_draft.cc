@@ -92,17 +92,13 @@ TaskDraft TaskDraft::FromRecognition(std::string name, const std::vector<Recogni
     reg.frame = r.frame;
     s.registrations.push_back(reg);
   }
+  Reindex(&s);
   draft.current_ = s;
   return draft;
 }
 
 Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
-  auto find = [state](int id) -> int {
-    for (size_t i = 0; i < state->steps.size(); ++i) {
-      if (state->steps[i].id == id) return static_cast<int>(i);
-    }
-    return -1;
-  };
+  auto find = [state](int id) -> int { return IndexOf(*state, id); };
   const std::string what = std::string(EditKindName(edit.kind)) + ": ";
   auto need_step = [&](int* index) -> Status {
     *index = find(edit.step_id);
@@ -119,6 +115,7 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
       if (edit.kind == EditKind::kDelete) {
         if (state->steps[i].provenance.recognized) state->deleted.push_back(state->steps[i]);
         state->steps.erase(state->steps.begin() + i);
+        Reindex(state);
       } else {
         state->steps[i].review =
             edit.kind == EditKind::kConfirm ? ReviewState::kConfirmed : ReviewState::kRejected;
@@ -146,6 +143,7 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
       step.action = edit.action;
       step.review = ReviewState::kEdited;
       state->steps.insert(state->steps.begin() + edit.index, step);
+      Reindex(state);
       return Status::Ok();
     }
     case EditKind::kMove: {
@@ -158,6 +156,7 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
       TaskStep step = state->steps[i];
       state->steps.erase(state->steps.begin() + i);
       state->steps.insert(state->steps.begin() + edit.index, step);
+      Reindex(state);
       return Status::Ok();
     }
     case EditKind::kRegister: {
@@ -301,6 +300,18 @@ void TaskDraft::MergeRecognition(const std::vector<RecognizedAction>& actions, S
   }
   state->steps = std::move(kept);
   state->deleted = std::move(deleted);
+  Reindex(state);
+}
+
+void TaskDraft::Reindex(State* state) {
+  state->index_of_id.clear();
+  state->index_of_id.reserve(state->steps.size());
+  for (size_t i = 0; i < state->steps.size(); ++i) state->index_of_id[state->steps[i].id] = i;
+}
+
+int TaskDraft::IndexOf(const State& state, int id) {
+  const auto at = state.index_of_id.find(id);
+  return at == state.index_of_id.end() ? -1 : static_cast<int>(at->second);
 }
 
 Status TaskDraft::Rebuild(const std::vector<TaskEdit>& log, State* out) const {
@@ -484,10 +495,8 @@ std::vector<int> TaskDraft::registered() const {
 }
 
 const TaskStep* TaskDraft::Find(int step_id) const {
-  for (const TaskStep& s : current_.steps) {
-    if (s.id == step_id) return &s;
-  }
-  return nullptr;
+  const int i = IndexOf(current_, step_id);
+  return i < 0 ? nullptr : &current_.steps[i];
 }
 
 Status TaskDraft::Approve(ApprovedTask* task) const {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -209,7 +210,15 @@ class TaskDraft {
     // same action again matches one of these and does not bring it back.
     std::vector<TaskStep> deleted;
     int next_id = 1;
+    // Where each step id sits in `steps`, so the edits that name a step
+    // (confirm, reject, relabel: one per step when a task is approved) find
+    // it at once; a scan per edit made approving n steps quadratic.
+    // Renewed by Reindex after every change of the steps' order.
+    std::unordered_map<int, size_t> index_of_id;
   };
+  static void Reindex(State* state);
+  // The index of step `id` in state.steps, or -1.
+  static int IndexOf(const State& state, int id);
   Status ApplyToState(const TaskEdit& edit, State* state) const;
   static void MergeRecognition(const std::vector<RecognizedAction>& actions, State* state);
   // The origin with `log` applied, or the first failure.

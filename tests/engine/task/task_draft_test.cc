@@ -63,6 +63,39 @@ TEST(TaskDraft, EditsChangeStepsAndAreLogged) {
   EXPECT_EQ(task.registered, std::vector<int>({4}));
 }
 
+// Edits name steps by id and the draft finds them through an index of ids:
+// after every change of order (insert, move, delete, undo, a recognition
+// update) each id must still lead to its own step.
+TEST(TaskDraft, EveryStepIsFoundByItsIdAfterEachChangeOfOrder) {
+  TaskDraft d = Task1Draft();
+  const auto each_id_finds_its_step = [&d](const char* after) {
+    for (size_t i = 0; i < d.steps().size(); ++i) {
+      const TaskStep* found = d.Find(d.steps()[i].id);
+      ASSERT_NE(found, nullptr) << after << ": id " << d.steps()[i].id;
+      EXPECT_EQ(found, &d.steps()[i]) << after << ": id " << d.steps()[i].id << " leads to another step";
+    }
+  };
+  const int up = d.steps()[0].id, place = d.steps()[3].id;
+  int inserted = -1;
+  ASSERT_TRUE(d.Insert(0, TaskAction{"moveUp", {4}}, &inserted).ok());
+  each_id_finds_its_step("insert at the front");
+  ASSERT_TRUE(d.Move(place, 1).ok());
+  each_id_finds_its_step("move");
+  ASSERT_TRUE(d.Confirm(place).ok());
+  EXPECT_EQ(d.steps()[1].review, ReviewState::kConfirmed) << "the confirm reached another step";
+  ASSERT_TRUE(d.Delete(up).ok());
+  each_id_finds_its_step("delete");
+  EXPECT_EQ(d.Find(up), nullptr);
+  ASSERT_FALSE(d.Confirm(up).ok()) << "a deleted step's id still confirms";
+  ASSERT_TRUE(d.Undo().ok());
+  each_id_finds_its_step("undo of the delete");
+  ASSERT_NE(d.Find(up), nullptr);
+  ASSERT_TRUE(d.UpdateRecognition({Rec("moveUp", {1}, 10), Rec("moveDown", {1}, 60)}).ok());
+  each_id_finds_its_step("a recognition update");
+  ASSERT_TRUE(d.Reject(inserted).ok());
+  EXPECT_EQ(d.Find(inserted)->review, ReviewState::kRejected);
+}
+
 TEST(TaskDraft, FailedEditChangesNothingAndSaysWhy) {
   TaskDraft d = Task1Draft();
   Status s = d.Confirm(99);

@@ -252,9 +252,10 @@ TEST(TaskExport, ARegisteredBlockThatIsNotOnTheDeskIsRefused) {
 }
 
 TEST(TaskExport, ExportingManyActionsTakesTimeLinearInTheirNumber) {
-  // Before: approving each step copied the whole draft, so 16,000 actions
-  // took 17 s and 100,000 over a minute. Counted, not timed: the draft's
-  // copies of its steps per approved step stay constant.
+  // Approving each step once copied the whole draft and then looked its id
+  // up by a scan: 100,000 actions took 85 s. Each confirm now finds its step
+  // by the draft's id index; a quadratic path again runs this test past the
+  // suite's timeout (no timing assertion here).
   std::vector<RecognizedAction> actions;
   for (int i = 0; i < 100000; ++i) actions.push_back(Rec(i % 2 ? "moveDown" : "moveUp", {1}, 10 * i));
   const RecognitionRead read{Status::Ok(), actions, {}};
