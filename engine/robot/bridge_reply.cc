@@ -1,5 +1,8 @@
 #include "engine/robot/bridge_reply.h"
 
+#include <initializer_list>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "engine/robot/rosbridge.h"
@@ -39,6 +42,71 @@ std::string IdOf(const Json& m) {
   return "id " + Excerpt(WriteRosbridgeMessage(*it), 80);
 }
 
+// What every reply to a request of ours shares, before its own fields are
+// read: parsed as rosbridge JSON; a `status` message (an error for this
+// request, or one that names none, is the bridge's own failure; any other is
+// only reported); a reply to another request (a late message of an earlier
+// goal or dry run: one canceled, timed out or not confirmed, and no reason to
+// distrust the stream); or a reply to this one in one of `ops`.
+struct Envelope {
+  enum class Kind { kMalformed, kBridgeError, kOther, kThis };
+  Kind kind = Kind::kOther;
+  std::string text;  // the reason (malformed, bridge error) or what the message was (other)
+  Json message;
+  std::string op;
+};
+
+Envelope ReadEnvelope(const std::string& text, const std::string& id, std::initializer_list<const char*> ops,
+                      const char* request) {
+  Envelope e;
+  std::string why;
+  if (!ParseRosbridgeMessage(text, &e.message, &why)) {
+    e.kind = Envelope::Kind::kMalformed;
+    e.text = "malformed reply from the robot: " + why;
+    return e;
+  }
+  const Json& m = e.message;
+  e.op = m["op"].get<std::string>();
+  if (e.op == "status") {
+    if (JsonString(m, "level") == "error" && (!m.contains("id") || IsFor(m, id))) {
+      e.kind = Envelope::Kind::kBridgeError;
+      e.text = "the robot's rosbridge server reported an error: " + JsonString(m, "msg");
+    } else {
+      e.text = "status " + JsonString(m, "level") + ": " + JsonString(m, "msg");
+    }
+    return e;
+  }
+  const bool a_reply = e.op == "action_feedback" || e.op == "action_result" || e.op == "service_response";
+  if (a_reply && !IsFor(m, id)) {
+    e.text = e.op + " of another request (" + IdOf(m) + ")";
+    return e;
+  }
+  for (const char* op : ops) {
+    if (e.op == op) {
+      e.kind = Envelope::Kind::kThis;
+      return e;
+    }
+  }
+  e.kind = Envelope::Kind::kMalformed;
+  e.text = std::string("unexpected reply from the robot to ") + request + ": op \"" + Excerpt(e.op, 80) + "\"";
+  return e;
+}
+
+// Takes an envelope that is not a reply to this request into `r` (its kind
+// and text); false when the reply's own fields are to be read.
+template <typename Reply>
+bool TookEnvelope(const Envelope& e, Reply* r) {
+  using Kind = typename Reply::Kind;
+  switch (e.kind) {
+    case Envelope::Kind::kThis: return false;
+    case Envelope::Kind::kMalformed: r->kind = Kind::kMalformed; break;
+    case Envelope::Kind::kBridgeError: r->kind = Kind::kBridgeError; break;
+    case Envelope::Kind::kOther: r->kind = Kind::kOther; break;
+  }
+  r->text = e.text;
+  return true;
+}
+
 }  // namespace
 
 GoalReply ReadGoalReply(const std::string& text, const std::string& goal_id) {
@@ -48,32 +116,10 @@ GoalReply ReadGoalReply(const std::string& text, const std::string& goal_id) {
     r.text = std::move(why);
     return r;
   };
-  Json m;
-  std::string why;
-  if (!ParseRosbridgeMessage(text, &m, &why)) return malformed("malformed reply from the robot: " + why);
-  const std::string op = m["op"].get<std::string>();
-  if (op == "status") {
-    // Protocol-level errors: one for this goal, or one that names no goal.
-    if (JsonString(m, "level") == "error" && (!m.contains("id") || IsFor(m, goal_id))) {
-      r.kind = GoalReply::Kind::kBridgeError;
-      r.text = "the robot's rosbridge server reported an error: " + JsonString(m, "msg");
-      return r;
-    }
-    r.text = "status " + JsonString(m, "level") + ": " + JsonString(m, "msg");
-    return r;
-  }
-  if (op == "action_feedback" || op == "action_result" || op == "service_response") {
-    if (!IsFor(m, goal_id)) {
-      // A late message of an earlier goal or dry run (one canceled, timed
-      // out or not confirmed): not this goal's, and no reason to distrust the
-      // stream.
-      r.text = op + " of another request (" + IdOf(m) + ")";
-      return r;
-    }
-    if (op == "service_response") return malformed("unexpected reply from the robot to a goal: op \"service_response\"");
-  } else {
-    return malformed("unexpected reply from the robot to a goal: op \"" + Excerpt(op, 80) + "\"");
-  }
+  const Envelope e = ReadEnvelope(text, goal_id, {"action_feedback", "action_result"}, "a goal");
+  if (TookEnvelope(e, &r)) return r;
+  const Json& m = e.message;
+  const std::string& op = e.op;
   const Json values = m.contains("values") ? m["values"] : Json();
   if (op == "action_feedback") {
     StepProgress& p = r.progress;
@@ -131,30 +177,9 @@ ServiceReply ReadServiceReply(const std::string& text, const std::string& reques
     r.text = std::move(why);
     return r;
   };
-  Json m;
-  std::string why;
-  if (!ParseRosbridgeMessage(text, &m, &why)) return malformed("malformed reply from the robot: " + why);
-  const std::string op = m["op"].get<std::string>();
-  if (op == "status") {
-    if (JsonString(m, "level") == "error" && (!m.contains("id") || IsFor(m, request_id))) {
-      r.kind = ServiceReply::Kind::kBridgeError;
-      r.text = "the robot's rosbridge server reported an error: " + JsonString(m, "msg");
-      return r;
-    }
-    r.text = "status " + JsonString(m, "level") + ": " + JsonString(m, "msg");
-    return r;
-  }
-  if (op == "action_feedback" || op == "action_result" || op == "service_response") {
-    if (!IsFor(m, request_id)) {
-      r.text = op + " of another request (" + IdOf(m) + ")";
-      return r;
-    }
-    if (op != "service_response") {
-      return malformed("unexpected reply from the robot to a dry run: op \"" + op + "\"");
-    }
-  } else {
-    return malformed("unexpected reply from the robot to a dry run: op \"" + Excerpt(op, 80) + "\"");
-  }
+  const Envelope e = ReadEnvelope(text, request_id, {"service_response"}, "a dry run");
+  if (TookEnvelope(e, &r)) return r;
+  const Json& m = e.message;
   if (!m.contains("result") || !m["result"].is_boolean()) {
     return malformed("malformed service_response: no boolean \"result\"");
   }
