@@ -417,7 +417,9 @@ struct SimonServer::Impl {
       values = {{rosbridge::kFieldOk, false}, {rosbridge::kFieldStep, 0}, {rosbridge::kFieldReason, s.message()}};
     } else {
       DryRunResult r = DryRun(SimonWorld(desk, options.world), task.steps);
-      values = {{rosbridge::kFieldOk, r.ok}, {rosbridge::kFieldStep, r.failed_step}, {rosbridge::kFieldReason, r.reason}};
+      values = {{rosbridge::kFieldOk, r.status.ok()},
+                {rosbridge::kFieldStep, r.failed_step},
+                {rosbridge::kFieldReason, r.status.message()}};
     }
     Log("dry run " + id_text + ": " +
         (values[rosbridge::kFieldOk].get<bool>()

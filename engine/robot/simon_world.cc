@@ -236,16 +236,14 @@ DryRunResult DryRun(const SimonWorld& world, const std::vector<TaskAction>& step
   for (size_t i = 0; i < steps.size(); ++i) {
     Status s = copy.Step(steps, i);
     if (!s.ok()) {
-      result.ok = false;
+      result.status = s;
       result.failed_step = static_cast<int>(i) + 1;
-      result.reason = s.message();
       return result;
     }
   }
   if (Status s = copy.Finish(); !s.ok()) {
-    result.ok = false;
+    result.status = s;
     result.failed_step = static_cast<int>(steps.size());
-    result.reason = s.message();
   }
   return result;
 }

@@ -92,12 +92,12 @@ class SimonWorld {
 // not a desk a robot can stand in front of; the reason names the block(s).
 Status CheckSimonDesk(const TaskDesk& desk, const SimonWorldOptions& options);
 
-// A dry run: carries the whole task out on a copy of the world. `failed_step`
-// is 1-based (0 when the task can be done).
+// A dry run: carries the whole task out on a copy of the world. `status`
+// says why the task cannot be done; `failed_step` is the 1-based step that
+// failed (0 when the task can be done).
 struct DryRunResult {
-  bool ok = true;
+  Status status;
   int failed_step = 0;
-  std::string reason;
 };
 DryRunResult DryRun(const SimonWorld& world, const std::vector<TaskAction>& steps);
 

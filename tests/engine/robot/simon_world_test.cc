@@ -117,11 +117,11 @@ TEST(SimonWorld, PlacesGeneraliseToAnotherLayoutOfTheSameBlocks) {
   // The carry of 1 to the right of 4 now goes right, not left as taught:
   // the absolute move does not generalise, so the taught moveLeft(1) is refused.
   DryRunResult taught = DryRun(w, steps);
-  EXPECT_FALSE(taught.ok);
+  EXPECT_FALSE(taught.status.ok());
   EXPECT_EQ(taught.failed_step, 2);
   // Without the absolute carries the relational task carries over.
   const auto relational = Parse({"moveUp(1)", "placeRightOf(1,4)", "moveUp(4)", "placeRightOf(4,1)"});
-  ASSERT_TRUE(DryRun(w, relational).ok);
+  ASSERT_TRUE(DryRun(w, relational).status.ok());
   ASSERT_TRUE(RunAll(&w, relational).ok());
   EXPECT_NEAR(w.FindBlock(1)->x_m, 0.28, 1e-12);
   EXPECT_NEAR(w.FindBlock(4)->x_m, 0.36, 1e-12);
@@ -131,9 +131,9 @@ TEST(SimonWorld, PlacesGeneraliseToAnotherLayoutOfTheSameBlocks) {
 TEST(SimonWorld, DryRunNamesTheStepAndMovesNothing) {
   SimonWorld w(Row({{1, 0.15}, {4, -0.3}}));
   const DryRunResult r = DryRun(w, Parse({"moveUp(1)", "placeRightOf(1,4)", "moveUp(9)"}));
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.status.ok());
   EXPECT_EQ(r.failed_step, 3);
-  EXPECT_NE(r.reason.find("unknown block 9"), std::string::npos);
+  EXPECT_NE(r.status.message().find("unknown block 9"), std::string::npos);
   EXPECT_EQ(w.FindBlock(1)->x_m, 0.15);
   EXPECT_EQ(w.held_block(), -1);
 }
