@@ -85,6 +85,8 @@ json ScenarioDoc(int task, const Persona& persona, int rep, long long seed) {
 }  // namespace
 
 bool DevsetOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (repetitions < 1 || repetitions > 100) {
     *error = "repetitions must be from 1 to 100";
     return false;

@@ -15,6 +15,8 @@
 namespace heed {
 
 bool EvaluatorOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (jobs < 1 || jobs > 64) {
     *error = "jobs must be from 1 to 64";
     return false;

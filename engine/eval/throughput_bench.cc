@@ -23,6 +23,8 @@
 namespace heed {
 
 bool ThroughputBenchOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (frames < 0) return *error = "frames must be >= 0", false;
   if (threads < 1 || threads > 64) return *error = "threads must be from 1 to 64", false;
   return true;

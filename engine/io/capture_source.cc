@@ -137,6 +137,8 @@ SourceStatus VideoFileSource::SideStopped(int c, const std::string& what) const 
 }
 
 bool CameraSourceOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (width_px < 0) return *error = "width_px must be >= 0", false;
   if (height_px < 0) return *error = "height_px must be >= 0", false;
   if (!(fps >= 0)) return *error = "fps must be >= 0", false;

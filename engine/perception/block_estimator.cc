@@ -55,6 +55,8 @@ double RmsReprojection(const std::vector<cv::Point3d>& object,
 }  // namespace
 
 bool BlockEstimatorOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(max_reprojection_rms_px > 0)) return *error = "max_reprojection_rms_px must be positive", false;
   if (!(ambiguity_ratio >= 1)) return *error = "ambiguity_ratio must be >= 1", false;
   if (!(warm_start_max_rms_px >= 0)) return *error = "warm_start_max_rms_px must be >= 0", false;

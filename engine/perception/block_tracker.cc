@@ -9,6 +9,8 @@
 namespace heed {
 
 bool BlockTrackerOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(velocity_smoothing > 0 && velocity_smoothing <= 1)) {
     return *error = "velocity_smoothing must be in (0, 1]", false;
   }

@@ -14,6 +14,8 @@
 namespace heed {
 
 bool PerceptionOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   std::string inner;
   if (!detector.Check(&inner)) return *error = "detector." + inner, false;
   if (!registration.Check(&inner)) return *error = "registration." + inner, false;

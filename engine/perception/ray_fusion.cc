@@ -27,6 +27,8 @@ double DistanceToLine(const Eigen::Vector3d& p, const Ray3d& r) {
 }  // namespace
 
 bool RayFusionOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(min_angle_deg > 0 && min_angle_deg < 90)) {
     return *error = "min_angle_deg must be in (0, 90)", false;
   }

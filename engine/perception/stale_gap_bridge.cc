@@ -9,6 +9,8 @@
 namespace heed {
 
 bool StaleGapBridgeOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (lag_frames < 2 || lag_frames > 600) {
     *error = "StaleGapBridgeOptions.lag_frames must be from 2 to 600";
     return false;

@@ -10,6 +10,8 @@
 namespace heed {
 
 bool TableRegistrationOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (min_markers < 1) return *error = "min_markers must be >= 1", false;
   if (!(max_reprojection_rms_px > 0)) return *error = "max_reprojection_rms_px must be positive", false;
   if (!(smoothing > 0 && smoothing <= 1)) return *error = "smoothing must be in (0, 1]", false;

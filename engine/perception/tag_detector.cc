@@ -13,6 +13,8 @@
 namespace heed {
 
 bool TagDetectorOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(quad_decimate >= 1.0)) return *error = "quad_decimate must be >= 1", false;
   if (!(quad_sigma > -10 && quad_sigma < 10)) return *error = "quad_sigma must be in (-10, 10)", false;
   if (nthreads < 1) return *error = "nthreads must be >= 1", false;

@@ -8,6 +8,8 @@
 namespace heed {
 
 bool LiveReconcilerOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (confirm_window_frames < 0) {
     *error = "LiveReconcilerOptions.confirm_window_frames must be >= 0";
     return false;

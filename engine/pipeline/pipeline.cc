@@ -11,6 +11,8 @@
 namespace heed {
 
 bool PipelineOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   std::string inner;
   if (!perception.Check(&inner)) {
     *error = "perception." + inner;

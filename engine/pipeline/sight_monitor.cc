@@ -18,6 +18,8 @@ std::string Seconds(double s) {
 }  // namespace
 
 bool SightMonitorOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(std::isfinite(lost_s) && lost_s > 0)) {
     *error = "lost_s must be a positive number of seconds";
     return false;

@@ -11,6 +11,8 @@
 namespace heed {
 
 bool RelevanceOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(alpha >= 0)) {
     *error = "RelevanceOptions.alpha must be >= 0";
     return false;

@@ -10,6 +10,8 @@
 namespace heed {
 
 bool ShakeOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(window_s > 0)) {
     *error = "ShakeOptions.window_s must be > 0";
     return false;

@@ -12,6 +12,8 @@
 namespace heed {
 
 bool NormalizationOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(range_max > 0)) {
     *error = "NormalizationOptions.range_max must be > 0";
     return false;
@@ -24,6 +26,8 @@ bool NormalizationOptions::Check(std::string* error) const {
 }
 
 bool MotionSaliencyOptions::Check(std::string* error) const {
+  std::string unused;
+  if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(noise_floor_px >= 0)) {
     *error = "MotionSaliencyOptions.noise_floor_px must be >= 0";
     return false;
