@@ -77,30 +77,25 @@ int RunBench(const std::vector<std::string>& args) {
   std::string json_path;
   std::vector<std::pair<int, int>> resolutions = {{640, 480}, {1280, 720}};
   ThroughputBenchOptions options;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintBenchHelp();
       return 0;
     } else if (a == "--json") {
-      json_path = value();
+      json_path = in.Value();
     } else if (a == "--threads") {
-      options.threads = static_cast<int>(WholeNumberOption(a, value(), 1, 256));
+      options.threads = static_cast<int>(WholeNumberOption(a, in.Value(), 1, 256));
     } else if (a == "--frames") {
-      options.frames = static_cast<int>(WholeNumberOption(a, value(), 0, 1000000));
+      options.frames = static_cast<int>(WholeNumberOption(a, in.Value(), 0, 1000000));
     } else if (a == "--resolutions") {
-      const std::string text = value();
+      const std::string text = in.Value();
       if (!ParseResolutions(text, &resolutions)) {
         std::fprintf(stderr, "heed bench: --resolutions '%s': expected WxH[,WxH...]\n", text.c_str());
         return 2;
       }
     } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "heed bench: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("bench", a);
     } else {
       for (const auto& f : ExpandScenarioArgument(a)) files.push_back(f);
     }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/consensus/consensus.h"
 #include "engine/consensus/consensus_json.h"
 #include "engine/consensus/demonstration_reader.h"
@@ -48,22 +49,17 @@ void PrintConsensusHelp() {
 int RunConsensus(const std::vector<std::string>& args) {
   std::vector<std::string> inputs;
   std::string json_path, text_path;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintConsensusHelp();
       return 0;
     } else if (a == "--json") {
-      json_path = value();
+      json_path = in.Value();
     } else if (a == "--text") {
-      text_path = value();
+      text_path = in.Value();
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed consensus: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("consensus", a);
     } else {
       inputs.push_back(a);
     }

@@ -15,8 +15,8 @@ int RunDevset(const std::vector<std::string>& args) {
   DevsetOptions options;
   NovelDevsetOptions novel_options;
   bool novel = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       std::printf(
           "usage: heed devset --out DIR [--seed N] [--repetitions N] [--distraction]\n"
@@ -39,23 +39,19 @@ int RunDevset(const std::vector<std::string>& args) {
           "fast, slow, hesitant, sloppy, careful");
       return 0;
     }
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
     if (a == "--out") {
-      out = value();
+      out = in.Value();
     } else if (a == "--seed") {
-      options.seed = WholeNumberOption(a, value(), 0, std::numeric_limits<long long>::max() / 100000 - 1);
+      options.seed = WholeNumberOption(a, in.Value(), 0, std::numeric_limits<long long>::max() / 100000 - 1);
       novel_options.seed = options.seed;
     } else if (a == "--novel") {
       novel = true;
     } else if (a == "--count") {
-      novel_options.count = static_cast<int>(WholeNumberOption(a, value(), 2, 1000));
+      novel_options.count = static_cast<int>(WholeNumberOption(a, in.Value(), 2, 1000));
     } else if (a == "--distraction") {
       options.distraction = true;
     } else if (a == "--repetitions") {
-      options.repetitions = static_cast<int>(WholeNumberOption(a, value(), 1, 1000));
+      options.repetitions = static_cast<int>(WholeNumberOption(a, in.Value(), 1, 1000));
     } else {
       std::fprintf(stderr, "heed devset: unknown argument '%s' (see --help)\n", a.c_str());
       return 2;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/consensus/consensus_export.h"
 #include "engine/consensus/consensus_json.h"
 #include "engine/perception/desk_layout.h"
@@ -66,30 +67,25 @@ bool ReadText(const std::string& path, std::string* text, std::string* error) {
 
 int RunExport(const std::vector<std::string>& args) {
   std::string input, out_path, text_path, scenario_path, layout_path, approved_by, name;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintExportHelp();
       return 0;
     } else if (a == "--out") {
-      out_path = value();
+      out_path = in.Value();
     } else if (a == "--text") {
-      text_path = value();
+      text_path = in.Value();
     } else if (a == "--scenario") {
-      scenario_path = value();
+      scenario_path = in.Value();
     } else if (a == "--layout") {
-      layout_path = value();
+      layout_path = in.Value();
     } else if (a == "--approved-by") {
-      approved_by = value();
+      approved_by = in.Value();
     } else if (a == "--name") {
-      name = value();
+      name = in.Value();
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed export: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("export", a);
     } else if (input.empty()) {
       input = a;
     } else {

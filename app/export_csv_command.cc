@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/core/atomic_file.h"
 #include "engine/session/session.h"
 #include "engine/session/session_csv.h"
@@ -13,8 +14,8 @@ namespace heed::app {
 
 int RunExportCsv(const std::vector<std::string>& args) {
   std::string dir, out_path;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       std::printf(
           "usage: heed export-csv DIR --out FILE\n\n"
@@ -24,14 +25,9 @@ int RunExportCsv(const std::vector<std::string>& args) {
           "confidence/<model> (a model's comma written ';'). Empty cell: no value.\n");
       return 0;
     } else if (a == "--out") {
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "heed export-csv: --out needs a value\n");
-        return 2;
-      }
-      out_path = args[++i];
+      out_path = in.Value();
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed export-csv: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("export-csv", a);
     } else if (dir.empty()) {
       dir = a;
     } else {

@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ int main(int argc, char** argv) {
     if (name == c.name) {
       try {
         return c.run(args);
+      } catch (const std::invalid_argument& e) {
+        // An option without its value or out of its range (ArgumentCursor,
+        // WholeNumberOption, an options struct's Check): a usage error.
+        std::fprintf(stderr, "heed %s: %s\n", c.name, e.what());
+        return 2;
       } catch (const std::exception& e) {
         std::fprintf(stderr, "heed %s: %s\n", c.name, e.what());
         return 1;

@@ -1,6 +1,7 @@
 #include "app/option_values.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -21,6 +22,16 @@ long long WholeNumberOption(const std::string& option, const std::string& text, 
     throw std::invalid_argument(what);
   }
   return v;
+}
+
+std::string ArgumentCursor::Value() {
+  if (at_ + 1 >= args_.size()) throw std::invalid_argument(args_[at_] + " needs a value");
+  return args_[++at_];
+}
+
+int UnknownOption(const char* command, const std::string& option) {
+  std::fprintf(stderr, "heed %s: unknown option '%s' (see --help)\n", command, option.c_str());
+  return 2;
 }
 
 }  // namespace heed::app

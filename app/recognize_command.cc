@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "app/source_spec.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognition_json.h"
@@ -54,28 +55,23 @@ int RunRecognize(const std::vector<std::string>& args) {
   SourceArguments source_args;
   std::string json_path, trace_path, ablation;
   bool quiet = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintRecognizeHelp();
       return 0;
     } else if (a == "--json") {
-      json_path = value();
+      json_path = in.Value();
     } else if (a == "--trace") {
-      trace_path = value();
+      trace_path = in.Value();
     } else if (a == "--ablate") {
-      ablation = value();
+      ablation = in.Value();
     } else if (std::string* field = SourceOptionField(a, &source_args)) {
-      *field = value();
+      *field = in.Value();
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed recognize: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("recognize", a);
     } else if (source_args.spec.empty()) {
       source_args.spec = a;
     } else {

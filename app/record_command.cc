@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "app/source_spec.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/session.h"
@@ -43,28 +44,23 @@ int RunRecord(const std::vector<std::string>& args) {
   std::string session_dir, ablation;
   bool quiet = false;
   SessionWriterOptions writer_options;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintRecordHelp();
       return 0;
     } else if (a == "--session") {
-      session_dir = value();
+      session_dir = in.Value();
     } else if (a == "--ablate") {
-      ablation = value();
+      ablation = in.Value();
     } else if (std::string* field = SourceOptionField(a, &source_args)) {
-      *field = value();
+      *field = in.Value();
     } else if (a == "--png") {
       writer_options.force_png = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed record: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("record", a);
     } else if (source_args.spec.empty()) {
       source_args.spec = a;
     } else {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/session/session.h"
 #include "engine/session/session_recording.h"
@@ -15,8 +16,8 @@ namespace heed::app {
 int RunReplay(const std::vector<std::string>& args) {
   std::string dir, json_path;
   bool quiet = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       std::printf(
           "usage: heed replay DIR [--json OUT] [--quiet]\n\n"
@@ -34,16 +35,11 @@ int RunReplay(const std::vector<std::string>& args) {
           "               \"differences\": [{\"frame\", \"paths\"}], \"task_equal\", ...}\n");
       return 0;
     } else if (a == "--json") {
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "heed replay: --json needs a value\n");
-        return 2;
-      }
-      json_path = args[++i];
+      json_path = in.Value();
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed replay: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
+      return UnknownOption("replay", a);
     } else if (dir.empty()) {
       dir = a;
     } else {

@@ -10,6 +10,7 @@
 #include <QCoreApplication>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/robot/robot_link.h"
 #include "engine/robot/rosbridge.h"
 #include "engine/task/task_script.h"
@@ -102,21 +103,17 @@ int RunSend(const std::vector<std::string>& args) {
   std::string task_path;
   RobotLinkOptions options;
   bool dry_run = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintSendHelp();
       return kExitOk;
     } else if (a == "--robot") {
-      options.url = value();
+      options.url = in.Value();
     } else if (a == "--dry-run") {
       dry_run = true;
     } else if (a == "--timeout" || a == "--attempts") {
-      const std::string v = value();
+      const std::string v = in.Value();
       try {
         size_t used = 0;
         const double d = std::stod(v, &used);
@@ -128,8 +125,7 @@ int RunSend(const std::vector<std::string>& args) {
         return kExitUsage;
       }
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "heed send: unknown option '%s' (see --help)\n", a.c_str());
-      return kExitUsage;
+      return UnknownOption("send", a);
     } else if (task_path.empty()) {
       task_path = a;
     } else {

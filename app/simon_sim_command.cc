@@ -8,6 +8,7 @@
 #include <QCoreApplication>
 
 #include "app/command_list.h"
+#include "app/option_values.h"
 #include "engine/robot/rosbridge.h"
 #include "engine/robot/simon_server.h"
 #include "engine/sim/scenario.h"
@@ -70,36 +71,32 @@ int RunSimonSim(const std::vector<std::string>& args) {
   options.port = rosbridge::kDefaultPort;
   std::string scenario_path;
   bool final_layout = false, layout_given = false, quiet = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
+  for (ArgumentCursor in(args); in.Next();) {
+    const std::string& a = in.arg();
     if (a == "--help" || a == "-h") {
       PrintSimonSimHelp();
       return 0;
     } else if (a == "--port") {
-      const std::string v = value();
+      const std::string v = in.Value();
       if (v.empty() || v.size() > 5 || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) > 65535) {
         std::fprintf(stderr, "heed simon-sim: --port expects 0..65535, got '%s'\n", v.c_str());
         return 2;
       }
       options.port = std::stoi(v);
     } else if (a == "--scenario") {
-      scenario_path = value();
+      scenario_path = in.Value();
     } else if (a == "--initial" || a == "--final") {
       final_layout = a == "--final";
       layout_given = true;
     } else if (a == "--step-time") {
-      options.step_time_s = Seconds(a, value());
+      options.step_time_s = Seconds(a, in.Value());
     } else if (a == "--fault") {
-      if (Status s = ParseSimonFault(value(), &options.fault); !s.ok()) {
+      if (Status s = ParseSimonFault(in.Value(), &options.fault); !s.ok()) {
         std::fprintf(stderr, "heed simon-sim: %s\n", s.message().c_str());
         return 2;
       }
     } else if (a == "--bridge-threads") {
-      const std::string v = value();
+      const std::string v = in.Value();
       if (v == "shared") {
         options.bridge_threads = SimonServerOptions::BridgeThreads::kShared;
       } else if (v == "new") {
