@@ -55,10 +55,55 @@ struct CameraSpec {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d look_at = Eigen::Vector3d::Zero();
   Eigen::Vector3d up{0, 0, 1};
+  // When this camera's frames are taken, after the nominal frame times
+  // (s, 0 .. 1/fps, default 0): two USB webcams are not synchronised.
+  double time_offset_s = 0;
+  // Fraction of this camera's frames that never arrive (0 .. 0.2, default
+  // 0), each kept or dropped at random from the seed.
+  double drop_rate = 0;
   Rigid3d CameraFromWorld() const {
     return CameraFromWorldLookAt(position, look_at, up);
   }
 };
+
+// What a camera's link does to each frame before anyone sees it
+// (shared/spec/scenario.md, imaging.compression).
+struct CompressionSpec {
+  enum class Codec { kNone, kMjpeg, kH264 };
+  Codec codec = Codec::kNone;
+  int quality = 80;  // mjpeg: libjpeg quality, 10..95
+  int bitrate_kbps = 1500;  // h264: 200..20000
+  int gop = 30;  // h264: frames between key frames, >= 1
+};
+constexpr int kMinJpegQuality = 10;
+constexpr int kMaxJpegQuality = 95;
+constexpr int kMinH264BitrateKbps = 200;
+constexpr int kMaxH264BitrateKbps = 20000;
+// A key frame at least every 10 s at 30 fps; longer GOPs are not what an
+// IP camera sends.
+constexpr int kMaxH264Gop = 300;
+
+// The camera's gain following the mean brightness of its frames.
+struct AutoExposureSpec {
+  bool on = false;
+  double target = 0.45;  // mean gray level aimed for, 0..1 of full scale
+  double rate = 0.1;  // fraction of the remaining error corrected each frame, 0.02..0.3
+};
+constexpr double kMinAutoExposureRate = 0.02;
+constexpr double kMaxAutoExposureRate = 0.3;
+
+// Mains lighting: each row's brightness is 1 - depth/2 + depth/2 *
+// cos(2 pi hz t_row) at the row's exposure time.
+struct FlickerSpec {
+  bool on = false;
+  double hz = 100;  // 100 or 120
+  double depth = 0;  // 0..0.3
+};
+constexpr double kMaxFlickerDepth = 0.3;
+constexpr double kMaxVignetting = 0.6;
+// A lens blur wider than this is not a camera anyone would focus on a desk.
+constexpr double kMaxDefocusPx = 20.0;
+constexpr double kMaxDropRate = 0.2;
 
 struct ImagingSpec {
   double noise_sigma = 2.0;  // gray levels, Gaussian sensor noise
@@ -66,7 +111,45 @@ struct ImagingSpec {
   double exposure = 0.5;  // fraction of the frame period the shutter is open
   double ambient = 0.35;  // 0..1
   Eigen::Vector3d light_dir{0.3, -0.5, 1.0};  // towards the light, world frame
+  CompressionSpec compression;
+  // Time from exposing the first image row to the last (s, 0 .. 1/fps,
+  // default 0 = global shutter).
+  double rolling_shutter_s = 0;
+  AutoExposureSpec auto_exposure;
+  FlickerSpec flicker;
+  double defocus_px = 0;  // sigma of the lens blur, pixels
+  double vignetting = 0;  // fraction of brightness lost in the image corners, 0..0.6
+  // Any effect beyond the clean renderer's blur and noise.
+  bool AnyWebcamEffect() const {
+    return compression.codec != CompressionSpec::Codec::kNone || rolling_shutter_s > 0 ||
+           auto_exposure.on || (flicker.on && flicker.depth > 0) || defocus_px > 0 || vignetting > 0;
+  }
 };
+
+// Something that happens to the desk's surroundings (shared/spec/scenario.md,
+// "events"), never part of the task. Times count from the start of the
+// script's first step, as for bystanders.
+struct EventSpec {
+  enum class Kind { kCameraBump, kLight };
+  Kind kind = Kind::kCameraBump;
+  double at_s = 0;
+  double duration_s = 0.3;
+  // camera_bump: the camera (0 = left, 1 = right), its turn about its own
+  // x, y, z axes (degrees, each |.| <= kMaxBumpRotateDeg) and its move
+  // (metres, world frame, each |.| <= kMaxBumpShiftM).
+  int camera = 0;
+  Eigen::Vector3d rotate_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d shift_m = Eigen::Vector3d::Zero();
+  // light: the new lighting; a key left out keeps its value.
+  bool has_ambient = false;
+  double ambient = 0;
+  bool has_light_dir = false;
+  Eigen::Vector3d light_dir = Eigen::Vector3d::UnitZ();
+};
+constexpr double kMaxBumpRotateDeg = 3.0;
+constexpr double kMaxBumpShiftM = 0.02;
+constexpr double kDefaultCameraBumpS = 0.3;
+constexpr double kDefaultLightChangeS = 0.2;
 
 // How the person demonstrates. Every field but name is optional in the
 // file; the defaults here are what an unhurried, tidy person does.
@@ -160,6 +243,7 @@ struct Scenario {
   DemonstratorSpec demonstrator;
   std::vector<StepSpec> script;
   std::vector<BystanderSpec> bystanders;  // in start order
+  std::vector<EventSpec> events;  // in file order
   ExpectedSpec expected;
 
   const BlockSpec* FindBlock(int id) const;

@@ -265,8 +265,58 @@ ObstacleSpec ReadObstacle(const Node& n) {
   return o;
 }
 
-CameraSpec ReadCamera(const Node& n) {
-  n.WarnUnknownKeys({"name", "size", "fx", "fy", "cx", "cy", "distortion", "position", "look_at", "up"});
+// A time within one frame period (s, 0 .. 1/fps): a camera's time offset,
+// a rolling shutter's readout. Rounding in the file (0.0333 for 1/30) is
+// not a refusal.
+double FramePeriodShare(const Node& v, double fps) {
+  const double t = v.Number();
+  const double period_s = 1.0 / fps;
+  if (!(t >= 0 && t <= period_s * (1 + 1e-6))) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "seconds from 0 to one frame period (1/fps = %.6g s)", period_s);
+    v.Fail(buf);
+  }
+  return std::min(t, period_s);
+}
+
+// A whole number in [lo, hi].
+int IntegerIn(const Node& v, long long lo, long long hi, const char* what) {
+  const long long i = v.Integer();
+  if (i < lo || i > hi) {
+    v.Fail(std::string(what) + " from " + std::to_string(lo) + " to " + std::to_string(hi));
+  }
+  return static_cast<int>(i);
+}
+
+CompressionSpec ReadCompression(const Node& n) {
+  CompressionSpec c;
+  // "none" (the default) may be written out, as a string or a codec.
+  if (n.value().is_string() && n.String() == "none") return c;
+  n.RequireObject();
+  const std::string codec = n.Child("codec").String();
+  if (codec == "none") {
+    n.WarnUnknownKeys({"codec"});
+  } else if (codec == "mjpeg") {
+    n.WarnUnknownKeys({"codec", "quality"});
+    c.codec = CompressionSpec::Codec::kMjpeg;
+    c.quality = IntegerIn(n.Child("quality"), kMinJpegQuality, kMaxJpegQuality, "a libjpeg quality");
+  } else if (codec == "h264") {
+    n.WarnUnknownKeys({"codec", "bitrate_kbps", "gop"});
+    c.codec = CompressionSpec::Codec::kH264;
+    c.bitrate_kbps = IntegerIn(n.Child("bitrate_kbps"), kMinH264BitrateKbps, kMaxH264BitrateKbps,
+                               "a bitrate in kbit/s");
+    Optional(n, "gop", &c.gop, [](const Node& v) {
+      return IntegerIn(v, 1, kMaxH264Gop, "frames between key frames");
+    });
+  } else {
+    n.Child("codec").Fail("\"mjpeg\", \"h264\" or \"none\"");
+  }
+  return c;
+}
+
+CameraSpec ReadCamera(const Node& n, double fps) {
+  n.WarnUnknownKeys({"name", "size", "fx", "fy", "cx", "cy", "distortion", "position", "look_at", "up",
+                     "time_offset_s", "drop_rate"});
   CameraSpec c;
   Optional(n, "name", &c.name, [](const Node& s) { return s.String(); });
   const Node size = n.Child("size");
@@ -297,11 +347,18 @@ CameraSpec ReadCamera(const Node& n) {
   if ((c.look_at - c.position).normalized().cross(c.up.normalized()).norm() < 1e-6) {
     n.Refuse("up is parallel to the viewing direction");
   }
+  Optional(n, "time_offset_s", &c.time_offset_s, [fps](const Node& v) { return FramePeriodShare(v, fps); });
+  Optional(n, "drop_rate", &c.drop_rate, [](const Node& v) {
+    const double d = v.Number();
+    if (!(d >= 0 && d <= kMaxDropRate)) v.Fail("a fraction of frames from 0 to 0.2");
+    return d;
+  });
   return c;
 }
 
-ImagingSpec ReadImaging(const Node& n) {
-  n.WarnUnknownKeys({"noise_sigma", "motion_blur", "exposure", "ambient", "light_dir"});
+ImagingSpec ReadImaging(const Node& n, double fps) {
+  n.WarnUnknownKeys({"noise_sigma", "motion_blur", "exposure", "ambient", "light_dir", "compression",
+                     "rolling_shutter_s", "auto_exposure", "flicker", "defocus_px", "vignetting"});
   ImagingSpec im;
   Optional(n, "noise_sigma", &im.noise_sigma, [](const Node& v) { return v.NonNegative(); });
   Optional(n, "motion_blur", &im.motion_blur, [](const Node& v) { return v.Bool(); });
@@ -314,6 +371,45 @@ ImagingSpec ReadImaging(const Node& n) {
   Optional(n, "light_dir", &im.light_dir, [](const Node& v) {
     const Eigen::Vector3d d = v.Vec3();
     if (d.norm() < 1e-9) v.Fail("a non-zero direction");
+    return d;
+  });
+  Optional(n, "compression", &im.compression, [](const Node& v) { return ReadCompression(v); });
+  Optional(n, "rolling_shutter_s", &im.rolling_shutter_s,
+           [fps](const Node& v) { return FramePeriodShare(v, fps); });
+  if (n.Has("auto_exposure")) {
+    const Node ae = n.Child("auto_exposure");
+    ae.WarnUnknownKeys({"target", "rate"});
+    im.auto_exposure.on = true;
+    const Node target = ae.Child("target");
+    im.auto_exposure.target = target.Number();
+    if (!(im.auto_exposure.target > 0 && im.auto_exposure.target <= 1)) {
+      target.Fail("a mean gray level in (0, 1] of full scale");
+    }
+    const Node rate = ae.Child("rate");
+    im.auto_exposure.rate = rate.Number();
+    if (!(im.auto_exposure.rate >= kMinAutoExposureRate && im.auto_exposure.rate <= kMaxAutoExposureRate)) {
+      rate.Fail("a fraction of the error corrected per frame from 0.02 to 0.3");
+    }
+  }
+  if (n.Has("flicker")) {
+    const Node f = n.Child("flicker");
+    f.WarnUnknownKeys({"hz", "depth"});
+    im.flicker.on = true;
+    const Node hz = f.Child("hz");
+    im.flicker.hz = hz.Number();
+    if (im.flicker.hz != 100 && im.flicker.hz != 120) hz.Fail("100 or 120 (Hz, twice the mains frequency)");
+    const Node depth = f.Child("depth");
+    im.flicker.depth = depth.Number();
+    if (!(im.flicker.depth >= 0 && im.flicker.depth <= kMaxFlickerDepth)) depth.Fail("a depth from 0 to 0.3");
+  }
+  Optional(n, "defocus_px", &im.defocus_px, [](const Node& v) {
+    const double d = v.NonNegative();
+    if (d > kMaxDefocusPx) v.Fail("a blur sigma from 0 to 20 pixels");
+    return d;
+  });
+  Optional(n, "vignetting", &im.vignetting, [](const Node& v) {
+    const double d = v.Number();
+    if (!(d >= 0 && d <= kMaxVignetting)) v.Fail("a fraction of corner brightness lost from 0 to 0.6");
     return d;
   });
   return im;
@@ -675,6 +771,83 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
   return out;
 }
 
+// Events: a camera knocked or the lighting changed, at a time counted from
+// the script's start (as for bystanders). One that starts after the
+// demonstration is over changes nothing anyone sees: a warning, not a
+// refusal, since the page sets no such limit.
+std::vector<EventSpec> ReadEvents(const Node& n, const Scenario& s, std::vector<std::string>* warnings) {
+  const size_t count = n.ArraySize("an array of events");
+  std::vector<EventSpec> out;
+  if (count == 0) return out;
+  const Demonstrator demonstrator(s);
+  const auto& timings = demonstrator.step_timings();
+  const double script_begin_s = timings.empty() ? 0.0 : timings.front().begin_s;
+  const double after_script_s = demonstrator.duration_s() - script_begin_s;
+  for (size_t i = 0; i < count; ++i) {
+    const Node e = n.At(i);
+    e.RequireObject();
+    EventSpec spec;
+    spec.at_s = Seconds(e.Child("at"), /*zero_ok=*/true);
+    const bool bump = e.Has("camera_bump");
+    const bool light = e.Has("light");
+    if (bump == light) e.Fail("an event with one of \"camera_bump\" or \"light\"");
+    if (bump) {
+      e.WarnUnknownKeys({"at", "camera_bump", "rotate_deg", "shift_m", "duration"});
+      spec.kind = EventSpec::Kind::kCameraBump;
+      spec.duration_s = kDefaultCameraBumpS;
+      const Node which = e.Child("camera_bump");
+      const std::string side = which.String();
+      if (side == "left") {
+        spec.camera = 0;
+      } else if (side == "right") {
+        spec.camera = 1;
+      } else {
+        which.Fail("\"left\" (cameras[0]) or \"right\" (cameras[1])");
+      }
+      if (e.Has("rotate_deg")) {
+        const Node r = e.Child("rotate_deg");
+        spec.rotate_deg = r.Vec3();
+        if ((spec.rotate_deg.array().abs() > kMaxBumpRotateDeg).any()) {
+          r.Fail("three angles [rx, ry, rz] of at most 3 degrees each");
+        }
+      }
+      if (e.Has("shift_m")) {
+        const Node sh = e.Child("shift_m");
+        spec.shift_m = sh.Vec3();
+        if ((spec.shift_m.array().abs() > kMaxBumpShiftM).any()) {
+          sh.Fail("three shifts [dx, dy, dz] of at most 0.02 m each");
+        }
+      }
+    } else {
+      e.WarnUnknownKeys({"at", "light", "duration"});
+      spec.kind = EventSpec::Kind::kLight;
+      spec.duration_s = kDefaultLightChangeS;
+      const Node l = e.Child("light");
+      l.WarnUnknownKeys({"ambient", "light_dir"});
+      if (!l.Has("ambient") && !l.Has("light_dir")) l.Fail("an object with \"ambient\" and/or \"light_dir\"");
+      if (l.Has("ambient")) {
+        spec.has_ambient = true;
+        spec.ambient = l.Child("ambient").Fraction();
+      }
+      if (l.Has("light_dir")) {
+        const Node d = l.Child("light_dir");
+        spec.has_light_dir = true;
+        spec.light_dir = d.Vec3();
+        if (spec.light_dir.norm() < 1e-9) d.Fail("a non-zero direction");
+      }
+    }
+    if (e.Has("duration")) spec.duration_s = Seconds(e.Child("duration"), /*zero_ok=*/true);
+    if (spec.at_s > after_script_s) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "%s.at: %.2f s is after the demonstration's end (%.2f s after the script's start); the event changes nothing",
+                    e.path().c_str(), spec.at_s, after_script_s);
+      warnings->push_back(buf);
+    }
+    out.push_back(spec);
+  }
+  return out;
+}
+
 // Expected actions are "name(a)" or "name(a,b)" over the six primitives,
 // naming blocks that exist.
 void CheckExpectedAction(const Node& n, const Scenario& s) {
@@ -750,7 +923,7 @@ Scenario ReadScenario(const json& doc, const std::string& source, std::vector<st
   if (!doc.is_object()) throw ScenarioError("(document)", std::string("expected an object, got ") + TypeName(doc));
   static const std::set<std::string> kTopKeys = {"format", "name", "seed", "fps", "table", "blocks",
                                                  "obstacles", "cameras", "imaging", "demonstrator",
-                                                 "script", "bystanders", "expected"};
+                                                 "script", "bystanders", "events", "expected"};
   for (const auto& item : doc.items()) {
     if (!kTopKeys.count(item.key())) warnings->push_back(item.key() + ": unknown top-level key ignored");
   }
@@ -785,14 +958,15 @@ Scenario ReadScenario(const json& doc, const std::string& source, std::vector<st
   }
   const Node cameras = root.Child("cameras");
   if (cameras.ArraySize("an array of 2 cameras") != 2) cameras.Fail("exactly 2 cameras");
-  for (size_t i = 0; i < 2; ++i) s.cameras[i] = ReadCamera(cameras.At(i));
-  if (root.Has("imaging")) s.imaging = ReadImaging(root.Child("imaging"));
+  for (size_t i = 0; i < 2; ++i) s.cameras[i] = ReadCamera(cameras.At(i), s.fps);
+  if (root.Has("imaging")) s.imaging = ReadImaging(root.Child("imaging"), s.fps);
   s.demonstrator = ReadDemonstrator(root.Child("demonstrator"));
   CheckUniqueIds(root, s);
   CheckDeskIsPossible(s);
   s.script = ReadScript(root.Child("script"), s);
   CheckDuration(root.Child("script"), s);
   if (root.Has("bystanders")) s.bystanders = ReadBystanders(root.Child("bystanders"), s);
+  if (root.Has("events")) s.events = ReadEvents(root.Child("events"), s, warnings);
   s.expected = ReadExpected(root.Child("expected"), s);
   return s;
 }

@@ -304,6 +304,134 @@ TEST(ScenarioLoader, BystanderWindowOutsideTheScriptIsRefused) {
 }
 
 
+// Every key of the webcam part of the page, written as the page shows it.
+json WebcamImaging() {
+  return {{"noise_sigma", 2.5},
+          {"compression", {{"codec", "h264"}, {"bitrate_kbps", 800}, {"gop", 15}}},
+          {"rolling_shutter_s", 0.025},
+          {"auto_exposure", {{"target", 0.45}, {"rate", 0.1}}},
+          {"flicker", {{"hz", 100}, {"depth", 0.12}}},
+          {"defocus_px", 0.8},
+          {"vignetting", 0.3}};
+}
+
+TEST(ScenarioLoader, WebcamImagingCamerasAndEventsAreRead) {
+  json doc = ExampleJson();
+  doc["imaging"] = WebcamImaging();
+  doc["cameras"][0]["time_offset_s"] = 0.0;
+  doc["cameras"][1]["time_offset_s"] = 0.021;
+  doc["cameras"][1]["drop_rate"] = 0.05;
+  doc["events"] = {{{"at", 3.0}, {"camera_bump", "left"}, {"rotate_deg", {1.0, -2.0, 0.5}},
+                    {"shift_m", {0.01, 0.0, -0.005}}},
+                   {{"at", 5.5}, {"light", {{"ambient", 0.6}, {"light_dir", {0.1, 0.2, 1.0}}}}, {"duration", 0.5}}};
+  const ScenarioLoadResult r = ParseScenario(doc.dump(), "webcam.json");
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  const ImagingSpec& im = r.scenario.imaging;
+  EXPECT_EQ(im.compression.codec, CompressionSpec::Codec::kH264);
+  EXPECT_EQ(im.compression.bitrate_kbps, 800);
+  EXPECT_EQ(im.compression.gop, 15);
+  EXPECT_DOUBLE_EQ(im.rolling_shutter_s, 0.025);
+  EXPECT_TRUE(im.auto_exposure.on);
+  EXPECT_DOUBLE_EQ(im.auto_exposure.rate, 0.1);
+  EXPECT_TRUE(im.flicker.on);
+  EXPECT_DOUBLE_EQ(im.flicker.depth, 0.12);
+  EXPECT_DOUBLE_EQ(im.defocus_px, 0.8);
+  EXPECT_DOUBLE_EQ(im.vignetting, 0.3);
+  EXPECT_TRUE(im.AnyWebcamEffect());
+  EXPECT_DOUBLE_EQ(r.scenario.cameras[1].time_offset_s, 0.021);
+  EXPECT_DOUBLE_EQ(r.scenario.cameras[1].drop_rate, 0.05);
+  EXPECT_DOUBLE_EQ(r.scenario.cameras[0].drop_rate, 0.0);
+  ASSERT_EQ(r.scenario.events.size(), 2u);
+  const EventSpec& bump = r.scenario.events[0];
+  EXPECT_EQ(bump.kind, EventSpec::Kind::kCameraBump);
+  EXPECT_EQ(bump.camera, 0);
+  EXPECT_DOUBLE_EQ(bump.duration_s, 0.3);
+  EXPECT_DOUBLE_EQ(bump.rotate_deg.y(), -2.0);
+  EXPECT_DOUBLE_EQ(bump.shift_m.z(), -0.005);
+  const EventSpec& light = r.scenario.events[1];
+  EXPECT_EQ(light.kind, EventSpec::Kind::kLight);
+  EXPECT_TRUE(light.has_ambient);
+  EXPECT_DOUBLE_EQ(light.ambient, 0.6);
+  EXPECT_DOUBLE_EQ(light.duration_s, 0.5);
+
+  json mjpeg = ExampleJson();
+  mjpeg["imaging"] = {{"compression", {{"codec", "mjpeg"}, {"quality", 60}}}};
+  const ScenarioLoadResult m = ParseScenario(mjpeg.dump(), "mjpeg.json");
+  ASSERT_TRUE(m.status.ok()) << m.status.message();
+  EXPECT_EQ(m.scenario.imaging.compression.codec, CompressionSpec::Codec::kMjpeg);
+  EXPECT_EQ(m.scenario.imaging.compression.quality, 60);
+  EXPECT_FALSE(ExampleJson().contains("events"));
+  EXPECT_FALSE(LoadScenarioFile(ExamplePath("task2-example.json")).scenario.imaging.AnyWebcamEffect());
+}
+
+TEST(ScenarioLoader, WebcamValuesOutOfTheirRangesAreRefusedNamingThePath) {
+  auto imaging = [](const std::string& key, json value) {
+    return [key, value](json& d) {
+      d["imaging"] = WebcamImaging();
+      d["imaging"][key] = value;
+    };
+  };
+  struct Case {
+    std::function<void(json&)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {imaging("compression", {{"codec", "mjpeg"}, {"quality", 5}}),
+       "imaging.compression.quality: expected a libjpeg quality from 10 to 95"},
+      {imaging("compression", {{"codec", "mjpeg"}, {"quality", 96}}), "imaging.compression.quality: expected"},
+      {imaging("compression", {{"codec", "mjpeg"}}), "imaging.compression.quality: missing required key"},
+      {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 100}}),
+       "imaging.compression.bitrate_kbps: expected a bitrate in kbit/s from 200 to 20000"},
+      {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 20001}}), "imaging.compression.bitrate_kbps"},
+      {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 1000}, {"gop", 0}}),
+       "imaging.compression.gop: expected frames between key frames from 1"},
+      {imaging("compression", {{"codec", "vp9"}}), "imaging.compression.codec: expected \"mjpeg\", \"h264\""},
+      {imaging("rolling_shutter_s", 0.04), "imaging.rolling_shutter_s: expected seconds from 0 to one frame period"},
+      {imaging("rolling_shutter_s", -0.01), "imaging.rolling_shutter_s: expected seconds"},
+      {imaging("auto_exposure", {{"target", 0.5}, {"rate", 0.5}}),
+       "imaging.auto_exposure.rate: expected a fraction of the error corrected per frame from 0.02 to 0.3"},
+      {imaging("auto_exposure", {{"target", 1.5}, {"rate", 0.1}}), "imaging.auto_exposure.target: expected"},
+      {imaging("auto_exposure", {{"rate", 0.1}}), "imaging.auto_exposure.target: missing required key"},
+      {imaging("flicker", {{"hz", 50}, {"depth", 0.1}}), "imaging.flicker.hz: expected 100 or 120"},
+      {imaging("flicker", {{"hz", 120}, {"depth", 0.4}}), "imaging.flicker.depth: expected a depth from 0 to 0.3"},
+      {imaging("defocus_px", -1), "imaging.defocus_px: expected a number >= 0"},
+      {imaging("vignetting", 0.7), "imaging.vignetting: expected a fraction of corner brightness lost from 0 to 0.6"},
+      {[](json& d) { d["cameras"][1]["time_offset_s"] = 0.05; },
+       "cameras[1].time_offset_s: expected seconds from 0 to one frame period"},
+      {[](json& d) { d["cameras"][0]["drop_rate"] = 0.3; }, "cameras[0].drop_rate: expected a fraction of frames from 0 to 0.2"},
+      {[](json& d) { d["events"] = {{{"at", 2.0}, {"camera_bump", "top"}}}; },
+       "events[0].camera_bump: expected \"left\" (cameras[0]) or \"right\""},
+      {[](json& d) { d["events"] = {{{"at", 2.0}, {"camera_bump", "left"}, {"rotate_deg", {0, 4, 0}}}}; },
+       "events[0].rotate_deg: expected three angles [rx, ry, rz] of at most 3 degrees each"},
+      {[](json& d) { d["events"] = {{{"at", 2.0}, {"camera_bump", "right"}, {"shift_m", {0, 0, 0.03}}}}; },
+       "events[0].shift_m: expected three shifts [dx, dy, dz] of at most 0.02 m each"},
+      {[](json& d) { d["events"] = {{{"at", -1.0}, {"camera_bump", "right"}}}; }, "events[0].at: expected a number >= 0"},
+      {[](json& d) { d["events"] = {{{"at", 1.0}}}; }, "events[0]: expected an event with one of \"camera_bump\" or \"light\""},
+      {[](json& d) { d["events"] = {{{"at", 1.0}, {"light", {{"ambient", 1.5}}}}}; },
+       "events[0].light.ambient: expected a number from 0 to 1"},
+      {[](json& d) { d["events"] = {{{"at", 1.0}, {"light", json::object()}}}; },
+       "events[0].light: expected an object with \"ambient\" and/or \"light_dir\""},
+      {[](json& d) { d["events"] = {{{"at", 1.0}, {"light", {{"ambient", 0.5}}}, {"duration", -2}}}; },
+       "events[0].duration: expected a number >= 0"},
+  };
+  for (const Case& c : cases) {
+    const std::string m = RefusalAfter(c.edit);
+    EXPECT_NE(m.find("edited.json: "), std::string::npos) << m;
+    EXPECT_NE(m.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << m;
+  }
+}
+
+TEST(ScenarioLoader, AnEventAfterTheDemonstrationIsAWarning) {
+  json doc = ExampleJson();
+  doc["events"] = {{{"at", 900.0}, {"light", {{"ambient", 0.5}}}}};
+  const ScenarioLoadResult r = ParseScenario(doc.dump(), "late.json");
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("events[0].at: 900.00 s is after the demonstration's end"), std::string::npos)
+      << r.warnings[0];
+}
+
 // Limits a real desk never reaches and a hostile file always does
 // (docs/limits.md): each refused with the file and JSON path.
 
