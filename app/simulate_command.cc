@@ -19,6 +19,7 @@
 #include "engine/sim/desk_renderer.h"
 #include "engine/sim/scenario.h"
 #include "engine/sim/truth_writer.h"
+#include "engine/sim/webcam_rig.h"
 
 namespace heed::app {
 namespace {
@@ -36,7 +37,9 @@ void PrintUsage(FILE* out) {
                "Renders the scenario's demonstration as its two cameras record it:\n"
                "  DIR/left/000000.png ...   camera 0\n"
                "  DIR/right/000000.png ...  camera 1\n"
-               "  DIR/truth.json            simulator ground truth per frame\n\n"
+               "  DIR/truth.json            simulator ground truth per frame\n"
+               "  DIR/times.csv             each camera's capture time per frame; a frame\n"
+               "                            the camera dropped has no image and is marked\n\n"
                "  SCENARIO     a heed-scenario/1 JSON file (default: %s)\n"
                "  --out DIR    output folder; written as DIR.partial-<pid> and renamed\n"
                "               when complete\n"
@@ -167,16 +170,33 @@ int RunSimulate(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "heed simulate: %s, %d frames at %g fps, renderer %s\n",
                  scenario.name.c_str(), frames, scenario.fps, renderer.gl_renderer().c_str());
     const std::vector<int> png_options = {cv::IMWRITE_PNG_COMPRESSION, 3};
+    WebcamRig rig(scenario, demonstrator, &renderer);
+    const fs::path times_path = partial / "times.csv";
+    FILE* times = std::fopen(times_path.c_str(), "w");
+    if (times == nullptr) return fail("cannot write " + times_path.string());
+    std::fprintf(times, "frame,t_left_s,t_right_s,left_dropped,right_dropped\n");
+    int dropped = 0;
     for (int frame = 0; frame < frames; ++frame) {
+      const WebcamFrame taken = rig.Render(frame);
       for (int camera = 0; camera < 2; ++camera) {
-        const cv::Mat image = renderer.RenderFrame(camera, frame, demonstrator);
+        if (taken.dropped[static_cast<size_t>(camera)]) {
+          ++dropped;
+          continue;
+        }
         const std::string path = FramePath(partial, camera, frame);
-        if (!cv::imwrite(path, image, png_options)) return fail("cannot write " + path);
+        if (!cv::imwrite(path, taken.image[static_cast<size_t>(camera)], png_options)) {
+          std::fclose(times);
+          return fail("cannot write " + path);
+        }
       }
+      std::fprintf(times, "%d,%.6f,%.6f,%d,%d\n", frame, taken.t_s[0], taken.t_s[1], taken.dropped[0] ? 1 : 0,
+                   taken.dropped[1] ? 1 : 0);
       if ((frame + 1) % kProgressEveryFrames == 0 || frame + 1 == frames) {
         std::fprintf(stderr, "heed simulate: frame %d / %d\n", frame + 1, frames);
       }
     }
+    if (std::fclose(times) != 0) return fail("cannot write " + times_path.string());
+    if (dropped > 0) std::fprintf(stderr, "heed simulate: %d camera frames dropped (drop_rate)\n", dropped);
     // The truth covers exactly the frames written.
     Truth truth = MakeTruth(scenario, demonstrator);
     if (static_cast<int>(truth.frames.size()) > frames) truth.frames.resize(static_cast<size_t>(frames));

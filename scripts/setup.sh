@@ -10,6 +10,8 @@ packages=(
   clang-format
   # engine
   libeigen3-dev libopencv-dev libapriltag-dev nlohmann-json3-dev libsqlite3-dev
+  # the simulated IP camera's H.264 link (engine/sim/link_codec.cc): FFmpeg's codecs
+  libavcodec-dev libavutil-dev
   # headless rendering: EGL on Mesa's surfaceless platform, OpenGL 3.3 core
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   # desktop app

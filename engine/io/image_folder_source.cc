@@ -65,6 +65,44 @@ ImageFolderSource::ImageFolderSource(std::string folder) : folder_(std::move(fol
     status_ = {SourceState::kError, error};
     return;
   }
+  const fs::path times_path = root / "times.csv";
+  if (fs::exists(times_path, ec)) {
+    std::ifstream in(times_path);
+    std::string line;
+    std::getline(in, line);  // header
+    int line_no = 1;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (line.empty()) continue;
+      int frame = -1, dl = 0, dr = 0;
+      Times t;
+      if (std::sscanf(line.c_str(), "%d,%lf,%lf,%d,%d", &frame, &t.t_s[0], &t.t_s[1], &dl, &dr) != 5 ||
+          frame != static_cast<int>(times_.size()) || (dl != 0 && dl != 1) || (dr != 0 && dr != 1) ||
+          (frame == 0 && (dl || dr))) {
+        status_ = {SourceState::kError, times_path.string() + ": line " + std::to_string(line_no) +
+                                            ": expected \"" + std::to_string(times_.size()) +
+                                            ",t_left_s,t_right_s,left_dropped,right_dropped\" (0 or 1; "
+                                            "frame 0 of both cameras present)"};
+        return;
+      }
+      t.dropped = {dl == 1, dr == 1};
+      for (int c = 0; c < 2; ++c) {
+        const std::string path = ImageFolderFramePath(folder_, c == 0 ? "left" : "right", frame);
+        if (!t.dropped[c] && !fs::exists(path, ec)) {
+          status_ = {SourceState::kError, times_path.string() + ": frame " + std::to_string(frame) +
+                                              " is not marked dropped but " + path + " is missing"};
+          return;
+        }
+      }
+      times_.push_back(t);
+    }
+    if (times_.empty()) {
+      status_ = {SourceState::kError, times_path.string() + ": no frames listed"};
+      return;
+    }
+    frame_count_ = static_cast<int>(times_.size());
+    return;
+  }
   int count = 0;
   while (fs::exists(ImageFolderFramePath(folder_, "left", count), ec) &&
          fs::exists(ImageFolderFramePath(folder_, "right", count), ec)) {
@@ -81,6 +119,33 @@ ImageFolderSource::ImageFolderSource(std::string folder) : folder_(std::move(fol
 
 bool ImageFolderSource::Next(StereoFrame* frame) {
   if (!status_.streaming()) return false;
+  if (!times_.empty()) {
+    if (next_index_ >= static_cast<int>(times_.size())) {
+      status_ = {SourceState::kEndOfStream,
+                 "image folder " + folder_ + ": end after " + std::to_string(next_index_) + " frames"};
+      return false;
+    }
+    const Times& t = times_[static_cast<size_t>(next_index_)];
+    StereoFrame out;
+    out.index = next_index_;
+    out.t_s = t.t_s;
+    for (int c = 0; c < 2; ++c) {
+      out.missing[c] = t.dropped[c];
+      if (!t.dropped[c]) {
+        const std::string path = ImageFolderFramePath(folder_, c == 0 ? "left" : "right", next_index_);
+        cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+        if (image.empty()) {
+          status_ = {SourceState::kError, path + ": cannot decode image"};
+          return false;
+        }
+        last_image_[c] = image;
+      }
+      out.image[c] = last_image_[c];
+    }
+    *frame = out;
+    ++next_index_;
+    return true;
+  }
   const std::string left = ImageFolderFramePath(folder_, "left", next_index_);
   const std::string right = ImageFolderFramePath(folder_, "right", next_index_);
   std::error_code ec;

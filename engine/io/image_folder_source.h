@@ -1,6 +1,8 @@
 #pragma once
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "engine/io/frame_source.h"
 
@@ -10,7 +12,11 @@ namespace heed {
 // DIR/right/%06d.png from 000000 on. The frame rate comes from the "fps" key
 // of DIR/truth.json when that file exists (30 otherwise); nothing else of
 // truth.json is read, since perception must not see simulator truth.
-// Capture times are index / fps for both cameras.
+// Capture times are index / fps for both cameras, unless DIR/times.csv
+// (written by `heed simulate`) gives them: a header line, then per frame
+// "frame,t_left_s,t_right_s,left_dropped,right_dropped". A frame a camera
+// dropped has no image file; it is delivered as that camera missing
+// (StereoFrame::missing, its last image held), a gap and not the end.
 class ImageFolderSource : public FrameSource {
  public:
   explicit ImageFolderSource(std::string folder);
@@ -27,6 +33,13 @@ class ImageFolderSource : public FrameSource {
   int frame_count_ = -1;
   int next_index_ = 0;
   SourceStatus status_;
+  // From times.csv, one per frame; empty without that file.
+  struct Times {
+    std::array<double, 2> t_s{0, 0};
+    std::array<bool, 2> dropped{false, false};
+  };
+  std::vector<Times> times_;
+  std::array<cv::Mat, 2> last_image_;
 };
 
 // The path of one frame image in such a folder ("left" or "right" side).

@@ -4,6 +4,7 @@
 
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/desk_renderer.h"
+#include "engine/sim/webcam_rig.h"
 
 namespace heed {
 
@@ -12,6 +13,7 @@ SimulatorSource::SimulatorSource(const Scenario& scenario) : scenario_(scenario)
     demonstrator_ = std::make_unique<Demonstrator>(scenario_);
     frame_count_ = demonstrator_->frame_count();
     renderer_ = std::make_unique<DeskRenderer>(scenario_);
+    rig_ = std::make_unique<WebcamRig>(scenario_, *demonstrator_, renderer_.get());
   } catch (const std::exception& e) {
     status_ = {SourceState::kError, "simulator for " + scenario_.source + ": " + e.what()};
   }
@@ -28,11 +30,13 @@ bool SimulatorSource::Next(StereoFrame* frame) {
   }
   StereoFrame out;
   out.index = next_index_;
-  const double t = next_index_ / scenario_.fps;
-  out.t_s = {t, t};
   try {
-    for (int c = 0; c < 2; ++c) {
-      out.image[c] = renderer_->RenderFrame(c, next_index_, *demonstrator_);
+    const WebcamFrame taken = rig_->Render(next_index_);
+    out.t_s = taken.t_s;
+    for (size_t c = 0; c < 2; ++c) {
+      out.missing[c] = taken.dropped[c];
+      if (!taken.dropped[c]) last_image_[c] = taken.image[c];
+      out.image[c] = last_image_[c];
     }
   } catch (const std::exception& e) {
     status_ = {SourceState::kError,

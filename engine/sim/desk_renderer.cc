@@ -366,6 +366,7 @@ struct CameraTarget {
   double canvas_cx = 0;
   double canvas_cy = 0;
   Eigen::Matrix4f clip_from_world = Eigen::Matrix4f::Identity();
+  Eigen::Matrix4d clip_from_camera = Eigen::Matrix4d::Identity();
   // Canvas coordinates of every output pixel; empty without distortion.
   cv::Mat map_x;
   cv::Mat map_y;
@@ -534,10 +535,16 @@ struct DeskRenderer::Impl {
   std::vector<int32_t> row_noise;             // AddNoiseAndQuantize's row buffer
   cv::Mat rgba_storage;                       // ReadColor's four-channel readback
 
+  // The lighting the colour program draws with (SetLighting changes it).
+  double ambient = 0;
+  Eigen::Vector3d light_dir = Eigen::Vector3d::UnitZ();
+
   Impl(const Scenario& s, const DeskRendererOptions& o)
       : scenario(s), options(o), scene(s),
-        noise_table(FixedNoiseTable(std::max(s.imaging.noise_sigma, 0.0))) {}
+        noise_table(FixedNoiseTable(std::max(s.imaging.noise_sigma, 0.0))),
+        ambient(s.imaging.ambient), light_dir(s.imaging.light_dir.normalized()) {}
   ~Impl();
+  void SetLightUniforms();
 
   void Setup();
   void SetupCamera(CameraTarget* target, const CameraSpec& spec);
@@ -574,6 +581,15 @@ struct DeskRenderer::Impl {
   // Remaps a canvas to the output image (or copies it without distortion).
   static void Distort(const CameraTarget& target, const cv::Mat& canvas, cv::Mat* image);
   cv::Mat RenderIds(const CameraTarget& target, const DeskState& state);
+};
+
+// The exposure's average as a fixed-point image of the output size: `base`
+// everywhere, except inside `box` where it is `region`.
+struct DeskRenderer::ExposureParts {
+  const cv::Mat* base = nullptr;
+  const cv::Mat* region = nullptr;
+  cv::Rect box;
+  cv::Mat whole;
 };
 
 DeskRenderer::Impl::~Impl() {
@@ -653,14 +669,9 @@ void DeskRenderer::Impl::Setup() {
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
   ThrowOnGlError("glTexImage3D(tag images)");
 
-  const Eigen::Vector3d light = scenario.imaging.light_dir.normalized();
   glUseProgram(color_program);
   glUniform1i(glGetUniformLocation(color_program, "tag_images"), 0);
-  glUniform3f(glGetUniformLocation(color_program, "light_dir"), static_cast<float>(light.x()),
-              static_cast<float>(light.y()), static_cast<float>(light.z()));
-  glUniform1f(glGetUniformLocation(color_program, "ambient"),
-              static_cast<float>(scenario.imaging.ambient));
-  ThrowOnGlError("shader uniforms");
+  SetLightUniforms();
 
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
@@ -670,6 +681,14 @@ void DeskRenderer::Impl::Setup() {
                              std::to_string(options.msaa_samples));
   }
   for (int i = 0; i < 2; ++i) SetupCamera(&cameras[i], scenario.cameras[i]);
+}
+
+void DeskRenderer::Impl::SetLightUniforms() {
+  glUseProgram(color_program);
+  glUniform3f(glGetUniformLocation(color_program, "light_dir"), static_cast<float>(light_dir.x()),
+              static_cast<float>(light_dir.y()), static_cast<float>(light_dir.z()));
+  glUniform1f(glGetUniformLocation(color_program, "ambient"), static_cast<float>(ambient));
+  ThrowOnGlError("shader uniforms");
 }
 
 void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spec) {
@@ -756,6 +775,7 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
   clip_from_camera(2, 2) = (f + n) / (f - n);
   clip_from_camera(2, 3) = -2.0 * f * n / (f - n);
   clip_from_camera(3, 2) = 1.0;
+  target->clip_from_camera = clip_from_camera;
   target->clip_from_world = (clip_from_camera * target->camera_from_world.matrix()).cast<float>();
 
   const GLsizei cw = target->canvas_width_px;
@@ -997,13 +1017,11 @@ cv::Mat DeskRenderer::RenderState(int camera, const DeskState& state) {
   return image;
 }
 
-cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& demonstrator) {
+void DeskRenderer::Expose(int camera, double t_s, const Demonstrator& demonstrator, ExposureParts* parts) {
   CameraTarget& target = impl_->Camera(camera);
-  if (frame < 0) throw std::invalid_argument("DeskRenderer: frame must be >= 0, got " + std::to_string(frame));
   impl_->context.MakeCurrent();
   const Scenario& scenario = impl_->scenario;
   const ImagingSpec& imaging = scenario.imaging;
-  const double t_s = frame / scenario.fps;
 
   // The shutter is open for `exposure` of the frame period, centred on the
   // frame time; each sample sits at the centre of its share of the window.
@@ -1026,10 +1044,10 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
 
   // The exposure's average as a fixed-point image of the output size: `base`
   // everywhere, except inside `box` where it is `region`.
-  const cv::Mat* base = nullptr;
-  const cv::Mat* region = nullptr;
-  cv::Rect box;
-  cv::Mat whole;
+  const cv::Mat*& base = parts->base;
+  const cv::Mat*& region = parts->region;
+  cv::Rect& box = parts->box;
+  cv::Mat& whole = parts->whole;
   if (!impl_->options.cache_static_layer) {
     // Integer sums of the 8-bit samples, then their mean in fixed point,
     // exactly as the cached path computes its box.
@@ -1127,7 +1145,16 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
       }
     }
   }
+}
 
+cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& demonstrator) {
+  if (frame < 0) throw std::invalid_argument("DeskRenderer: frame must be >= 0, got " + std::to_string(frame));
+  const Scenario& scenario = impl_->scenario;
+  ExposureParts parts;
+  Expose(camera, frame / scenario.fps, demonstrator, &parts);
+  const cv::Mat* base = parts.base;
+  const cv::Mat* region = parts.region;
+  const cv::Rect box = parts.box;
   // Sensor noise, from a generator seeded by (scenario seed, camera, frame)
   // so that any frame can be rendered alone and always looks the same.
   const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(scenario.seed)) ^
@@ -1136,6 +1163,55 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
   cv::Mat out(base->size(), CV_8UC3);
   AddNoiseAndQuantize(*base, region, box, impl_->noise_table, seed, &impl_->row_noise, &out);
   return out;
+}
+
+cv::Mat DeskRenderer::RenderExposure(int camera, double t_s, const Demonstrator& demonstrator) {
+  ExposureParts parts;
+  Expose(camera, t_s, demonstrator, &parts);
+  cv::Mat out = parts.base->clone();
+  if (parts.region != nullptr && !parts.box.empty()) parts.region->copyTo(out(parts.box));
+  return out;
+}
+
+cv::Mat DeskRenderer::AddSensorNoise(int camera, int frame, const cv::Mat& exposure) {
+  impl_->Camera(camera);
+  if (exposure.type() != CV_16UC3) {
+    throw std::invalid_argument("DeskRenderer::AddSensorNoise: expected a CV_16UC3 exposure");
+  }
+  // The same generator and seed as RenderFrame's noise.
+  const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(impl_->scenario.seed)) ^
+                                   SplitMix64((static_cast<uint64_t>(camera) << 40) ^
+                                              static_cast<uint64_t>(frame)));
+  cv::Mat out(exposure.size(), CV_8UC3);
+  AddNoiseAndQuantize(exposure, nullptr, cv::Rect(), impl_->noise_table, seed, &impl_->row_noise, &out);
+  return out;
+}
+
+void DeskRenderer::SetCameraPose(int camera, const Rigid3d& camera_from_world) {
+  CameraTarget& target = impl_->Camera(camera);
+  if (target.camera_from_world.matrix() == camera_from_world.matrix()) return;
+  target.camera_from_world = camera_from_world;
+  target.position_in_world = camera_from_world.inverse().translation();
+  target.clip_from_world = (target.clip_from_camera * camera_from_world.matrix()).cast<float>();
+  target.static_valid = false;
+}
+
+const Rigid3d& DeskRenderer::camera_from_world(int camera) const {
+  return impl_->Camera(camera).camera_from_world;
+}
+
+void DeskRenderer::SetLighting(double ambient, const Eigen::Vector3d& light_dir) {
+  const Eigen::Vector3d light = light_dir.normalized();
+  if (ambient == impl_->ambient && light == impl_->light_dir) return;
+  impl_->ambient = ambient;
+  impl_->light_dir = light;
+  impl_->context.MakeCurrent();
+  impl_->SetLightUniforms();
+  for (auto& c : impl_->cameras) c.static_valid = false;
+}
+
+double DeskRenderer::ImageTravelPx(int camera, const DeskState& a, const DeskState& b) {
+  return MaxImageTravelPx(impl_->Camera(camera), a, b);
 }
 
 std::vector<TagView> DeskRenderer::TagViews(int camera, const DeskState& state) {

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "engine/core/camera_model.h"
 #include "engine/core/status.h"
 #include "engine/sim/demonstrator.h"
 #include "engine/sim/desk_state.h"
@@ -119,6 +120,25 @@ class DeskRenderer {
   // the exposure, then noise seeded by (scenario seed, camera, frame).
   cv::Mat RenderFrame(int camera, int frame, const Demonstrator& demonstrator);
 
+  // The exposure of camera `camera` centred on time t_s (motion blur as
+  // RenderFrame), before sensor noise: CV_16UC3, gray levels times
+  // kExposureScale, lens distortion applied. RenderFrame(c, i, d) is
+  // AddSensorNoise(c, i, RenderExposure(c, i / fps, d)).
+  static constexpr double kExposureScale = 256.0;
+  cv::Mat RenderExposure(int camera, double t_s, const Demonstrator& demonstrator);
+  // Sensor noise seeded by (scenario seed, camera, frame), rounded to 8-bit BGR.
+  cv::Mat AddSensorNoise(int camera, int frame, const cv::Mat& exposure);
+
+  // Moves camera `camera` (a knocked camera, SceneEvents); the next renders
+  // and TagViews use the new pose. The intrinsics stay.
+  void SetCameraPose(int camera, const Rigid3d& camera_from_world);
+  const Rigid3d& camera_from_world(int camera) const;
+  // Changes the lighting (a light event) for every later render.
+  void SetLighting(double ambient, const Eigen::Vector3d& light_dir);
+  // How far the fastest moving point (arms, block centres) moves in the
+  // camera's image between two states, pixels.
+  double ImageTravelPx(int camera, const DeskState& a, const DeskState& b);
+
   // Every tag of the scene (table markers, then block faces in scenario
   // order) as camera `camera` sees it in `state`.
   std::vector<TagView> TagViews(int camera, const DeskState& state);
@@ -133,6 +153,8 @@ class DeskRenderer {
 
  private:
   struct Impl;
+  struct ExposureParts;
+  void Expose(int camera, double t_s, const Demonstrator& demonstrator, ExposureParts* parts);
   std::unique_ptr<Impl> impl_;
 };
 
