@@ -64,6 +64,10 @@ bool MotionSaliencyOptions::Check(std::string* error) const {
     *error = "MotionSaliencyOptions.flow_level must be -1 (automatic) or in [0, centre_level_min]";
     return false;
   }
+  if (brightness_rows_px < 1) {
+    *error = "MotionSaliencyOptions.brightness_rows_px must be >= 1";
+    return false;
+  }
   if (flow_crop_margin_px < -1) {
     *error = "MotionSaliencyOptions.flow_crop_margin_px must be -1 (whole frame) or >= 0";
     return false;
@@ -345,6 +349,92 @@ void MotionSaliency::ToGray(const cv::Mat& frame) {
   if (sigma > 0) cv::GaussianBlur(gray_, gray_, cv::Size(0, 0), sigma);
 }
 
+void MotionSaliency::MatchBrightness() {
+  const int rows = gray_.rows;
+  const int cols = gray_.cols;
+  if (rows == 0 || cols == 0 || previous_gray_.size() != gray_.size()) return;
+  // The gain of a row is the mode of its pixels' brightness ratios to the
+  // previous frame: the desk's pixels all share the ratio of a brightness
+  // change, while a moving hand or block gives scattered ratios, so the
+  // mode holds even where the hand covers most of a row. Log ratios in
+  // bins of 0.01 over +-0.7 (a factor of two), counted over the rows of
+  // the averaging window; the gain is the mean log ratio of the modal bin
+  // and its neighbours.
+  constexpr int kBins = 141;
+  constexpr double kBinWidth = 0.01;
+  constexpr int kClusterBins = 5;
+  // Pixels too dark to measure (the floor beyond the table in shadow) do
+  // not count.
+  constexpr int kMinGray = 12;
+  row_counts_.assign(static_cast<size_t>(rows) * kBins, 0);
+  row_sums_.assign(static_cast<size_t>(rows) * kBins, 0.0);
+  for (int r = 0; r < rows; ++r) {
+    const uchar* now = gray_.ptr<uchar>(r);
+    const uchar* before = previous_gray_.ptr<uchar>(r);
+    int* counts = row_counts_.data() + static_cast<size_t>(r) * kBins;
+    double* sums = row_sums_.data() + static_cast<size_t>(r) * kBins;
+    for (int u = 0; u < cols; ++u) {
+      if (now[u] < kMinGray || before[u] < kMinGray) continue;
+      const double log_ratio = log_table_[before[u]] - log_table_[now[u]];
+      const int bin = static_cast<int>(std::lround(log_ratio / kBinWidth)) + kBins / 2;
+      if (bin < 0 || bin >= kBins) continue;
+      ++counts[bin];
+      sums[bin] += log_ratio;
+    }
+  }
+  // Each row's own log gain (its pixels' modal ratio), then their average
+  // over the window's rows.
+  std::vector<double> row_log_gain(static_cast<size_t>(rows), 0.0);
+  std::vector<int> measured(static_cast<size_t>(rows), 0);
+  for (int r = 0; r < rows; ++r) {
+    const int* counts = row_counts_.data() + static_cast<size_t>(r) * kBins;
+    const double* sums = row_sums_.data() + static_cast<size_t>(r) * kBins;
+    int best = -1, best_count = 0;
+    for (int b = 1; b + 1 < kBins; ++b) {
+      const int c = counts[b - 1] + counts[b] + counts[b + 1];
+      if (c > best_count) {
+        best_count = c;
+        best = b;
+      }
+    }
+    // Too few pixels to tell: the row does not count.
+    if (best < 0 || best_count < cols / 8) continue;
+    // The cluster's mean over +-kClusterBins around the mode: the pixels'
+    // noise spreads the desk's ratio over several bins.
+    double cluster_sum = 0;
+    int cluster_count = 0;
+    for (int b = std::max(0, best - kClusterBins); b <= std::min(kBins - 1, best + kClusterBins); ++b) {
+      cluster_sum += sums[b];
+      cluster_count += counts[b];
+    }
+    row_log_gain[static_cast<size_t>(r)] = cluster_sum / cluster_count;
+    measured[static_cast<size_t>(r)] = 1;
+  }
+  const int half = std::max(0, (options_.brightness_rows_px >> level_) / 2);
+  row_gain_.assign(static_cast<size_t>(rows), 1.0);
+  bool any = false;
+  for (int r = 0; r < rows; ++r) {
+    double sum = 0;
+    int n = 0;
+    for (int k = std::max(0, r - half); k <= std::min(rows - 1, r + half); ++k) {
+      if (!measured[static_cast<size_t>(k)]) continue;
+      sum += row_log_gain[static_cast<size_t>(k)];
+      ++n;
+    }
+    if (n == 0) continue;
+    const double gain = std::exp(sum / n);
+    row_gain_[static_cast<size_t>(r)] = gain;
+    any = any || std::abs(gain - 1.0) > 0.005;
+  }
+  if (!any) return;
+  for (int r = 0; r < rows; ++r) {
+    const double gain = row_gain_[static_cast<size_t>(r)];
+    if (std::abs(gain - 1.0) <= 0.005) continue;
+    cv::Mat row = gray_.row(r);
+    row.convertTo(row, -1, gain);
+  }
+}
+
 void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current,
                                  cv::Mat* flow) {
   if (dis_) {
@@ -397,6 +487,7 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
     return result;
   }
   ToGray(frame);
+  if (options_.normalize_brightness) MatchBrightness();
 
   // The gate's sizes are in input pixels; at flow level L one pixel is 2^L.
   // The gate comes first: it needs only the frames, and the flow is only

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -123,6 +125,19 @@ struct MotionSaliencyOptions {
   // everywhere (a still scene). -1: always over the whole frame. Default 64
   // (two DIS patches at the flow level 2).
   int flow_crop_margin_px = 64;
+  // The motion channel reads motion, not brightness change: a webcam's auto
+  // exposure steps the whole frame's brightness when an arm enters the
+  // view, mains flicker under a rolling shutter puts bright and dark bands
+  // across it, a lamp switched on brightens it. With this on, each frame's
+  // rows are brought to the previous frame's brightness before the change
+  // gate and the flow: the gain of each row is the ratio of the two
+  // frames' pixels over brightness_rows_px rows, taken as the mode of the
+  // pixels' ratios (the desk's pixels share it; a moving hand's scatter). Default true (docs/saliency.md).
+  bool normalize_brightness = true;
+  // Rows (input pixels) over which the per-row gains are averaged. A
+  // 100 Hz flicker read out over 30 ms has a period of 160 rows at 480
+  // rows, so the average must stay well below that. Default 24, >= 1.
+  int brightness_rows_px = 24;
   // Keep the last flow field so callers (overlays, shake aid) can read it
   // (flow(), made at the input resolution only when a caller asks).
   // Default true.
@@ -232,6 +247,16 @@ class MotionSaliency {
   SaliencyResult ProcessTimed(const cv::Mat& frame);
   // Gray, pre-blurred, pyrDown-ed to level_ into gray_.
   void ToGray(const cv::Mat& frame);
+  // Scales gray_'s rows to previous_gray_'s brightness (normalize_brightness).
+  void MatchBrightness();
+  std::vector<double> row_gain_;
+  std::vector<int> row_counts_;
+  std::vector<double> row_sums_;
+  std::array<double, 256> log_table_ = [] {
+    std::array<double, 256> t{};
+    for (int i = 1; i < 256; ++i) t[static_cast<size_t>(i)] = std::log(static_cast<double>(i));
+    return t;
+  }();
   void ComputeFlow(const cv::Mat& previous, const cv::Mat& current, cv::Mat* flow);
   // Sets level_ for frames of `size` and DIS's finest scale to match.
   void SetLevelFor(const cv::Size& size);

@@ -137,6 +137,66 @@ TEST(MotionSaliency, StillNoisySceneIsFlatAndNearZero) {
   }
 }
 
+// A webcam's brightness changes: auto exposure steps the whole frame, mains
+// flicker under a rolling shutter puts moving bright and dark bands across it.
+cv::Mat Brightened(const cv::Mat& gray, double gain, double flicker_depth, double phase) {
+  cv::Mat out(gray.size(), CV_8U);
+  for (int r = 0; r < gray.rows; ++r) {
+    const double row_gain =
+        gain * (1 - flicker_depth / 2 + flicker_depth / 2 * std::cos(2 * 3.14159265358979 * (r / 160.0) + phase));
+    gray.row(r).convertTo(out.row(r), -1, row_gain);
+  }
+  return out;
+}
+
+TEST(MotionSaliency, ExposureStepsAndFlickerAreNotMotion) {
+  const cv::Size size(640, 480);
+  const cv::Mat background = Texture(size, 5, 2.0) * 0.7;
+  const double gains[] = {1.0, 1.0, 1.12, 1.12, 0.95, 0.9, 1.05, 1.2};
+  for (bool normalize : {true, false}) {
+    MotionSaliencyOptions options;
+    options.normalize_brightness = normalize;
+    MotionSaliency saliency(options);
+    cv::RNG rng(3);
+    double worst = 0;
+    for (int frame = 0; frame < 8; ++frame) {
+      const cv::Mat image = Brightened(background, gains[frame], 0.2, 1.3 * frame);
+      const SaliencyResult result = saliency.Process(AddNoise(image, 2.0, &rng));
+      ASSERT_TRUE(result.status.ok());
+      double max_value = 0;
+      cv::minMaxLoc(result.saliency, nullptr, &max_value);
+      worst = std::max(worst, max_value);
+    }
+    if (normalize) {
+      EXPECT_LT(worst, 0.05);
+    } else {
+      EXPECT_GT(worst, 0.2) << "the test's brightness changes do light up the unnormalised channel";
+    }
+  }
+}
+
+TEST(MotionSaliency, AMovingSquareUnderFlickerStillPeaksInTheSquare) {
+  const cv::Size size(640, 480);
+  const cv::Mat background = Texture(size, 1, 2.0) * 0.7;
+  const cv::Mat square = Texture(cv::Size(80, 80), 2, 1.5);
+  cv::RNG rng(7);
+  MotionSaliency saliency;
+  SaliencyResult result;
+  cv::Point top_left(240, 200);
+  for (int frame = 0; frame < 6; ++frame) {
+    const cv::Mat scene = SceneWithSquare(background, square, top_left);
+    result = saliency.Process(AddNoise(Brightened(scene, frame % 2 ? 1.1 : 1.0, 0.2, 1.3 * frame), 2.0, &rng));
+    ASSERT_TRUE(result.status.ok());
+    top_left.x += 6;
+  }
+  double max_value = 0;
+  cv::Point max_at;
+  cv::minMaxLoc(result.saliency, nullptr, &max_value, nullptr, &max_at);
+  const cv::Rect around(top_left.x - 6 - 32, top_left.y - 32, 80 + 64, 80 + 64);
+  EXPECT_TRUE(around.contains(max_at)) << "peak at " << max_at;
+  EXPECT_LT(MeanIn(result.saliency, cv::Rect(0, 0, 120, 120)), 0.05);
+}
+
 TEST(MotionSaliency, FirstFrameGivesZeroMap) {
   MotionSaliency saliency;
   const SaliencyResult result = saliency.Process(cv::Mat(120, 160, CV_8UC3, cv::Scalar(9, 9, 9)));
