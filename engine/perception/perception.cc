@@ -260,6 +260,13 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
   // blocks' (marker_windows). Otherwise the whole frame, or with
   // full_frame_quad_decimate above 1 the windows plus a decimated whole
   // frame (the block tags are too small for it).
+  // A camera that was knocked is searched whole every frame until it is
+  // re-registered: its markers and blocks are not where the held pose
+  // puts their windows.
+  if (!full && (registrations_[c].moving() || markers_missed_[c])) {
+    full = true;
+    search = TagSearch::kWholePeriodic;
+  }
   const bool periodic = options_.windowed_detection && frames_since_full_[c] + 1 >= options_.full_frame_every;
   const bool marker_pass = periodic && !full && options_.marker_windows && SawEveryBlock(c);
   const bool decimated_pass = periodic && !full && !marker_pass &&
@@ -363,6 +370,9 @@ WorldState Perception::Process(const StereoFrame& frame) {
   const double pose_start_s = ThreadCpuSeconds();
 
   std::array<std::optional<Rigid3d>, 2> poses;
+  std::array<bool, 2> moving_now{false, false};
+  std::array<bool, 2> reregistered{false, false};
+  std::array<double, 2> moved_at_s{0, 0};
   for (int c = 0; c < 2; ++c) {
     diag.tag_search[c] = tag_search_[c];
     diag.full_frame[c] = SearchedWholeFrame(tag_search_[c]);
@@ -375,9 +385,29 @@ WorldState Perception::Process(const StereoFrame& frame) {
     // The blocks' windows hold no table markers: the held pose stays (the
     // cameras are static) until the next pass that searched the markers
     // re-checks it.
-    if (diag.markers_searched[c]) diag.registration[c] = registrations_[c].Update(diag.detections[c]);
+    if (diag.markers_searched[c]) {
+      diag.registration[c] = registrations_[c].Update(diag.detections[c]);
+      int markers = 0;
+      for (const TableMarker& m : layout_.markers) {
+        for (const TagDetection& d : diag.detections[c]) markers += d.id == m.tag ? 1 : 0;
+      }
+      markers_missed_[c] = registrations_[c].valid() && markers < options_.registration.min_markers;
+    }
+    // A knocked camera (its markers disagree with its held pose) measures
+    // nothing until it is re-registered: through the held pose every block
+    // it sees would seem to have moved.
+    const bool moving = registrations_[c].moving();
+    if (moving && moving_since_s_[c] < 0) moving_since_s_[c] = frame.t_s[c];
+    moving_now[c] = moving;
+    if (registrations_[c].relocated() && diag.markers_searched[c]) {
+      reregistered[c] = true;
+      moved_at_s[c] = moving_since_s_[c] >= 0 ? moving_since_s_[c] : frame.t_s[c];
+      moving_since_s_[c] = -1;
+    }
     poses[c] = camera_from_world(c);
-    if (poses[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c], last_observations_[c]);
+    // A camera that delivered no new image this frame (a dropped frame,
+    // StereoFrame::missing) adds no observation: its held image is old.
+    if (poses[c] && !moving && !frame.missing[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c], last_observations_[c]);
     last_observations_[c] = diag.observations[c];
   }
 
@@ -437,6 +467,9 @@ WorldState Perception::Process(const StereoFrame& frame) {
   state.frame = frame.index;
   state.t_s = frame.t_s[0];
   for (int c = 0; c < 2; ++c) state.camera_pose_valid[c] = poses[c].has_value();
+  state.camera_moving = moving_now;
+  state.camera_reregistered = reregistered;
+  state.camera_moved_at_s = moved_at_s;
   state.blocks = tracker_.blocks();
   diagnostics_ = std::move(diag);
   return state;

@@ -182,6 +182,12 @@ class Perception {
   std::array<bool, 2> lost_recheck_{false, false};
   std::array<TagSearch, 2> tag_search_{TagSearch::kWholeNoWindows, TagSearch::kWholeNoWindows};
   std::array<bool, 2> markers_searched_{true, true};
+  // The last marker search of camera c found fewer markers than a pose
+  // needs while it had one (the camera may have been knocked and its
+  // markers left their windows): the next frame is searched whole.
+  std::array<bool, 2> markers_missed_{false, false};
+  // When camera c's current move was first seen (-1: it is not moving).
+  std::array<double, 2> moving_since_s_{-1, -1};
   std::array<int, 2> windows_searched_{0, 0};
   std::array<int, 2> windows_reused_{0, 0};
   // reuse_still_windows: per camera and block (layout order), the window

@@ -1,6 +1,7 @@
 #include "engine/perception/table_registration.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>
@@ -15,6 +16,7 @@ bool TableRegistrationOptions::Check(std::string* error) const {
   if (!(smoothing > 0 && smoothing <= 1)) return *error = "smoothing must be in (0, 1]", false;
   if (!(jump_m > 0)) return *error = "jump_m must be positive", false;
   if (relocate_frames < 1) return *error = "relocate_frames must be >= 1", false;
+  if (!(moved_px > 0)) return *error = "moved_px must be positive", false;
   return true;
 }
 
@@ -115,7 +117,35 @@ Status TableRegistration::Estimate(const std::vector<TagDetection>& detections,
   return Status::Ok();
 }
 
+double MarkerReprojectionRms(const std::vector<TableMarker>& markers, const CameraIntrinsics& intrinsics,
+                             const Rigid3d& camera_from_world, const std::vector<TagDetection>& detections) {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (const TableMarker& m : markers) {
+    for (const TagDetection& d : detections) {
+      if (d.id != m.tag) continue;
+      const auto corners = MarkerCornersInWorld(m);
+      for (int k = 0; k < 4; ++k) {
+        object.emplace_back(corners[k].x(), corners[k].y(), corners[k].z());
+        image.emplace_back(d.corners_px[k].x(), d.corners_px[k].y());
+      }
+    }
+  }
+  if (object.empty()) return -1;
+  cv::Mat rvec, tvec;
+  RigidToRvecTvec(camera_from_world, &rvec, &tvec);
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(object, rvec, tvec, CameraMatrix(intrinsics), DistortionVector(intrinsics), projected);
+  double sum_sq = 0;
+  for (size_t i = 0; i < image.size(); ++i) {
+    const cv::Point2d e = projected[i] - image[i];
+    sum_sq += e.dot(e);
+  }
+  return std::sqrt(sum_sq / image.size());
+}
+
 Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
+  relocated_ = false;
   Rigid3d pose;
   int used = 0;
   double rms = 0;
@@ -127,13 +157,25 @@ Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
   } else {
     const Eigen::Vector3d held_center = camera_from_world_.inverse().translation();
     const Eigen::Vector3d new_center = pose.inverse().translation();
-    if ((new_center - held_center).norm() > options_.jump_m) {
-      if (++jumped_in_a_row_ < options_.relocate_frames) {
-        return Status::Error("table registration: estimate jumps " +
-                             std::to_string((new_center - held_center).norm()) +
-                             " m from the held pose; held");
+    const double held_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, detections);
+    if ((new_center - held_center).norm() > options_.jump_m || held_rms > options_.moved_px) {
+      // The camera moved: held until consecutive estimates agree (it has
+      // settled), then replaced.
+      const bool agrees =
+          moving_ && (new_center - candidate_.inverse().translation()).norm() <= options_.jump_m / 2 &&
+          MarkerReprojectionRms(markers_, intrinsics_, candidate_, detections) <= options_.moved_px;
+      jumped_in_a_row_ = agrees ? jumped_in_a_row_ + 1 : 1;
+      moving_ = true;
+      candidate_ = pose;
+      if (jumped_in_a_row_ < options_.relocate_frames) {
+        char buf[160];
+        std::snprintf(buf, sizeof(buf),
+                      "table registration: the markers moved against the held pose (%.3f m, %.1f px rms); held",
+                      (new_center - held_center).norm(), held_rms);
+        return Status::Error(buf);
       }
       camera_from_world_ = pose;
+      relocated_ = true;
     } else {
       // Running average: slerp the rotation, lerp the translation.
       const double w = options_.smoothing;
@@ -146,6 +188,7 @@ Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
       camera_from_world_ = blended;
     }
   }
+  moving_ = false;
   jumped_in_a_row_ = 0;
   markers_used_ = used;
   rms_px_ = rms;

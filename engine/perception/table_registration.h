@@ -26,7 +26,17 @@ struct TableRegistrationOptions {
   // centre) counts as the camera having moved; after relocate_frames such
   // estimates in a row the pose jumps to the new one. Default 0.02 m.
   double jump_m = 0.02;
-  // Consecutive jumped estimates before the pose is replaced. Default 5.
+  // The held pose's reprojection error on this frame's marker corners
+  // (rms, pixels) beyond which the camera has moved, whether or not its
+  // centre did: a knocked webcam mostly turns, and a turn of 1 degree moves
+  // the markers about 9 px at fx = 500 px, while the held pose of a still
+  // camera reprojects them within a fraction of a pixel (under 1 px through
+  // MJPEG and H.264 at the webcam levels of docs/webcam.md). Default 2.5 px.
+  double moved_px = 2.5;
+  // Consecutive jumped estimates that agree with one another (centres
+  // within jump_m / 2, the later reprojecting within moved_px of the
+  // earlier) before the pose is replaced: the camera has settled after
+  // its knock. Default 5.
   int relocate_frames = 5;
   bool Check(std::string* error) const;
 };
@@ -48,6 +58,13 @@ class TableRegistration {
   Status Update(const std::vector<TagDetection>& detections);
 
   bool valid() const { return valid_; }
+  // True while the markers disagree with the held pose (the camera was
+  // knocked and has not settled, or its new pose is not yet confirmed):
+  // the held pose is then wrong, and whatever is measured through it too.
+  bool moving() const { return moving_; }
+  // True when the last Update replaced the held pose by a new one after the
+  // camera moved (re-registration).
+  bool relocated() const { return relocated_; }
   const Rigid3d& camera_from_world() const { return camera_from_world_; }
   Eigen::Vector3d camera_center_in_world() const {
     return camera_from_world_.inverse().translation();
@@ -70,7 +87,16 @@ class TableRegistration {
   int markers_used_ = 0;
   double rms_px_ = 0;
   int jumped_in_a_row_ = 0;
+  bool moving_ = false;
+  bool relocated_ = false;
+  Rigid3d candidate_ = Rigid3d::Identity();  // the latest jumped estimate
 };
+
+// Root mean square distance (pixels) between the table markers' corners
+// projected through `camera_from_world` and where `detections` found them;
+// -1 when no marker was detected.
+double MarkerReprojectionRms(const std::vector<TableMarker>& markers, const CameraIntrinsics& intrinsics,
+                             const Rigid3d& camera_from_world, const std::vector<TagDetection>& detections);
 
 // Conversions between Rigid3d and OpenCV's rvec/tvec.
 void RigidToRvecTvec(const Rigid3d& pose, cv::Mat* rvec, cv::Mat* tvec);

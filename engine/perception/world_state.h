@@ -36,6 +36,14 @@ struct WorldState {
   int frame = 0;
   double t_s = 0;
   std::array<bool, 2> camera_pose_valid{false, false};
+  // Camera c's table markers disagree with its held pose this frame (it
+  // was knocked, TableRegistration::moving): its block observations are
+  // left out until it is re-registered.
+  std::array<bool, 2> camera_moving{false, false};
+  // Camera c was re-registered at its new pose in this frame;
+  // camera_moved_at_s[c] is when its move was first seen.
+  std::array<bool, 2> camera_reregistered{false, false};
+  std::array<double, 2> camera_moved_at_s{0, 0};
   std::vector<TrackedBlock> blocks;  // layout order
   const TrackedBlock* Find(int id) const {
     for (const auto& b : blocks) {

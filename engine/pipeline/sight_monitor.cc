@@ -88,11 +88,30 @@ std::vector<std::string> SightMonitor::Update(const StereoFrame& frame, const Wo
       }
     }
   }
+  // A knocked camera: reported when it is re-registered at its new pose
+  // (perception leaves its observations out meanwhile).
+  char buf[200];
+  for (int c = 0; c < 2; ++c) {
+    if (world.camera_moving[c] && moving_since_s_[c] < 0) moving_since_s_[c] = world.t_s;
+    if (!world.camera_reregistered[c]) continue;
+    std::snprintf(buf, sizeof(buf), "%s camera moved at %.2f s, re-registered at %.2f s", layout_.camera_names[c].c_str(),
+                  world.camera_moved_at_s[c], world.t_s);
+    Warn(buf, &out);
+    moving_since_s_[c] = -1;
+  }
   return out;
 }
 
 std::vector<std::string> SightMonitor::Finish() {
   std::vector<std::string> out;
+  for (int c = 0; c < 2; ++c) {
+    if (moving_since_s_[c] < 0) continue;
+    char buf[200];
+    std::snprintf(buf, sizeof(buf),
+                  "%s camera moved at %.2f s and was not re-registered: its markers never settled at a new pose",
+                  layout_.camera_names[c].c_str(), moving_since_s_[c]);
+    Warn(buf, &out);
+  }
   nothing_tracked_ = frames_ == 0 || frames_with_pose_ == 0 || !any_block_seen_;
   if (frames_ == 0) {
     Warn("nothing could be tracked: the source gave no frames", &out);

@@ -28,6 +28,8 @@ struct SightMonitorOptions {
 //   - one camera without a table pose for lost_s while the other has one
 //     (blocks are tracked from one camera: no fusion of two lines, paper
 //     section II-B, and a single camera's depth);
+//   - a camera knocked to a new pose ("left camera moved at 6.40 s,
+//     re-registered at 6.93 s"), or one that never settled;
 //   - at the end, nothing tracked at all (no table pose in any frame, or no
 //     block's tag ever seen).
 // Each warning is returned once, when it starts (and a line when a lost
@@ -64,6 +66,8 @@ class SightMonitor {
   std::array<bool, 3> reported_{false, false, false};
   std::vector<std::string> warnings_;
   bool nothing_tracked_ = false;
+  // Since when camera c has been moving without re-registration (-1: not).
+  std::array<double, 2> moving_since_s_{-1, -1};
 };
 
 }  // namespace heed

@@ -1,12 +1,14 @@
 #include "engine/perception/table_registration.h"
 
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include "engine/perception/perception.h"
 #include "engine/scenario_bridge/desk_layout_from_scenario.h"
 #include "engine/scenario_bridge/simulator_source.h"
+#include "engine/sim/demonstrator.h"
 #include "engine/sim/scenario.h"
 
 namespace heed {
@@ -96,6 +98,131 @@ TEST(TableRegistration, NoMarkersMeansNoPose) {
   TableRegistration registration(Markers(), Intrinsics());
   EXPECT_FALSE(registration.Update({}).ok());
   EXPECT_FALSE(registration.valid());
+}
+
+// A camera knocked so that it turns about its own centre: the centre does
+// not move, only the markers' reprojection tells.
+Rigid3d Turned(const Rigid3d& camera_from_world, double degrees) {
+  Rigid3d out = camera_from_world;
+  out.linear() = Eigen::AngleAxisd(degrees * kPi / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                 camera_from_world.linear();
+  out.translation() = -out.linear() * camera_from_world.inverse().translation();
+  return out;
+}
+
+TEST(TableRegistration, ATurnedCameraIsNoticedHeldAndReRegisteredOnceItSettles) {
+  TableRegistration registration(Markers(), Intrinsics());
+  ASSERT_TRUE(registration.Update(ProjectedMarkers(kTruth, 0.2, {0, 1, 2, 3})).ok());
+  ASSERT_FALSE(registration.moving());
+  const Rigid3d held = registration.camera_from_world();
+  // While it shakes, each estimate disagrees with the last: held.
+  for (double deg : {0.6, 1.6, 0.8, 1.4}) {
+    EXPECT_FALSE(registration.Update(ProjectedMarkers(Turned(kTruth, deg), 0.2, {0, 1, 2, 3})).ok());
+    EXPECT_TRUE(registration.moving()) << deg;
+    EXPECT_FALSE(registration.relocated());
+    EXPECT_LT(RotationErrorDeg(registration.camera_from_world(), held), 1e-9);
+  }
+  // Settled at 1 degree: five agreeing estimates, then the new pose.
+  const Rigid3d moved = Turned(kTruth, 1.0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_FALSE(registration.Update(ProjectedMarkers(moved, 0.2, {0, 1, 2, 3})).ok());
+    EXPECT_TRUE(registration.moving());
+  }
+  EXPECT_TRUE(registration.Update(ProjectedMarkers(moved, 0.2, {0, 1, 2, 3})).ok());
+  EXPECT_TRUE(registration.relocated());
+  EXPECT_FALSE(registration.moving());
+  EXPECT_LT(RotationErrorDeg(registration.camera_from_world(), moved), 0.1);
+  // The next agreeing estimate is an ordinary refresh.
+  EXPECT_TRUE(registration.Update(ProjectedMarkers(moved, 0.2, {0, 1, 2, 3})).ok());
+  EXPECT_FALSE(registration.relocated());
+}
+
+TEST(TableRegistration, MarkerNoiseOfACompressedStreamIsNotAMove) {
+  TableRegistration registration(Markers(), Intrinsics());
+  ASSERT_TRUE(registration.Update(ProjectedMarkers(kTruth, 0.5, {0, 1, 2, 3})).ok());
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_TRUE(registration.Update(ProjectedMarkers(kTruth, 0.8, {0, 1, 2, 3})).ok());
+    EXPECT_FALSE(registration.moving());
+  }
+}
+
+// A knocked camera in a rendered demonstration: noticed from the markers,
+// re-registered within 1 s of the knock's end, reported with its time, and
+// the blocks nobody touches, where both cameras see them, stay within 10 mm
+// of where they are outside that second (the truth is read here only to
+// score).
+TEST(TableRegistration, AKnockedCameraInARenderedDemonstrationIsReRegistered) {
+  ScenarioLoadResult loaded = LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
+  Scenario scenario = loaded.scenario;
+  EventSpec bump;
+  bump.kind = EventSpec::Kind::kCameraBump;
+  bump.camera = 0;
+  bump.at_s = 1.0;
+  bump.duration_s = 0.3;
+  bump.rotate_deg = Eigen::Vector3d(0.8, -1.5, 0.4);
+  bump.shift_m = Eigen::Vector3d(0.006, 0.0, -0.004);
+  scenario.events = {bump};
+  const Demonstrator demonstrator(scenario);
+  const double bump_begin_s = demonstrator.step_timings().front().begin_s + bump.at_s;
+  const double bump_end_s = bump_begin_s + bump.duration_s;
+  SimulatorSource source(scenario);
+  Perception perception(DeskLayoutFromScenario(scenario));
+  StereoFrame frame;
+  double reregistered_s = -1, moved_at_s = -1;
+  // The blocks nobody touches in the frames looked at (the hand's approach
+  // to a block, which occludes it, counts as touching).
+  std::set<int> touched;
+  const int frames_seen = static_cast<int>((bump_end_s + 2.0) * scenario.fps);
+  const DeskState first = demonstrator.StateAt(0);
+  for (int i = 0; i < frames_seen + 30; ++i) {
+    const DeskState s = demonstrator.StateAt(i / scenario.fps);
+    for (size_t k = 0; k < s.blocks.size(); ++k) {
+      if (s.held_block == s.blocks[k].id ||
+          (s.blocks[k].center_in_world - first.blocks[k].center_in_world).norm() > 1e-9) {
+        touched.insert(s.blocks[k].id);
+      }
+    }
+  }
+  ASSERT_LT(touched.size(), first.blocks.size());
+  double worst_outside_m = 0, worst_at_s = 0;
+  int worst_block = -1;
+  const int frames = static_cast<int>((bump_end_s + 2.0) * scenario.fps);
+  for (int i = 0; i < frames && source.Next(&frame); ++i) {
+    const WorldState state = perception.Process(frame);
+    if (state.camera_reregistered[0]) {
+      EXPECT_LT(reregistered_s, 0) << "re-registered twice";
+      reregistered_s = state.t_s;
+      moved_at_s = state.camera_moved_at_s[0];
+    }
+    EXPECT_FALSE(state.camera_reregistered[1]);
+    const bool in_that_second = state.t_s >= bump_begin_s && state.t_s <= bump_end_s + 1.0;
+    const DeskState truth = demonstrator.StateAt(state.t_s);
+    for (const TrackedBlock& b : state.blocks) {
+      // Fused from both cameras: a single camera's depth along its line is
+      // unsure whether or not a camera was knocked (a block half hidden by
+      // the hand is off by up to 3 cm that way without any knock).
+      if (b.seen_by < 2) continue;
+      for (size_t k = 0; k < truth.blocks.size(); ++k) {
+        const BlockState& t = truth.blocks[k];
+        if (t.id != b.id || touched.count(t.id)) continue;
+        const double error_m = (b.position_in_world - t.center_in_world).norm();
+        if (!in_that_second && error_m > worst_outside_m) {
+          worst_outside_m = error_m;
+          worst_at_s = state.t_s;
+          worst_block = b.id;
+        }
+      }
+    }
+  }
+  ASSERT_GT(reregistered_s, 0) << "the knocked camera was never re-registered";
+  EXPECT_GE(moved_at_s, bump_begin_s - 1e-9);
+  EXPECT_LE(moved_at_s, bump_end_s + 0.4);
+  EXPECT_LE(reregistered_s, bump_end_s + 1.0);
+  EXPECT_LT(worst_outside_m, 0.010);
+  std::printf("[ knocked left camera ] bump %.2f-%.2f s, moved seen at %.2f s, re-registered at %.2f s, "
+              "untouched blocks worst %.1f mm outside that second (block %d at %.2f s)\n",
+              bump_begin_s, bump_end_s, moved_at_s, reregistered_s, worst_outside_m * 1e3, worst_block, worst_at_s);
 }
 
 // On the rendered example scenarios the pose from the table markers of the
