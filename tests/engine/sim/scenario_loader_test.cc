@@ -530,7 +530,7 @@ TEST(ScenarioLoader, EveryShippedScenarioIsWithinTheLimitsAndPossible) {
   // The limits refuse only what no real desk has: every file the project
   // ships (examples, both development sets) still loads.
   int loaded = 0;
-  for (const char* sub : {"/scenarios", "/devset", "/devset-distraction"}) {
+  for (const char* sub : {"/scenarios", "/devset", "/devset-distraction", "/devset-webcam"}) {
     const std::string dir = std::string(HEED_RESOURCE_DIR) + sub;
     for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
       if (e.path().extension() != ".json") continue;
