@@ -1,5 +1,6 @@
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -233,6 +234,37 @@ TEST(ImageFolderSource, DefaultsTo30FpsAndOneSideEndingEarlyIsAnError) {
   }
   ASSERT_TRUE(other.status().failed());
   EXPECT_NE(other.status().message.find("left side ends at frame 1"), std::string::npos) << other.status().message;
+}
+
+// heed simulate's times.csv: each camera's capture time, and a frame a
+// camera dropped (no image) delivered as that camera missing, its last
+// image held: a gap, not the end.
+TEST(ImageFolderSource, TimesCsvGivesCaptureTimesAndDroppedFramesAreGaps) {
+  const std::string dir = TempPath("times_folder");
+  WriteFolder(dir, 4, 4, "");
+  fs::remove(ImageFolderFramePath(dir, "right", 2));
+  std::ofstream(dir + "/times.csv") << "frame,t_left_s,t_right_s,left_dropped,right_dropped\n"
+                                       "0,0.000000,0.020000,0,0\n1,0.033333,0.053333,0,0\n"
+                                       "2,0.066667,0.086667,0,1\n3,0.100000,0.120000,0,0\n";
+  ImageFolderSource source(dir);
+  ASSERT_TRUE(source.status().streaming()) << source.status().message;
+  EXPECT_EQ(source.frame_count(), 4);
+  StereoFrame frame;
+  std::vector<StereoFrame> frames;
+  while (source.Next(&frame)) frames.push_back(frame);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_TRUE(source.status().ended());
+  EXPECT_DOUBLE_EQ(frames[1].t_s[1], 0.053333);
+  EXPECT_DOUBLE_EQ(frames[3].t_s[0], 0.1);
+  EXPECT_TRUE(frames[2].missing[1]);
+  EXPECT_FALSE(frames[2].missing[0]);
+  EXPECT_FALSE(frames[3].missing[1]);
+  EXPECT_EQ(cv::norm(frames[2].image[1], frames[1].image[1], cv::NORM_INF), 0.0);  // held
+  // A frame not marked dropped whose image is missing is an error naming it.
+  fs::remove(ImageFolderFramePath(dir, "left", 3));
+  ImageFolderSource broken(dir);
+  ASSERT_TRUE(broken.status().failed());
+  EXPECT_NE(broken.status().message.find("frame 3 is not marked dropped"), std::string::npos) << broken.status().message;
 }
 
 TEST(ImageFolderSource, AFolderWithoutFramesIsAnError) {
