@@ -101,7 +101,8 @@ struct LinkCodec::H264 {
     int rc = av_frame_make_writable(in);
     if (rc < 0) throw std::runtime_error("H.264 link: frame not writable: " + AvError(rc));
     const uint8_t* src = i420.data;
-    for (int y = 0; y < height; ++y) std::copy(src + y * width, src + (y + 1) * width, in->data[0] + y * in->linesize[0]);
+    for (int y = 0; y < height; ++y)
+      std::copy(src + y * width, src + (y + 1) * width, in->data[0] + y * in->linesize[0]);
     src += width * height;
     for (int p = 1; p <= 2; ++p) {
       for (int y = 0; y < height / 2; ++y) {
@@ -129,7 +130,9 @@ struct LinkCodec::H264 {
         if (rc < 0) throw std::runtime_error("H.264 link: decoding failed: " + AvError(rc));
         cv::Mat yuv(height * 3 / 2, width, CV_8UC1);
         uint8_t* dst = yuv.data;
-        for (int y = 0; y < height; ++y) std::copy(out->data[0] + y * out->linesize[0], out->data[0] + y * out->linesize[0] + width, dst + y * width);
+        for (int y = 0; y < height; ++y)
+          std::copy(out->data[0] + y * out->linesize[0], out->data[0] + y * out->linesize[0] + width,
+                    dst + y * width);
         dst += width * height;
         for (int p = 1; p <= 2; ++p) {
           for (int y = 0; y < height / 2; ++y) {
@@ -146,8 +149,8 @@ struct LinkCodec::H264 {
       }
     }
     if (!have) {
-      throw std::runtime_error("H.264 link: the decoder returned no picture for frame " + std::to_string(next_pts - 1) +
-                               " (a zero-latency stream gives one per frame)");
+      throw std::runtime_error("H.264 link: the decoder returned no picture for frame " +
+                               std::to_string(next_pts - 1) + " (a zero-latency stream gives one per frame)");
     }
     return bytes;
   }

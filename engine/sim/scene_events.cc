@@ -56,7 +56,8 @@ SceneEvents::SceneEvents(const Scenario& scenario, double script_begin_s)
     windows_.push_back(w);
   }
   for (auto& list : bumps_) {
-    std::stable_sort(list.begin(), list.end(), [](const Bump& a, const Bump& b) { return a.begin_s < b.begin_s; });
+    std::stable_sort(list.begin(), list.end(),
+                     [](const Bump& a, const Bump& b) { return a.begin_s < b.begin_s; });
   }
   std::stable_sort(lights_.begin(), lights_.end(),
                    [](const Light& a, const Light& b) { return a.begin_s < b.begin_s; });

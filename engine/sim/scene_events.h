@@ -55,7 +55,7 @@ class SceneEvents {
   };
   std::array<Rigid3d, 2> initial_camera_from_world_;
   std::array<std::vector<Bump>, 2> bumps_;  // per camera, in time order
-  std::vector<Light> lights_;  // in time order
+  std::vector<Light> lights_;               // in time order
   double ambient_ = 0;
   Eigen::Vector3d light_dir_ = Eigen::Vector3d::UnitZ();
   std::vector<Window> windows_;

@@ -53,7 +53,8 @@ WebcamRig::WebcamRig(const Scenario& scenario, const Demonstrator& demonstrator,
     if (im.auto_exposure.on) auto_exposure_[c] = std::make_unique<AutoExposure>(im.auto_exposure);
     link_[c] = std::make_unique<LinkCodec>(im.compression, scenario.fps);
     if (im.vignetting > 0) {
-      vignetting_[c] = VignettingGain(cv::Size(cam.intrinsics.width_px, cam.intrinsics.height_px), im.vignetting);
+      vignetting_[c] =
+          VignettingGain(cv::Size(cam.intrinsics.width_px, cam.intrinsics.height_px), im.vignetting);
     }
   }
 }
@@ -130,7 +131,8 @@ cv::Mat WebcamRig::Take(int camera, int frame) {
     // Exposure: flicker per row at the row's time, then the gain.
     if (im.flicker.on && im.flicker.depth > 0) {
       std::vector<double> gain(static_cast<size_t>(f.rows));
-      for (int r = 0; r < f.rows; ++r) gain[static_cast<size_t>(r)] = FlickerGain(im.flicker, RowTime(t, rs, r, f.rows));
+      for (int r = 0; r < f.rows; ++r)
+        gain[static_cast<size_t>(r)] = FlickerGain(im.flicker, RowTime(t, rs, r, f.rows));
       ApplyRowGains(gain, &f);
     }
     last_gain_[c] = auto_exposure_[c] ? auto_exposure_[c]->Apply(&f) : 1.0;

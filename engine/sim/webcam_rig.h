@@ -83,7 +83,7 @@ class WebcamRig {
   DeskRenderer* renderer_;
   WebcamRigOptions options_;
   SceneEvents events_;
-  bool plain_ = true;  // no effect beyond RenderFrame's
+  bool plain_ = true;         // no effect beyond RenderFrame's
   bool float_stage_ = false;  // defocus, vignetting, flicker or auto exposure
   std::array<int, 2> next_frame_{0, 0};
   std::array<int, 2> last_bands_{1, 1};

@@ -21,7 +21,8 @@ namespace heed {
 namespace {
 
 Scenario Task1() {
-  return testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
+  return testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) +
+                                      "/resources/scenarios/task1-example.json");
 }
 
 // Without noise or motion blur, so that effects can be compared exactly.
@@ -76,7 +77,8 @@ TEST(WebcamRig, RenderExposurePlusNoiseIsRenderFrame) {
   const Demonstrator demonstrator(s);
   DeskRenderer renderer(s);
   const int frame = 200;
-  const cv::Mat a = renderer.AddSensorNoise(1, frame, renderer.RenderExposure(1, frame / s.fps, demonstrator));
+  const cv::Mat a =
+      renderer.AddSensorNoise(1, frame, renderer.RenderExposure(1, frame / s.fps, demonstrator));
   EXPECT_EQ(cv::norm(a, renderer.RenderFrame(1, frame, demonstrator), cv::NORM_INF), 0.0);
 }
 
@@ -317,7 +319,8 @@ TEST(WebcamRig, AKnockedCameraMovesAndItsTruthFollows) {
   DeskRenderer untouched(Quiet());
   EXPECT_LT((right_after[0].center_px - untouched.TagViews(1, still)[0].center_px).norm(), 1e-9);
   // The image shows the marker where the moved truth says.
-  EXPECT_EQ(renderer.camera_from_world(0).matrix(), rig.events().CameraFromWorldAt(0, after / s.fps).matrix());
+  EXPECT_EQ(renderer.camera_from_world(0).matrix(),
+            rig.events().CameraFromWorldAt(0, after / s.fps).matrix());
   apriltag_family_t* family = tag36h11_create();
   apriltag_detector_t* detector = apriltag_detector_create();
   apriltag_detector_add_family(detector, family);
@@ -334,7 +337,8 @@ TEST(WebcamRig, AKnockedCameraMovesAndItsTruthFollows) {
     for (const TagView& v : views_after) {
       if (v.tag != d->id || v.block >= 0 || !v.detectable) continue;
       ++found;
-      EXPECT_LT((Eigen::Vector2d(d->c[0] - 0.5, d->c[1] - 0.5) - v.center_px).norm(), 1.0) << "marker " << v.tag;
+      EXPECT_LT((Eigen::Vector2d(d->c[0] - 0.5, d->c[1] - 0.5) - v.center_px).norm(), 1.0)
+          << "marker " << v.tag;
     }
   }
   apriltag_detections_destroy(detections);
