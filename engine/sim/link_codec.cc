@@ -10,6 +10,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/error.h>
 #include <libavutil/frame.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 }
 
@@ -47,6 +48,9 @@ struct LinkCodec::H264 {
   void Open(const CompressionSpec& spec, double fps, int w, int h) {
     width = w + (w & 1);
     height = h + (h & 1);
+    // libx264 prints its statistics at info level when it closes; a
+    // simulated camera's link reports only errors.
+    if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_ERROR);
     const AVCodec* x264 = avcodec_find_encoder_by_name("libx264");
     if (x264 == nullptr) x264 = avcodec_find_encoder(AV_CODEC_ID_H264);
     if (x264 == nullptr) throw std::runtime_error("H.264 link: this FFmpeg has no H.264 encoder");
