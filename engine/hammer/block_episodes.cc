@@ -76,7 +76,8 @@ bool BlockEpisodes::HandledBefore(const BlockTrack& track) {
 }
 
 // An episode that never left the table and moved for less than
-// impulse_max_s was a bump (HammerOptions::impulse_max_s): like a shake, it
+// impulse_max_s, no farther than impulse_max_travel_m, was a bump
+// (HammerOptions::impulse_max_s): like a shake, it
 // records nothing. The block stays where it came to rest: its next episode
 // (and place references) start there.
 bool BlockEpisodes::EndImpulse(int id, BlockTrack& track, const BlockMotion& m, ImpulseEvent* impulse) const {
@@ -84,6 +85,8 @@ bool BlockEpisodes::EndImpulse(int id, BlockTrack& track, const BlockMotion& m, 
   if (options_.impulse_max_s <= 0 || ep.elevated || ep.shaken) return false;
   if (ep.last_moving_t_s - ep.start_t_s >= options_.impulse_max_s) return false;
   if (options_.impulse_handled_only && !HandledBefore(track)) return false;
+  // A slide of a grasped block goes farther than a knock sends one.
+  if ((m.position_m - ep.start_position_m).head<2>().norm() > options_.impulse_max_travel_m) return false;
   ep.impulse = true;
   *impulse = ImpulseEvent();
   impulse->block = id;

@@ -27,6 +27,7 @@ bool HammerOptions::Check(std::string* error) const {
   if (!(shake_grace_s >= 0)) return fail("HammerOptions.shake_grace_s must be >= 0 s");
   if (!(relevance_grace_s >= 0)) return fail("HammerOptions.relevance_grace_s must be >= 0 s");
   if (!(impulse_max_s >= 0)) return fail("HammerOptions.impulse_max_s must be >= 0 s");
+  if (!(impulse_max_travel_m > 0)) return fail("HammerOptions.impulse_max_travel_m must be > 0 m");
   return true;
 }
 

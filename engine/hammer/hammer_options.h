@@ -94,6 +94,13 @@ struct HammerOptions {
   // move of the tasks lifts the block, and a drag along the table lasts
   // longer (s, default 0.7; 0 turns the rule off).
   double impulse_max_s = 0.7;
+  // ... and that took the block no farther along the table than this: the
+  // format's bump slides a block at most 6 cm, while a grasped block slid
+  // along the table (the format's `slide`, 10-13 cm at 0.15-0.45 m/s)
+  // moves for about as long as a knock but farther. The 2 cm over the
+  // bump's longest are the tracker's error on a block seen by one camera
+  // (m, default 0.08, as RelevanceOptions::knock_reach_m).
+  double impulse_max_travel_m = 0.08;
   // The impulse rule covers only blocks the demonstrator has handled (lifted
   // or shaken) in an earlier episode. Their TRV is high from that handling,
   // so relevance cannot tell a knock from a deliberate nudge; a block never

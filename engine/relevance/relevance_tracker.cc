@@ -47,6 +47,10 @@ bool RelevanceOptions::Check(std::string* error) const {
     *error = "RelevanceOptions.knock_reach_m must be > 0 and knock_reach_one_camera_m >= it";
     return false;
   }
+  if (!(anchor_settle_s >= 0)) {
+    *error = "RelevanceOptions.anchor_settle_s must be >= 0";
+    return false;
+  }
   if (!(persist_s >= 0)) {
     *error = "RelevanceOptions.persist_s must be >= 0";
     return false;

@@ -111,6 +111,15 @@ struct RelevanceOptions {
   double deliberate_lift_one_camera_m = 0.04;
   double knock_reach_m = 0.08;
   double knock_reach_one_camera_m = 0.10;
+  // Where a block last stood still, which its displacement is measured
+  // from, moves only once it has stood still (seen, no stimulus) this long.
+  // A hesitant teacher stops a slide or a carry mid-way for up to 0.8 s
+  // (the format's hesitation; the tracker needs still_window_s of it to
+  // see the block still), and measured from the stop each part of a 10-13
+  // cm slide is shorter than a knock's reach, so the slide was never
+  // credited. A knock leaves the block still for far longer than this
+  // before anything moves it again (s, default 1.0).
+  double anchor_settle_s = 1.0;
   // Ablation: when false, every block is relevant (TRVs are still
   // computed and reported). Default true.
   bool use_trv = true;

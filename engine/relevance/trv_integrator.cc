@@ -18,7 +18,8 @@ TrvIntegrator::TrvIntegrator(const RelevanceOptions& options)
       lift_m_(options.deliberate_lift_m),
       lift_one_camera_m_(options.deliberate_lift_one_camera_m),
       reach_m_(options.knock_reach_m),
-      reach_one_camera_m_(options.knock_reach_one_camera_m) {}
+      reach_one_camera_m_(options.knock_reach_one_camera_m),
+      anchor_settle_s_(options.anchor_settle_s) {}
 
 namespace {
 
@@ -44,12 +45,18 @@ bool TrvIntegrator::Displaced(const Run& run, const TrackedBlock& block) const {
   return lifted || beyond_a_knock;
 }
 
+bool TrvIntegrator::SlidBeyondAKnock(const Run& run, const TrackedBlock& block) const {
+  if (!confirm_deliberate_ || !run.has_anchor) return false;
+  const bool one_camera = OneCamera(run.anchor_seen_by, block);
+  return (block.position_in_world - run.anchor_m).head<2>().norm() > (one_camera ? reach_one_camera_m_ : reach_m_);
+}
+
 double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double t_s) {
   Run& run = runs_[block.id];
   const bool seen = !block.stale && block.seen_by > 0;
   if (stimulus > 0) {
     if (!run.active) {
-      run = Run{true, t_s, t_s, 0.0, false, false, run.has_anchor, run.anchor_m, run.anchor_seen_by};
+      run = Run{true, t_s, t_s, 0.0, false, false, run.has_anchor, run.anchor_m, run.anchor_seen_by, -1.0};
     }
     run.last_stimulus_t_s = t_s;
     run.held += alpha_ * stimulus;
@@ -58,9 +65,14 @@ double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double 
     run.held = 0;
   }
   if (stimulus <= 0 && seen && !run.active) {
-    run.has_anchor = true;
-    run.anchor_m = block.position_in_world;
-    run.anchor_seen_by = block.seen_by;
+    if (run.still_since_t_s < 0) run.still_since_t_s = t_s;
+    if (!run.has_anchor || t_s - run.still_since_t_s >= anchor_settle_s_ - 1e-9) {
+      run.has_anchor = true;
+      run.anchor_m = block.position_in_world;
+      run.anchor_seen_by = block.seen_by;
+    }
+  } else {
+    run.still_since_t_s = -1;
   }
   if (run.active && !run.confirmed) {
     if (!confirm_by_displacement_ || !run.has_anchor) {
@@ -70,6 +82,7 @@ double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double 
     }
   }
   if (run.active && run.confirmed && t_s - run.start_t_s >= persist_s_ - 1e-9) run.released = true;
+  if (run.active && seen && SlidBeyondAKnock(run, block)) run.confirmed = run.released = true;
   double credit = 0;
   if (run.active && run.released) {
     credit = run.held;

@@ -25,7 +25,13 @@ struct RelevanceOptions;
 //     confirm_deliberate displaced as a knock cannot do it: lifted, or
 //     moved farther along the table than a knock sends a block;
 // from then on the run is credited frame by frame. A run that ends first
-// adds nothing. With confirm_deliberate a run does not end while the block
+// adds nothing. A block slid along the table farther than a knock sends
+// it (knock_reach_m) is credited at once, without waiting for persist_s:
+// a grasped block slid 10-13 cm moves for about half a second, as long as
+// a knock, and the distance alone tells them apart. Where the block last
+// stood still (the anchor) moves only once it has stood still for
+// anchor_settle_s: a hesitant slide stops mid-way for up to 0.8 s, and
+// each half of it is shorter than a knock's reach. With confirm_deliberate a run does not end while the block
 // is held up in the air (lifted as above, a stale block where it was last
 // seen): a hesitant teacher lifts, stops, carries, stops and lowers in
 // bursts shorter than persist_s with pauses longer than run_gap_s between
@@ -60,10 +66,16 @@ class TrvIntegrator {
     bool has_anchor = false;
     Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();
     int anchor_seen_by = 0;
+    // Since when the block has stood still (seen, no stimulus, no run), or
+    // a negative time while it has not.
+    double still_since_t_s = -1;
   };
   // Whether a seen block is displaced from the run's anchor as only a
   // manipulation displaces it (confirm_by_displacement, confirm_deliberate).
   bool Displaced(const Run& run, const TrackedBlock& block) const;
+  // Whether it is displaced along the table farther than a knock sends a
+  // block (confirm_deliberate).
+  bool SlidBeyondAKnock(const Run& run, const TrackedBlock& block) const;
   // Whether the block is lifted above the run's anchor (confirm_deliberate).
   bool HeldUp(const Run& run, const TrackedBlock& block) const;
 
@@ -71,7 +83,7 @@ class TrvIntegrator {
   // outlive or be copied apart from the options it was made with).
   double alpha_, gamma_, persist_s_, run_gap_s_, still_m_, still_one_camera_m_;
   bool confirm_by_displacement_, confirm_deliberate_;
-  double lift_m_, lift_one_camera_m_, reach_m_, reach_one_camera_m_;
+  double lift_m_, lift_one_camera_m_, reach_m_, reach_one_camera_m_, anchor_settle_s_;
   std::map<int, double> trv_;
   std::map<int, Run> runs_;
 };

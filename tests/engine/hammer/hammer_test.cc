@@ -753,6 +753,34 @@ TEST(Hammer, LongSlideAlongTheTableIsAMove) {
   }
 }
 
+// A block the demonstrator has handled (lifted, carried, set down) is
+// later slid 12 cm along the table in 0.35 s (the format's `slide`, as
+// quick as a knock): farther than a knock sends a block, so a move, not an
+// impulse. A 5 cm knock of it in the same time stays an impulse. Before,
+// both were impulses and the slide's moveRight was lost.
+TEST(Hammer, QuickSlideOfAHandledBlockFartherThanAKnockIsAMove) {
+  auto run = [](double dx) {
+    SyntheticDemo demo({{4, {-0.3, 0.05}}, {2, {0.3, 0.05}}, {1, {0.05, 0.05}}});
+    demo.Grasp(1);
+    demo.Lift(0.08);
+    demo.Carry(-0.1, 0.05);
+    demo.Lower();
+    demo.Release();
+    demo.Still(1.0);
+    demo.Bump(1, dx, 0.0, 0.35);
+    demo.Still(1.0);
+    Hammer hammer;
+    synthetic::RunWithLookahead(hammer, demo.Render(47));
+    hammer.Finish();
+    return Names(hammer.actions());
+  };
+  const std::vector<std::string> slid = run(0.12);
+  EXPECT_EQ(slid, (std::vector<std::string>{"moveUp(1)", "moveLeft(1)", "moveDown(1)", "moveRight(1)"}))
+      << Join(slid);
+  const std::vector<std::string> knocked = run(0.05);
+  EXPECT_EQ(knocked, (std::vector<std::string>{"moveUp(1)", "moveLeft(1)", "moveDown(1)"})) << Join(knocked);
+}
+
 // Block 1 is set down right of block 4, which nobody touches (no spill);
 // then block 3 is moved. The demonstrator's next move settles it: block 2
 // did not matter, the place is dropped (before the end of the stream).

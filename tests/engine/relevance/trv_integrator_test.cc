@@ -183,6 +183,59 @@ TEST(TrvIntegrator, PausesWhileTheBlockIsHeldUpDoNotEndItsRun) {
   EXPECT_EQ(AfterHesitantManipulation(options), 0.0);
 }
 
+// A grasped block slid along the table (the format's `slide`): the hand
+// closes on it while it stands still (no stimulus: the tracker sees it
+// still), it moves `dx` in `slide_frames`, with stimulus until the tracker
+// sees it still again (still_window_s, 9 frames), then it stands. With
+// `stop_frames` it stops half-way for that long, no stimulus after the
+// first 9 frames of the stop. Returns the TRV 1 s after.
+double AfterSlide(double dx, int slide_frames, int stop_frames = 0, int seen_by = 2) {
+  const RelevanceOptions options;
+  TrvIntegrator integrator(options);
+  const Eigen::Vector3d from(0, 0.05, 0.025);
+  int f = 0;
+  Feed(&integrator, &f, 45, SeenAt(from, seen_by), 0);
+  auto slide = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, int frames) {
+    for (int i = 1; i <= frames; ++i, ++f) integrator.Update(SeenAt(a + (b - a) * (i / double(frames)), seen_by), 0.4, f / kFps);
+    Feed(&integrator, &f, 9, SeenAt(b, seen_by), 0.4);
+  };
+  const Eigen::Vector3d to = from + Eigen::Vector3d(dx, 0, 0);
+  if (stop_frames > 0) {
+    const Eigen::Vector3d mid = 0.5 * (from + to);
+    slide(from, mid, slide_frames / 2);
+    Feed(&integrator, &f, std::max(0, stop_frames - 9), SeenAt(mid, seen_by), 0);
+    slide(mid, to, slide_frames / 2);
+  } else {
+    slide(from, to, slide_frames);
+  }
+  return Feed(&integrator, &f, 30, SeenAt(to, seen_by), 0);
+}
+
+TEST(TrvIntegrator, ASlideFartherThanAKnockIsCreditedAtOnce) {
+  const RelevanceOptions options;
+  // 12 cm in 0.3 s (a fast teacher's hand travels 0.45 m/s): the run, with
+  // the tracker's 0.3 s to see the block still and the 0.3 s gap, lasts
+  // 0.9 s, under persist_s; before, nothing was credited.
+  EXPECT_GT(AfterSlide(0.12, 9), options.threshold);
+  // Seen by one camera (its depth unsure) beyond its knock reach only from
+  // 10 cm on; 11 cm is credited.
+  EXPECT_GT(AfterSlide(0.11, 9, 0, 1), options.threshold);
+  // A knock: 6 cm (the format's longest bump) in 0.3 s, or 4 cm in 0.2 s.
+  EXPECT_EQ(AfterSlide(0.06, 9), 0.0);
+  EXPECT_EQ(AfterSlide(0.04, 6), 0.0);
+}
+
+TEST(TrvIntegrator, AHesitantSlideThatStopsMidWayIsCredited) {
+  const RelevanceOptions options;
+  // 12 cm with a 0.8 s stop half-way: each half is 6 cm, a knock's
+  // distance; measured from where the block stood before the grasp, the
+  // slide is 12 cm. Before, the stop moved the anchor and nothing was
+  // credited.
+  EXPECT_GT(AfterSlide(0.12, 16, 24), options.threshold);
+  // Two knocks' worth with a long rest between them are two knocks.
+  EXPECT_EQ(AfterSlide(0.10, 8, 60), 0.0);
+}
+
 TEST(TrvIntegrator, OptionsAreChecked) {
   RelevanceOptions options;
   std::string error;
@@ -194,6 +247,10 @@ TEST(TrvIntegrator, OptionsAreChecked) {
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("run_gap_s"), std::string::npos);
   options.run_gap_s = 0.3;
+  options.anchor_settle_s = -1;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("anchor_settle_s"), std::string::npos);
+  options.anchor_settle_s = 1;
   options.knock_reach_one_camera_m = 0.5 * options.knock_reach_m;
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("knock_reach"), std::string::npos);
