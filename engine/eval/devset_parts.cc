@@ -376,8 +376,10 @@ bool AddBystander(Draw& d, json* doc) {
   const double x0 = Round(std::max(-0.55, min_x - d.Uniform(0.05, 0.12)));
   const double x1 = Round(std::min(0.55, max_x + d.Uniform(0.05, 0.12)));
   const bool leftwards = d.Chance(0.5);
+  // The hand's underside (the format's `height`) 1-6 cm over the tallest
+  // block, and no lower than the format's lowest height.
   const double height =
-      Round(tallest + kBystanderHandDepthM + kBystanderClearanceM + d.Uniform(0.01, 0.06), 0.001);
+      Round(std::max(kBystanderLowestUndersideM, tallest + kBystanderClearanceM + d.Uniform(0.01, 0.06)), 0.001);
   json bystander = {{"start", start},
                     {"duration", duration},
                     {"from", leftwards ? json{x1, y1} : json{x0, y0}},

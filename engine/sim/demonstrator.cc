@@ -581,6 +581,8 @@ class Builder {
   std::vector<Demonstrator::BumpTiming> bumps_;
 };
 
+}  // namespace
+
 // Where a bystander's hand is at time t (absolute), or nullopt while it is
 // out of view: it reaches in from beyond the far (+y) edge to above `from`,
 // sweeps to above `to` at the height, and withdraws the way it came.
@@ -614,8 +616,6 @@ std::optional<ArmState> BystanderAt(const BystanderSpec& b, const Scenario& scen
   arm.grip = 0.0;
   return arm;
 }
-
-}  // namespace
 
 struct Demonstrator::Impl {
   Scenario scenario;  // for the bystanders and the table

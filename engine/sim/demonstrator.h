@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,16 @@ struct DemonstratorOptions {
 
   bool Check(std::string* error) const;
 };
+
+// A bystander's arm at time t (absolute, s): out of view (nullopt) before
+// it reaches in and after it has withdrawn; otherwise its palm reaches in
+// from beyond the far (+y) edge to above `from`, sweeps to above `to` at
+// b.height_m (palm centre) and withdraws the way it came. `script_begin_s`
+// is when the script's first step begins (the sweep's times count from it).
+// Shared by the Demonstrator and the scenario loader, which raises a sweep
+// that would touch a block.
+std::optional<ArmState> BystanderAt(const BystanderSpec& b, const Scenario& scenario,
+                                    const DemonstratorOptions& options, double script_begin_s, double t_s);
 
 // The simulated person: turns a scenario's script into a continuous motion of
 // hand, forearm and blocks, with the persona's speed, pauses, hesitation,

@@ -114,7 +114,10 @@ struct BystanderSpec {
   double duration_s = 0;
   Eigen::Vector2d from = Eigen::Vector2d::Zero();  // palm over the table, world x, y
   Eigen::Vector2d to = Eigen::Vector2d::Zero();
-  double height_m = 0;  // palm centre above the table top during the sweep
+  // Palm centre above the table top during the sweep: the file's `height`
+  // (the hand's underside) plus kBystanderHandDepthM, raised by the loader
+  // where the hand would touch a block.
+  double height_m = 0;
 };
 // The bystander's reach in from beyond the far (+y) edge, and its
 // withdrawal, each take this long (s): a window must leave room for both
@@ -125,6 +128,9 @@ constexpr double kBystanderReachS = 0.6;
 // kBystanderClearanceM above every block, so the hand touches nothing.
 constexpr double kBystanderHandDepthM = 0.08;
 constexpr double kBystanderClearanceM = 0.01;
+// The range of a bystander's `height` (its hand's underside), m.
+constexpr double kBystanderLowestUndersideM = 0.10;
+constexpr double kBystanderHighestUndersideM = 1.0;
 const char* StepKindName(StepSpec::Kind kind);
 
 // Limits a real desk and demonstration never reach and a hostile or broken

@@ -81,6 +81,8 @@ class Node {
   void RequireObject() const {
     if (!value_.is_object()) Fail("an object");
   }
+  // A warning about this value (the file loads).
+  void Warn(const std::string& what) const { warnings_->push_back(path_ + ": " + what); }
   // Warns about keys of an object that the format does not define.
   void WarnUnknownKeys(const std::set<std::string>& known) const {
     RequireObject();
@@ -615,9 +617,60 @@ void CheckDeskIsPossible(const Scenario& s) {
   }
 }
 
+// How far (m) a bystander's sweep must rise so that its hand, underside at
+// the requested height, touches no block: the highest any block's top (plus
+// kBystanderClearanceM) comes over the hand's underside wherever the hand
+// is above the block, over the reach in, the sweep and the withdrawal, with
+// the blocks where the demonstrator has them at that moment (a block
+// carried under the sweep counts where it is carried). 0 when the hand
+// clears every block. `block` is the block that needed the most.
+double BystanderRaiseM(const BystanderSpec& requested, const Scenario& s, const Demonstrator& demonstrator,
+                       int* block) {
+  const DemonstratorOptions options;
+  const auto& timings = demonstrator.step_timings();
+  const double script_begin_s = timings.empty() ? options.lead_in_s : timings.front().begin_s;
+  const double enter_s = script_begin_s + requested.start_s - kBystanderReachS;
+  const double leave_s = script_begin_s + requested.start_s + requested.duration_s + kBystanderReachS;
+  // The hand as drawn (render_scene.cc): hand_width_m across, from the
+  // wrist to 3 cm beyond the palm along the hand (towards -y, the hand
+  // reaching in from the far edge), its underside the fingertips,
+  // kBystanderHandDepthM under the palm centre.
+  const double half_width_m = 0.5 * ArmState().hand_width_m;
+  const double beyond_palm_m = 0.03;
+  double raise_m = 0;
+  *block = -1;
+  constexpr double kStepS = 1.0 / 120;  // finer than a frame: the hand moves < 1 cm per step
+  for (double t = enter_s; t <= leave_s + 1e-9; t += kStepS) {
+    const std::optional<ArmState> arm = BystanderAt(requested, s, options, script_begin_s, t);
+    if (!arm) continue;
+    const Eigen::Vector3d& palm = arm->palm_in_world;
+    const double y_min = palm.y() - beyond_palm_m;
+    const double y_max = std::max(palm.y(), arm->wrist_in_world.y());
+    const double underside_m = palm.z() - kBystanderHandDepthM;
+    const DeskState desk = demonstrator.StateAt(t);
+    for (size_t i = 0; i < desk.blocks.size() && i < s.blocks.size(); ++i) {
+      const BlockState& b = desk.blocks[i];
+      // Half the block's diagonal: it may be turned.
+      const double reach_m = 0.5 * std::sqrt(2.0) * s.blocks[i].size_m;
+      const Eigen::Vector3d& c = b.center_in_world;
+      if (c.x() + reach_m < palm.x() - half_width_m || c.x() - reach_m > palm.x() + half_width_m) continue;
+      if (c.y() + reach_m < y_min || c.y() - reach_m > y_max) continue;
+      const double top_m = c.z() + 0.5 * s.blocks[i].size_m;
+      const double need_m = top_m + kBystanderClearanceM - underside_m;
+      if (need_m > raise_m) {
+        raise_m = need_m;
+        *block = b.id;
+      }
+    }
+  }
+  return raise_m;
+}
+
 // Bystanders: each window inside the script's time (as the default
-// demonstrator carries the script out), palms over the table and high
-// enough to touch no block, one bystander after another.
+// demonstrator carries the script out), palms over the table, one
+// bystander after another. A height is the hand's underside, a request:
+// a sweep that would touch a block is raised just enough to clear it, with
+// a warning (never refused for it).
 std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
   const size_t count = n.ArraySize("an array of bystanders");
   std::vector<BystanderSpec> out;
@@ -625,9 +678,6 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
   const Demonstrator demonstrator(s);
   const auto& timings = demonstrator.step_timings();
   const double script_s = timings.empty() ? 0.0 : timings.back().end_s - timings.front().begin_s;
-  double tallest_m = 0;
-  for (const auto& b : s.blocks) tallest_m = std::max(tallest_m, b.size_m);
-  const double lowest_height_m = tallest_m + kBystanderHandDepthM + kBystanderClearanceM;
   const Eigen::Vector2d table_half = s.table.size_m / 2;
   char buf[160];
   for (size_t i = 0; i < count; ++i) {
@@ -647,18 +697,30 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
       (std::string(key) == "from" ? spec.from : spec.to) = xy;
     }
     const Node height = b.Child("height");
-    spec.height_m = height.Positive();
-    if (spec.height_m < lowest_height_m || spec.height_m > 1.0) {
-      std::snprintf(buf, sizeof(buf),
-                    "a height from %.3f m (the hand clears the tallest block, %.3f m) to 1 m", lowest_height_m,
-                    tallest_m);
+    const double underside_m = height.Positive();
+    if (underside_m < kBystanderLowestUndersideM - 1e-9 || underside_m > kBystanderHighestUndersideM + 1e-9) {
+      std::snprintf(buf, sizeof(buf), "a height of the hand's underside from %.2f m to %.0f m",
+                    kBystanderLowestUndersideM, kBystanderHighestUndersideM);
       height.Fail(buf);
     }
+    // BystanderSpec::height_m is the palm centre, which the arm is drawn
+    // from.
+    spec.height_m = underside_m + kBystanderHandDepthM;
     if (spec.start_s + spec.duration_s > script_s + 1e-9) {
       std::snprintf(buf, sizeof(buf),
                     "the window %.2f..%.2f s ends after the script, which lasts %.2f s", spec.start_s,
                     spec.start_s + spec.duration_s, script_s);
       b.Child("duration").Refuse(buf);
+    }
+    int touched = -1;
+    const double raise_m = BystanderRaiseM(spec, s, demonstrator, &touched);
+    if (raise_m > 0) {
+      spec.height_m += raise_m;
+      std::snprintf(buf, sizeof(buf),
+                    "the hand at %.3f m would touch block %d; the sweep is raised by %.3f m to %.3f m (its "
+                    "underside)",
+                    underside_m, touched, raise_m, spec.height_m - kBystanderHandDepthM);
+      height.Warn(buf);
     }
     if (!out.empty()) {
       const BystanderSpec& prev = out.back();

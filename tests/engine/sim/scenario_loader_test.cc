@@ -1,6 +1,7 @@
 #include "engine/sim/scenario.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -8,6 +9,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "engine/sim/demonstrator.h"
 
 namespace heed {
 namespace {
@@ -271,7 +274,8 @@ TEST(ScenarioLoader, BystandersAreRead) {
   EXPECT_DOUBLE_EQ(b.duration_s, 1.5);
   EXPECT_DOUBLE_EQ(b.from.x(), 0.2);
   EXPECT_DOUBLE_EQ(b.to.y(), 0.0);
-  EXPECT_DOUBLE_EQ(b.height_m, 0.25);
+  // `height` is the hand's underside; the spec keeps the palm centre.
+  EXPECT_DOUBLE_EQ(b.height_m, 0.25 + kBystanderHandDepthM);
 }
 
 TEST(ScenarioLoader, BadBystandersAreRefusedNamingTheField) {
@@ -284,8 +288,10 @@ TEST(ScenarioLoader, BadBystandersAreRefusedNamingTheField) {
   EXPECT_NE(m3.find("bystanders[0].from: expected a point on the desk"), std::string::npos) << m3;
   const std::string m4 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, -0.5}, 0.2)));
   EXPECT_NE(m4.find("bystanders[0].to: expected a point on the desk"), std::string::npos) << m4;
-  const std::string m5 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.1)));
-  EXPECT_NE(m5.find("bystanders[0].height: expected a height from 0.150 m"), std::string::npos) << m5;
+  const std::string m5 = RefusalAfter(with(Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.05)));
+  EXPECT_NE(m5.find("bystanders[0].height: expected a height of the hand's underside from 0.10 m"),
+            std::string::npos)
+      << m5;
   const std::string m6 = RefusalAfter([](json& d) { d["bystanders"] = {{{"start", 1.0}}}; });
   EXPECT_NE(m6.find("bystanders[0].duration: missing required key"), std::string::npos) << m6;
   const std::string m7 = RefusalAfter([](json& d) { d["bystanders"] = 3; });
@@ -303,6 +309,60 @@ TEST(ScenarioLoader, BystanderWindowOutsideTheScriptIsRefused) {
       << m2;
 }
 
+// The format's lowest height, 0.10 m of the hand's underside, over a desk
+// of 6 cm blocks at rest: the hand clears them, so the file loads as
+// written, with no warning (before, it was refused below the tallest
+// block plus 0.09 m, read as the palm centre).
+TEST(ScenarioLoader, BystanderHeightIsTheHandsUndersideFromATenthOfAMetre) {
+  json doc = ExampleJson();
+  // Over the row of blocks 4 and 3 while block 4 is being grasped (the
+  // script's first second): every block is on the table.
+  doc["bystanders"] = {Bystander(0.0, 1.0, {-0.4, 0.05}, {0.4, 0.05}, 0.10)};
+  const ScenarioLoadResult r = ParseScenario(doc.dump(), "low.json");
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  ASSERT_EQ(r.scenario.bystanders.size(), 1u);
+  EXPECT_NEAR(r.scenario.bystanders[0].height_m, 0.10 + kBystanderHandDepthM, 1e-12);
+}
+
+// A sweep at 0.10 m across the path of block 1 while the demonstrator
+// carries it 10 cm up (its top 16 cm over the table, script[10]): the hand
+// would touch it, so the sweep is raised just enough to clear it, with a
+// warning naming the block; the file is not refused. The hand's underside
+// then clears the carried block at every moment it is over it.
+TEST(ScenarioLoader, BystanderThatWouldTouchABlockIsRaisedWithAWarning) {
+  json doc = ExampleJson();
+  const ScenarioLoadResult plain = ParseScenario(doc.dump(), "plain.json");
+  ASSERT_TRUE(plain.status.ok()) << plain.status.message();
+  const Demonstrator demo(plain.scenario);
+  const auto& steps = demo.step_timings();
+  ASSERT_GT(steps.size(), 10u);
+  const double carry_begin_s = steps[10].begin_s - steps[0].begin_s;
+  const double carry_s = steps[10].end_s - steps[10].begin_s;
+  doc["bystanders"] = {Bystander(std::round(carry_begin_s * 100) / 100, std::round(carry_s * 100) / 100,
+                                 {-0.4, 0.0}, {0.4, 0.0}, 0.10)};
+  const ScenarioLoadResult r = ParseScenario(doc.dump(), "touching.json");
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("bystanders[0].height: the hand at 0.100 m would touch block 1"), std::string::npos)
+      << r.warnings[0];
+  const BystanderSpec& raised = r.scenario.bystanders.at(0);
+  const double underside_m = raised.height_m - kBystanderHandDepthM;
+  // Block 1's top, carried: 0.10 m lift over its resting centre, 0.03 m.
+  EXPECT_GT(underside_m, 0.15);
+  EXPECT_LT(underside_m, 0.10 + 0.10);
+  // Just enough: at the raised height the loader asks for nothing more.
+  json again = doc;
+  again["bystanders"][0]["height"] = underside_m + 1e-4;
+  const ScenarioLoadResult r2 = ParseScenario(again.dump(), "raised.json");
+  ASSERT_TRUE(r2.status.ok()) << r2.status.message();
+  EXPECT_TRUE(r2.warnings.empty()) << r2.warnings.front();
+  // And 1 cm lower it would still be raised.
+  again["bystanders"][0]["height"] = underside_m - 0.01;
+  const ScenarioLoadResult r3 = ParseScenario(again.dump(), "lower.json");
+  ASSERT_TRUE(r3.status.ok()) << r3.status.message();
+  EXPECT_EQ(r3.warnings.size(), 1u);
+}
 
 // Limits a real desk never reaches and a hostile file always does
 // (docs/limits.md): each refused with the file and JSON path.
