@@ -16,6 +16,13 @@ void ScoreOutcome(ScenarioOutcome* o) {
   o->correct = o->failure.empty() && o->recognized == o->expected && a == b;
 }
 
+std::vector<std::string> QuestionKinds(const ScenarioOutcome& o) {
+  // A described question starts with its kind: "sequence question, frames ...".
+  std::set<std::string> kinds;
+  for (const std::string& q : o.questions) kinds.insert(q.substr(0, q.find(' ')));
+  return {kinds.begin(), kinds.end()};
+}
+
 std::map<std::string, TaskSummary> EvalReport::Summary() const {
   std::map<std::string, TaskSummary> summary;
   for (const auto& s : scenarios) {
@@ -52,6 +59,8 @@ nlohmann::json EvalReport::ToJson() const {
                           {"registration", s.registration_errors}}},
                         {"frames", s.frames},
                         {"questions", s.questions},
+                        {"asked", !s.questions.empty()},
+                        {"question_kinds", QuestionKinds(s)},
                         {"wall_s", s.wall_s}};
     if (!s.failure.empty()) e["failure"] = s.failure;
     if (!s.actions.is_null()) e["actions"] = s.actions;
@@ -156,6 +165,14 @@ std::string EvalReport::FormatTable() const {
     if (!s.failure.empty()) out += " run failed: " + s.failure;
     for (const auto& a : s.recognized) out += " " + a;
     out += "\n";
+  }
+  out += "per demonstration (result, questions asked, their kinds):\n";
+  for (const auto& s : scenarios) {
+    std::string kinds;
+    for (const std::string& k : QuestionKinds(s)) kinds += (kinds.empty() ? "" : ", ") + k;
+    std::snprintf(line, sizeof(line), "  %-40s %-6s %2zu %s\n", s.name.c_str(), s.correct ? "right" : "WRONG",
+                  s.questions.size(), kinds.c_str());
+    out += line;
   }
   for (const auto& s : scenarios) {
     for (const auto& q : s.questions) out += "  asks (" + s.name + (s.correct ? ", right" : ", wrong") + "): " + q + "\n";

@@ -67,6 +67,10 @@ struct EvalReport {
 };
 
 std::string TaskOfScenario(const std::string& name);
+// The kinds of the questions a demonstration was asked ("perception",
+// "sequence", ...), sorted, each once: the first word of each described
+// question (DescribeQuestion).
+std::vector<std::string> QuestionKinds(const ScenarioOutcome& outcome);
 
 // Reads a report written by EvalReport::ToJson (`heed eval --json`); the
 // scores are recomputed from each scenario's expected and recognized

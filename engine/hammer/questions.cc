@@ -22,7 +22,59 @@ bool QuestionOptions::Check(std::string* error) const {
   if (!(relevance_threshold >= 0)) return fail("QuestionOptions.relevance_threshold must be >= 0");
   if (!(relevance_band >= 1)) return fail("QuestionOptions.relevance_band must be >= 1");
   if (!(bump_doubt_s >= 0)) return fail("QuestionOptions.bump_doubt_s must be >= 0 s");
+  if (!(one_camera_lift_m > 0)) return fail("QuestionOptions.one_camera_lift_m must be > 0 m");
+  if (!(two_camera_confirm_s >= 0)) return fail("QuestionOptions.two_camera_confirm_s must be >= 0 s");
+  if (!(depth_jump_m > 0)) return fail("QuestionOptions.depth_jump_m must be > 0 m");
+  if (!(late_relevance_s >= 0)) return fail("QuestionOptions.late_relevance_s must be >= 0 s");
+  if (!(epsilon_band >= 0 && epsilon >= 0)) return fail("QuestionOptions.epsilon_band and epsilon must be >= 0");
+  if (!(reversal_gap_s >= 0)) return fail("QuestionOptions.reversal_gap_s must be >= 0 s");
+  if (!(missing_place_m >= 0 && place_gap_m >= 0)) {
+    return fail("QuestionOptions.missing_place_m and place_gap_m must be >= 0 m");
+  }
   return true;
+}
+
+void QuestionEvidence::Add(const WorldState& world, const RelevanceFrame& relevance) {
+  if (first_frame_ < 0) {
+    first_frame_ = world.frame;
+    first_t_s_ = world.t_s;
+  }
+  last_frame_ = world.frame;
+  last_t_s_ = world.t_s;
+  const std::set<int> relevant(relevance.relevant.begin(), relevance.relevant.end());
+  for (const TrackedBlock& b : world.blocks) {
+    Sighting s;
+    s.frame = world.frame;
+    s.seen_by = b.seen_by;
+    s.stale = b.stale;
+    s.interpolated = b.interpolated;
+    s.relevant = relevant.count(b.id) > 0;
+    s.position = b.position_in_world;
+    sightings_[b.id].push_back(s);
+    size_m_[b.id] = b.size_m;
+  }
+}
+
+const std::vector<QuestionEvidence::Sighting>& QuestionEvidence::Of(int block) const {
+  static const std::vector<Sighting> kNone;
+  const auto it = sightings_.find(block);
+  return it == sightings_.end() ? kNone : it->second;
+}
+
+double QuestionEvidence::SizeOf(int block) const {
+  const auto it = size_m_.find(block);
+  return it == size_m_.end() ? 0.0 : it->second;
+}
+
+double QuestionEvidence::fps() const {
+  if (last_frame_ > first_frame_ && last_t_s_ > first_t_s_) return (last_frame_ - first_frame_) / (last_t_s_ - first_t_s_);
+  return 30.0;
+}
+
+std::vector<int> QuestionEvidence::blocks() const {
+  std::vector<int> out;
+  for (const auto& [id, list] : sightings_) out.push_back(id);
+  return out;
 }
 
 namespace {
@@ -46,12 +98,235 @@ std::string Format(const char* format, double a, double b = 0) {
   return text;
 }
 
+using Sighting = QuestionEvidence::Sighting;
+
+// The block's sightings from frame b to frame e (inclusive).
+std::vector<const Sighting*> Span(const QuestionEvidence& evidence, int block, int b, int e) {
+  std::vector<const Sighting*> out;
+  for (const Sighting& s : evidence.Of(block)) {
+    if (s.frame >= b && s.frame <= e) out.push_back(&s);
+  }
+  return out;
+}
+
+bool Fresh(const Sighting& s) { return !s.stale && !s.interpolated && s.seen_by > 0; }
+
+bool IsHorizontal(const std::string& name) { return name == "moveLeft" || name == "moveRight"; }
+
+// The index of the next action of the same actor after i, or -1.
+int NextOfActor(const std::vector<RecognizedAction>& actions, int i) {
+  for (int j = i + 1; j < static_cast<int>(actions.size()); ++j) {
+    if (!actions[j].args.empty() && actions[j].args.front() == actions[i].args.front()) return j;
+  }
+  return -1;
+}
+
+Question StepQuestion(const std::string& kind, int step, const RecognizedAction& a, std::vector<std::string> readings,
+                      std::string why) {
+  Question q;
+  q.kind = kind;
+  q.step = step;
+  q.block = a.args.empty() ? -1 : a.args.front();
+  q.begin_frame = a.begin_frame;
+  q.end_frame = a.end_frame;
+  q.readings = std::move(readings);
+  q.why = std::move(why);
+  return q;
+}
+
+// Perception: a lift or lowering that only one camera saw. A single
+// camera's depth comes from the tags' apparent size and is off by 2-5 cm
+// while the hand covers part of them, along that camera's line of sight,
+// which rises away from the table: a block slid along the table under the
+// hand reads as lifted and set down again. When no two-camera sighting of
+// the block from the move to `confirm_frames` after it shows it above the
+// table, the vertical move rests on that depth alone. A jump of a
+// one-camera position by more than depth_jump_m from one frame to the next
+// during the move is a tag pose flip, not motion.
+bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence, const QuestionOptions& options,
+                     int confirm_frames, std::string* why) {
+  if (a.name != "moveUp" && a.name != "moveDown") return false;
+  const int block = a.args.front();
+  const std::vector<const Sighting*> span = Span(evidence, block, a.begin_frame, a.end_frame);
+  if (span.empty()) return false;
+  const double table_z = 0.5 * evidence.SizeOf(block);
+  bool one_camera_up = false;
+  for (const Sighting* s : span) {
+    if (Fresh(*s) && s->seen_by == 1 && s->position.z() > table_z + options.one_camera_lift_m) one_camera_up = true;
+  }
+  bool two_cameras_up = false;
+  for (const Sighting* s : Span(evidence, block, a.begin_frame - confirm_frames, a.end_frame + confirm_frames)) {
+    if (Fresh(*s) && s->seen_by >= 2 && s->position.z() > table_z + options.one_camera_lift_m) two_cameras_up = true;
+  }
+  if (one_camera_up && !two_cameras_up) {
+    *why = Format("block %.0f was seen above the table by one camera only (its depth is unsure by centimetres), "
+                  "never by both within %.0f s: it may have slid along the table",
+                  block, confirm_frames / evidence.fps());
+    return true;
+  }
+  for (size_t i = 1; i < span.size(); ++i) {
+    const Sighting& p = *span[i - 1];
+    const Sighting& c = *span[i];
+    if (!Fresh(p) || !Fresh(c) || c.frame != p.frame + 1 || (p.seen_by != 1 && c.seen_by != 1)) continue;
+    const double jump = (c.position - p.position).norm();
+    if (jump > options.depth_jump_m) {
+      *why = Format("block %.0f's one-camera position jumped %.1f cm in one frame during the move (a tag pose "
+                    "flip?)",
+                    block, 100 * jump);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Where the block rests after frame `after`: its last fresh sighting within
+// `window` frames, on the table (centre within 1.5 cm of half its size).
+bool RestsOnTableAfter(const QuestionEvidence& evidence, int block, int after, int window, Eigen::Vector3d* at) {
+  const std::vector<const Sighting*> span = Span(evidence, block, after, after + window);
+  for (auto it = span.rbegin(); it != span.rend(); ++it) {
+    if (!Fresh(**it)) continue;
+    if ((*it)->position.z() > 0.5 * evidence.SizeOf(block) + 0.015) return false;
+    *at = (*it)->position;
+    return true;
+  }
+  return false;
+}
+
+// Block c's last fresh position at or before frame f (or its first after).
+bool PositionAt(const QuestionEvidence& evidence, int block, int f, Eigen::Vector3d* at) {
+  bool found = false;
+  for (const Sighting& s : evidence.Of(block)) {
+    if (!Fresh(s)) continue;
+    if (s.frame > f && found) break;
+    *at = s.position;
+    found = true;
+    if (s.frame > f) break;
+  }
+  return found;
+}
+
+void AskFromEvidence(const std::vector<RecognizedAction>& actions, const std::set<int>& registered,
+                     const QuestionOptions& options, const QuestionEvidence& evidence,
+                     std::vector<Question>* questions) {
+  std::set<int> asked;
+  for (const Question& q : *questions) {
+    if (q.step >= 0) asked.insert(q.step);
+  }
+  auto ask = [&](const Question& q) {
+    if (q.step >= 0 && !asked.insert(q.step).second) return;
+    questions->push_back(q);
+  };
+  const int late_frames = static_cast<int>(std::lround(options.late_relevance_s * evidence.fps()));
+  const int reversal_frames = static_cast<int>(std::lround(options.reversal_gap_s * evidence.fps()));
+  const int rest_window = static_cast<int>(std::lround(1.5 * evidence.fps()));
+  const int confirm_frames = static_cast<int>(std::lround(options.two_camera_confirm_s * evidence.fps()));
+  for (int i = 0; i < static_cast<int>(actions.size()); ++i) {
+    const RecognizedAction& a = actions[i];
+    if (a.args.empty()) continue;
+    const int actor = a.args.front();
+    const std::string name = a.ToString();
+    const bool place = IsPlaceName(a.name);
+    // Perception.
+    std::string why;
+    if (!a.implied && !place && PerceptionDoubt(a, evidence, options, confirm_frames, &why)) {
+      ask(StepQuestion("perception", i, a, {name, "none"}, why));
+    }
+    // Relevance credited late: the actor was first relevant long after the
+    // action ended (the lagged recogniser's look-ahead kept it).
+    if (!registered.count(actor)) {
+      int first = -1;
+      for (const Sighting& s : evidence.Of(actor)) {
+        if (s.frame >= a.begin_frame && s.relevant) {
+          first = s.frame;
+          break;
+        }
+      }
+      if (first > a.end_frame + late_frames) {
+        ask(StepQuestion("relevance", i, a, {"relevant", "not relevant"},
+                         Format("block %.0f became relevant only %.1f s after the action ended", actor,
+                                (first - a.end_frame) / evidence.fps())));
+      }
+    }
+    // HAMMER: a model that barely rose above epsilon (eq. 2).
+    if (!a.implied && !place && a.peak_confidence < options.epsilon_band * options.epsilon) {
+      ask(StepQuestion("action", i, a, {name, "none"},
+                       Format("its model's confidence peaked at %.0f, near epsilon (%.0f)", a.peak_confidence,
+                              options.epsilon)));
+    }
+    const int next = NextOfActor(actions, i);
+    // HAMMER: a lift straight after the same block's lowering.
+    if (a.name == "moveDown" && next >= 0 && actions[next].name == "moveUp" &&
+        actions[next].begin_frame - a.end_frame < reversal_frames) {
+      ask(StepQuestion("reversal", next, actions[next], {actions[next].ToString(), "none"},
+                       Format("a lift %.1f s after the lowering of the same block, with no place between: the hand "
+                              "letting go may have lifted it",
+                              std::max(0, actions[next].begin_frame - a.end_frame) / evidence.fps())));
+    }
+    // Sequence: a lift with no carry or lowering after it (or another
+    // block's action before the block's next one: one hand).
+    if (a.name == "moveUp") {
+      const bool hangs = next < 0 || next > i + 1 ||
+                         !(IsHorizontal(actions[next].name) || actions[next].name == "moveDown");
+      if (hangs) {
+        ask(StepQuestion("sequence", i, a, {name, "none"},
+                         next < 0 ? "a lift with no carry or lowering after it"
+                                  : "a lift not followed by a carry or a lowering of the same block"));
+      }
+    }
+    // Sequence: a lowering with no lift since the block last came down.
+    if (a.name == "moveDown") {
+      bool lifted = false;
+      for (int j = i - 1; j >= 0; --j) {
+        if (actions[j].args.empty() || actions[j].args.front() != actor) continue;
+        if (actions[j].name == "moveUp") {
+          lifted = true;
+          break;
+        }
+        if (actions[j].name == "moveDown" || IsPlaceName(actions[j].name)) break;
+      }
+      if (!lifted) {
+        ask(StepQuestion("sequence", i, a, {name, "moveUp(" + std::to_string(actor) + ") before it"},
+                         "a lowering with no lift of the block before it"));
+      }
+    }
+    // Sequence: the block came to rest beside another with no place, after
+    // a lowering or a slide (a horizontal move with no lowering after it).
+    const bool sets_down = a.name == "moveDown" ||
+                           (IsHorizontal(a.name) && (next < 0 || actions[next].name != "moveDown"));
+    if (sets_down && (next < 0 || !IsPlaceName(actions[next].name))) {
+      Eigen::Vector3d rest;
+      if (RestsOnTableAfter(evidence, actor, a.end_frame, rest_window, &rest)) {
+        for (int other : evidence.blocks()) {
+          if (other == actor) continue;
+          Eigen::Vector3d c;
+          if (!PositionAt(evidence, other, a.end_frame + rest_window, &c)) continue;
+          const double offset = 0.5 * evidence.SizeOf(actor) + 0.5 * evidence.SizeOf(other) + options.place_gap_m;
+          for (int side : {-1, 1}) {
+            const Eigen::Vector2d spot(c.x() + side * offset, c.y());
+            const double d = (rest.head<2>() - spot).norm();
+            if (d >= options.missing_place_m) continue;
+            const std::string reading = std::string(side > 0 ? "placeRightOf(" : "placeLeftOf(") +
+                                        std::to_string(actor) + "," + std::to_string(other) + ")";
+            Question q = StepQuestion("sequence", i, a, {"no place", reading},
+                                      Format("block %.0f came to rest %.1f cm from the spot beside block ", actor,
+                                             100 * d) +
+                                          std::to_string(other) + " with no place recorded");
+            q.step = -1;  // about what follows the step, not the step
+            q.block = actor;
+            questions->push_back(q);
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
                                    const std::vector<ImpulseEvent>& impulses,
                                    const std::map<int, double>& peak_trv, const std::vector<int>& registered,
-                                   const QuestionOptions& options) {
+                                   const QuestionOptions& options, const QuestionEvidence* evidence) {
   std::vector<Question> questions;
   const std::set<int> registered_set(registered.begin(), registered.end());
   // Per block, the first step naming it (for relevance questions).
@@ -162,6 +437,7 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       questions.push_back(q);
     }
   }
+  if (evidence != nullptr) AskFromEvidence(actions, registered_set, options, *evidence, &questions);
   std::stable_sort(questions.begin(), questions.end(),
                    [](const Question& a, const Question& b) { return a.begin_frame < b.begin_frame; });
   return questions;

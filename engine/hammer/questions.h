@@ -6,7 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Core>
+
 #include "engine/hammer/hammer.h"
+#include "engine/perception/world_state.h"
+#include "engine/relevance/relevance_frame.h"
 
 namespace heed {
 
@@ -49,16 +53,87 @@ struct QuestionOptions {
   // Asked about the weaker one (default true).
   bool ask_reversals = true;
 
+  // The doubts below read what the recogniser saw of each block over an
+  // action (QuestionEvidence); without it they ask nothing.
+  //
+  // Perception: a lift or lowering whose block one camera saw more than
+  // one_camera_lift_m above the table (m, default 0.02, a deliberate lift
+  // as RelevanceOptions::deliberate_lift_m) while no two-camera sighting
+  // within two_camera_confirm_s of the move did (s, default 10, the lagged
+  // recogniser's look-ahead): the vertical motion rests on one camera's
+  // depth, which a slide under the hand also gives ...
+  double one_camera_lift_m = 0.02;
+  double two_camera_confirm_s = 10.0;
+  // ... or whose one-camera position jumped by more than this from one
+  // frame to the next while the action lasted: a tag-pose flip, not motion
+  // (m, default 0.03; a hand moves a block < 2 cm a frame at 0.5 m/s).
+  double depth_jump_m = 0.03;
+  // Relevance: the actor became relevant only this long after the action
+  // ended (the look-ahead kept it; a TRV that rose that late may be the
+  // arm's, not the block's) (s, default 3.0; the slowest lift's TRV, a
+  // hand hiding the block, rises within 2 s of its end on the development
+  // traces).
+  double late_relevance_s = 3.0;
+  // HAMMER: a move whose model's running confidence (eq. 2) peaked under
+  // this multiple of epsilon barely rose (default 2).
+  double epsilon_band = 2.0;
+  double epsilon = 10.0;  // HammerOptions::epsilon
+  // A lift that begins within this long after the same block's lowering,
+  // with no place between: a move straight after its opposite (the hand
+  // letting go, a bob), asked (s, default 1.5).
+  double reversal_gap_s = 1.5;
+  // Sequence: a block set down with no place whose centre rests within
+  // this distance (horizontally) of the spot beside another block (the
+  // spec's gap, 0.02 m): a place may be missing (m, default 0.02, under
+  // the forward model's proximity band of 0.025 m so a free spot that
+  // merely comes near a block is not asked).
+  double missing_place_m = 0.02;
+  double place_gap_m = 0.02;  // ForwardModelOptions::place_gap_m
+
   bool Check(std::string* error) const;
+};
+
+// What the recogniser saw of each block, frame by frame, as HAMMER was fed
+// it (after the stale-gap bridge and the lag): what the questions about
+// perception, relevance and the sequence read. Filled by the lagged
+// recogniser; never simulator truth.
+class QuestionEvidence {
+ public:
+  struct Sighting {
+    int frame = 0;
+    int seen_by = 0;
+    bool stale = false;
+    bool interpolated = false;
+    bool relevant = false;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  };
+  void Add(const WorldState& world, const RelevanceFrame& relevance);
+  // The block's sightings in frame order (empty when never listed).
+  const std::vector<Sighting>& Of(int block) const;
+  double SizeOf(int block) const;
+  std::vector<int> blocks() const;
+  // Frames per second of what was added (30 before two frames).
+  double fps() const;
+
+ private:
+  int first_frame_ = -1, last_frame_ = -1;
+  double first_t_s_ = 0, last_t_s_ = 0;
+  std::map<int, std::vector<Sighting>> sightings_;
+  std::map<int, double> size_m_;
 };
 
 // One question. `readings` are the answers the teacher picks from; the
 // recognised script keeps the first one's (the best reading) until the
 // teacher answers.
 struct Question {
-  // "action" (a move that barely led), "place" (two close references),
-  // "relevance" (a block near the threshold), "bump" (a motion that may
-  // have been a bump), "reversal" (a carry that turned back).
+  // "action" (a move that barely led, or whose model barely rose), "place"
+  // (two close references), "relevance" (a block near the threshold, or
+  // relevant only late), "bump" (a motion that may have been a bump),
+  // "reversal" (a carry that turned back, a lift straight after a
+  // lowering), "perception" (a motion hidden, seen by one camera, or with
+  // a depth jump), "sequence" (a lift with no carry or lowering after it, a
+  // lowering with no lift before it, a set-down beside a block with no
+  // place).
   std::string kind;
   int begin_frame = 0;
   int end_frame = 0;
@@ -76,7 +151,7 @@ struct Question {
 std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
                                    const std::vector<ImpulseEvent>& impulses,
                                    const std::map<int, double>& peak_trv, const std::vector<int>& registered,
-                                   const QuestionOptions& options = {});
+                                   const QuestionOptions& options = {}, const QuestionEvidence* evidence = nullptr);
 
 // {"kind": "place", "frames": [b, e], "step": 6, "readings": ["placeRightOf(1,4)",
 //  "placeLeftOf(1,3)"], "why": "..."}; "block" instead of (or beside)

@@ -15,6 +15,7 @@ HammerFrame LaggedRecognizer::UpdateOldest(const WorldState& lagged) {
     if (count > 0) ahead.insert(id);
   }
   HammerFrame out = hammer_.Update(lagged, lagged_relevance_.front(), ahead);
+  evidence_.Add(lagged, lagged_relevance_.front());
   for (int id : lagged_relevance_.front().relevant) --relevant_ahead_counts_[id];
   lagged_relevance_.pop_front();
   return out;

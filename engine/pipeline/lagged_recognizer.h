@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/hammer/hammer.h"
+#include "engine/hammer/questions.h"
 #include "engine/perception/stale_gap_bridge.h"
 #include "engine/perception/world_state.h"
 #include "engine/relevance/relevance_frame.h"
@@ -38,6 +39,9 @@ class LaggedRecognizer {
   const std::vector<ImpulseEvent>& impulses() const { return hammer_.impulses(); }
   // The highest TRV each block reached in the relevance pushed so far.
   const std::map<int, double>& peak_trv() const { return peak_trv_; }
+  // What HAMMER was fed of each block, frame by frame (after the bridge):
+  // what the questions about perception, relevance and the sequence read.
+  const QuestionEvidence& evidence() const { return evidence_; }
   // CPU seconds the last Push spent in the stale-gap bridge and in HAMMER.
   double last_bridge_cpu_s() const { return last_bridge_cpu_s_; }
   double last_hammer_cpu_s() const { return last_hammer_cpu_s_; }
@@ -50,6 +54,7 @@ class LaggedRecognizer {
   // relevance ahead of it (HammerOptions::gate_models).
   std::map<int, int> relevant_ahead_counts_;
   std::map<int, double> peak_trv_;
+  QuestionEvidence evidence_;
   // HAMMER on the oldest lagged frame, then that frame leaves the window.
   HammerFrame UpdateOldest(const WorldState& lagged);
   Hammer hammer_;

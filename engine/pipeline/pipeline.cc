@@ -234,8 +234,10 @@ void AskRecognitionQuestions(const LaggedRecognizer& recognizer, const PipelineO
                              RecognitionSummary* summary) {
   QuestionOptions asking = options.questions;
   asking.relevance_threshold = options.relevance.threshold;
-  summary->questions =
-      AskQuestions(recognizer.actions(), recognizer.impulses(), recognizer.peak_trv(), summary->registered, asking);
+  asking.epsilon = options.hammer.epsilon;
+  asking.place_gap_m = options.hammer.forward.place_gap_m;
+  summary->questions = AskQuestions(recognizer.actions(), recognizer.impulses(), recognizer.peak_trv(),
+                                    summary->registered, asking, &recognizer.evidence());
 }
 
 }  // namespace heed

@@ -187,5 +187,141 @@ TEST(Questions, ACarryThatTurnsBackIsAskedAboutItsWeakerMove) {
   EXPECT_TRUE(AskQuestions(actions, {}, kHighTrv, {4}, off).empty());
 }
 
+// Evidence of a desk where block `id` is seen as `seen_by` (0: stale) from
+// frame b to e, at rest elsewhere and in the frames around.
+struct Desk {
+  std::map<int, Eigen::Vector3d> at;  // each block's position
+  QuestionEvidence evidence;
+  void Frames(int from, int to, const std::map<int, std::pair<int, Eigen::Vector3d>>& override = {}) {
+    for (int f = from; f <= to; ++f) {
+      WorldState w;
+      w.frame = f;
+      w.t_s = f / 30.0;
+      RelevanceFrame r;
+      for (const auto& [id, p] : at) {
+        TrackedBlock b;
+        b.id = id;
+        b.size_m = 0.06;
+        b.seen_by = 2;
+        b.position_in_world = p;
+        const auto o = override.find(id);
+        if (o != override.end()) {
+          b.seen_by = o->second.first;
+          b.stale = b.seen_by == 0;
+          b.position_in_world = o->second.second;
+        }
+        w.blocks.push_back(b);
+        r.relevant.push_back(id);
+      }
+      evidence.Add(w, r);
+    }
+  }
+};
+
+Desk RowOfThree() {
+  Desk d;
+  d.at = {{1, {0.2, 0.05, 0.03}}, {3, {0.0, 0.05, 0.03}}, {4, {-0.2, 0.05, 0.03}}};
+  return d;
+}
+
+// Perception: a lift whose block only one camera saw above the table,
+// never both cameras within 10 s (a slide under the hand reads so), is
+// asked about; the same lift seen in the air by both cameras, then or a
+// few seconds later in its carry, is not, nor one the hand hid (the bridge
+// filled in its path). Before, nothing was asked.
+TEST(Questions, ALiftOnlyOneCameraSawIsAskedAboutPerception) {
+  const std::vector<RecognizedAction> actions = {
+      Action("moveUp", {1}, 300, "", 300, 10, 40), Action("moveLeft", {1}, 900, "", 900, 45, 90),
+      Action("moveDown", {1}, 400, "", 400, 95, 120)};
+  for (int seen_by : {0, 1, 2}) {
+    for (bool later_by_two : {false, true}) {
+      Desk d = RowOfThree();
+      d.Frames(0, 9);
+      d.Frames(10, 40, {{1, {seen_by, {0.2, 0.05, 0.08}}}});
+      d.Frames(41, 60, {{1, {later_by_two ? 2 : 1, {0.15, 0.05, 0.08}}}});
+      d.Frames(61, 400);
+      const auto q = AskQuestions(actions, {}, kHighTrv, {}, {}, &d.evidence);
+      if (seen_by != 1 || later_by_two) {
+        EXPECT_TRUE(q.empty()) << seen_by << " " << q.front().why;
+        continue;
+      }
+      ASSERT_EQ(q.size(), 1u) << seen_by;
+      EXPECT_EQ(q[0].kind, "perception");
+      EXPECT_EQ(q[0].step, 0);
+      EXPECT_EQ(q[0].readings, (std::vector<std::string>{"moveUp(1)", "none"}));
+      EXPECT_NE(q[0].why.find("one camera only"), std::string::npos) << q[0].why;
+    }
+  }
+}
+
+// Sequence: a lift of block 3 with nothing after it (the hand letting go
+// after a set-down beside block 1), and a lowering with no lift before it
+// (a lost first lift). Both asked, with the readings to choose from.
+TEST(Questions, ALiftWithNothingAfterItAndALoweringWithNoLiftAreAsked) {
+  Desk d = RowOfThree();
+  d.Frames(0, 400);
+  const std::vector<RecognizedAction> hanging = {
+      Action("moveUp", {3}, 300, "", 300, 10, 40),       Action("moveRight", {3}, 900, "", 900, 45, 90),
+      Action("moveDown", {3}, 400, "", 400, 95, 120),    Action("placeRightOf", {3, 1}, 400, "", 400, 110, 130),
+      Action("moveUp", {3}, 200, "", 200, 200, 220)};
+  const auto q = AskQuestions(hanging, {}, kHighTrv, {}, {}, &d.evidence);
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_EQ(q[0].kind, "sequence");
+  EXPECT_EQ(q[0].step, 4);
+  EXPECT_EQ(q[0].readings, (std::vector<std::string>{"moveUp(3)", "none"}));
+  const std::vector<RecognizedAction> lost = {Action("moveLeft", {3}, 900, "", 900, 45, 90),
+                                              Action("moveDown", {3}, 400, "", 400, 95, 120)};
+  const auto q2 = AskQuestions(lost, {}, kHighTrv, {}, {}, &d.evidence);
+  ASSERT_EQ(q2.size(), 1u);
+  EXPECT_EQ(q2[0].kind, "sequence");
+  EXPECT_EQ(q2[0].step, 1);
+  EXPECT_EQ(q2[0].readings, (std::vector<std::string>{"moveDown(3)", "moveUp(3) before it"}));
+  // Without the evidence (no recogniser's view), nothing is asked.
+  EXPECT_TRUE(AskQuestions(lost, {}, kHighTrv, {}).empty());
+}
+
+// HAMMER: a lift 0.3 s after the same block's lowering, no place between
+// (an extra moveUp(3) right after moveDown(3)): asked about the lift. The
+// same lift 5 s later (the block moved again) is not.
+TEST(Questions, ALiftStraightAfterItsLoweringIsAsked) {
+  Desk d = RowOfThree();
+  d.Frames(0, 600);
+  auto script = [](int lift_begin) {
+    return std::vector<RecognizedAction>{
+        Action("moveUp", {3}, 300, "", 300, 10, 40),  Action("moveLeft", {3}, 900, "", 900, 45, 90),
+        Action("moveDown", {3}, 400, "", 400, 95, 120), Action("moveUp", {3}, 300, "", 300, lift_begin, lift_begin + 20),
+        Action("moveLeft", {3}, 900, "", 900, lift_begin + 25, lift_begin + 60),
+        Action("moveDown", {3}, 400, "", 400, lift_begin + 65, lift_begin + 90)};
+  };
+  const auto q = AskQuestions(script(129), {}, kHighTrv, {}, {}, &d.evidence);
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_EQ(q[0].kind, "reversal");
+  EXPECT_EQ(q[0].step, 3);
+  EXPECT_TRUE(AskQuestions(script(270), {}, kHighTrv, {}, {}, &d.evidence).empty());
+}
+
+// Sequence: block 1 set down 1 cm from the spot right of block 3 with no
+// place recorded (a hesitant teacher's last place lost): asked, the place
+// among the readings. Set down 6 cm from it, in free space: not asked.
+TEST(Questions, ASetDownBesideABlockWithNoPlaceIsAsked) {
+  for (double off : {0.01, 0.06}) {
+    Desk d = RowOfThree();
+    d.at[1] = {0.0 + 0.08 + off, 0.05, 0.03};  // right of block 3 (0.06 blocks, 2 cm gap)
+    d.Frames(0, 300);
+    const std::vector<RecognizedAction> actions = {
+        Action("moveUp", {1}, 300, "", 300, 10, 40), Action("moveLeft", {1}, 900, "", 900, 45, 90),
+        Action("moveDown", {1}, 400, "", 400, 95, 120)};
+    const auto q = AskQuestions(actions, {}, kHighTrv, {}, {}, &d.evidence);
+    if (off > 0.05) {
+      EXPECT_TRUE(q.empty()) << q.front().why;
+      continue;
+    }
+    ASSERT_EQ(q.size(), 1u);
+    EXPECT_EQ(q[0].kind, "sequence");
+    EXPECT_EQ(q[0].block, 1);
+    EXPECT_EQ(q[0].readings, (std::vector<std::string>{"no place", "placeRightOf(1,3)"}));
+  }
+}
+
 }  // namespace
 }  // namespace heed
