@@ -89,6 +89,13 @@ TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
   const std::string table = report.FormatTable();
   EXPECT_NE(table.find("asked on 1 of 2 wrong, 1 of 1 right"), std::string::npos) << table;
   EXPECT_NE(table.find("bump question"), std::string::npos) << table;
+  // Per demonstration: right or wrong, how many questions, their kinds.
+  EXPECT_NE(table.find("per demonstration"), std::string::npos) << table;
+  EXPECT_NE(table.find("right   2 action, place"), std::string::npos) << table;
+  EXPECT_NE(table.find("WRONG   1 bump"), std::string::npos) << table;
+  const nlohmann::json j = report.ToJson();
+  EXPECT_EQ(j["scenarios"][0]["question_kinds"], (std::vector<std::string>{"action", "place"}));
+  EXPECT_EQ(j["scenarios"][2]["asked"], false);
   EvalReport back;
   ASSERT_TRUE(EvalReportFromJson(report.ToJson(), "report", &back).ok());
   EXPECT_EQ(back.scenarios[0].questions, report.scenarios[0].questions);
