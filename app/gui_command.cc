@@ -25,7 +25,7 @@ void PrintGuiHelp() {
       "usage: heed gui [SOURCE] [--review DIR] [--reviews-root DIR] [--scenario FILE]\n"
       "                [--session DIR] [--sessions-dir DIR] [--no-record]\n"
       "                [--calibration L.yaml,R.yaml --layout desk.json]\n"
-      "                [--screenshot-after N OUT.png]\n\n"
+      "                [--end-when-still S] [--max-behind S] [--screenshot-after N OUT.png]\n\n"
       "The teaching station: both camera views with their overlays, the TRV bars,\n"
       "the confidence plot, the task review and the parameters. SOURCE is processed\n"
       "live from its pixels (default: the built-in demonstration,\n"
@@ -39,6 +39,11 @@ void PrintGuiHelp() {
       "the status bar and on stderr, with the review's edits in its edit log;\n"
       "--no-record turns that off. '--session DIR' (or a session folder as\n"
       "SOURCE) reopens a session: its stored frames, its task and its edit log.\n"
+      "With live cameras, F5 ends a demonstration and starts the next;\n"
+      "--end-when-still S also ends one once the desk has been still for S seconds\n"
+      "after the last set-down (default 0: off). Every camera frame is processed in\n"
+      "order; when processing falls --max-behind S seconds behind the cameras\n"
+      "(default 10), the demonstration ends there and its queued frames are processed.\n"
       "--screenshot-after N OUT.png processes up to frame N, writes the window to\n"
       "OUT.png and quits (the Xvfb test of the real window).\n"
       "Needs a display; without one, use 'heed render'.\n",
@@ -93,6 +98,8 @@ int RunGui(const std::vector<std::string>& args) {
   std::string session_dir;
   std::string sessions_root;
   bool record = true;
+  double end_when_still_s = 0;
+  double max_behind_s = 10;
   int screenshot_frame = -1;
   std::string screenshot_path;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -111,6 +118,17 @@ int RunGui(const std::vector<std::string>& args) {
       sessions_root = args[++i];
     } else if (a == "--no-record") {
       record = false;
+    } else if ((a == "--end-when-still" || a == "--max-behind") && has_value) {
+      const std::string value = args[++i];
+      char* end = nullptr;
+      const double seconds = std::strtod(value.c_str(), &end);
+      const bool still = a == "--end-when-still";
+      if (end == value.c_str() || *end != '\0' || !(still ? seconds >= 0 : seconds > 0) || seconds > 600) {
+        std::fprintf(stderr, "heed gui: %s: '%s' is not a number of seconds in %s\n", a.c_str(), value.c_str(),
+                     still ? "[0, 600]" : "(0, 600]");
+        return 2;
+      }
+      (still ? end_when_still_s : max_behind_s) = seconds;
     } else if (std::string* field = SourceOptionField(a, &source); field && has_value) {
       *field = args[++i];
     } else if (a == "--screenshot-after" && i + 2 < args.size()) {
@@ -163,6 +181,8 @@ int RunGui(const std::vector<std::string>& args) {
   // The screenshot run (a test) records nothing.
   options.record_sessions = record && screenshot_path.empty();
   options.sessions_root = sessions_root;
+  options.end_when_still_s = end_when_still_s;
+  options.max_behind_s = max_behind_s;
   ui::MainWindow window(options);
   window.SetSpecOpener(SourceSpecOpener(source));
   int exit_code = 0;

@@ -21,7 +21,7 @@ target_link_libraries(heed_ui
   PUBLIC Qt5::Widgets Qt5::Charts
          heed_core heed_io heed_perception heed_relevance heed_hammer heed_pipeline heed_task heed_robot
          ${OpenCV_LIBS} nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE heed_session heed_sim heed_scenario_bridge)
+  PRIVATE heed_session heed_sim heed_scenario_bridge heed_consensus)
 target_compile_definitions(heed_ui PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
 # The confidence plot draws with QCustomPlot (docs/plotting.md: about 10x
 # cheaper per redraw than QtCharts here); its CMake package needs PrintSupport.

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include <QAction>
@@ -12,6 +13,7 @@
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -27,6 +29,8 @@
 #include <QVBoxLayout>
 #include <QtGlobal>
 
+#include "engine/consensus/consensus_json.h"
+#include "engine/consensus/demonstration_reader.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/review_recognition.h"
 #include "engine/scenario_bridge/task_desk_from_scenario.h"
@@ -76,6 +80,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(runner_, &PipelineRunner::Failed, this, &MainWindow::OnFailed);
   connect(runner_, &PipelineRunner::Stopped, this, [this] {
     PullFrames();
+    // A frame whose views were skipped while behind is drawn now.
+    if (shown_) ShowFrame(shown_->frame);
     UpdateStatus();
     UpdateDemonstrationControls();
     emit RunEnded();
@@ -100,7 +106,17 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     statusBar()->showMessage(line, 15000);
     UpdateStatus();
   });
+  connect(runner_, &PipelineRunner::BehindBound, this, [this](const QString& line) {
+    qWarning("heed gui: %s", qUtf8Printable(line));
+    behind_line_ = line;
+    run_state_ = tr("ending the demonstration of %1: processing the queued frames ...").arg(Q(runner_->name()));
+    UpdateStatus();
+  });
   connect(transport_->demonstration_button(), &QPushButton::clicked, this, &MainWindow::ToggleDemonstration);
+  connect(transport_->again_button(), &QPushButton::clicked, this, [this] { DemonstrateAgain(); });
+  connect(transport_->combine_button(), &QPushButton::clicked, this, [this] { Combine(); });
+  connect(review_, &ReviewPanel::SourceFramesRequested, this,
+          [this](int demonstration, int frame) { ShowCombinedSource(demonstration, frame); });
   UpdateDemonstrationControls();
   RebuildDemonstrationsMenu();
   resize(1600, 900);
@@ -201,7 +217,15 @@ void MainWindow::BuildWidgets() {
   session_label_->setObjectName("SessionLabel");
   session_label_->setToolTip(tr("The session the demonstration is recorded into (or was reopened from), and any "
                                 "camera that stopped delivering"));
+  lag_label_ = new QLabel(this);
+  lag_label_->setObjectName("LagLabel");
+  lag_label_->setToolTip(tr("How far processing is behind the live cameras. Every frame is kept and processed in "
+                            "order; while more than a second behind, the camera views are redrawn less often; at "
+                            "the bound the demonstration ends and its queued frames are processed "
+                            "(docs/teaching-station.md)"));
+  lag_label_->setVisible(false);
   statusBar()->addWidget(state_label_, 1);
+  statusBar()->addPermanentWidget(lag_label_);
   statusBar()->addPermanentWidget(session_label_);
   statusBar()->addPermanentWidget(rate_label_);
   status_timer_ = new QTimer(this);
@@ -228,7 +252,14 @@ void MainWindow::BuildWidgets() {
       a.implied = step.provenance.implied;
       actions.push_back(a);
     }
-    if (review_->reviewing()) plot_->SetActions(Confirmed(actions));
+    // A combined review's frames belong to several demonstrations: the
+    // plot keeps the actions of the one on screen; the agreement follows
+    // the draft (a relabelled step agrees with those that read it so).
+    if (combined_) {
+      review_->SetAgreement(CombinedAgreement());
+    } else if (review_->reviewing()) {
+      plot_->SetActions(Confirmed(actions));
+    }
     // What the last export said belonged to the review as it was.
     if (!review_message_.isEmpty()) {
       review_message_.clear();
@@ -345,7 +376,11 @@ bool MainWindow::OpenSource(const std::string& spec, int last_frame) {
   }
   pending_review_.clear();
   reopened_.reset();
+  combined_.reset();
+  view_only_ = false;
   review_session_->End();
+  current_task_ = again_task_.empty() ? spec : again_task_;
+  again_task_.clear();
   StartRun(std::move(opener), spec, last_frame);
   return true;
 }
@@ -366,6 +401,7 @@ bool MainWindow::StartDemonstration() {
 
 void MainWindow::EndDemonstration() {
   if (!runner_->running() || !runner_->live()) return;
+  end_asked_ = true;
   runner_->EndDemonstration();
   run_state_ = tr("ending the demonstration of %1 ...").arg(Q(runner_->name()));
   UpdateStatus();
@@ -389,6 +425,259 @@ void MainWindow::UpdateDemonstrationControls() {
   button->setEnabled(live_now || can_start);
   demonstration_action_->setText(live_now ? tr("End demonstration") : tr("Start demonstration"));
   demonstration_action_->setEnabled(live_now || can_start);
+  UpdateAgainControls();
+}
+
+void MainWindow::UpdateAgainControls() {
+  // After a review of a demonstration that can be given again (a scenario
+  // file, the live cameras), or of a combination of them.
+  const QFileInfo file(Q(current_task_));
+  const bool repeatable =
+      (!live_spec_.empty() && current_task_ == live_spec_) || (file.isFile() && file.suffix() == "json");
+  const bool idle = !runner_->running() && review_session_->reviewing();
+  QPushButton* again = transport_->again_button();
+  again->setVisible(idle && repeatable && !combined_);
+  QPushButton* combine = transport_->combine_button();
+  const int of_task = DemonstrationsOfTask();
+  combine->setVisible(idle && of_task >= 2 && !combined_);
+  combine->setText(tr("Combine %1").arg(of_task));
+}
+
+int MainWindow::DemonstrationsOfTask() const {
+  int n = 0;
+  for (const DayDemonstration& d : demonstrations_) n += !current_task_.empty() && d.task == current_task_ ? 1 : 0;
+  return n;
+}
+
+bool MainWindow::DemonstrateAgain() {
+  if (runner_->running()) {
+    ShowError(tr("Cannot demonstrate again"), tr("the demonstration on screen is still being processed"));
+    return false;
+  }
+  if (!live_spec_.empty() && current_task_ == live_spec_) return StartDemonstration();
+  const QFileInfo file(Q(current_task_));
+  if (!file.isFile() || file.suffix() != "json") {
+    ShowError(tr("Cannot demonstrate again"),
+              Q(current_task_.empty() ? std::string("nothing has been demonstrated yet")
+                                      : current_task_ + ": a recording cannot be demonstrated again; open its "
+                                                        "scenario or the cameras"));
+    return false;
+  }
+  // The scenario's next repetition: the same task, desk and demonstrator,
+  // another seed (the demonstrator's hesitations, wobble and the imaging
+  // noise are drawn from it), written where its review can open it again.
+  nlohmann::json j;
+  try {
+    std::ifstream in(current_task_);
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    ShowError(tr("Cannot demonstrate again"), Q(current_task_ + ": " + e.what()));
+    return false;
+  }
+  const int repetition = DemonstrationsOfTask() + 1;
+  const std::string name = j.value("name", file.completeBaseName().toStdString()) + "-r" + std::to_string(repetition);
+  j["name"] = name;
+  j["seed"] = j.value("seed", 0) + repetition - 1;
+  const std::string dir = ReviewsRoot() + "/repetitions";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string path = NewReviewDir(name, "-").replace(0, ReviewsRoot().size(), dir) + ".json";
+  const std::string temporary = path + ".part";
+  {
+    std::ofstream out(temporary);
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out || ec) {
+      ShowError(tr("Cannot demonstrate again"), Q(path + ": cannot be written" + (ec ? ": " + ec.message() : "")));
+      std::filesystem::remove(temporary, ec);
+      return false;
+    }
+  }
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    ShowError(tr("Cannot demonstrate again"), Q(path + ": " + ec.message()));
+    return false;
+  }
+  again_task_ = current_task_;
+  qInfo("heed gui: demonstrating %s again: repetition %d in %s", current_task_.c_str(), repetition, path.c_str());
+  return OpenSource(path);
+}
+
+bool MainWindow::Combine() {
+  if (runner_->running()) {
+    ShowError(tr("Cannot combine"), tr("the demonstration on screen is still being processed"));
+    return false;
+  }
+  std::vector<int> day;
+  for (size_t i = 0; i < demonstrations_.size(); ++i) {
+    if (!current_task_.empty() && demonstrations_[i].task == current_task_) day.push_back(static_cast<int>(i));
+  }
+  if (day.size() < 2) {
+    ShowError(tr("Cannot combine"), tr("%1 demonstration(s) of this task today; demonstrate it again first")
+                                        .arg(day.size()));
+    return false;
+  }
+  // Each as its review left it (engine/consensus/demonstration_reader.h).
+  std::vector<Demonstration> demonstrations;
+  for (int i : day) {
+    Demonstration d;
+    const Status read = ReadDemonstration(demonstrations_[i].review_dir, &d);
+    if (!read.ok()) {
+      ShowError(tr("Cannot combine"), Q(read.message()));
+      return false;
+    }
+    demonstrations.push_back(std::move(d));
+  }
+  CombinedReview combined;
+  const Status voted = BuildConsensus(demonstrations, ConsensusOptions{}, &combined.consensus);
+  if (!voted.ok()) {
+    ShowError(tr("Cannot combine"), Q(voted.message()));
+    return false;
+  }
+  const Consensus& c = combined.consensus;
+  // The vote as a recognition: the draft's origin in a review folder of its
+  // own. Each step's frames are its strongest source's (ExportConsensus's
+  // rule); its questions are the vote's.
+  RecognitionSummary voted_task;
+  for (const ConsensusStep& step : c.steps) {
+    const ConsensusSource* best = nullptr;
+    for (const ConsensusSource& src : step.sources) {
+      if (!best || src.weight > best->weight + 1e-9 ||
+          (src.weight > best->weight - 1e-9 && src.confidence > best->confidence)) {
+        best = &src;
+      }
+    }
+    RecognizedAction a;
+    a.name = step.action.name;
+    a.args = step.action.args;
+    if (best) {
+      a.begin_frame = best->begin_frame;
+      a.end_frame = best->end_frame;
+      a.lead_frame = best->lead_frame;
+      a.peak_confidence = best->confidence;
+      a.margin = best->margin;
+    }
+    voted_task.actions.push_back(a);
+  }
+  for (const ConsensusRegistration& r : c.registrations) {
+    if (r.registered) voted_task.registrations.push_back({r.block, r.sources.empty() ? -1 : r.sources.front().frame, 0});
+  }
+  voted_task = SummarizeRecognition(voted_task.actions, voted_task.registrations, 0);
+  for (const ConsensusQuestion& q : c.questions) {
+    if (q.step < 0) continue;  // a registration's question: said in the status line
+    Question asked;
+    asked.kind = q.kind;
+    asked.step = q.step;
+    asked.begin_frame = voted_task.actions[q.step].begin_frame;
+    asked.end_frame = voted_task.actions[q.step].end_frame;
+    asked.readings = q.readings;
+    std::string votes;
+    for (size_t i = 0; i < q.readings.size() && i < q.votes.size(); ++i) {
+      votes += (votes.empty() ? "" : ", ") + q.readings[i] + " " + std::to_string(q.votes[i]);
+    }
+    asked.why = q.why + (votes.empty() ? "" : " (" + votes + ")");
+    voted_task.questions.push_back(asked);
+  }
+  const DayDemonstration& first = demonstrations_[day.front()];
+  ReviewInfo info = NewReviewInfo(first.session_dir.empty() ? demonstrations.front().source : first.session_dir);
+  info.name = (first.task.empty() ? first.name : QFileInfo(Q(first.task)).completeBaseName().toStdString()) +
+              "-combined";
+  const std::string dir = NewReviewDir(info.name, "-");
+  review_session_->End();
+  const ReviewResult created = review_session_->Create(dir, info, RecognitionSummaryToJson(voted_task));
+  if (!created.ok()) {
+    review_session_->Begin(TaskDraft::FromRecognition(info.name, voted_task.actions, voted_task.registrations));
+  }
+  review_->SetQuestions(voted_task.questions);
+  const std::vector<TaskStep>& steps = review_session_->draft().steps();
+  for (size_t i = 0; i < steps.size() && i < c.steps.size(); ++i) combined.step_of[steps[i].id] = static_cast<int>(i);
+  combined.day = day;
+  // The combined demonstration on screen, if it is one of them.
+  combined_ = std::move(combined);
+  if (created.ok()) {
+    // The vote beside the journal, for the record.
+    std::ofstream out(dir + "/consensus.json");
+    out << ConsensusToJson(combined_->consensus);
+  }
+  review_->SetAgreement(CombinedAgreement());
+  int registration_questions = 0;
+  for (const ConsensusQuestion& q : c.questions) registration_questions += q.step < 0 ? 1 : 0;
+  SayReview(QString(),
+            tr("combined %1 demonstrations of %2: %3 steps, %4 questions%5")
+                .arg(day.size())
+                .arg(QFileInfo(Q(current_task_)).fileName())
+                .arg(c.steps.size())
+                .arg(c.questions.size())
+                .arg(registration_questions > 0 ? tr(" (%1 about registrations: see consensus.json)").arg(registration_questions)
+                                                : QString()),
+            false);
+  if (!created.ok()) ShowError(tr("The review is not kept on disk"), Q(created.status.message));
+  UpdateDemonstrationControls();
+  if (created.ok()) emit ReviewReady(Q(dir));
+  return true;
+}
+
+std::map<int, StepAgreement> MainWindow::CombinedAgreement() const {
+  std::map<int, StepAgreement> out;
+  if (!combined_) return out;
+  const Consensus& c = combined_->consensus;
+  for (const TaskStep& step : review_session_->draft().steps()) {
+    const auto column = combined_->step_of.find(step.id);
+    if (column == combined_->step_of.end()) continue;
+    const ConsensusStep& voted = c.steps[column->second];
+    StepAgreement a;
+    a.of = voted.of;
+    std::vector<ConsensusSource> readings = voted.sources;
+    readings.insert(readings.end(), voted.others.begin(), voted.others.end());
+    std::sort(readings.begin(), readings.end(),
+              [](const ConsensusSource& x, const ConsensusSource& y) { return x.demonstration < y.demonstration; });
+    for (const ConsensusSource& r : readings) {
+      if (r.step < 0) continue;
+      const bool same = r.action == step.action;
+      a.agreement += same ? 1 : 0;
+      StepSource source;
+      source.demonstration = r.demonstration;
+      source.frame = r.begin_frame;
+      source.label = tr("demonstration %1: step %2, frames %3-%4%5")
+                         .arg(r.demonstration + 1)
+                         .arg(r.step + 1)
+                         .arg(r.begin_frame)
+                         .arg(r.end_frame)
+                         .arg(same ? QString() : tr(", read %1").arg(Q(r.action.ToString())));
+      a.sources.push_back(source);
+    }
+    out[step.id] = a;
+  }
+  return out;
+}
+
+bool MainWindow::ShowCombinedSource(int demonstration, int frame) {
+  if (!combined_ || demonstration < 0 || demonstration >= static_cast<int>(combined_->day.size())) return false;
+  if (combined_->on_screen == demonstration && frame >= 0 && frame <= newest_) {
+    transport_->SetPlaying(false);
+    transport_->Seek(frame);
+    return true;
+  }
+  const DayDemonstration& d = demonstrations_[combined_->day[demonstration]];
+  // Its recorded frames (a live demonstration's only ones), else its source.
+  const std::string spec = !d.session_dir.empty() ? d.session_dir : d.task;
+  SourceOpener opener = IsSessionFolder(spec) ? SessionOpener(spec)
+                                              : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
+  if (!opener) {
+    ShowError(tr("Cannot show the demonstration"), Q(spec + ": not a source Heed can open"));
+    return false;
+  }
+  runner_->Stop();
+  view_only_ = true;
+  combined_->on_screen = demonstration;
+  pending_seek_ = std::max(frame, 0);
+  StartRun(std::move(opener), spec, -1, parameters_->Apply(PipelineOptions{}));
+  run_state_ = tr("showing demonstration %1 of the combined task (%2) from frame %3")
+                   .arg(demonstration + 1)
+                   .arg(Q(d.name))
+                   .arg(pending_seek_);
+  UpdateStatus();
+  return true;
 }
 
 void MainWindow::RebuildDemonstrationsMenu() {
@@ -422,6 +711,9 @@ bool MainWindow::OpenSession(const std::string& dir, int last_frame) {
   const PipelineOptions options = session.review.options;
   const QString message = Q(session.review.message);
   pending_review_.clear();
+  combined_.reset();
+  view_only_ = false;
+  current_task_ = dir;
   review_session_->End();
   reopened_ = std::move(session);
   statusBar()->showMessage(message, 10000);
@@ -515,7 +807,14 @@ bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
   SourceOpener opener =
       IsSessionFolder(spec) ? SessionOpener(spec) : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
   reopened_.reset();
+  combined_.reset();
+  view_only_ = false;
   pending_review_ = dir;
+  // A demonstration of the day keeps its task; another review is its own.
+  current_task_ = spec;
+  for (const DayDemonstration& d : demonstrations_) {
+    if (d.review_dir == dir) current_task_ = d.task;
+  }
   // A review of a recorded session keeps its edits in the session too.
   if (IsSessionFolder(spec)) AddSessionSink(spec);
   // The review shows the teacher's draft at once; the frames come back as
@@ -535,6 +834,9 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   session_dir_.clear();
   recording_ = false;
   recording_problem_.clear();
+  behind_line_.clear();
+  end_asked_ = false;
+  views_drawn_ms_ = -1;
   run_error_.clear();
   run_error_line_.clear();
   review_message_.clear();
@@ -552,6 +854,7 @@ void MainWindow::StartRun(SourceOpener opener, const std::string& spec, int last
   RunnerOptions run;
   run.pipeline = fixed ? *fixed : parameters_->Apply(PipelineOptions{});
   run.last_frame = last_frame;
+  run.max_behind_s = options_.max_behind_s;
   if (options_.record_sessions && !fixed) {
     std::string safe = QFileInfo(Q(spec)).completeBaseName().toStdString();
     for (char& c : safe) {
@@ -577,7 +880,7 @@ void MainWindow::OnOpened() {
   for (const auto& b : runner_->layout().blocks) blocks.push_back(b.id);
   review_->SetBlocks(blocks);
   robot_panel_->SetDemonstratedDesk(PerceivedSourceDesk(perceived_end_));
-  run_state_ = tr("processing %1 live").arg(Q(runner_->name()));
+  if (!view_only_) run_state_ = tr("processing %1 live").arg(Q(runner_->name()));
   // A live source is the day's: Start demonstration opens it again.
   if (runner_->live()) live_spec_ = spec_;
   UpdateStatus();
@@ -594,16 +897,21 @@ void MainWindow::PullFrames() {
   }
   const FrameResult& last = *frames.back();
   newest_ = last.frame;
-  if (options_.end_when_still_s > 0 && runner_->running() && runner_->live()) {
+  if (options_.end_when_still_s > 0 && runner_->running() && runner_->live() && !end_asked_) {
     // Still after the last set-down: an action recognised, none under way
-    // (provisional), and the frames since it ended span the option's time.
+    // (recorded by the zero-lag recogniser and waiting for the lagged one's
+    // confirmation), and the frames since it ended span the option's time.
+    // A candidate that only leads (LiveAction::pending) is not motion: on a
+    // still desk a place model can lead for as long as the desk stays still.
     const auto& live = last.live.actions;
     const bool under_way = std::any_of(live.begin(), live.end(), [](const LiveAction& a) {
-      return a.status == LiveActionStatus::kProvisional;
+      return a.status == LiveActionStatus::kProvisional && !a.pending;
     });
     if (!live.empty() && !under_way) {
       int ended = -1;
-      for (const LiveAction& a : live) ended = std::max(ended, a.action.end_frame);
+      for (const LiveAction& a : live) {
+        if (!a.pending) ended = std::max(ended, a.action.end_frame);
+      }
       const double still_s = (newest_ - ended) / std::max(runner_->source_fps(), 1.0);
       if (ended >= 0 && still_s >= options_.end_when_still_s) {
         qInfo("heed gui: the desk has been still for %.1f s since the last set-down: ending the demonstration",
@@ -618,6 +926,14 @@ void MainWindow::PullFrames() {
     plot_->SetActions(last.live.actions);
   }
   transport_->SetAvailable(first_, newest_);
+  if (pending_seek_ >= 0 && newest_ >= pending_seek_) {
+    // A combined step's source: its frames, once they are processed.
+    transport_->SetPlaying(false);
+    transport_->Seek(pending_seek_);
+    ShowFrame(pending_seek_);
+    pending_seek_ = -1;
+  }
+  UpdateLag();
 }
 
 int MainWindow::frame_on_screen() const { return shown_ ? shown_->frame : -1; }
@@ -626,7 +942,24 @@ void MainWindow::ShowFrame(int frame) {
   std::shared_ptr<const FrameResult> result = runner_->At(frame);
   if (!result) return;
   shown_ = result;
-  for (CameraView* v : views_) v->SetFrame(shown_);
+  // Following live cameras while processing is behind: the views (their
+  // images and the saliency overlay, the UI thread's dearest drawing) at
+  // most four times a second, the bars, plot and lists on every frame.
+  static const QElapsedTimer clock = [] {
+    QElapsedTimer t;
+    t.start();
+    return t;
+  }();
+  const qint64 now_ms = clock.elapsed();
+  constexpr qint64 kBehindViewPeriodMs = 250;
+  const bool following_behind = runner_->running() && runner_->live() && frame == newest_ &&
+                                runner_->behind_s() > 1.0;
+  if (following_behind && views_drawn_ms_ >= 0 && now_ms - views_drawn_ms_ < kBehindViewPeriodMs) {
+    ++views_skipped_;
+  } else {
+    views_drawn_ms_ = now_ms;
+    for (CameraView* v : views_) v->SetFrame(shown_);
+  }
   trv_bars_->SetFrame(*shown_, parameters_->threshold());
   plot_->SetCursorFrame(frame);
   review_->SetCurrentFrame(frame);
@@ -634,12 +967,21 @@ void MainWindow::ShowFrame(int frame) {
 
 void MainWindow::OnFinished() {
   PullFrames();
+  // A frame whose views were skipped while behind is drawn now.
+  if (shown_) ShowFrame(shown_->frame);
   const std::optional<RecognitionSummary> summary = runner_->summary();
   if (!summary) return;
   perceived_start_ = summary->start_desk;
   perceived_end_ = summary->end_desk;
   robot_panel_->SetDemonstratedDesk(PerceivedSourceDesk(perceived_end_));
   plot_->SetActions(Confirmed(summary->actions));
+  if (view_only_) {
+    // A combined review's source, processed again for the views only.
+    UpdateStatus();
+    UpdateDemonstrationControls();
+    emit RunEnded();
+    return;
+  }
   if (reopened_) {
     RestoreSessionReview(*summary);
   } else if (pending_review_.empty()) {
@@ -657,9 +999,10 @@ void MainWindow::OnFinished() {
     review_->SetQuestions(summary->questions);
     if (created.ok()) {
       statusBar()->showMessage(tr("review kept in %1").arg(Q(dir)), 10000);
-      if (!live_spec_.empty()) {
+      {
         DayDemonstration day;
         day.name = info.name;
+        day.task = current_task_;
         day.review_dir = dir;
         day.session_dir = recording_ ? session_dir_ : std::string();
         day.ended_utc = QDateTime::currentDateTimeUtc().toString("HH:mm:ss").toStdString();
@@ -689,6 +1032,10 @@ Status MainWindow::Redecide(const std::vector<int>& removed, const std::vector<R
                             std::vector<RecognizedAction>* actions) const {
   // Only a demonstration processed to its end: deciding a part of it again
   // would drop every step after the part.
+  if (combined_) {
+    return Status::Error("a combined task is voted from several demonstrations; it is not decided again from "
+                         "the frames of one");
+  }
   if (!runner_->finished()) {
     return Status::Error(runner_->running()
                              ? "the demonstration is still being processed; try again when it has ended"
@@ -751,7 +1098,23 @@ Status MainWindow::ApproveTask(ApprovedTask* task) const {
   }
   const char* user = std::getenv("USER");
   const Approval approval{user && *user ? user : "teacher", ""};
-  return ExportDraft(review_session_->draft(), PerceivedSourceDesk(perceived_start_), approval, task);
+  const Status exported = ExportDraft(review_session_->draft(), PerceivedSourceDesk(perceived_start_), approval, task);
+  if (!exported.ok() || !combined_) return exported;
+  // A combined task: each step says how many demonstrations read it so
+  // (heed-task/1's optional agreement; a step added in the review, none of
+  // them). The records are the steps not rejected, in order.
+  const std::map<int, StepAgreement> agreement = CombinedAgreement();
+  const int of = static_cast<int>(combined_->consensus.demonstrations.size());
+  size_t record = 0;
+  for (const TaskStep& step : review_session_->draft().steps()) {
+    if (step.review == ReviewState::kRejected) continue;
+    if (record >= task->records.size()) break;
+    const auto found = agreement.find(step.id);
+    task->records[record].agreement = found == agreement.end() ? 0 : found->second.agreement;
+    task->records[record].agreement_of = of;
+    ++record;
+  }
+  return Status::Ok();
 }
 
 Status MainWindow::ExportTask(const std::string& path_without_extension) {
@@ -848,7 +1211,40 @@ QString MainWindow::state_text() const { return state_label_->text(); }
 
 QString MainWindow::session_status() const { return session_label_->text(); }
 
+QString MainWindow::lag_status() const { return lag_label_->text(); }
+
+void MainWindow::UpdateLag() {
+  QString text;
+  QString colour;
+  const QString bound = QString::number(options_.max_behind_s, 'g', 3);
+  if (!behind_line_.isEmpty()) {
+    // Said until the next run: why the demonstration ended where it did.
+    text = runner_->running()
+               ? tr("%1 s behind the cameras, the bound: the demonstration ended; %2 frames queued")
+                     .arg(bound)
+                     .arg(runner_->frames_queued())
+               : tr("ended at the bound, %1 s behind the cameras; every frame read was processed").arg(bound);
+    colour = "#b00020";
+  } else if (runner_->running() && runner_->live()) {
+    const int queued = runner_->frames_queued();
+    if (queued > 0) {
+      const double behind = runner_->behind_s();
+      text = tr("%1 s behind the cameras, %2 frames queued").arg(behind, 0, 'f', 1).arg(queued);
+      // Amber while within half the bound, red beyond.
+      colour = behind > options_.max_behind_s / 2 ? "#b00020" : "#a05a00";
+    }
+  }
+  if (text != lag_label_->text()) {
+    lag_label_->setText(text);
+    lag_label_->setStyleSheet(colour.isEmpty() ? "" : "font-weight: bold; color: " + colour + ";");
+  }
+  // Hidden while it keeps up, so the status bar of a window that is not
+  // behind (heed render, the golden screenshots) is laid out as before.
+  lag_label_->setVisible(!text.isEmpty());
+}
+
 void MainWindow::UpdateStatus() {
+  UpdateLag();
   {
     QString text;
     if (!session_dir_.empty()) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 #include <QSize>
 #include <QString>
 
+#include "engine/consensus/consensus.h"
 #include "engine/core/status.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/session_review.h"
@@ -20,6 +22,7 @@
 #include "engine/task/review_session.h"
 #include "engine/task/task_script.h"
 #include "ui/pipeline_runner.h"
+#include "ui/review_panel.h"
 
 class QAction;
 class QDockWidget;
@@ -65,15 +68,26 @@ struct MainWindowOptions {
   std::string sessions_root;
   // A live demonstration (camera:L,R, which never ends by itself) ends by
   // itself once the desk has been still this long after the last set-down:
-  // no action under way and none provisional for this many seconds of
-  // frames since the last recognised action ended. 0 (the default): only
+  // no recognised action waiting for confirmation for this many seconds of
+  // frames since the last recognised action ended (a model that only leads
+  // on the still desk does not hold it open). 0 (the default): only
   // the teacher ends it (End demonstration, F5).
   double end_when_still_s = 0;
+  // How far processing may fall behind live cameras before the
+  // demonstration ends by itself (RunnerOptions::max_behind_s, seconds).
+  // While it is behind by more than a second the camera views (images and
+  // saliency overlay) are redrawn at most four times a second, leaving the
+  // cores to the pipeline (docs/teaching-station.md, "Falling behind").
+  double max_behind_s = 10;
 };
 
 // One demonstration of the day in this window: its review and session.
 struct DayDemonstration {
   std::string name;
+  // The task it demonstrates: the scenario file it is a repetition of, or
+  // the live source (what "Demonstrate again" opens again and "Combine"
+  // groups by).
+  std::string task;
   std::string review_dir;
   std::string session_dir;  // "" when not recorded
   std::string ended_utc;    // "14:32:07"
@@ -140,6 +154,34 @@ class MainWindow : public QMainWindow {
   // Reopens demonstration `index` of demonstrations() for review.
   bool ReopenDemonstration(int index);
 
+  // Several demonstrations, one task (issue 27). After a review, the same
+  // task once more, from the same kind of source: a scenario's next
+  // repetition (the same file with another seed, written under the reviews
+  // root as <name>-r<k>-<time>.json so its review reopens), or the next
+  // demonstration in front of the live cameras. False, with last_error(),
+  // for a source that cannot be shown again (a recorded session).
+  bool DemonstrateAgain();
+  // Votes the day's demonstrations of the task on screen into one
+  // (engine/consensus, docs/consensus.md) and reviews that: each step's
+  // agreement in a column with a colour, a question wherever the
+  // demonstrations disagree, each step's rows leading to the frames of
+  // every demonstration it came from (ShowCombinedSource). Its own review
+  // folder (consensus.json beside the journal); its export carries each
+  // step's agreement. False, with last_error(), with fewer than two
+  // demonstrations of the task or a vote that refuses them.
+  bool Combine();
+  // Demonstrations of the task on screen ended today (what Combine takes).
+  int DemonstrationsOfTask() const;
+  // The combined review's vote (nullptr when the review is of one
+  // demonstration).
+  const Consensus* consensus() const { return combined_ ? &combined_->consensus : nullptr; }
+  // In a combined review: demonstration `demonstration` (index into
+  // consensus()->demonstrations) shown from frame `frame`, its recorded
+  // frames processed again for the views; the combined review stays.
+  bool ShowCombinedSource(int demonstration, int frame);
+  // The combined demonstration whose frames are on screen, or -1.
+  int combined_source_on_screen() const { return combined_ ? combined_->on_screen : -1; }
+
   // Takes every frame the runner published since last time into the plot
   // and the lists, and refreshes the frame on screen.
   void PullFrames();
@@ -174,6 +216,13 @@ class MainWindow : public QMainWindow {
   QString session_status() const;
   // Review edits written to the session's edit log so far.
   int session_edits_written() const;
+  // The status bar's lag field: how far processing is behind live cameras
+  // ("2.4 s behind the cameras, 72 frames queued"), or where the
+  // demonstration ended at the bound; "" while it keeps up.
+  QString lag_status() const;
+  // Camera-view redraws skipped while processing was behind (the views are
+  // redrawn less often then).
+  int views_skipped() const { return views_skipped_; }
 
  signals:
   // The review folder of the demonstration was made or reopened.
@@ -239,6 +288,30 @@ class MainWindow : public QMainWindow {
   QLabel* rate_label_ = nullptr;
   QLabel* state_label_ = nullptr;
   QLabel* session_label_ = nullptr;
+  QLabel* lag_label_ = nullptr;
+  // Issue 27: the task on screen (DayDemonstration::task), what a repetition
+  // about to open belongs to, and the combined review.
+  std::string current_task_;
+  std::string again_task_;
+  struct CombinedReview {
+    Consensus consensus;
+    std::vector<int> day;        // demonstrations_ index of each combined one
+    std::map<int, int> step_of;  // draft step id -> consensus step
+    int on_screen = -1;          // the combined demonstration whose frames are shown
+  };
+  std::optional<CombinedReview> combined_;
+  // A combined review's source being shown: the run only feeds the views.
+  bool view_only_ = false;
+  int pending_seek_ = -1;
+  // Each step's agreement as the draft now reads it (ReviewPanel::SetAgreement).
+  std::map<int, StepAgreement> CombinedAgreement() const;
+  void UpdateAgainControls();
+  // What BehindBound said, until the next run.
+  QString behind_line_;
+  bool end_asked_ = false;  // EndDemonstration asked in this run
+  int views_skipped_ = 0;
+  qint64 views_drawn_ms_ = -1;
+  void UpdateLag();
   QTimer* status_timer_ = nullptr;
   QAction* saliency_action_ = nullptr;
   QAction* demonstration_action_ = nullptr;

@@ -1,6 +1,8 @@
 #include "ui/pipeline_runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <utility>
@@ -24,6 +26,14 @@ double NowS() {
   using Clock = std::chrono::steady_clock;
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
+
+// How many frames a recorded source is read ahead of the pipeline: enough
+// that rendering or decoding the next frame overlaps processing this one.
+constexpr size_t kReadAheadFrames = 4;
+
+// A frame's capture time: the later camera's (a missing side holds the
+// grab time of the frame it stands in for).
+double CaptureTime(const StereoFrame& f) { return std::max(f.t_s[0], f.t_s[1]); }
 
 size_t MatBytes(const cv::Mat& m) { return m.empty() ? 0 : m.total() * m.elemSize(); }
 
@@ -51,6 +61,10 @@ bool RunnerOptions::Check(std::string* error) const {
   }
   if (jpeg_quality < 1 || jpeg_quality > 100) {
     if (error) *error = "jpeg_quality: must be in 1..100";
+    return false;
+  }
+  if (!(max_behind_s > 0 && max_behind_s <= 600)) {
+    if (error) *error = "max_behind_s: must be in (0, 600] seconds";
     return false;
   }
   return true;
@@ -108,6 +122,23 @@ void PipelineRunner::Start(SourceOpener open, RunnerOptions options) {
     live_ = false;
     pipeline_options_ = options.pipeline;
   }
+  {
+    std::lock_guard<std::mutex> lock(feed_mutex_);
+    queue_.clear();
+    feed_opened_ = false;
+    feed_done_ = false;
+    feed_source_ = RunnerSource{};
+    feed_description_.clear();
+    feed_fps_ = 0;
+    feed_live_ = false;
+    feed_open_status_ = Status::Ok();
+    feed_end_ = SourceStatus{};
+    frames_read_ = 0;
+    peak_queued_ = 0;
+    newest_read_t_s_ = 0;
+    taken_t_s_ = 0;
+    ended_behind_ = false;
+  }
   stop_ = false;
   end_ = false;
   notified_ = false;
@@ -115,7 +146,11 @@ void PipelineRunner::Start(SourceOpener open, RunnerOptions options) {
   worker_ = std::thread(&PipelineRunner::Work, this, std::move(open), std::move(options));
 }
 
-void PipelineRunner::EndDemonstration() { end_ = true; }
+void PipelineRunner::EndDemonstration() {
+  std::lock_guard<std::mutex> lock(feed_mutex_);
+  end_ = true;
+  feed_cv_.notify_all();
+}
 
 bool PipelineRunner::live() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -123,9 +158,112 @@ bool PipelineRunner::live() const {
 }
 
 void PipelineRunner::Stop() {
-  stop_ = true;
+  {
+    std::lock_guard<std::mutex> lock(feed_mutex_);
+    stop_ = true;
+    feed_cv_.notify_all();
+  }
   if (worker_.joinable()) worker_.join();
   running_ = false;
+}
+
+void PipelineRunner::StopReader() {
+  {
+    std::lock_guard<std::mutex> lock(feed_mutex_);
+    stop_ = true;
+    feed_cv_.notify_all();
+  }
+  if (reader_.joinable()) reader_.join();
+}
+
+void PipelineRunner::Read(SourceOpener open, RunnerOptions options) {
+  RunnerSource opened;
+  const auto done = [this](SourceStatus end) {
+    std::lock_guard<std::mutex> lock(feed_mutex_);
+    feed_end_ = std::move(end);
+    feed_done_ = true;
+    feed_cv_.notify_all();
+  };
+  try {
+    const Status status = open(&opened);
+    std::lock_guard<std::mutex> lock(feed_mutex_);
+    if (!status.ok() || !opened.source) {
+      feed_open_status_ = !status.ok() ? status : Status::Error("the source opener gave no source");
+      feed_done_ = true;
+      feed_cv_.notify_all();
+      return;
+    }
+    feed_source_.layout = opened.layout;
+    feed_source_.name = opened.name;
+    feed_description_ = opened.source->description();
+    feed_fps_ = opened.source->fps();
+    feed_live_ = opened.source->frame_count() < 0;
+    feed_opened_ = true;
+    feed_cv_.notify_all();
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(feed_mutex_);
+    feed_open_status_ = Status::Error(e.what());
+    feed_done_ = true;
+    feed_cv_.notify_all();
+    return;
+  }
+  // A live source is read as it delivers, whatever the pipeline does, so
+  // no frame waits in a driver that may drop it; the queue's bound is the
+  // documented policy (RunnerOptions::max_behind_s). A recorded source
+  // waits for the pipeline.
+  const bool live = opened.source->frame_count() < 0;
+  const double fps = opened.source->fps() > 0 ? opened.source->fps() : 30;
+  const size_t bound = static_cast<size_t>(std::max(1.0, std::ceil(options.max_behind_s * fps)));
+  SourceStatus end;
+  try {
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(feed_mutex_);
+        if (!live) feed_cv_.wait(lock, [&] { return stop_ || end_ || queue_.size() < kReadAheadFrames; });
+        if (stop_ || end_) break;
+        if (live && queue_.size() >= bound) {
+          ended_behind_ = true;
+          end_ = true;
+          const int last = frames_read_ - 1;
+          const size_t queued = queue_.size();
+          lock.unlock();
+          char line[256];
+          std::snprintf(line, sizeof line,
+                        "processing fell %.1f s (%zu frames) behind the cameras: the demonstration ends at frame %d, "
+                        "read in full; its queued frames are processed before the review",
+                        options.max_behind_s, queued, last);
+          QMetaObject::invokeMethod(this, [this, l = QString::fromUtf8(line)] { emit BehindBound(l); },
+                                    Qt::QueuedConnection);
+          break;
+        }
+      }
+      StereoFrame frame;
+      if (!opened.source->Next(&frame)) break;
+      std::lock_guard<std::mutex> lock(feed_mutex_);
+      newest_read_t_s_ = CaptureTime(frame);
+      queue_.push_back(std::move(frame));
+      ++frames_read_;
+      peak_queued_ = std::max(peak_queued_, static_cast<int>(queue_.size()));
+      feed_cv_.notify_all();
+    }
+    end = opened.source->status();
+  } catch (const std::exception& e) {
+    end = SourceStatus{SourceState::kError, e.what()};
+  }
+  // Closed here, on the thread that opened it.
+  opened.source.reset();
+  done(std::move(end));
+}
+
+bool PipelineRunner::TakeQueued(StereoFrame* frame) {
+  std::unique_lock<std::mutex> lock(feed_mutex_);
+  feed_cv_.wait(lock, [&] { return stop_ || feed_done_ || !queue_.empty(); });
+  if (stop_ || queue_.empty()) return false;
+  *frame = std::move(queue_.front());
+  queue_.pop_front();
+  taken_t_s_ = CaptureTime(*frame);
+  feed_cv_.notify_all();
+  return true;
 }
 
 void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
@@ -140,16 +278,31 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
   try {
     std::string why;
     if (!options.Check(&why)) return fail("runner options: " + why);
+    // The source is opened, read and closed by the reader; the worker
+    // takes its frames in order from the queue.
+    reader_ = std::thread(&PipelineRunner::Read, this, std::move(open), options);
+    struct JoinReader {
+      PipelineRunner* runner;
+      ~JoinReader() { runner->StopReader(); }
+    } join_reader{this};
     RunnerSource opened;
-    const Status status = open(&opened);
-    if (!status.ok()) return fail(status.message());
-    if (!opened.source) return fail("the source opener gave no source");
+    std::string description;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::unique_lock<std::mutex> lock(feed_mutex_);
+      feed_cv_.wait(lock, [&] { return feed_opened_ || feed_done_; });
+      if (!feed_opened_) {
+        const Status status = feed_open_status_;
+        lock.unlock();
+        return fail(status.message());
+      }
+      opened.layout = feed_source_.layout;
+      opened.name = feed_source_.name;
+      description = feed_description_;
+      std::lock_guard<std::mutex> guard(mutex_);
       layout_ = opened.layout;
-      name_ = opened.name.empty() ? opened.source->description() : opened.name;
-      fps_ = opened.source->fps() > 0 ? opened.source->fps() : 30;
-      live_ = opened.source->frame_count() < 0;
+      name_ = opened.name.empty() ? description : opened.name;
+      fps_ = feed_fps_ > 0 ? feed_fps_ : 30;
+      live_ = feed_live_;
     }
     QMetaObject::invokeMethod(this, [this] { emit Opened(); }, Qt::QueuedConnection);
 
@@ -165,8 +318,11 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
     std::unique_ptr<SessionWriter> writer;
     if (!options.session_dir.empty()) {
       SessionMetadata metadata;
-      metadata.source = opened.source->description();
-      metadata.fps = opened.source->fps();
+      metadata.source = description;
+      {
+        std::lock_guard<std::mutex> lock(feed_mutex_);
+        metadata.fps = feed_fps_;
+      }
       metadata.layout = opened.layout;
       metadata.parameters = {{"alpha", options.pipeline.relevance.alpha},
                              {"gamma", options.pipeline.relevance.gamma},
@@ -208,7 +364,7 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       running_ = false;
       QMetaObject::invokeMethod(this, [this] { emit Stopped(); }, Qt::QueuedConnection);
     };
-    while (!stop_ && !end_ && opened.source->Next(&frame)) {
+    while (!stop_ && TakeQueued(&frame)) {
       for (const std::string& line : gaps.Update(frame)) {
         queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
       }
@@ -236,9 +392,14 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       if (options.last_frame >= 0 && index >= options.last_frame) return stopped();
     }
     if (stop_) return stopped();
-    if (!end_ && opened.source->status().failed()) {
+    SourceStatus end;
+    {
+      std::lock_guard<std::mutex> lock(feed_mutex_);
+      end = feed_end_;
+    }
+    if (!end_ && end.failed()) {
       if (writer) end_session(&pipeline, pipeline.Finish());
-      return fail(opened.source->description() + ": " + opened.source->status().message);
+      return fail(description + ": " + end.message);
     }
     for (const std::string& line : sight.Finish()) {
       queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
@@ -387,6 +548,31 @@ std::string PipelineRunner::session_dir() const {
 int PipelineRunner::session_frames() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return session_frames_;
+}
+
+int PipelineRunner::frames_queued() const {
+  std::lock_guard<std::mutex> lock(feed_mutex_);
+  return static_cast<int>(queue_.size());
+}
+
+double PipelineRunner::behind_s() const {
+  std::lock_guard<std::mutex> lock(feed_mutex_);
+  return queue_.empty() ? 0.0 : std::max(0.0, newest_read_t_s_ - taken_t_s_);
+}
+
+int PipelineRunner::frames_read() const {
+  std::lock_guard<std::mutex> lock(feed_mutex_);
+  return frames_read_;
+}
+
+int PipelineRunner::peak_frames_queued() const {
+  std::lock_guard<std::mutex> lock(feed_mutex_);
+  return peak_queued_;
+}
+
+bool PipelineRunner::ended_behind() const {
+  std::lock_guard<std::mutex> lock(feed_mutex_);
+  return ended_behind_;
 }
 
 std::string PipelineRunner::camera_status() const {

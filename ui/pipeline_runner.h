@@ -2,6 +2,8 @@
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -63,6 +65,17 @@ struct RunnerOptions {
   // cannot be made or written is reported (RecordingFailed) and the run goes
   // on without it. Default "": no recording.
   std::string session_dir;
+  // How far processing may fall behind a live source (one that does not
+  // know its length: camera:L,R), in seconds of its frames. The source is
+  // read on a thread of its own into a queue, every frame kept and
+  // processed in order; when the queue holds this many seconds of frames,
+  // the cameras are read no further and the demonstration ends there
+  // (BehindBound says so), its queued frames still processed and recorded.
+  // The queue holds raw pairs: 10 s at 30 frames/s of two 640x480 cameras
+  // is about 550 MB. A recorded source (scenario, files, session) is read at
+  // most a few frames ahead, waiting for the pipeline. In (0, 600],
+  // default 10.
+  double max_behind_s = 10;
   bool Check(std::string* error) const;
 };
 
@@ -86,13 +99,15 @@ class PipelineRunner : public QObject {
   // Starts a run (stopping a previous one). Every frame kept so far is
   // dropped.
   void Start(SourceOpener open, RunnerOptions options);
-  // Asks the worker to stop after the frame it is processing and joins it.
+  // Asks the worker to stop after the frame it is processing and joins it
+  // (a live source's queued frames are dropped with the run).
   // The frames processed stay; the stream is not finished (no summary).
   void Stop();
-  // Ends the demonstration: the worker reads no further frame after the
-  // one it is processing and finishes the stream as if the source had
-  // ended (the summary, the session finished, Finished()). What a live
-  // source, which never ends by itself, needs. Does not wait.
+  // Ends the demonstration: the source is read no further, the frames read
+  // and not processed yet are processed (in order, recorded as the others),
+  // and the stream is finished as if the source had ended (the summary, the
+  // session finished, Finished()). What a live source, which never ends by
+  // itself, needs. Does not wait.
   void EndDemonstration();
 
   // True from Start until the worker ended (end of stream, error, stop).
@@ -134,6 +149,21 @@ class PipelineRunner : public QObject {
   // "" while both cameras deliver, else which camera has had no frames
   // since when (CameraGapMonitor::Summary).
   std::string camera_status() const;
+  // How far processing is behind the source (RunnerOptions::max_behind_s):
+  // frames read and not processed yet, and the seconds of capture time
+  // between the newest frame read and the one being processed (0 when none
+  // waits).
+  int frames_queued() const;
+  double behind_s() const;
+  // Frames read from the source in this run (processed or queued), and
+  // the most that were queued at once.
+  int frames_read() const;
+  int peak_frames_queued() const;
+  // True once the run reached RunnerOptions::max_behind_s and stopped
+  // reading its source (BehindBound).
+  bool ended_behind() const;
+  // True once Stop() was asked (for a source that waits for the runner).
+  bool stopping() const { return stop_.load(); }
 
  signals:
   // The source opened (layout() and name() are valid).
@@ -153,6 +183,10 @@ class PipelineRunner : public QObject {
   void RecordingFailed(QString message);
   // A camera stopped delivering or delivers again (one line for a log).
   void CameraEvent(QString line);
+  // Processing fell RunnerOptions::max_behind_s behind a live source: the
+  // source is read no further and the demonstration ends at the last frame
+  // read (one line for a log and the status bar).
+  void BehindBound(QString line);
 
  private:
   // One kept frame: the numbers, and the camera images (JPEG) and the
@@ -163,6 +197,14 @@ class PipelineRunner : public QObject {
     std::array<std::vector<unsigned char>, 2> saliency_png;
   };
   void Work(SourceOpener open, RunnerOptions options);
+  // The reader: opens the source (on its own thread, which alone touches
+  // it: a simulated source's EGL context is that thread's), reads it into
+  // queue_ and closes it.
+  void Read(SourceOpener open, RunnerOptions options);
+  // The next frame read, in order; false when the source is over (or the
+  // run stops) and nothing is queued.
+  bool TakeQueued(StereoFrame* frame);
+  void StopReader();
   void Publish(FrameResult result, int jpeg_quality);
 
   mutable std::mutex mutex_;
@@ -187,6 +229,25 @@ class PipelineRunner : public QObject {
   std::string session_dir_;
   int session_frames_ = 0;
   std::string camera_status_;
+
+  // What the reader hands the worker, guarded by feed_mutex_.
+  mutable std::mutex feed_mutex_;
+  std::condition_variable feed_cv_;
+  std::thread reader_;
+  std::deque<StereoFrame> queue_;
+  bool feed_opened_ = false;  // the source opened: feed_source_ is set
+  bool feed_done_ = false;    // the reader has returned (source closed)
+  RunnerSource feed_source_;  // layout and name (the source stays the reader's)
+  std::string feed_description_;
+  double feed_fps_ = 0;
+  bool feed_live_ = false;
+  Status feed_open_status_;
+  SourceStatus feed_end_;  // the source's status when reading ended
+  int frames_read_ = 0;
+  int peak_queued_ = 0;
+  double newest_read_t_s_ = 0;
+  double taken_t_s_ = 0;
+  bool ended_behind_ = false;
 };
 
 }  // namespace heed::ui

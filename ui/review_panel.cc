@@ -29,7 +29,9 @@ constexpr int kFrameRole = Qt::UserRole + 1;
 
 // The review state comes right after the action: it is what the teacher
 // works through; the long provenance text goes last.
-enum StepColumn { kIndex, kAction, kReview, kFrames, kConfidence, kMargin, kProvenance, kColumns };
+enum StepColumn { kIndex, kAction, kReview, kFrames, kConfidence, kMargin, kProvenance, kAgreement, kColumns };
+// A combined review's source row: the demonstration it names.
+constexpr int kSourceRole = Qt::UserRole + 2;
 
 QString Text(const std::string& s) { return QString::fromStdString(s); }
 
@@ -89,8 +91,12 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   steps_->setObjectName(QStringLiteral("review_steps"));
   steps_->setColumnCount(kColumns);
   steps_->setHeaderLabels(
-      {tr("#"), tr("Action"), tr("Review"), tr("Frames"), tr("Confidence"), tr("Margin"), tr("Provenance")});
+      {tr("#"), tr("Action"), tr("Review"), tr("Frames"), tr("Confidence"), tr("Margin"), tr("Provenance"),
+       tr("Agreement")});
   steps_->setRootIsDecorated(false);
+  // A combined review's agreement is read with the action: shown beside it.
+  steps_->header()->moveSection(kAgreement, kAction + 1);
+  steps_->setColumnHidden(kAgreement, true);
   steps_->setUniformRowHeights(true);
   steps_->setAllColumnsShowFocus(true);
   steps_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -278,6 +284,9 @@ void ReviewPanel::SetSession(ReviewSession* session) {
 }
 
 void ReviewPanel::OnSessionChanged(const ReviewChange& change) {
+  // A new draft is a review of its own: a combined one sets its agreement
+  // after it has begun.
+  if (change.began) agreement_.clear();
   if (change.began) {
     if (reviewing()) {
       const ReviewFolder* folder = session_->folder();
@@ -550,6 +559,12 @@ void ReviewPanel::OnStepSelected() {
   UpdateButtons();
   const QList<QTreeWidgetItem*> items = steps_->selectedItems();
   if (items.isEmpty()) return;
+  if (items.front()->parent()) {
+    // A combined step's source: that demonstration's frames.
+    emit SourceFramesRequested(items.front()->data(kIndex, kSourceRole).toInt(),
+                               items.front()->data(kIndex, kFrameRole).toInt());
+    return;
+  }
   const int frame = items.front()->data(kIndex, kFrameRole).toInt();
   // The chosen action follows the selection, so a relabel is a small change.
   if (const TaskStep* s = draft().Find(selected_step_id())) {
@@ -589,6 +604,11 @@ void ReviewPanel::SetQuestions(const std::vector<Question>& questions) {
 }
 
 int ReviewPanel::open_questions() const { return session_ ? session_->open_questions() : 0; }
+
+void ReviewPanel::SetAgreement(std::map<int, StepAgreement> by_step_id) {
+  agreement_ = std::move(by_step_id);
+  RebuildSteps();
+}
 
 bool ReviewPanel::AnswerQuestion(int index, int reading) {
   if (!session_) return false;
@@ -788,6 +808,39 @@ void ReviewPanel::RebuildSteps() {
         item->setFont(c, font);
         item->setForeground(c, grey);
       }
+    }
+  }
+  // A combined review: each step's agreement, coloured, and the rows of
+  // the demonstrations it came from.
+  steps_->setColumnHidden(kAgreement, agreement_.empty());
+  steps_->setRootIsDecorated(!agreement_.empty());
+  for (int row = 0; row < steps_->topLevelItemCount() && !agreement_.empty(); ++row) {
+    QTreeWidgetItem* item = steps_->topLevelItem(row);
+    const auto found = agreement_.find(item->data(kIndex, kIdRole).toInt());
+    if (found == agreement_.end()) {
+      item->setText(kAgreement, tr("none"));
+      item->setToolTip(kAgreement, tr("Not read by any demonstration: added in this review"));
+      continue;
+    }
+    const StepAgreement& a = found->second;
+    item->setText(kAgreement, tr("%1 of %2").arg(a.agreement).arg(a.of));
+    const bool all = a.agreement == a.of;
+    const bool majority = 2 * a.agreement > a.of;
+    item->setBackground(kAgreement, all ? QColor(190, 230, 190) : majority ? QColor(255, 222, 160) : QColor(245, 185, 185));
+    item->setToolTip(kAgreement, tr("%1 of the %2 demonstrations read this step so%3; expand the step to see "
+                                    "where each came from, select one to show its frames")
+                                     .arg(a.agreement)
+                                     .arg(a.of)
+                                     .arg(all ? QString() : majority ? tr(" (a majority)") : tr(" (no majority)")));
+    for (const StepSource& source : a.sources) {
+      auto* child = new QTreeWidgetItem(item);
+      child->setText(kAction, source.label);
+      child->setFirstColumnSpanned(false);
+      child->setData(kIndex, kIdRole, -1);
+      child->setData(kIndex, kFrameRole, source.frame);
+      child->setData(kIndex, kSourceRole, source.demonstration);
+      child->setToolTip(kAction, tr("Show this demonstration's frames of the step"));
+      child->setForeground(kAction, QColor(60, 60, 140));
     }
   }
   // The steps that want a look before the rest is confirmed in one go.

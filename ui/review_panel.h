@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,19 @@ namespace heed::ui {
 // selection to the chosen action, Ctrl+Up / Ctrl+Down move, F8 the next
 // step needing attention, Ctrl+Enter confirm the remaining steps. Undo and
 // redo are window-wide: put undo_action() / redo_action() in the Edit menu.
+// A step of a combined review (issue 27, engine/consensus): how many
+// demonstrations read it so, and where each of those came from.
+struct StepSource {
+  int demonstration = -1;  // index into the combined demonstrations
+  QString label;           // "demonstration 2: step 3, frames 120-180"
+  int frame = -1;          // where its frames begin
+};
+struct StepAgreement {
+  int agreement = 0;  // k ...
+  int of = 0;         // ... of n demonstrations
+  std::vector<StepSource> sources;
+};
+
 class ReviewPanel : public QWidget {
   Q_OBJECT
 
@@ -77,6 +91,16 @@ class ReviewPanel : public QWidget {
   // the message shown when it does not apply.
   bool AnswerQuestion(int index, int reading);
   int open_questions() const;
+
+  // A combined review (several demonstrations voted into one task): each
+  // step's agreement by its step id, shown in an Agreement column ("2 of
+  // 3", green when all agree, amber for a majority, red for no majority),
+  // with one row under the step per demonstration it came from; selecting
+  // such a row asks for that demonstration's frames (SourceFramesRequested).
+  // Empty (the default, and after a new review begins): a review of one
+  // demonstration, the column hidden.
+  void SetAgreement(std::map<int, StepAgreement> by_step_id);
+  const std::map<int, StepAgreement>& agreement() const { return agreement_; }
 
   bool reviewing() const;
   // The session's draft (an empty one before a review begins).
@@ -120,6 +144,9 @@ class ReviewPanel : public QWidget {
   void RegistrationsChanged(std::vector<int> removed, std::vector<heed::RegistrationEvent> added);
   // The draft changed in any way (edit, undo, redo, new draft).
   void DraftChanged();
+  // A combined review's source row was chosen: show demonstration
+  // `demonstration` (StepSource::demonstration) at `frame`.
+  void SourceFramesRequested(int demonstration, int frame);
 
  private:
   // Shows what an operation of the session said; true when it succeeded.
@@ -145,6 +172,7 @@ class ReviewPanel : public QWidget {
   std::vector<LiveAction> live_;
   std::vector<RegistrationEvent> live_registrations_;
   std::vector<int> blocks_;
+  std::map<int, StepAgreement> agreement_;
   QTreeWidget* questions_view_ = nullptr;
 
   QLabel* title_ = nullptr;

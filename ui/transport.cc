@@ -62,6 +62,20 @@ Transport::Transport(QWidget* parent) : QWidget(parent) {
   demonstration_->setAutoDefault(false);
   demonstration_->hide();
   layout->addWidget(demonstration_);
+  again_ = new QPushButton(tr("Demonstrate again"), this);
+  again_->setObjectName("again_button");
+  again_->setToolTip(tr("Show the same task once more: the scenario's next repetition (another seed), or the "
+                        "next demonstration in front of the cameras"));
+  again_->setAutoDefault(false);
+  again_->hide();
+  layout->addWidget(again_);
+  combine_ = new QPushButton(tr("Combine"), this);
+  combine_->setObjectName("combine_button");
+  combine_->setToolTip(tr("Vote today's demonstrations of this task into one (docs/consensus.md): each step "
+                          "with its agreement, a question wherever they disagree"));
+  combine_->setAutoDefault(false);
+  combine_->hide();
+  layout->addWidget(combine_);
 
   position_ = new QLabel(this);
   position_->setToolTip(tr("Frame on screen / newest processed frame, and its time"));

@@ -44,6 +44,11 @@ class Transport : public QWidget {
   // itself): hidden until the window shows it; clicked is the window's to
   // connect.
   QPushButton* demonstration_button() const { return demonstration_; }
+  // After a review (issue 27): the same task demonstrated again, and the
+  // day's demonstrations of it combined; hidden until the window shows
+  // them (MainWindow::DemonstrateAgain, MainWindow::Combine).
+  QPushButton* again_button() const { return again_; }
+  QPushButton* combine_button() const { return combine_; }
 
  public slots:
   void TogglePlay() { SetPlaying(!playing_); }
@@ -67,6 +72,8 @@ class Transport : public QWidget {
   QComboBox* speed_box_ = nullptr;
   QLabel* position_ = nullptr;
   QPushButton* demonstration_ = nullptr;
+  QPushButton* again_ = nullptr;
+  QPushButton* combine_ = nullptr;
   QTimer* timer_ = nullptr;
   QElapsedTimer clock_;
   int first_ = 0;

@@ -42,12 +42,25 @@ gtest_discover_tests(heed_window_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
 
 # Sessions in the teaching station (issue 13): recorded, reopened with
-# their edits, a camera gap reported; short clips, no golden images.
+# their edits, a camera gap reported; cameras faster than processing
+# (issue 26); a teacher's day of live demonstrations, each reviewed,
+# exported and dry-run. Short clips, no golden images. The tests wait on
+# what the window does, never on the time; the timeout is for a machine
+# that runs the pipeline at a frame or two a second (the day test processes
+# about 800 frames).
 add_executable(heed_session_window_test window_test_main.cc session_window_test.cc)
 target_link_libraries(heed_session_window_test PRIVATE heed_ui heed_session heed_scenario_bridge heed_sim Qt5::Test GTest::gtest)
 target_compile_definitions(heed_session_window_test PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
 gtest_discover_tests(heed_session_window_test DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 1500)
+
+# Several demonstrations of one task in the window (issue 27): demonstrate
+# again, combine, the agreement column, a source's frames, the export.
+add_executable(heed_combine_window_test window_test_main.cc combine_window_test.cc)
+target_link_libraries(heed_combine_window_test PRIVATE heed_ui heed_consensus Qt5::Test GTest::gtest)
+target_compile_definitions(heed_combine_window_test PRIVATE HEED_RESOURCE_DIR="${HEED_RESOURCE_DIR}")
+gtest_discover_tests(heed_combine_window_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 1500)
 
 # The robot panel (issue 12): driven through its buttons against an
 # in-process Simon on a free loopback port.

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
 
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -508,6 +510,57 @@ TEST(ReviewPanelNavigation, F8GoesToWhatNeedsALookAndCtrlEnterConfirmsTheRest) {
   EXPECT_EQ(session.draft().steps()[0].review, ReviewState::kPending);
   EXPECT_EQ(session.draft().steps()[3].review, ReviewState::kConfirmed);
 }
+
+// A combined review (issue 27): each step's agreement in its own column,
+// coloured by how many demonstrations read it so, with a row per
+// demonstration it came from that asks for that demonstration's frames.
+TEST_F(ReviewPanelTest, ACombinedReviewShowsEachStepsAgreementAndLeadsToItsSources) {
+  constexpr int kAgreementColumn = 7;
+  EXPECT_TRUE(steps_->isColumnHidden(kAgreementColumn)) << "a review of one demonstration has no agreement";
+  const std::vector<TaskStep>& steps = panel_.draft().steps();
+  std::map<int, StepAgreement> agreement;
+  agreement[steps[0].id] = {3, 3, {{0, "demonstration 1: step 1", 10}, {1, "demonstration 2: step 1", 14},
+                                   {2, "demonstration 3: step 1", 9}}};
+  agreement[steps[1].id] = {2, 3, {{0, "demonstration 1: step 2", 40}, {2, "demonstration 3: step 2", 38}}};
+  agreement[steps[2].id] = {1, 3, {{1, "demonstration 2: step 3", 85}}};
+  panel_.SetAgreement(agreement);
+  ASSERT_FALSE(steps_->isColumnHidden(kAgreementColumn));
+  // Beside the action, where it is read with it.
+  EXPECT_EQ(steps_->header()->visualIndex(kAgreementColumn), 2);
+  EXPECT_EQ(steps_->topLevelItem(0)->text(kAgreementColumn), "3 of 3");
+  EXPECT_EQ(steps_->topLevelItem(1)->text(kAgreementColumn), "2 of 3");
+  EXPECT_EQ(steps_->topLevelItem(2)->text(kAgreementColumn), "1 of 3");
+  EXPECT_EQ(steps_->topLevelItem(3)->text(kAgreementColumn), "none");
+  // Green for all, amber for a majority, red for none: three colours.
+  const QColor all = steps_->topLevelItem(0)->background(kAgreementColumn).color();
+  const QColor majority = steps_->topLevelItem(1)->background(kAgreementColumn).color();
+  const QColor split = steps_->topLevelItem(2)->background(kAgreementColumn).color();
+  EXPECT_GT(all.green(), all.red());
+  EXPECT_GT(majority.red(), majority.blue());
+  EXPECT_GT(split.red(), split.green() + 40);
+  EXPECT_NE(all, majority);
+  EXPECT_NE(majority, split);
+  // Each source a row under its step; choosing one asks for its frames.
+  ASSERT_EQ(steps_->topLevelItem(0)->childCount(), 3);
+  ASSERT_EQ(steps_->topLevelItem(1)->childCount(), 2);
+  EXPECT_EQ(steps_->topLevelItem(1)->child(1)->text(1), "demonstration 3: step 2");
+  QSignalSpy sources(&panel_, &ReviewPanel::SourceFramesRequested);
+  QSignalSpy seeks(&panel_, &ReviewPanel::SeekRequested);
+  steps_->setCurrentItem(steps_->topLevelItem(1)->child(1));
+  ASSERT_EQ(sources.count(), 1);
+  EXPECT_EQ(sources.front().at(0).toInt(), 2);
+  EXPECT_EQ(sources.front().at(1).toInt(), 38);
+  EXPECT_EQ(seeks.count(), 0) << "a source row is another demonstration's frames, not this timeline's";
+  EXPECT_EQ(panel_.selected_step_id(), -1) << "a source row is not a step to edit";
+  // The agreement survives edits and goes with a new review.
+  ClickStep(0);
+  Click("review_confirm");
+  EXPECT_EQ(steps_->topLevelItem(0)->text(kAgreementColumn), "3 of 3");
+  session_.Begin(Task2Draft());
+  EXPECT_TRUE(panel_.agreement().empty());
+  EXPECT_TRUE(steps_->isColumnHidden(kAgreementColumn));
+}
+
 }  // namespace
 }  // namespace heed::ui
 
@@ -593,6 +646,7 @@ TEST_F(ReviewPanelTest, AReversalQuestionsNoneRejectsTheMove) {
   panel_.undo_action()->trigger();
   EXPECT_NE(panel_.draft().steps()[1].review, ReviewState::kRejected);
 }
+
 
 }  // namespace
 }  // namespace heed::ui

@@ -6,17 +6,23 @@
 // offscreen platform.
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <QAction>
 #include <QSignalSpy>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <QApplication>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QTest>
 
 #include "engine/robot/simon_server.h"
@@ -39,6 +45,10 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTask1 = std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json";
+
+// Long enough for the slowest shared machine; every wait ends on its
+// condition, never on the time.
+constexpr int kPatienceMs = 20 * 60 * 1000;
 
 // The first `limit` frames of an owned source.
 class FirstFrames : public FrameSource {
@@ -109,7 +119,7 @@ TEST(SessionWindow, RecordsEachDemonstrationAndReopensItWithItsTaskAndEdits) {
     window.SetSpecOpener(FirstFramesOpener(kFrames));
     QSignalSpy ended(&window, &MainWindow::RunEnded);
     ASSERT_TRUE(window.OpenSource(kTask1));
-    ASSERT_TRUE(ended.wait(300000)) << "the run did not end";
+    ASSERT_TRUE(ended.wait(kPatienceMs)) << "the run did not end";
     ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
     session = window.session_dir();
     ASSERT_FALSE(session.empty()) << "no session recorded";
@@ -155,7 +165,7 @@ TEST(SessionWindow, RecordsEachDemonstrationAndReopensItWithItsTaskAndEdits) {
   MainWindow window(Options(root));
   QSignalSpy ended(&window, &MainWindow::RunEnded);
   ASSERT_TRUE(window.OpenSession(session));
-  ASSERT_TRUE(ended.wait(300000)) << "the reopened session did not end";
+  ASSERT_TRUE(ended.wait(kPatienceMs)) << "the reopened session did not end";
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   EXPECT_EQ(window.runner()->frame_count(), kFrames);
   EXPECT_EQ(window.session_dir(), session);
@@ -216,7 +226,7 @@ TEST(SessionWindow, ACameraThatStopsIsReportedAndRecordedAsAGap) {
   QSignalSpy events(window.runner(), &PipelineRunner::CameraEvent);
   QSignalSpy ended(&window, &MainWindow::RunEnded);
   ASSERT_TRUE(window.OpenSource(kTask1));
-  ASSERT_TRUE(ended.wait(300000));
+  ASSERT_TRUE(ended.wait(kPatienceMs));
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   EXPECT_EQ(window.runner()->frame_count(), kFrames);
   ASSERT_EQ(events.count(), 1);
@@ -230,37 +240,182 @@ TEST(SessionWindow, ACameraThatStopsIsReportedAndRecordedAsAGap) {
   EXPECT_TRUE(reader.frames().back().missing[1]);
 }
 
+// The first `count` frames of the short demonstration, rendered before the
+// run, so a fake camera can deliver them faster than any pipeline.
+std::vector<StereoFrame> RenderedFrames(int count) {
+  SimulatorSource simulator(testing::ShortScenario());
+  std::vector<StereoFrame> frames;
+  StereoFrame f;
+  while (static_cast<int>(frames.size()) < count && simulator.Next(&f)) frames.push_back(f);
+  return frames;
+}
+
+// An opener of a fake live pair delivering `frames` as fast as it is read,
+// counting the frames read from it in *delivered.
+SpecOpener FastCamerasOpener(std::shared_ptr<const std::vector<StereoFrame>> frames,
+                             std::shared_ptr<std::atomic<int>> delivered) {
+  return [frames, delivered](const std::string&) -> SourceOpener {
+    return [frames, delivered](RunnerSource* out) {
+      out->layout = DeskLayoutFromScenario(testing::ShortScenario());
+      out->name = "live";
+      out->source = std::make_unique<testing::FakeCapturePair>(
+          [frames, delivered](int i, StereoFrame* f) {
+            if (i >= static_cast<int>(frames->size())) return false;
+            *f = (*frames)[i];
+            *delivered = i + 1;
+            return true;
+          },
+          1 << 30, 1 << 30);
+      return Status::Ok();
+    };
+  };
+}
+
+// Cameras faster than processing (issue 26): the window says how far
+// behind it is, and every frame the cameras gave is processed, in order,
+// and recorded; none is dropped to catch up.
+TEST(SessionWindow, ProcessingBehindLiveCamerasShowsTheLagAndLosesNoFrame) {
+  constexpr int kFrames = 45;
+  TempRoot root("behind");
+  auto frames = std::make_shared<const std::vector<StereoFrame>>(RenderedFrames(kFrames));
+  ASSERT_EQ(static_cast<int>(frames->size()), kFrames);
+  auto delivered = std::make_shared<std::atomic<int>>(0);
+  MainWindow window(Options(root));
+  window.SetSpecOpener(FastCamerasOpener(frames, delivered));
+  QSignalSpy ended(&window, &MainWindow::RunEnded);
+  QSignalSpy bound(window.runner(), &PipelineRunner::BehindBound);
+  ASSERT_TRUE(window.OpenSource(kTask1));
+  QString shown;
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&] {
+        if (shown.isEmpty() && window.lag_status().contains("behind the cameras")) shown = window.lag_status();
+        return ended.count() > 0;
+      },
+      kPatienceMs));
+  ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
+  EXPECT_TRUE(shown.contains(QRegularExpression("^[0-9.]+ s behind the cameras, [0-9]+ frames queued$")))
+      << "the lag was not shown: '" << shown.toStdString() << "'";
+  EXPECT_GT(window.runner()->peak_frames_queued(), 1);
+  EXPECT_EQ(bound.count(), 0);
+  EXPECT_FALSE(window.runner()->ended_behind());
+  // Every frame read, processed in order, recorded.
+  EXPECT_EQ(delivered->load(), kFrames);
+  EXPECT_EQ(window.runner()->frames_read(), kFrames);
+  ASSERT_EQ(window.runner()->frame_count(), kFrames);
+  const std::vector<RecordedFrame> recorded = window.runner()->Recorded();
+  ASSERT_EQ(static_cast<int>(recorded.size()), kFrames);
+  for (int i = 0; i < kFrames; ++i) EXPECT_EQ(recorded[i].relevance.frame, i);
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(window.session_dir()).ok());
+  ASSERT_EQ(static_cast<int>(reader.frames().size()), kFrames);
+  for (int i = 0; i < kFrames; ++i) EXPECT_EQ(reader.frames()[i].frame, i);
+  // Caught up and ended: nothing behind any more.
+  EXPECT_TRUE(window.lag_status().isEmpty()) << window.lag_status().toStdString();
+  EXPECT_TRUE(window.review_panel()->reviewing());
+}
+
+// At the bound (RunnerOptions::max_behind_s) the cameras are read no
+// further and the demonstration ends there: said, and every frame read
+// still processed and recorded before the review begins.
+TEST(SessionWindow, AtTheLagBoundTheDemonstrationEndsWithEveryFrameReadProcessed) {
+  constexpr int kFrames = 45;
+  TempRoot root("bound");
+  auto frames = std::make_shared<const std::vector<StereoFrame>>(RenderedFrames(kFrames));
+  auto delivered = std::make_shared<std::atomic<int>>(0);
+  MainWindowOptions options = Options(root);
+  options.max_behind_s = 0.3;  // 9 frames at 30 frames/s
+  MainWindow window(options);
+  window.SetSpecOpener(FastCamerasOpener(frames, delivered));
+  QSignalSpy ended(&window, &MainWindow::RunEnded);
+  QSignalSpy bound(window.runner(), &PipelineRunner::BehindBound);
+  ASSERT_TRUE(window.OpenSource(kTask1));
+  ASSERT_TRUE(ended.wait(kPatienceMs));
+  ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
+  ASSERT_EQ(bound.count(), 1);
+  EXPECT_TRUE(bound.front().front().toString().startsWith("processing fell 0.3 s (9 frames) behind the cameras"))
+      << bound.front().front().toString().toStdString();
+  EXPECT_TRUE(window.runner()->ended_behind());
+  EXPECT_TRUE(window.runner()->finished());
+  // Why it ended is said until the next run.
+  EXPECT_TRUE(window.lag_status().startsWith("ended at the bound, 0.3 s behind the cameras"))
+      << window.lag_status().toStdString();
+  // The cameras were read no further ...
+  const int read = delivered->load();
+  EXPECT_LT(read, kFrames);
+  EXPECT_GE(read, 9);
+  // ... and what they gave was processed and recorded in full.
+  EXPECT_EQ(window.runner()->frames_read(), read);
+  EXPECT_EQ(window.runner()->frame_count(), read);
+  SessionReader reader;
+  ASSERT_TRUE(reader.Open(window.session_dir()).ok());
+  EXPECT_TRUE(reader.finished());
+  EXPECT_EQ(static_cast<int>(reader.frames().size()), read);
+  EXPECT_TRUE(window.review_panel()->reviewing());
+}
+
 }  // namespace
 }  // namespace heed::ui
 
 namespace heed::ui {
 namespace {
 
+// A lift and a set-down of block 1 of the first shared example, quick and
+// without hesitation (226 frames at 30 frames/s; recognised from its
+// pixels as moveUp(1) moveDown(1), with a relevance question about block 1):
+// a real demonstration that a shared machine processes in well under a
+// minute.
+Scenario QuickLiftScenario() {
+  std::ifstream in(kTask1);
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["name"] = "task1-lift";
+  j["script"] = nlohmann::json::parse(R"([{"grasp": 1}, {"lift": 0.1}, {"lower": true}, {"release": true}])");
+  j["demonstrator"]["speed"] = 0.7;
+  j["demonstrator"]["pause"] = 0.1;
+  j["demonstrator"]["hesitation"] = 0.0;
+  j["expected"] = nlohmann::json::parse(R"j({"actions": ["moveUp(1)", "moveDown(1)"], "registered": []})j");
+  const ScenarioLoadResult loaded = ParseScenario(j.dump(), "task1-lift");
+  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
+  return loaded.scenario;
+}
+
 // A teacher's day (issue 26): a fake live camera pair that never ends by
-// itself (the short first task, then the desk still), two demonstrations in
-// one window: the first ended with the button, the second by itself once the
-// desk has been still; each reviewed (what needs a look looked at, the rest
-// confirmed in one step), exported and dry-run against Simon's stand-in.
-// Disabled until it has been seen to pass: three runs of the 378-frame
-// short task took longer than its waits on the shared build machine (about
-// one frame a second there); enable it with --gtest_also_run_disabled_tests.
-TEST(SessionWindow, DISABLED_TwoLiveDemonstrationsAreEachReviewedExportedAndDryRun) {
+// itself (a quick lift and set-down, then the desk still), two
+// demonstrations in one window: the first ended with the button, the
+// second by itself once the desk has been still; each reviewed (what needs
+// a look looked at, the rest confirmed in one step), exported and dry-run
+// against Simon's stand-in, then the first reopened from the day's list.
+// The cameras run at most half a second ahead of processing (a camera
+// paced by the pipeline rather than the clock), so the test waits only on
+// what the window does, however loaded the machine.
+TEST(SessionWindow, TwoLiveDemonstrationsAreEachReviewedExportedAndDryRun) {
+  constexpr int kAhead = 15;
   TempRoot root("day");
   MainWindow window(Options(root));
   window.show();
   QApplication::setActiveWindow(&window);
   ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  // Set when the test ends, before the window goes: a camera waiting for
+  // the pipeline gives up.
+  auto quit = std::make_shared<std::atomic<bool>>(false);
+  struct Quit {
+    std::shared_ptr<std::atomic<bool>> flag;
+    ~Quit() { *flag = true; }
+  } quit_at_end{quit};
   int openings = 0;
-  window.SetSpecOpener([&openings](const std::string& spec) -> SourceOpener {
-    return [spec, &openings](RunnerSource* out) {
+  PipelineRunner* runner = window.runner();
+  window.SetSpecOpener([&openings, runner, quit](const std::string& spec) -> SourceOpener {
+    return [spec, &openings, runner, quit](RunnerSource* out) {
       ++openings;
-      const Scenario scenario = testing::ShortScenario();
+      const Scenario scenario = QuickLiftScenario();
       auto simulator = std::make_shared<SimulatorSource>(scenario);
       auto last = std::make_shared<StereoFrame>();
       out->layout = DeskLayoutFromScenario(scenario);
       out->name = "live";
       out->source = std::make_unique<testing::FakeCapturePair>(
-          [simulator, last](int i, StereoFrame* f) {
+          [simulator, last, runner, quit](int i, StereoFrame* f) {
+            while (i - runner->frame_count() > kAhead && !runner->stopping() && !*quit) {
+              std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            }
             if (simulator->Next(f)) {
               *last = *f;
               return true;
@@ -284,7 +439,7 @@ TEST(SessionWindow, DISABLED_TwoLiveDemonstrationsAreEachReviewedExportedAndDryR
     return server;
   }();
   window.robot_panel()->url_edit()->setText(QString::fromStdString(simon->url()));
-  const int demo_frames = Demonstrator(testing::ShortScenario()).frame_count();
+  const int demo_frames = Demonstrator(QuickLiftScenario()).frame_count();
   ASSERT_GT(demo_frames, 0);
 
   const auto review_export_and_dry_run = [&](int n) {
@@ -319,11 +474,11 @@ TEST(SessionWindow, DISABLED_TwoLiveDemonstrationsAreEachReviewedExportedAndDryR
   QSignalSpy ended(&window, &MainWindow::RunEnded);
   ASSERT_TRUE(window.OpenSource(kTask1));
   QPushButton* button = window.transport()->demonstration_button();
-  ASSERT_TRUE(QTest::qWaitFor([&] { return window.runner()->frame_count() >= demo_frames + 10; }, 300000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return window.runner()->frame_count() >= demo_frames + 10; }, kPatienceMs));
   ASSERT_TRUE(button->isVisible());
   EXPECT_EQ(button->text(), "End demonstration");
   QTest::mouseClick(button, Qt::LeftButton);
-  ASSERT_TRUE(ended.wait(300000)) << "the first demonstration did not end";
+  ASSERT_TRUE(ended.wait(kPatienceMs)) << "the first demonstration did not end";
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   EXPECT_EQ(button->text(), "Start demonstration");
   review_export_and_dry_run(1);
@@ -335,7 +490,7 @@ TEST(SessionWindow, DISABLED_TwoLiveDemonstrationsAreEachReviewedExportedAndDryR
   ended.clear();
   QTest::keyClick(&window, Qt::Key_F5);
   ASSERT_TRUE(window.runner()->running() || ended.count() > 0);
-  ASSERT_TRUE(ended.wait(300000)) << "the second demonstration did not end by itself";
+  ASSERT_TRUE(ended.wait(kPatienceMs)) << "the second demonstration did not end by itself";
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   EXPECT_EQ(openings, 2);
   review_export_and_dry_run(2);
@@ -361,7 +516,7 @@ TEST(SessionWindow, DISABLED_TwoLiveDemonstrationsAreEachReviewedExportedAndDryR
   // The first reopened from the list: its recorded frames, its review as left.
   ended.clear();
   ASSERT_TRUE(window.ReopenDemonstration(0));
-  ASSERT_TRUE(ended.wait(300000));
+  ASSERT_TRUE(ended.wait(kPatienceMs));
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   ASSERT_EQ(window.review_session()->draft().steps().size(), first_steps.size());
   for (const TaskStep& s : window.review_session()->draft().steps()) EXPECT_EQ(s.review, ReviewState::kConfirmed);
