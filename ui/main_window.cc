@@ -638,11 +638,10 @@ std::map<int, StepAgreement> MainWindow::CombinedAgreement() const {
       StepSource source;
       source.demonstration = r.demonstration;
       source.frame = r.begin_frame;
-      source.label = tr("demonstration %1: step %2, frames %3-%4%5")
+      source.end_frame = r.end_frame;
+      source.label = tr("demonstration %1: step %2%3")
                          .arg(r.demonstration + 1)
                          .arg(r.step + 1)
-                         .arg(r.begin_frame)
-                         .arg(r.end_frame)
                          .arg(same ? QString() : tr(", read %1").arg(Q(r.action.ToString())));
       a.sources.push_back(source);
     }
@@ -1209,7 +1208,7 @@ QString MainWindow::last_error() const { return !run_error_.isEmpty() ? run_erro
 
 QString MainWindow::state_text() const { return state_label_->text(); }
 
-QString MainWindow::session_status() const { return session_label_->text(); }
+QString MainWindow::session_status() const { return session_text_; }
 
 QString MainWindow::lag_status() const { return lag_label_->text(); }
 
@@ -1259,7 +1258,11 @@ void MainWindow::UpdateStatus() {
     if (!recording_problem_.isEmpty()) text += (text.isEmpty() ? "" : "   ") + recording_problem_;
     const std::string cameras = runner_->camera_status();
     if (!cameras.empty()) text += (text.isEmpty() ? "" : "   ") + Q(cameras);
-    session_label_->setText(text);
+    // Long folder names are cut in the middle, so the state line and the
+    // lag beside it stay readable; the whole line is in the tooltip.
+    session_text_ = text;
+    session_label_->setText(session_label_->fontMetrics().elidedText(text, Qt::ElideMiddle, 560));
+    session_label_->setToolTip(text.isEmpty() ? tr("The session the demonstration is recorded into") : text);
     // Hidden while empty, so a window that records nothing (heed render,
     // the golden screenshots) lays its status bar out as before.
     session_label_->setVisible(!text.isEmpty());

@@ -289,6 +289,7 @@ class MainWindow : public QMainWindow {
   QLabel* state_label_ = nullptr;
   QLabel* session_label_ = nullptr;
   QLabel* lag_label_ = nullptr;
+  QString session_text_;  // the session field unelided (session_status())
   // Issue 27: the task on screen (DayDemonstration::task), what a repetition
   // about to open belongs to, and the combined review.
   std::string current_task_;

@@ -607,7 +607,10 @@ int ReviewPanel::open_questions() const { return session_ ? session_->open_quest
 
 void ReviewPanel::SetAgreement(std::map<int, StepAgreement> by_step_id) {
   agreement_ = std::move(by_step_id);
+  // The steps and their questions' marks together.
   RebuildSteps();
+  RebuildQuestions();
+  UpdateButtons();
 }
 
 bool ReviewPanel::AnswerQuestion(int index, int reading) {
@@ -835,6 +838,7 @@ void ReviewPanel::RebuildSteps() {
     for (const StepSource& source : a.sources) {
       auto* child = new QTreeWidgetItem(item);
       child->setText(kAction, source.label);
+      child->setText(kFrames, FramesText(source.frame, source.end_frame));
       child->setFirstColumnSpanned(false);
       child->setData(kIndex, kIdRole, -1);
       child->setData(kIndex, kFrameRole, source.frame);

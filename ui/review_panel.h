@@ -43,8 +43,9 @@ namespace heed::ui {
 // demonstrations read it so, and where each of those came from.
 struct StepSource {
   int demonstration = -1;  // index into the combined demonstrations
-  QString label;           // "demonstration 2: step 3, frames 120-180"
-  int frame = -1;          // where its frames begin
+  QString label;           // "demonstration 2: step 3", ", read moveLeft(1)" when it read another action
+  int frame = -1;          // where its frames begin ...
+  int end_frame = -1;      // ... and end (the Frames column)
 };
 struct StepAgreement {
   int agreement = 0;  // k ...

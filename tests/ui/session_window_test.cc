@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -285,10 +286,23 @@ TEST(SessionWindow, ProcessingBehindLiveCamerasShowsTheLagAndLosesNoFrame) {
   QSignalSpy ended(&window, &MainWindow::RunEnded);
   QSignalSpy bound(window.runner(), &PipelineRunner::BehindBound);
   ASSERT_TRUE(window.OpenSource(kTask1));
+  // HEED_SCREENSHOT_DIR: the window as the teacher sees it while behind
+  // (docs/teaching-station.md's picture of the lag).
+  const char* screenshots = std::getenv("HEED_SCREENSHOT_DIR");
+  if (screenshots) {
+    window.resize(1600, 900);
+    window.show();
+  }
   QString shown;
+  bool grabbed = false;
   ASSERT_TRUE(QTest::qWaitFor(
       [&] {
         if (shown.isEmpty() && window.lag_status().contains("behind the cameras")) shown = window.lag_status();
+        // A few frames on screen first, so the picture shows the views too.
+        if (screenshots && !grabbed && window.lag_status().contains("behind") &&
+            window.runner()->frame_count() >= 8) {
+          grabbed = window.grab().save(QString::fromUtf8(screenshots) + "/lag.png");
+        }
         return ended.count() > 0;
       },
       kPatienceMs));
