@@ -1235,7 +1235,8 @@ void MainWindow::UpdateLag() {
   }
   if (text != lag_label_->text()) {
     lag_label_->setText(text);
-    lag_label_->setStyleSheet(colour.isEmpty() ? "" : "font-weight: bold; color: " + colour + ";");
+    // Set off from a passing message on its left by a margin.
+    lag_label_->setStyleSheet(colour.isEmpty() ? "" : "padding-left: 16px; font-weight: bold; color: " + colour + ";");
   }
   // Hidden while it keeps up, so the status bar of a window that is not
   // behind (heed render, the golden screenshots) is laid out as before.
