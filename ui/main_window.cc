@@ -29,6 +29,7 @@
 #include <QVBoxLayout>
 #include <QtGlobal>
 
+#include "engine/consensus/consensus_export.h"
 #include "engine/consensus/consensus_json.h"
 #include "engine/consensus/demonstration_reader.h"
 #include "engine/pipeline/recognition_json.h"
@@ -538,31 +539,8 @@ bool MainWindow::Combine() {
   // The vote as a recognition: the draft's origin in a review folder of its
   // own. Each step's frames are its strongest source's (ExportConsensus's
   // rule); its questions are the vote's.
-  RecognitionSummary voted_task;
-  for (const ConsensusStep& step : c.steps) {
-    const ConsensusSource* best = nullptr;
-    for (const ConsensusSource& src : step.sources) {
-      if (!best || src.weight > best->weight + 1e-9 ||
-          (src.weight > best->weight - 1e-9 && src.confidence > best->confidence)) {
-        best = &src;
-      }
-    }
-    RecognizedAction a;
-    a.name = step.action.name;
-    a.args = step.action.args;
-    if (best) {
-      a.begin_frame = best->begin_frame;
-      a.end_frame = best->end_frame;
-      a.lead_frame = best->lead_frame;
-      a.peak_confidence = best->confidence;
-      a.margin = best->margin;
-    }
-    voted_task.actions.push_back(a);
-  }
-  for (const ConsensusRegistration& r : c.registrations) {
-    if (r.registered) voted_task.registrations.push_back({r.block, r.sources.empty() ? -1 : r.sources.front().frame, 0});
-  }
-  voted_task = SummarizeRecognition(voted_task.actions, voted_task.registrations, 0);
+  const RecognitionRead as_read = ConsensusAsRecognition(c);
+  RecognitionSummary voted_task = SummarizeRecognition(as_read.actions, as_read.registrations, 0);
   for (const ConsensusQuestion& q : c.questions) {
     if (q.step < 0) continue;  // a registration's question: said in the status line
     Question asked;

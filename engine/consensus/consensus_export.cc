@@ -2,8 +2,7 @@
 
 namespace heed {
 
-Status ExportConsensus(const Consensus& consensus, const std::string& name, const TaskDesk& desk,
-                       const Approval& approval, ApprovedTask* task) {
+RecognitionRead ConsensusAsRecognition(const Consensus& consensus) {
   RecognitionRead read;
   for (const ConsensusStep& step : consensus.steps) {
     const ConsensusSource* best = nullptr;
@@ -35,6 +34,12 @@ Status ExportConsensus(const Consensus& consensus, const std::string& name, cons
   if (read.registrations.empty()) {
     for (int block : consensus.registered) read.registrations.push_back({block, -1, 0});
   }
+  return read;
+}
+
+Status ExportConsensus(const Consensus& consensus, const std::string& name, const TaskDesk& desk,
+                       const Approval& approval, ApprovedTask* task) {
+  const RecognitionRead read = ConsensusAsRecognition(consensus);
   const TaskDraft draft = DraftApprovedAsRecognized(name, read);
   ApprovedTask out;
   if (Status s = ExportDraft(draft, desk, approval, &out); !s.ok()) return s;

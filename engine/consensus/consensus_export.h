@@ -9,6 +9,13 @@
 
 namespace heed {
 
+// The consensus as a recognition: each voted step as a recognised action
+// whose frames, confidence and margin are those of its strongest source
+// (the heaviest reading, then the higher confidence, then the earlier
+// demonstration), and the voted registrations (at their first source's
+// frame; the registered ids when the vote recorded no sources).
+RecognitionRead ConsensusAsRecognition(const Consensus& consensus);
+
 // The approved task script (heed-task/1) of a consensus, every step
 // approved as voted: through ExportDraft (the one path to a task script),
 // then each step's record gets its agreement (StepRecord::agreement, k of
