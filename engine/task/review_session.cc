@@ -385,20 +385,25 @@ ReviewResult ReviewSession::Answer(int index, int reading) {
   const std::string& answer = q.readings[reading];
   std::vector<TaskEdit> edits;
   const TaskStep* step = draft_.Find(asked.step_id);
-  if (q.kind == "bump") {
-    if (reading > 0) {
-      // Not a bump after all: the action it would have made goes in where
-      // the slide was, after the steps that began before it.
-      TaskEdit e = MakeEdit(EditKind::kInsert);
-      if (Status s = ParseAction(answer, &e.action); !s.ok()) return Failed(ReviewCode::kRefused, s.message());
-      const auto& steps = draft_.steps();
-      e.index = 0;
-      for (size_t i = 0; i < steps.size(); ++i) {
-        if (steps[i].provenance.recognized && steps[i].provenance.begin_frame <= q.begin_frame) {
-          e.index = static_cast<int>(i + 1);
-        }
+  // A reading that is an action of its own goes in where the question's
+  // motion was, after the steps that began before it.
+  auto insert_reading = [&]() -> Status {
+    TaskEdit e = MakeEdit(EditKind::kInsert);
+    if (Status s = ParseAction(answer, &e.action); !s.ok()) return s;
+    const auto& steps = draft_.steps();
+    e.index = 0;
+    for (size_t i = 0; i < steps.size(); ++i) {
+      if (steps[i].provenance.recognized && steps[i].provenance.begin_frame <= q.begin_frame) {
+        e.index = static_cast<int>(i + 1);
       }
-      edits.push_back(e);
+    }
+    edits.push_back(e);
+    return Status::Ok();
+  };
+  if (q.kind == "bump") {
+    // Not a bump after all: the action it would have made goes in.
+    if (reading > 0) {
+      if (Status s = insert_reading(); !s.ok()) return Failed(ReviewCode::kRefused, s.message());
     }
   } else if (q.kind == "relevance") {
     if (answer == "not relevant") {
@@ -414,6 +419,13 @@ ReviewResult ReviewSession::Answer(int index, int reading) {
       TaskEdit e = MakeEdit(EditKind::kConfirm);
       e.step_id = step->id;
       edits.push_back(e);
+    }
+  } else if (asked.step_id < 0) {
+    // A question about motion with no step of its own (a set-down beside a
+    // block with no place after it): the first reading keeps the task as it
+    // is, another that is an action is inserted.
+    if (reading > 0 && answer != "none") {
+      if (Status s = insert_reading(); !s.ok()) return Failed(ReviewCode::kRefused, s.message());
     }
   } else {
     if (!step) return Failed(ReviewCode::kRefused, "the step this question is about is no longer in the task");

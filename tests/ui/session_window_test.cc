@@ -460,7 +460,13 @@ TEST(SessionWindow, TwoLiveDemonstrationsAreEachReviewedExportedAndDryRun) {
     ReviewSession* review = window.review_session();
     ASSERT_TRUE(review->reviewing());
     ASSERT_FALSE(review->draft().steps().empty()) << "nothing recognised in demonstration " << n;
-    for (const Attention& at : review->NeedingAttention()) {
+    // One at a time, as a teacher does: an answer can change the task (a
+    // reading that drops a step), and what needs a look is asked again.
+    for (int looked_at = 0;; ++looked_at) {
+      const std::vector<Attention> needing = review->NeedingAttention();
+      if (needing.empty()) break;
+      ASSERT_LT(looked_at, 50) << "the steps needing attention never run out in demonstration " << n;
+      const Attention& at = needing.front();
       const ReviewResult r = at.question >= 0 ? review->Answer(at.question, 0)
                                               : review->Apply("Confirm", {[&] {
                                                   TaskEdit e;

@@ -239,6 +239,29 @@ TEST_F(ReviewSessionTest, AnAnswerIsOneUndoStepAndUndoingItAsksAgain) {
   EXPECT_TRUE(review_.questions()[0].answered);
 }
 
+// A question about motion that made no step (a set-down beside a block
+// with no place after it) is answered without a step: the first reading
+// keeps the task, an action reading goes in after the steps before it.
+TEST_F(ReviewSessionTest, AQuestionWithNoStepOfItsOwnIsAnsweredByKeepingOrInserting) {
+  Begin({Rec("moveUp", {1}, 10, "moveRight(1)", 45), Rec("moveRight", {1}, 40, "moveUp(1)", 40),
+         Rec("moveDown", {1}, 80, "moveLeft(1)", 50)});
+  Question set_down;
+  set_down.kind = "sequence";
+  set_down.block = 1;
+  set_down.begin_frame = 100;
+  set_down.readings = {"as recognised", "placeRightOf(1,4)"};
+  review_.SetQuestions({set_down, set_down});
+  ASSERT_EQ(review_.NeedingAttention().size(), 2u);
+  ReviewResult kept = review_.Answer(0, 0);
+  ASSERT_TRUE(kept.ok()) << kept.status.message;
+  EXPECT_EQ(review_.draft().steps().size(), 3u);
+  ReviewResult placed = review_.Answer(1, 1);
+  ASSERT_TRUE(placed.ok()) << placed.status.message;
+  ASSERT_EQ(review_.draft().steps().size(), 4u);
+  EXPECT_EQ(review_.draft().steps()[3].action.ToString(), "placeRightOf(1,4)");
+  EXPECT_TRUE(review_.NeedingAttention().empty() || review_.NeedingAttention().front().question < 0);
+}
+
 TEST_F(ReviewSessionTest, ARedecisionSaysWhatChangedAndIsOneUndoStep) {
   Begin();
   EXPECT_EQ(review_.Redecide().status.code, ReviewCode::kNotRedecided);  // no recogniser
