@@ -25,6 +25,7 @@
 #include <QTest>
 
 #include "engine/robot/simon_server.h"
+#include "tests/support/task1_approved.h"
 #include "engine/task/task_export.h"
 #include "ui/review_panel.h"
 #include "ui/main_window.h"
@@ -35,25 +36,9 @@ namespace {
 // The first shared example's task on a desk with positions (the robot
 // starts from the task's own desk).
 ApprovedTask Task1() {
-  ApprovedTask t;
-  t.name = "task1";
+  ApprovedTask t = testing::Task1Approved();
   t.approved_by = "teacher";
   t.approved_at = "2026-12-15T02:00:00Z";
-  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
-                        "moveDown(4)", "placeRightOf(4,1)"}) {
-    TaskAction a;
-    EXPECT_TRUE(ParseAction(s, &a).ok()) << s;
-    t.steps.push_back(a);
-  }
-  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}) {
-    DeskBlock b;
-    b.id = id;
-    b.size_m = 0.06;
-    b.has_position = true;
-    b.x_m = x;
-    b.y_m = 0.05;
-    t.desk.blocks.push_back(b);
-  }
   return t;
 }
 

@@ -19,6 +19,7 @@
 #include "engine/robot/robot_link.h"
 #include "engine/robot/rosbridge.h"
 #include "engine/robot/simon_server.h"
+#include "tests/support/task1_approved.h"
 
 namespace heed {
 namespace {
@@ -33,26 +34,7 @@ QCoreApplication* App() {
   return app;
 }
 
-ApprovedTask Task1() {
-  ApprovedTask t;
-  t.name = "task1";
-  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
-                        "moveDown(4)", "placeRightOf(4,1)"}) {
-    TaskAction a;
-    EXPECT_TRUE(ParseAction(s, &a).ok());
-    t.steps.push_back(a);
-  }
-  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}) {
-    DeskBlock b;
-    b.id = id;
-    b.size_m = 0.06;
-    b.has_position = true;
-    b.x_m = x;
-    b.y_m = 0.05;
-    t.desk.blocks.push_back(b);
-  }
-  return t;
-}
+ApprovedTask Task1() { return testing::Task1Approved(); }
 
 RobotLinkOptions Options(const std::string& url, double timeout_s = 2.0, double cancel_wait_s = 0.5) {
   RobotLinkOptions o;

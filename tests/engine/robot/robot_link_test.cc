@@ -15,6 +15,7 @@
 
 #include "engine/robot/rosbridge.h"
 #include "engine/robot/simon_server.h"
+#include "tests/support/task1_approved.h"
 
 namespace heed {
 namespace {
@@ -27,26 +28,7 @@ QCoreApplication* App() {
   return app;
 }
 
-ApprovedTask Task1() {
-  ApprovedTask t;
-  t.name = "task1";
-  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
-                        "moveDown(4)", "placeRightOf(4,1)"}) {
-    TaskAction a;
-    EXPECT_TRUE(ParseAction(s, &a).ok());
-    t.steps.push_back(a);
-  }
-  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}) {
-    DeskBlock b;
-    b.id = id;
-    b.size_m = 0.06;
-    b.has_position = true;
-    b.x_m = x;
-    b.y_m = 0.05;
-    t.desk.blocks.push_back(b);
-  }
-  return t;
-}
+ApprovedTask Task1() { return testing::Task1Approved(); }
 
 // A Simon on a free loopback port (port 0: the system picks one).
 std::unique_ptr<SimonServer> StartSimon(
