@@ -48,7 +48,8 @@ bool ParseResolutions(const std::string& text, std::vector<std::pair<int, int>>*
     const std::string item = text.substr(start, comma - start);
     int w = 0, h = 0;
     char tail = 0;
-    if (std::sscanf(item.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
+    if (std::sscanf(item.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 ||
+        h > 8192) {
       return false;
     }
     out->emplace_back(w, h);
@@ -58,8 +59,8 @@ bool ParseResolutions(const std::string& text, std::vector<std::pair<int, int>>*
 }
 
 void PrintStages(const char* who, const std::map<std::string, StageStats>& stages) {
-  static const char* kOrder[] = {"render", "tag_detection", "pose_fusion", "tracking", "flow",
-                                 "saliency", "trv", "bridge", "hammer", "total"};
+  static const char* kOrder[] = {"render",   "tag_detection", "pose_fusion", "tracking", "flow",
+                                 "saliency", "trv",           "bridge",      "hammer",   "total"};
   std::printf("  %-6s", who);
   for (const char* name : kOrder) {
     const auto it = stages.find(name);
@@ -120,23 +121,27 @@ int RunBench(const std::vector<std::string>& args) {
     const std::string probe = json_path + ".probe." + std::to_string(::getpid());
     const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
     if (fd < 0) {
-      std::fprintf(stderr, "heed bench: --json %s: cannot write there: %s\n", json_path.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "heed bench: --json %s: cannot write there: %s\n", json_path.c_str(),
+                   std::strerror(errno));
       return 2;
     }
     ::close(fd);
     ::unlink(probe.c_str());
   }
-  nlohmann::json doc = {{"threads", options.threads}, {"frames_per_scenario", options.frames}, {"scenarios", files}};
+  nlohmann::json doc = {
+      {"threads", options.threads}, {"frames_per_scenario", options.frames}, {"scenarios", files}};
   doc["resolutions"] = nlohmann::json::object();
   for (const auto& [w, h] : resolutions) {
     const std::string name = std::to_string(w) + "x" + std::to_string(h);
     const ResolutionBench bench = RunThroughputBench(scenarios, w, h, options);
     doc["resolutions"][name] = ResolutionBenchToJson(bench);
-    std::printf("%s, %d frame pairs, %d thread%s: heed %.1f pairs/s, plain %.1f pairs/s, ratio %.2f, peak RSS %.0f MB\n",
-                name.c_str(), bench.pairs, options.threads, options.threads == 1 ? "" : "s", bench.heed_pairs_per_s,
-                bench.plain_pairs_per_s,
-                bench.plain_pairs_per_s > 0 ? bench.heed_pairs_per_s / bench.plain_pairs_per_s : 0.0,
-                bench.peak_rss_mb);
+    std::printf(
+        "%s, %d frame pairs, %d thread%s: heed %.1f pairs/s, plain %.1f pairs/s, ratio %.2f, peak RSS %.0f "
+        "MB\n",
+        name.c_str(), bench.pairs, options.threads, options.threads == 1 ? "" : "s", bench.heed_pairs_per_s,
+        bench.plain_pairs_per_s,
+        bench.plain_pairs_per_s > 0 ? bench.heed_pairs_per_s / bench.plain_pairs_per_s : 0.0,
+        bench.peak_rss_mb);
     PrintStages("heed", bench.stages);
     PrintStages("plain", bench.plain_stages);
     std::printf("  heed tag searches (camera-frames):");

@@ -65,7 +65,8 @@ int RunConsensus(const std::vector<std::string>& args) {
     }
   }
   if (inputs.size() < 2) {
-    std::fprintf(stderr, "heed consensus: needs two or more RECOGNITIONs of the same task, got %zu (see --help)\n",
+    std::fprintf(stderr,
+                 "heed consensus: needs two or more RECOGNITIONs of the same task, got %zu (see --help)\n",
                  inputs.size());
     return 2;
   }
@@ -91,8 +92,9 @@ int RunConsensus(const std::vector<std::string>& args) {
     return 1;
   }
   const std::string text = ConsensusToText(consensus);
-  for (const auto& [path, contents] : {std::pair<std::string, std::string>{json_path, ConsensusToJson(consensus)},
-                                       std::pair<std::string, std::string>{text_path, text}}) {
+  for (const auto& [path, contents] :
+       {std::pair<std::string, std::string>{json_path, ConsensusToJson(consensus)},
+        std::pair<std::string, std::string>{text_path, text}}) {
     if (path.empty()) continue;
     if (Status s = WriteFileAtomically(path, contents); !s.ok()) {
       std::fprintf(stderr, "heed consensus: %s\n", s.message().c_str());
@@ -102,9 +104,10 @@ int RunConsensus(const std::vector<std::string>& args) {
   if (json_path.empty() && text_path.empty()) std::fputs(text.c_str(), stdout);
   int weakest = consensus.steps.empty() ? 0 : consensus.steps[0].of;
   for (const ConsensusStep& s : consensus.steps) weakest = std::min(weakest, s.agreement);
-  std::fprintf(stderr, "heed consensus: %zu step(s) from %zu demonstrations, the weakest %d of %zu; %zu question(s)\n",
-               consensus.steps.size(), demonstrations.size(), weakest, demonstrations.size(),
-               consensus.questions.size());
+  std::fprintf(
+      stderr, "heed consensus: %zu step(s) from %zu demonstrations, the weakest %d of %zu; %zu question(s)\n",
+      consensus.steps.size(), demonstrations.size(), weakest, demonstrations.size(),
+      consensus.questions.size());
   return 0;
 }
 

@@ -62,7 +62,8 @@ int RunDevset(const std::vector<std::string>& args) {
     return 2;
   }
   if (novel && (options.distraction || options.repetitions != DevsetOptions().repetitions)) {
-    std::fprintf(stderr, "heed devset: --novel takes --count and --seed, not --distraction or --repetitions\n");
+    std::fprintf(stderr,
+                 "heed devset: --novel takes --count and --seed, not --distraction or --repetitions\n");
     return 2;
   }
   const auto set = novel ? GenerateNovelDevset(novel_options) : GenerateDevset(options);

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -214,7 +214,8 @@ int RunEval(const std::vector<std::string>& args) {
     }
   }
   if (merge) {
-    if (!files.empty() || !trace_dir.empty() || !replay_dir.empty() || !shard.empty() || !options.ablation.empty()) {
+    if (!files.empty() || !trace_dir.empty() || !replay_dir.empty() || !shard.empty() ||
+        !options.ablation.empty()) {
       std::fprintf(stderr, "heed eval --merge takes only reports (and --json, --require-correct)\n");
       return 2;
     }
@@ -237,7 +238,8 @@ int RunEval(const std::vector<std::string>& args) {
     }
     files = SelectShard(files, k, n);
     if (files.empty()) {
-      std::fprintf(stderr, "heed eval: shard %s of the list is empty (fewer scenarios than shards)\n", shard.c_str());
+      std::fprintf(stderr, "heed eval: shard %s of the list is empty (fewer scenarios than shards)\n",
+                   shard.c_str());
       return 2;
     }
   }
@@ -254,7 +256,8 @@ int RunEval(const std::vector<std::string>& args) {
       return 2;
     }
     if (!CanCreate(trace_dir + "/heed-eval", &why)) {
-      std::fprintf(stderr, "heed eval: --trace-dir %s: cannot write there: %s\n", trace_dir.c_str(), why.c_str());
+      std::fprintf(stderr, "heed eval: --trace-dir %s: cannot write there: %s\n", trace_dir.c_str(),
+                   why.c_str());
       return 2;
     }
   }
@@ -296,7 +299,8 @@ int RunEval(const std::vector<std::string>& args) {
   // stage and camera threads (and OpenCV's pool) only make the jobs take
   // the cores from one another: each then runs on its own thread. The
   // pipeline is a deterministic function of the frames either way.
-  const bool cores_taken = options.jobs >= static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const bool cores_taken =
+      options.jobs >= static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (cores_taken) {
     pipeline_options.parallel = false;
     pipeline_options.perception.parallel_cameras = false;
@@ -313,9 +317,10 @@ int RunEval(const std::vector<std::string>& args) {
       std::vector<RecordedFrame> recorded;
       // A trace first (what --trace-dir writes), else a session folder.
       const std::string trace = TracePath(replay_dir, loaded.scenario.name);
-      const Status st = std::ifstream(trace).good()
-                            ? ReadSessionTrace(trace, &recorded)
-                            : ReadSessionRecordedFrames(SessionPath(replay_dir, loaded.scenario.name), &recorded);
+      const Status st =
+          std::ifstream(trace).good()
+              ? ReadSessionTrace(trace, &recorded)
+              : ReadSessionRecordedFrames(SessionPath(replay_dir, loaded.scenario.name), &recorded);
       if (!st.ok()) throw std::runtime_error(st.message());
       // RecognizeAgain recomputes the TRVs from the recorded stimulus with
       // this build's form of eq. (1) (so --ablate trv-persist replays too);
@@ -331,7 +336,8 @@ int RunEval(const std::vector<std::string>& args) {
         throw std::runtime_error(st.message());
       }
       on_frame = [&trace](const FrameResult& r) {
-        if (Status st = trace.Append(FrameResultToTraceJson(r)); !st.ok()) throw std::runtime_error(st.message());
+        if (Status st = trace.Append(FrameResultToTraceJson(r)); !st.ok())
+          throw std::runtime_error(st.message());
         return true;
       };
     }
@@ -345,30 +351,33 @@ int RunEval(const std::vector<std::string>& args) {
   const auto start = std::chrono::steady_clock::now();
   const int total_files = static_cast<int>(files.size());
   if (terminal) std::fprintf(stderr, "scenario 1 of %d running, elapsed 0:00", total_files);
-  const EvalReport report = Evaluate(files, runner, options, [&](const ScenarioOutcome& o, int done, int total) {
-    // On a terminal the progress line is rewritten in place under the
-    // per-scenario lines (which stay, for a log).
-    if (terminal) std::fprintf(stderr, "\r\033[K");
-    std::string seen;
-    if (!o.correct && o.failure.empty()) {
-      seen = ":";
-      for (const auto& a : o.recognized) seen += " " + a;
-      seen += " | registered:";
-      for (int b : o.registered) seen += " " + std::to_string(b);
-    }
-    std::fprintf(stderr, "[%d/%d] %-28s %s (%d frames, %.0f s)%s%s%s\n", done, total, o.name.c_str(),
-                 o.correct ? "correct" : "WRONG", o.frames, o.wall_s, o.failure.empty() ? "" : ": ",
-                 o.failure.c_str(), seen.c_str());
-    if (terminal) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (done < total) {
-        std::fprintf(stderr, "scenario %d of %d, elapsed %s, about %s left", done + 1, total,
-                     FormatDuration(elapsed).c_str(), FormatDuration(elapsed / done * (total - done)).c_str());
-      } else {
-        std::fprintf(stderr, "%d scenarios in %s\n", total, FormatDuration(elapsed).c_str());
-      }
-    }
-  });
+  const EvalReport report =
+      Evaluate(files, runner, options, [&](const ScenarioOutcome& o, int done, int total) {
+        // On a terminal the progress line is rewritten in place under the
+        // per-scenario lines (which stay, for a log).
+        if (terminal) std::fprintf(stderr, "\r\033[K");
+        std::string seen;
+        if (!o.correct && o.failure.empty()) {
+          seen = ":";
+          for (const auto& a : o.recognized) seen += " " + a;
+          seen += " | registered:";
+          for (int b : o.registered) seen += " " + std::to_string(b);
+        }
+        std::fprintf(stderr, "[%d/%d] %-28s %s (%d frames, %.0f s)%s%s%s\n", done, total, o.name.c_str(),
+                     o.correct ? "correct" : "WRONG", o.frames, o.wall_s, o.failure.empty() ? "" : ": ",
+                     o.failure.c_str(), seen.c_str());
+        if (terminal) {
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (done < total) {
+            std::fprintf(stderr, "scenario %d of %d, elapsed %s, about %s left", done + 1, total,
+                         FormatDuration(elapsed).c_str(),
+                         FormatDuration(elapsed / done * (total - done)).c_str());
+          } else {
+            std::fprintf(stderr, "%d scenarios in %s\n", total, FormatDuration(elapsed).c_str());
+          }
+        }
+      });
   std::printf("%s", report.FormatTable().c_str());
   if (!report_path.empty()) {
     const Status st = WriteJsonFileAtomically(report.ToJson(), report_path);

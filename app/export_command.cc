@@ -1,10 +1,10 @@
 // `heed export`: the approved task script (heed-task/1, docs/task-script.md)
 // from the output of `heed recognize --json`.
 
+#include <sys/stat.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <sys/stat.h>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -89,7 +89,8 @@ int RunExport(const std::vector<std::string>& args) {
     } else if (input.empty()) {
       input = a;
     } else {
-      std::fprintf(stderr, "heed export: more than one RECOGNITION or REVIEW ('%s' and '%s')\n", input.c_str(), a.c_str());
+      std::fprintf(stderr, "heed export: more than one RECOGNITION or REVIEW ('%s' and '%s')\n",
+                   input.c_str(), a.c_str());
       return 2;
     }
   }
@@ -172,10 +173,12 @@ int RunExport(const std::vector<std::string>& args) {
         return 1;
       }
       for (const ConsensusQuestion& q : consensus.questions) {
-        std::fprintf(stderr, "warning: %s: open question (%s): %s\n", input.c_str(), q.kind.c_str(), q.why.c_str());
+        std::fprintf(stderr, "warning: %s: open question (%s): %s\n", input.c_str(), q.kind.c_str(),
+                     q.why.c_str());
       }
       consensus_task.emplace();
-      if (Status s = ExportConsensus(consensus, name, desk, Approval{approved_by, ""}, &*consensus_task); !s.ok()) {
+      if (Status s = ExportConsensus(consensus, name, desk, Approval{approved_by, ""}, &*consensus_task);
+          !s.ok()) {
         std::fprintf(stderr, "heed export: %s: %s\n", input.c_str(), s.message().c_str());
         return 1;
       }

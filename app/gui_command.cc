@@ -59,7 +59,8 @@ bool HaveDisplay() {
   };
   if (set("QT_QPA_PLATFORM")) {
     const std::string platform = std::getenv("QT_QPA_PLATFORM");
-    if (platform.rfind("offscreen", 0) == 0 || platform.rfind("minimal", 0) == 0 || platform.rfind("vnc", 0) == 0) {
+    if (platform.rfind("offscreen", 0) == 0 || platform.rfind("minimal", 0) == 0 ||
+        platform.rfind("vnc", 0) == 0) {
       return true;
     }
   }
@@ -124,8 +125,8 @@ int RunGui(const std::vector<std::string>& args) {
       const double seconds = std::strtod(value.c_str(), &end);
       const bool still = a == "--end-when-still";
       if (end == value.c_str() || *end != '\0' || !(still ? seconds >= 0 : seconds > 0) || seconds > 600) {
-        std::fprintf(stderr, "heed gui: %s: '%s' is not a number of seconds in %s\n", a.c_str(), value.c_str(),
-                     still ? "[0, 600]" : "(0, 600]");
+        std::fprintf(stderr, "heed gui: %s: '%s' is not a number of seconds in %s\n", a.c_str(),
+                     value.c_str(), still ? "[0, 600]" : "(0, 600]");
         return 2;
       }
       (still ? end_when_still_s : max_behind_s) = seconds;

@@ -105,8 +105,9 @@ int RunRecognize(const std::vector<std::string>& args) {
       std::fprintf(stderr, "heed recognize: warning: %s\n", sight.warnings()[warned].c_str());
     }
   };
-  const RecognitionSummary summary =
-      RecognizeSource(opened.source.get(), opened.layout, options, [&](const FrameResult& r) {
+  const RecognitionSummary summary = RecognizeSource(
+      opened.source.get(), opened.layout, options,
+      [&](const FrameResult& r) {
         print_warnings();
         if (!trace_path.empty()) trace.push_back(FrameResultToTraceJson(r));
         if (!quiet) {
@@ -118,7 +119,8 @@ int RunRecognize(const std::vector<std::string>& args) {
           if (r.frame % 100 == 0) std::fprintf(stderr, "heed recognize: frame %d of %d\n", r.frame, total);
         }
         return true;
-      }, &sight);
+      },
+      &sight);
   print_warnings();
   nlohmann::json document = RecognitionSummaryToJson(summary);
   AddSightToJson(sight, &document);

@@ -95,24 +95,26 @@ int RunRecord(const std::vector<std::string>& args) {
     return 1;
   }
   if (!quiet) {
-    std::fprintf(stderr, "heed record: %s, frames as %s%s%s\n", session_dir.c_str(), FrameStorageName(writer.storage()),
-                 writer.storage_note().empty() ? "" : ": ", writer.storage_note().c_str());
+    std::fprintf(stderr, "heed record: %s, frames as %s%s%s\n", session_dir.c_str(),
+                 FrameStorageName(writer.storage()), writer.storage_note().empty() ? "" : ": ",
+                 writer.storage_note().c_str());
   }
   const int total = opened.source->frame_count();
   RecognitionSummary summary;
-  const Status s = RecordSession(opened.source.get(), metadata, &writer, &summary,
-                                 [&](const FrameResult& r, const SessionWriter& w) {
-                                   if (!quiet && r.frame % 100 == 0) {
-                                     std::fprintf(stderr, "heed record: frame %d of %d (%d committed)\n", r.frame,
-                                                  total, w.frames_committed());
-                                   }
-                                   return true;
-                                 },
-                                 [&](const std::string& line) {
-                                   // Always said, --quiet or not: a camera
-                                   // gap is the lab's data going missing.
-                                   std::fprintf(stderr, "heed record: %s\n", line.c_str());
-                                 });
+  const Status s = RecordSession(
+      opened.source.get(), metadata, &writer, &summary,
+      [&](const FrameResult& r, const SessionWriter& w) {
+        if (!quiet && r.frame % 100 == 0) {
+          std::fprintf(stderr, "heed record: frame %d of %d (%d committed)\n", r.frame, total,
+                       w.frames_committed());
+        }
+        return true;
+      },
+      [&](const std::string& line) {
+        // Always said, --quiet or not: a camera
+        // gap is the lab's data going missing.
+        std::fprintf(stderr, "heed record: %s\n", line.c_str());
+      });
   if (!s.ok()) {
     std::fprintf(stderr, "heed record: %s; %d frames committed in %s stay readable\n", s.message().c_str(),
                  writer.frames_committed(), session_dir.c_str());
@@ -120,7 +122,8 @@ int RunRecord(const std::vector<std::string>& args) {
   }
   if (!quiet) {
     std::fprintf(stderr, "heed record: %d frames into %s (%d with a camera gap, %d unsynced):",
-                 writer.frames_committed(), session_dir.c_str(), writer.gap_frames(), writer.unsynced_frames());
+                 writer.frames_committed(), session_dir.c_str(), writer.gap_frames(),
+                 writer.unsynced_frames());
     for (const auto& step : summary.script) std::fprintf(stderr, " %s", step.c_str());
     std::fprintf(stderr, "\n");
   }

@@ -60,7 +60,8 @@ int RunReplay(const std::vector<std::string>& args) {
   ReplayReport report;
   if (Status s = ReplaySession(&reader, &report,
                                [&](int frame) {
-                                 if (!quiet && frame % 100 == 0) std::fprintf(stderr, "heed replay: frame %d\n", frame);
+                                 if (!quiet && frame % 100 == 0)
+                                   std::fprintf(stderr, "heed replay: frame %d\n", frame);
                                });
       !s.ok()) {
     std::fprintf(stderr, "heed replay: %s\n", s.message().c_str());

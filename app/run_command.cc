@@ -76,13 +76,14 @@ int RunRun(const std::vector<std::string>& args) {
     return true;
   });
   std::printf("\nconfirmed actions, in task order:\n");
-  for (const auto& a : summary.actions) std::printf("  %-20s %s\n", a.ToString().c_str(), DescribeAction(a).c_str());
+  for (const auto& a : summary.actions)
+    std::printf("  %-20s %s\n", a.ToString().c_str(), DescribeAction(a).c_str());
   std::printf("\nrecognised (%d frames):", summary.frames);
   for (const auto& s : summary.script) std::printf(" %s", s.c_str());
   std::printf("\nthe teacher meant:     ");
   for (const auto& s : scenario.expected.actions) std::printf(" %s", s.c_str());
-  const bool same = summary.script == scenario.expected.actions &&
-                    summary.registered == scenario.expected.registered;
+  const bool same =
+      summary.script == scenario.expected.actions && summary.registered == scenario.expected.registered;
   std::printf("\n%s\n", same ? "the recognised task is the intended one"
                              : "the recognised task differs: review it before it goes to the robot");
 
@@ -92,7 +93,8 @@ int RunRun(const std::vector<std::string>& args) {
     std::fprintf(stderr, "heed run: %s: cannot create the folder: %s\n", out.c_str(), ec.message().c_str());
     return 1;
   }
-  const Status written = WriteJsonFileAtomically(RecognitionSummaryToJson(summary), out + "/recognition.json");
+  const Status written =
+      WriteJsonFileAtomically(RecognitionSummaryToJson(summary), out + "/recognition.json");
   const TaskDraft draft = TaskDraft::FromRecognition(scenario.name, summary.actions, summary.registrations);
   std::string text = "# draft: recognised, not yet reviewed by the teacher\n# task: " + scenario.name + "\n";
   for (const auto& step : draft.steps()) text += step.action.ToString() + "\n";
@@ -112,8 +114,10 @@ int RunRun(const std::vector<std::string>& args) {
   if ((x11 == nullptr || *x11 == '\0') && (wayland == nullptr || *wayland == '\0')) {
     std::printf("heed: no display: rendering the final window to %s/window.png\n", out.c_str());
     std::fflush(stdout);
-    if (RunRender({scenario_path, "--frame", "-1", "--out", out + "/window.png", "--reviews-root", out + "/reviews"}) != 0) {
-      std::fprintf(stderr, "heed run: the window was not rendered (see above); the recognised task is written\n");
+    if (RunRender({scenario_path, "--frame", "-1", "--out", out + "/window.png", "--reviews-root",
+                   out + "/reviews"}) != 0) {
+      std::fprintf(stderr,
+                   "heed run: the window was not rendered (see above); the recognised task is written\n");
     }
   }
   return 0;

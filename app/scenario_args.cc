@@ -15,7 +15,8 @@ std::vector<std::string> ExpandScenarioArgument(const std::string& path) {
   }
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(path, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path().string());
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path().string());
   }
   if (ec) throw std::invalid_argument(path + ": cannot list the folder: " + ec.message());
   std::sort(files.begin(), files.end());

@@ -2,8 +2,8 @@
 // and follows it step by step.
 
 #include <csignal>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -118,8 +118,10 @@ int RunSend(const std::vector<std::string>& args) {
         size_t used = 0;
         const double d = std::stod(v, &used);
         if (used != v.size() || !(d > 0)) throw std::invalid_argument(v);
-        if (a == "--timeout") options.reply_timeout_s = d;
-        else options.connect_attempts = static_cast<int>(d);
+        if (a == "--timeout")
+          options.reply_timeout_s = d;
+        else
+          options.connect_attempts = static_cast<int>(d);
       } catch (const std::exception&) {
         std::fprintf(stderr, "heed send: %s expects a positive number, got '%s'\n", a.c_str(), v.c_str());
         return kExitUsage;
@@ -148,8 +150,10 @@ int RunSend(const std::vector<std::string>& args) {
     std::error_code ec;
     const auto bytes = std::filesystem::file_size(task_path, ec);
     if (!ec && static_cast<long long>(bytes) > rosbridge::kMaxMessageBytes) {
-      std::fprintf(stderr, "heed send: %s: %llu bytes, over the %lld a rosbridge message may carry (max_message_size)\n",
-                   task_path.c_str(), static_cast<unsigned long long>(bytes), rosbridge::kMaxMessageBytes);
+      std::fprintf(
+          stderr,
+          "heed send: %s: %llu bytes, over the %lld a rosbridge message may carry (max_message_size)\n",
+          task_path.c_str(), static_cast<unsigned long long>(bytes), rosbridge::kMaxMessageBytes);
       return kExitUsage;
     }
   }

@@ -60,7 +60,8 @@ double Seconds(const std::string& option, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || !(v >= 0)) throw std::invalid_argument(option + " expects seconds >= 0, got '" + text + "'");
+  if (used != text.size() || !(v >= 0))
+    throw std::invalid_argument(option + " expects seconds >= 0, got '" + text + "'");
   return v;
 }
 
@@ -78,7 +79,8 @@ int RunSimonSim(const std::vector<std::string>& args) {
       return 0;
     } else if (a == "--port") {
       const std::string v = in.Value();
-      if (v.empty() || v.size() > 5 || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) > 65535) {
+      if (v.empty() || v.size() > 5 || v.find_first_not_of("0123456789") != std::string::npos ||
+          std::stoi(v) > 65535) {
         std::fprintf(stderr, "heed simon-sim: --port expects 0..65535, got '%s'\n", v.c_str());
         return 2;
       }

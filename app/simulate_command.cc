@@ -136,8 +136,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
       return 1;
     }
     if (!fs::is_empty(out_dir, ec) && !args.overwrite) {
-      std::fprintf(stderr,
-                   "heed simulate: %s exists and is not empty; pass --overwrite to replace it\n",
+      std::fprintf(stderr, "heed simulate: %s exists and is not empty; pass --overwrite to replace it\n",
                    out_dir.c_str());
       return 1;
     }
@@ -167,8 +166,8 @@ int RunSimulate(const std::vector<std::string>& argv) {
     DeskRenderer renderer(scenario);
     const int total = demonstrator.frame_count();
     const int frames = args.frames > 0 ? std::min(args.frames, total) : total;
-    std::fprintf(stderr, "heed simulate: %s, %d frames at %g fps, renderer %s\n",
-                 scenario.name.c_str(), frames, scenario.fps, renderer.gl_renderer().c_str());
+    std::fprintf(stderr, "heed simulate: %s, %d frames at %g fps, renderer %s\n", scenario.name.c_str(),
+                 frames, scenario.fps, renderer.gl_renderer().c_str());
     const std::vector<int> png_options = {cv::IMWRITE_PNG_COMPRESSION, 3};
     WebcamRig rig(scenario, demonstrator, &renderer);
     const fs::path times_path = partial / "times.csv";
@@ -212,8 +211,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
   }
   fs::rename(partial, out_dir, ec);
   if (ec) {
-    return fail("cannot rename " + partial.string() + " to " + out_dir.string() + ": " +
-                ec.message());
+    return fail("cannot rename " + partial.string() + " to " + out_dir.string() + ": " + ec.message());
   }
   std::fprintf(stderr, "heed simulate: wrote %s\n", out_dir.c_str());
   return 0;

@@ -59,7 +59,8 @@ Status OpenSource(const SourceArguments& args, OpenedSource* out, bool* usage_er
   const std::string& spec = args.spec;
   const bool is_scenario_source =
       !StartsWith(spec, "video:") && !StartsWith(spec, "camera:") && fs::is_regular_file(spec, ec);
-  const std::string scenario_path = is_scenario_source && args.scenario_path.empty() ? spec : args.scenario_path;
+  const std::string scenario_path =
+      is_scenario_source && args.scenario_path.empty() ? spec : args.scenario_path;
 
   if (!scenario_path.empty()) {
     ScenarioLoadResult loaded = LoadScenarioFile(scenario_path);
@@ -71,15 +72,17 @@ Status OpenSource(const SourceArguments& args, OpenedSource* out, bool* usage_er
     std::string left_cal, right_cal;
     if (args.calibration_spec.empty() || args.layout_path.empty() ||
         !SplitPair(args.calibration_spec, &left_cal, &right_cal)) {
-      return usage(spec + " has no desk layout; give --scenario FILE, or "
-                          "--calibration LEFT.yaml,RIGHT.yaml and --layout desk.json");
+      return usage(spec +
+                   " has no desk layout; give --scenario FILE, or "
+                   "--calibration LEFT.yaml,RIGHT.yaml and --layout desk.json");
     }
     std::array<CameraIntrinsics, 2> intrinsics;
     const std::array<std::string, 2> cal_paths{left_cal, right_cal};
     for (int c = 0; c < 2; ++c) {
       CalibrationLoadResult cal = LoadCalibrationFile(cal_paths[c]);
       if (!cal.status.ok()) {
-        return Status::Error(std::string(c == 0 ? "left" : "right") + " calibration: " + cal.status.message());
+        return Status::Error(std::string(c == 0 ? "left" : "right") +
+                             " calibration: " + cal.status.message());
       }
       intrinsics[c] = cal.intrinsics;
     }
@@ -91,7 +94,8 @@ Status OpenSource(const SourceArguments& args, OpenedSource* out, bool* usage_er
 
   std::string left, right;
   if (StartsWith(spec, "video:")) {
-    if (!SplitPair(spec.substr(6), &left, &right)) return usage("expected video:LEFT,RIGHT, got '" + spec + "'");
+    if (!SplitPair(spec.substr(6), &left, &right))
+      return usage("expected video:LEFT,RIGHT, got '" + spec + "'");
     out->source = std::make_unique<VideoFileSource>(left, right);
   } else if (StartsWith(spec, "camera:")) {
     if (!SplitPair(spec.substr(7), &left, &right)) return usage("expected camera:L,R, got '" + spec + "'");

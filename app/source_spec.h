@@ -13,10 +13,10 @@ namespace heed::app {
 // The SOURCE argument of `heed track` and `heed recognize`, with the options
 // that say where the desk layout comes from.
 struct SourceArguments {
-  std::string spec;  // SCENARIO.json, FOLDER, video:LEFT,RIGHT or camera:L,R
-  std::string scenario_path;  // --scenario: layout and intrinsics from it
+  std::string spec;              // SCENARIO.json, FOLDER, video:LEFT,RIGHT or camera:L,R
+  std::string scenario_path;     // --scenario: layout and intrinsics from it
   std::string calibration_spec;  // --calibration LEFT.yaml,RIGHT.yaml
-  std::string layout_path;  // --layout desk.json
+  std::string layout_path;       // --layout desk.json
 };
 
 // The field of `args` that a source option (--scenario, --calibration,

@@ -12,9 +12,9 @@
 #include "app/command_list.h"
 #include "app/source_spec.h"
 #include "engine/perception/world_state_json.h"
+#include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/sight_monitor.h"
-#include "engine/pipeline/pipeline.h"
 #include "engine/relevance/relevance_json.h"
 
 namespace heed::app {

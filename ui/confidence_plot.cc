@@ -82,8 +82,9 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   log_box_ = new QCheckBox(tr("log scale"), this);
   log_box_->setObjectName("PlotLogScale");
   log_box_->setChecked(log_scale_);
-  log_box_->setToolTip(tr("Confidence on a logarithmic axis, so small and large models read side by side "
-                          "(remembered)"));
+  log_box_->setToolTip(
+      tr("Confidence on a logarithmic axis, so small and large models read side by side "
+         "(remembered)"));
   legend_box_ = new QCheckBox(tr("legend"), this);
   legend_box_->setObjectName("PlotLegend");
   legend_box_->setChecked(legend_shown_);
@@ -91,8 +92,9 @@ ConfidencePlot::ConfidencePlot(QWidget* parent, ConfidencePlotOptions options)
   readout_ = new QLabel(this);
   readout_->setObjectName("PlotReadout");
   readout_->setTextFormat(Qt::RichText);
-  readout_->setToolTip(tr("Every model's confidence at the frame under the mouse (at the frame on screen when "
-                          "the mouse is elsewhere)"));
+  readout_->setToolTip(
+      tr("Every model's confidence at the frame under the mouse (at the frame on screen when "
+         "the mouse is elsewhere)"));
   readout_->setMinimumWidth(0);
   readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   header->addWidget(log_box_);
@@ -350,7 +352,8 @@ void ConfidencePlot::UpdateLegendWrap() {
   // As many columns as the widest entry allows in the plot's width.
   const QFontMetrics metrics(plot_->legend->font());
   int widest = 40;
-  for (const auto& [name, graph] : graphs_) widest = std::max(widest, metrics.horizontalAdvance(QString::fromStdString(name)));
+  for (const auto& [name, graph] : graphs_)
+    widest = std::max(widest, metrics.horizontalAdvance(QString::fromStdString(name)));
   const int entry = widest + plot_->legend->iconSize().width() + plot_->legend->iconTextPadding() +
                     plot_->legend->columnSpacing() + 8;
   const int columns = std::max(1, (plot_->width() - 60) / entry);
@@ -621,7 +624,8 @@ void ConfidencePlot::LayoutPeakLabels() {
   const QRectF area = plot_->axisRect()->rect();
   std::vector<QPointF> markers;
   for (const ActionMark& mark : marks_) {
-    markers.emplace_back(plot_->xAxis->coordToPixel(mark.frame), plot_->yAxis->coordToPixel(Drawn(mark.confidence)));
+    markers.emplace_back(plot_->xAxis->coordToPixel(mark.frame),
+                         plot_->yAxis->coordToPixel(Drawn(mark.confidence)));
   }
   std::vector<QRectF> taken;
   auto* caption = static_cast<QCPItemText*>(provisional_caption_);

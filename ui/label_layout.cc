@@ -52,8 +52,10 @@ std::vector<Candidate> Around(const QRectF& target, const QSizeF& size, double r
   // The grid is aligned on the centred-above position so that position is
   // one of the candidates exactly.
   const double cx = target.center().x() - w / 2, cy = target.top() - h;
-  const int i0 = static_cast<int>(std::floor((x0 - cx) / step)), i1 = static_cast<int>(std::ceil((x1 - cx) / step));
-  const int j0 = static_cast<int>(std::floor((y0 - cy) / step)), j1 = static_cast<int>(std::ceil((y1 - cy) / step));
+  const int i0 = static_cast<int>(std::floor((x0 - cx) / step)),
+            i1 = static_cast<int>(std::ceil((x1 - cx) / step));
+  const int j0 = static_cast<int>(std::floor((y0 - cy) / step)),
+            j1 = static_cast<int>(std::ceil((y1 - cy) / step));
   out.reserve(static_cast<size_t>((i1 - i0 + 1) * (j1 - j0 + 1)));
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
@@ -72,7 +74,8 @@ std::vector<Candidate> Around(const QRectF& target, const QSizeF& size, double r
       out.push_back({box, d + side + 0.05 * off_centre});
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
   return out;
 }
 

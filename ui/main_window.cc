@@ -110,7 +110,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(runner_, &PipelineRunner::BehindBound, this, [this](const QString& line) {
     qWarning("heed gui: %s", qUtf8Printable(line));
     behind_line_ = line;
-    run_state_ = tr("ending the demonstration of %1: processing the queued frames ...").arg(Q(runner_->name()));
+    run_state_ =
+        tr("ending the demonstration of %1: processing the queued frames ...").arg(Q(runner_->name()));
     UpdateStatus();
   });
   connect(transport_->demonstration_button(), &QPushButton::clicked, this, &MainWindow::ToggleDemonstration);
@@ -163,8 +164,9 @@ void MainWindow::BuildWidgets() {
   ConfidencePlotOptions plot_options;
   plot_options.use_settings = options_.use_settings;  // the scale and legend switches
   plot_ = new ConfidencePlot(charts, plot_options);
-  plot_->setToolTip(tr("Each inverse model's confidence (eq. 2) over time, actions marked at their "
-                       "peak (Fig. 5); wheel to zoom, drag to pan"));
+  plot_->setToolTip(
+      tr("Each inverse model's confidence (eq. 2) over time, actions marked at their "
+         "peak (Fig. 5); wheel to zoom, drag to pan"));
   charts->setStretchFactor(0, 1);
   charts->setStretchFactor(1, 3);
   charts->setSizes({260, 800});
@@ -212,18 +214,21 @@ void MainWindow::BuildWidgets() {
   resizeDocks({review_dock_, parameters_dock_}, {600, 200}, Qt::Vertical);
 
   rate_label_ = new QLabel(this);
-  rate_label_->setToolTip(tr("Frames the pipeline processes per second, and the memory the kept frames take"));
+  rate_label_->setToolTip(
+      tr("Frames the pipeline processes per second, and the memory the kept frames take"));
   state_label_ = new QLabel(this);
   session_label_ = new QLabel(this);
   session_label_->setObjectName("SessionLabel");
-  session_label_->setToolTip(tr("The session the demonstration is recorded into (or was reopened from), and any "
-                                "camera that stopped delivering"));
+  session_label_->setToolTip(
+      tr("The session the demonstration is recorded into (or was reopened from), and any "
+         "camera that stopped delivering"));
   lag_label_ = new QLabel(this);
   lag_label_->setObjectName("LagLabel");
-  lag_label_->setToolTip(tr("How far processing is behind the live cameras. Every frame is kept and processed in "
-                            "order; while more than a second behind, the camera views are redrawn less often; at "
-                            "the bound the demonstration ends and its queued frames are processed "
-                            "(docs/teaching-station.md)"));
+  lag_label_->setToolTip(
+      tr("How far processing is behind the live cameras. Every frame is kept and processed in "
+         "order; while more than a second behind, the camera views are redrawn less often; at "
+         "the bound the demonstration ends and its queued frames are processed "
+         "(docs/teaching-station.md)"));
   lag_label_->setVisible(false);
   statusBar()->addWidget(state_label_, 1);
   statusBar()->addPermanentWidget(lag_label_);
@@ -268,10 +273,9 @@ void MainWindow::BuildWidgets() {
       UpdateStatus();
     }
   });
-  review_session_->SetRecognizer([this](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
-                                        std::vector<RecognizedAction>* actions) {
-    return Redecide(removed, added, actions);
-  });
+  review_session_->SetRecognizer(
+      [this](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+             std::vector<RecognizedAction>* actions) { return Redecide(removed, added, actions); });
   connect(parameters_, &ParametersPanel::ParametersChanged, this, &MainWindow::OnParametersChanged);
   UpdateStatus();
 }
@@ -284,12 +288,15 @@ void MainWindow::BuildMenus() {
   QAction* export_action = file->addAction(tr("&Export approved task..."), this, &MainWindow::ExportDialog);
   export_action->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_E));
   file->addSeparator();
-  demonstration_action_ = file->addAction(tr("Start / end demonstration"), this, &MainWindow::ToggleDemonstration);
+  demonstration_action_ =
+      file->addAction(tr("Start / end demonstration"), this, &MainWindow::ToggleDemonstration);
   demonstration_action_->setShortcut(QKeySequence(Qt::Key_F5));
   demonstration_action_->setShortcutContext(Qt::WindowShortcut);
-  demonstration_action_->setToolTip(tr("With live cameras: end the demonstration and review it, or start the next"));
+  demonstration_action_->setToolTip(
+      tr("With live cameras: end the demonstration and review it, or start the next"));
   demonstrations_menu_ = file->addMenu(tr("Today's demonstrations"));
-  demonstrations_menu_->setToolTip(tr("The demonstrations ended in this window: reopen one to review it again"));
+  demonstrations_menu_->setToolTip(
+      tr("The demonstrations ended in this window: reopen one to review it again"));
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -322,8 +329,10 @@ void MainWindow::BuildMenus() {
   });
   add(tr("First frame"), QKeySequence(Qt::Key_Home), [this] { transport_->ToFirst(); });
   add(tr("Newest frame"), QKeySequence(Qt::Key_End), [this] { transport_->ToNewest(); });
-  add(tr("Slower"), QKeySequence(Qt::Key_BracketLeft), [this] { transport_->SetSpeed(transport_->speed() / 2); });
-  add(tr("Faster"), QKeySequence(Qt::Key_BracketRight), [this] { transport_->SetSpeed(transport_->speed() * 2); });
+  add(tr("Slower"), QKeySequence(Qt::Key_BracketLeft),
+      [this] { transport_->SetSpeed(transport_->speed() / 2); });
+  add(tr("Faster"), QKeySequence(Qt::Key_BracketRight),
+      [this] { transport_->SetSpeed(transport_->speed() * 2); });
 
   QMenu* review = menuBar()->addMenu(tr("&Review"));
   review->addAction(tr("Confirm step\tEnter"), review_, &ReviewPanel::ConfirmSelected);
@@ -446,7 +455,8 @@ void MainWindow::UpdateAgainControls() {
 
 int MainWindow::DemonstrationsOfTask() const {
   int n = 0;
-  for (const DayDemonstration& d : demonstrations_) n += !current_task_.empty() && d.task == current_task_ ? 1 : 0;
+  for (const DayDemonstration& d : demonstrations_)
+    n += !current_task_.empty() && d.task == current_task_ ? 1 : 0;
   return n;
 }
 
@@ -458,10 +468,11 @@ bool MainWindow::DemonstrateAgain() {
   if (!live_spec_.empty() && current_task_ == live_spec_) return StartDemonstration();
   const QFileInfo file(Q(current_task_));
   if (!file.isFile() || file.suffix() != "json") {
-    ShowError(tr("Cannot demonstrate again"),
-              Q(current_task_.empty() ? std::string("nothing has been demonstrated yet")
-                                      : current_task_ + ": a recording cannot be demonstrated again; open its "
-                                                        "scenario or the cameras"));
+    ShowError(
+        tr("Cannot demonstrate again"),
+        Q(current_task_.empty() ? std::string("nothing has been demonstrated yet")
+                                : current_task_ + ": a recording cannot be demonstrated again; open its "
+                                                  "scenario or the cameras"));
     return false;
   }
   // The scenario's next repetition: the same task, desk and demonstrator,
@@ -476,7 +487,8 @@ bool MainWindow::DemonstrateAgain() {
     return false;
   }
   const int repetition = DemonstrationsOfTask() + 1;
-  const std::string name = j.value("name", file.completeBaseName().toStdString()) + "-r" + std::to_string(repetition);
+  const std::string name =
+      j.value("name", file.completeBaseName().toStdString()) + "-r" + std::to_string(repetition);
   j["name"] = name;
   j["seed"] = j.value("seed", 0) + repetition - 1;
   const std::string dir = ReviewsRoot() + "/repetitions";
@@ -489,7 +501,8 @@ bool MainWindow::DemonstrateAgain() {
     out << j.dump(2) << "\n";
     out.close();
     if (!out || ec) {
-      ShowError(tr("Cannot demonstrate again"), Q(path + ": cannot be written" + (ec ? ": " + ec.message() : "")));
+      ShowError(tr("Cannot demonstrate again"),
+                Q(path + ": cannot be written" + (ec ? ": " + ec.message() : "")));
       std::filesystem::remove(temporary, ec);
       return false;
     }
@@ -500,7 +513,8 @@ bool MainWindow::DemonstrateAgain() {
     return false;
   }
   again_task_ = current_task_;
-  qInfo("heed gui: demonstrating %s again: repetition %d in %s", current_task_.c_str(), repetition, path.c_str());
+  qInfo("heed gui: demonstrating %s again: repetition %d in %s", current_task_.c_str(), repetition,
+        path.c_str());
   return OpenSource(path);
 }
 
@@ -511,11 +525,12 @@ bool MainWindow::Combine() {
   }
   std::vector<int> day;
   for (size_t i = 0; i < demonstrations_.size(); ++i) {
-    if (!current_task_.empty() && demonstrations_[i].task == current_task_) day.push_back(static_cast<int>(i));
+    if (!current_task_.empty() && demonstrations_[i].task == current_task_)
+      day.push_back(static_cast<int>(i));
   }
   if (day.size() < 2) {
-    ShowError(tr("Cannot combine"), tr("%1 demonstration(s) of this task today; demonstrate it again first")
-                                        .arg(day.size()));
+    ShowError(tr("Cannot combine"),
+              tr("%1 demonstration(s) of this task today; demonstrate it again first").arg(day.size()));
     return false;
   }
   // Each as its review left it (engine/consensus/demonstration_reader.h).
@@ -557,18 +572,21 @@ bool MainWindow::Combine() {
     voted_task.questions.push_back(asked);
   }
   const DayDemonstration& first = demonstrations_[day.front()];
-  ReviewInfo info = NewReviewInfo(first.session_dir.empty() ? demonstrations.front().source : first.session_dir);
+  ReviewInfo info =
+      NewReviewInfo(first.session_dir.empty() ? demonstrations.front().source : first.session_dir);
   info.name = (first.task.empty() ? first.name : QFileInfo(Q(first.task)).completeBaseName().toStdString()) +
               "-combined";
   const std::string dir = NewReviewDir(info.name, "-");
   review_session_->End();
   const ReviewResult created = review_session_->Create(dir, info, RecognitionSummaryToJson(voted_task));
   if (!created.ok()) {
-    review_session_->Begin(TaskDraft::FromRecognition(info.name, voted_task.actions, voted_task.registrations));
+    review_session_->Begin(
+        TaskDraft::FromRecognition(info.name, voted_task.actions, voted_task.registrations));
   }
   review_->SetQuestions(voted_task.questions);
   const std::vector<TaskStep>& steps = review_session_->draft().steps();
-  for (size_t i = 0; i < steps.size() && i < c.steps.size(); ++i) combined.step_of[steps[i].id] = static_cast<int>(i);
+  for (size_t i = 0; i < steps.size() && i < c.steps.size(); ++i)
+    combined.step_of[steps[i].id] = static_cast<int>(i);
   combined.day = day;
   // The combined demonstration on screen, if it is one of them.
   combined_ = std::move(combined);
@@ -586,8 +604,9 @@ bool MainWindow::Combine() {
                 .arg(QFileInfo(Q(current_task_)).fileName())
                 .arg(c.steps.size())
                 .arg(c.questions.size())
-                .arg(registration_questions > 0 ? tr(" (%1 about registrations: see consensus.json)").arg(registration_questions)
-                                                : QString()),
+                .arg(registration_questions > 0
+                         ? tr(" (%1 about registrations: see consensus.json)").arg(registration_questions)
+                         : QString()),
             false);
   if (!created.ok()) ShowError(tr("The review is not kept on disk"), Q(created.status.message));
   UpdateDemonstrationControls();
@@ -607,8 +626,9 @@ std::map<int, StepAgreement> MainWindow::CombinedAgreement() const {
     a.of = voted.of;
     std::vector<ConsensusSource> readings = voted.sources;
     readings.insert(readings.end(), voted.others.begin(), voted.others.end());
-    std::sort(readings.begin(), readings.end(),
-              [](const ConsensusSource& x, const ConsensusSource& y) { return x.demonstration < y.demonstration; });
+    std::sort(readings.begin(), readings.end(), [](const ConsensusSource& x, const ConsensusSource& y) {
+      return x.demonstration < y.demonstration;
+    });
     for (const ConsensusSource& r : readings) {
       if (r.step < 0) continue;
       const bool same = r.action == step.action;
@@ -629,7 +649,8 @@ std::map<int, StepAgreement> MainWindow::CombinedAgreement() const {
 }
 
 bool MainWindow::ShowCombinedSource(int demonstration, int frame) {
-  if (!combined_ || demonstration < 0 || demonstration >= static_cast<int>(combined_->day.size())) return false;
+  if (!combined_ || demonstration < 0 || demonstration >= static_cast<int>(combined_->day.size()))
+    return false;
   if (combined_->on_screen == demonstration && frame >= 0 && frame <= newest_) {
     transport_->SetPlaying(false);
     transport_->Seek(frame);
@@ -716,7 +737,8 @@ void MainWindow::AddSessionSink(const std::string& dir) {
 int MainWindow::session_edits_written() const {
   int written = 0;
   for (int i = 0; i < review_session_->sink_count(); ++i) {
-    if (const auto* sink = dynamic_cast<const SessionEditSink*>(review_session_->sink(i))) written += sink->written();
+    if (const auto* sink = dynamic_cast<const SessionEditSink*>(review_session_->sink(i)))
+      written += sink->written();
   }
   return written;
 }
@@ -756,8 +778,9 @@ void MainWindow::RestoreSessionReview(const RecognitionSummary& replayed) {
   const ReviewInfo info = NewReviewInfo(session.dir);
   const std::string dir = NewReviewDir(info.name, "-reopened-");
   const std::vector<std::string>& where = session.review.where;
-  const ReviewResult restored = review_session_->Restore(
-      dir, info, origin, session.review.edits, [&where](size_t i) { return i < where.size() ? where[i] : ""; });
+  const ReviewResult restored =
+      review_session_->Restore(dir, info, origin, session.review.edits,
+                               [&where](size_t i) { return i < where.size() ? where[i] : ""; });
   if (!review_session_->reviewing()) {
     ShowError(tr("The session's review cannot be restored"), Q(restored.status.message));
     return;
@@ -781,8 +804,8 @@ bool MainWindow::OpenReview(const std::string& dir, int last_frame) {
   for (const auto& w : review_folder()->warnings()) statusBar()->showMessage(Q(w), 10000);
   const std::string spec = review_folder()->info().source_spec;
   // The review of a reopened session names the session as its source.
-  SourceOpener opener =
-      IsSessionFolder(spec) ? SessionOpener(spec) : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
+  SourceOpener opener = IsSessionFolder(spec) ? SessionOpener(spec)
+                                              : (spec_opener_ ? spec_opener_(spec) : ScenarioOpener(spec));
   reopened_.reset();
   combined_.reset();
   view_only_ = false;
@@ -891,8 +914,9 @@ void MainWindow::PullFrames() {
       }
       const double still_s = (newest_ - ended) / std::max(runner_->source_fps(), 1.0);
       if (ended >= 0 && still_s >= options_.end_when_still_s) {
-        qInfo("heed gui: the desk has been still for %.1f s since the last set-down: ending the demonstration",
-              still_s);
+        qInfo(
+            "heed gui: the desk has been still for %.1f s since the last set-down: ending the demonstration",
+            still_s);
         EndDemonstration();
       }
     }
@@ -929,8 +953,8 @@ void MainWindow::ShowFrame(int frame) {
   }();
   const qint64 now_ms = clock.elapsed();
   constexpr qint64 kBehindViewPeriodMs = 250;
-  const bool following_behind = runner_->running() && runner_->live() && frame == newest_ &&
-                                runner_->behind_s() > 1.0;
+  const bool following_behind =
+      runner_->running() && runner_->live() && frame == newest_ && runner_->behind_s() > 1.0;
   if (following_behind && views_drawn_ms_ >= 0 && now_ms - views_drawn_ms_ < kBehindViewPeriodMs) {
     ++views_skipped_;
   } else {
@@ -1010,8 +1034,9 @@ Status MainWindow::Redecide(const std::vector<int>& removed, const std::vector<R
   // Only a demonstration processed to its end: deciding a part of it again
   // would drop every step after the part.
   if (combined_) {
-    return Status::Error("a combined task is voted from several demonstrations; it is not decided again from "
-                         "the frames of one");
+    return Status::Error(
+        "a combined task is voted from several demonstrations; it is not decided again from "
+        "the frames of one");
   }
   if (!runner_->finished()) {
     return Status::Error(runner_->running()
@@ -1038,8 +1063,9 @@ void MainWindow::OnParametersChanged() {
   for (CameraView* v : views_) v->SetTrvThreshold(parameters_->threshold());
   if (shown_) trv_bars_->SetFrame(*shown_, parameters_->threshold());
   if (!review_session_->reviewing()) {
-    parameters_->SetResult(tr("The task is decided again with these values once the demonstration has "
-                              "been processed."));
+    parameters_->SetResult(
+        tr("The task is decided again with these values once the demonstration has "
+           "been processed."));
     return;
   }
   const ReviewResult r = review_session_->Redecide();
@@ -1075,7 +1101,8 @@ Status MainWindow::ApproveTask(ApprovedTask* task) const {
   }
   const char* user = std::getenv("USER");
   const Approval approval{user && *user ? user : "teacher", ""};
-  const Status exported = ExportDraft(review_session_->draft(), PerceivedSourceDesk(perceived_start_), approval, task);
+  const Status exported =
+      ExportDraft(review_session_->draft(), PerceivedSourceDesk(perceived_start_), approval, task);
   if (!exported.ok() || !combined_) return exported;
   // A combined task: each step says how many demonstrations read it so
   // (heed-task/1's optional agreement; a step added in the review, none of
@@ -1107,8 +1134,9 @@ Status MainWindow::ExportTask(const std::string& path_without_extension) {
 
 void MainWindow::OpenDialog() {
   QSettings settings;
-  const QString start = options_.use_settings ? settings.value("files/last_folder", QDir::homePath()).toString()
-                                              : QDir::homePath();
+  const QString start = options_.use_settings
+                            ? settings.value("files/last_folder", QDir::homePath()).toString()
+                            : QDir::homePath();
   QFileDialog dialog(this, tr("Open a scenario file, or choose a demonstration or review folder"), start,
                      tr("Scenarios (*.json);;All files (*)"));
   dialog.setFileMode(QFileDialog::AnyFile);
@@ -1116,7 +1144,8 @@ void MainWindow::OpenDialog() {
   if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return;
   QString path = dialog.selectedFiles().front();
   const QFileInfo info(path);
-  if (options_.use_settings) settings.setValue("files/last_folder", info.isDir() ? path : info.absolutePath());
+  if (options_.use_settings)
+    settings.setValue("files/last_folder", info.isDir() ? path : info.absolutePath());
   // A review.json picked inside a review folder opens that review, a
   // session.sqlite its session.
   if (info.fileName() == "review.json" || info.fileName() == kSessionDatabaseName) path = info.absolutePath();
@@ -1156,8 +1185,9 @@ Status MainWindow::ExportChosen(const std::function<std::string()>& choose_path)
 void MainWindow::ExportDialog() {
   ExportChosen([this]() -> std::string {
     QSettings settings;
-    const QString start = options_.use_settings ? settings.value("files/last_folder", QDir::homePath()).toString()
-                                                : QDir::homePath();
+    const QString start = options_.use_settings
+                              ? settings.value("files/last_folder", QDir::homePath()).toString()
+                              : QDir::homePath();
     const QString name = Q(review_session_->draft().name());
     const QString path = QFileDialog::getSaveFileName(
         this, tr("Export the approved task (writes NAME.json and NAME.txt)"), start + "/" + name + ".json",
@@ -1214,7 +1244,8 @@ void MainWindow::UpdateLag() {
   if (text != lag_label_->text()) {
     lag_label_->setText(text);
     // Set off from a passing message on its left by a margin.
-    lag_label_->setStyleSheet(colour.isEmpty() ? "" : "padding-left: 16px; font-weight: bold; color: " + colour + ";");
+    lag_label_->setStyleSheet(
+        colour.isEmpty() ? "" : "padding-left: 16px; font-weight: bold; color: " + colour + ";");
   }
   // Hidden while it keeps up, so the status bar of a window that is not
   // behind (heed render, the golden screenshots) is laid out as before.
@@ -1229,7 +1260,8 @@ void MainWindow::UpdateStatus() {
       if (reopened_) {
         text = tr("session %1 (reopened)").arg(Q(session_dir_));
       } else if (runner_->running()) {
-        text = tr("recording into %1: %2 frames committed").arg(Q(session_dir_)).arg(runner_->session_frames());
+        text =
+            tr("recording into %1: %2 frames committed").arg(Q(session_dir_)).arg(runner_->session_frames());
       } else {
         text = tr("recorded into %1: %2 frames").arg(Q(session_dir_)).arg(runner_->session_frames());
       }
@@ -1250,7 +1282,7 @@ void MainWindow::UpdateStatus() {
   const double rate = runner_->processing_rate();
   const double mb = runner_->memory_bytes() / (1024.0 * 1024.0);
   rate_label_->setText((runner_->running() ? tr("%1 frames kept (%2 MB)   processing %3 frames/s")
-                                            : tr("%1 frames kept (%2 MB)   processed at %3 frames/s"))
+                                           : tr("%1 frames kept (%2 MB)   processed at %3 frames/s"))
                            .arg(runner_->frame_count())
                            .arg(mb, 0, 'f', 1)
                            .arg(rate, 0, 'f', 1));
@@ -1265,9 +1297,10 @@ void MainWindow::UpdateStatus() {
     state_label_->setText(run_state_);
   } else if (runner_->finished()) {
     const ReviewFolder* folder = review_folder();
-    state_label_->setText(review_session_->reviewing() && folder
-                              ? tr("%1 processed; review kept in %2").arg(Q(runner_->name()), Q(folder->dir()))
-                              : tr("%1 processed").arg(Q(runner_->name())));
+    state_label_->setText(
+        review_session_->reviewing() && folder
+            ? tr("%1 processed; review kept in %2").arg(Q(runner_->name()), Q(folder->dir()))
+            : tr("%1 processed").arg(Q(runner_->name())));
   } else if (runner_->frame_count() > 0) {
     state_label_->setText(tr("%1: stopped at frame %2").arg(Q(runner_->name())).arg(newest_));
   } else {

@@ -323,7 +323,7 @@ class MainWindow : public QMainWindow {
   void UpdateDemonstrationControls();
   void RebuildDemonstrationsMenu();
 
-  std::string spec_;          // what is on screen, as opened
+  std::string spec_;            // what is on screen, as opened
   std::string pending_review_;  // a review being reopened: its folder
   std::unique_ptr<ReviewSession> review_session_;
   std::shared_ptr<const FrameResult> shown_;

@@ -12,11 +12,11 @@
 
 #include "engine/io/camera_gap_monitor.h"
 #include "engine/pipeline/review_recognition.h"
+#include "engine/pipeline/sight_monitor.h"
 #include "engine/scenario_bridge/desk_layout_from_scenario.h"
 #include "engine/scenario_bridge/simulator_source.h"
 #include "engine/session/session.h"
 #include "engine/session/session_source.h"
-#include "engine/pipeline/sight_monitor.h"
 #include "engine/sim/scenario.h"
 
 namespace heed::ui {
@@ -228,12 +228,13 @@ void PipelineRunner::Read(SourceOpener open, RunnerOptions options) {
           const size_t queued = queue_.size();
           lock.unlock();
           char line[256];
-          std::snprintf(line, sizeof line,
-                        "processing fell %.1f s (%zu frames) behind the cameras: the demonstration ends at frame %d, "
-                        "read in full; its queued frames are processed before the review",
-                        options.max_behind_s, queued, last);
-          QMetaObject::invokeMethod(this, [this, l = QString::fromUtf8(line)] { emit BehindBound(l); },
-                                    Qt::QueuedConnection);
+          std::snprintf(
+              line, sizeof line,
+              "processing fell %.1f s (%zu frames) behind the cameras: the demonstration ends at frame %d, "
+              "read in full; its queued frames are processed before the review",
+              options.max_behind_s, queued, last);
+          QMetaObject::invokeMethod(
+              this, [this, l = QString::fromUtf8(line)] { emit BehindBound(l); }, Qt::QueuedConnection);
           break;
         }
       }
@@ -272,8 +273,8 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
   // Failed(message) queued to the UI thread, never an exception there.
   const auto fail = [this](const std::string& message) {
     running_ = false;
-    QMetaObject::invokeMethod(this, [this, m = QString::fromStdString(message)] { emit Failed(m); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, m = QString::fromStdString(message)] { emit Failed(m); }, Qt::QueuedConnection);
   };
   try {
     std::string why;
@@ -304,13 +305,16 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       fps_ = feed_fps_ > 0 ? feed_fps_ : 30;
       live_ = feed_live_;
     }
-    QMetaObject::invokeMethod(this, [this] { emit Opened(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this] { emit Opened(); }, Qt::QueuedConnection);
 
     const auto queue = [this](auto signal, QString a, QString b = {}) {
-      QMetaObject::invokeMethod(this, [this, signal, a, b] { signal(this, a, b); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this, signal, a, b] { signal(this, a, b); }, Qt::QueuedConnection);
     };
     const auto recording_failed = [&](const std::string& message) {
-      queue([](PipelineRunner* r, QString m, QString) { emit r->RecordingFailed(m); }, QString::fromStdString(message));
+      queue([](PipelineRunner* r, QString m, QString) { emit r->RecordingFailed(m); },
+            QString::fromStdString(message));
     };
     // The session: made here, on the worker, which alone writes frames to
     // it; it is finished (or left with its committed batches) when the run
@@ -362,15 +366,18 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
     const auto stopped = [&] {
       if (writer) end_session(&pipeline, pipeline.Finish());
       running_ = false;
-      QMetaObject::invokeMethod(this, [this] { emit Stopped(); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this] { emit Stopped(); }, Qt::QueuedConnection);
     };
     while (!stop_ && TakeQueued(&frame)) {
       for (const std::string& line : gaps.Update(frame)) {
-        queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
+        queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); },
+              QString::fromStdString(line));
       }
       FrameResult result = pipeline.Process(frame);
       for (const std::string& line : sight.Update(frame, result.world)) {
-        queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
+        queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); },
+              QString::fromStdString(line));
       }
       if (writer) {
         const Status added = writer->Add(frame, result);
@@ -402,7 +409,8 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       return fail(description + ": " + end.message);
     }
     for (const std::string& line : sight.Finish()) {
-      queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); }, QString::fromStdString(line));
+      queue([](PipelineRunner* r, QString l, QString) { emit r->CameraEvent(l); },
+            QString::fromStdString(line));
     }
     RecognitionSummary summary = pipeline.Finish();
     end_session(&pipeline, summary);
@@ -411,7 +419,8 @@ void PipelineRunner::Work(SourceOpener open, RunnerOptions options) {
       summary_ = std::move(summary);
     }
     running_ = false;
-    QMetaObject::invokeMethod(this, [this] { emit Finished(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this] { emit Finished(); }, Qt::QueuedConnection);
   } catch (const std::exception& e) {
     fail(e.what());
   }
@@ -451,7 +460,8 @@ void PipelineRunner::Publish(FrameResult result, int jpeg_quality) {
     if (publish_times_s_.size() > 64) publish_times_s_.erase(publish_times_s_.begin());
   }
   if (!notified_.exchange(true)) {
-    QMetaObject::invokeMethod(this, [this] { emit FramesAvailable(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this] { emit FramesAvailable(); }, Qt::QueuedConnection);
   }
 }
 

@@ -29,7 +29,17 @@ constexpr int kFrameRole = Qt::UserRole + 1;
 
 // The review state comes right after the action: it is what the teacher
 // works through; the long provenance text goes last.
-enum StepColumn { kIndex, kAction, kReview, kFrames, kConfidence, kMargin, kProvenance, kAgreement, kColumns };
+enum StepColumn {
+  kIndex,
+  kAction,
+  kReview,
+  kFrames,
+  kConfidence,
+  kMargin,
+  kProvenance,
+  kAgreement,
+  kColumns
+};
 // A combined review's source row: the demonstration it names.
 constexpr int kSourceRole = Qt::UserRole + 2;
 
@@ -90,9 +100,8 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   steps_ = new QTreeWidget(this);
   steps_->setObjectName(QStringLiteral("review_steps"));
   steps_->setColumnCount(kColumns);
-  steps_->setHeaderLabels(
-      {tr("#"), tr("Action"), tr("Review"), tr("Frames"), tr("Confidence"), tr("Margin"), tr("Provenance"),
-       tr("Agreement")});
+  steps_->setHeaderLabels({tr("#"), tr("Action"), tr("Review"), tr("Frames"), tr("Confidence"), tr("Margin"),
+                           tr("Provenance"), tr("Agreement")});
   steps_->setRootIsDecorated(false);
   // A combined review's agreement is read with the action: shown beside it.
   steps_->header()->moveSection(kAgreement, kAction + 1);
@@ -198,8 +207,9 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
   questions_view_->setObjectName(QStringLiteral("review_questions"));
   questions_view_->setHeaderLabels({tr("Step"), tr("Question"), tr("Answer")});
   questions_view_->setRootIsDecorated(false);
-  questions_view_->setToolTip(tr("Where the recogniser was unsure: answer each with one click; the task "
-                                 "keeps the recogniser's best reading until you do"));
+  questions_view_->setToolTip(
+      tr("Where the recogniser was unsure: answer each with one click; the task "
+         "keeps the recogniser's best reading until you do"));
   question_layout->addWidget(questions_view_);
   layout->addWidget(question_box, 1);
 
@@ -359,7 +369,8 @@ void ReviewPanel::SetCurrentFrame(int frame) {
 }
 
 bool ReviewPanel::ApplyRecognition(const std::vector<RecognizedAction>& actions) {
-  if (!session_) return Say(ReviewResult{ReviewStatus{ReviewCode::kNotReviewing, "the review has not begun yet"}, {}});
+  if (!session_)
+    return Say(ReviewResult{ReviewStatus{ReviewCode::kNotReviewing, "the review has not begun yet"}, {}});
   return Say(session_->ApplyRecognition(actions));
 }
 
@@ -394,7 +405,8 @@ bool ReviewPanel::Say(const ReviewResult& result) {
 }
 
 bool ReviewPanel::Push(const QString& text, const std::vector<TaskEdit>& edits, bool redecide) {
-  if (!session_) return Say(ReviewResult{ReviewStatus{ReviewCode::kNotReviewing, "the review has not begun yet"}, {}});
+  if (!session_)
+    return Say(ReviewResult{ReviewStatus{ReviewCode::kNotReviewing, "the review has not begun yet"}, {}});
   return Say(session_->Apply(text.toStdString(), edits, redecide));
 }
 
@@ -632,7 +644,8 @@ void ReviewPanel::SelectNextNeedingAttention() {
     steps_->setFocus();
   } else if (next.question >= 0) {
     // A question about a block, not a step: its row, and its frames.
-    if (QTreeWidgetItem* item = questions_view_->topLevelItem(next.question)) questions_view_->setCurrentItem(item);
+    if (QTreeWidgetItem* item = questions_view_->topLevelItem(next.question))
+      questions_view_->setCurrentItem(item);
     if (next.frame >= 0) emit SeekRequested(next.frame);
   }
   ShowMessage(tr("Check: %1 (%2)").arg(Text(AttentionReasonName(next.reason)), Text(next.why)), false);
@@ -679,7 +692,9 @@ void ReviewPanel::RebuildQuestions() {
     for (size_t k = 0; k < steps.size(); ++k) {
       if (steps[k].id == a.step_id) row = static_cast<int>(k);
     }
-    item->setText(0, row >= 0 ? QString::number(row + 1) : q.block >= 0 ? tr("block %1").arg(q.block) : QString());
+    item->setText(0, row >= 0       ? QString::number(row + 1)
+                     : q.block >= 0 ? tr("block %1").arg(q.block)
+                                    : QString());
     item->setText(1, Text(q.kind + ": " + q.why));
     item->setToolTip(1, tr("frames %1-%2").arg(q.begin_frame).arg(q.end_frame));
     item->setData(0, kFrameRole, q.begin_frame);
@@ -829,12 +844,16 @@ void ReviewPanel::RebuildSteps() {
     item->setText(kAgreement, tr("%1 of %2").arg(a.agreement).arg(a.of));
     const bool all = a.agreement == a.of;
     const bool majority = 2 * a.agreement > a.of;
-    item->setBackground(kAgreement, all ? QColor(190, 230, 190) : majority ? QColor(255, 222, 160) : QColor(245, 185, 185));
+    item->setBackground(kAgreement, all        ? QColor(190, 230, 190)
+                                    : majority ? QColor(255, 222, 160)
+                                               : QColor(245, 185, 185));
     item->setToolTip(kAgreement, tr("%1 of the %2 demonstrations read this step so%3; expand the step to see "
                                     "where each came from, select one to show its frames")
                                      .arg(a.agreement)
                                      .arg(a.of)
-                                     .arg(all ? QString() : majority ? tr(" (a majority)") : tr(" (no majority)")));
+                                     .arg(all        ? QString()
+                                          : majority ? tr(" (a majority)")
+                                                     : tr(" (no majority)")));
     for (const StepSource& source : a.sources) {
       auto* child = new QTreeWidgetItem(item);
       child->setText(kAction, source.label);
@@ -855,16 +874,16 @@ void ReviewPanel::RebuildSteps() {
       QTreeWidgetItem* item = steps_->topLevelItem(row);
       if (item->data(kIndex, kIdRole).toInt() != at.step_id) continue;
       item->setText(kIndex, item->text(kIndex) + QStringLiteral(" !"));
-      item->setToolTip(kIndex, tr("Check this step: %1 (%2)").arg(Text(AttentionReasonName(at.reason)), Text(at.why)));
+      item->setToolTip(
+          kIndex, tr("Check this step: %1 (%2)").arg(Text(AttentionReasonName(at.reason)), Text(at.why)));
       item->setForeground(kMargin, QColor(170, 90, 0));
     }
   }
-  title_->setText(attention.empty()
-                      ? tr("Task review: %1 steps, %2 pending").arg(steps.size()).arg(pending)
-                      : tr("Task review: %1 steps, %2 pending, %3 to check (F8)")
-                            .arg(steps.size())
-                            .arg(pending)
-                            .arg(attention.size()));
+  title_->setText(attention.empty() ? tr("Task review: %1 steps, %2 pending").arg(steps.size()).arg(pending)
+                                    : tr("Task review: %1 steps, %2 pending, %3 to check (F8)")
+                                          .arg(steps.size())
+                                          .arg(pending)
+                                          .arg(attention.size()));
   if (keep >= 0) {
     for (int i = 0; i < steps_->topLevelItemCount(); ++i) {
       if (steps_->topLevelItem(i)->data(kIndex, kIdRole).toInt() == keep) {
@@ -932,9 +951,9 @@ void ReviewPanel::UpdateButtons() {
   registration_frame_->setEnabled(reviewing());
   add_registration_->setEnabled(reviewing() && registration_block_->count() > 0);
   const bool attention = reviewing() && !session_->NeedingAttention().empty();
-  const bool pending = reviewing() && std::any_of(draft().steps().begin(), draft().steps().end(), [](const TaskStep& t) {
-                         return t.review == ReviewState::kPending;
-                       });
+  const bool pending =
+      reviewing() && std::any_of(draft().steps().begin(), draft().steps().end(),
+                                 [](const TaskStep& t) { return t.review == ReviewState::kPending; });
   next_attention_->setEnabled(attention);
   confirm_remaining_->setEnabled(!attention && pending);
 }

@@ -33,9 +33,9 @@ const QColor kQuietColour(0x70, 0x70, 0x70);
 
 // A colour per block id, the same on both desks.
 QColor BlockColour(int id) {
-  static const QColor palette[] = {QColor(0x4e, 0x79, 0xa7), QColor(0xf2, 0x8e, 0x2b), QColor(0x59, 0xa1, 0x4f),
-                                   QColor(0xe1, 0x57, 0x59), QColor(0x76, 0xb7, 0xb2), QColor(0xb0, 0x7a, 0xa1),
-                                   QColor(0xed, 0xc9, 0x48), QColor(0x9c, 0x75, 0x5f)};
+  static const QColor palette[] = {
+      QColor(0x4e, 0x79, 0xa7), QColor(0xf2, 0x8e, 0x2b), QColor(0x59, 0xa1, 0x4f), QColor(0xe1, 0x57, 0x59),
+      QColor(0x76, 0xb7, 0xb2), QColor(0xb0, 0x7a, 0xa1), QColor(0xed, 0xc9, 0x48), QColor(0x9c, 0x75, 0x5f)};
   const int n = static_cast<int>(sizeof(palette) / sizeof(palette[0]));
   return palette[((id % n) + n) % n];
 }
@@ -72,8 +72,8 @@ QRectF ViewWindow(const std::vector<const TaskDesk*>& desks) {
 // One desk, top down, in `area`, showing `view_m` of it: +x to the right and
 // +y away from the teacher (up on screen), as the teacher faces the desk;
 // blocks as squares of their edge, labelled with their id.
-void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QRectF& view_m, const QString& title,
-               const QString& empty_text) {
+void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QRectF& view_m,
+               const QString& title, const QString& empty_text) {
   const QFontMetrics fm(p->font());
   p->setPen(QColor(0x30, 0x30, 0x30));
   const QRectF title_rect(area.left(), area.top(), area.width(), fm.height() + 2);
@@ -90,7 +90,8 @@ void PaintDesk(QPainter* p, const QRectF& area, const TaskDesk* desk, const QRec
   const double scale = std::min((room.width() - 2) / view_m.width(), (room.height() - 2) / view_m.height());
   const QPointF centre = room.center();
   const auto to_screen = [&](double x_m, double y_m) {
-    return QPointF(centre.x() + (x_m - view_m.center().x()) * scale, centre.y() - (y_m - view_m.center().y()) * scale);
+    return QPointF(centre.x() + (x_m - view_m.center().x()) * scale,
+                   centre.y() - (y_m - view_m.center().y()) * scale);
   };
   p->save();
   p->setClipRect(room.adjusted(1, 1, -1, -1));
@@ -165,7 +166,8 @@ bool RobotPanelOptions::Check(std::string* error) const {
 
 DeskView::DeskView(QWidget* parent) : QWidget(parent) {
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
-  setToolTip(tr("Top view of the desk: where the demonstration left the blocks, and where the robot left them"));
+  setToolTip(
+      tr("Top view of the desk: where the demonstration left the blocks, and where the robot left them"));
 }
 
 void DeskView::SetDemonstrated(const TaskDesk& desk) {
@@ -195,7 +197,8 @@ void DeskView::paintEvent(QPaintEvent*) {
             tr("not sent yet"));
 }
 
-RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(parent), options_(std::move(options)) {
+RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent)
+    : QWidget(parent), options_(std::move(options)) {
   std::string why;
   if (!options_.Check(&why)) throw std::invalid_argument("RobotPanelOptions: " + why);
   setObjectName("RobotPanel");
@@ -211,7 +214,8 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   QString url = Q(options_.link.url);
   if (options_.use_settings) url = QSettings().value(kUrlKey, url).toString();
   url_edit_->setText(url);
-  url_edit_->setToolTip(tr("The robot's rosbridge server, ws://HOST:PORT (`heed simon-sim` for Simon's stand-in)"));
+  url_edit_->setToolTip(
+      tr("The robot's rosbridge server, ws://HOST:PORT (`heed simon-sim` for Simon's stand-in)"));
   url_row->addWidget(url_edit_, 1);
   connect_button_ = new QPushButton(tr("Connect"), this);
   connect_button_->setToolTip(tr("Open the link to the robot"));
@@ -225,12 +229,14 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   auto* actions = new QGridLayout();
   actions->setHorizontalSpacing(6);
   dry_run_button_ = new QPushButton(tr("Dry run"), this);
-  dry_run_button_->setToolTip(tr("Ask the robot whether it can carry out the reviewed task, step by step, "
-                                 "without moving anything"));
+  dry_run_button_->setToolTip(
+      tr("Ask the robot whether it can carry out the reviewed task, step by step, "
+         "without moving anything"));
   actions->addWidget(dry_run_button_, 0, 0);
   approve_box_ = new QCheckBox(tr("I approve this task for the robot"), this);
-  approve_box_->setToolTip(tr("Send is enabled only for a task you approved; any change to the review "
-                              "withdraws the approval"));
+  approve_box_->setToolTip(
+      tr("Send is enabled only for a task you approved; any change to the review "
+         "withdraws the approval"));
   actions->addWidget(approve_box_, 0, 1, 1, 2);
   send_button_ = new QPushButton(tr("Send"), this);
   send_button_->setToolTip(tr("Send the approved task to the robot and follow it step by step"));
@@ -276,7 +282,6 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   steps_->setToolTip(tr("The dry run's verdict, or the progress of the send, step by step"));
   steps_->setMinimumHeight(60);
 
-
   desk_view_ = new DeskView(this);
   // The teacher shares the height between the steps and the desks; in a
   // short dock both stay visible at their minimum.
@@ -293,9 +298,7 @@ RobotPanel::RobotPanel(RobotPanelOptions options, QWidget* parent) : QWidget(par
   connect(send_button_, &QPushButton::clicked, this, &RobotPanel::Send);
   connect(cancel_button_, &QPushButton::clicked, this, &RobotPanel::Cancel);
   connect(approve_box_, &QCheckBox::toggled, this, &RobotPanel::OnApproveToggled);
-  connect(url_edit_, &QLineEdit::textEdited, this, [this] {
-    connection_->setText(tr("not connected"));
-  });
+  connect(url_edit_, &QLineEdit::textEdited, this, [this] { connection_->setText(tr("not connected")); });
   ReviewChanged();
 }
 
@@ -374,8 +377,9 @@ void RobotPanel::OnApproveToggled(bool on) {
   // exactly what was approved.
   approved_task_ = task;
   has_approved_ = true;
-  approval_->setText(tr("Approved: \"%1\", %n step(s), by %2 at %3.", nullptr, static_cast<int>(task.steps.size()))
-                         .arg(Q(task.name), Q(task.approved_by), Q(task.approved_at)));
+  approval_->setText(
+      tr("Approved: \"%1\", %n step(s), by %2 at %3.", nullptr, static_cast<int>(task.steps.size()))
+          .arg(Q(task.name), Q(task.approved_by), Q(task.approved_at)));
   UpdateButtons();
 }
 
@@ -405,8 +409,9 @@ void RobotPanel::UpdateButtons() {
   dry_run_button_->setEnabled(!busy_);
   approve_box_->setEnabled(!busy_);
   send_button_->setEnabled(!busy_ && has_approved_);
-  send_button_->setToolTip(has_approved_ ? tr("Send the approved task to the robot and follow it step by step")
-                                         : tr("Approve the reviewed task first"));
+  send_button_->setToolTip(has_approved_
+                               ? tr("Send the approved task to the robot and follow it step by step")
+                               : tr("Approve the reviewed task first"));
   cancel_button_->setEnabled(busy_);
 }
 
@@ -418,8 +423,9 @@ void RobotPanel::ShowOutcome(LinkStatus status, const std::string& given) {
   last_status_ = status;
   message_text_ = StatusHeading(status) + ": " + Q(message);
   const QColor colour = status == LinkStatus::kOk ? kOkColour : kFailColour;
-  message_->setText(QString("<b style='color:%1'>%2:</b> %3")
-                        .arg(colour.name(), StatusHeading(status).toHtmlEscaped(), Q(message).toHtmlEscaped()));
+  message_->setText(
+      QString("<b style='color:%1'>%2:</b> %3")
+          .arg(colour.name(), StatusHeading(status).toHtmlEscaped(), Q(message).toHtmlEscaped()));
   // The whole message in the tooltip: two lines may cut a long one.
   message_->setToolTip(message_text_);
   if (link_) {
@@ -491,8 +497,9 @@ void RobotPanel::DryRun() {
     } else if (r.status == LinkStatus::kRefused && k == r.step) {
       SetRow(k, tr("cannot: %1").arg(Q(r.reason)), kFailColour);
     } else {
-      SetRow(k, r.status == LinkStatus::kRefused ? tr("not checked (after the step it cannot do)")
-                                                 : tr("not checked"),
+      SetRow(k,
+             r.status == LinkStatus::kRefused ? tr("not checked (after the step it cannot do)")
+                                              : tr("not checked"),
              kQuietColour);
     }
   }

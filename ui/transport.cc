@@ -64,15 +64,17 @@ Transport::Transport(QWidget* parent) : QWidget(parent) {
   layout->addWidget(demonstration_);
   again_ = new QPushButton(tr("Demonstrate again"), this);
   again_->setObjectName("again_button");
-  again_->setToolTip(tr("Show the same task once more: the scenario's next repetition (another seed), or the "
-                        "next demonstration in front of the cameras"));
+  again_->setToolTip(
+      tr("Show the same task once more: the scenario's next repetition (another seed), or the "
+         "next demonstration in front of the cameras"));
   again_->setAutoDefault(false);
   again_->hide();
   layout->addWidget(again_);
   combine_ = new QPushButton(tr("Combine"), this);
   combine_->setObjectName("combine_button");
-  combine_->setToolTip(tr("Vote today's demonstrations of this task into one (docs/consensus.md): each step "
-                          "with its agreement, a question wherever they disagree"));
+  combine_->setToolTip(
+      tr("Vote today's demonstrations of this task into one (docs/consensus.md): each step "
+         "with its agreement, a question wherever they disagree"));
   combine_->setAutoDefault(false);
   combine_->hide();
   layout->addWidget(combine_);
@@ -159,10 +161,8 @@ void Transport::UpdateWidgets() {
   if (frame_ < 0) {
     position_->setText(tr("no frames yet"));
   } else {
-    position_->setText(QString("frame %1 / %2   %3 s")
-                           .arg(frame_)
-                           .arg(newest_)
-                           .arg(frame_ / fps_, 0, 'f', 2));
+    position_->setText(
+        QString("frame %1 / %2   %3 s").arg(frame_).arg(newest_).arg(frame_ / fps_, 0, 'f', 2));
   }
 }
 

@@ -52,9 +52,18 @@ class Transport : public QWidget {
 
  public slots:
   void TogglePlay() { SetPlaying(!playing_); }
-  void StepForward() { SetPlaying(false); Seek(frame_ + 1); }
-  void StepBack() { SetPlaying(false); Seek(frame_ - 1); }
-  void ToFirst() { SetPlaying(false); Seek(first_); }
+  void StepForward() {
+    SetPlaying(false);
+    Seek(frame_ + 1);
+  }
+  void StepBack() {
+    SetPlaying(false);
+    Seek(frame_ - 1);
+  }
+  void ToFirst() {
+    SetPlaying(false);
+    Seek(first_);
+  }
   void ToNewest() { Seek(newest_); }
 
  signals:

@@ -118,14 +118,16 @@ std::vector<QString> LabelTexts(const BlockLook& b) {
   const QString id = QString::number(b.id);
   const QString trv = QString::number(b.trv, 'f', 1);
   const QString seen = b.hidden ? QString("  hidden") : b.one_camera ? QString("  1 cam") : QString();
-  std::vector<QString> texts = {QString("%1  TRV %2%3").arg(id, trv, seen), QString("%1  %2%3").arg(id, trv, seen)};
+  std::vector<QString> texts = {QString("%1  TRV %2%3").arg(id, trv, seen),
+                                QString("%1  %2%3").arg(id, trv, seen)};
   if (!seen.isEmpty()) texts.push_back(QString("%1  %2").arg(id, trv));
   texts.push_back(id);
   return texts;
 }
 
 QSizeF TextBoxSize(const QFontMetricsF& metrics, const QString& text, bool registered) {
-  return QSizeF(metrics.horizontalAdvance(text) + 8 + (registered ? 2 * kBadgeRadius + 2 : 0), metrics.height() + 2);
+  return QSizeF(metrics.horizontalAdvance(text) + 8 + (registered ? 2 * kBadgeRadius + 2 : 0),
+                metrics.height() + 2);
 }
 
 QString CaptionText(const FrameResult& frame, int camera, const ViewStyle& style) {
@@ -169,7 +171,8 @@ void PaintLabels(QPainter* painter, const std::vector<BlockLook>& blocks, const 
   // Leader lines first, then every label over them.
   for (const ViewLabel& label : layout.labels) {
     if (!label.leader) continue;
-    const auto it = std::find_if(blocks.begin(), blocks.end(), [&](const BlockLook& b) { return b.id == label.block; });
+    const auto it =
+        std::find_if(blocks.begin(), blocks.end(), [&](const BlockLook& b) { return b.id == label.block; });
     const QColor color = it == blocks.end() ? QColor(Qt::white) : it->color.lighter(130);
     painter->setPen(QPen(QColor(20, 20, 24, 200), 3.0, Qt::SolidLine, Qt::RoundCap));
     painter->drawLine(label.leader_from, label.leader_to);
@@ -180,7 +183,8 @@ void PaintLabels(QPainter* painter, const std::vector<BlockLook>& blocks, const 
     painter->drawEllipse(label.leader_to, 2.0, 2.0);
   }
   for (const ViewLabel& label : layout.labels) {
-    const auto it = std::find_if(blocks.begin(), blocks.end(), [&](const BlockLook& b) { return b.id == label.block; });
+    const auto it =
+        std::find_if(blocks.begin(), blocks.end(), [&](const BlockLook& b) { return b.id == label.block; });
     const QColor color = it == blocks.end() ? QColor(Qt::white) : it->color.lighter(130);
     const double r = kBadgeRadius;
     const double badge = label.registered ? 2 * r + 2 : 0;
@@ -336,7 +340,8 @@ ViewLayout LayoutCameraView(const QRect& target, const FrameResult& frame, int c
     LabelRequest request;
     request.target = b.polygon.boundingRect();
     texts.push_back(LabelTexts(b));
-    for (const QString& text : texts.back()) request.sizes.push_back(TextBoxSize(metrics, text, b.registered));
+    for (const QString& text : texts.back())
+      request.sizes.push_back(TextBoxSize(metrics, text, b.registered));
     requests.push_back(request);
   }
   const std::vector<PlacedLabel> placed = LayoutLabels(requests, layout.keep_clear, layout.fit);
@@ -410,8 +415,8 @@ void PaintCameraView(QPainter* painter, const QRect& target, const FrameResult& 
     painter->drawText(box, Qt::AlignCenter, caption);
     if (NoPose(frame, camera)) {
       // Without the table pose there are no block regions or axes; say why.
-      DrawLabelIn(painter, LabelBox(metrics, QPointF(fit.center().x(), fit.bottom() - 6), kNoPose, fit), kNoPose,
-                  kMarkerTag);
+      DrawLabelIn(painter, LabelBox(metrics, QPointF(fit.center().x(), fit.bottom() - 6), kNoPose, fit),
+                  kNoPose, kMarkerTag);
     }
   }
   painter->restore();

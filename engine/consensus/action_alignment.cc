@@ -29,8 +29,8 @@ bool AlignmentCosts::Check(std::string* error) const {
       return fail(std::string(name) + ": expected a positive cost, got " + std::to_string(value));
     }
     if (value > unrelated && std::string(name) != "gap") {
-      return fail(std::string(name) + ": expected at most unrelated (" + std::to_string(unrelated) + "), got " +
-                  std::to_string(value));
+      return fail(std::string(name) + ": expected at most unrelated (" + std::to_string(unrelated) +
+                  "), got " + std::to_string(value));
     }
   }
   return true;
@@ -47,7 +47,8 @@ struct Parsed {
 
 Parsed Parse(const TaskAction& a) {
   Parsed p;
-  p.valid = PrimitiveFromName(a.name, &p.primitive) && static_cast<int>(a.args.size()) == PrimitiveArity(p.primitive);
+  p.valid = PrimitiveFromName(a.name, &p.primitive) &&
+            static_cast<int>(a.args.size()) == PrimitiveArity(p.primitive);
   return p;
 }
 
@@ -195,7 +196,8 @@ MultipleAlignment AlignSequences(const Sequences& seqs, const AlignmentCosts& co
   if (n == 0) return result;
   std::vector<std::vector<double>> distance(n, std::vector<double>(n, 0));
   for (int s = 0; s < n; ++s) {
-    for (int t = s + 1; t < n; ++t) distance[s][t] = distance[t][s] = AlignmentDistance(seqs[s], seqs[t], costs);
+    for (int t = s + 1; t < n; ++t)
+      distance[s][t] = distance[t][s] = AlignmentDistance(seqs[s], seqs[t], costs);
   }
   int center = 0;
   double best = std::numeric_limits<double>::infinity();

@@ -15,7 +15,8 @@ bool ConsensusOptions::Check(std::string* error) const {
   std::string costs_error;
   if (!costs.Check(&costs_error)) return fail("costs." + costs_error);
   if (!std::isfinite(full_lead_fraction) || full_lead_fraction <= 0) {
-    return fail("full_lead_fraction: expected a positive fraction, got " + std::to_string(full_lead_fraction));
+    return fail("full_lead_fraction: expected a positive fraction, got " +
+                std::to_string(full_lead_fraction));
   }
   if (!(doubted_weight > 0 && doubted_weight <= 1)) {
     return fail("doubted_weight: expected a weight in (0, 1], got " + std::to_string(doubted_weight));
@@ -60,7 +61,8 @@ std::string Format(double v) {
   return b;
 }
 
-ConsensusSource SourceOf(const std::vector<Demonstration>& demos, int d, int step, const ConsensusOptions& options) {
+ConsensusSource SourceOf(const std::vector<Demonstration>& demos, int d, int step,
+                         const ConsensusOptions& options) {
   ConsensusSource s;
   s.demonstration = d;
   s.step = step;
@@ -109,9 +111,9 @@ Status CheckInputs(const std::vector<Demonstration>& demos, const ConsensusOptio
     if (shared < options.min_shared_blocks * static_cast<double>(own.size())) {
       const std::vector<int> own_list(own.begin(), own.end());
       const std::vector<int> other_list(others.begin(), others.end());
-      refused.push_back(demos[i].file + ": names blocks " + Join(own_list) + ", of which " + std::to_string(shared) +
-                        " appear in the other demonstrations (blocks " + Join(other_list) +
-                        "): a recognition of another task's blocks");
+      refused.push_back(demos[i].file + ": names blocks " + Join(own_list) + ", of which " +
+                        std::to_string(shared) + " appear in the other demonstrations (blocks " +
+                        Join(other_list) + "): a recognition of another task's blocks");
     }
   }
   if (!refused.empty()) {
@@ -124,7 +126,8 @@ Status CheckInputs(const std::vector<Demonstration>& demos, const ConsensusOptio
 
 }  // namespace
 
-Status BuildConsensus(const std::vector<Demonstration>& demos, const ConsensusOptions& options, Consensus* out) {
+Status BuildConsensus(const std::vector<Demonstration>& demos, const ConsensusOptions& options,
+                      Consensus* out) {
   std::string error;
   if (!options.Check(&error)) return Status::Error("ConsensusOptions: " + error);
   if (Status s = CheckInputs(demos, options); !s.ok()) return s;
@@ -202,16 +205,19 @@ Status BuildConsensus(const std::vector<Demonstration>& demos, const ConsensusOp
               " have none: is " + winner.action.ToString() + " part of the task?";
     } else if (2 * step.agreement <= n) {
       q.kind = "split";
-      q.why = "no reading has a majority: " + winner.action.ToString() + " in " + std::to_string(step.agreement) + of;
+      q.why = "no reading has a majority: " + winner.action.ToString() + " in " +
+              std::to_string(step.agreement) + of;
       for (size_t k = 1; k < candidates.size(); ++k) {
-        q.why += ", " + candidates[k].action.ToString() + " in " + std::to_string(candidates[k].voters.size());
+        q.why +=
+            ", " + candidates[k].action.ToString() + " in " + std::to_string(candidates[k].voters.size());
       }
       if (!absent.empty()) q.why += ", none in " + std::to_string(absent.size());
     } else if (candidates.size() > 1 && winner.weight <= candidates[1].weight + 1e-9) {
       q.kind = "close";
-      q.why = winner.action.ToString() + " in " + std::to_string(step.agreement) + of + ", but their readings weigh " +
-              Format(winner.weight) + " against " + Format(candidates[1].weight) + " for " +
-              candidates[1].action.ToString() + " (their recognisers doubted them)";
+      q.why = winner.action.ToString() + " in " + std::to_string(step.agreement) + of +
+              ", but their readings weigh " + Format(winner.weight) + " against " +
+              Format(candidates[1].weight) + " for " + candidates[1].action.ToString() +
+              " (their recognisers doubted them)";
     }
     if (!q.kind.empty()) {
       step.question = static_cast<int>(c.questions.size());
@@ -243,8 +249,9 @@ Status BuildConsensus(const std::vector<Demonstration>& demos, const ConsensusOp
       q.block = block;
       q.readings = {"registered", "not registered"};
       q.votes = {reg.agreement, n - reg.agreement};
-      q.why = std::to_string(reg.agreement) + " of " + std::to_string(n) + " demonstrations registered block " +
-              std::to_string(block) + " (shook it), the others did not: is it always relevant?";
+      q.why = std::to_string(reg.agreement) + " of " + std::to_string(n) +
+              " demonstrations registered block " + std::to_string(block) +
+              " (shook it), the others did not: is it always relevant?";
       reg.question = static_cast<int>(c.questions.size());
       c.questions.push_back(q);
     }

@@ -116,7 +116,7 @@ struct Consensus {
   std::vector<DemonstrationInfo> demonstrations;
   std::vector<ConsensusStep> steps;
   std::vector<OutvotedColumn> outvoted;
-  std::vector<int> registered;  // sorted
+  std::vector<int> registered;                       // sorted
   std::vector<ConsensusRegistration> registrations;  // every block any demonstration registered, sorted
   std::vector<ConsensusQuestion> questions;          // steps' in step order, then registrations'
 

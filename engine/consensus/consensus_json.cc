@@ -96,7 +96,9 @@ class Reader {
   static std::string At(const std::string& where, const std::string& key) {
     return where.empty() ? key : where + "." + key;
   }
-  static std::string Index(const std::string& where, size_t i) { return where + "[" + std::to_string(i) + "]"; }
+  static std::string Index(const std::string& where, size_t i) {
+    return where + "[" + std::to_string(i) + "]";
+  }
 
  private:
   std::string source_;
@@ -123,8 +125,8 @@ bool ReadSource(const Json& j, const std::string& where, int demonstrations, Rea
   return r->ok();
 }
 
-bool ReadSources(const Json& j, const std::string& key, const std::string& where, int demonstrations, Reader* r,
-                 std::vector<ConsensusSource>* out) {
+bool ReadSources(const Json& j, const std::string& key, const std::string& where, int demonstrations,
+                 Reader* r, std::vector<ConsensusSource>* out) {
   const Json* a = r->Array(j, key, where, key == "sources");
   if (!a) return r->ok();
   for (size_t i = 0; i < a->size(); ++i) {
@@ -142,7 +144,8 @@ std::string ConsensusToJson(const Consensus& c) {
   j["format"] = kConsensusFormat;
   j["demonstrations"] = OrderedJson::array();
   for (const DemonstrationInfo& d : c.demonstrations) {
-    j["demonstrations"].push_back({{"file", d.file}, {"kind", d.kind}, {"source", d.source}, {"steps", d.steps}});
+    j["demonstrations"].push_back(
+        {{"file", d.file}, {"kind", d.kind}, {"source", d.source}, {"steps", d.steps}});
   }
   j["script"] = c.Script();
   j["registered"] = c.registered;
@@ -176,7 +179,8 @@ std::string ConsensusToJson(const Consensus& c) {
     rj["of"] = r.of;
     rj["question"] = r.question;
     rj["sources"] = OrderedJson::array();
-    for (const auto& s : r.sources) rj["sources"].push_back({{"demonstration", s.demonstration}, {"frame", s.frame}});
+    for (const auto& s : r.sources)
+      rj["sources"].push_back({{"demonstration", s.demonstration}, {"frame", s.frame}});
     j["registrations"].push_back(rj);
   }
   j["questions"] = OrderedJson::array();
@@ -197,19 +201,20 @@ std::string ConsensusToText(const Consensus& c) {
   std::string text = "# consensus of " + std::to_string(c.demonstrations.size()) + " demonstrations\n";
   for (size_t d = 0; d < c.demonstrations.size(); ++d) {
     const DemonstrationInfo& info = c.demonstrations[d];
-    text += "#   " + std::to_string(d + 1) + ": " + info.file + " (" + info.kind + ", " + std::to_string(info.steps) +
-            " steps)\n";
+    text += "#   " + std::to_string(d + 1) + ": " + info.file + " (" + info.kind + ", " +
+            std::to_string(info.steps) + " steps)\n";
   }
   text += "# registered:";
   for (const ConsensusRegistration& r : c.registrations) {
     if (!r.registered) continue;
-    text += " " + std::to_string(r.block) + " (" + std::to_string(r.agreement) + " of " + std::to_string(r.of) + ")";
+    text += " " + std::to_string(r.block) + " (" + std::to_string(r.agreement) + " of " +
+            std::to_string(r.of) + ")";
   }
   text += c.registered.empty() ? " none\n" : "\n";
   for (const ConsensusRegistration& r : c.registrations) {
     if (!r.registered) {
-      text += "#   block " + std::to_string(r.block) + " registered by " + std::to_string(r.agreement) + " of " +
-              std::to_string(r.of) + " only: not registered\n";
+      text += "#   block " + std::to_string(r.block) + " registered by " + std::to_string(r.agreement) +
+              " of " + std::to_string(r.of) + " only: not registered\n";
     }
   }
   auto outvoted_before = [&](size_t step) {
@@ -228,12 +233,14 @@ std::string ConsensusToText(const Consensus& c) {
     text += outvoted_before(i);
     const ConsensusStep& s = c.steps[i];
     char line[160];
-    std::snprintf(line, sizeof line, "%3zu  %-20s %d of %d", i + 1, s.action.ToString().c_str(), s.agreement, s.of);
+    std::snprintf(line, sizeof line, "%3zu  %-20s %d of %d", i + 1, s.action.ToString().c_str(), s.agreement,
+                  s.of);
     text += line;
     std::string others;
     for (const ConsensusSource& o : s.others) {
-      others += std::string(others.empty() ? "" : ", ") + "demonstration " + std::to_string(o.demonstration + 1) +
-                ": " + (o.step < 0 ? std::string(kNoStep) : o.action.ToString());
+      others += std::string(others.empty() ? "" : ", ") + "demonstration " +
+                std::to_string(o.demonstration + 1) + ": " +
+                (o.step < 0 ? std::string(kNoStep) : o.action.ToString());
     }
     if (!others.empty()) text += "   (" + others + ")";
     text += "\n";
@@ -261,10 +268,12 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
   }
   Reader r(source);
   std::string format;
-  if (!j.is_object()) return Status::Error(source + ": (top level): expected the object `heed consensus --json` writes");
+  if (!j.is_object())
+    return Status::Error(source + ": (top level): expected the object `heed consensus --json` writes");
   if (!r.String(j, "format", "", &format)) return r.status();
   if (format != kConsensusFormat) {
-    return Status::Error(source + ": format: expected \"" + std::string(kConsensusFormat) + "\", got \"" + format + "\"");
+    return Status::Error(source + ": format: expected \"" + std::string(kConsensusFormat) + "\", got \"" +
+                         format + "\"");
   }
   Consensus c;
   const Json* demos = r.Array(j, "demonstrations", "");
@@ -273,13 +282,15 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
     const std::string at = Reader::Index("demonstrations", i);
     DemonstrationInfo d;
     if (!r.String((*demos)[i], "file", at, &d.file) || !r.String((*demos)[i], "kind", at, &d.kind, false) ||
-        !r.String((*demos)[i], "source", at, &d.source, false) || !r.Int((*demos)[i], "steps", at, &d.steps, 0)) {
+        !r.String((*demos)[i], "source", at, &d.source, false) ||
+        !r.Int((*demos)[i], "steps", at, &d.steps, 0)) {
       return r.status();
     }
     c.demonstrations.push_back(d);
   }
   const int n = static_cast<int>(c.demonstrations.size());
-  if (n < 2) return Status::Error(source + ": demonstrations: expected two or more, got " + std::to_string(n));
+  if (n < 2)
+    return Status::Error(source + ": demonstrations: expected two or more, got " + std::to_string(n));
   const Json* steps = r.Array(j, "steps", "");
   if (!steps) return r.status();
   for (size_t i = 0; i < steps->size(); ++i) {
@@ -287,8 +298,10 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
     const Json& sj = (*steps)[i];
     ConsensusStep s;
     if (!r.Action(sj, "action", at, &s.action) || !r.Int(sj, "of", at, &s.of, n, n) ||
-        !r.Int(sj, "agreement", at, &s.agreement, 1, n) || !r.Int(sj, "question", at, &s.question, -1, 1000000000, false) ||
-        !ReadSources(sj, "sources", at, n, &r, &s.sources) || !ReadSources(sj, "others", at, n, &r, &s.others)) {
+        !r.Int(sj, "agreement", at, &s.agreement, 1, n) ||
+        !r.Int(sj, "question", at, &s.question, -1, 1000000000, false) ||
+        !ReadSources(sj, "sources", at, n, &r, &s.sources) ||
+        !ReadSources(sj, "others", at, n, &r, &s.others)) {
       return r.status();
     }
     c.steps.push_back(s);
@@ -297,7 +310,8 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
     for (size_t i = 0; i < outvoted->size(); ++i) {
       const std::string at = Reader::Index("outvoted", i);
       OutvotedColumn o;
-      if (!r.Int((*outvoted)[i], "before_step", at, &o.before_step, 0, static_cast<long long>(c.steps.size())) ||
+      if (!r.Int((*outvoted)[i], "before_step", at, &o.before_step, 0,
+                 static_cast<long long>(c.steps.size())) ||
           !ReadSources((*outvoted)[i], "sources", at, n, &r, &o.sources)) {
         return r.status();
       }
@@ -319,7 +333,8 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
       }
       const Json* reg_flag = r.Get(rj, "registered", at);
       if (!reg_flag) return r.status();
-      if (!reg_flag->is_boolean()) return Status::Error(source + ": " + at + ".registered: expected true or false");
+      if (!reg_flag->is_boolean())
+        return Status::Error(source + ": " + at + ".registered: expected true or false");
       reg.registered = reg_flag->get<bool>();
       if (const Json* srcs = r.Array(rj, "sources", at, false)) {
         for (size_t k = 0; k < srcs->size(); ++k) {
@@ -340,7 +355,8 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
     for (size_t i = 0; i < registered->size(); ++i) {
       const Json& b = (*registered)[i];
       if (!b.is_number_integer() || b.get<long long>() < 0) {
-        return Status::Error(source + ": " + Reader::Index("registered", i) + ": expected a block id, got " + b.dump());
+        return Status::Error(source + ": " + Reader::Index("registered", i) + ": expected a block id, got " +
+                             b.dump());
       }
       c.registered.push_back(b.get<int>());
     }
@@ -352,7 +368,8 @@ Status ParseConsensusJson(const std::string& text, const std::string& source, Co
       const Json& qj = (*questions)[i];
       ConsensusQuestion q;
       if (!r.String(qj, "kind", at, &q.kind) || !r.Int(qj, "step", at, &q.step, -1, 1000000000, false) ||
-          !r.Int(qj, "block", at, &q.block, -1, 1000000000, false) || !r.String(qj, "why", at, &q.why, false)) {
+          !r.Int(qj, "block", at, &q.block, -1, 1000000000, false) ||
+          !r.String(qj, "why", at, &q.why, false)) {
         return r.status();
       }
       const Json* readings = r.Array(qj, "readings", at);

@@ -58,7 +58,8 @@ Status ReadSession(const std::string& dir, Demonstration* out) {
     if (Status s = ReadSessionRecordedFrames(dir, &frames); !s.ok()) return s;
     PipelineOptions options;
     if (!SessionPipelineOptions(reader.metadata(), &options)) {
-      return Status::Error(dir + ": unknown ablation or invalid parameters " + reader.metadata().parameters.dump());
+      return Status::Error(dir + ": unknown ablation or invalid parameters " +
+                           reader.metadata().parameters.dump());
     }
     summary = RecognitionSummaryToJson(RecognizeRecorded(frames, options));
   }
@@ -85,8 +86,8 @@ Status ReadSession(const std::string& dir, Demonstration* out) {
 
 }  // namespace
 
-Status DemonstrationFromDraft(const TaskDraft& draft, const nlohmann::json& recognition, const std::string& file,
-                              Demonstration* out) {
+Status DemonstrationFromDraft(const TaskDraft& draft, const nlohmann::json& recognition,
+                              const std::string& file, Demonstration* out) {
   // What the recogniser asked about: origin steps (ids from 1, in order,
   // as TaskDraft::FromRecognition numbers them) and blocks.
   std::set<int> doubted_ids;
@@ -126,7 +127,8 @@ Status DemonstrationFromDraft(const TaskDraft& draft, const nlohmann::json& reco
     if (!s.vouched) {
       bool names_doubted_block = false;
       for (int b : step.action.args) names_doubted_block = names_doubted_block || doubted_blocks.count(b) > 0;
-      s.doubted = names_doubted_block || (doubted_ids.count(step.id) > 0 && step.action == step.recognized_action);
+      s.doubted =
+          names_doubted_block || (doubted_ids.count(step.id) > 0 && step.action == step.recognized_action);
     }
     d.steps.push_back(s);
   }
@@ -137,7 +139,8 @@ Status DemonstrationFromDraft(const TaskDraft& draft, const nlohmann::json& reco
   return Status::Ok();
 }
 
-Status DemonstrationFromRecognitionJson(const std::string& text, const std::string& file, Demonstration* out) {
+Status DemonstrationFromRecognitionJson(const std::string& text, const std::string& file,
+                                        Demonstration* out) {
   TaskDraft draft;
   nlohmann::json json;
   if (Status s = DraftOfRecognition(text, file, &draft, &json); !s.ok()) return s;

@@ -29,7 +29,7 @@ Status DemonstrationFromRecognitionJson(const std::string& text, const std::stri
 // vouched for; a pending one is doubted when `recognition`'s questions
 // (RecognitionSummaryToJson's "questions") ask about it or about a block
 // it names ("relevance"). `recognition` may be null (no questions).
-Status DemonstrationFromDraft(const TaskDraft& draft, const nlohmann::json& recognition, const std::string& file,
-                              Demonstration* out);
+Status DemonstrationFromDraft(const TaskDraft& draft, const nlohmann::json& recognition,
+                              const std::string& file, Demonstration* out);
 
 }  // namespace heed

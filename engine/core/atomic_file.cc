@@ -65,7 +65,8 @@ Status WriteFileAtomically(const std::string& path, const std::string& contents)
   }
   // The rename lives in the folder's entries: without this a power loss
   // can bring back the old file (or none) although the call succeeded.
-  if (Status s = SyncPath(ParentFolder(path)); !s.ok()) return Status::Error(path + ": renamed, but " + s.message());
+  if (Status s = SyncPath(ParentFolder(path)); !s.ok())
+    return Status::Error(path + ": renamed, but " + s.message());
   return Status::Ok();
 }
 

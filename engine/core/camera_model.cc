@@ -17,8 +17,7 @@ bool CameraIntrinsics::HasDistortion() const {
   return false;
 }
 
-Rigid3d CameraFromWorldLookAt(const Eigen::Vector3d& position,
-                              const Eigen::Vector3d& look_at,
+Rigid3d CameraFromWorldLookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& look_at,
                               const Eigen::Vector3d& up) {
   const Eigen::Vector3d forward = (look_at - position).normalized();
   const Eigen::Vector3d right_unnormalised = forward.cross(up);
@@ -37,8 +36,7 @@ Rigid3d CameraFromWorldLookAt(const Eigen::Vector3d& position,
   return world_from_camera.inverse();
 }
 
-bool ProjectToPixel(const CameraIntrinsics& in, const Eigen::Vector3d& p,
-                    Eigen::Vector2d* pixel) {
+bool ProjectToPixel(const CameraIntrinsics& in, const Eigen::Vector3d& p, Eigen::Vector2d* pixel) {
   if (p.z() <= 1e-9) return false;
   const double x = p.x() / p.z();
   const double y = p.y() / p.z();

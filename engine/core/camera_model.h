@@ -28,14 +28,12 @@ using Rigid3d = Eigen::Isometry3d;
 
 // The camera pose a scenario describes: optical axis from `position` towards
 // `look_at`, image x along forward x up, image y downwards.
-Rigid3d CameraFromWorldLookAt(const Eigen::Vector3d& position,
-                              const Eigen::Vector3d& look_at,
+Rigid3d CameraFromWorldLookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& look_at,
                               const Eigen::Vector3d& up);
 
 // Projects a point given in camera coordinates to pixels with distortion.
 // Returns false when the point is behind the camera.
-bool ProjectToPixel(const CameraIntrinsics& intrinsics,
-                    const Eigen::Vector3d& point_in_camera,
+bool ProjectToPixel(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& point_in_camera,
                     Eigen::Vector2d* pixel);
 
 }  // namespace heed

@@ -29,7 +29,7 @@ class WorkerThread {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::function<void()> job_;
-  bool busy_ = false;     // the worker has a job it has not finished
+  bool busy_ = false;      // the worker has a job it has not finished
   bool unwaited_ = false;  // a job was posted and Wait() has not been called
   bool stop_ = false;
   std::exception_ptr failure_;

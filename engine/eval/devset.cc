@@ -9,11 +9,11 @@
 namespace heed {
 namespace {
 
-using nlohmann::json;
 using devset::Desk;
 using devset::Draw;
 using devset::Persona;
 using devset::Round;
+using nlohmann::json;
 
 // Task 1 (paper, section IV-A): block 1 up, left, down to the right of
 // block 4; then block 4 up, right, down to the right of block 1. Block 1
@@ -27,12 +27,20 @@ Desk Task1Desk(Draw& d, double size, double gap) {
   const double x3 = x2 + d.Uniform(0.13, 0.17);
   const double x1 = x3 + size + d.Uniform(0.008, 0.02);
   auto jitter = [&]() { return d.Uniform(-0.006, 0.006); };
-  desk.blocks = {{4, {x4, y + jitter()}}, {2, {x2, y + jitter()}}, {3, {x3, y + jitter()}}, {1, {x1, y + jitter()}}};
+  desk.blocks = {
+      {4, {x4, y + jitter()}}, {2, {x2, y + jitter()}}, {3, {x3, y + jitter()}}, {1, {x1, y + jitter()}}};
   const double lift1 = Round(d.Uniform(0.08, 0.12), 0.001), lift4 = Round(d.Uniform(0.08, 0.12), 0.001);
-  desk.script = json::array({{{"grasp", 1}}, {{"lift", lift1}}, {{"carry", {{"rightOf", 4}, {"gap", gap}}}},
-                             {{"lower", true}}, {{"release", true}}, {{"grasp", 4}}, {{"lift", lift4}},
-                             {{"carry", {{"rightOf", 1}, {"gap", gap}}}}, {{"lower", true}}, {{"release", true}}});
-  desk.actions = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
+  desk.script = json::array({{{"grasp", 1}},
+                             {{"lift", lift1}},
+                             {{"carry", {{"rightOf", 4}, {"gap", gap}}}},
+                             {{"lower", true}},
+                             {{"release", true}},
+                             {{"grasp", 4}},
+                             {{"lift", lift4}},
+                             {{"carry", {{"rightOf", 1}, {"gap", gap}}}},
+                             {{"lower", true}},
+                             {{"release", true}}});
+  desk.actions = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
                   "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
   return desk;
 }
@@ -55,22 +63,34 @@ Desk Task2Desk(Draw& d, double size, double gap) {
                             {"max", {Round(wall_x + 0.12), Round(y + 0.09), 0.08}},
                             {"color", "#8a8a8a"}});
   const double shake = Round(d.Uniform(1.2, 2.0), 0.01);
-  desk.script = json::array({{{"grasp", 4}}, {{"shake", shake}}, {{"release", true}},
-                             {{"grasp", 3}}, {{"lift", Round(d.Uniform(0.04, 0.07), 0.001)}},
-                             {{"carry", {{"to", {Round(x3_rest), Round(y)}}}}}, {{"lower", true}}, {{"release", true}},
-                             {{"grasp", 1}}, {{"lift", Round(d.Uniform(0.08, 0.12), 0.001)}},
-                             {{"carry", {{"leftOf", 4}, {"gap", gap}}}}, {{"lower", true}}, {{"release", true}},
-                             {{"grasp", 1}}, {{"lift", Round(d.Uniform(0.08, 0.12), 0.001)}},
-                             {{"carry", {{"rightOf", 4}, {"gap", gap}}}}, {{"lower", true}}, {{"release", true}}});
-  desk.actions = {"moveUp(3)", "moveLeft(3)", "moveDown(3)", "moveUp(1)", "moveLeft(1)", "moveDown(1)",
-                  "placeLeftOf(1,4)", "moveUp(1)", "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
+  desk.script = json::array({{{"grasp", 4}},
+                             {{"shake", shake}},
+                             {{"release", true}},
+                             {{"grasp", 3}},
+                             {{"lift", Round(d.Uniform(0.04, 0.07), 0.001)}},
+                             {{"carry", {{"to", {Round(x3_rest), Round(y)}}}}},
+                             {{"lower", true}},
+                             {{"release", true}},
+                             {{"grasp", 1}},
+                             {{"lift", Round(d.Uniform(0.08, 0.12), 0.001)}},
+                             {{"carry", {{"leftOf", 4}, {"gap", gap}}}},
+                             {{"lower", true}},
+                             {{"release", true}},
+                             {{"grasp", 1}},
+                             {{"lift", Round(d.Uniform(0.08, 0.12), 0.001)}},
+                             {{"carry", {{"rightOf", 4}, {"gap", gap}}}},
+                             {{"lower", true}},
+                             {{"release", true}}});
+  desk.actions = {"moveUp(3)",    "moveLeft(3)", "moveDown(3)",      "moveUp(1)",
+                  "moveLeft(1)",  "moveDown(1)", "placeLeftOf(1,4)", "moveUp(1)",
+                  "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
   desk.registered = {4};
   return desk;
 }
 
 json ScenarioDoc(int task, const Persona& persona, int rep, long long seed) {
   Draw d(static_cast<unsigned long long>(seed));
-  const bool mirrored = rep % 2 == 0;  // r2, r4
+  const bool mirrored = rep % 2 == 0;                     // r2, r4
   const int extra_blocks = rep >= 3 ? 1 + (rep % 2) : 0;  // r3: 2, r4: 1, r5: 2
   const double size = Round(d.Uniform(0.05, 0.07), 0.001);
   const double gap = Round(d.Uniform(0.015, 0.025), 0.001);

@@ -30,7 +30,7 @@ struct DevsetOptions {
 };
 
 struct DevsetScenario {
-  std::string file_name;  // "task<1|2>-<persona>-r<repetition>.json"
+  std::string file_name;    // "task<1|2>-<persona>-r<repetition>.json"
   nlohmann::json scenario;  // a heed-scenario/1 document
 };
 

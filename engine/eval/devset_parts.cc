@@ -70,9 +70,10 @@ void Mirror(Desk* desk) {
   for (auto& a : desk->actions) {
     const std::string name = a.substr(0, a.find('('));
     const std::string rest = a.substr(a.find('('));
-    static const std::map<std::string, std::string> kSwap = {{"moveLeft", "moveRight"}, {"moveRight", "moveLeft"},
-                                                            {"placeLeftOf", "placeRightOf"},
-                                                            {"placeRightOf", "placeLeftOf"}};
+    static const std::map<std::string, std::string> kSwap = {{"moveLeft", "moveRight"},
+                                                             {"moveRight", "moveLeft"},
+                                                             {"placeLeftOf", "placeRightOf"},
+                                                             {"placeRightOf", "placeLeftOf"}};
     auto it = kSwap.find(name);
     if (it != kSwap.end()) a = it->second + rest;
   }
@@ -106,16 +107,19 @@ json Camera(Draw& d, const char* name, double side, int width, int height) {
   // widens the horizontal one to the image's aspect.
   const double fy = f * d.Uniform(0.995, 1.005), dcx = d.Uniform(-6, 6), dcy = d.Uniform(-6, 6);
   const double scale = height / 480.0;
-  json cam = {{"name", name},
-              {"size", {width, height}},
-              {"fx", Round(f * scale, 0.1)},
-              {"fy", Round(fy * scale, 0.1)},
-              {"cx", Round((320 + dcx) * scale + (width - 640 * scale) / 2, 0.1)},
-              {"cy", Round((240 + dcy) * scale, 0.1)},
-              {"position", {Round(side * d.Uniform(0.3, 0.4)), Round(d.Uniform(-0.66, -0.54)), Round(d.Uniform(0.9, 1.0))}},
-              {"look_at", {Round(d.Uniform(-0.03, 0.03)), Round(d.Uniform(-0.06, 0.0)), 0.0}}};
+  json cam = {
+      {"name", name},
+      {"size", {width, height}},
+      {"fx", Round(f * scale, 0.1)},
+      {"fy", Round(fy * scale, 0.1)},
+      {"cx", Round((320 + dcx) * scale + (width - 640 * scale) / 2, 0.1)},
+      {"cy", Round((240 + dcy) * scale, 0.1)},
+      {"position",
+       {Round(side * d.Uniform(0.3, 0.4)), Round(d.Uniform(-0.66, -0.54)), Round(d.Uniform(0.9, 1.0))}},
+      {"look_at", {Round(d.Uniform(-0.03, 0.03)), Round(d.Uniform(-0.06, 0.0)), 0.0}}};
   if (d.Chance(0.4)) {
-    cam["distortion"] = {Round(d.Uniform(-0.06, 0.04), 1e-4), Round(d.Uniform(-0.01, 0.01), 1e-4), 0.0, 0.0, 0.0};
+    cam["distortion"] = {Round(d.Uniform(-0.06, 0.04), 1e-4), Round(d.Uniform(-0.01, 0.01), 1e-4), 0.0, 0.0,
+                         0.0};
   }
   return cam;
 }
@@ -148,7 +152,8 @@ json DressDesk(Draw& d, const Desk& desk, const Persona& persona, const std::str
     markers.push_back({{"tag", tag_pool[next_tag++]}, {"center", {sx * mx, sy * my}}, {"size", marker}});
   }
   const double shade = d.Uniform(0.78, 0.9);
-  doc["table"] = {{"size", {1.2, 0.8}}, {"color", HexColor(shade, shade * 0.96, shade * 0.88)}, {"markers", markers}};
+  doc["table"] = {
+      {"size", {1.2, 0.8}}, {"color", HexColor(shade, shade * 0.96, shade * 0.88)}, {"markers", markers}};
 
   json blocks = json::array();
   for (const auto& [id, p] : desk.blocks) {
@@ -166,11 +171,12 @@ json DressDesk(Draw& d, const Desk& desk, const Persona& persona, const std::str
   json left = Camera(d, "left", -1, image_width, image_height);
   json right = Camera(d, "right", 1, image_width, image_height);
   doc["cameras"] = {left, right};
-  doc["imaging"] = {{"noise_sigma", Round(d.Uniform(1.0, 3.5), 0.1)},
-                    {"motion_blur", true},
-                    {"exposure", Round(d.Uniform(0.3, 0.6), 0.01)},
-                    {"ambient", Round(d.Uniform(0.3, 0.45), 0.01)},
-                    {"light_dir", {Round(d.Uniform(-0.5, 0.5), 0.01), Round(d.Uniform(-0.6, -0.2), 0.01), 1.0}}};
+  doc["imaging"] = {
+      {"noise_sigma", Round(d.Uniform(1.0, 3.5), 0.1)},
+      {"motion_blur", true},
+      {"exposure", Round(d.Uniform(0.3, 0.6), 0.01)},
+      {"ambient", Round(d.Uniform(0.3, 0.45), 0.01)},
+      {"light_dir", {Round(d.Uniform(-0.5, 0.5), 0.01), Round(d.Uniform(-0.6, -0.2), 0.01), 1.0}}};
   doc["demonstrator"] = DemonstratorDoc(d, persona);
   doc["script"] = desk.script;
   doc["expected"] = {{"actions", desk.actions}, {"registered", desk.registered}};
@@ -185,14 +191,12 @@ Scenario ParseOrThrow(const json& doc) {
 
 namespace {
 
-
 // Clearances the generator keeps, beyond what the loader demands, so that
 // a persona's align nudges (up to 2 x 8 mm) cannot make a bump touch a
 // block the loader's nominal positions call free.
 constexpr double kBumpClearanceM = 0.02;
 constexpr double kTableMarginM = 0.05;
 constexpr double kHandClearanceM = 0.01;
-
 
 // Where every block is just before script step `k` (or at the end).
 std::map<int, Eigen::Vector3d> CentersBefore(const Scenario& sc, size_t k) {
@@ -235,9 +239,10 @@ bool BumpIsClear(const Scenario& sc, const std::map<int, Eigen::Vector3d>& cente
   }
   const Eigen::Vector2d dir = by.normalized();
   const double hand_half_width = 0.5 * ArmState().hand_width_m;
-  const double reach = hand_half_width * std::abs(dir.x()) +
-                       (dir.y() > 0 ? options.bump_hand_half_thickness_m : options.bump_finger_reach_m) * std::abs(dir.y()) +
-                       0.5 * size * (std::abs(dir.x()) + std::abs(dir.y())) + options.bump_run_up_m;
+  const double reach =
+      hand_half_width * std::abs(dir.x()) +
+      (dir.y() > 0 ? options.bump_hand_half_thickness_m : options.bump_finger_reach_m) * std::abs(dir.y()) +
+      0.5 * size * (std::abs(dir.x()) + std::abs(dir.y())) + options.bump_run_up_m;
   const Eigen::Vector2d palm0 = c - dir * reach;
   for (int k = 0; k <= 10; ++k) {
     const double f = k / 10.0;
@@ -257,8 +262,8 @@ bool BumpIsClear(const Scenario& sc, const std::map<int, Eigen::Vector3d>& cente
       const Eigen::Vector2d margin = Eigen::Vector2d::Constant(kHandClearanceM);
       const Eigen::Vector2d ob_min = ob.min.head<2>() - margin, ob_max = ob.max.head<2>() + margin;
       if (BoxesOverlap(hand_min, hand_max, ob_min, ob_max)) return false;
-      if (BoxesOverlap(p - Eigen::Vector2d::Constant(size / 2), p + Eigen::Vector2d::Constant(size / 2), ob_min,
-                       ob_max)) {
+      if (BoxesOverlap(p - Eigen::Vector2d::Constant(size / 2), p + Eigen::Vector2d::Constant(size / 2),
+                       ob_min, ob_max)) {
         return false;
       }
     }
@@ -290,11 +295,15 @@ Outcome Simulate(const Scenario& sc) {
       }
     }
     if (step.kind == StepSpec::Kind::kRelease || i + 1 == sc.script.size()) {
-      const DeskState rest = demo.StateAt(i + 1 < timings.size() ? timings[i + 1].begin_s : demo.duration_s());
+      const DeskState rest =
+          demo.StateAt(i + 1 < timings.size() ? timings[i + 1].begin_s : demo.duration_s());
       for (size_t a = 0; a < rest.blocks.size(); ++a) {
         for (size_t b = a + 1; b < rest.blocks.size(); ++b) {
           const double reach = 0.5 * (sc.blocks[a].size_m + sc.blocks[b].size_m) + 0.003;
-          if ((rest.blocks[a].center_in_world - rest.blocks[b].center_in_world).head<2>().cwiseAbs().maxCoeff() < reach &&
+          if ((rest.blocks[a].center_in_world - rest.blocks[b].center_in_world)
+                      .head<2>()
+                      .cwiseAbs()
+                      .maxCoeff() < reach &&
               std::abs(rest.blocks[a].center_in_world.z() - rest.blocks[b].center_in_world.z()) < reach) {
             out.blocks_clear = false;
           }
@@ -337,7 +346,8 @@ bool AddBump(Draw& d, const std::vector<int>& candidates, const Outcome& plain, 
       const Eigen::Vector2d by(Round(length * std::cos(angle)), Round(length * std::sin(angle)));
       if (!BumpIsClear(sc, centers, id, by)) continue;
       json candidate = *doc;
-      candidate["script"].insert(candidate["script"].begin() + k, json{{"bump", id}, {"by", {by.x(), by.y()}}});
+      candidate["script"].insert(candidate["script"].begin() + k,
+                                 json{{"bump", id}, {"by", {by.x(), by.y()}}});
       const ScenarioLoadResult r = ParseScenario(candidate.dump(), "candidate");
       if (!r.status.ok() || !SameTask(plain, Simulate(r.scenario))) continue;
       *doc = std::move(candidate);
@@ -378,8 +388,8 @@ bool AddBystander(Draw& d, json* doc) {
   const bool leftwards = d.Chance(0.5);
   // The hand's underside (the format's `height`) 1-6 cm over the tallest
   // block, and no lower than the format's lowest height.
-  const double height =
-      Round(std::max(kBystanderLowestUndersideM, tallest + kBystanderClearanceM + d.Uniform(0.01, 0.06)), 0.001);
+  const double height = Round(
+      std::max(kBystanderLowestUndersideM, tallest + kBystanderClearanceM + d.Uniform(0.01, 0.06)), 0.001);
   json bystander = {{"start", start},
                     {"duration", duration},
                     {"from", leftwards ? json{x1, y1} : json{x0, y0}},
@@ -404,11 +414,16 @@ struct DistractionPlan {
 };
 DistractionPlan PlanFor(int rep) {
   switch ((rep - 1) % 5) {
-    case 0: return {true, false, true};
-    case 1: return {false, true, true};
-    case 2: return {true, true, false};
-    case 3: return {false, true, true};
-    default: return {true, true, true};
+    case 0:
+      return {true, false, true};
+    case 1:
+      return {false, true, true};
+    case 2:
+      return {true, true, false};
+    case 3:
+      return {false, true, true};
+    default:
+      return {true, true, true};
   }
 }
 

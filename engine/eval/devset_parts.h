@@ -76,8 +76,8 @@ nlohmann::json DemonstratorDoc(Draw& d, const Persona& p);
 // The heed-scenario/1 document around a desk: table markers, tagged blocks
 // of edge about `size`, cameras with images of the given size, imaging,
 // the demonstrator, the script and the expected task.
-nlohmann::json DressDesk(Draw& d, const Desk& desk, const Persona& persona, const std::string& name, long long seed,
-                         double size, int image_width, int image_height);
+nlohmann::json DressDesk(Draw& d, const Desk& desk, const Persona& persona, const std::string& name,
+                         long long seed, double size, int image_width, int image_height);
 
 // Parses a generated document; a generator bug, not bad input, if it fails.
 Scenario ParseOrThrow(const nlohmann::json& doc);

@@ -22,12 +22,15 @@ bool EvaluatorOptions::Check(std::string* error) const {
     return false;
   }
   // The names of ApplyAblation (engine/pipeline/pipeline.h), comma-separated.
-  static const std::set<std::string> kNames = {"trv", "registration", "trv-persist", "trv-knock", "gate", "impulse"};
+  static const std::set<std::string> kNames = {"trv",       "registration", "trv-persist",
+                                               "trv-knock", "gate",         "impulse"};
   size_t from = 0;
   while (!ablation.empty() && from <= ablation.size()) {
     const size_t comma = std::min(ablation.find(',', from), ablation.size());
     if (!kNames.count(ablation.substr(from, comma - from))) {
-      *error = "ablation must be empty or comma-separated names of trv, registration, trv-persist, trv-knock, gate, impulse";
+      *error =
+          "ablation must be empty or comma-separated names of trv, registration, trv-persist, trv-knock, "
+          "gate, impulse";
       return false;
     }
     from = comma + 1;
@@ -59,7 +62,8 @@ bool ParseShard(const std::string& text, int* k, int* n, std::string* error) {
 
 std::vector<std::string> SelectShard(const std::vector<std::string>& files, int k, int n) {
   std::vector<std::string> out;
-  for (size_t i = static_cast<size_t>(k); i < files.size(); i += static_cast<size_t>(n)) out.push_back(files[i]);
+  for (size_t i = static_cast<size_t>(k); i < files.size(); i += static_cast<size_t>(n))
+    out.push_back(files[i]);
   return out;
 }
 
@@ -112,7 +116,8 @@ EvalReport Evaluate(const std::vector<std::string>& files, const ScenarioRunner&
   std::vector<size_t> order(files.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   if (!options.cost.empty()) {
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return options.cost[a] > options.cost[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return options.cost[a] > options.cost[b]; });
   }
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;

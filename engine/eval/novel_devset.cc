@@ -13,10 +13,10 @@
 namespace heed {
 namespace {
 
-using nlohmann::json;
 using devset::Desk;
 using devset::Draw;
 using devset::Round;
+using nlohmann::json;
 
 // Where blocks may stand and be set down (table frame, metres): inside the
 // four table markers with a margin, and inside both cameras' views.
@@ -75,8 +75,10 @@ class TaskDraw {
     for (int tries = 0; tries < 200; ++tries) {
       const int b = PickBlock();
       const double kind = d_.Uniform(0, 1);
-      if (kind < 0.45 ? CarryBeside(b) : kind < 0.65 ? CarryToFreeSpot(b) : kind < 0.85 ? SlideBeside(b)
-                                                                                       : SlideToFreeSpot(b)) {
+      if (kind < 0.45   ? CarryBeside(b)
+          : kind < 0.65 ? CarryToFreeSpot(b)
+          : kind < 0.85 ? SlideBeside(b)
+                        : SlideToFreeSpot(b)) {
         return true;
       }
     }
@@ -168,11 +170,15 @@ class TaskDraw {
     return true;
   }
 
-  std::string Move(const char* name, int b) const { return std::string(name) + "(" + std::to_string(b) + ")"; }
-  std::string Lateral(int b, const Spot& to) const { return Move(to.x > at_.at(b).x ? "moveRight" : "moveLeft", b); }
+  std::string Move(const char* name, int b) const {
+    return std::string(name) + "(" + std::to_string(b) + ")";
+  }
+  std::string Lateral(int b, const Spot& to) const {
+    return Move(to.x > at_.at(b).x ? "moveRight" : "moveLeft", b);
+  }
   std::string Place(int b, int c, bool right_of) const {
-    return std::string(right_of ? "placeRightOf(" : "placeLeftOf(") + std::to_string(b) + "," + std::to_string(c) +
-           ")";
+    return std::string(right_of ? "placeRightOf(" : "placeLeftOf(") + std::to_string(b) + "," +
+           std::to_string(c) + ")";
   }
 
   double LiftHeight() { return Round(d_.Uniform(size_ + 0.035, size_ + 0.07), 0.001); }
@@ -201,8 +207,8 @@ class TaskDraw {
     desk_.script.push_back({{"lift", LiftHeight()}});
     desk_.script.push_back({{"carry", {{right_of ? "rightOf" : "leftOf", c}, {"gap", gap_}}}});
     desk_.script.push_back({{"lower", true}});
-    desk_.actions.insert(desk_.actions.end(), {Move("moveUp", b), Lateral(b, to), Move("moveDown", b),
-                                               Place(b, c, right_of)});
+    desk_.actions.insert(desk_.actions.end(),
+                         {Move("moveUp", b), Lateral(b, to), Move("moveDown", b), Place(b, c, right_of)});
     if (registered_.count(c)) used_registered_reference_ = true;
     Finish(b, to);
     return true;
@@ -275,7 +281,8 @@ json NovelScenario(int index, long long seed, const devset::Persona& persona) {
   if (mirrored) devset::Mirror(&desk);
   char number[16];
   std::snprintf(number, sizeof(number), "%02d", index);
-  std::string name = std::string(index % 2 == 1 ? "noveltune" : "novelcheck") + "-" + number + "-" + persona.name;
+  std::string name =
+      std::string(index % 2 == 1 ? "noveltune" : "novelcheck") + "-" + number + "-" + persona.name;
   if (mirrored) name += "-m";
   if (hd) name += "-720p";
   json doc = devset::DressDesk(d, desk, persona, name, seed, size, hd ? 1280 : 640, hd ? 720 : 480);

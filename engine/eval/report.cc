@@ -68,16 +68,11 @@ nlohmann::json EvalReport::ToJson() const {
   }
   j["summary"] = nlohmann::json::object();
   for (const auto& [task, t] : Summary()) {
-    j["summary"][task] = {{"correct", t.correct},
-                          {"total", t.total},
-                          {"additional", t.additional},
-                          {"confusing", t.confusing},
-                          {"missing", t.missing},
-                          {"registration_errors", t.registration_errors},
-                          {"failed_runs", t.failed_runs},
-                          {"questions", t.questions},
-                          {"asked_wrong", t.asked_wrong},
-                          {"asked_right", t.asked_right}};
+    j["summary"][task] = {{"correct", t.correct},         {"total", t.total},
+                          {"additional", t.additional},   {"confusing", t.confusing},
+                          {"missing", t.missing},         {"registration_errors", t.registration_errors},
+                          {"failed_runs", t.failed_runs}, {"questions", t.questions},
+                          {"asked_wrong", t.asked_wrong}, {"asked_right", t.asked_right}};
   }
   return j;
 }
@@ -122,14 +117,15 @@ Status MergeReports(const std::vector<EvalReport>& parts, EvalReport* merged) {
   std::set<std::string> seen;
   for (size_t p = 0; p < parts.size(); ++p) {
     if (p > 0 && parts[p].ablation != out.ablation) {
-      return Status::Error("report " + std::to_string(p + 1) + " was run with ablation \"" + parts[p].ablation +
-                           "\", report 1 with \"" + out.ablation + "\": they do not make one table");
+      return Status::Error("report " + std::to_string(p + 1) + " was run with ablation \"" +
+                           parts[p].ablation + "\", report 1 with \"" + out.ablation +
+                           "\": they do not make one table");
     }
     if (p == 0) out.ablation = parts[p].ablation;
     for (const ScenarioOutcome& s : parts[p].scenarios) {
       if (!seen.insert(s.name).second) {
-        return Status::Error("scenario " + s.name + " is in more than one report (report " + std::to_string(p + 1) +
-                             "); shards must not overlap");
+        return Status::Error("scenario " + s.name + " is in more than one report (report " +
+                             std::to_string(p + 1) + "); shards must not overlap");
       }
       out.scenarios.push_back(s);
     }
@@ -145,8 +141,7 @@ std::string EvalReport::FormatTable() const {
     std::snprintf(line, sizeof(line), "%s%s: %d of %d correct\n", task.c_str(),
                   ablation.empty() ? "" : (" (ablation: " + ablation + " off)").c_str(), t.correct, t.total);
     out += line;
-    std::snprintf(line, sizeof(line),
-                  "  %-22s %5d\n  %-22s %5d\n  %-22s %5d\n  %-22s %5d\n",
+    std::snprintf(line, sizeof(line), "  %-22s %5d\n  %-22s %5d\n  %-22s %5d\n  %-22s %5d\n",
                   "additional actions", t.additional, "confusing actions", t.confusing, "missing actions",
                   t.missing, "registration errors", t.registration_errors);
     out += line;
@@ -175,7 +170,8 @@ std::string EvalReport::FormatTable() const {
     out += line;
   }
   for (const auto& s : scenarios) {
-    for (const auto& q : s.questions) out += "  asks (" + s.name + (s.correct ? ", right" : ", wrong") + "): " + q + "\n";
+    for (const auto& q : s.questions)
+      out += "  asks (" + s.name + (s.correct ? ", right" : ", wrong") + "): " + q + "\n";
   }
   return out;
 }

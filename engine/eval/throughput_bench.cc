@@ -36,7 +36,8 @@ Scenario ResizedScenario(const Scenario& scenario, int width_px, int height_px) 
     const double scale = height_px / static_cast<double>(camera.intrinsics.height_px);
     camera.intrinsics.fx *= scale;
     camera.intrinsics.fy *= scale;
-    camera.intrinsics.cx = camera.intrinsics.cx * scale + 0.5 * (width_px - camera.intrinsics.width_px * scale);
+    camera.intrinsics.cx =
+        camera.intrinsics.cx * scale + 0.5 * (width_px - camera.intrinsics.width_px * scale);
     camera.intrinsics.cy *= scale;
     camera.intrinsics.width_px = width_px;
     camera.intrinsics.height_px = height_px;
@@ -152,7 +153,8 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
   for (const Scenario& original : scenarios) {
     const Scenario scenario = ResizedScenario(original, width_px, height_px);
     SimulatorSource source(scenario);
-    if (source.status().failed()) throw std::runtime_error(source.description() + ": " + source.status().message);
+    if (source.status().failed())
+      throw std::runtime_error(source.description() + ": " + source.status().message);
     Pipeline pipeline(DeskLayoutFromScenario(scenario), pipeline_options);
     PlainApproach baseline;
     StereoFrame frame;
@@ -175,7 +177,8 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
       heed["trv"].push_back(t.trv_s);
       heed["bridge"].push_back(t.bridge_s);
       heed["hammer"].push_back(t.hammer_s);
-      for (TagSearch search : pipeline.perception().diagnostics().tag_search) ++bench.tag_searches[TagSearchName(search)];
+      for (TagSearch search : pipeline.perception().diagnostics().tag_search)
+        ++bench.tag_searches[TagSearchName(search)];
 
       std::array<double, 2> detect{0, 0}, flow{0, 0};
       start_s = now();
@@ -187,7 +190,8 @@ ResolutionBench RunThroughputBench(const std::vector<Scenario>& scenarios, int w
       plain["flow"].push_back(flow[0] + flow[1]);
       ++bench.pairs;
     }
-    if (source.status().failed()) throw std::runtime_error(source.description() + ": " + source.status().message);
+    if (source.status().failed())
+      throw std::runtime_error(source.description() + ": " + source.status().message);
     pipeline.Finish();
   }
   for (auto& [name, values] : heed) bench.stages[name] = Stats(values);

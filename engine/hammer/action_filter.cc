@@ -34,7 +34,8 @@ void ActionFilter::DropEpisode(int actor, int episode) {
 
 void ActionFilter::PendingNames(int actor, int episode, std::map<ActionSlot, std::string>* names) const {
   for (const auto& [slot, e] : accepted_) {
-    if (e.actor == actor && e.episode == episode && !e.recorded && !e.dropped) (*names)[slot] = e.action.ToString();
+    if (e.actor == actor && e.episode == episode && !e.recorded && !e.dropped)
+      (*names)[slot] = e.action.ToString();
   }
 }
 
@@ -79,7 +80,8 @@ void ActionFilter::ImplyEndLowering(int actor, int episode, const CandidateQueue
   const ActionSlot slot = last.slot.ImpliedAfter();
   if (accepted_.count(slot)) return;
   const int end_frame = std::max(ep->end_frame, last.action.end_frame);
-  AddImplied(slot, actor, episode, Primitive::kMoveDown, last.height_m, last.action.end_frame, end_frame, end_frame);
+  AddImplied(slot, actor, episode, Primitive::kMoveDown, last.height_m, last.action.end_frame, end_frame,
+             end_frame);
 }
 
 bool ActionFilter::SameSetDown(const LeadCandidate& c) const {
@@ -88,7 +90,8 @@ bool ActionFilter::SameSetDown(const LeadCandidate& c) const {
          (c.rest_position_m - a->place_lock_position_m).norm() < options_.place_min_travel_m;
 }
 
-void ActionFilter::Accept(const LeadCandidate& c, BlockEpisodes* episodes, ActionScript* script, HammerFrame* out) {
+void ActionFilter::Accept(const LeadCandidate& c, BlockEpisodes* episodes, ActionScript* script,
+                          HammerFrame* out) {
   const bool place = IsPlace(c.key.primitive);
   if (!place && c.max_along_m < options_.min_move_m) return;  // an adjustment
   if (place) {
@@ -254,7 +257,8 @@ void ActionFilter::ShowLeading(const CandidateQueue& candidates, HammerFrame* ou
       if (SameSetDown(c)) continue;
       const PlaceAlternative* best = nullptr;
       for (const auto& [key, alt] : c.alternatives) {
-        if (!best || preference_.Prefers(alt.key, alt.spot_distance_m, best->key, best->spot_distance_m)) best = &alt;
+        if (!best || preference_.Prefers(alt.key, alt.spot_distance_m, best->key, best->spot_distance_m))
+          best = &alt;
       }
       if (best) shown_key = best->key;
     } else {

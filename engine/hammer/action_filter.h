@@ -29,7 +29,7 @@ struct AcceptedAction {
   bool place = false;
   std::map<ModelKey, PlaceAlternative> alternatives;  // places
   std::map<std::string, double> peak_readings;        // the candidate's
-  int set_down_frame = 0;  // places: the frame the place took the lead
+  int set_down_frame = 0;                             // places: the frame the place took the lead
   Primitive primitive = Primitive::kMoveUp;
   double travel_m = 0;  // moves: how far the block went along the move
   double height_m = 0;  // moves: the block's height above the table at its start
@@ -55,14 +55,15 @@ class ActionFilter {
   // (all of them with `force`, at the end of the stream). An extended
   // action that is recorded already is updated in `script`, its index
   // listed in out->extended.
-  void Commit(bool force, double t_s, CandidateQueue* candidates, BlockEpisodes* episodes, ActionScript* script,
-              HammerFrame* out);
+  void Commit(bool force, double t_s, CandidateQueue* candidates, BlockEpisodes* episodes,
+              ActionScript* script, HammerFrame* out);
 
   // A manipulation that ended with the block at rest on the table, whose
   // last move since its last place was a carry in the air, was lowered at
   // its end though no lowering was seen: the moveDown is implied. Waits
   // until the episode's candidates are all accepted.
-  void ImplyEndLowering(int actor, int episode, const CandidateQueue& candidates, const BlockEpisodes& episodes);
+  void ImplyEndLowering(int actor, int episode, const CandidateQueue& candidates,
+                        const BlockEpisodes& episodes);
 
   // The actor started a new episode: the place it rests at no longer holds.
   void OnEpisodeStart(int actor);
@@ -111,8 +112,8 @@ class ActionFilter {
   void AddImpliedLift(const LeadCandidate& c, const BlockEpisodes& episodes);
   void AddImpliedLowering(const LeadCandidate& c);
   // An implied move (no model led it: confidence 0) at `slot`.
-  void AddImplied(ActionSlot slot, int actor, int episode, Primitive primitive, double travel_m, int begin_frame,
-                  int end_frame, int lead_frame);
+  void AddImplied(ActionSlot slot, int actor, int episode, Primitive primitive, double travel_m,
+                  int begin_frame, int end_frame, int lead_frame);
   const ActorState* Actor(int actor) const;
 
   const HammerOptions& options_;

@@ -53,7 +53,8 @@ void BlockEpisodes::UpdateRelevance(const std::set<int>& relevant, int frame, do
   }
 }
 
-void BlockEpisodes::StartEpisode(BlockTrack& track, const Eigen::Vector3d& rest_position_m, int frame, double t_s) {
+void BlockEpisodes::StartEpisode(BlockTrack& track, const Eigen::Vector3d& rest_position_m, int frame,
+                                 double t_s) {
   track.in_episode = true;
   ++track.episode;
   Episode e;
@@ -108,7 +109,8 @@ std::vector<EpisodeEvent> BlockEpisodes::Update(const WorldState& world, const R
     return events.back();
   };
   const std::set<int> shaking(relevance.shaking.begin(), relevance.shaking.end());
-  const std::set<int> recognised_shakes(relevance.shakes_recognised.begin(), relevance.shakes_recognised.end());
+  const std::set<int> recognised_shakes(relevance.shakes_recognised.begin(),
+                                        relevance.shakes_recognised.end());
   for (const TrackedBlock& block : world.blocks) {
     BlockTrack& track = Track(block.id);
     const BlockMotion& m = track.tracker.Update(block, world.frame, world.t_s);
@@ -186,7 +188,8 @@ std::vector<EpisodeEvent> BlockEpisodes::Update(const WorldState& world, const R
 void BlockEpisodes::RestBeside(int block, const Eigen::Vector3d& rest_position_m) {
   BlockTrack& track = tracks_.at(block);
   track.anchor_m = rest_position_m;
-  track.departed = (track.tracker.current().position_m - rest_position_m).norm() >= options_.place_min_travel_m;
+  track.departed =
+      (track.tracker.current().position_m - rest_position_m).norm() >= options_.place_min_travel_m;
 }
 
 const BlockMotion* BlockEpisodes::ReferenceMotion(const BlockTrack& ref_track, const BlockMotion& now) {

@@ -85,8 +85,8 @@ const BlockMotion& BlockMotionTracker::Update(const TrackedBlock& block, int fra
     motion.displacement_m = motion.velocity_mps * options_.window_s;
     motion.window_start_m = motion.position_m - motion.displacement_m;
     const double slope_sigma = std::sqrt(sw / det);
-    motion.margin_m = std::max(options_.min_margin_m,
-                               options_.noise_sigmas * slope_sigma * options_.window_s);
+    motion.margin_m =
+        std::max(options_.min_margin_m, options_.noise_sigmas * slope_sigma * options_.window_s);
     motion.moving = motion.displacement_m.cwiseAbs().maxCoeff() > motion.margin_m;
   } else {
     motion.position_m = block.position_in_world;

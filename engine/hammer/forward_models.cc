@@ -63,8 +63,8 @@ ForwardVerdict PredictMove(Primitive primitive, const BlockMotion& before, const
   return verdict;
 }
 
-Eigen::Vector3d PlaceSpot(Primitive primitive, const BlockMotion& actor,
-                          const BlockMotion& reference, const ForwardModelOptions& options) {
+Eigen::Vector3d PlaceSpot(Primitive primitive, const BlockMotion& actor, const BlockMotion& reference,
+                          const ForwardModelOptions& options) {
   const double side = primitive == Primitive::kPlaceRightOf ? 1.0 : -1.0;
   const double offset_m = 0.5 * actor.size_m + 0.5 * reference.size_m + options.place_gap_m;
   Eigen::Vector3d spot = reference.position_m;
@@ -90,9 +90,9 @@ ForwardVerdict PredictPlace(Primitive primitive, const BlockMotion& actor_before
   const double distance_before_m = to_spot.norm();
   const double elapsed_s = actor_now.t_s - from.t_s;
   const double step_m = std::min(distance_before_m, from.velocity_mps.norm() * elapsed_s);
-  verdict.predicted_position_m =
-      distance_before_m > 0 ? Eigen::Vector3d(from.position_m + to_spot / distance_before_m * step_m)
-                            : from.position_m;
+  verdict.predicted_position_m = distance_before_m > 0
+                                     ? Eigen::Vector3d(from.position_m + to_spot / distance_before_m * step_m)
+                                     : from.position_m;
   if (!actor_now.valid || !reference_now.valid) return verdict;
 
   const bool in_band = verdict.spot_distance_m <= options.proximity_band_m;

@@ -76,8 +76,8 @@ ForwardVerdict PredictMove(Primitive primitive, const BlockMotion& before, const
 // puts the actor: one half-width of each block plus the gap on that side
 // along x, at the reference's y, at the actor's resting height on the table
 // (half its size).
-Eigen::Vector3d PlaceSpot(Primitive primitive, const BlockMotion& actor,
-                          const BlockMotion& reference, const ForwardModelOptions& options);
+Eigen::Vector3d PlaceSpot(Primitive primitive, const BlockMotion& actor, const BlockMotion& reference,
+                          const ForwardModelOptions& options);
 
 // Forward model of placeLeftOf/RightOf(a, b).
 // Predicts: a moves from where it was one horizon ago towards the spot

@@ -65,7 +65,8 @@ struct Hammer::Impl {
     ImpulseEvent impulse = event.impulse;
     std::map<ActionSlot, std::string> dropped;  // lead order
     for (const LeadCandidate& c : candidates.queue()) {
-      if (c.key.actor == event.block && c.episode == event.episode && !c.dropped) dropped[c.slot] = c.key.ToString();
+      if (c.key.actor == event.block && c.episode == event.episode && !c.dropped)
+        dropped[c.slot] = c.key.ToString();
     }
     filter.PendingNames(event.block, event.episode, &dropped);
     for (const auto& [slot, name] : dropped) impulse.dropped.push_back(name);

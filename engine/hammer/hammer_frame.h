@@ -14,7 +14,7 @@ namespace heed {
 struct ImpulseEvent {
   int block = -1;
   int begin_frame = 0;
-  int end_frame = 0;  // the last frame it was moving
+  int end_frame = 0;          // the last frame it was moving
   double displacement_m = 0;  // how far it slid
   double duration_s = 0;      // how long it was moving
   // It had actions waiting (it would have made a move without the rule),

@@ -67,7 +67,8 @@ class CandidateQueue {
   // readings, rest at a place's spot, tied references, travel of a move).
   // `first_of_episode`: the actor has no accepted action in its current
   // episode yet, so a lift counts from the table.
-  void Follow(int actor, const BlockTrack& track, const ActorLead& lead, ModelBank& bank, bool first_of_episode);
+  void Follow(int actor, const BlockTrack& track, const ActorLead& lead, ModelBank& bank,
+              bool first_of_episode);
 
   // The actor's open candidate, or nullptr.
   LeadCandidate* Open(int actor);

@@ -19,7 +19,8 @@ ActorLead ModelBank::Update(int actor, const BlockEpisodes& episodes, HammerFram
   const BlockMotion& before = track.tracker.AtOrBefore(now.t_s - options_.forward.prediction_horizon_s);
 
   std::vector<ModelKey> keys;
-  for (Primitive p : {Primitive::kMoveUp, Primitive::kMoveDown, Primitive::kMoveLeft, Primitive::kMoveRight}) {
+  for (Primitive p :
+       {Primitive::kMoveUp, Primitive::kMoveDown, Primitive::kMoveLeft, Primitive::kMoveRight}) {
     keys.push_back(ModelKey{p, actor, -1});
   }
   if (track.departed) {
@@ -38,8 +39,9 @@ ActorLead ModelBank::Update(int actor, const BlockEpisodes& episodes, HammerFram
     model.key = key;
     ForwardVerdict verdict;
     if (IsPlace(key.primitive)) {
-      verdict = PredictPlace(key.primitive, before, now,
-                             *BlockEpisodes::ReferenceMotion(episodes.at(key.reference), now), options_.forward);
+      verdict =
+          PredictPlace(key.primitive, before, now,
+                       *BlockEpisodes::ReferenceMotion(episodes.at(key.reference), now), options_.forward);
     } else {
       verdict = PredictMove(key.primitive, before, now, options_.forward);
     }

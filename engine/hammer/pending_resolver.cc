@@ -11,7 +11,8 @@ void PendingResolver::Resolve(bool force, double t_s, const BlockEpisodes& episo
     // The actor must have been relevant in the action's own episode (up to
     // relevance_grace_s after it ended): a block a bump slid, then the
     // teacher grasped later, is not a move of the bump.
-    const bool actor_relevant = actor.RelevantBetween(start, actor.EpisodeEnd(e.episode) + options_.relevance_grace_s);
+    const bool actor_relevant =
+        actor.RelevantBetween(start, actor.EpisodeEnd(e.episode) + options_.relevance_grace_s);
     const bool actor_expired = force || t_s - actor.EpisodeEnd(e.episode) >= options_.relevance_grace_s;
     if (!actor_relevant) {
       if (actor_expired) e.dropped = true;

@@ -17,14 +17,15 @@ namespace heed {
 // reference, settled by the PlaceResolver.
 class PendingResolver {
  public:
-  PendingResolver(const HammerOptions& options, const PlaceResolver& places) : options_(options), places_(places) {}
+  PendingResolver(const HammerOptions& options, const PlaceResolver& places)
+      : options_(options), places_(places) {}
 
   // Records (into `script`, listed in out->recorded) or drops the pending
   // actions of `filter` whose relevance is settled at `t_s` (all of them
   // with `force`, at the end of the stream); forgets the settled ones no
   // rule reaches any more; lists those still pending in out->pending.
-  void Resolve(bool force, double t_s, const BlockEpisodes& episodes, ActionFilter* filter, ActionScript* script,
-               HammerFrame* out) const;
+  void Resolve(bool force, double t_s, const BlockEpisodes& episodes, ActionFilter* filter,
+               ActionScript* script, HammerFrame* out) const;
 
  private:
   const HammerOptions& options_;

@@ -9,7 +9,8 @@ const PlaceAlternative* PlaceResolver::Best(const std::map<ModelKey, PlaceAltern
   const PlaceAlternative* best = nullptr;
   for (const auto& [key, alt] : alternatives) {
     if (!any && !episodes.Relevant(key.reference, from_frame)) continue;
-    if (!best || preference_.Prefers(alt.key, alt.spot_distance_m, best->key, best->spot_distance_m)) best = &alt;
+    if (!best || preference_.Prefers(alt.key, alt.spot_distance_m, best->key, best->spot_distance_m))
+      best = &alt;
   }
   return best;
 }
@@ -23,7 +24,8 @@ void PlaceResolver::SetChoice(const std::map<ModelKey, PlaceAlternative>& altern
     if (key == best.key) continue;
     other_tied = true;
     if (!episodes.Relevant(key.reference, from_frame)) continue;
-    if (!next || preference_.Prefers(alt.key, alt.spot_distance_m, next->key, next->spot_distance_m)) next = &alt;
+    if (!next || preference_.Prefers(alt.key, alt.spot_distance_m, next->key, next->spot_distance_m))
+      next = &alt;
   }
   a->place_gap_m = 0;
   if (!next) {

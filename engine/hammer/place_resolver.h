@@ -23,8 +23,8 @@ class PlaceResolver {
   // The preferred alternative among those whose reference has been
   // relevant since `from_frame` (or among all, with `any`); nullptr when
   // none qualifies.
-  const PlaceAlternative* Best(const std::map<ModelKey, PlaceAlternative>& alternatives, int from_frame, bool any,
-                               const BlockEpisodes& episodes) const;
+  const PlaceAlternative* Best(const std::map<ModelKey, PlaceAlternative>& alternatives, int from_frame,
+                               bool any, const BlockEpisodes& episodes) const;
 
   // RecognizedAction::place_choice and place_gap_m: which rule of the
   // tie-break put `best` before the next relevant alternative of the

@@ -23,9 +23,8 @@ const char* PrimitiveName(Primitive primitive) {
 }
 
 bool PrimitiveFromName(const std::string& name, Primitive* primitive) {
-  static const Primitive kAll[] = {Primitive::kMoveUp,      Primitive::kMoveDown,
-                                   Primitive::kMoveLeft,    Primitive::kMoveRight,
-                                   Primitive::kPlaceLeftOf, Primitive::kPlaceRightOf};
+  static const Primitive kAll[] = {Primitive::kMoveUp,    Primitive::kMoveDown,    Primitive::kMoveLeft,
+                                   Primitive::kMoveRight, Primitive::kPlaceLeftOf, Primitive::kPlaceRightOf};
   for (Primitive p : kAll) {
     if (name == PrimitiveName(p)) {
       *primitive = p;

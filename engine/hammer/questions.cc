@@ -26,7 +26,8 @@ bool QuestionOptions::Check(std::string* error) const {
   if (!(two_camera_confirm_s >= 0)) return fail("QuestionOptions.two_camera_confirm_s must be >= 0 s");
   if (!(depth_jump_m > 0)) return fail("QuestionOptions.depth_jump_m must be > 0 m");
   if (!(late_relevance_s >= 0)) return fail("QuestionOptions.late_relevance_s must be >= 0 s");
-  if (!(epsilon_band >= 0 && epsilon >= 0)) return fail("QuestionOptions.epsilon_band and epsilon must be >= 0");
+  if (!(epsilon_band >= 0 && epsilon >= 0))
+    return fail("QuestionOptions.epsilon_band and epsilon must be >= 0");
   if (!(reversal_gap_s >= 0)) return fail("QuestionOptions.reversal_gap_s must be >= 0 s");
   if (!(missing_place_m >= 0 && place_gap_m >= 0)) {
     return fail("QuestionOptions.missing_place_m and place_gap_m must be >= 0 m");
@@ -67,7 +68,8 @@ double QuestionEvidence::SizeOf(int block) const {
 }
 
 double QuestionEvidence::fps() const {
-  if (last_frame_ > first_frame_ && last_t_s_ > first_t_s_) return (last_frame_ - first_frame_) / (last_t_s_ - first_t_s_);
+  if (last_frame_ > first_frame_ && last_t_s_ > first_t_s_)
+    return (last_frame_ - first_frame_) / (last_t_s_ - first_t_s_);
   return 30.0;
 }
 
@@ -121,8 +123,8 @@ int NextOfActor(const std::vector<RecognizedAction>& actions, int i) {
   return -1;
 }
 
-Question StepQuestion(const std::string& kind, int step, const RecognizedAction& a, std::vector<std::string> readings,
-                      std::string why) {
+Question StepQuestion(const std::string& kind, int step, const RecognizedAction& a,
+                      std::vector<std::string> readings, std::string why) {
   Question q;
   q.kind = kind;
   q.step = step;
@@ -143,8 +145,8 @@ Question StepQuestion(const std::string& kind, int step, const RecognizedAction&
 // table, the vertical move rests on that depth alone. A jump of a
 // one-camera position by more than depth_jump_m from one frame to the next
 // during the move is a tag pose flip, not motion.
-bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence, const QuestionOptions& options,
-                     int confirm_frames, std::string* why) {
+bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence,
+                     const QuestionOptions& options, int confirm_frames, std::string* why) {
   if (a.name != "moveUp" && a.name != "moveDown") return false;
   const int block = a.args.front();
   const std::vector<const Sighting*> span = Span(evidence, block, a.begin_frame, a.end_frame);
@@ -152,16 +154,20 @@ bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence
   const double table_z = 0.5 * evidence.SizeOf(block);
   bool one_camera_up = false;
   for (const Sighting* s : span) {
-    if (Fresh(*s) && s->seen_by == 1 && s->position.z() > table_z + options.one_camera_lift_m) one_camera_up = true;
+    if (Fresh(*s) && s->seen_by == 1 && s->position.z() > table_z + options.one_camera_lift_m)
+      one_camera_up = true;
   }
   bool two_cameras_up = false;
-  for (const Sighting* s : Span(evidence, block, a.begin_frame - confirm_frames, a.end_frame + confirm_frames)) {
-    if (Fresh(*s) && s->seen_by >= 2 && s->position.z() > table_z + options.one_camera_lift_m) two_cameras_up = true;
+  for (const Sighting* s :
+       Span(evidence, block, a.begin_frame - confirm_frames, a.end_frame + confirm_frames)) {
+    if (Fresh(*s) && s->seen_by >= 2 && s->position.z() > table_z + options.one_camera_lift_m)
+      two_cameras_up = true;
   }
   if (one_camera_up && !two_cameras_up) {
-    *why = Format("block %.0f was seen above the table by one camera only (its depth is unsure by centimetres), "
-                  "never by both within %.0f s: it may have slid along the table",
-                  block, confirm_frames / evidence.fps());
+    *why = Format(
+        "block %.0f was seen above the table by one camera only (its depth is unsure by centimetres), "
+        "never by both within %.0f s: it may have slid along the table",
+        block, confirm_frames / evidence.fps());
     return true;
   }
   for (size_t i = 1; i < span.size(); ++i) {
@@ -170,9 +176,10 @@ bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence
     if (!Fresh(p) || !Fresh(c) || c.frame != p.frame + 1 || (p.seen_by != 1 && c.seen_by != 1)) continue;
     const double jump = (c.position - p.position).norm();
     if (jump > options.depth_jump_m) {
-      *why = Format("block %.0f's one-camera position jumped %.1f cm in one frame during the move (a tag pose "
-                    "flip?)",
-                    block, 100 * jump);
+      *why = Format(
+          "block %.0f's one-camera position jumped %.1f cm in one frame during the move (a tag pose "
+          "flip?)",
+          block, 100 * jump);
       return true;
     }
   }
@@ -181,7 +188,8 @@ bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence
 
 // Where the block rests after frame `after`: its last fresh sighting within
 // `window` frames, on the table (centre within 1.5 cm of half its size).
-bool RestsOnTableAfter(const QuestionEvidence& evidence, int block, int after, int window, Eigen::Vector3d* at) {
+bool RestsOnTableAfter(const QuestionEvidence& evidence, int block, int after, int window,
+                       Eigen::Vector3d* at) {
   const std::vector<const Sighting*> span = Span(evidence, block, after, after + window);
   for (auto it = span.rbegin(); it != span.rend(); ++it) {
     if (!Fresh(**it)) continue;
@@ -257,16 +265,17 @@ void AskFromEvidence(const std::vector<RecognizedAction>& actions, const std::se
     // HAMMER: a lift straight after the same block's lowering.
     if (a.name == "moveDown" && next >= 0 && actions[next].name == "moveUp" &&
         actions[next].begin_frame - a.end_frame < reversal_frames) {
-      ask(StepQuestion("reversal", next, actions[next], {actions[next].ToString(), "none"},
-                       Format("a lift %.1f s after the lowering of the same block, with no place between: the hand "
-                              "letting go may have lifted it",
-                              std::max(0, actions[next].begin_frame - a.end_frame) / evidence.fps())));
+      ask(StepQuestion(
+          "reversal", next, actions[next], {actions[next].ToString(), "none"},
+          Format("a lift %.1f s after the lowering of the same block, with no place between: the hand "
+                 "letting go may have lifted it",
+                 std::max(0, actions[next].begin_frame - a.end_frame) / evidence.fps())));
     }
     // Sequence: a lift with no carry or lowering after it (or another
     // block's action before the block's next one: one hand).
     if (a.name == "moveUp") {
-      const bool hangs = next < 0 || next > i + 1 ||
-                         !(IsHorizontal(actions[next].name) || actions[next].name == "moveDown");
+      const bool hangs =
+          next < 0 || next > i + 1 || !(IsHorizontal(actions[next].name) || actions[next].name == "moveDown");
       if (hangs) {
         ask(StepQuestion("sequence", i, a, {name, "none"},
                          next < 0 ? "a lift with no carry or lowering after it"
@@ -291,8 +300,8 @@ void AskFromEvidence(const std::vector<RecognizedAction>& actions, const std::se
     }
     // Sequence: the block came to rest beside another with no place, after
     // a lowering or a slide (a horizontal move with no lowering after it).
-    const bool sets_down = a.name == "moveDown" ||
-                           (IsHorizontal(a.name) && (next < 0 || actions[next].name != "moveDown"));
+    const bool sets_down =
+        a.name == "moveDown" || (IsHorizontal(a.name) && (next < 0 || actions[next].name != "moveDown"));
     if (sets_down && (next < 0 || !IsPlaceName(actions[next].name))) {
       Eigen::Vector3d rest;
       if (RestsOnTableAfter(evidence, actor, a.end_frame, rest_window, &rest)) {
@@ -300,17 +309,18 @@ void AskFromEvidence(const std::vector<RecognizedAction>& actions, const std::se
           if (other == actor) continue;
           Eigen::Vector3d c;
           if (!PositionAt(evidence, other, a.end_frame + rest_window, &c)) continue;
-          const double offset = 0.5 * evidence.SizeOf(actor) + 0.5 * evidence.SizeOf(other) + options.place_gap_m;
+          const double offset =
+              0.5 * evidence.SizeOf(actor) + 0.5 * evidence.SizeOf(other) + options.place_gap_m;
           for (int side : {-1, 1}) {
             const Eigen::Vector2d spot(c.x() + side * offset, c.y());
             const double d = (rest.head<2>() - spot).norm();
             if (d >= options.missing_place_m) continue;
             const std::string reading = std::string(side > 0 ? "placeRightOf(" : "placeLeftOf(") +
                                         std::to_string(actor) + "," + std::to_string(other) + ")";
-            Question q = StepQuestion("sequence", i, a, {"no place", reading},
-                                      Format("block %.0f came to rest %.1f cm from the spot beside block ", actor,
-                                             100 * d) +
-                                          std::to_string(other) + " with no place recorded");
+            Question q = StepQuestion(
+                "sequence", i, a, {"no place", reading},
+                Format("block %.0f came to rest %.1f cm from the spot beside block ", actor, 100 * d) +
+                    std::to_string(other) + " with no place recorded");
             q.step = -1;  // about what follows the step, not the step
             q.block = actor;
             questions->push_back(q);
@@ -342,18 +352,21 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
     const double own = std::max(a.peak_confidence, 1e-9);
     if (place) {
       // Fig. 5(d): another place of the same block read about as high.
-      if (a.runner_up.empty() || !IsPlaceName(a.runner_up) || ActorOf(a.runner_up) != a.args.front()) continue;
+      if (a.runner_up.empty() || !IsPlaceName(a.runner_up) || ActorOf(a.runner_up) != a.args.front())
+        continue;
       if (a.margin >= options.place_margin_fraction * own) continue;
       if (a.place_choice == PlaceRule::kRegistered || a.place_choice == PlaceRule::kRelevance) continue;
-      if (a.place_choice == PlaceRule::kCloser && std::abs(a.place_gap_m) >= options.place_doubt_gap_m) continue;
+      if (a.place_choice == PlaceRule::kCloser && std::abs(a.place_gap_m) >= options.place_doubt_gap_m)
+        continue;
       Question q;
       q.kind = "place";
       q.step = i;
       q.begin_frame = a.begin_frame;
       q.end_frame = a.end_frame;
       q.readings = {name, a.runner_up};
-      q.why = a.margin < 0 ? Format("the tie-break chose it over a reading %.0f higher (Fig. 5(d))", -a.margin)
-                           : Format("its place model led the other by %.0f of %.0f only", a.margin, own);
+      q.why = a.margin < 0
+                  ? Format("the tie-break chose it over a reading %.0f higher (Fig. 5(d))", -a.margin)
+                  : Format("its place model led the other by %.0f of %.0f only", a.margin, own);
       if (a.place_choice == PlaceRule::kCloser) {
         q.why += Format("; its spot is only %.1f cm nearer", 100 * std::abs(a.place_gap_m));
       } else if (a.place_choice != PlaceRule::kNone) {
@@ -385,7 +398,8 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
     q.begin_frame = actions[step].begin_frame;
     q.end_frame = actions[step].end_frame;
     q.readings = {"relevant", "not relevant"};
-    q.why = Format("its TRV (eq. 1) peaked at %.0f, near the threshold %.0f", value, options.relevance_threshold);
+    q.why =
+        Format("its TRV (eq. 1) peaked at %.0f, near the threshold %.0f", value, options.relevance_threshold);
     questions.push_back(q);
   }
   if (options.ask_reversals) {
@@ -401,8 +415,8 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       previous[b.args.front()] = i;
       if (before < 0) continue;
       const RecognizedAction& a = actions[before];
-      const bool turned_back = (a.name == "moveLeft" && b.name == "moveRight") ||
-                               (a.name == "moveRight" && b.name == "moveLeft");
+      const bool turned_back =
+          (a.name == "moveLeft" && b.name == "moveRight") || (a.name == "moveRight" && b.name == "moveLeft");
       if (!turned_back) continue;
       const int weaker = a.peak_confidence <= b.peak_confidence ? before : i;
       const int stronger = weaker == i ? before : i;
@@ -414,10 +428,12 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       q.begin_frame = actions[weaker].begin_frame;
       q.end_frame = actions[weaker].end_frame;
       q.readings = {actions[weaker].ToString(), "none"};
-      q.why = a.ToString() + " then " + b.ToString() +
-              Format(" with no lowering between: a carry does not turn back; the weaker (confidence %.0f against "
-                     "%.0f) may be the hand's wobble",
-                     actions[weaker].peak_confidence, actions[stronger].peak_confidence);
+      q.why =
+          a.ToString() + " then " + b.ToString() +
+          Format(
+              " with no lowering between: a carry does not turn back; the weaker (confidence %.0f against "
+              "%.0f) may be the hand's wobble",
+              actions[weaker].peak_confidence, actions[stronger].peak_confidence);
       questions.push_back(q);
       asked.insert(weaker);
     }
@@ -461,8 +477,8 @@ bool QuestionFromJson(const nlohmann::json& j, Question* q, std::string* error) 
   };
   if (!j.is_object()) return fail("not an object");
   if (!j.contains("kind") || !j["kind"].is_string()) return fail("\"kind\" must be a string");
-  if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].size() != 2 || !j["frames"][0].is_number_integer() ||
-      !j["frames"][1].is_number_integer()) {
+  if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].size() != 2 ||
+      !j["frames"][0].is_number_integer() || !j["frames"][1].is_number_integer()) {
     return fail("\"frames\" must be [begin, end]");
   }
   if (!j.contains("readings") || !j["readings"].is_array() || j["readings"].empty()) {
@@ -477,7 +493,8 @@ bool QuestionFromJson(const nlohmann::json& j, Question* q, std::string* error) 
     out.readings.push_back(r.get<std::string>());
   }
   if (j.contains("step")) {
-    if (!j["step"].is_number_integer() || j["step"].get<int>() < 0) return fail("\"step\" must be an index >= 0");
+    if (!j["step"].is_number_integer() || j["step"].get<int>() < 0)
+      return fail("\"step\" must be an index >= 0");
     out.step = j["step"].get<int>();
   }
   if (j.contains("block")) {

@@ -151,7 +151,8 @@ struct Question {
 std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
                                    const std::vector<ImpulseEvent>& impulses,
                                    const std::map<int, double>& peak_trv, const std::vector<int>& registered,
-                                   const QuestionOptions& options = {}, const QuestionEvidence* evidence = nullptr);
+                                   const QuestionOptions& options = {},
+                                   const QuestionEvidence* evidence = nullptr);
 
 // {"kind": "place", "frames": [b, e], "step": 6, "readings": ["placeRightOf(1,4)",
 //  "placeLeftOf(1,3)"], "why": "..."}; "block" instead of (or beside)

@@ -10,11 +10,11 @@ namespace heed {
 
 // One action of the task demo representation (paper, section III-B.3).
 struct RecognizedAction {
-  std::string name;       // "moveUp", ..., "placeRightOf"
-  std::vector<int> args;  // block ids: {b} for moves, {a, b} for places
-  int begin_frame = 0;    // the model's confidence started rising
-  int end_frame = 0;      // its last correct prediction
-  int lead_frame = 0;     // it took the lead (eq. 3)
+  std::string name;            // "moveUp", ..., "placeRightOf"
+  std::vector<int> args;       // block ids: {b} for moves, {a, b} for places
+  int begin_frame = 0;         // the model's confidence started rising
+  int end_frame = 0;           // its last correct prediction
+  int lead_frame = 0;          // it took the lead (eq. 3)
   double peak_confidence = 0;  // eq. (2), running value
   double conf_ratio = 0;       // eq. (3), highest while leading
   // What a teacher can judge the reading by: when the action was recorded,

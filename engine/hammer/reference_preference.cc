@@ -14,8 +14,8 @@ double ReferencePreference::Trv(int block) const {
   return it == trv_.end() ? 0.0 : it->second;
 }
 
-bool ReferencePreference::Prefers(const ModelKey& a, double a_distance_m, const ModelKey& b, double b_distance_m,
-                                  PlaceRule* rule) const {
+bool ReferencePreference::Prefers(const ModelKey& a, double a_distance_m, const ModelKey& b,
+                                  double b_distance_m, PlaceRule* rule) const {
   auto decided = [rule](PlaceRule which, bool a_first) {
     if (rule) *rule = which;
     return a_first;

@@ -15,7 +15,6 @@
 
 #include "engine/core/nesting_depth.h"
 
-
 namespace heed {
 
 namespace {
@@ -50,7 +49,8 @@ Status ReadMat(const cv::FileStorage& fs, const std::string& path, const char* k
   // a header of 3 x 2^30 asked for 48 GB (found by tests/fuzz/calibration_fuzzer).
   // A calibration matrix is at most 3x3 or 1x14, so the sides are bounded.
   if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt() || node["rows"].real() < 1 ||
-      node["rows"].real() > kMaxMatrixSide || node["cols"].real() < 1 || node["cols"].real() > kMaxMatrixSide) {
+      node["rows"].real() > kMaxMatrixSide || node["cols"].real() < 1 ||
+      node["cols"].real() > kMaxMatrixSide) {
     return Status::Error(path + ": field '" + key + "' is not an OpenCV matrix (!!opencv-matrix) of 1 to " +
                          std::to_string(kMaxMatrixSide) + " rows and columns");
   }
@@ -129,7 +129,8 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
     const char c = text[pos];
     if (c != '<') {
       if (open.empty() && c != ' ' && c != '\t' && c != '\r' && c != '\n') {
-        return std::string(root_closed ? "text after </opencv_storage>" : "text before <opencv_storage>") + at(pos);
+        return std::string(root_closed ? "text after </opencv_storage>" : "text before <opencv_storage>") +
+               at(pos);
       }
       ++pos;
       continue;
@@ -140,12 +141,14 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
       pos = close + 3;
       continue;
     }
-    if (StartsWith(text, pos, "<!")) return "a <!...> directive, which OpenCV's XML files do not have" + at(pos);
+    if (StartsWith(text, pos, "<!"))
+      return "a <!...> directive, which OpenCV's XML files do not have" + at(pos);
     if (StartsWith(text, pos, "<?")) return "a second <?...?> declaration" + at(pos);
     const bool closing = pos + 1 < n && text[pos + 1] == '/';
     size_t q = pos + 1 + (closing ? 1 : 0);
     const size_t name_begin = q;
-    while (q < n && (std::isalnum(static_cast<unsigned char>(text[q])) || text[q] == '_' || text[q] == '-')) ++q;
+    while (q < n && (std::isalnum(static_cast<unsigned char>(text[q])) || text[q] == '_' || text[q] == '-'))
+      ++q;
     const std::string name = text.substr(name_begin, q - name_begin);
     if (name.empty()) return "a tag without a name" + at(pos);
     // The tag's end: '>' outside quotes; a '<' first means it never closed.
@@ -159,18 +162,20 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
       }
       ++q;
     }
-    if (q >= n) return "the file ends inside the tag <" + std::string(closing ? "/" : "") + name + ">" + at(pos);
+    if (q >= n)
+      return "the file ends inside the tag <" + std::string(closing ? "/" : "") + name + ">" + at(pos);
     const bool empty_element = !closing && text[q - 1] == '/';
     if (closing) {
       if (open.empty() || open.back().first != name) {
-        return "</" + name + "> closes " + (open.empty() ? std::string("nothing") : "<" + open.back().first + ">") +
-               at(pos);
+        return "</" + name + "> closes " +
+               (open.empty() ? std::string("nothing") : "<" + open.back().first + ">") + at(pos);
       }
       open.pop_back();
       root_closed = open.empty();
     } else {
       if (root_closed) return "a second root element <" + name + "> after </opencv_storage>" + at(pos);
-      if (open.empty() && name != "opencv_storage") return "the root element is <" + name + ">, not <opencv_storage>" + at(pos);
+      if (open.empty() && name != "opencv_storage")
+        return "the root element is <" + name + ">, not <opencv_storage>" + at(pos);
       root_seen = true;
       if (empty_element) {
         root_closed = root_closed || open.empty();
@@ -182,7 +187,8 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
     pos = q + 1;
   }
   if (!open.empty()) {
-    return "the file ends inside <" + open.back().first + ">, opened" + at(open.back().second) + ", which is not closed";
+    return "the file ends inside <" + open.back().first + ">, opened" + at(open.back().second) +
+           ", which is not closed";
   }
   if (!root_seen) return "no <opencv_storage> root element";
   return "";
@@ -210,7 +216,7 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
 // Returns why the text nests too deep, or "" when it does not.
 std::string YamlNestingProblem(const std::string& text, int max_depth) {
   std::vector<size_t> indents;  // the enclosing block levels' indentation
-  int block_depth = 0;  // block levels (and dashes) of the last line with content
+  int block_depth = 0;          // block levels (and dashes) of the last line with content
   int flow = 0;
   char quote = 0;  // the quote of a scalar that may be open (across lines)
   size_t i = 0;
@@ -314,8 +320,10 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   // gzip's magic bytes: OpenCV decompresses a file whose name ends in .gz;
   // Heed checks and parses the text itself (below), so it says what to do.
   if (StartsWith(text, 0, "\x1f\x8b")) {
-    result.status = Status::Error(path + ": a gzip-compressed file; decompress it first (calibration files are read as "
-                                         "OpenCV YAML/XML/JSON text)");
+    result.status =
+        Status::Error(path +
+                      ": a gzip-compressed file; decompress it first (calibration files are read as "
+                      "OpenCV YAML/XML/JSON text)");
     return result;
   }
   // YAML, XML and JSON are text: a NUL byte is never valid, and Debian's
@@ -335,8 +343,9 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   // three levels, so anything deeper than kMaxJsonNestingDepth is refused
   // before it can overflow the stack.
   if (xml_depth > static_cast<size_t>(kMaxJsonNestingDepth)) {
-    result.status = Status::Error(path + ": XML elements nested deeper than " + std::to_string(kMaxJsonNestingDepth) +
-                                  " levels; a calibration file nests three");
+    result.status =
+        Status::Error(path + ": XML elements nested deeper than " + std::to_string(kMaxJsonNestingDepth) +
+                      " levels; a calibration file nests three");
     return result;
   }
   if (xml_depth == 0) {
@@ -353,8 +362,8 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
     // and read whatever the file holds by then.
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
-    result.status = Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file (" +
-                                  std::string(e.err) + ")");
+    result.status =
+        Status::Error(path + ": not a readable OpenCV YAML/XML/JSON file (" + std::string(e.err) + ")");
     return result;
   } catch (const std::exception& e) {
     // OpenCV's parsers also throw standard exceptions on some malformed
@@ -378,8 +387,8 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   if (s.ok()) s = ReadInt(fs, path, "image_height", &in.height_px);
   if (s.ok()) s = ReadMat(fs, path, "camera_matrix", &k);
   if (s.ok() && (k.rows != 3 || k.cols != 3)) {
-    s = Status::Error(path + ": field 'camera_matrix' must be 3x3, is " + std::to_string(k.rows) +
-                      "x" + std::to_string(k.cols));
+    s = Status::Error(path + ": field 'camera_matrix' must be 3x3, is " + std::to_string(k.rows) + "x" +
+                      std::to_string(k.cols));
   }
   if (s.ok()) s = ReadMat(fs, path, "distortion_coefficients", &d);
   if (!s.ok()) {
@@ -391,15 +400,16 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   in.cx = k.at<double>(0, 2);
   in.cy = k.at<double>(1, 2);
   // isfinite(fx): YAML's .Inf reads as a number and would pass "> 0".
-  if (!(in.fx > 0) || !(in.fy > 0) || !std::isfinite(in.fx) || !std::isfinite(in.fy) || !std::isfinite(in.cx) ||
-      !std::isfinite(in.cy)) {
+  if (!(in.fx > 0) || !(in.fy > 0) || !std::isfinite(in.fx) || !std::isfinite(in.fy) ||
+      !std::isfinite(in.cx) || !std::isfinite(in.cy)) {
     result.status = Status::Error(path + ": field 'camera_matrix' needs positive fx, fy and finite cx, cy");
     return result;
   }
   const int n = static_cast<int>(d.total());
   if (n < 4) {
-    result.status = Status::Error(path + ": field 'distortion_coefficients' needs at least 4 values (k1 k2 p1 p2), has " +
-                                  std::to_string(n));
+    result.status =
+        Status::Error(path + ": field 'distortion_coefficients' needs at least 4 values (k1 k2 p1 p2), has " +
+                      std::to_string(n));
     return result;
   }
   const cv::Mat flat = d.reshape(1, 1);
@@ -412,8 +422,10 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
     if (i < 5) {
       in.distortion[i] = v;
     } else if (v != 0.0) {
-      result.status = Status::Error(path + ": field 'distortion_coefficients' uses terms beyond k3 (rational/thin-prism "
-                                           "model), which Heed's camera model does not support");
+      result.status =
+          Status::Error(path +
+                        ": field 'distortion_coefficients' uses terms beyond k3 (rational/thin-prism "
+                        "model), which Heed's camera model does not support");
       return result;
     }
   }

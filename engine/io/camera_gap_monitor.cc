@@ -24,8 +24,9 @@ std::vector<std::string> CameraGapMonitor::Update(const StereoFrame& frame) {
     } else if (!frame.missing[c] && gap_start_[c] >= 0) {
       char seconds[32];
       std::snprintf(seconds, sizeof seconds, "%.2f", frame.t_s[1 - c] - gap_start_t_[c]);
-      lines.push_back(std::string(CameraName(c)) + " camera delivers again at frame " + std::to_string(frame.index) +
-                      " (a gap of " + std::to_string(frame.index - gap_start_[c]) + " frames, " + seconds + " s)");
+      lines.push_back(std::string(CameraName(c)) + " camera delivers again at frame " +
+                      std::to_string(frame.index) + " (a gap of " +
+                      std::to_string(frame.index - gap_start_[c]) + " frames, " + seconds + " s)");
       gap_start_[c] = -1;
     }
   }

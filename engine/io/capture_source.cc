@@ -95,8 +95,7 @@ VideoFileSource::VideoFileSource(const std::string& left_path, const std::string
     if (!std::filesystem::exists(paths[c], ec)) {
       label_ = {"left video " + left_path, "right video " + right_path};
       description_ = "video files " + left_path + ", " + right_path;
-      status_ = {SourceState::kError,
-                 std::string(SideName(c)) + " video " + paths[c] + ": no such file"};
+      status_ = {SourceState::kError, std::string(SideName(c)) + " video " + paths[c] + ": no such file"};
       return;
     }
     capture_[c].open(paths[c], cv::CAP_ANY);
@@ -124,8 +123,8 @@ double VideoFileSource::GrabTime(int c) {
 SourceStatus VideoFileSource::SideStopped(int c, const std::string& what) const {
   if (next_index_ == 0) {
     return {SourceState::kError,
-            (c < 0 ? std::string("video files ") + label_[0] + ", " + label_[1]
-                   : label_[c]) + ": no frame could be read"};
+            (c < 0 ? std::string("video files ") + label_[0] + ", " + label_[1] : label_[c]) +
+                ": no frame could be read"};
   }
   if (c < 0) return {SourceState::kEndOfStream, "video files: " + what};
   // Not a clean end: the two recordings disagree (a copy cut short, a
@@ -163,9 +162,8 @@ CameraSource::CameraSource(const std::string& left_device, const std::string& ri
     }
     if (!OpenDevice(c)) {
       label_ = labels;
-      status_ = {SourceState::kError,
-                 "cannot open " + labels[c] +
-                     ": V4L2 refused it (not a capture device, busy, or no permission)"};
+      status_ = {SourceState::kError, "cannot open " + labels[c] +
+                                          ": V4L2 refused it (not a capture device, busy, or no permission)"};
       return;
     }
   }
@@ -206,8 +204,7 @@ double CameraSource::GrabTime(int) {
 
 SourceStatus CameraSource::SideStopped(int c, const std::string& what) const {
   if (next_index_ == 0) {
-    return {SourceState::kError,
-            (c < 0 ? label_[0] + " and " + label_[1] : label_[c]) + " gives no frames"};
+    return {SourceState::kError, (c < 0 ? label_[0] + " and " + label_[1] : label_[c]) + " gives no frames"};
   }
   return {SourceState::kError, "cameras stopped: " + what};
 }

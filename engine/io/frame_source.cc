@@ -4,9 +4,12 @@ namespace heed {
 
 const char* SourceStateName(SourceState state) {
   switch (state) {
-    case SourceState::kStreaming: return "streaming";
-    case SourceState::kEndOfStream: return "end of stream";
-    case SourceState::kError: return "error";
+    case SourceState::kStreaming:
+      return "streaming";
+    case SourceState::kEndOfStream:
+      return "end of stream";
+    case SourceState::kError:
+      return "error";
   }
   return "?";
 }

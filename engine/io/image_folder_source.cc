@@ -54,9 +54,8 @@ ImageFolderSource::ImageFolderSource(std::string folder) : folder_(std::move(fol
   std::error_code ec;
   for (const char* side : {"left", "right"}) {
     if (!fs::is_directory(root / side, ec)) {
-      status_ = {SourceState::kError,
-                 "image folder " + folder_ + ": no '" + side + "' subfolder (expected " +
-                     ImageFolderFramePath(folder_, side, 0) + ")"};
+      status_ = {SourceState::kError, "image folder " + folder_ + ": no '" + side + "' subfolder (expected " +
+                                          ImageFolderFramePath(folder_, side, 0) + ")"};
       return;
     }
   }
@@ -160,10 +159,9 @@ bool ImageFolderSource::Next(StereoFrame* frame) {
     // Not a clean end: the two cameras' recordings disagree (a copy cut
     // short, a disk that filled up), and a run that stopped here would be
     // scored as if the demonstration were over.
-    status_ = {SourceState::kError,
-               "image folder " + folder_ + ": " + (has_left ? "right" : "left") +
-                   " side ends at frame " + std::to_string(next_index_) + " (missing " +
-                   (has_left ? right : left) + ")"};
+    status_ = {SourceState::kError, "image folder " + folder_ + ": " + (has_left ? "right" : "left") +
+                                        " side ends at frame " + std::to_string(next_index_) + " (missing " +
+                                        (has_left ? right : left) + ")"};
     return false;
   }
   cv::Mat images[2] = {cv::imread(left, cv::IMREAD_COLOR), cv::imread(right, cv::IMREAD_COLOR)};

@@ -8,9 +8,9 @@ namespace heed {
 
 // One synchronised pair of camera images, as every frame source delivers it.
 struct StereoFrame {
-  int index = 0;  // frame number from the start of the stream
+  int index = 0;                        // frame number from the start of the stream
   std::array<double, 2> t_s{0.0, 0.0};  // capture time of each camera
-  std::array<cv::Mat, 2> image;  // 8-bit BGR, camera 0 = left, 1 = right
+  std::array<cv::Mat, 2> image;         // 8-bit BGR, camera 0 = left, 1 = right
   // Cameras that delivered no new image for this pair (a live camera that
   // stopped: unplugged, stalled; CameraSource). Its image[c] is then the
   // last one it did deliver, held, so every stage sees a still camera

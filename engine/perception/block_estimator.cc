@@ -39,9 +39,8 @@ Rigid3d BlockFromSquareFrame(const BlockTag& tag, double size_m) {
   return pose;
 }
 
-double RmsReprojection(const std::vector<cv::Point3d>& object,
-                       const std::vector<cv::Point2d>& image, const cv::Mat& rvec,
-                       const cv::Mat& tvec, const cv::Mat& k, const cv::Mat& dist) {
+double RmsReprojection(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image,
+                       const cv::Mat& rvec, const cv::Mat& tvec, const cv::Mat& k, const cv::Mat& dist) {
   std::vector<cv::Point2d> projected;
   cv::projectPoints(object, rvec, tvec, k, dist, projected);
   double sum_sq = 0;
@@ -68,15 +67,14 @@ BlockEstimator::BlockEstimator(const DeskLayout& layout, BlockEstimatorOptions o
   CheckOptionsOrThrow(options_, "BlockEstimatorOptions");
 }
 
-std::vector<BlockObservation> BlockEstimator::Estimate(
-    int camera, const Rigid3d& camera_from_world,
-    const std::vector<TagDetection>& detections) const {
+std::vector<BlockObservation> BlockEstimator::Estimate(int camera, const Rigid3d& camera_from_world,
+                                                       const std::vector<TagDetection>& detections) const {
   return Estimate(camera, camera_from_world, detections, {});
 }
 
-std::vector<BlockObservation> BlockEstimator::Estimate(
-    int camera, const Rigid3d& camera_from_world, const std::vector<TagDetection>& detections,
-    const std::vector<BlockObservation>& previous) const {
+std::vector<BlockObservation> BlockEstimator::Estimate(int camera, const Rigid3d& camera_from_world,
+                                                       const std::vector<TagDetection>& detections,
+                                                       const std::vector<BlockObservation>& previous) const {
   std::vector<BlockObservation> out;
   std::vector<const TagDetection*> tags;
   std::vector<const BlockTag*> layout_tags;
@@ -107,12 +105,10 @@ std::vector<BlockObservation> BlockEstimator::Estimate(
   return out;
 }
 
-bool BlockEstimator::EstimateBlock(int camera, const BlockLayout& block,
-                                   const Rigid3d& camera_from_world,
+bool BlockEstimator::EstimateBlock(int camera, const BlockLayout& block, const Rigid3d& camera_from_world,
                                    const std::vector<const TagDetection*>& tags,
                                    const std::vector<const BlockTag*>& layout_tags,
-                                   const BlockObservation* previous,
-                                   BlockObservation* observation) const {
+                                   const BlockObservation* previous, BlockObservation* observation) const {
   const CameraIntrinsics& intrinsics = layout_.intrinsics[camera];
   const cv::Mat k = CameraMatrix(intrinsics);
   const cv::Mat dist = DistortionVector(intrinsics);

@@ -75,8 +75,8 @@ class BlockEstimator {
  private:
   bool EstimateBlock(int camera, const BlockLayout& block, const Rigid3d& camera_from_world,
                      const std::vector<const TagDetection*>& tags,
-                     const std::vector<const BlockTag*>& layout_tags,
-                     const BlockObservation* previous, BlockObservation* observation) const;
+                     const std::vector<const BlockTag*>& layout_tags, const BlockObservation* previous,
+                     BlockObservation* observation) const;
 
   DeskLayout layout_;
   BlockEstimatorOptions options_;

@@ -26,8 +26,7 @@ bool BlockTrackerOptions::Check(std::string* error) const {
   return true;
 }
 
-BlockTracker::BlockTracker(const DeskLayout& layout, BlockTrackerOptions options)
-    : options_(options) {
+BlockTracker::BlockTracker(const DeskLayout& layout, BlockTrackerOptions options) : options_(options) {
   CheckOptionsOrThrow(options_, "BlockTrackerOptions");
   for (const BlockLayout& b : layout.blocks) {
     TrackedBlock tb;
@@ -51,7 +50,8 @@ namespace {
 // Where the camera's line meets the vertical line through `point` (the
 // point of the camera's line nearest it), when they pass within margin_m of
 // each other and that point is in front of the camera.
-bool OnVerticalThrough(const Ray3d& ray, const Eigen::Vector3d& point, double margin_m, Eigen::Vector3d* out) {
+bool OnVerticalThrough(const Ray3d& ray, const Eigen::Vector3d& point, double margin_m,
+                       Eigen::Vector3d* out) {
   const Eigen::Vector3d d = ray.direction.normalized();
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const double b = d.dot(up);
@@ -60,8 +60,8 @@ bool OnVerticalThrough(const Ray3d& ray, const Eigen::Vector3d& point, double ma
   const Eigen::Vector3d w = ray.origin - point;
   const double s = (b * up.dot(w) - d.dot(w)) / denom;  // along the camera's line
   const double t = (up.dot(w) - b * d.dot(w)) / denom;  // along the vertical
-  if (s <= 0) return false;  // behind the camera
-  if (ray.origin.z() + s * d.z() <= 0) return false;  // below the table top
+  if (s <= 0) return false;                             // behind the camera
+  if (ray.origin.z() + s * d.z() <= 0) return false;    // below the table top
   const Eigen::Vector3d on_ray = ray.origin + s * d;
   if ((on_ray - (point + t * up)).norm() > margin_m) return false;
   *out = on_ray;
@@ -94,8 +94,9 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
       const double allowed = options_.gate_margin_m + (fresh ? options_.max_speed_mps * elapsed : 0.0);
       if ((on_line - b.position_in_world).norm() <= allowed) {
         const bool depth_jump = (m->position_in_world - on_line).norm() > options_.max_depth_jump_m;
-        measured = depth_jump ? on_line + options_.single_camera_depth_weight * (m->position_in_world - on_line)
-                              : m->position_in_world;
+        measured = depth_jump
+                       ? on_line + options_.single_camera_depth_weight * (m->position_in_world - on_line)
+                       : m->position_in_world;
       } else if (fresh && track.rejections_in_a_row < options_.max_rejections) {
         // Seen a moment ago somewhere else: an implausible jump.
         accept = false;
@@ -130,7 +131,7 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
     b.position_in_world = measured;
     b.seen_by = m->seen_by;
     b.single_camera_line = m->seen_by == 1 && m->ray_in_world ? m->ray_in_world->direction.normalized()
-                                                               : Eigen::Vector3d::Zero();
+                                                              : Eigen::Vector3d::Zero();
     b.stale = false;
     b.ever_seen = true;
     track.last_seen_t_s = t_s;
@@ -146,15 +147,15 @@ void BlockTracker::UpdateRegions(const std::array<CameraIntrinsics, 2>& intrinsi
       b.image_hull[c].clear();
       b.image_rect[c] = cv::Rect();
       if (!b.ever_seen || !camera_from_world[c]) continue;
-      BlockImageRegion(intrinsics[c], *camera_from_world[c], b.position_in_world, b.size_m,
-                       &b.image_hull[c], &b.image_rect[c]);
+      BlockImageRegion(intrinsics[c], *camera_from_world[c], b.position_in_world, b.size_m, &b.image_hull[c],
+                       &b.image_rect[c]);
     }
   }
 }
 
 bool BlockImageRegion(const CameraIntrinsics& intrinsics, const Rigid3d& camera_from_world,
-                      const Eigen::Vector3d& center_in_world, double size_m,
-                      std::vector<cv::Point2f>* hull, cv::Rect* rect) {
+                      const Eigen::Vector3d& center_in_world, double size_m, std::vector<cv::Point2f>* hull,
+                      cv::Rect* rect) {
   hull->clear();
   *rect = cv::Rect();
   std::vector<cv::Point2f> corners;

@@ -113,7 +113,7 @@ class BlockTracker {
 // bounding rectangle clipped to the image. False (and both empty) when a
 // corner is behind the camera or the box is wholly outside the image.
 bool BlockImageRegion(const CameraIntrinsics& intrinsics, const Rigid3d& camera_from_world,
-                      const Eigen::Vector3d& center_in_world, double size_m,
-                      std::vector<cv::Point2f>* hull, cv::Rect* rect);
+                      const Eigen::Vector3d& center_in_world, double size_m, std::vector<cv::Point2f>* hull,
+                      cv::Rect* rect);
 
 }  // namespace heed

@@ -20,12 +20,11 @@ void FaceAxes(BlockFace face, Eigen::Vector3d* right, Eigen::Vector3d* up) {
   *right = up->cross(normal);
 }
 
-std::array<Eigen::Vector3d, 4> SquareCorners(const Eigen::Vector3d& center,
-                                             const Eigen::Vector3d& right,
+std::array<Eigen::Vector3d, 4> SquareCorners(const Eigen::Vector3d& center, const Eigen::Vector3d& right,
                                              const Eigen::Vector3d& up, double size_m) {
   const double h = size_m / 2;
-  return {center - h * right - h * up, center + h * right - h * up,
-          center + h * right + h * up, center - h * right + h * up};
+  return {center - h * right - h * up, center + h * right - h * up, center + h * right + h * up,
+          center - h * right + h * up};
 }
 
 bool ValidIntrinsics(const CameraIntrinsics& in) {
@@ -64,10 +63,12 @@ Status CheckMarkersApart(const std::vector<TableMarker>& markers) {
       const Eigen::Vector2d d = markers[i].center_on_table - markers[k].center_on_table;
       const double reach = (markers[i].size_m + markers[k].size_m) / 2;
       if (std::abs(d.x()) < reach && std::abs(d.y()) < reach) {
-        std::snprintf(buf, sizeof buf, "markers[%zu] and markers[%zu] overlap (centres [%.3f, %.3f] and [%.3f, %.3f])",
-                      k, i, markers[k].center_on_table.x(), markers[k].center_on_table.y(),
+        std::snprintf(buf, sizeof buf,
+                      "markers[%zu] and markers[%zu] overlap (centres [%.3f, %.3f] and [%.3f, %.3f])", k, i,
+                      markers[k].center_on_table.x(), markers[k].center_on_table.y(),
                       markers[i].center_on_table.x(), markers[i].center_on_table.y());
-        return Status::Error(std::string("desk layout: ") + buf + ": each marker needs its own spot on the table");
+        return Status::Error(std::string("desk layout: ") + buf +
+                             ": each marker needs its own spot on the table");
       }
     }
   }
@@ -80,13 +81,12 @@ Status DeskLayout::Validate() const {
   std::map<int, std::string> owner;  // tag id -> who names it
   auto claim = [&owner](int tag, const std::string& who) -> Status {
     if (tag < 0 || tag >= 587) {
-      return Status::Error(who + ": tag id " + std::to_string(tag) +
-                           " is not in tag36h11 (0..586)");
+      return Status::Error(who + ": tag id " + std::to_string(tag) + " is not in tag36h11 (0..586)");
     }
     auto [it, inserted] = owner.emplace(tag, who);
     if (!inserted) {
-      return Status::Error("tag " + std::to_string(tag) + " is named twice: by " + it->second +
-                           " and by " + who);
+      return Status::Error("tag " + std::to_string(tag) + " is named twice: by " + it->second + " and by " +
+                           who);
     }
     return Status::Ok();
   };
@@ -184,8 +184,8 @@ bool ParseLayoutJson(const json& root, DeskLayout* layout, std::string* error) {
       return *error = path + ".center: expected [x, y] in metres", false;
     }
     for (int k = 0; k < 2; ++k) {
-      if (!GetNumber((*center)[k], path + ".center[" + std::to_string(k) + "]",
-                     &marker.center_on_table[k], error)) {
+      if (!GetNumber((*center)[k], path + ".center[" + std::to_string(k) + "]", &marker.center_on_table[k],
+                     error)) {
         return false;
       }
     }

@@ -46,7 +46,8 @@ void AddNewTags(std::vector<TagDetection> more, std::vector<TagDetection>* found
       found->push_back(std::move(d));
     }
   }
-  std::sort(found->begin(), found->end(), [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
+  std::sort(found->begin(), found->end(),
+            [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
 }
 
 const DeskLayout& ValidatedOrThrow(const DeskLayout& layout) {
@@ -83,14 +84,22 @@ std::optional<Rigid3d> Perception::camera_from_world(int camera) const {
 
 const char* TagSearchName(TagSearch search) {
   switch (search) {
-    case TagSearch::kWindows: return "windows";
-    case TagSearch::kWindowsAndMarkers: return "windows_and_markers";
-    case TagSearch::kWindowsAndCoarse: return "windows_and_coarse";
-    case TagSearch::kWholeNoWindows: return "whole_no_windows";
-    case TagSearch::kWholePeriodic: return "whole_periodic";
-    case TagSearch::kWindowsAndLost: return "windows_and_lost";
-    case TagSearch::kStillWindows: return "still_windows";
-    case TagSearch::kWholeWideWindows: return "whole_wide_windows";
+    case TagSearch::kWindows:
+      return "windows";
+    case TagSearch::kWindowsAndMarkers:
+      return "windows_and_markers";
+    case TagSearch::kWindowsAndCoarse:
+      return "windows_and_coarse";
+    case TagSearch::kWholeNoWindows:
+      return "whole_no_windows";
+    case TagSearch::kWholePeriodic:
+      return "whole_periodic";
+    case TagSearch::kWindowsAndLost:
+      return "windows_and_lost";
+    case TagSearch::kStillWindows:
+      return "still_windows";
+    case TagSearch::kWholeWideWindows:
+      return "whole_wide_windows";
   }
   return "unknown";
 }
@@ -109,7 +118,8 @@ int Perception::MovingMargin(const cv::Rect& box) const {
          static_cast<int>(options_.window_margin_fraction * std::max(box.width, box.height));
 }
 
-bool Perception::BlockWindow(int c, size_t i, double t_s, double reach_m, int margin_px, cv::Rect* window) const {
+bool Perception::BlockWindow(int c, size_t i, double t_s, double reach_m, int margin_px,
+                             cv::Rect* window) const {
   const TrackedBlock& b = tracker_.blocks()[i];
   const cv::Rect& last_rect = b.image_rect[c];
   if (!b.ever_seen || last_rect.area() <= 0) return false;
@@ -118,15 +128,17 @@ bool Perception::BlockWindow(int c, size_t i, double t_s, double reach_m, int ma
   cv::Rect predicted;
   std::vector<cv::Point2f> hull;
   if (BlockImageRegion(layout_.intrinsics[c], registrations_[c].camera_from_world(),
-                       b.position_in_world + b.velocity_mps * dt, b.size_m + 2 * reach_m, &hull, &predicted)) {
+                       b.position_in_world + b.velocity_mps * dt, b.size_m + 2 * reach_m, &hull,
+                       &predicted)) {
     rect |= predicted;
   }
-  *window = cv::Rect(rect.x - margin_px, rect.y - margin_px, rect.width + 2 * margin_px, rect.height + 2 * margin_px);
+  *window = cv::Rect(rect.x - margin_px, rect.y - margin_px, rect.width + 2 * margin_px,
+                     rect.height + 2 * margin_px);
   return true;
 }
 
-bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows, std::vector<size_t>* window_blocks,
-                              TagSearch* why) const {
+bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows,
+                              std::vector<size_t>* window_blocks, TagSearch* why) const {
   windows->clear();
   window_blocks->clear();
   *why = TagSearch::kWholeNoWindows;
@@ -142,7 +154,8 @@ bool Perception::BlockWindows(int c, double t_s, std::vector<cv::Rect>* windows,
     // that (the hand speeds up and stops), or anywhere it could have been
     // carried since it was last seen.
     const double unseen_s = std::max(0.0, t_s - last_seen_t_s_[i]);
-    const double reach_m = b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * b.velocity_mps.norm() * dt;
+    const double reach_m =
+        b.stale ? options_.window_max_speed_mps * unseen_s : 0.5 * b.velocity_mps.norm() * dt;
     const int margin = AtRest(b) ? options_.window_margin_px : MovingMargin(b.image_rect[c]);
     cv::Rect window;
     if (!BlockWindow(c, i, t_s, reach_m, margin, &window)) continue;
@@ -170,7 +183,8 @@ void Perception::AddMarkerWindows(int c, std::vector<cv::Rect>* windows) const {
     // square whatever the view; the margin is the blocks' (blur, corners).
     cv::Rect box;
     const Eigen::Vector3d center(marker.center_on_table.x(), marker.center_on_table.y(), 0.0);
-    if (!BlockImageRegion(layout_.intrinsics[c], camera_from_world, center, marker.size_m, &hull, &box)) continue;
+    if (!BlockImageRegion(layout_.intrinsics[c], camera_from_world, center, marker.size_m, &hull, &box))
+      continue;
     const int margin = MovingMargin(box);
     windows->emplace_back(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin);
   }
@@ -178,7 +192,8 @@ void Perception::AddMarkerWindows(int c, std::vector<cv::Rect>* windows) const {
 
 bool Perception::SawEveryBlock(int c) const {
   for (const BlockLayout& block : layout_.blocks) {
-    if (std::find(seen_blocks_[c].begin(), seen_blocks_[c].end(), block.id) == seen_blocks_[c].end()) return false;
+    if (std::find(seen_blocks_[c].begin(), seen_blocks_[c].end(), block.id) == seen_blocks_[c].end())
+      return false;
   }
   return true;
 }
@@ -200,7 +215,8 @@ bool Inside(const cv::Rect& window, const Eigen::Vector2d& p) {
 
 }  // namespace
 
-std::vector<TagDetection> Perception::SearchWindows(int c, const cv::Mat& image, const std::vector<cv::Rect>& windows,
+std::vector<TagDetection> Perception::SearchWindows(int c, const cv::Mat& image,
+                                                    const std::vector<cv::Rect>& windows,
                                                     const std::vector<size_t>& window_blocks,
                                                     const std::vector<cv::Rect>& extra) {
   std::vector<cv::Rect> search = extra;
@@ -218,7 +234,8 @@ std::vector<TagDetection> Perception::SearchWindows(int c, const cv::Mat& image,
     WindowMemory& m = memory[i];
     if (options_.reuse_still_windows && AtRest(b) && m.valid && m.window == windows[k]) {
       const cv::Mat now = cells_[c](CellsOf(windows[k], cells_[c].size()));
-      if (now.size() == m.cells.size() && cv::norm(now, m.cells, cv::NORM_INF) <= options_.still_window_max_change) {
+      if (now.size() == m.cells.size() &&
+          cv::norm(now, m.cells, cv::NORM_INF) <= options_.still_window_max_change) {
         reused.insert(reused.end(), m.tags.begin(), m.tags.end());
         ++windows_reused_[c];
         continue;
@@ -303,7 +320,8 @@ std::vector<TagDetection> Perception::DetectTags(int c, const cv::Mat& image, do
         if (layout_.blocks[i].id != id) continue;
         const int margin = MovingMargin(tracker_.blocks()[i].image_rect[c]);
         cv::Rect window;
-        if (BlockWindow(c, i, t_s, options_.window_max_speed_mps * dt, margin, &window)) lost_windows.push_back(window);
+        if (BlockWindow(c, i, t_s, options_.window_max_speed_mps * dt, margin, &window))
+          lost_windows.push_back(window);
       }
     }
     if (!lost_windows.empty()) {
@@ -409,7 +427,8 @@ WorldState Perception::Process(const StereoFrame& frame) {
     poses[c] = camera_from_world(c);
     // A camera that delivered no new image this frame (a dropped frame,
     // StereoFrame::missing) adds no observation: its held image is old.
-    if (poses[c] && !moving && !frame.missing[c]) diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c], last_observations_[c]);
+    if (poses[c] && !moving && !frame.missing[c])
+      diag.observations[c] = estimator_.Estimate(c, *poses[c], diag.detections[c], last_observations_[c]);
     last_observations_[c] = diag.observations[c];
   }
 

@@ -219,8 +219,10 @@ class Perception {
   // Searches camera c's block windows, reusing the tags of those still
   // since they were last searched (reuse_still_windows), and the extra
   // windows (the markers'); fills the window counts.
-  std::vector<TagDetection> SearchWindows(int camera, const cv::Mat& image, const std::vector<cv::Rect>& windows,
-                                          const std::vector<size_t>& blocks, const std::vector<cv::Rect>& extra);
+  std::vector<TagDetection> SearchWindows(int camera, const cv::Mat& image,
+                                          const std::vector<cv::Rect>& windows,
+                                          const std::vector<size_t>& blocks,
+                                          const std::vector<cv::Rect>& extra);
   // A tracked block slower than window_rest_speed_mps.
   bool AtRest(const TrackedBlock& b) const;
   // The margin of a window around `box` for something that may move:

@@ -35,18 +35,15 @@ bool RayFusionOptions::Check(std::string* error) const {
   return true;
 }
 
-RayFusionResult ClosestPointOfTwoRays(const Ray3d& a, const Ray3d& b,
-                                      const RayFusionOptions& options) {
+RayFusionResult ClosestPointOfTwoRays(const Ray3d& a, const Ray3d& b, const RayFusionOptions& options) {
   return LeastSquaresPointOfRays({a, b}, options);
 }
 
-RayFusionResult LeastSquaresPointOfRays(const std::vector<Ray3d>& rays,
-                                        const RayFusionOptions& options) {
+RayFusionResult LeastSquaresPointOfRays(const std::vector<Ray3d>& rays, const RayFusionOptions& options) {
   CheckOptionsOrThrow(options, "RayFusionOptions");
   RayFusionResult result;
   if (rays.size() < 2) {
-    result.status = Status::Error("ray fusion: needs at least 2 rays, has " +
-                                  std::to_string(rays.size()));
+    result.status = Status::Error("ray fusion: needs at least 2 rays, has " + std::to_string(rays.size()));
     return result;
   }
   for (const Ray3d& r : rays) {
@@ -65,10 +62,10 @@ RayFusionResult LeastSquaresPointOfRays(const std::vector<Ray3d>& rays,
     }
   }
   if (max_pair_angle < options.min_angle_deg) {
-    result.status = Status::Error(
-        "ray fusion: rays are nearly parallel (largest angle between them " +
-        std::to_string(max_pair_angle) + " deg < min_angle_deg " +
-        std::to_string(options.min_angle_deg) + "), so depth along them is undetermined");
+    result.status =
+        Status::Error("ray fusion: rays are nearly parallel (largest angle between them " +
+                      std::to_string(max_pair_angle) + " deg < min_angle_deg " +
+                      std::to_string(options.min_angle_deg) + "), so depth along them is undetermined");
     return result;
   }
   // Normal equations: sum (I - d d^T) p = sum (I - d d^T) o.

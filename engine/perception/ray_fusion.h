@@ -38,13 +38,11 @@ struct RayFusionResult {
 // such that the sum of the distances between the point and two lines are
 // minimum", read as the sum of squared distances, whose minimiser is this
 // midpoint and is unique for non-parallel lines).
-RayFusionResult ClosestPointOfTwoRays(const Ray3d& a, const Ray3d& b,
-                                      const RayFusionOptions& options = {});
+RayFusionResult ClosestPointOfTwoRays(const Ray3d& a, const Ray3d& b, const RayFusionOptions& options = {});
 
 // The least-squares point of N >= 2 rays: minimises sum_i |(I - d_i d_i^T)
 // (p - o_i)|^2, the squared distances to the lines. Refused when all rays
 // are within min_angle_deg of one another.
-RayFusionResult LeastSquaresPointOfRays(const std::vector<Ray3d>& rays,
-                                        const RayFusionOptions& options = {});
+RayFusionResult LeastSquaresPointOfRays(const std::vector<Ray3d>& rays, const RayFusionOptions& options = {});
 
 }  // namespace heed

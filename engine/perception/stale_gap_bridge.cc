@@ -62,7 +62,9 @@ TrackedBlock* FindBlock(WorldState& state, int id) {
 bool Seen(const TrackedBlock& b) { return !b.stale && !b.interpolated && b.seen_by > 0; }
 
 // Seen this frame by one camera, with that camera's line known.
-bool SeenOnALine(const TrackedBlock& b) { return Seen(b) && b.seen_by == 1 && !b.single_camera_line.isZero(); }
+bool SeenOnALine(const TrackedBlock& b) {
+  return Seen(b) && b.seen_by == 1 && !b.single_camera_line.isZero();
+}
 
 }  // namespace
 
@@ -92,7 +94,8 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
       const double a_next = t1 > t0 ? std::min(1.0, (window_[i + 1].t_s - t0) / (t1 - t0)) : 1.0;
       b->position_in_world = path.At(a);
       const double dt = window_[i + 1].t_s - window_[i].t_s;
-      b->velocity_mps = dt > 0 ? Eigen::Vector3d((path.At(a_next) - b->position_in_world) / dt) : Eigen::Vector3d::Zero();
+      b->velocity_mps =
+          dt > 0 ? Eigen::Vector3d((path.At(a_next) - b->position_in_world) / dt) : Eigen::Vector3d::Zero();
       b->stale = false;
       b->interpolated = true;
       b->seen_by = 0;
@@ -101,7 +104,7 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
 }
 
 StaleGapBridge::HiddenPath StaleGapBridge::PathAcrossGap(const Eigen::Vector3d& from,
-                                                        const Eigen::Vector3d& to) const {
+                                                         const Eigen::Vector3d& to) const {
   HiddenPath path{from, from, to};
   const Eigen::Vector3d delta = to - from;
   if (std::abs(delta.z()) < options_.min_leg_m || delta.head<2>().norm() < options_.min_leg_m) return path;

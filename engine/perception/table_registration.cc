@@ -53,15 +53,13 @@ Rigid3d RvecTvecToRigid(const cv::Mat& rvec, const cv::Mat& tvec) {
 }
 
 TableRegistration::TableRegistration(const std::vector<TableMarker>& markers,
-                                     const CameraIntrinsics& intrinsics,
-                                     TableRegistrationOptions options)
+                                     const CameraIntrinsics& intrinsics, TableRegistrationOptions options)
     : markers_(markers), intrinsics_(intrinsics), options_(options) {
   CheckOptionsOrThrow(options_, "TableRegistrationOptions");
 }
 
-Status TableRegistration::Estimate(const std::vector<TagDetection>& detections,
-                                   Rigid3d* camera_from_world, int* markers_used,
-                                   double* rms_px) const {
+Status TableRegistration::Estimate(const std::vector<TagDetection>& detections, Rigid3d* camera_from_world,
+                                   int* markers_used, double* rms_px) const {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
   int used = 0;
@@ -77,8 +75,8 @@ Status TableRegistration::Estimate(const std::vector<TagDetection>& detections,
     }
   }
   if (used < options_.min_markers) {
-    return Status::Error("table registration: " + std::to_string(used) +
-                         " table markers visible, needs " + std::to_string(options_.min_markers));
+    return Status::Error("table registration: " + std::to_string(used) + " table markers visible, needs " +
+                         std::to_string(options_.min_markers));
   }
   const cv::Mat k = CameraMatrix(intrinsics_);
   const cv::Mat dist = DistortionVector(intrinsics_);
@@ -109,8 +107,8 @@ Status TableRegistration::Estimate(const std::vector<TagDetection>& detections,
     return Status::Error("table registration: pose puts the camera under the table (mirrored solution)");
   }
   if (!(rms <= options_.max_reprojection_rms_px)) {
-    return Status::Error("table registration: reprojection error " + std::to_string(rms) +
-                         " px over " + std::to_string(used) + " markers exceeds " +
+    return Status::Error("table registration: reprojection error " + std::to_string(rms) + " px over " +
+                         std::to_string(used) + " markers exceeds " +
                          std::to_string(options_.max_reprojection_rms_px) + " px");
   }
   *camera_from_world = pose;
@@ -171,9 +169,10 @@ Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
       candidate_ = pose;
       if (jumped_in_a_row_ < options_.relocate_frames) {
         char buf[160];
-        std::snprintf(buf, sizeof(buf),
-                      "table registration: the markers moved against the held pose (%.3f m, %.1f px rms); held",
-                      (new_center - held_center).norm(), held_rms);
+        std::snprintf(
+            buf, sizeof(buf),
+            "table registration: the markers moved against the held pose (%.3f m, %.1f px rms); held",
+            (new_center - held_center).norm(), held_rms);
         return Status::Error(buf);
       }
       camera_from_world_ = pose;
@@ -185,8 +184,7 @@ Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
       const Eigen::Quaterniond q_new(pose.linear());
       Rigid3d blended = Rigid3d::Identity();
       blended.linear() = q_held.slerp(w, q_new).toRotationMatrix();
-      blended.translation() =
-          (1 - w) * camera_from_world_.translation() + w * pose.translation();
+      blended.translation() = (1 - w) * camera_from_world_.translation() + w * pose.translation();
       camera_from_world_ = blended;
     }
   }

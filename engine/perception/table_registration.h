@@ -66,17 +66,15 @@ class TableRegistration {
   // camera moved (re-registration).
   bool relocated() const { return relocated_; }
   const Rigid3d& camera_from_world() const { return camera_from_world_; }
-  Eigen::Vector3d camera_center_in_world() const {
-    return camera_from_world_.inverse().translation();
-  }
+  Eigen::Vector3d camera_center_in_world() const { return camera_from_world_.inverse().translation(); }
   // Markers and reprojection error of the last accepted estimate.
   int markers_used() const { return markers_used_; }
   double reprojection_rms_px() const { return rms_px_; }
 
   // One-shot estimate from detections, without any held state. On success
   // fills *camera_from_world, the markers used and the rms error.
-  Status Estimate(const std::vector<TagDetection>& detections, Rigid3d* camera_from_world,
-                  int* markers_used, double* rms_px) const;
+  Status Estimate(const std::vector<TagDetection>& detections, Rigid3d* camera_from_world, int* markers_used,
+                  double* rms_px) const;
 
  private:
   std::vector<TableMarker> markers_;

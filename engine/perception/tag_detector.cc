@@ -118,7 +118,8 @@ std::vector<TagDetection> TagDetector::Detect(const cv::Mat& image, double quad_
   return out;
 }
 
-std::vector<TagDetection> TagDetector::DetectInRegions(const cv::Mat& image, const std::vector<cv::Rect>& regions) {
+std::vector<TagDetection> TagDetector::DetectInRegions(const cv::Mat& image,
+                                                       const std::vector<cv::Rect>& regions) {
   std::vector<TagDetection> out;
   if (image.empty()) return out;
   ToGray(image);

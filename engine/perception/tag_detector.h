@@ -67,8 +67,8 @@ class TagDetector {
   // The same, searching only inside `regions` (pixels; clipped to the image,
   // grown to the library's threshold tile grid of the whole image so a tag
   // inside is thresholded as in Detect(), overlapping ones merged first so
-  // no area is searched twice), corners in whole-image pixels. Perception's windowed detection around the blocks'
-  // predicted regions (issue 11): the cost follows the searched area.
+  // no area is searched twice), corners in whole-image pixels. Perception's windowed detection around the
+  // blocks' predicted regions (issue 11): the cost follows the searched area.
   std::vector<TagDetection> DetectInRegions(const cv::Mat& image, const std::vector<cv::Rect>& regions);
 
   const TagDetectorOptions& options() const { return options_; }

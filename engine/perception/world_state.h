@@ -15,7 +15,7 @@ struct TrackedBlock {
   double size_m = 0;
   Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // centre
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
-  int seen_by = 0;  // cameras that saw one of its tags this frame: 0, 1, 2
+  int seen_by = 0;     // cameras that saw one of its tags this frame: 0, 1, 2
   bool stale = false;  // not seen this frame: position is the last known
   // Not seen this frame, but seen again within StaleGapBridge's lag: the
   // position is interpolated between the sightings on either side of the

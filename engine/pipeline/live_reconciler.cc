@@ -38,15 +38,18 @@ namespace {
 std::vector<LiveAction> MergeByLead(const std::vector<LiveAction>& a, const std::vector<LiveAction>& b) {
   std::vector<LiveAction> out;
   out.reserve(a.size() + b.size());
-  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out),
-             [](const LiveAction& x, const LiveAction& y) { return x.action.lead_frame < y.action.lead_frame; });
+  std::merge(
+      a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out),
+      [](const LiveAction& x, const LiveAction& y) { return x.action.lead_frame < y.action.lead_frame; });
   return out;
 }
 
 }  // namespace
 
-LiveRecognitionFrame LiveReconciler::Update(const HammerFrame& live, const std::vector<RecognizedAction>& live_actions,
-                                            int lagged_frame, const std::vector<RecognizedAction>& confirmed) {
+LiveRecognitionFrame LiveReconciler::Update(const HammerFrame& live,
+                                            const std::vector<RecognizedAction>& live_actions,
+                                            int lagged_frame,
+                                            const std::vector<RecognizedAction>& confirmed) {
   LiveRecognitionFrame out;
   out.frame = live.frame;
   out.confidence = live.confidence;
@@ -58,8 +61,10 @@ LiveRecognitionFrame LiveReconciler::Update(const HammerFrame& live, const std::
     provisional.push_back({a, LiveActionStatus::kProvisional, false});
   }
   const size_t recorded_count = provisional.size();
-  for (const RecognizedAction& a : live.pending) provisional.push_back({a, LiveActionStatus::kProvisional, true});
-  for (const RecognizedAction& a : live.leading) provisional.push_back({a, LiveActionStatus::kProvisional, true});
+  for (const RecognizedAction& a : live.pending)
+    provisional.push_back({a, LiveActionStatus::kProvisional, true});
+  for (const RecognizedAction& a : live.leading)
+    provisional.push_back({a, LiveActionStatus::kProvisional, true});
 
   // Each confirmed action hides the first provisional one it matches, in
   // task order (one to one).

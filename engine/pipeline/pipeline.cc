@@ -172,7 +172,8 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
     const double live_start_s = ThreadCpuSeconds();
     const HammerFrame now = live_hammer_.Update(result.world, result.relevance);
     live_hammer_s = ThreadCpuSeconds() - live_start_s;
-    result.live = live_reconciler_.Update(now, live_hammer_.actions(), result.hammer.frame, recognizer_.actions());
+    result.live =
+        live_reconciler_.Update(now, live_hammer_.actions(), result.hammer.frame, recognizer_.actions());
   } else {
     result.live.frame = result.frame;
     for (const RecognizedAction& a : recognizer_.actions()) {
@@ -185,7 +186,8 @@ FrameResult Pipeline::Process(const StereoFrame& frame) {
   stage_times_.tracking_s = seen.tracking_cpu_s;
   stage_times_.flow_s = saliency_[0]->last_flow_cpu_s() + saliency_[1]->last_flow_cpu_s();
   stage_times_.saliency_s = saliency_[0]->last_cpu_s() + saliency_[1]->last_cpu_s() - stage_times_.flow_s +
-                            saliency_[0]->last_flow_upsample_cpu_s() + saliency_[1]->last_flow_upsample_cpu_s();
+                            saliency_[0]->last_flow_upsample_cpu_s() +
+                            saliency_[1]->last_flow_upsample_cpu_s();
   stage_times_.bridge_s = recognizer_.last_bridge_cpu_s();
   // Both HAMMERs: the lagged one and the zero-lag one of the live view.
   stage_times_.hammer_s = recognizer_.last_hammer_cpu_s() + live_hammer_s;
@@ -225,7 +227,8 @@ RecognitionSummary Pipeline::Finish() {
   for (const RecognizedAction& a : recognizer_.actions()) {
     final_live_.actions.push_back({a, LiveActionStatus::kConfirmed, false});
   }
-  RecognitionSummary summary = SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
+  RecognitionSummary summary =
+      SummarizeRecognition(recognizer_.actions(), relevance_.registrations(), frames_);
   AskRecognitionQuestions(recognizer_, options_, &summary);
   summary.start_desk = desk_watch_.start();
   summary.end_desk = desk_watch_.end();

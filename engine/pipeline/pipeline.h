@@ -18,8 +18,8 @@
 #include "engine/perception/stale_gap_bridge.h"
 #include "engine/perception/world_state.h"
 #include "engine/pipeline/lagged_recognizer.h"
-#include "engine/pipeline/live_reconciler.h"
 #include "engine/pipeline/live_recognition.h"
+#include "engine/pipeline/live_reconciler.h"
 #include "engine/relevance/relevance_frame.h"
 #include "engine/relevance/relevance_tracker.h"
 #include "engine/saliency/motion_saliency.h"
@@ -115,7 +115,7 @@ struct PipelineStageTimes {
 struct RecognitionSummary {
   std::vector<RecognizedAction> actions;
   std::vector<std::string> script;  // actions as "moveUp(1)", in order
-  std::vector<int> registered;  // sorted
+  std::vector<int> registered;      // sorted
   std::vector<RegistrationEvent> registrations;
   int frames = 0;
   // Where the recogniser is unsure (engine/hammer/questions.h): the script

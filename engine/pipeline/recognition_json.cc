@@ -26,7 +26,8 @@ std::string DescribeAction(const RecognizedAction& a) {
 }
 
 std::string DescribeQuestion(const Question& q) {
-  std::string text = q.kind + " question, frames " + std::to_string(q.begin_frame) + "-" + std::to_string(q.end_frame);
+  std::string text =
+      q.kind + " question, frames " + std::to_string(q.begin_frame) + "-" + std::to_string(q.end_frame);
   if (q.step >= 0) text += ", step " + std::to_string(q.step + 1);
   if (q.block >= 0) text += ", block " + std::to_string(q.block);
   text += ": " + q.why + "; readings:";

@@ -14,7 +14,8 @@ RelevanceFrame ReapplyRelevanceOptions(const RelevanceFrame& recorded, const Rel
   return out;
 }
 
-RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, const PipelineOptions& options) {
+RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames,
+                                     const PipelineOptions& options) {
   CheckOptionsOrThrow(options, "PipelineOptions");
   LaggedRecognizer recognizer(options.gap_bridge, options.hammer);
   std::vector<RegistrationEvent> registrations;
@@ -26,7 +27,8 @@ RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, c
     recognizer.Push(f.world, relevance);
   }
   recognizer.Finish();
-  RecognitionSummary summary = SummarizeRecognition(recognizer.actions(), registrations, static_cast<int>(frames.size()));
+  RecognitionSummary summary =
+      SummarizeRecognition(recognizer.actions(), registrations, static_cast<int>(frames.size()));
   AskRecognitionQuestions(recognizer, options, &summary);
   summary.start_desk = desk_watch.start();
   summary.end_desk = desk_watch.end();

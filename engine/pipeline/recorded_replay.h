@@ -14,7 +14,8 @@ namespace heed {
 // threshold are applied to the recorded TRVs and registrations (so the
 // ablations of `heed eval` can be replayed from a trace recorded with both
 // mechanisms on; a trace recorded with one off cannot bring it back).
-RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames, const PipelineOptions& options);
+RecognitionSummary RecognizeRecorded(const std::vector<RecordedFrame>& frames,
+                                     const PipelineOptions& options);
 
 // The recorded relevance of one frame under other relevance options (see
 // RecognizeRecorded).

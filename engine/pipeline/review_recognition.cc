@@ -49,12 +49,13 @@ void OverrideRegistrations(std::vector<RecordedFrame>* frames, const Registratio
   std::vector<bool> announced(o.added.size(), false);
   for (RecordedFrame& f : *frames) {
     RelevanceFrame& r = f.relevance;
-    r.registered.erase(std::remove_if(r.registered.begin(), r.registered.end(),
-                                      [&](int b) { return removed.count(b) > 0; }),
-                       r.registered.end());
-    r.new_registrations.erase(std::remove_if(r.new_registrations.begin(), r.new_registrations.end(),
-                                             [&](const RegistrationEvent& e) { return removed.count(e.block) > 0; }),
-                              r.new_registrations.end());
+    r.registered.erase(
+        std::remove_if(r.registered.begin(), r.registered.end(), [&](int b) { return removed.count(b) > 0; }),
+        r.registered.end());
+    r.new_registrations.erase(
+        std::remove_if(r.new_registrations.begin(), r.new_registrations.end(),
+                       [&](const RegistrationEvent& e) { return removed.count(e.block) > 0; }),
+        r.new_registrations.end());
     for (size_t i = 0; i < o.added.size(); ++i) {
       const RegistrationEvent& e = o.added[i];
       if (r.frame < e.frame) continue;
@@ -64,7 +65,7 @@ void OverrideRegistrations(std::vector<RecordedFrame>* frames, const Registratio
         // A block registered already (by its own shake) is not registered
         // twice.
         const bool already = std::any_of(r.new_registrations.begin(), r.new_registrations.end(),
-                                          [&](const RegistrationEvent& n) { return n.block == e.block; });
+                                         [&](const RegistrationEvent& n) { return n.block == e.block; });
         if (!already) r.new_registrations.push_back({e.block, r.frame, e.t_s != 0 ? e.t_s : r.t_s});
       }
     }

@@ -38,7 +38,8 @@ const nlohmann::json& At(const nlohmann::json& j, const char* key) {
 
 Eigen::Vector3d VectorFromJson(const nlohmann::json& j, const char* key) {
   const nlohmann::json& v = At(j, key);
-  if (!v.is_array() || v.size() != 3) throw std::runtime_error(std::string("\"") + key + "\" is not [x, y, z]");
+  if (!v.is_array() || v.size() != 3)
+    throw std::runtime_error(std::string("\"") + key + "\" is not [x, y, z]");
   return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
 
@@ -72,7 +73,8 @@ RecordedFrame FrameFromJson(const nlohmann::json& j) {
     m.id = At(jm, "id").get<int>();
     m.position_in_world = VectorFromJson(jm, "position");
     m.seen_by = At(jm, "seen_by").get<int>();
-    if (jm.contains("ray_origin")) m.ray_in_world = Ray3d{VectorFromJson(jm, "ray_origin"), VectorFromJson(jm, "ray_direction")};
+    if (jm.contains("ray_origin"))
+      m.ray_in_world = Ray3d{VectorFromJson(jm, "ray_origin"), VectorFromJson(jm, "ray_direction")};
     f.measurements.push_back(m);
     // The tracker puts a one-camera block on that camera's line, so the
     // line's direction is the measurement's.
@@ -97,7 +99,8 @@ RecordedFrame FrameFromJson(const nlohmann::json& j) {
     r.shake_start_frame[id] = static_cast<int>(start);
   }
   for (const nlohmann::json& je : At(jr, "new_registrations")) {
-    r.new_registrations.push_back({At(je, "block").get<int>(), At(je, "frame").get<int>(), At(je, "t_s").get<double>()});
+    r.new_registrations.push_back(
+        {At(je, "block").get<int>(), At(je, "frame").get<int>(), At(je, "t_s").get<double>()});
   }
   if (jr.contains("shakes_recognised")) {
     r.shakes_recognised = jr["shakes_recognised"].get<std::vector<int>>();
@@ -159,8 +162,8 @@ void SessionTraceWriter::Discard() {
 Status SessionTraceWriter::Open(const std::string& path) {
   Discard();
   path_ = path;
-  tmp_path_ = path + ".tmp." + std::to_string(::getpid()) + "." +
-              std::to_string(reinterpret_cast<uintptr_t>(this));
+  tmp_path_ =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(reinterpret_cast<uintptr_t>(this));
   frames_ = 0;
   error_ = Status::Ok();
   file_ = std::fopen(tmp_path_.c_str(), "wb");
@@ -193,7 +196,8 @@ Status SessionTraceWriter::Close() {
     Discard();
     return error_ = Status::Error(path_ + ": the trace has no frames; not written");
   }
-  const bool written = std::fputs("]}\n", file_) >= 0 && std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
+  const bool written =
+      std::fputs("]}\n", file_) >= 0 && std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
   const std::string why = written ? "" : std::strerror(errno);
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
@@ -226,7 +230,8 @@ Status ReadSessionTrace(const std::string& path, std::vector<RecordedFrame>* fra
   // type first, so such a file is refused like any other.
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
       doc["format"].get<std::string>() != kSessionTraceFormat) {
-    return Status::Error(path + ": not a session trace (expected \"format\": \"" + kSessionTraceFormat + "\")");
+    return Status::Error(path + ": not a session trace (expected \"format\": \"" + kSessionTraceFormat +
+                         "\")");
   }
   if (!doc.contains("frames") || !doc["frames"].is_array() || doc["frames"].empty()) {
     return Status::Error(path + ": \"frames\" is missing or empty");

@@ -25,8 +25,8 @@ struct RelevanceFrame {
   // maps: TRV_t = max(0, TRV_{t-1} + alpha * stimulus - gamma), and a block
   // not listed decays by gamma. Empty in traces written before it.
   std::map<int, double> stimulus;
-  std::vector<int> relevant;  // sorted ids: TRV over threshold, or registered
-  std::vector<int> registered;  // sorted ids registered so far
+  std::vector<int> relevant;                         // sorted ids: TRV over threshold, or registered
+  std::vector<int> registered;                       // sorted ids registered so far
   std::vector<RegistrationEvent> new_registrations;  // happened this frame
   // Blocks inside a shake episode this frame: their motion is a
   // registration gesture, not an action, so recognition ignores it.

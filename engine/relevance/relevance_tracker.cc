@@ -103,7 +103,8 @@ RegionSaliency MeasureRegion(const cv::Mat& saliency, const std::vector<cv::Poin
   return region;
 }
 
-RelevanceTracker::RelevanceTracker(const RelevanceOptions& options) : options_(options), integrator_(options_) {
+RelevanceTracker::RelevanceTracker(const RelevanceOptions& options)
+    : options_(options), integrator_(options_) {
   CheckOptionsOrThrow(options_, "RelevanceTracker");
 }
 
@@ -124,9 +125,8 @@ bool RelevanceTracker::SeenStill(const TrackedBlock& block, double t_s) {
     return false;  // hidden, or not seen long enough to say it stands still
   }
   for (const Observed& o : history) {
-    const double tolerance_m = (o.seen_by < 2 || block.seen_by < 2)
-                                   ? options_.still_displacement_one_camera_m
-                                   : options_.still_displacement_m;
+    const double tolerance_m = (o.seen_by < 2 || block.seen_by < 2) ? options_.still_displacement_one_camera_m
+                                                                    : options_.still_displacement_m;
     if ((o.position_in_world - block.position_in_world).norm() > tolerance_m) return false;
   }
   return true;
@@ -170,13 +170,11 @@ bool MeanFlowInRegion(const cv::Mat& flow, const std::vector<cv::Point2f>& hull,
 
 }  // namespace
 
-RelevanceFrame RelevanceTracker::Update(const WorldState& world,
-                                        const std::array<cv::Mat, 2>& saliency) {
+RelevanceFrame RelevanceTracker::Update(const WorldState& world, const std::array<cv::Mat, 2>& saliency) {
   return Update(world, saliency, {cv::Mat(), cv::Mat()});
 }
 
-RelevanceFrame RelevanceTracker::Update(const WorldState& world,
-                                        const std::array<cv::Mat, 2>& saliency,
+RelevanceFrame RelevanceTracker::Update(const WorldState& world, const std::array<cv::Mat, 2>& saliency,
                                         const std::array<cv::Mat, 2>& flow) {
   RelevanceFrame out;
   out.frame = world.frame;
@@ -216,10 +214,12 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     // camera; the block is shaking while any of them is in an episode.
     auto found = shake_.find(block.id);
     if (found == shake_.end()) {
-      found = shake_.emplace(block.id, BlockShake{ShakeDetector(options_.shake),
-                                                  {ShakeDetector(options_.image_shake),
-                                                   ShakeDetector(options_.image_shake)}})
-                  .first;
+      found =
+          shake_
+              .emplace(block.id,
+                       BlockShake{ShakeDetector(options_.shake),
+                                  {ShakeDetector(options_.image_shake), ShakeDetector(options_.image_shake)}})
+              .first;
     }
     BlockShake& shake = found->second;
     const bool observed = !block.stale && block.seen_by > 0;
@@ -233,11 +233,10 @@ RelevanceFrame RelevanceTracker::Update(const WorldState& world,
     const bool image_attributable = !(options_.attribute_to_moving_blocks && seen_still);
     for (int c = 0; c < 2; ++c) {
       Eigen::Vector3d mean_flow_px;
-      const bool valid = image_attributable &&
-                         MeanFlowInRegion(flow[c], block.image_hull[c], options_, &mean_flow_px);
+      const bool valid =
+          image_attributable && MeanFlowInRegion(flow[c], block.image_hull[c], options_, &mean_flow_px);
       if (valid) shake.image_displacement_px[c] += mean_flow_px;
-      updates[1 + c] =
-          shake.image[c].Update(world.frame, world.t_s, shake.image_displacement_px[c], valid);
+      updates[1 + c] = shake.image[c].Update(world.frame, world.t_s, shake.image_displacement_px[c], valid);
     }
     bool shaking = false, recognised = false;
     int start_frame = world.frame;

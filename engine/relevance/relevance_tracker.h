@@ -208,8 +208,7 @@ class RelevanceTracker {
   struct BlockShake {
     ShakeDetector world;
     std::array<ShakeDetector, 2> image;
-    std::array<Eigen::Vector3d, 2> image_displacement_px{Eigen::Vector3d::Zero(),
-                                                         Eigen::Vector3d::Zero()};
+    std::array<Eigen::Vector3d, 2> image_displacement_px{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     bool recognised_in_episode = false;
     // The last position fed to `world`, for the one-camera rule below.
     std::optional<Eigen::Vector3d> last_world_sample{};

@@ -67,8 +67,7 @@ std::vector<ShakeDetector::Reversal> ShakeDetector::FindReversals() const {
       const Eigen::Vector3d& before = window[i - 1]->position;
       const Eigen::Vector3d& here = window[i]->position;
       const Eigen::Vector3d& after = window[i + 1]->position;
-      if ((here - before).norm() > options_.min_swing_m &&
-          (here - after).norm() > options_.min_swing_m &&
+      if ((here - before).norm() > options_.min_swing_m && (here - after).norm() > options_.min_swing_m &&
           (before - after).norm() < 0.5 * options_.min_swing_m) {
         continue;
       }
@@ -168,9 +167,8 @@ ShakeUpdate ShakeDetector::Update(int frame, double t_s, const Eigen::Vector3d& 
     recognised_in_episode_ = false;
     // The first swing of the chain began about one half period before its
     // first reversal (the swing before it may be a lift, or noise).
-    const double half_period_s =
-        chain > 1 ? (reversals.back().t_s - reversals[chain_first].t_s) / (chain - 1)
-                  : options_.max_half_period_s;
+    const double half_period_s = chain > 1 ? (reversals.back().t_s - reversals[chain_first].t_s) / (chain - 1)
+                                           : options_.max_half_period_s;
     const double start_t_s = reversals[chain_first].t_s - half_period_s;
     episode_start_frame_ = reversals[chain_first].frame;
     for (const Sample& sample : samples_) {

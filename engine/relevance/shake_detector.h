@@ -52,10 +52,10 @@ struct ShakeOptions {
 
 // What the shake detector says about one frame of one block.
 struct ShakeUpdate {
-  bool shaking = false;             // inside a shake episode this frame
-  bool recognised_now = false;      // the episode reached min_reversals now
-  int episode_start_frame = -1;     // frame where the episode's first swing began
-  int reversals = 0;                // fast reversals in the current window
+  bool shaking = false;          // inside a shake episode this frame
+  bool recognised_now = false;   // the episode reached min_reversals now
+  int episode_start_frame = -1;  // frame where the episode's first swing began
+  int reversals = 0;             // fast reversals in the current window
 };
 
 // Shake detection for one block from its tracked 3-D positions. Frames where
@@ -68,8 +68,7 @@ class ShakeDetector {
 
   // Feeds one frame. `observed` is false when the position is not a fresh
   // measurement (stale track); the position is then ignored.
-  ShakeUpdate Update(int frame, double t_s, const Eigen::Vector3d& position_in_world,
-                     bool observed);
+  ShakeUpdate Update(int frame, double t_s, const Eigen::Vector3d& position_in_world, bool observed);
 
   bool in_episode() const { return in_episode_; }
 

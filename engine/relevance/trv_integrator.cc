@@ -25,7 +25,9 @@ namespace {
 
 // Either the sighting or the anchor it is compared with is one camera's (a
 // stale block counts as unseen): its depth is unsure by a few centimetres.
-bool OneCamera(int anchor_seen_by, const TrackedBlock& block) { return block.seen_by < 2 || anchor_seen_by < 2; }
+bool OneCamera(int anchor_seen_by, const TrackedBlock& block) {
+  return block.seen_by < 2 || anchor_seen_by < 2;
+}
 
 }  // namespace
 
@@ -48,7 +50,8 @@ bool TrvIntegrator::Displaced(const Run& run, const TrackedBlock& block) const {
 bool TrvIntegrator::SlidBeyondAKnock(const Run& run, const TrackedBlock& block) const {
   if (!confirm_deliberate_ || !run.has_anchor) return false;
   const bool one_camera = OneCamera(run.anchor_seen_by, block);
-  return (block.position_in_world - run.anchor_m).head<2>().norm() > (one_camera ? reach_one_camera_m_ : reach_m_);
+  return (block.position_in_world - run.anchor_m).head<2>().norm() >
+         (one_camera ? reach_one_camera_m_ : reach_m_);
 }
 
 double TrvIntegrator::Update(const TrackedBlock& block, double stimulus, double t_s) {

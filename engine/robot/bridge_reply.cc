@@ -88,7 +88,8 @@ Envelope ReadEnvelope(const std::string& text, const std::string& id, std::initi
     }
   }
   e.kind = Envelope::Kind::kMalformed;
-  e.text = std::string("unexpected reply from the robot to ") + request + ": op \"" + Excerpt(e.op, 80) + "\"";
+  e.text =
+      std::string("unexpected reply from the robot to ") + request + ": op \"" + Excerpt(e.op, 80) + "\"";
   return e;
 }
 
@@ -98,10 +99,17 @@ template <typename Reply>
 bool TookEnvelope(const Envelope& e, Reply* r) {
   using Kind = typename Reply::Kind;
   switch (e.kind) {
-    case Envelope::Kind::kThis: return false;
-    case Envelope::Kind::kMalformed: r->kind = Kind::kMalformed; break;
-    case Envelope::Kind::kBridgeError: r->kind = Kind::kBridgeError; break;
-    case Envelope::Kind::kOther: r->kind = Kind::kOther; break;
+    case Envelope::Kind::kThis:
+      return false;
+    case Envelope::Kind::kMalformed:
+      r->kind = Kind::kMalformed;
+      break;
+    case Envelope::Kind::kBridgeError:
+      r->kind = Kind::kBridgeError;
+      break;
+    case Envelope::Kind::kOther:
+      r->kind = Kind::kOther;
+      break;
   }
   r->text = e.text;
   return true;
@@ -126,8 +134,9 @@ GoalReply ReadGoalReply(const std::string& text, const std::string& goal_id) {
     if (!values.is_object() || !Int32(values, rosbridge::kFieldStep, &p.step) ||
         !Int32(values, rosbridge::kFieldTotal, &p.total) || !values.contains(rosbridge::kFieldState) ||
         !values[rosbridge::kFieldState].is_string() || !OptionalString(values, rosbridge::kFieldAction)) {
-      return malformed("malformed feedback: expected {step: int32, total: int32, action: string, state: string}, got " +
-                       Excerpt(WriteRosbridgeMessage(values), 200));
+      return malformed(
+          "malformed feedback: expected {step: int32, total: int32, action: string, state: string}, got " +
+          Excerpt(WriteRosbridgeMessage(values), 200));
     }
     p.action = JsonString(values, rosbridge::kFieldAction);
     p.state = values[rosbridge::kFieldState].get<std::string>();
@@ -139,7 +148,8 @@ GoalReply ReadGoalReply(const std::string& text, const std::string& goal_id) {
   // package not installed) comes as result false with the reason as a string
   // and status absent or 0.
   const bool has_result_flag = m.contains("result") && m["result"].is_boolean();
-  if (m.contains("result") && !has_result_flag) return malformed("malformed result: \"result\" is not a boolean");
+  if (m.contains("result") && !has_result_flag)
+    return malformed("malformed result: \"result\" is not a boolean");
   if (values.is_string()) {
     if (has_result_flag && !m["result"].get<bool>()) {
       r.kind = GoalReply::Kind::kBridgeFailure;
@@ -151,7 +161,8 @@ GoalReply ReadGoalReply(const std::string& text, const std::string& goal_id) {
   }
   if (!Int32(m, "status", &r.status) || !values.is_object() || !values.contains(rosbridge::kFieldSuccess) ||
       !values[rosbridge::kFieldSuccess].is_boolean() || !OptionalString(values, rosbridge::kFieldMessage) ||
-      (values.contains(rosbridge::kFieldFailedStep) && !Int32(values, rosbridge::kFieldFailedStep, &r.failed_step)) ||
+      (values.contains(rosbridge::kFieldFailedStep) &&
+       !Int32(values, rosbridge::kFieldFailedStep, &r.failed_step)) ||
       !OptionalString(values, rosbridge::kFieldDeskJson)) {
     return malformed(
         "malformed result: expected status and values {success: bool, message: string, failed_step: int32, "
@@ -190,7 +201,8 @@ ServiceReply ReadServiceReply(const std::string& text, const std::string& reques
     r.text = values.is_string() ? values.get<std::string>() : Excerpt(WriteRosbridgeMessage(values), 200);
     return r;
   }
-  if (!values.is_object() || !values.contains(rosbridge::kFieldOk) || !values[rosbridge::kFieldOk].is_boolean() ||
+  if (!values.is_object() || !values.contains(rosbridge::kFieldOk) ||
+      !values[rosbridge::kFieldOk].is_boolean() ||
       (values.contains(rosbridge::kFieldStep) && !Int32(values, rosbridge::kFieldStep, &r.step)) ||
       !OptionalString(values, rosbridge::kFieldReason)) {
     return malformed("malformed CheckTask response: expected {ok: bool, step: int32, reason: string}, got " +

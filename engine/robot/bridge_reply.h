@@ -8,7 +8,7 @@ namespace heed {
 
 // One feedback message of a running goal.
 struct StepProgress {
-  int step = 0;   // 1-based
+  int step = 0;  // 1-based
   int total = 0;
   std::string action;  // "moveUp(1)"
   std::string state;   // "started" or "done"
@@ -46,7 +46,7 @@ struct ServiceReply {
   enum class Kind { kOther, kVerdict, kBridgeFailure, kBridgeError, kMalformed };
   Kind kind = Kind::kOther;
   std::string text;
-  bool ok = false;     // for kVerdict: CheckTask's response
+  bool ok = false;  // for kVerdict: CheckTask's response
   int step = 0;
   std::string reason;
 };

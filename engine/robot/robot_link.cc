@@ -88,10 +88,12 @@ std::string BridgeFailureHint(const std::string& reason, const std::string& what
   if (reason.find("rejected") != std::string::npos) {
     return " (the robot's action server rejected the goal, as one busy with another goal does)";
   }
-  if (reason.find("No action server") != std::string::npos || reason.find("does not exist") != std::string::npos) {
+  if (reason.find("No action server") != std::string::npos ||
+      reason.find("does not exist") != std::string::npos) {
     return " (is the robot's " + what + " up? docs/robot-link.md, \"The robot side\")";
   }
-  if (reason.find("No module named") != std::string::npos || reason.find("heed_interfaces") != std::string::npos) {
+  if (reason.find("No module named") != std::string::npos ||
+      reason.find("heed_interfaces") != std::string::npos) {
     return " (the robot's workspace lacks the package heed_interfaces: build and source it before starting "
            "rosbridge, docs/robot-link.md)";
   }
@@ -154,7 +156,8 @@ struct RobotLink::Impl {
   int serial = 0;
 
   std::string NextId(const std::string& what) {
-    return what + ":heed:" + std::to_string(QCoreApplication::applicationPid()) + ":" + std::to_string(++serial);
+    return what + ":heed:" + std::to_string(QCoreApplication::applicationPid()) + ":" +
+           std::to_string(++serial);
   }
   void SendText(const std::string& text) { socket.sendTextMessage(QString::fromStdString(text)); }
 
@@ -193,8 +196,8 @@ static bool Outgoing(const ApprovedTask& task, const std::function<Json(const st
   return true;
 }
 
-
-RobotLink::RobotLink(RobotLinkOptions options) : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
+RobotLink::RobotLink(RobotLinkOptions options)
+    : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
   std::string error;
   if (!options_.Check(&error)) throw std::invalid_argument("RobotLinkOptions: " + error);
 }
@@ -236,8 +239,9 @@ LinkStatus RobotLink::Connect(std::string* message) {
   }
   impl_->socket.abort();
   if (message) {
-    *message = "robot unreachable at " + options_.url + " after " + std::to_string(options_.connect_attempts) +
-               " attempt(s): " + last_error + " (is the robot's rosbridge server, or `heed simon-sim`, running?)";
+    *message = "robot unreachable at " + options_.url + " after " +
+               std::to_string(options_.connect_attempts) + " attempt(s): " + last_error +
+               " (is the robot's rosbridge server, or `heed simon-sim`, running?)";
   }
   return LinkStatus::kUnreachable;
 }
@@ -246,15 +250,16 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
   CheckResult result;
   const std::string id = impl_->NextId(std::string("call_service:") + rosbridge::kCheckTaskService);
   std::string text, why;
-  if (!Outgoing(task,
-                [&](const std::string& task_json) {
-                  return Json{{"op", "call_service"},
-                              {"id", id},
-                              {"service", rosbridge::kCheckTaskService},
-                              {"type", rosbridge::kCheckTaskType},
-                              {"args", {{rosbridge::kFieldTaskJson, task_json}}}};
-                },
-                &text, &why)) {
+  if (!Outgoing(
+          task,
+          [&](const std::string& task_json) {
+            return Json{{"op", "call_service"},
+                        {"id", id},
+                        {"service", rosbridge::kCheckTaskService},
+                        {"type", rosbridge::kCheckTaskType},
+                        {"args", {{rosbridge::kFieldTaskJson, task_json}}}};
+          },
+          &text, &why)) {
     result.status = LinkStatus::kBadRequest;
     result.message = "dry run not asked: " + why;
     return result;
@@ -282,8 +287,9 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
       case ServiceReply::Kind::kBridgeError:
         return finish(LinkStatus::kFailed, r.text);
       case ServiceReply::Kind::kBridgeFailure:
-        return finish(LinkStatus::kBridgeFailure, "the robot's rosbridge server could not run the dry run: " + r.text +
-                                                      BridgeFailureHint(r.text, "service /simon/check_task"));
+        return finish(LinkStatus::kBridgeFailure,
+                      "the robot's rosbridge server could not run the dry run: " + r.text +
+                          BridgeFailureHint(r.text, "service /simon/check_task"));
       case ServiceReply::Kind::kVerdict:
         break;
     }
@@ -316,26 +322,29 @@ CheckResult RobotLink::Check(const ApprovedTask& task) {
   } else {
     impl_->socket.abort();
     result.status = LinkStatus::kTimeout;
-    result.message = "the robot did not answer the dry run within " + Seconds(options_.reply_timeout_s) + " s";
+    result.message =
+        "the robot did not answer the dry run within " + Seconds(options_.reply_timeout_s) + " s";
   }
   return result;
 }
 
-SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(const StepProgress&)>& on_step) {
+SendResult RobotLink::Send(const ApprovedTask& task,
+                           const std::function<void(const StepProgress&)>& on_step) {
   SendResult result;
   impl_->cancel = false;
   const std::string id = impl_->NextId(std::string("send_action_goal:") + rosbridge::kExecuteTaskAction);
   std::string text, why;
-  if (!Outgoing(task,
-                [&](const std::string& task_json) {
-                  return Json{{"op", "send_action_goal"},
-                              {"id", id},
-                              {"action", rosbridge::kExecuteTaskAction},
-                              {"action_type", rosbridge::kExecuteTaskType},
-                              {"args", {{rosbridge::kFieldTaskJson, task_json}}},
-                              {"feedback", true}};
-                },
-                &text, &why)) {
+  if (!Outgoing(
+          task,
+          [&](const std::string& task_json) {
+            return Json{{"op", "send_action_goal"},
+                        {"id", id},
+                        {"action", rosbridge::kExecuteTaskAction},
+                        {"action_type", rosbridge::kExecuteTaskType},
+                        {"args", {{rosbridge::kFieldTaskJson, task_json}}},
+                        {"feedback", true}};
+          },
+          &text, &why)) {
     result.status = LinkStatus::kBadRequest;
     result.message = "not sent: " + why;
     return result;
@@ -348,8 +357,8 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
   text.clear();
   const std::string n_steps = std::to_string(task.steps.size());
   ReplyWait wait(&impl_->socket);
-  bool heard = false;           // any message of this goal
-  bool user_cancel = false;     // the cancel came from Cancel(), not from the timeout
+  bool heard = false;        // any message of this goal
+  bool user_cancel = false;  // the cancel came from Cancel(), not from the timeout
   StepProgress last;
   auto send_cancel = [&] {
     result.cancel_sent = true;
@@ -373,7 +382,7 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
   };
   auto step_name = [&](int k) {
     return k >= 1 && k <= static_cast<int>(task.steps.size()) ? " (" + task.steps[k - 1].ToString() + ")"
-                                                               : std::string();
+                                                              : std::string();
   };
   auto on_message = [&](const std::string& message) {
     if (wait.done) return;
@@ -386,8 +395,9 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
       case GoalReply::Kind::kBridgeError:
         return finish(LinkStatus::kFailed, r.text);
       case GoalReply::Kind::kBridgeFailure:
-        return finish(LinkStatus::kBridgeFailure, "the robot's rosbridge server could not run the goal: " + r.text +
-                                                      BridgeFailureHint(r.text, "action server /simon/execute_task"));
+        return finish(LinkStatus::kBridgeFailure,
+                      "the robot's rosbridge server could not run the goal: " + r.text +
+                          BridgeFailureHint(r.text, "action server /simon/execute_task"));
       case GoalReply::Kind::kFeedback:
         heard = true;
         wait.Heard();
@@ -406,17 +416,19 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
     }
     if (r.status == rosbridge::kStatusCanceled) {
       // Simon says how far it got; another robot may not.
-      return finish(LinkStatus::kCanceled, !r.message.empty() ? r.message
-                                                              : "canceled after " + std::to_string(result.steps_done) +
-                                                                    " of " + n_steps + " steps");
+      return finish(LinkStatus::kCanceled, !r.message.empty()
+                                               ? r.message
+                                               : "canceled after " + std::to_string(result.steps_done) +
+                                                     " of " + n_steps + " steps");
     }
     if (r.status == rosbridge::kStatusSucceeded && r.success) {
       if (result.cancel_sent) {
-        return finish(LinkStatus::kCancelTooLate,
-                      "the cancel came too late: the robot carried out all " + n_steps +
-                          " steps (the cancel went out after step " + std::to_string(result.cancel_after_step) +
-                          "; a rosbridge server with send_action_goals_in_new_thread:=false reads it only after "
-                          "the goal ends)");
+        return finish(
+            LinkStatus::kCancelTooLate,
+            "the cancel came too late: the robot carried out all " + n_steps +
+                " steps (the cancel went out after step " + std::to_string(result.cancel_after_step) +
+                "; a rosbridge server with send_action_goals_in_new_thread:=false reads it only after "
+                "the goal ends)");
       }
       return finish(LinkStatus::kOk, "the robot carried out all " + n_steps + " steps");
     }
@@ -437,13 +449,15 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
     // The robot fell silent: ask it to cancel and wait for its answer before
     // closing (closing at once would drop the queued cancel, and rosbridge
     // does not cancel a goal whose client left).
-    const std::string where = last.step > 0 ? " during step " + std::to_string(last.step) + " of " +
-                                                  std::to_string(last.total) + step_name(last.step) + ", " + last.state
-                                            : " before the first step";
+    const std::string where = last.step > 0
+                                  ? " during step " + std::to_string(last.step) + " of " +
+                                        std::to_string(last.total) + step_name(last.step) + ", " + last.state
+                                  : " before the first step";
     timeout_message = "no reply from the robot within " + Seconds(options_.reply_timeout_s) + " s" + where;
     if (!heard) {
-      timeout_message += " (no message at all for the goal: is the action server /simon/execute_task up? an older "
-                         "rosbridge server does not answer a goal the action server rejected, as a busy robot does)";
+      timeout_message +=
+          " (no message at all for the goal: is the action server /simon/execute_task up? an older "
+          "rosbridge server does not answer a goal the action server rejected, as a busy robot does)";
     }
     if (connected()) {
       send_cancel();
@@ -454,8 +468,9 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
   if (!timeout_message.empty()) {
     std::string after;
     if (wait.done) {
-      after = result.status == LinkStatus::kCanceled ? "; asked it to cancel: " + result.message
-                                                     : "; asked it to cancel; it then answered: " + result.message;
+      after = result.status == LinkStatus::kCanceled
+                  ? "; asked it to cancel: " + result.message
+                  : "; asked it to cancel; it then answered: " + result.message;
     } else if (wait.lost) {
       after = "; asked it to cancel, and the connection dropped";
     } else {
@@ -471,27 +486,29 @@ SendResult RobotLink::Send(const ApprovedTask& task, const std::function<void(co
     if (result.status == LinkStatus::kMalformedReply) impl_->socket.abort();
     return result;
   }
-  const std::string where = last.step > 0 ? " during step " + std::to_string(last.step) + " of " +
-                                                std::to_string(last.total) + step_name(last.step) + ", " + last.state
-                                          : " before the first step";
+  const std::string where = last.step > 0
+                                ? " during step " + std::to_string(last.step) + " of " +
+                                      std::to_string(last.total) + step_name(last.step) + ", " + last.state
+                                : " before the first step";
   if (wait.lost) {
     const bool too_big = impl_->socket.closeCode() == QWebSocketProtocol::CloseCodeTooMuchData;
     result.status = LinkStatus::kConnectionLost;
-    result.message = "connection to the robot at " + options_.url + " lost" + where + "; " +
-                     std::to_string(result.steps_done) + " step(s) reported done" +
-                     (result.cancel_sent ? ", a cancel sent after step " + std::to_string(result.cancel_after_step)
-                                         : std::string()) +
-                     (too_big ? " (it sent a message over the " + std::to_string(rosbridge::kMaxMessageBytes) +
-                                    " bytes Heed accepts)"
-                              : std::string()) +
-                     " (check the desk before resending)";
+    result.message =
+        "connection to the robot at " + options_.url + " lost" + where + "; " +
+        std::to_string(result.steps_done) + " step(s) reported done" +
+        (result.cancel_sent ? ", a cancel sent after step " + std::to_string(result.cancel_after_step)
+                            : std::string()) +
+        (too_big ? " (it sent a message over the " + std::to_string(rosbridge::kMaxMessageBytes) +
+                       " bytes Heed accepts)"
+                 : std::string()) +
+        " (check the desk before resending)";
     return result;
   }
   // The cancel's deadline passed with no result (user_cancel).
   (void)user_cancel;
   result.status = LinkStatus::kCancelNotConfirmed;
-  result.message = "asked the robot to cancel after step " + std::to_string(result.cancel_after_step) + " of " +
-                   n_steps + "; no result within " + Seconds(options_.cancel_wait_s) + " s, " +
+  result.message = "asked the robot to cancel after step " + std::to_string(result.cancel_after_step) +
+                   " of " + n_steps + "; no result within " + Seconds(options_.cancel_wait_s) + " s, " +
                    std::to_string(result.steps_done) +
                    " step(s) reported done since: the robot may still be moving (a rosbridge server with "
                    "send_action_goals_in_new_thread:=false reads a cancel only after the goal ends)";

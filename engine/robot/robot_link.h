@@ -14,20 +14,20 @@ namespace heed {
 // value (and `heed send` its own exit status, app/send_command.cc).
 enum class LinkStatus {
   kOk,
-  kBadRequest,      // not the robot's doing: a bad URL, a task that does not serialise
-  kUnreachable,     // no connection could be made
-  kConnectionLost,  // the connection dropped while waiting for the robot
-  kRefused,         // the robot refused a step (or the dry run found one it cannot do)
-  kMalformedReply,  // a reply that is not rosbridge JSON, or not what was asked for
-  kTimeout,         // no reply within RobotLinkOptions::reply_timeout_s
-  kCanceled,        // the goal was canceled (Cancel()): the robot confirmed it
-  kFailed,          // the robot reported a failure that is none of the above
-  kBridgeFailure,   // the robot's rosbridge server could not run the goal or the dry run, with its
-                    // reason: no action server, the goal rejected (a busy robot), heed_interfaces
-                    // not installed
+  kBadRequest,          // not the robot's doing: a bad URL, a task that does not serialise
+  kUnreachable,         // no connection could be made
+  kConnectionLost,      // the connection dropped while waiting for the robot
+  kRefused,             // the robot refused a step (or the dry run found one it cannot do)
+  kMalformedReply,      // a reply that is not rosbridge JSON, or not what was asked for
+  kTimeout,             // no reply within RobotLinkOptions::reply_timeout_s
+  kCanceled,            // the goal was canceled (Cancel()): the robot confirmed it
+  kFailed,              // the robot reported a failure that is none of the above
+  kBridgeFailure,       // the robot's rosbridge server could not run the goal or the dry run, with its
+                        // reason: no action server, the goal rejected (a busy robot), heed_interfaces
+                        // not installed
   kCancelNotConfirmed,  // Cancel() was sent, and no result came within cancel_wait_s: the robot may
                         // still be moving
-  kCancelTooLate,   // Cancel() was sent, but the robot carried out every step before it read it
+  kCancelTooLate,       // Cancel() was sent, but the robot carried out every step before it read it
 };
 // "ok", "bad request", "unreachable", ...
 const char* LinkStatusName(LinkStatus status);
@@ -63,8 +63,8 @@ struct SendResult {
   int failed_step = 0;  // 1-based, 0 when no step failed
   int steps_done = 0;   // steps the robot reported "done"
   bool has_desk = false;
-  TaskDesk desk;        // the robot's final desk, when it sent one
-  bool cancel_sent = false;  // a cancel_action_goal went out (Cancel(), or the reply timeout)
+  TaskDesk desk;              // the robot's final desk, when it sent one
+  bool cancel_sent = false;   // a cancel_action_goal went out (Cancel(), or the reply timeout)
   int cancel_after_step = 0;  // steps reported done when it went out
   bool ok() const { return status == LinkStatus::kOk; }
 };
@@ -72,7 +72,7 @@ struct SendResult {
 struct CheckResult {
   LinkStatus status = LinkStatus::kFailed;  // kOk when the robot can do the task
   std::string message;
-  int step = 0;  // the step it cannot do (1-based), 0 when none
+  int step = 0;        // the step it cannot do (1-based), 0 when none
   std::string reason;  // the robot's reason
   bool ok() const { return status == LinkStatus::kOk; }
 };

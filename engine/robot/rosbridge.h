@@ -47,17 +47,17 @@ inline constexpr long long kMaxMessageBytes = 10LL * 1024 * 1024;
 // The field names of heed_interfaces (heed_interfaces/action/ExecuteTask.action,
 // srv/CheckTask.srv); the test heed_robot_interface_test reads those files
 // and checks these, and what the client and simon-sim send, against them.
-inline constexpr char kFieldTaskJson[] = "task_json";        // goal, request: string
-inline constexpr char kFieldSuccess[] = "success";           // result: bool
-inline constexpr char kFieldMessage[] = "message";           // result: string
-inline constexpr char kFieldFailedStep[] = "failed_step";    // result: int32
-inline constexpr char kFieldDeskJson[] = "desk_json";        // result: string
-inline constexpr char kFieldStep[] = "step";                 // feedback, response: int32
-inline constexpr char kFieldTotal[] = "total";               // feedback: int32
-inline constexpr char kFieldAction[] = "action";             // feedback: string
-inline constexpr char kFieldState[] = "state";               // feedback: string
-inline constexpr char kFieldOk[] = "ok";                     // response: bool
-inline constexpr char kFieldReason[] = "reason";             // response: string
+inline constexpr char kFieldTaskJson[] = "task_json";      // goal, request: string
+inline constexpr char kFieldSuccess[] = "success";         // result: bool
+inline constexpr char kFieldMessage[] = "message";         // result: string
+inline constexpr char kFieldFailedStep[] = "failed_step";  // result: int32
+inline constexpr char kFieldDeskJson[] = "desk_json";      // result: string
+inline constexpr char kFieldStep[] = "step";               // feedback, response: int32
+inline constexpr char kFieldTotal[] = "total";             // feedback: int32
+inline constexpr char kFieldAction[] = "action";           // feedback: string
+inline constexpr char kFieldState[] = "state";             // feedback: string
+inline constexpr char kFieldOk[] = "ok";                   // response: bool
+inline constexpr char kFieldReason[] = "reason";           // response: string
 
 }  // namespace rosbridge
 }  // namespace heed

@@ -23,7 +23,8 @@ using Json = nlohmann::json;
 int Ms(double s) { return static_cast<int>(s * 1000.0 + 0.5); }
 
 bool ParseCount(const std::string& text, int* out) {
-  if (text.empty() || text.size() > 6 || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  if (text.empty() || text.size() > 6 || text.find_first_not_of("0123456789") != std::string::npos)
+    return false;
   *out = std::stoi(text);
   return *out >= 1;
 }
@@ -47,7 +48,8 @@ Status ParseSimonFault(const std::string& text, SimonFault* fault) {
   const std::string value = colon == std::string::npos ? "" : text.substr(colon + 1);
   if (kind == "drop-after" || kind == "refuse") {
     f.kind = kind == "refuse" ? SimonFault::Kind::kRefuse : SimonFault::Kind::kDropAfter;
-    if (!ParseCount(value, &f.step)) return Status::Error("--fault " + text + ": expected " + kind + ":K with a step K >= 1");
+    if (!ParseCount(value, &f.step))
+      return Status::Error("--fault " + text + ": expected " + kind + ":K with a step K >= 1");
   } else if (kind == "slow") {
     f.kind = SimonFault::Kind::kSlow;
     try {
@@ -90,7 +92,7 @@ struct SimonServer::Impl {
   // One client and its reader (rosbridge's per-client incoming queue).
   struct Client {
     int serial = 0;
-    QPointer<QWebSocket> socket;                   // a WebSocket client, or
+    QPointer<QWebSocket> socket;                    // a WebSocket client, or
     std::function<void(const std::string&)> local;  // an in-process one
     bool open = true;
     // A goal runs on this client's reader (BridgeThreads::kShared): what it
@@ -106,8 +108,8 @@ struct SimonServer::Impl {
   struct Goal {
     bool active = false;
     int serial = 0;
-    Json id;              // the goal's "id", echoed as the client sent it
-    std::string id_text;  // for the log
+    Json id;                // the goal's "id", echoed as the client sent it
+    std::string id_text;    // for the log
     bool feedback = false;  // the goal's "feedback" flag (protocol default false)
     std::shared_ptr<Client> client;
     ApprovedTask task;
@@ -150,7 +152,8 @@ struct SimonServer::Impl {
   // message to the client), simon-sim logs and, when lenient, answers with
   // a status message.
   void Silent(const std::shared_ptr<Client>& c, const Json& id, const char* level, const std::string& what) {
-    Log(c->Name() + ": " + what + (options.lenient ? "" : " (logged only; a rosbridge server sends nothing)"));
+    Log(c->Name() + ": " + what +
+        (options.lenient ? "" : " (logged only; a rosbridge server sends nothing)"));
     if (options.lenient) Reply(c, Json{{"op", "status"}, {"id", id}, {"level", level}, {"msg", what}});
   }
 
@@ -158,7 +161,11 @@ struct SimonServer::Impl {
   void GoalFailure(const std::shared_ptr<Client>& c, const Json& id, const std::string& action,
                    const std::string& reason) {
     Log(c->Name() + ": goal " + Excerpt(WriteRosbridgeMessage(id), 80) + " not run: " + reason);
-    Reply(c, Json{{"op", "action_result"}, {"id", id}, {"action", action}, {"values", reason}, {"status", 0},
+    Reply(c, Json{{"op", "action_result"},
+                  {"id", id},
+                  {"action", action},
+                  {"values", reason},
+                  {"status", 0},
                   {"result", false}});
   }
 
@@ -169,8 +176,9 @@ struct SimonServer::Impl {
       return Status::Ok();
     }
     if (!task.desk.HasPositions()) {
-      return Status::Error("the task script's desk has no block positions, and simon-sim was started without "
-                           "--scenario: Simon does not know where the blocks stand");
+      return Status::Error(
+          "the task script's desk has no block positions, and simon-sim was started without "
+          "--scenario: Simon does not know where the blocks stand");
     }
     if (Status s = CheckSimonDesk(task.desk, options.world); !s.ok()) {
       return Status::Error("the task script's desk is not one Simon can start from: " + s.message());
@@ -181,11 +189,12 @@ struct SimonServer::Impl {
 
   static Status ReadTask(const Json& m, const std::string& what, ApprovedTask* task) {
     const Json* args = ArgsObject(m);
-    if (!args || !args->contains(rosbridge::kFieldTaskJson) || !(*args)[rosbridge::kFieldTaskJson].is_string()) {
+    if (!args || !args->contains(rosbridge::kFieldTaskJson) ||
+        !(*args)[rosbridge::kFieldTaskJson].is_string()) {
       return Status::Error(what + ": args: expected {\"task_json\": string}");
     }
-    TaskScriptResult parsed = ParseTaskScriptJson((*args)[rosbridge::kFieldTaskJson].get<std::string>(),
-                                                  what + " task_json");
+    TaskScriptResult parsed =
+        ParseTaskScriptJson((*args)[rosbridge::kFieldTaskJson].get<std::string>(), what + " task_json");
     if (!parsed.status.ok()) return parsed.status;
     *task = std::move(parsed.task);
     return Status::Ok();
@@ -260,7 +269,8 @@ struct SimonServer::Impl {
     const size_t k = goal.next;
     if (k == goal.task.steps.size()) {
       Status finished = goal.world->Finish();
-      if (!finished.ok()) return EndGoal(rosbridge::kStatusAborted, false, finished.message(), static_cast<int>(k));
+      if (!finished.ok())
+        return EndGoal(rosbridge::kStatusAborted, false, finished.message(), static_cast<int>(k));
       return EndGoal(rosbridge::kStatusSucceeded, true, "carried out " + std::to_string(k) + " step(s)", 0);
     }
     Feedback(k, "started");
@@ -306,7 +316,8 @@ struct SimonServer::Impl {
     // before any goal exists, and the protocol only logs it.
     for (const char* field : {"action", "action_type"}) {
       if (!m.contains(field) || !m[field].is_string()) {
-        return Silent(c, id, "error", std::string("send_action_goal: expected a string for field \"") + field + "\"");
+        return Silent(c, id, "error",
+                      std::string("send_action_goal: expected a string for field \"") + field + "\"");
       }
     }
     const std::string action = m["action"].get<std::string>();
@@ -333,7 +344,8 @@ struct SimonServer::Impl {
     }
     if (options.fault.kind == SimonFault::Kind::kMalformed) {
       Log("injected fault: answering goal " + id_text + " with a malformed message");
-      Reply(c, "{\"op\": \"action_feedback\", \"id\": " + WriteRosbridgeMessage(id) + ", \"values\": {\"step\": 1,");
+      Reply(c, "{\"op\": \"action_feedback\", \"id\": " + WriteRosbridgeMessage(id) +
+                   ", \"values\": {\"step\": 1,");
       return;
     }
     ApprovedTask task;
@@ -376,8 +388,9 @@ struct SimonServer::Impl {
     // cancel_action_goal.py finds the goal by its id among the goals the
     // bridge runs; one that has ended is gone, and nothing is sent.
     if (!goal.active || goal.client != c || goal.id != id) {
-      return Silent(c, id, "warning",
-                    "cancel_action_goal: no running goal " + Excerpt(WriteRosbridgeMessage(id), 80) + " to cancel");
+      return Silent(
+          c, id, "warning",
+          "cancel_action_goal: no running goal " + Excerpt(WriteRosbridgeMessage(id), 80) + " to cancel");
     }
     EndGoal(rosbridge::kStatusCanceled, false,
             "canceled after " + std::to_string(goal.next) + " of " + std::to_string(goal.task.steps.size()) +
@@ -394,13 +407,18 @@ struct SimonServer::Impl {
     const std::string service = m["service"].get<std::string>();
     auto failure = [&](const std::string& reason) {
       Log(c->Name() + ": call " + id_text + " failed: " + reason);
-      Reply(c, Json{{"op", "service_response"}, {"id", id}, {"service", service}, {"values", reason}, {"result", false}});
+      Reply(c, Json{{"op", "service_response"},
+                    {"id", id},
+                    {"service", service},
+                    {"values", reason},
+                    {"result", false}});
     };
     if (service != rosbridge::kCheckTaskService) {
       return failure("Service " + Excerpt(service, 200) + " does not exist" +
                      (options.lenient ? std::string("; Simon serves ") + rosbridge::kCheckTaskService : ""));
     }
-    if (m.contains("type") && !(m["type"].is_string() && m["type"].get<std::string>() == rosbridge::kCheckTaskType)) {
+    if (m.contains("type") &&
+        !(m["type"].is_string() && m["type"].get<std::string>() == rosbridge::kCheckTaskType)) {
       const std::string type = m["type"].is_string() ? m["type"].get<std::string>() : std::string();
       return failure("No module named '" + Excerpt(type.substr(0, type.find('/')), 200) + "'");
     }
@@ -414,7 +432,8 @@ struct SimonServer::Impl {
     if (s.ok()) s = StartDesk(task, &desk);
     Json values;
     if (!s.ok()) {
-      values = {{rosbridge::kFieldOk, false}, {rosbridge::kFieldStep, 0}, {rosbridge::kFieldReason, s.message()}};
+      values = {
+          {rosbridge::kFieldOk, false}, {rosbridge::kFieldStep, 0}, {rosbridge::kFieldReason, s.message()}};
     } else {
       DryRunResult r = DryRun(SimonWorld(desk, options.world), task.steps);
       values = {{rosbridge::kFieldOk, r.status.ok()},
@@ -426,7 +445,11 @@ struct SimonServer::Impl {
              ? std::string("ok")
              : "step " + std::to_string(values[rosbridge::kFieldStep].get<int>()) + ": " +
                    values[rosbridge::kFieldReason].get<std::string>()));
-    Reply(c, Json{{"op", "service_response"}, {"id", id}, {"service", service}, {"values", values}, {"result", true}});
+    Reply(c, Json{{"op", "service_response"},
+                  {"id", id},
+                  {"service", service},
+                  {"values", values},
+                  {"result", true}});
   }
 
   // One message from a client, through its reader.
@@ -458,7 +481,8 @@ struct SimonServer::Impl {
     c->waiting.clear();
     if (goal.active && goal.client == c) {
       Log("goal " + goal.id_text + ": " + c->Name() +
-          " left mid-task; the goal goes on (a rosbridge server does not cancel a goal when its client leaves)");
+          " left mid-task; the goal goes on (a rosbridge server does not cancel a goal when its client "
+          "leaves)");
     }
     clients.erase(c->serial);
   }
@@ -486,14 +510,16 @@ struct SimonServer::Impl {
       });
       // rosbridge reads a binary message's bytes as JSON as well (json.loads
       // takes bytes); one that is not is logged like any other.
-      QObject::connect(socket, &QWebSocket::binaryMessageReceived, &server, [this, weak](const QByteArray& bytes) {
-        if (auto c = weak.lock()) Receive(c, bytes.toStdString());
-      });
+      QObject::connect(socket, &QWebSocket::binaryMessageReceived, &server,
+                       [this, weak](const QByteArray& bytes) {
+                         if (auto c = weak.lock()) Receive(c, bytes.toStdString());
+                       });
       QObject::connect(socket, &QWebSocket::disconnected, &server, [this, weak, socket] {
         if (auto c = weak.lock()) {
           if (socket->closeCode() == QWebSocketProtocol::CloseCodeTooMuchData) {
             Log(c->Name() + ": closed: it sent a message over the limit of " +
-                std::to_string(rosbridge::kMaxMessageBytes) + " bytes (" + socket->closeReason().toStdString() + ")");
+                std::to_string(rosbridge::kMaxMessageBytes) + " bytes (" +
+                socket->closeReason().toStdString() + ")");
           }
           Disconnected(c);
           Log(c->Name() + " disconnected");
@@ -516,8 +542,8 @@ SimonServer::~SimonServer() { Close(); }
 
 Status SimonServer::Listen() {
   if (!impl_->server.listen(QHostAddress::LocalHost, static_cast<quint16>(impl_->options.port))) {
-    return Status::Error("simon-sim cannot listen on 127.0.0.1:" + std::to_string(impl_->options.port) + ": " +
-                         impl_->server.errorString().toStdString());
+    return Status::Error("simon-sim cannot listen on 127.0.0.1:" + std::to_string(impl_->options.port) +
+                         ": " + impl_->server.errorString().toStdString());
   }
   return Status::Ok();
 }

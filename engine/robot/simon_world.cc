@@ -35,8 +35,7 @@ bool SimonWorldOptions::Check(std::string* error) const {
   return true;
 }
 
-SimonWorld::SimonWorld(const TaskDesk& desk, SimonWorldOptions options)
-    : desk_(desk), options_(options) {
+SimonWorld::SimonWorld(const TaskDesk& desk, SimonWorldOptions options) : desk_(desk), options_(options) {
   std::string error;
   if (!options_.Check(&error)) throw std::invalid_argument("SimonWorldOptions: " + error);
   for (const DeskBlock& b : desk.blocks) {
@@ -69,9 +68,10 @@ const SimonBlock* SimonWorld::Occupant(int self, double x_m, double y_m, double 
 
 Status SimonWorld::OnTable(const SimonBlock& b, double x_m, double y_m) const {
   const double half = b.size_m / 2;
-  if (std::abs(x_m) + half > desk_.table_width_m / 2 + 1e-9 || std::abs(y_m) + half > desk_.table_depth_m / 2 + 1e-9) {
-    return Status::Error("block " + std::to_string(b.id) + " would be off the table at (" + Metres(x_m) + ", " +
-                         Metres(y_m) + ") m; the table is " + Metres(desk_.table_width_m) + " x " +
+  if (std::abs(x_m) + half > desk_.table_width_m / 2 + 1e-9 ||
+      std::abs(y_m) + half > desk_.table_depth_m / 2 + 1e-9) {
+    return Status::Error("block " + std::to_string(b.id) + " would be off the table at (" + Metres(x_m) +
+                         ", " + Metres(y_m) + ") m; the table is " + Metres(desk_.table_width_m) + " x " +
                          Metres(desk_.table_depth_m) + " m");
   }
   return Status::Ok();
@@ -105,7 +105,8 @@ Status SimonWorld::Step(const std::vector<TaskAction>& steps, size_t index) {
     if (held_ == b_id && raised_) return Status::Error(b_name + " is already in the air");
     if (held_ != -1 && held_ != b_id) {
       if (raised_) {
-        return Status::Error("the hand holds block " + std::to_string(held_) + " in the air; it cannot grasp " + b_name);
+        return Status::Error("the hand holds block " + std::to_string(held_) +
+                             " in the air; it cannot grasp " + b_name);
       }
       held_ = -1;  // let go of the block it set down
     }
@@ -122,7 +123,8 @@ Status SimonWorld::Step(const std::vector<TaskAction>& steps, size_t index) {
   }
 
   if (action.name == "moveLeft" || action.name == "moveRight") {
-    if (!raised_) return Status::Error(b_name + " is on the table; it must be raised (moveUp) before a carry");
+    if (!raised_)
+      return Status::Error(b_name + " is on the table; it must be raised (moveUp) before a carry");
     const double sign = action.name == "moveRight" ? 1.0 : -1.0;
     double x = b->x_m + sign * options_.carry_step_m;
     double y = b->y_m;
@@ -135,8 +137,9 @@ Status SimonWorld::Step(const std::vector<TaskAction>& steps, size_t index) {
         Spot(next, &x, &y);
         const double dx = x - b->x_m;
         if (sign * dx < 0) {
-          return Status::Error(action.ToString() + " carries " + b_name + " away from where " + next.ToString() +
-                               " (step " + std::to_string(j + 1) + ") puts it: the spot is at x = " + Metres(x) +
+          return Status::Error(action.ToString() + " carries " + b_name + " away from where " +
+                               next.ToString() + " (step " + std::to_string(j + 1) +
+                               ") puts it: the spot is at x = " + Metres(x) +
                                " m, the block at x = " + Metres(b->x_m) + " m");
         }
         break;
@@ -164,12 +167,12 @@ Status SimonWorld::Step(const std::vector<TaskAction>& steps, size_t index) {
   Spot(action, &x, &y);
   const std::string side = action.name == "placeRightOf" ? "right of" : "left of";
   if (Status s = OnTable(*b, x, y); !s.ok()) {
-    return Status::Error("the spot " + side + " block " + std::to_string(action.args[1]) + " is off the table: " +
-                         s.message());
+    return Status::Error("the spot " + side + " block " + std::to_string(action.args[1]) +
+                         " is off the table: " + s.message());
   }
   if (const SimonBlock* o = Occupant(b_id, x, y, b->size_m)) {
-    return Status::Error("the spot " + side + " block " + std::to_string(action.args[1]) + " at (" + Metres(x) +
-                         ", " + Metres(y) + ") m is occupied by block " + std::to_string(o->id));
+    return Status::Error("the spot " + side + " block " + std::to_string(action.args[1]) + " at (" +
+                         Metres(x) + ", " + Metres(y) + ") m is occupied by block " + std::to_string(o->id));
   }
   b->x_m = x;
   b->y_m = y;
@@ -201,20 +204,23 @@ TaskDesk SimonWorld::Desk() const {
 Status CheckSimonDesk(const TaskDesk& desk, const SimonWorldOptions& options) {
   if (!(std::isfinite(desk.table_width_m) && desk.table_width_m > 0 && std::isfinite(desk.table_depth_m) &&
         desk.table_depth_m > 0)) {
-    return Status::Error("the table must have a finite positive width and depth, got " + Metres(desk.table_width_m) +
-                         " x " + Metres(desk.table_depth_m) + " m");
+    return Status::Error("the table must have a finite positive width and depth, got " +
+                         Metres(desk.table_width_m) + " x " + Metres(desk.table_depth_m) + " m");
   }
   for (size_t i = 0; i < desk.blocks.size(); ++i) {
     const DeskBlock& b = desk.blocks[i];
     const std::string name = "block " + std::to_string(b.id);
     if (!b.has_position) return Status::Error(name + " has no position");
-    if (!(std::isfinite(b.size_m) && b.size_m > 0)) return Status::Error(name + " has no finite positive size");
-    if (!std::isfinite(b.x_m) || !std::isfinite(b.y_m)) return Status::Error(name + " has a position that is not finite");
+    if (!(std::isfinite(b.size_m) && b.size_m > 0))
+      return Status::Error(name + " has no finite positive size");
+    if (!std::isfinite(b.x_m) || !std::isfinite(b.y_m))
+      return Status::Error(name + " has a position that is not finite");
     const double half = b.size_m / 2;
     if (std::abs(b.x_m) + half > desk.table_width_m / 2 + 1e-9 ||
         std::abs(b.y_m) + half > desk.table_depth_m / 2 + 1e-9) {
-      return Status::Error(name + " at (" + Metres(b.x_m) + ", " + Metres(b.y_m) + ") m stands off the table (" +
-                           Metres(desk.table_width_m) + " x " + Metres(desk.table_depth_m) + " m)");
+      return Status::Error(name + " at (" + Metres(b.x_m) + ", " + Metres(b.y_m) +
+                           ") m stands off the table (" + Metres(desk.table_width_m) + " x " +
+                           Metres(desk.table_depth_m) + " m)");
     }
     for (size_t j = 0; j < i; ++j) {
       const DeskBlock& o = desk.blocks[j];

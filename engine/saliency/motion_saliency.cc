@@ -188,17 +188,15 @@ void NormalizeItti(const cv::Mat& map, const NormalizationOptions& options, doub
   scaled.convertTo(*out, CV_32F, weight);
 }
 
-cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
-                      double reference_max) {
+cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options, double reference_max) {
   MotionChannelBuffers buffers;
   cv::Mat out;
   NormalizeItti(map, options, reference_max, &buffers, &out);
   return out;
 }
 
-void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
-                   double channel_reference_max, int feature_level, MotionChannelBuffers* buffers,
-                   cv::Mat* channel, double* sum_max) {
+void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options, double channel_reference_max,
+                   int feature_level, MotionChannelBuffers* buffers, cv::Mat* channel, double* sum_max) {
   CV_Assert(feature.type() == CV_32FC1);
   CV_Assert(feature_level >= 0 && feature_level <= options.centre_level_min);
   std::vector<cv::Mat>& pyramid = buffers->pyramid;
@@ -228,8 +226,7 @@ void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
       cv::absdiff(pyramid[c], buffers->surround, buffers->difference);
       NormalizeItti(buffers->difference, options.normalization, options.reference_motion_px, buffers,
                     &buffers->normalized);
-      const int interpolation =
-          buffers->normalized.cols > sum_size.width ? cv::INTER_AREA : cv::INTER_LINEAR;
+      const int interpolation = buffers->normalized.cols > sum_size.width ? cv::INTER_AREA : cv::INTER_LINEAR;
       cv::resize(buffers->normalized, buffers->at_sum, sum_size, 0, 0, interpolation);
       sum += buffers->at_sum;
     }
@@ -311,8 +308,8 @@ double MotionSaliency::ReferenceMax(const cv::Size& image_size) {
   // The reference: a square patch moving at reference_motion_px on a still
   // background, after the same noise floor as real frames.
   cv::Mat feature = cv::Mat::zeros(image_size, CV_32F);
-  const int side = std::max(
-      1, static_cast<int>(std::lround(options_.reference_region_fraction * image_size.width)));
+  const int side =
+      std::max(1, static_cast<int>(std::lround(options_.reference_region_fraction * image_size.width)));
   const cv::Rect patch((image_size.width - side) / 2, (image_size.height - side) / 2,
                        std::min(side, image_size.width), std::min(side, image_size.height));
   feature(patch).setTo(std::max(0.0, options_.reference_motion_px - options_.noise_floor_px));
@@ -439,8 +436,7 @@ void MotionSaliency::MatchBrightness() {
   }
 }
 
-void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current,
-                                 cv::Mat* flow) {
+void MotionSaliency::ComputeFlow(const cv::Mat& previous, const cv::Mat& current, cv::Mat* flow) {
   if (dis_) {
     dis_->calc(previous, current, *flow);
   } else {
@@ -462,11 +458,9 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
     result.status = Status::Error("MotionSaliency::Process: the frame is empty");
     return result;
   }
-  if (frame.depth() != CV_8U ||
-      (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4)) {
-    result.status = Status::Error(
-        "MotionSaliency::Process: expected an 8-bit gray or BGR frame, got type " +
-        std::to_string(frame.type()));
+  if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4)) {
+    result.status = Status::Error("MotionSaliency::Process: expected an 8-bit gray or BGR frame, got type " +
+                                  std::to_string(frame.type()));
     return result;
   }
   OwnedBuffer(&saliency_, frame.size(), CV_32F);
@@ -476,10 +470,9 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
     result.saliency.setTo(0.0f);
     if (!previous_gray_.empty()) {
       result.status = Status::Error(
-          "MotionSaliency::Process: frame size changed from " +
-          std::to_string(previous_size_.width) + "x" + std::to_string(previous_size_.height) +
-          " to " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-          "; the motion estimate restarts from this frame");
+          "MotionSaliency::Process: frame size changed from " + std::to_string(previous_size_.width) + "x" +
+          std::to_string(previous_size_.height) + " to " + std::to_string(frame.cols) + "x" +
+          std::to_string(frame.rows) + "; the motion estimate restarts from this frame");
     }
     kept_level_flow_.release();
     flow_.release();
@@ -524,8 +517,7 @@ SaliencyResult MotionSaliency::ProcessTimed(const cv::Mat& frame) {
     box = cv::boundingRect(changed_);
     if (!box.empty()) {
       const int margin = (options_.flow_crop_margin_px + (1 << level) - 1) >> level;
-      box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin,
-                     box.height + 2 * margin) & whole;
+      box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) & whole;
       // DIS needs a few patches to work with; a small box is grown to them.
       GrowToAtLeast(kMinFlowCropSidePx, whole.width, &box.x, &box.width);
       GrowToAtLeast(kMinFlowCropSidePx, whole.height, &box.y, &box.height);

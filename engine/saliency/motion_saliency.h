@@ -168,8 +168,7 @@ struct SaliencyResult {
 // maximum is below it is scaled as if its maximum were reference_max, so a
 // weak map stays weak instead of being stretched to M (a still scene must
 // not have its noise amplified). 0 gives Itti's operator exactly.
-cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options,
-                      double reference_max = 0.0);
+cv::Mat NormalizeItti(const cv::Mat& map, const NormalizationOptions& options, double reference_max = 0.0);
 
 // The motion channel from a non-negative feature map (flow magnitude after
 // the noise floor, CV_32F, at the input resolution): Gaussian pyramid,
@@ -201,9 +200,9 @@ void NormalizeItti(const cv::Mat& map, const NormalizationOptions& options, doub
                    MotionChannelBuffers* buffers, cv::Mat* out);
 
 // MotionChannel into `channel`, with `buffers` reused from call to call.
-void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options,
-                   double channel_reference_max, int feature_level, MotionChannelBuffers* buffers,
-                   cv::Mat* channel, double* sum_max = nullptr);
+void MotionChannel(const cv::Mat& feature, const MotionSaliencyOptions& options, double channel_reference_max,
+                   int feature_level, MotionChannelBuffers* buffers, cv::Mat* channel,
+                   double* sum_max = nullptr);
 
 // Motion saliency for one camera stream. Keeps the previous frame; one
 // instance per camera, each used from a single thread.
@@ -263,8 +262,8 @@ class MotionSaliency {
 
   MotionSaliencyOptions options_;
   cv::Ptr<cv::DISOpticalFlow> dis_;
-  int dis_finest_scale_ = 0;  // the preset's, at the input resolution
-  int level_ = 0;              // the flow level of the current stream
+  int dis_finest_scale_ = 0;      // the preset's, at the input resolution
+  int level_ = 0;                 // the flow level of the current stream
   cv::Mat gray_, previous_gray_;  // at level_
   // Scratch: [0] the gray frame at the input resolution, [l] level l.
   std::vector<cv::Mat> gray_levels_;

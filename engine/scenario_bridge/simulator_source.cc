@@ -24,8 +24,8 @@ SimulatorSource::~SimulatorSource() = default;
 bool SimulatorSource::Next(StereoFrame* frame) {
   if (!status_.streaming()) return false;
   if (next_index_ >= frame_count_) {
-    status_ = {SourceState::kEndOfStream, "simulator: demonstration over after " +
-                                              std::to_string(frame_count_) + " frames"};
+    status_ = {SourceState::kEndOfStream,
+               "simulator: demonstration over after " + std::to_string(frame_count_) + " frames"};
     return false;
   }
   StereoFrame out;

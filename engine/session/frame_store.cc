@@ -47,7 +47,8 @@ FrameStorage DetectLosslessStorage(const std::string& scratch_dir, std::string* 
       frames.push_back(m);
     }
     {
-      cv::VideoWriter writer(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 30, frames[0].size());
+      cv::VideoWriter writer(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 30,
+                             frames[0].size());
       if (!writer.isOpened()) {
         reason = "OpenCV's FFmpeg backend cannot write FFV1 in Matroska";
       } else {
@@ -65,7 +66,8 @@ FrameStorage DetectLosslessStorage(const std::string& scratch_dir, std::string* 
         }
         ++n;
       }
-      if (reason.empty() && n != frames.size()) reason = "FFV1 frames do not read back (" + std::to_string(n) + " of 3)";
+      if (reason.empty() && n != frames.size())
+        reason = "FFV1 frames do not read back (" + std::to_string(n) + " of 3)";
     }
     std::remove(path.c_str());
     if (reason.empty()) answer = FrameStorage::kFfv1Matroska;
@@ -132,9 +134,10 @@ Status ChunkWriter::Write(int frame, const cv::Mat& image) {
     }
   }
   if (image.size() != size_) {
-    return Status::Error(camera_dir_ + ": frame " + std::to_string(frame) + " is " + std::to_string(image.cols) + "x" +
-                         std::to_string(image.rows) + ", the chunk's frames are " + std::to_string(size_.width) +
-                         "x" + std::to_string(size_.height));
+    return Status::Error(camera_dir_ + ": frame " + std::to_string(frame) + " is " +
+                         std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                         ", the chunk's frames are " + std::to_string(size_.width) + "x" +
+                         std::to_string(size_.height));
   }
   writer_->write(image);
   ++frames_in_chunk_;
@@ -201,7 +204,8 @@ Status ChunkReader::Read(int chunk, int index_in_chunk, int frame, cv::Mat* imag
     open_chunk_ = -1;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return Status::Error(path + ": missing" + where);
-    if (!capture_.open(path, cv::CAP_FFMPEG)) return Status::Error(path + ": does not open as a video" + where);
+    if (!capture_.open(path, cv::CAP_FFMPEG))
+      return Status::Error(path + ": does not open as a video" + where);
     open_chunk_ = chunk;
     next_index_ = 0;
   }

@@ -25,7 +25,8 @@ int IntAt(const nlohmann::json& j, const char* key) {
 nlohmann::json DeskLayoutToJson(const DeskLayout& layout) {
   nlohmann::json markers = nlohmann::json::array();
   for (const TableMarker& m : layout.markers) {
-    markers.push_back({{"tag", m.tag}, {"center", {m.center_on_table.x(), m.center_on_table.y()}}, {"size", m.size_m}});
+    markers.push_back(
+        {{"tag", m.tag}, {"center", {m.center_on_table.x(), m.center_on_table.y()}}, {"size", m.size_m}});
   }
   nlohmann::json blocks = nlohmann::json::array();
   for (const BlockLayout& b : layout.blocks) {

@@ -2,11 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstring>
-#include <algorithm>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -58,12 +58,13 @@ CREATE TRIGGER edits_no_delete BEFORE DELETE ON edits
 std::string UtcNow() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
   return buf;
 }
 
@@ -113,7 +114,8 @@ bool IsSessionFolder(const std::string& dir) {
 
 Status AppendSessionEdit(const std::string& dir, const std::string& kind, const nlohmann::json& detail) {
   const std::string db_path = dir + "/" + kSessionDatabaseName;
-  if (!IsSessionFolder(dir)) return Status::Error(dir + ": not a session (no " + kSessionDatabaseName + " in it)");
+  if (!IsSessionFolder(dir))
+    return Status::Error(dir + ": not a session (no " + kSessionDatabaseName + " in it)");
   SqliteDb db;
   if (Status s = db.Open(db_path, false, false); !s.ok()) return s;
   // The recorder may be committing a batch: wait for it rather than fail.
@@ -136,8 +138,10 @@ bool SessionWriterOptions::Check(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (!(batch_s > 0 && batch_s <= 1.0)) return fail("batch_s must be in (0, 1] seconds, got " + std::to_string(batch_s));
-  if (max_batch_frames < 0) return fail("max_batch_frames must be >= 0, got " + std::to_string(max_batch_frames));
+  if (!(batch_s > 0 && batch_s <= 1.0))
+    return fail("batch_s must be in (0, 1] seconds, got " + std::to_string(batch_s));
+  if (max_batch_frames < 0)
+    return fail("max_batch_frames must be >= 0, got " + std::to_string(max_batch_frames));
   if (!(max_pair_skew_s >= 0)) return fail("max_pair_skew_s must be >= 0");
   return true;
 }
@@ -145,7 +149,7 @@ bool SessionWriterOptions::Check(std::string* error) const {
 // The frames of the batch being gathered.
 struct SessionWriter::Pending {
   struct Row {
-    StereoFrame times;  // images not kept: they are in the chunk writers
+    StereoFrame times;                    // images not kept: they are in the chunk writers
     std::array<int64_t, 2> digest{0, 0};  // ImageDigest of each camera's image
     std::string trace;
     FrameResult result;
@@ -154,7 +158,8 @@ struct SessionWriter::Pending {
   double first_t_s = 0;
 };
 
-SessionWriter::SessionWriter(SessionWriterOptions options) : options_(options), pending_(std::make_unique<Pending>()) {
+SessionWriter::SessionWriter(SessionWriterOptions options)
+    : options_(options), pending_(std::make_unique<Pending>()) {
   std::string error;
   if (!options_.Check(&error)) throw std::invalid_argument("SessionWriterOptions: " + error);
 }
@@ -170,15 +175,18 @@ Status SessionWriter::Fail(Status s) {
 Status SessionWriter::Create(const std::string& dir, const SessionMetadata& metadata) {
   dir_ = dir;
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) return Fail(Status::Error(dir + ": exists and is not a folder"));
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    return Fail(Status::Error(dir + ": exists and is not a folder"));
   if (!fs::exists(dir, ec) && !fs::create_directories(dir, ec)) {
     return Fail(Status::Error(dir + ": cannot create the session folder: " + ec.message()));
   }
   if (::access(dir.c_str(), W_OK) != 0) {
-    return Fail(Status::Error(dir + ": the folder is not writable (read-only?); cannot record a session there"));
+    return Fail(
+        Status::Error(dir + ": the folder is not writable (read-only?); cannot record a session there"));
   }
   const std::string db_path = dir + "/" + kSessionDatabaseName;
-  if (fs::exists(db_path, ec)) return Fail(Status::Error(dir + ": already holds a session; record into a new folder"));
+  if (fs::exists(db_path, ec))
+    return Fail(Status::Error(dir + ": already holds a session; record into a new folder"));
   for (const char* camera : kCameraFolders) {
     const std::string sub = dir + "/" + camera;
     if (!fs::exists(sub, ec) && !fs::create_directory(sub, ec)) {
@@ -221,7 +229,8 @@ Status SessionWriter::Add(const StereoFrame& frame, const FrameResult& result) {
   Pending& p = *pending_;
   if (!p.rows.empty()) {
     const bool too_long = frame.t_s[0] - p.first_t_s >= options_.batch_s - 1e-9;
-    const bool too_many = options_.max_batch_frames > 0 && static_cast<int>(p.rows.size()) >= options_.max_batch_frames;
+    const bool too_many =
+        options_.max_batch_frames > 0 && static_cast<int>(p.rows.size()) >= options_.max_batch_frames;
     if (too_long || too_many) {
       if (Status s = CommitBatch(); !s.ok()) return s;
     }
@@ -270,12 +279,14 @@ Status SessionWriter::CommitBatch() {
     return Fail(s);
   };
   SqliteStatement chunk(db_, "INSERT INTO chunks(chunk, first_frame, frames) VALUES(?, ?, ?)");
-  SqliteStatement frame(db_,
-                        "INSERT INTO frames(frame, t_s, t_left_s, t_right_s, unsynced, gap, chunk, chunk_index, "
-                        "trace, digest_left, digest_right) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  SqliteStatement det(db_,
-                      "INSERT INTO detections(frame, camera, tag, center_x, center_y, corners, decision_margin, "
-                      "hamming) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
+  SqliteStatement frame(
+      db_,
+      "INSERT INTO frames(frame, t_s, t_left_s, t_right_s, unsynced, gap, chunk, chunk_index, "
+      "trace, digest_left, digest_right) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  SqliteStatement det(
+      db_,
+      "INSERT INTO detections(frame, camera, tag, center_x, center_y, corners, decision_margin, "
+      "hamming) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
   SqliteStatement block(db_,
                         "INSERT INTO blocks(frame, block, x, y, z, vx, vy, vz, seen_by, stale, interpolated, "
                         "ever_seen) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -299,7 +310,8 @@ Status SessionWriter::CommitBatch() {
     frame.Bind(2, r.t_s);
     frame.Bind(3, row.times.t_s[0]);
     frame.Bind(4, row.times.t_s[1]);
-    frame.Bind(5, static_cast<int64_t>(std::abs(row.times.t_s[0] - row.times.t_s[1]) > options_.max_pair_skew_s));
+    frame.Bind(
+        5, static_cast<int64_t>(std::abs(row.times.t_s[0] - row.times.t_s[1]) > options_.max_pair_skew_s));
     frame.Bind(6, static_cast<int64_t>((row.times.missing[0] ? 1 : 0) | (row.times.missing[1] ? 2 : 0)));
     frame.Bind(7, static_cast<int64_t>(chunk_));
     frame.Bind(8, static_cast<int64_t>(i));
@@ -385,7 +397,8 @@ Status SessionWriter::CommitBatch() {
   return Status::Ok();
 }
 
-Status SessionWriter::Finish(const RecognitionSummary& summary, const std::vector<HammerFrame>& final_frames) {
+Status SessionWriter::Finish(const RecognitionSummary& summary,
+                             const std::vector<HammerFrame>& final_frames) {
   if (failed_) return failure_;
   if (Status s = CommitBatch(); !s.ok()) return s;
   if (Status s = db_.Exec("BEGIN;"); !s.ok()) return Fail(s);
@@ -402,7 +415,8 @@ Status SessionWriter::Finish(const RecognitionSummary& summary, const std::vecto
   for (const RecognizedAction& a : summary.actions) {
     if (Status s = InsertAction(db_, a, true); !s.ok()) return rollback(s);
   }
-  if (Status s = SetMeta(db_, "summary", RecognitionSummaryToJson(summary).dump()); !s.ok()) return rollback(s);
+  if (Status s = SetMeta(db_, "summary", RecognitionSummaryToJson(summary).dump()); !s.ok())
+    return rollback(s);
   if (Status s = SetMeta(db_, "finished", "1"); !s.ok()) return rollback(s);
   if (Status s = SetMeta(db_, "finished_utc", UtcNow()); !s.ok()) return rollback(s);
   if (Status s = db_.Exec("COMMIT;"); !s.ok()) return rollback(s);
@@ -423,14 +437,16 @@ namespace {
 // damaged to run it at all (a ruined header or schema page) is damaged too.
 Status CheckIntegrity(const SqliteDb& db) {
   SqliteStatement st(db, "PRAGMA integrity_check(5)");
-  if (!st.ok()) return Status::Error(db.path() + ": damaged (SQLite cannot read it: " + st.status().message() + ")");
+  if (!st.ok())
+    return Status::Error(db.path() + ": damaged (SQLite cannot read it: " + st.status().message() + ")");
   std::vector<std::string> problems;
   while (st.Step()) {
     const std::string line = st.Text(0);
     if (line != "ok") problems.push_back(line);
   }
   if (!st.status().ok()) {
-    return Status::Error(db.path() + ": damaged (SQLite's integrity check stops: " + st.status().message() + ")");
+    return Status::Error(db.path() + ": damaged (SQLite's integrity check stops: " + st.status().message() +
+                         ")");
   }
   if (problems.empty()) return Status::Ok();
   std::string text;
@@ -485,9 +501,11 @@ Status SessionReader::Open(const std::string& dir) {
     SqliteStatement st(db_, "SELECT key, value FROM meta");
     if (!st.ok()) return Status::Error(db_path + ": not a session database (" + st.status().message() + ")");
     while (st.Step()) meta[st.Text(0)] = st.Text(1);
-    if (!st.status().ok()) return Status::Error(db_path + ": not a session database (" + st.status().message() + ")");
+    if (!st.status().ok())
+      return Status::Error(db_path + ": not a session database (" + st.status().message() + ")");
   }
-  if (!meta.count("schema_version")) return Status::Error(db_path + ": not a session database (no schema_version)");
+  if (!meta.count("schema_version"))
+    return Status::Error(db_path + ": not a session database (no schema_version)");
   // The whole value is a decimal number: std::stoi alone read "2abc" as 2.
   const std::string& version_text = meta["schema_version"];
   int version = 0;
@@ -498,10 +516,12 @@ Status SessionReader::Open(const std::string& dir) {
   }
   version = std::stoi(version_text);
   if (version > kSessionSchemaVersion) {
-    return Status::Error(db_path + ": schema version " + std::to_string(version) + " is newer than this build reads (" +
-                         std::to_string(kSessionSchemaVersion) + "); open it with a newer heed");
+    return Status::Error(db_path + ": schema version " + std::to_string(version) +
+                         " is newer than this build reads (" + std::to_string(kSessionSchemaVersion) +
+                         "); open it with a newer heed");
   }
-  if (version < 1) return Status::Error(db_path + ": schema version " + std::to_string(version) + " is not valid");
+  if (version < 1)
+    return Status::Error(db_path + ": schema version " + std::to_string(version) + " is not valid");
   schema_version_ = version;
   held_at_ = {-1, -1};
   if (!ParseFrameStorage(meta["storage"], &storage_)) {
@@ -520,13 +540,15 @@ Status SessionReader::Open(const std::string& dir) {
   }
   try {
     metadata_.fps = nlohmann::json::parse(meta["fps"]).get<double>();
-    if (Status s = DeskLayoutFromJson(nlohmann::json::parse(meta["layout"]), db_path, &metadata_.layout); !s.ok()) {
+    if (Status s = DeskLayoutFromJson(nlohmann::json::parse(meta["layout"]), db_path, &metadata_.layout);
+        !s.ok()) {
       return s;
     }
     summary_ = meta.count("summary") ? nlohmann::json::parse(meta["summary"]) : nlohmann::json();
     metadata_.parameters =
         meta.count("parameters") ? nlohmann::json::parse(meta["parameters"]) : nlohmann::json::object();
-    if (!metadata_.parameters.is_object()) return Status::Error(db_path + ": meta 'parameters' is not an object");
+    if (!metadata_.parameters.is_object())
+      return Status::Error(db_path + ": meta 'parameters' is not an object");
   } catch (const std::exception& e) {
     return Status::Error(db_path + ": meta is corrupt: " + e.what());
   }
@@ -590,7 +612,8 @@ Status SessionReader::Open(const std::string& dir) {
     for (int c = 0; c < 2; ++c) {
       for (int chunk : chunks[c]) {
         const std::string path = dir + "/" + kCameraFolders[c] + "/" + ChunkFileName(chunk);
-        if (!fs::is_regular_file(path, ec)) return Status::Error(path + ": missing (a committed batch's video)");
+        if (!fs::is_regular_file(path, ec))
+          return Status::Error(path + ": missing (a committed batch's video)");
       }
     }
   }
@@ -620,10 +643,11 @@ Status SessionReader::ReadFrame(size_t i, StereoFrame* frame) {
       // tells damage from a pipeline that changed.
       if (g.digest[c] && ImageDigest(held_[c]) != *g.digest[c]) {
         held_at_[c] = -1;
-        return Status::Error(dir_ + "/" + kCameraFolders[c] + "/" +
-                             (storage_ == FrameStorage::kPng ? PngFileName(g.frame) : ChunkFileName(g.chunk)) +
-                             ": damaged: frame " + std::to_string(g.frame) +
-                             " does not decode to the image that was recorded (its digest differs)");
+        return Status::Error(
+            dir_ + "/" + kCameraFolders[c] + "/" +
+            (storage_ == FrameStorage::kPng ? PngFileName(g.frame) : ChunkFileName(g.chunk)) +
+            ": damaged: frame " + std::to_string(g.frame) +
+            " does not decode to the image that was recorded (its digest differs)");
       }
       held_at_[c] = at;
     }

@@ -36,9 +36,9 @@ inline constexpr const char* kSessionDatabaseName = "session.sqlite";
 
 // What a session says about itself (the database's meta table).
 struct SessionMetadata {
-  std::string source;  // the frame source's description()
-  double fps = 0;      // nominal, 0 when unknown
-  DeskLayout layout;   // everything a replay needs besides the frames
+  std::string source;    // the frame source's description()
+  double fps = 0;        // nominal, 0 when unknown
+  DeskLayout layout;     // everything a replay needs besides the frames
   std::string ablation;  // `heed eval --ablate` name the pipeline ran with, or ""
   // The teaching station's parameters the pipeline ran with, as
   // {"alpha", "gamma", "threshold", "epsilon"} (any subset); empty: the

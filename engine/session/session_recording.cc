@@ -57,7 +57,8 @@ Status RecordSession(FrameSource* source, const SessionMetadata& metadata, Sessi
     for (const std::string& line : sight.Update(frame, result.world)) {
       if (on_camera) on_camera("warning: " + line);
     }
-    if (Status s = writer->Add(frame, result); !s.ok()) return Status::Error("recording stopped: " + s.message());
+    if (Status s = writer->Add(frame, result); !s.ok())
+      return Status::Error("recording stopped: " + s.message());
     if (on_frame && !on_frame(result, *writer)) break;
   }
   if (source->status().failed()) {
@@ -87,8 +88,9 @@ Status ReadSessionRecordedFrames(const std::string& dir, std::vector<RecordedFra
   std::vector<nlohmann::json> traces;
   traces.reserve(reader.frames().size());
   for (const SessionFrame& f : reader.frames()) {
-    nlohmann::json j = JsonNestingProblem(f.trace).empty() ? nlohmann::json::parse(f.trace, nullptr, false)
-                                                           : nlohmann::json(nlohmann::json::value_t::discarded);
+    nlohmann::json j = JsonNestingProblem(f.trace).empty()
+                           ? nlohmann::json::parse(f.trace, nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
     if (j.is_discarded()) {
       return Status::Error(dir + "/" + kSessionDatabaseName + ": frame " + std::to_string(f.frame) +
                            ": the recorded stages are not JSON");
@@ -98,10 +100,10 @@ Status ReadSessionRecordedFrames(const std::string& dir, std::vector<RecordedFra
   // One reader of trace frames: through a temporary trace file, removed
   // at once (eval runs scenarios on threads: a name per call).
   static std::atomic<int> counter{0};
-  const std::string tmp = (std::filesystem::temp_directory_path() /
-                           ("heed_session_trace_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-                            ".json"))
-                              .string();
+  const std::string tmp =
+      (std::filesystem::temp_directory_path() /
+       ("heed_session_trace_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".json"))
+          .string();
   Status s = WriteSessionTrace(traces, tmp);
   if (s.ok()) s = ReadSessionTrace(tmp, frames);
   std::error_code ec;
@@ -113,14 +115,10 @@ Status ReadSessionRecordedFrames(const std::string& dir, std::vector<RecordedFra
 nlohmann::json ReplayReport::ToJson() const {
   nlohmann::json diffs = nlohmann::json::array();
   for (const Difference& d : differences) diffs.push_back({{"frame", d.frame}, {"paths", d.paths}});
-  nlohmann::json j = {{"frames", frames},
-                      {"differing_frames", differing_frames},
-                      {"gap_frames", gap_frames},
-                      {"unsynced_frames", unsynced_frames},
-                      {"differences", diffs},
-                      {"task_compared", task_compared},
-                      {"task_equal", task_equal},
-                      {"identical", identical()}};
+  nlohmann::json j = {{"frames", frames},         {"differing_frames", differing_frames},
+                      {"gap_frames", gap_frames}, {"unsynced_frames", unsynced_frames},
+                      {"differences", diffs},     {"task_compared", task_compared},
+                      {"task_equal", task_equal}, {"identical", identical()}};
   if (task_compared) {
     j["recorded_task"] = recorded_task;
     j["replayed_task"] = replayed_task;
@@ -128,7 +126,8 @@ nlohmann::json ReplayReport::ToJson() const {
   return j;
 }
 
-Status ReplaySession(SessionReader* reader, ReplayReport* report, const std::function<void(int frame)>& progress) {
+Status ReplaySession(SessionReader* reader, ReplayReport* report,
+                     const std::function<void(int frame)>& progress) {
   PipelineOptions options;
   if (!SessionPipelineOptions(reader->metadata(), &options)) {
     return Status::Error(reader->dir() + ": unknown ablation '" + reader->metadata().ablation +

@@ -8,7 +8,8 @@ namespace heed {
 SessionEditSink::~SessionEditSink() { Abort(); }
 
 Status SessionEditSink::Open(const std::string& dir) {
-  if (!IsSessionFolder(dir)) return Status::Error(dir + ": not a session (no " + kSessionDatabaseName + " in it)");
+  if (!IsSessionFolder(dir))
+    return Status::Error(dir + ": not a session (no " + kSessionDatabaseName + " in it)");
   dir_ = dir;
   if (Status s = db_.Open(where(), false, false); !s.ok()) return s;
   // The recorder may be committing a batch: wait for it rather than fail.
@@ -63,12 +64,14 @@ Status ReadSessionReview(const std::string& dir, SessionReview* out) {
   if (Status read = reader.ReadEdits(&edits); !read.ok()) return read;
   SessionReview review;
   if (!SessionPipelineOptions(reader.metadata(), &review.options)) {
-    return Status::Error(dir + ": unknown ablation or invalid parameters " + reader.metadata().parameters.dump());
+    return Status::Error(dir + ": unknown ablation or invalid parameters " +
+                         reader.metadata().parameters.dump());
   }
   review.summary = reader.finished() ? reader.summary() : nlohmann::json();
   review.message = reader.message();
   for (const SessionEdit& e : edits) {
-    const std::string where = dir + "/" + kSessionDatabaseName + ": edit " + std::to_string(review.edits.size() + 1);
+    const std::string where =
+        dir + "/" + kSessionDatabaseName + ": edit " + std::to_string(review.edits.size() + 1);
     const nlohmann::json detail = nlohmann::json::parse(e.detail, nullptr, false);
     if (detail.is_discarded()) return Status::Error(where + ": not JSON");
     TaskEdit edit;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <random>
 
@@ -24,7 +24,8 @@ bool DemonstratorOptions::Check(std::string* error) const {
   if (!(empty_hand_speed_factor > 0)) return fail("empty_hand_speed_factor must be > 0");
   if (!(entry_speed_factor > 0)) return fail("entry_speed_factor must be > 0");
   if (!(palm_above_top_m >= 0)) return fail("palm_above_top_m must be >= 0 m");
-  if (!(palm_behind_fraction >= 0 && palm_behind_fraction <= 0.5)) return fail("palm_behind_fraction must be in [0, 0.5]");
+  if (!(palm_behind_fraction >= 0 && palm_behind_fraction <= 0.5))
+    return fail("palm_behind_fraction must be in [0, 0.5]");
   if (!(approach_height_m >= 0)) return fail("approach_height_m must be >= 0 m");
   if (!(grip_close_s > 0)) return fail("grip_close_s must be > 0 s");
   if (!(grip_open_s > 0)) return fail("grip_open_s must be > 0 s");
@@ -133,8 +134,7 @@ Eigen::Vector3d PalmAt(const Segment& seg, double t_s) {
   palm += seg.wobble_m * std::sin(seg.wobble_half_waves * kPi * u);
   if (seg.shake_hz > 0) {
     const double dt = std::clamp(t_s - seg.t0_s, 0.0, length_s);
-    const double envelope =
-        MinJerk(dt / seg.shake_ramp_s) * MinJerk((length_s - dt) / seg.shake_ramp_s);
+    const double envelope = MinJerk(dt / seg.shake_ramp_s) * MinJerk((length_s - dt) / seg.shake_ramp_s);
     palm += envelope * std::sin(2.0 * kPi * seg.shake_hz * dt) * seg.shake_m;
   }
   return palm;
@@ -168,10 +168,10 @@ DemonstratorSpec SanePersona(DemonstratorSpec p) {
 
 // How one palm move looks.
 struct MoveStyle {
-  double speed_mps = 0.25;  // peak speed before jitter
-  double wobble_m = 0.0;  // lateral wobble amplitude (horizontal moves only)
+  double speed_mps = 0.25;    // peak speed before jitter
+  double wobble_m = 0.0;      // lateral wobble amplitude (horizontal moves only)
   bool may_hesitate = false;  // a motion step of the script (lift, carry, slide, lower)
-  double overshoot_m = 0.0;  // horizontal overshoot past the target
+  double overshoot_m = 0.0;   // horizontal overshoot past the target
 };
 
 // Turns the script into segments. Random numbers are drawn in script order,
@@ -226,16 +226,36 @@ class Builder {
  private:
   void RunStep(const StepSpec& step) {
     switch (step.kind) {
-      case StepSpec::Kind::kGrasp: Grasp(step.block); break;
-      case StepSpec::Kind::kLift: Lift(step.value); break;
-      case StepSpec::Kind::kCarry: Carry(step.target, /*on_table=*/false); break;
-      case StepSpec::Kind::kSlide: Carry(step.target, /*on_table=*/true); break;
-      case StepSpec::Kind::kLower: Lower(); break;
-      case StepSpec::Kind::kRelease: Release(); break;
-      case StepSpec::Kind::kShake: Shake(step.value); break;
-      case StepSpec::Kind::kPause: Hold(step.value); break;
-      case StepSpec::Kind::kNudge: Nudge(step.nudge); break;
-      case StepSpec::Kind::kBump: Bump(step.block, step.bump_by); break;
+      case StepSpec::Kind::kGrasp:
+        Grasp(step.block);
+        break;
+      case StepSpec::Kind::kLift:
+        Lift(step.value);
+        break;
+      case StepSpec::Kind::kCarry:
+        Carry(step.target, /*on_table=*/false);
+        break;
+      case StepSpec::Kind::kSlide:
+        Carry(step.target, /*on_table=*/true);
+        break;
+      case StepSpec::Kind::kLower:
+        Lower();
+        break;
+      case StepSpec::Kind::kRelease:
+        Release();
+        break;
+      case StepSpec::Kind::kShake:
+        Shake(step.value);
+        break;
+      case StepSpec::Kind::kPause:
+        Hold(step.value);
+        break;
+      case StepSpec::Kind::kNudge:
+        Nudge(step.nudge);
+        break;
+      case StepSpec::Kind::kBump:
+        Bump(step.block, step.bump_by);
+        break;
     }
   }
 
@@ -325,8 +345,8 @@ class Builder {
     }
     Eigen::Vector3d wobble = Eigen::Vector3d::Zero();
     if (style.wobble_m > 0 && horizontal_m > 1e-3) {
-      wobble = wobble_side * style.wobble_m *
-               Eigen::Vector3d(-horizontal.y(), horizontal.x(), 0.0) / horizontal_m;
+      wobble =
+          wobble_side * style.wobble_m * Eigen::Vector3d(-horizontal.y(), horizontal.x(), 0.0) / horizontal_m;
     }
 
     auto piece = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double u0, double u1,
@@ -345,7 +365,8 @@ class Builder {
       // Two minimum-jerk moves around a near-still hold in which the hand
       // drifts a millimetre or two (Table I: hesitation mid-move).
       const Eigen::Vector3d stop = start + hesitation_u * (end - start);
-      const Eigen::Vector3d drift = drift_m * Eigen::Vector3d(std::cos(drift_angle), std::sin(drift_angle), 0.0);
+      const Eigen::Vector3d drift =
+          drift_m * Eigen::Vector3d(std::cos(drift_angle), std::sin(drift_angle), 0.0);
       piece(start, stop, 0.0, hesitation_u, Duration((stop - start).norm(), speed_mps));
       piece(stop, stop + drift, hesitation_u, hesitation_u, hesitation_s);
       piece(stop + drift, end, hesitation_u, 1.0, Duration((end - stop - drift).norm(), speed_mps));
@@ -393,7 +414,8 @@ class Builder {
       // Fig. 5(c): the first part of the lift is slow, the block staying
       // next to its neighbours for the linger time.
       const Eigen::Vector3d slow_to = palm_ + Eigen::Vector3d(0, 0, options_.linger_fraction * height_m);
-      Segment seg = NewSegment(std::max(persona_.linger_s, Duration(slow_to.z() - palm_.z(), persona_.speed_mps)));
+      Segment seg =
+          NewSegment(std::max(persona_.linger_s, Duration(slow_to.z() - palm_.z(), persona_.speed_mps)));
       seg.palm_to = slow_to;
       Push(seg);
     }
@@ -495,16 +517,18 @@ class Builder {
     }
     const double size_m = scenario_.blocks[index].size_m;
     const double length_m = by_m.norm();
-    const Eigen::Vector2d dir2 = length_m > 1e-9 ? Eigen::Vector2d(by_m / length_m) : Eigen::Vector2d::UnitX();
+    const Eigen::Vector2d dir2 =
+        length_m > 1e-9 ? Eigen::Vector2d(by_m / length_m) : Eigen::Vector2d::UnitX();
     const Eigen::Vector3d dir(dir2.x(), dir2.y(), 0.0);
     // Reach of the hand from the palm centre towards the block: the hand
     // is a paddle hand_width wide along x and thin along y, with the open
     // fingers reaching back towards the teacher (-y), as the renderer
     // draws it; the block is a square of size_m.
     const double hand_half_width_m = 0.5 * ArmState().hand_width_m;
-    const double hand_reach_m = hand_half_width_m * std::abs(dir2.x()) +
-                                (dir2.y() > 0 ? options_.bump_hand_half_thickness_m : options_.bump_finger_reach_m) *
-                                    std::abs(dir2.y());
+    const double hand_reach_m =
+        hand_half_width_m * std::abs(dir2.x()) +
+        (dir2.y() > 0 ? options_.bump_hand_half_thickness_m : options_.bump_finger_reach_m) *
+            std::abs(dir2.y());
     const double block_reach_m = 0.5 * size_m * (std::abs(dir2.x()) + std::abs(dir2.y()));
     const double gap_m = options_.bump_run_up_m;
     const Eigen::Vector3d center = blocks_[index];
@@ -555,7 +579,8 @@ class Builder {
   Eigen::Vector3d RestPose() const {
     const double half_width_m = scenario_.table.size_m.x() / 2.0;
     return Eigen::Vector3d(std::clamp(palm_.x(), -half_width_m, half_width_m),
-                           -scenario_.table.size_m.y() / 2.0 - options_.rest_beyond_edge_m, options_.rest_height_m);
+                           -scenario_.table.size_m.y() / 2.0 - options_.rest_beyond_edge_m,
+                           options_.rest_height_m);
   }
 
   void Nudge(const Eigen::Vector2d& delta_m) {
@@ -655,15 +680,14 @@ int Demonstrator::frame_count() const {
   // undefined (it came out as 0 frames). The scenario loader refuses any
   // demonstration longer than kMaxDemonstrationS, far below this.
   const double frames = std::floor(impl_->duration_s * impl_->fps + 1e-9) + 1;
-  if (!(frames < static_cast<double>(std::numeric_limits<int>::max()))) return std::numeric_limits<int>::max();
+  if (!(frames < static_cast<double>(std::numeric_limits<int>::max())))
+    return std::numeric_limits<int>::max();
   return static_cast<int>(frames);
 }
 
 double Demonstrator::FrameTime(int frame) const { return frame / impl_->fps; }
 
-const std::vector<Demonstrator::StepTiming>& Demonstrator::step_timings() const {
-  return impl_->timings;
-}
+const std::vector<Demonstrator::StepTiming>& Demonstrator::step_timings() const { return impl_->timings; }
 
 const std::vector<Demonstrator::BumpTiming>& Demonstrator::bumps() const { return impl_->bumps; }
 
@@ -711,8 +735,8 @@ DeskState Demonstrator::StateAt(double t_s) const {
   }
   state.held_block = seg.held_index >= 0 ? impl_->block_ids[seg.held_index] : -1;
   for (size_t i = 0; i < impl_->scenario.bystanders.size(); ++i) {
-    const auto arm = BystanderAt(impl_->scenario.bystanders[i], impl_->scenario, impl_->options,
-                                 impl_->script_begin_s, t);
+    const auto arm =
+        BystanderAt(impl_->scenario.bystanders[i], impl_->scenario, impl_->options, impl_->script_begin_s, t);
     if (arm) {
       state.bystander = *arm;
       state.bystander_index = static_cast<int>(i);

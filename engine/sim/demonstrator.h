@@ -140,8 +140,7 @@ class Demonstrator {
   // (a block is held for every step that moves one); persona values out of
   // range are clamped to sane ones. Throws std::invalid_argument when the
   // options fail Check().
-  explicit Demonstrator(const Scenario& scenario,
-                        const DemonstratorOptions& options = DemonstratorOptions());
+  explicit Demonstrator(const Scenario& scenario, const DemonstratorOptions& options = DemonstratorOptions());
   ~Demonstrator();
   Demonstrator(const Demonstrator&) = delete;
   Demonstrator& operator=(const Demonstrator&) = delete;
@@ -168,7 +167,7 @@ class Demonstrator {
   // `from` to `to` (centres) between begin_s (the hand touches it) and
   // end_s (it stops).
   struct BumpTiming {
-    int step = -1;  // index into Scenario::script
+    int step = -1;   // index into Scenario::script
     int block = -1;  // id
     double begin_s = 0.0;
     double end_s = 0.0;

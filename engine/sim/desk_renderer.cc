@@ -149,8 +149,7 @@ void CheckFramebuffer(const char* what) {
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     char code[16];
     std::snprintf(code, sizeof(code), "0x%04X", status);
-    throw std::runtime_error(std::string("GL: glCheckFramebufferStatus(") + what +
-                             ") returned " + code);
+    throw std::runtime_error(std::string("GL: glCheckFramebufferStatus(") + what + ") returned " + code);
   }
 }
 
@@ -221,8 +220,7 @@ void QuantizeRun(const uint16_t* s, const int32_t* noise, uint8_t* o, int n) {
   for (; i + lanes <= n; i += lanes) {
     cv::v_uint32 s0, s1;
     cv::v_expand(cv::vx_load(s + i), s0, s1);
-    const cv::v_int32 r0 =
-        (cv::v_reinterpret_as_s32(s0) + cv::vx_load(noise + i) + half) >> kFixedShift;
+    const cv::v_int32 r0 = (cv::v_reinterpret_as_s32(s0) + cv::vx_load(noise + i) + half) >> kFixedShift;
     const cv::v_int32 r1 =
         (cv::v_reinterpret_as_s32(s1) + cv::vx_load(noise + i + lanes / 2) + half) >> kFixedShift;
     cv::v_pack_u_store(o + i, cv::v_pack(r0, r1));
@@ -289,8 +287,8 @@ bool SameArm(const ArmState& a, const ArmState& b) {
   if (a.present != b.present) return false;
   if (!a.present) return true;
   return SameVector(a.palm_in_world, b.palm_in_world) && SameVector(a.wrist_in_world, b.wrist_in_world) &&
-         SameVector(a.elbow_in_world, b.elbow_in_world) && a.grip == b.grip && a.hand_width_m == b.hand_width_m &&
-         SameVector(a.shoulder_from_elbow_m, b.shoulder_from_elbow_m);
+         SameVector(a.elbow_in_world, b.elbow_in_world) && a.grip == b.grip &&
+         a.hand_width_m == b.hand_width_m && SameVector(a.shoulder_from_elbow_m, b.shoulder_from_elbow_m);
 }
 
 // Two desk states that draw the same picture (then one render serves all
@@ -347,8 +345,8 @@ bool DeskRendererOptions::Check(std::string* error) const {
     return fail("max_canvas_scale must be >= 1, got " + std::to_string(max_canvas_scale));
   }
   if (!(near_m > 0 && far_m > near_m)) {
-    return fail("near_m and far_m must satisfy 0 < near_m < far_m, got " + std::to_string(near_m) +
-                " and " + std::to_string(far_m));
+    return fail("near_m and far_m must satisfy 0 < near_m < far_m, got " + std::to_string(near_m) + " and " +
+                std::to_string(far_m));
   }
   return true;
 }
@@ -396,7 +394,7 @@ struct CameraTarget {
   cv::Mat static_image;   // CV_16UC3 fixed point, output size (distortion applied)
 
   // Per-frame buffers, kept so that a frame allocates only its output.
-  cv::Mat canvas;    // CV_16UC3 canvas, equal to static_canvas outside the moving box
+  cv::Mat canvas;  // CV_16UC3 canvas, equal to static_canvas outside the moving box
   // Storage (see Scratch) of: one sample's moving box as glReadPixels gives
   // it (CV_8UC3); the box's samples summed (CV_16UC3); the box averaged
   // over the exposure (CV_16UC3 fixed point); the output pixels that see
@@ -540,9 +538,12 @@ struct DeskRenderer::Impl {
   Eigen::Vector3d light_dir = Eigen::Vector3d::UnitZ();
 
   Impl(const Scenario& s, const DeskRendererOptions& o)
-      : scenario(s), options(o), scene(s),
+      : scenario(s),
+        options(o),
+        scene(s),
         noise_table(FixedNoiseTable(std::max(s.imaging.noise_sigma, 0.0))),
-        ambient(s.imaging.ambient), light_dir(s.imaging.light_dir.normalized()) {}
+        ambient(s.imaging.ambient),
+        light_dir(s.imaging.light_dir.normalized()) {}
   ~Impl();
   void SetLightUniforms();
 
@@ -564,8 +565,7 @@ struct DeskRenderer::Impl {
   void DrawColor(const CameraTarget& target, GLuint fbo, size_t first, size_t count, bool clear);
   cv::Mat RenderCanvas(const CameraTarget& target, const DeskState& state);
   // Draws the static layer of `state` into the camera's cache.
-  void RenderStaticLayer(CameraTarget* target, const DeskState& state,
-                         const std::vector<bool>& block_moving);
+  void RenderStaticLayer(CameraTarget* target, const DeskState& state, const std::vector<bool>& block_moving);
   // One sample of the moving layer (the uploaded vertices [first, first +
   // count)) inside `box`, over the static layer, read back into
   // target->readback.
@@ -573,8 +573,7 @@ struct DeskRenderer::Impl {
   // The framebuffer to read `fbo`'s colour in the box from: `fbo` itself
   // without MSAA (a resolve would be a copy of the same pixels), else the
   // resolve target after resolving the box into it.
-  GLuint ReadTarget(const CameraTarget& target, GLuint fbo, GLint x0, GLint y0, GLint x1,
-                    GLint y1) const;
+  GLuint ReadTarget(const CameraTarget& target, GLuint fbo, GLint x0, GLint y0, GLint x1, GLint y1) const;
   // The bound read framebuffer's colour in the box (x, y, w, h) as 8-bit
   // BGR into `bgr` (allocated when it does not have that size).
   void ReadColor(GLint x, GLint y, GLsizei w, GLsizei h, cv::Mat* bgr);
@@ -640,14 +639,14 @@ void DeskRenderer::Impl::Setup() {
   // the bit patterns are the detector's own.
   const std::vector<int>& tag_ids = scene.tag_ids();
   apriltag_family_t* family = tag36h11_create();
-  std::vector<uint8_t> texels(static_cast<size_t>(kTagImageSize * kTagImageSize) *
-                              std::max<size_t>(tag_ids.size(), 1), 255);
+  std::vector<uint8_t> texels(
+      static_cast<size_t>(kTagImageSize * kTagImageSize) * std::max<size_t>(tag_ids.size(), 1), 255);
   for (size_t layer = 0; layer < tag_ids.size(); ++layer) {
     const int id = tag_ids[layer];
     if (id < 0 || id >= static_cast<int>(family->ncodes)) {
       tag36h11_destroy(family);
-      throw std::invalid_argument("DeskRenderer: tag id " + std::to_string(id) +
-                                  " is not in tag36h11 (0.." + std::to_string(family->ncodes - 1) + ")");
+      throw std::invalid_argument("DeskRenderer: tag id " + std::to_string(id) + " is not in tag36h11 (0.." +
+                                  std::to_string(family->ncodes - 1) + ")");
     }
     image_u8_t* image = apriltag_to_image(family, id);
     for (int y = 0; y < kTagImageSize; ++y) {
@@ -662,8 +661,8 @@ void DeskRenderer::Impl::Setup() {
   glBindTexture(GL_TEXTURE_2D_ARRAY, tag_texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_R8, kTagImageSize, kTagImageSize,
-               static_cast<GLsizei>(std::max<size_t>(tag_ids.size(), 1)), 0, GL_RED,
-               GL_UNSIGNED_BYTE, texels.data());
+               static_cast<GLsizei>(std::max<size_t>(tag_ids.size(), 1)), 0, GL_RED, GL_UNSIGNED_BYTE,
+               texels.data());
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
@@ -676,9 +675,9 @@ void DeskRenderer::Impl::Setup() {
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   if (max_samples < options.msaa_samples) {
-    throw std::runtime_error("GL: GL_MAX_SAMPLES is " + std::to_string(max_samples) +
-                             ", below DeskRendererOptions::msaa_samples = " +
-                             std::to_string(options.msaa_samples));
+    throw std::runtime_error(
+        "GL: GL_MAX_SAMPLES is " + std::to_string(max_samples) +
+        ", below DeskRendererOptions::msaa_samples = " + std::to_string(options.msaa_samples));
   }
   for (int i = 0; i < 2; ++i) SetupCamera(&cameras[i], scenario.cameras[i]);
 }
@@ -711,7 +710,8 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
     std::vector<cv::Point2f> distorted;
     distorted.reserve(static_cast<size_t>(in.width_px) * in.height_px);
     for (int v = 0; v < in.height_px; ++v) {
-      for (int u = 0; u < in.width_px; ++u) distorted.emplace_back(static_cast<float>(u), static_cast<float>(v));
+      for (int u = 0; u < in.width_px; ++u)
+        distorted.emplace_back(static_cast<float>(u), static_cast<float>(v));
     }
     const cv::Matx33d k(in.fx, 0, in.cx, 0, in.fy, in.cy, 0, 0, 1);
     const std::vector<double> d(in.distortion.begin(), in.distortion.end());
@@ -833,8 +833,8 @@ void DeskRenderer::Impl::SetupCamera(CameraTarget* target, const CameraSpec& spe
 CameraTarget& DeskRenderer::Impl::Camera(int camera) {
   if (camera < 0 || camera > 1) {
     throw std::invalid_argument("DeskRenderer: camera index " + std::to_string(camera) +
-                                " does not exist; a scenario has cameras 0 (" +
-                                scenario.cameras[0].name + ") and 1 (" + scenario.cameras[1].name + ")");
+                                " does not exist; a scenario has cameras 0 (" + scenario.cameras[0].name +
+                                ") and 1 (" + scenario.cameras[1].name + ")");
   }
   return cameras[static_cast<size_t>(camera)];
 }
@@ -915,8 +915,8 @@ cv::Mat DeskRenderer::Impl::RenderIds(const CameraTarget& target, const DeskStat
   cv::Mat ids(target.canvas_height_px, target.canvas_width_px, CV_32SC1);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, target.id_fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, target.canvas_width_px, target.canvas_height_px, GL_RED_INTEGER,
-               GL_UNSIGNED_INT, ids.data);
+  glReadPixels(0, 0, target.canvas_width_px, target.canvas_height_px, GL_RED_INTEGER, GL_UNSIGNED_INT,
+               ids.data);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   ThrowOnGlError("glReadPixels(object ids)");
   return ids;
@@ -927,12 +927,12 @@ void DeskRenderer::Impl::Distort(const CameraTarget& target, const cv::Mat& canv
     canvas.copyTo(*image);
     return;
   }
-  cv::remap(canvas, *image, target.remap_xy, target.remap_fraction, cv::INTER_LINEAR,
-            cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+  cv::remap(canvas, *image, target.remap_xy, target.remap_fraction, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(0, 0, 0));
 }
 
-GLuint DeskRenderer::Impl::ReadTarget(const CameraTarget& target, GLuint fbo, GLint x0, GLint y0,
-                                      GLint x1, GLint y1) const {
+GLuint DeskRenderer::Impl::ReadTarget(const CameraTarget& target, GLuint fbo, GLint x0, GLint y0, GLint x1,
+                                      GLint y1) const {
   if (options.msaa_samples == 1) return fbo;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.resolve_fbo);
@@ -980,8 +980,7 @@ void DeskRenderer::Impl::RenderMovingBox(CameraTarget* target, const cv::Rect& b
   // front occludes, exactly as when the whole desk is drawn at once.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, target->static_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->msaa_fbo);
-  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
-                    GL_NEAREST);
+  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   glEnable(GL_SCISSOR_TEST);
   glScissor(x0, y0, box.width, box.height);
   DrawColor(*target, target->msaa_fbo, first, count, false);
@@ -1080,8 +1079,8 @@ void DeskRenderer::Expose(int camera, double t_s, const Demonstrator& demonstrat
     }
     for (size_t i = 0; i < block_count; ++i) {
       const BlockState& b = first.blocks[i];
-      bool moving = i >= before.blocks.size() || i >= after.blocks.size() ||
-                    !SamePose(b, before.blocks[i]) || !SamePose(b, after.blocks[i]);
+      bool moving = i >= before.blocks.size() || i >= after.blocks.size() || !SamePose(b, before.blocks[i]) ||
+                    !SamePose(b, after.blocks[i]);
       for (const DeskState& s : states) {
         moving = moving || i >= s.blocks.size() || s.blocks[i].held || s.held_block == b.id ||
                  !SamePose(b, s.blocks[i]);
@@ -1148,7 +1147,8 @@ void DeskRenderer::Expose(int camera, double t_s, const Demonstrator& demonstrat
 }
 
 cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& demonstrator) {
-  if (frame < 0) throw std::invalid_argument("DeskRenderer: frame must be >= 0, got " + std::to_string(frame));
+  if (frame < 0)
+    throw std::invalid_argument("DeskRenderer: frame must be >= 0, got " + std::to_string(frame));
   const Scenario& scenario = impl_->scenario;
   ExposureParts parts;
   Expose(camera, frame / scenario.fps, demonstrator, &parts);
@@ -1157,9 +1157,9 @@ cv::Mat DeskRenderer::RenderFrame(int camera, int frame, const Demonstrator& dem
   const cv::Rect box = parts.box;
   // Sensor noise, from a generator seeded by (scenario seed, camera, frame)
   // so that any frame can be rendered alone and always looks the same.
-  const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(scenario.seed)) ^
-                                   SplitMix64((static_cast<uint64_t>(camera) << 40) ^
-                                              static_cast<uint64_t>(frame)));
+  const uint64_t seed =
+      SplitMix64(SplitMix64(static_cast<uint64_t>(scenario.seed)) ^
+                 SplitMix64((static_cast<uint64_t>(camera) << 40) ^ static_cast<uint64_t>(frame)));
   cv::Mat out(base->size(), CV_8UC3);
   AddNoiseAndQuantize(*base, region, box, impl_->noise_table, seed, &impl_->row_noise, &out);
   return out;
@@ -1179,9 +1179,9 @@ cv::Mat DeskRenderer::AddSensorNoise(int camera, int frame, const cv::Mat& expos
     throw std::invalid_argument("DeskRenderer::AddSensorNoise: expected a CV_16UC3 exposure");
   }
   // The same generator and seed as RenderFrame's noise.
-  const uint64_t seed = SplitMix64(SplitMix64(static_cast<uint64_t>(impl_->scenario.seed)) ^
-                                   SplitMix64((static_cast<uint64_t>(camera) << 40) ^
-                                              static_cast<uint64_t>(frame)));
+  const uint64_t seed =
+      SplitMix64(SplitMix64(static_cast<uint64_t>(impl_->scenario.seed)) ^
+                 SplitMix64((static_cast<uint64_t>(camera) << 40) ^ static_cast<uint64_t>(frame)));
   cv::Mat out(exposure.size(), CV_8UC3);
   AddNoiseAndQuantize(exposure, nullptr, cv::Rect(), impl_->noise_table, seed, &impl_->row_noise, &out);
   return out;
@@ -1245,8 +1245,8 @@ std::vector<TagView> DeskRenderer::TagViews(int camera, const DeskState& state) 
         in_front = false;
         continue;
       }
-      canvas_corners[k] = Eigen::Vector2d(in.fx * q.x() / q.z() + target.canvas_cx,
-                                          in.fy * q.y() / q.z() + target.canvas_cy);
+      canvas_corners[k] =
+          Eigen::Vector2d(in.fx * q.x() / q.z() + target.canvas_cx, in.fy * q.y() / q.z() + target.canvas_cy);
     }
     Eigen::Vector3d center_in_camera = target.camera_from_world * t.center_in_world;
     if (in_front) ProjectToPixel(in, center_in_camera, &view.center_px);

@@ -26,7 +26,7 @@ struct ArmState {
   Eigen::Vector3d palm_in_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d wrist_in_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d elbow_in_world = Eigen::Vector3d::Zero();
-  double grip = 0.0;  // 0 open .. 1 closed on a block
+  double grip = 0.0;           // 0 open .. 1 closed on a block
   double hand_width_m = 0.09;  // palm width
   // Where the upper arm goes from the elbow: off the teacher's (-y) edge
   // for the demonstrator, off the far (+y) edge for a bystander.
@@ -42,7 +42,7 @@ struct DeskState {
   // demonstrator's arm, holds nothing, touches nothing.
   ArmState bystander;
   int bystander_index = -1;  // into Scenario::bystanders while present, else -1
-  int bumped_block = -1;  // id of a block sliding from a bump right now, or -1
+  int bumped_block = -1;     // id of a block sliding from a bump right now, or -1
 };
 
 }  // namespace heed

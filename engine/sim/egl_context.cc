@@ -39,8 +39,8 @@ bool HasExtension(const char* extensions, const char* name) {
 // the fallback for EGL implementations without it.
 EGLDisplay OpenDisplay(std::string* platform) {
   const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto get_platform_display =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (get_platform_display == nullptr) {
     throw std::runtime_error(
         "EGL: eglGetProcAddress(\"eglGetPlatformDisplayEXT\") returned null; "
@@ -48,8 +48,7 @@ EGLDisplay OpenDisplay(std::string* platform) {
   }
   std::string tried;
   if (HasExtension(client_extensions, "EGL_MESA_platform_surfaceless")) {
-    EGLDisplay display =
-        get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display != EGL_NO_DISPLAY) {
       EGLint major = 0, minor = 0;
       if (eglInitialize(display, &major, &minor) == EGL_TRUE) {
@@ -58,15 +57,14 @@ EGLDisplay OpenDisplay(std::string* platform) {
       }
       tried += "surfaceless: eglInitialize error " + Hex(static_cast<unsigned>(eglGetError())) + "; ";
     } else {
-      tried += "surfaceless: eglGetPlatformDisplayEXT error " +
-               Hex(static_cast<unsigned>(eglGetError())) + "; ";
+      tried +=
+          "surfaceless: eglGetPlatformDisplayEXT error " + Hex(static_cast<unsigned>(eglGetError())) + "; ";
     }
   } else {
     tried += "surfaceless: EGL_MESA_platform_surfaceless not offered; ";
   }
   if (HasExtension(client_extensions, "EGL_EXT_platform_device")) {
-    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(
-        eglGetProcAddress("eglQueryDevicesEXT"));
+    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     EGLint count = 0;
     if (query_devices != nullptr && query_devices(0, nullptr, &count) == EGL_TRUE && count > 0) {
       std::vector<EGLDeviceEXT> devices(static_cast<size_t>(count));
@@ -80,8 +78,7 @@ EGLDisplay OpenDisplay(std::string* platform) {
           return display;
         }
       }
-      tried += "device: no device initialised, last error " +
-               Hex(static_cast<unsigned>(eglGetError()));
+      tried += "device: no device initialised, last error " + Hex(static_cast<unsigned>(eglGetError()));
     } else {
       tried += "device: eglQueryDevicesEXT found no device";
     }
@@ -107,8 +104,7 @@ EglContext::EglContext() {
   try {
     const char* extensions = eglQueryString(display, EGL_EXTENSIONS);
     if (!HasExtension(extensions, "EGL_KHR_surfaceless_context")) {
-      throw std::runtime_error("EGL: the " + platform_ +
-                               " display lacks EGL_KHR_surfaceless_context");
+      throw std::runtime_error("EGL: the " + platform_ + " display lacks EGL_KHR_surfaceless_context");
     }
     if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) ThrowEgl("eglBindAPI(EGL_OPENGL_API)");
 
@@ -127,8 +123,10 @@ EglContext::EglContext() {
       }
       config = EGL_NO_CONFIG_KHR;
     }
-    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
-                                         EGL_CONTEXT_MINOR_VERSION, 3,
+    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                         3,
+                                         EGL_CONTEXT_MINOR_VERSION,
+                                         3,
                                          EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                          EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                          EGL_NONE};
@@ -170,8 +168,7 @@ void EglContext::MakeCurrent() {
 }
 
 void EglContext::DoneCurrent() {
-  eglMakeCurrent(static_cast<EGLDisplay>(display_), EGL_NO_SURFACE, EGL_NO_SURFACE,
-                 EGL_NO_CONTEXT);
+  eglMakeCurrent(static_cast<EGLDisplay>(display_), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
 }
 
 }  // namespace heed

@@ -89,9 +89,8 @@ class TriangleSink {
   }
 
   // A square face centred at `center` with the given frame and half edge.
-  void Face(const Eigen::Vector3d& center, const Eigen::Vector3d& right,
-            const Eigen::Vector3d& down, const Eigen::Vector3d& normal, double half_edge,
-            const Material& m) {
+  void Face(const Eigen::Vector3d& center, const Eigen::Vector3d& right, const Eigen::Vector3d& down,
+            const Eigen::Vector3d& normal, double half_edge, const Material& m) {
     const double s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
     std::array<Eigen::Vector3d, 4> p;
     std::array<Eigen::Vector2d, 4> uv;
@@ -109,7 +108,7 @@ class TriangleSink {
     const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
                              {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
     const std::array<Eigen::Vector2d, 4> uv{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
-                                          Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+                                            Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
     for (const auto& f : faces) {
       std::array<Eigen::Vector3d, 4> p{c[f[0]], c[f[1]], c[f[2]], c[f[3]]};
       Eigen::Vector3d normal = (p[2] - p[0]).cross(p[3] - p[1]);
@@ -132,17 +131,15 @@ class TriangleSink {
   void Box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Material& m) {
     std::array<Eigen::Vector3d, 8> c;
     for (int i = 0; i < 8; ++i) {
-      c[i] = Eigen::Vector3d((i & 1) ? hi.x() : lo.x(), (i & 4) ? hi.y() : lo.y(),
-                             (i & 2) ? hi.z() : lo.z());
+      c[i] = Eigen::Vector3d((i & 1) ? hi.x() : lo.x(), (i & 4) ? hi.y() : lo.y(), (i & 2) ? hi.z() : lo.z());
     }
     Hexahedron(c, m);
   }
 
   // A tapered beam from a to b; its width runs along `across` (made
   // perpendicular to the beam), its thickness along the third direction.
-  void Beam(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& across,
-            double width_a, double thickness_a, double width_b, double thickness_b,
-            const Material& m) {
+  void Beam(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& across, double width_a,
+            double thickness_a, double width_b, double thickness_b, const Material& m) {
     const Eigen::Vector3d axis_vector = b - a;
     if (axis_vector.norm() < 1e-6) return;
     const Eigen::Vector3d axis = axis_vector.normalized();
@@ -195,10 +192,9 @@ const BlockState& RenderScene::FindBlockState(const DeskState& state, int block_
   for (const auto& b : state.blocks) {
     if (b.id == block_id) return b;
   }
-  throw std::invalid_argument("RenderScene: the desk state has no block " +
-                              std::to_string(block_id) + " of scenario '" + scenario_.name +
-                              "' (state has " + std::to_string(state.blocks.size()) +
-                              " blocks)");
+  throw std::invalid_argument("RenderScene: the desk state has no block " + std::to_string(block_id) +
+                              " of scenario '" + scenario_.name + "' (state has " +
+                              std::to_string(state.blocks.size()) + " blocks)");
 }
 
 std::vector<SceneTag> RenderScene::Tags(const DeskState& state) const {
@@ -288,8 +284,7 @@ void RenderScene::AppendTriangles(const DeskState& state, SceneLayer layer,
       label.cells = kTagBlackCells / block->tag_fraction;
       half_face = 0.5 * block->size_m;
     }
-    sink.Face(t.center_in_world, t.right_in_world, t.down_in_world, t.normal_in_world, half_face,
-              label);
+    sink.Face(t.center_in_world, t.right_in_world, t.down_in_world, t.normal_in_world, half_face, label);
   }
 
   // Untagged block faces (always the bottom) in the block's colour.
@@ -334,11 +329,10 @@ void RenderScene::AppendTriangles(const DeskState& state, SceneLayer layer,
     Eigen::Vector3d forearm = arm.wrist_in_world - arm.elbow_in_world;
     if (forearm.norm() < 1e-6) forearm = Eigen::Vector3d::UnitY();
     const Eigen::Vector3d shoulder = arm.elbow_in_world + arm.shoulder_from_elbow_m;
-    sink.Beam(shoulder, arm.elbow_in_world, HorizontalSide(forearm), kUpperArmWidthM,
-              kUpperArmWidthM, kUpperArmWidthM * 0.9, kUpperArmWidthM * 0.9, sleeve);
-    sink.Beam(arm.elbow_in_world, arm.wrist_in_world, HorizontalSide(forearm),
-              kForearmWidthAtElbowM, kForearmThicknessAtElbowM, kForearmWidthAtWristM,
-              kForearmThicknessAtWristM, skin);
+    sink.Beam(shoulder, arm.elbow_in_world, HorizontalSide(forearm), kUpperArmWidthM, kUpperArmWidthM,
+              kUpperArmWidthM * 0.9, kUpperArmWidthM * 0.9, sleeve);
+    sink.Beam(arm.elbow_in_world, arm.wrist_in_world, HorizontalSide(forearm), kForearmWidthAtElbowM,
+              kForearmThicknessAtElbowM, kForearmWidthAtWristM, kForearmThicknessAtWristM, skin);
 
     Eigen::Vector3d hand_direction = arm.palm_in_world - arm.wrist_in_world;
     if (hand_direction.norm() < 1e-6) hand_direction = forearm;
@@ -359,8 +353,8 @@ void RenderScene::AppendTriangles(const DeskState& state, SceneLayer layer,
         const BlockState& b = FindBlockState(state, held->id);
         Eigen::Vector3d block_x = b.world_from_block_rotation.normalized() * Eigen::Vector3d::UnitX();
         if (block_x.dot(side) < 0) block_x = -block_x;
-        const double reach = 0.5 * held->size_m + 0.5 * kFingerThicknessM + 0.001 +
-                             (1.0 - grip) * kFingerOpenGapM;
+        const double reach =
+            0.5 * held->size_m + 0.5 * kFingerThicknessM + 0.001 + (1.0 - grip) * kFingerOpenGapM;
         // Fingertips at the palm's depth: the back half of the side faces.
         tip = b.center_in_world + sign * reach * block_x +
               Eigen::Vector3d(0, arm.palm_in_world.y() - b.center_in_world.y(), 0);

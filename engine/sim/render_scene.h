@@ -74,8 +74,7 @@ class RenderScene {
   // of the scenario belongs to the moving layer (size = number of blocks;
   // ignored for kAll). Within a layer the triangles keep the order of
   // Triangles(state).
-  void AppendTriangles(const DeskState& state, SceneLayer layer,
-                       const std::vector<bool>& block_moving,
+  void AppendTriangles(const DeskState& state, SceneLayer layer, const std::vector<bool>& block_moving,
                        std::vector<RenderVertex>* out) const;
 
  private:

@@ -4,16 +4,26 @@ namespace heed {
 
 const char* StepKindName(StepSpec::Kind kind) {
   switch (kind) {
-    case StepSpec::Kind::kGrasp: return "grasp";
-    case StepSpec::Kind::kLift: return "lift";
-    case StepSpec::Kind::kCarry: return "carry";
-    case StepSpec::Kind::kSlide: return "slide";
-    case StepSpec::Kind::kLower: return "lower";
-    case StepSpec::Kind::kRelease: return "release";
-    case StepSpec::Kind::kShake: return "shake";
-    case StepSpec::Kind::kPause: return "pause";
-    case StepSpec::Kind::kNudge: return "nudge";
-    case StepSpec::Kind::kBump: return "bump";
+    case StepSpec::Kind::kGrasp:
+      return "grasp";
+    case StepSpec::Kind::kLift:
+      return "lift";
+    case StepSpec::Kind::kCarry:
+      return "carry";
+    case StepSpec::Kind::kSlide:
+      return "slide";
+    case StepSpec::Kind::kLower:
+      return "lower";
+    case StepSpec::Kind::kRelease:
+      return "release";
+    case StepSpec::Kind::kShake:
+      return "shake";
+    case StepSpec::Kind::kPause:
+      return "pause";
+    case StepSpec::Kind::kNudge:
+      return "nudge";
+    case StepSpec::Kind::kBump:
+      return "bump";
   }
   return "?";
 }

@@ -23,21 +23,21 @@ namespace heed {
 struct TableMarkerSpec {
   int tag = -1;
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  // on the table, metres
-  double size_m = 0;  // edge of the tag's black square
+  double size_m = 0;                                 // edge of the tag's black square
 };
 
 struct TableSpec {
-  Eigen::Vector2d size_m{1.2, 0.8};  // width (x), depth (y)
+  Eigen::Vector2d size_m{1.2, 0.8};         // width (x), depth (y)
   Eigen::Vector3d color{0.85, 0.81, 0.75};  // linear 0..1 RGB from #rrggbb
-  std::vector<TableMarkerSpec> markers;  // exactly 4
+  std::vector<TableMarkerSpec> markers;     // exactly 4
 };
 
 struct BlockSpec {
   int id = -1;
-  double size_m = 0;  // cube edge
+  double size_m = 0;                                   // cube edge
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // centre on the table
   Eigen::Vector3d color{0.5, 0.5, 0.5};
-  double tag_fraction = 0.8;  // black square edge / face edge
+  double tag_fraction = 0.8;      // black square edge / face edge
   std::map<BlockFace, int> tags;  // faces without a tag are absent
   double TagSize() const { return size_m * tag_fraction; }
 };
@@ -61,9 +61,7 @@ struct CameraSpec {
   // Fraction of this camera's frames that never arrive (0 .. 0.2, default
   // 0), each kept or dropped at random from the seed.
   double drop_rate = 0;
-  Rigid3d CameraFromWorld() const {
-    return CameraFromWorldLookAt(position, look_at, up);
-  }
+  Rigid3d CameraFromWorld() const { return CameraFromWorldLookAt(position, look_at, up); }
 };
 
 // What a camera's link does to each frame before anyone sees it
@@ -71,9 +69,9 @@ struct CameraSpec {
 struct CompressionSpec {
   enum class Codec { kNone, kMjpeg, kH264 };
   Codec codec = Codec::kNone;
-  int quality = 80;  // mjpeg: libjpeg quality, 10..95
+  int quality = 80;         // mjpeg: libjpeg quality, 10..95
   int bitrate_kbps = 1500;  // h264: 200..20000
-  int gop = 30;  // h264: frames between key frames, >= 1
+  int gop = 30;             // h264: frames between key frames, >= 1
 };
 constexpr int kMinJpegQuality = 10;
 constexpr int kMaxJpegQuality = 95;
@@ -87,7 +85,7 @@ constexpr int kMaxH264Gop = 300;
 struct AutoExposureSpec {
   bool on = false;
   double target = 0.45;  // mean gray level aimed for, 0..1 of full scale
-  double rate = 0.1;  // fraction of the remaining error corrected each frame, 0.02..0.3
+  double rate = 0.1;     // fraction of the remaining error corrected each frame, 0.02..0.3
 };
 constexpr double kMinAutoExposureRate = 0.02;
 constexpr double kMaxAutoExposureRate = 0.3;
@@ -96,7 +94,7 @@ constexpr double kMaxAutoExposureRate = 0.3;
 // cos(2 pi hz t_row) at the row's exposure time.
 struct FlickerSpec {
   bool on = false;
-  double hz = 100;  // 100 or 120
+  double hz = 100;   // 100 or 120
   double depth = 0;  // 0..0.3
 };
 constexpr double kMaxFlickerDepth = 0.3;
@@ -108,8 +106,8 @@ constexpr double kMaxDropRate = 0.2;
 struct ImagingSpec {
   double noise_sigma = 2.0;  // gray levels, Gaussian sensor noise
   bool motion_blur = true;
-  double exposure = 0.5;  // fraction of the frame period the shutter is open
-  double ambient = 0.35;  // 0..1
+  double exposure = 0.5;                      // fraction of the frame period the shutter is open
+  double ambient = 0.35;                      // 0..1
   Eigen::Vector3d light_dir{0.3, -0.5, 1.0};  // towards the light, world frame
   CompressionSpec compression;
   // Time from exposing the first image row to the last (s, 0 .. 1/fps,
@@ -121,8 +119,8 @@ struct ImagingSpec {
   double vignetting = 0;  // fraction of brightness lost in the image corners, 0..0.6
   // Any effect beyond the clean renderer's blur and noise.
   bool AnyWebcamEffect() const {
-    return compression.codec != CompressionSpec::Codec::kNone || rolling_shutter_s > 0 ||
-           auto_exposure.on || (flicker.on && flicker.depth > 0) || defocus_px > 0 || vignetting > 0;
+    return compression.codec != CompressionSpec::Codec::kNone || rolling_shutter_s > 0 || auto_exposure.on ||
+           (flicker.on && flicker.depth > 0) || defocus_px > 0 || vignetting > 0;
   }
 };
 
@@ -155,13 +153,13 @@ constexpr double kDefaultLightChangeS = 0.2;
 // file; the defaults here are what an unhurried, tidy person does.
 struct DemonstratorSpec {
   std::string name = "demonstrator";
-  double speed_mps = 0.25;  // peak hand speed along a path
-  double pause_s = 0.3;  // still time between steps
-  double hesitation = 0.0;  // probability per motion step of a mid-way stop
+  double speed_mps = 0.25;    // peak hand speed along a path
+  double pause_s = 0.3;       // still time between steps
+  double hesitation = 0.0;    // probability per motion step of a mid-way stop
   double path_noise_m = 0.0;  // amplitude of slow lateral wobble
-  double overshoot_m = 0.0;  // past the target before settling back
-  double linger_s = 0.0;  // slow start of a lift, next to neighbours
-  double align = 0.0;  // probability of small nudges right after a release
+  double overshoot_m = 0.0;   // past the target before settling back
+  double linger_s = 0.0;      // slow start of a lift, next to neighbours
+  double align = 0.0;         // probability of small nudges right after a release
   double shake_hz = 3.0;
   double shake_amp_m = 0.03;
 };
@@ -170,17 +168,17 @@ struct DemonstratorSpec {
 struct TargetSpec {
   enum class Kind { kRightOf, kLeftOf, kTo };
   Kind kind = Kind::kTo;
-  int block = -1;  // for kRightOf / kLeftOf
+  int block = -1;                                // for kRightOf / kLeftOf
   Eigen::Vector2d to = Eigen::Vector2d::Zero();  // for kTo
-  double gap_m = 0.02;  // space between the two blocks' faces
+  double gap_m = 0.02;                           // space between the two blocks' faces
 };
 
 struct StepSpec {
   enum class Kind { kGrasp, kLift, kCarry, kSlide, kLower, kRelease, kShake, kPause, kNudge, kBump };
   Kind kind = Kind::kPause;
-  int block = -1;  // grasp, bump
-  double value = 0;  // lift height (m), shake/pause duration (s)
-  TargetSpec target;  // carry, slide
+  int block = -1;                                   // grasp, bump
+  double value = 0;                                 // lift height (m), shake/pause duration (s)
+  TargetSpec target;                                // carry, slide
   Eigen::Vector2d nudge = Eigen::Vector2d::Zero();  // nudge, metres
   // bump: how far the brushed block slides on the table (m, |by| <= kMaxBumpM).
   Eigen::Vector2d bump_by = Eigen::Vector2d::Zero();
@@ -249,7 +247,7 @@ struct Scenario {
   DemonstratorSpec demonstrator;
   std::vector<StepSpec> script;
   std::vector<BystanderSpec> bystanders;  // in start order
-  std::vector<EventSpec> events;  // in file order
+  std::vector<EventSpec> events;          // in file order
   ExpectedSpec expected;
 
   const BlockSpec* FindBlock(int id) const;

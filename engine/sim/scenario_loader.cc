@@ -35,15 +35,23 @@ struct ScenarioError : std::runtime_error {
 
 const char* TypeName(const json& j) {
   switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array";
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::boolean:
+      return "a boolean";
     case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    case json::value_t::number_float: return "a number";
-    default: return "an unsupported value";
+    case json::value_t::number_unsigned:
+      return "an integer";
+    case json::value_t::number_float:
+      return "a number";
+    default:
+      return "an unsupported value";
   }
 }
 
@@ -60,13 +68,9 @@ class Node {
   [[noreturn]] void Fail(const std::string& expected) const {
     throw ScenarioError(path_, "expected " + expected + ", got " + Describe());
   }
-  [[noreturn]] void Refuse(const std::string& reason) const {
-    throw ScenarioError(path_, reason);
-  }
+  [[noreturn]] void Refuse(const std::string& reason) const { throw ScenarioError(path_, reason); }
 
-  bool Has(const std::string& key) const {
-    return value_.is_object() && value_.contains(key);
-  }
+  bool Has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
   Node Child(const std::string& key) const {
     RequireObject();
     if (!value_.contains(key)) {
@@ -74,9 +78,7 @@ class Node {
     }
     return Node(value_.at(key), ChildPath(key), warnings_);
   }
-  Node At(size_t i) const {
-    return Node(value_.at(i), path_ + "[" + std::to_string(i) + "]", warnings_);
-  }
+  Node At(size_t i) const { return Node(value_.at(i), path_ + "[" + std::to_string(i) + "]", warnings_); }
 
   void RequireObject() const {
     if (!value_.is_object()) Fail("an object");
@@ -171,9 +173,7 @@ class Node {
   }
 
  private:
-  std::string ChildPath(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
+  std::string ChildPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   std::string Describe() const {
     std::string dump = value_.dump();
     if (dump.size() > 40) dump = dump.substr(0, 37) + "...";
@@ -305,11 +305,10 @@ CompressionSpec ReadCompression(const Node& n) {
   } else if (codec == "h264") {
     n.WarnUnknownKeys({"codec", "bitrate_kbps", "gop"});
     c.codec = CompressionSpec::Codec::kH264;
-    c.bitrate_kbps = IntegerIn(n.Child("bitrate_kbps"), kMinH264BitrateKbps, kMaxH264BitrateKbps,
-                               "a bitrate in kbit/s");
-    Optional(n, "gop", &c.gop, [](const Node& v) {
-      return IntegerIn(v, 1, kMaxH264Gop, "frames between key frames");
-    });
+    c.bitrate_kbps =
+        IntegerIn(n.Child("bitrate_kbps"), kMinH264BitrateKbps, kMaxH264BitrateKbps, "a bitrate in kbit/s");
+    Optional(n, "gop", &c.gop,
+             [](const Node& v) { return IntegerIn(v, 1, kMaxH264Gop, "frames between key frames"); });
   } else {
     n.Child("codec").Fail("\"mjpeg\", \"h264\" or \"none\"");
   }
@@ -323,8 +322,8 @@ CameraSpec ReadCamera(const Node& n, double fps) {
   Optional(n, "name", &c.name, [](const Node& s) { return s.String(); });
   const Node size = n.Child("size");
   const auto wh = size.Numbers(2);
-  if (wh[0] < 16 || wh[1] < 16 || wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]) ||
-      wh[0] > 8192 || wh[1] > 8192) {
+  if (wh[0] < 16 || wh[1] < 16 || wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]) || wh[0] > 8192 ||
+      wh[1] > 8192) {
     size.Fail("two whole pixel counts [w, h] from 16 to 8192");
   }
   c.intrinsics.width_px = static_cast<int>(wh[0]);
@@ -423,15 +422,16 @@ double Seconds(const Node& v, bool zero_ok) {
   const double s = zero_ok ? v.NonNegative() : v.Positive();
   if (s > kMaxDemonstrationS) {
     char buf[96];
-    std::snprintf(buf, sizeof(buf), "at most %.0f s (the longest demonstration), got %g s", kMaxDemonstrationS, s);
+    std::snprintf(buf, sizeof(buf), "at most %.0f s (the longest demonstration), got %g s",
+                  kMaxDemonstrationS, s);
     v.Refuse(buf);
   }
   return s;
 }
 
 DemonstratorSpec ReadDemonstrator(const Node& n) {
-  n.WarnUnknownKeys({"name", "speed", "pause", "hesitation", "path_noise", "overshoot", "linger",
-                     "align", "shake_hz", "shake_amp"});
+  n.WarnUnknownKeys({"name", "speed", "pause", "hesitation", "path_noise", "overshoot", "linger", "align",
+                     "shake_hz", "shake_amp"});
   DemonstratorSpec d;
   d.name = n.Child("name").String();
   auto positive = [](const Node& v) { return v.Positive(); };
@@ -456,7 +456,9 @@ TargetSpec ReadTarget(const Node& n, const Scenario& s, int held) {
   const size_t keys = n.value().size() - (n.Has("gap") ? 1 : 0);
   const bool beside = n.Has("rightOf") || n.Has("leftOf");
   if (keys != 1 || (n.Has("gap") && !beside)) {
-    n.Fail("one of {\"rightOf\": id, \"gap\": m (optional)}, {\"leftOf\": id, \"gap\": m (optional)}, {\"to\": [x, y]}");
+    n.Fail(
+        "one of {\"rightOf\": id, \"gap\": m (optional)}, {\"leftOf\": id, \"gap\": m (optional)}, {\"to\": "
+        "[x, y]}");
   }
   TargetSpec t;
   if (n.Has("gap")) t.gap_m = n.Child("gap").NonNegative();
@@ -482,7 +484,8 @@ TargetSpec ReadTarget(const Node& n, const Scenario& s, int held) {
 class NominalDesk {
  public:
   explicit NominalDesk(const Scenario& s) : scenario_(s) {
-    for (const auto& b : s.blocks) centers_[b.id] = Eigen::Vector3d(b.position.x(), b.position.y(), b.size_m / 2);
+    for (const auto& b : s.blocks)
+      centers_[b.id] = Eigen::Vector3d(b.position.x(), b.position.y(), b.size_m / 2);
   }
   const Eigen::Vector3d& Center(int id) const { return centers_.at(id); }
   double Size(int id) const { return scenario_.FindBlock(id)->size_m; }
@@ -560,8 +563,7 @@ class NominalDesk {
 // every step that moves one, and released before the next grasp; a bump
 // comes with the hand empty and moves a block that stays clear.
 std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
-  static const char* kStepNames =
-      "grasp, lift, carry, slide, lower, release, shake, pause, nudge or bump";
+  static const char* kStepNames = "grasp, lift, carry, slide, lower, release, shake, pause, nudge or bump";
   const size_t count = n.ArraySize("an array of steps");
   if (count == 0) n.Fail("at least one step");
   if (count > kMaxScriptSteps) {
@@ -636,7 +638,8 @@ std::vector<StepSpec> ReadScript(const Node& n, const Scenario& s) {
       st.bump_by = by.Vec2();
       if (st.bump_by.norm() > kMaxBumpM + 1e-12) {
         char buf[96];
-        std::snprintf(buf, sizeof(buf), "a slide of at most %.2f m, got %.4f m", kMaxBumpM, st.bump_by.norm());
+        std::snprintf(buf, sizeof(buf), "a slide of at most %.2f m, got %.4f m", kMaxBumpM,
+                      st.bump_by.norm());
         by.Refuse(buf);
       }
       const std::string problem = desk.BumpProblem(st.block, st.bump_by);
@@ -661,14 +664,16 @@ void CheckDuration(const Node& script, const Scenario& s) {
   char buf[200];
   for (const auto& t : demonstrator.step_timings()) {
     if (!(t.end_s <= kMaxDemonstrationS)) {
-      std::snprintf(buf, sizeof(buf),
-                    "the demonstration would pass %.0f s (the longest allowed; %.0f frames at %g fps) at this step",
-                    kMaxDemonstrationS, kMaxDemonstrationS * s.fps, s.fps);
+      std::snprintf(
+          buf, sizeof(buf),
+          "the demonstration would pass %.0f s (the longest allowed; %.0f frames at %g fps) at this step",
+          kMaxDemonstrationS, kMaxDemonstrationS * s.fps, s.fps);
       script.At(static_cast<size_t>(t.step)).Refuse(buf);
     }
   }
-  std::snprintf(buf, sizeof(buf), "the demonstration would last %.0f s, more than the longest allowed (%.0f s)",
-                total_s, kMaxDemonstrationS);
+  std::snprintf(buf, sizeof(buf),
+                "the demonstration would last %.0f s, more than the longest allowed (%.0f s)", total_s,
+                kMaxDemonstrationS);
   script.Refuse(buf);
 }
 
@@ -687,24 +692,27 @@ void CheckDeskIsPossible(const Scenario& s) {
     if (std::abs(b.position.x()) + half > table_half.x() + kToleranceM ||
         std::abs(b.position.y()) + half > table_half.y() + kToleranceM) {
       std::snprintf(buf, sizeof(buf),
-                    "block %d (edge %.3f m) at [%.3f, %.3f] stands off the %.3f x %.3f m table", b.id, b.size_m,
-                    b.position.x(), b.position.y(), s.table.size_m.x(), s.table.size_m.y());
+                    "block %d (edge %.3f m) at [%.3f, %.3f] stands off the %.3f x %.3f m table", b.id,
+                    b.size_m, b.position.x(), b.position.y(), s.table.size_m.x(), s.table.size_m.y());
       throw ScenarioError(at, buf);
     }
     for (size_t k = 0; k < i; ++k) {
       const BlockSpec& o = s.blocks[k];
       const double reach = half + o.size_m / 2 - kToleranceM;
-      if (std::abs(b.position.x() - o.position.x()) < reach && std::abs(b.position.y() - o.position.y()) < reach) {
-        std::snprintf(buf, sizeof(buf), "block %d overlaps block %d (blocks[%zu], at [%.3f, %.3f])", b.id, o.id, k,
-                      o.position.x(), o.position.y());
+      if (std::abs(b.position.x() - o.position.x()) < reach &&
+          std::abs(b.position.y() - o.position.y()) < reach) {
+        std::snprintf(buf, sizeof(buf), "block %d overlaps block %d (blocks[%zu], at [%.3f, %.3f])", b.id,
+                      o.id, k, o.position.x(), o.position.y());
         throw ScenarioError(at, buf);
       }
     }
     for (size_t k = 0; k < s.obstacles.size(); ++k) {
       const ObstacleSpec& o = s.obstacles[k];
-      if (b.position.x() + half > o.min.x() + kToleranceM && b.position.x() - half < o.max.x() - kToleranceM &&
-          b.position.y() + half > o.min.y() + kToleranceM && b.position.y() - half < o.max.y() - kToleranceM &&
-          o.min.z() < b.size_m - kToleranceM && o.max.z() > kToleranceM) {
+      if (b.position.x() + half > o.min.x() + kToleranceM &&
+          b.position.x() - half < o.max.x() - kToleranceM &&
+          b.position.y() + half > o.min.y() + kToleranceM &&
+          b.position.y() - half < o.max.y() - kToleranceM && o.min.z() < b.size_m - kToleranceM &&
+          o.max.z() > kToleranceM) {
         std::snprintf(buf, sizeof(buf), "block %d stands inside obstacle \"%s\" (obstacles[%zu])", b.id,
                       o.name.c_str(), k);
         throw ScenarioError(at, buf);
@@ -803,9 +811,8 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
     // from.
     spec.height_m = underside_m + kBystanderHandDepthM;
     if (spec.start_s + spec.duration_s > script_s + 1e-9) {
-      std::snprintf(buf, sizeof(buf),
-                    "the window %.2f..%.2f s ends after the script, which lasts %.2f s", spec.start_s,
-                    spec.start_s + spec.duration_s, script_s);
+      std::snprintf(buf, sizeof(buf), "the window %.2f..%.2f s ends after the script, which lasts %.2f s",
+                    spec.start_s, spec.start_s + spec.duration_s, script_s);
       b.Child("duration").Refuse(buf);
     }
     int touched = -1;
@@ -822,9 +829,10 @@ std::vector<BystanderSpec> ReadBystanders(const Node& n, const Scenario& s) {
       const BystanderSpec& prev = out.back();
       const double free_s = prev.start_s + prev.duration_s + 2 * kBystanderReachS;
       if (spec.start_s < free_s - 1e-9) {
-        std::snprintf(buf, sizeof(buf),
-                      "starts at %.2f s, before bystander %zu has withdrawn and the next can reach in (%.2f s)",
-                      spec.start_s, i - 1, free_s);
+        std::snprintf(
+            buf, sizeof(buf),
+            "starts at %.2f s, before bystander %zu has withdrawn and the next can reach in (%.2f s)",
+            spec.start_s, i - 1, free_s);
         b.Child("start").Refuse(buf);
       }
     }
@@ -901,7 +909,9 @@ std::vector<EventSpec> ReadEvents(const Node& n, const Scenario& s, std::vector<
     if (e.Has("duration")) spec.duration_s = Seconds(e.Child("duration"), /*zero_ok=*/true);
     if (spec.at_s > after_script_s) {
       char buf[160];
-      std::snprintf(buf, sizeof(buf), "%s.at: %.2f s is after the demonstration's end (%.2f s after the script's start); the event changes nothing",
+      std::snprintf(buf, sizeof(buf),
+                    "%s.at: %.2f s is after the demonstration's end (%.2f s after the script's start); the "
+                    "event changes nothing",
                     e.path().c_str(), spec.at_s, after_script_s);
       warnings->push_back(buf);
     }
@@ -982,10 +992,11 @@ void CheckUniqueIds(const Node& root, const Scenario& s) {
 
 Scenario ReadScenario(const json& doc, const std::string& source, std::vector<std::string>* warnings) {
   const Node root(doc, "", warnings);
-  if (!doc.is_object()) throw ScenarioError("(document)", std::string("expected an object, got ") + TypeName(doc));
-  static const std::set<std::string> kTopKeys = {"format", "name", "seed", "fps", "table", "blocks",
-                                                 "obstacles", "cameras", "imaging", "demonstrator",
-                                                 "script", "bystanders", "events", "expected"};
+  if (!doc.is_object())
+    throw ScenarioError("(document)", std::string("expected an object, got ") + TypeName(doc));
+  static const std::set<std::string> kTopKeys = {"format", "name",       "seed",    "fps",     "table",
+                                                 "blocks", "obstacles",  "cameras", "imaging", "demonstrator",
+                                                 "script", "bystanders", "events",  "expected"};
   for (const auto& item : doc.items()) {
     if (!kTopKeys.count(item.key())) warnings->push_back(item.key() + ": unknown top-level key ignored");
   }
@@ -1104,8 +1115,9 @@ ScenarioLoadResult LoadScenarioFile(const std::string& path) {
   in.seekg(0, std::ios::beg);
   if (size > static_cast<std::streamoff>(kMaxScenarioFileBytes)) {
     ScenarioLoadResult result;
-    result.status = Status::Error(path + ": " + std::to_string(size) + " bytes, more than a scenario file has (at most " +
-                                  std::to_string(kMaxScenarioFileBytes >> 20) + " MiB)");
+    result.status =
+        Status::Error(path + ": " + std::to_string(size) + " bytes, more than a scenario file has (at most " +
+                      std::to_string(kMaxScenarioFileBytes >> 20) + " MiB)");
     return result;
   }
   std::stringstream buffer;

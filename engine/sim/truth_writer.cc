@@ -102,11 +102,14 @@ Status WriteTruthJson(const Truth& truth, const std::string& path) {
   for (const TruthFrame& frame : truth.frames) {
     ordered_json blocks = ordered_json::array();
     for (const TruthBlock& block : frame.blocks) {
-      ordered_json b = {{"id", block.id}, {"position", Vec3Json(block.position_in_world)}, {"held", block.held}};
+      ordered_json b = {
+          {"id", block.id}, {"position", Vec3Json(block.position_in_world)}, {"held", block.held}};
       if (block.bumped) b["bumped"] = true;
       blocks.push_back(std::move(b));
     }
-    ordered_json f = {{"frame", frame.frame}, {"t", frame.t_s}, {"blocks", std::move(blocks)},
+    ordered_json f = {{"frame", frame.frame},
+                      {"t", frame.t_s},
+                      {"blocks", std::move(blocks)},
                       {"hand", Vec3Json(frame.hand_in_world)}};
     if (frame.bystander >= 0) {
       f["bystander"] = {{"index", frame.bystander},
@@ -127,16 +130,25 @@ Status WriteTruthJson(const Truth& truth, const std::string& path) {
   if (!truth.bumps.empty()) {
     ordered_json bumps = ordered_json::array();
     for (const TruthBump& b : truth.bumps) {
-      bumps.push_back({{"step", b.step}, {"block", b.block}, {"begin", b.begin_s}, {"end", b.end_s},
-                       {"from", Vec3Json(b.from)}, {"to", Vec3Json(b.to)}});
+      bumps.push_back({{"step", b.step},
+                       {"block", b.block},
+                       {"begin", b.begin_s},
+                       {"end", b.end_s},
+                       {"from", Vec3Json(b.from)},
+                       {"to", Vec3Json(b.to)}});
     }
     root["bumps"] = std::move(bumps);
   }
   if (!truth.bystanders.empty()) {
     ordered_json bystanders = ordered_json::array();
     for (const TruthBystander& b : truth.bystanders) {
-      bystanders.push_back({{"index", b.index}, {"enter", b.enter_s}, {"begin", b.begin_s}, {"end", b.end_s},
-                            {"leave", b.leave_s}, {"from", Vec3Json(b.from)}, {"to", Vec3Json(b.to)}});
+      bystanders.push_back({{"index", b.index},
+                            {"enter", b.enter_s},
+                            {"begin", b.begin_s},
+                            {"end", b.end_s},
+                            {"leave", b.leave_s},
+                            {"from", Vec3Json(b.from)},
+                            {"to", Vec3Json(b.to)}});
     }
     root["bystanders"] = std::move(bystanders);
   }

@@ -31,10 +31,10 @@ struct TruthArm {
 
 struct TruthFrame {
   int frame = 0;
-  double t_s = 0.0;  // frame / fps
-  std::vector<TruthBlock> blocks;  // scenario order
+  double t_s = 0.0;                                         // frame / fps
+  std::vector<TruthBlock> blocks;                           // scenario order
   Eigen::Vector3d hand_in_world = Eigen::Vector3d::Zero();  // palm centre, m
-  int bystander = -1;  // index into the scenario's bystanders while one is in view
+  int bystander = -1;      // index into the scenario's bystanders while one is in view
   TruthArm bystander_arm;  // valid when bystander >= 0
 };
 
@@ -85,8 +85,7 @@ Truth MakeTruth(const Scenario& scenario, const Demonstrator& demonstrator);
 // Positions are rounded to a micrometre. The file appears atomically: the
 // text goes to path + ".tmp", which is then renamed over path; on failure
 // the status names the file and the reason, and no partial file is left.
-Status WriteTruthJson(const Scenario& scenario, const Demonstrator& demonstrator,
-                      const std::string& path);
+Status WriteTruthJson(const Scenario& scenario, const Demonstrator& demonstrator, const std::string& path);
 Status WriteTruthJson(const Truth& truth, const std::string& path);
 
 // Reads a file written by WriteTruthJson; the status names the file and

@@ -325,7 +325,8 @@ Status ReviewFolder::Prepare(const std::vector<TaskEdit>& edits) {
   if (::fsync(fd_) != 0) {
     const std::string why = Errno();
     if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
-      return Status::Error(journal + ": cannot flush an edit (" + why + ") nor cut what was written: " + Errno());
+      return Status::Error(journal + ": cannot flush an edit (" + why +
+                           ") nor cut what was written: " + Errno());
     }
     return Status::Error(journal + ": cannot flush an edit: " + why);
   }

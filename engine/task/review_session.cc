@@ -170,13 +170,14 @@ ReviewResult ReviewSession::Open(const std::string& dir) {
   if (!opened.ok()) return Failed(ReviewCode::kNotOpened, opened.message());
   BeginWith(std::move(draft), std::move(folder));
   ReviewResult r;
-  r.status.message = "review " + dir + " reopened with " + std::to_string(folder_->journal_lines()) + " edits";
+  r.status.message =
+      "review " + dir + " reopened with " + std::to_string(folder_->journal_lines()) + " edits";
   r.change.began = true;
   return r;
 }
 
-ReviewResult ReviewSession::Restore(const std::string& dir, const ReviewInfo& info, const nlohmann::json& origin,
-                                    const std::vector<TaskEdit>& edits,
+ReviewResult ReviewSession::Restore(const std::string& dir, const ReviewInfo& info,
+                                    const nlohmann::json& origin, const std::vector<TaskEdit>& edits,
                                     const std::function<std::string(size_t)>& where) {
   auto folder = std::make_unique<ReviewFolder>();
   TaskDraft draft;
@@ -188,15 +189,16 @@ ReviewResult ReviewSession::Restore(const std::string& dir, const ReviewInfo& in
   for (size_t i = 0; i < edits.size(); ++i) {
     const Status st = folder->Apply(edits[i], &draft);
     if (!st.ok()) {
-      replayed = Error(ReviewCode::kNotOpened, (where ? where(i) : "edit " + std::to_string(i + 1)) + ": " +
-                                                   st.message());
+      replayed = Error(ReviewCode::kNotOpened,
+                       (where ? where(i) : "edit " + std::to_string(i + 1)) + ": " + st.message());
       break;
     }
   }
   BeginWith(std::move(draft), std::move(folder));
   ReviewResult r;
-  r.status = replayed.ok() ? ReviewStatus{ReviewCode::kOk, "restored with " + std::to_string(edits.size()) + " edits"}
-                           : replayed;
+  r.status = replayed.ok()
+                 ? ReviewStatus{ReviewCode::kOk, "restored with " + std::to_string(edits.size()) + " edits"}
+                 : replayed;
   r.change.began = true;
   return r;
 }
@@ -225,7 +227,8 @@ void ReviewSession::SetQuestions(const std::vector<Question>& questions) {
   for (const Question& q : questions) {
     AskedQuestion asked;
     asked.question = q;
-    if (reviewing_ && q.step >= 0 && q.step < static_cast<int>(steps.size())) asked.step_id = steps[q.step].id;
+    if (reviewing_ && q.step >= 0 && q.step < static_cast<int>(steps.size()))
+      asked.step_id = steps[q.step].id;
     questions_.push_back(asked);
   }
   ReviewChange change;
@@ -264,12 +267,13 @@ ReviewStatus ReviewSession::Keep(const std::vector<TaskEdit>& edits) {
   return ReviewStatus{};
 }
 
-ReviewResult ReviewSession::Apply(const std::string& text, const std::vector<TaskEdit>& edits, bool redecide) {
+ReviewResult ReviewSession::Apply(const std::string& text, const std::vector<TaskEdit>& edits,
+                                  bool redecide) {
   return ApplyStep(text, edits, redecide, -1);
 }
 
-ReviewResult ReviewSession::ApplyStep(const std::string& text, const std::vector<TaskEdit>& edits, bool redecide,
-                                      int question) {
+ReviewResult ReviewSession::ApplyStep(const std::string& text, const std::vector<TaskEdit>& edits,
+                                      bool redecide, int question) {
   if (!reviewing_) return NotReviewing();
   TaskDraft trial = draft_;
   ReviewChange change;
@@ -409,7 +413,8 @@ ReviewResult ReviewSession::Answer(int index, int reading) {
     if (answer == "not relevant") {
       for (const TaskStep& s : draft_.steps()) {
         const auto& args = s.action.args;
-        if (s.review != ReviewState::kRejected && std::find(args.begin(), args.end(), q.block) != args.end()) {
+        if (s.review != ReviewState::kRejected &&
+            std::find(args.begin(), args.end(), q.block) != args.end()) {
           TaskEdit e = MakeEdit(EditKind::kReject);
           e.step_id = s.id;
           edits.push_back(e);
@@ -428,12 +433,15 @@ ReviewResult ReviewSession::Answer(int index, int reading) {
       if (Status s = insert_reading(); !s.ok()) return Failed(ReviewCode::kRefused, s.message());
     }
   } else {
-    if (!step) return Failed(ReviewCode::kRefused, "the step this question is about is no longer in the task");
-    TaskEdit e = MakeEdit(reading == 0 ? EditKind::kConfirm
-                                       : answer == "none" ? EditKind::kReject : EditKind::kRelabel);
+    if (!step)
+      return Failed(ReviewCode::kRefused, "the step this question is about is no longer in the task");
+    TaskEdit e = MakeEdit(reading == 0       ? EditKind::kConfirm
+                          : answer == "none" ? EditKind::kReject
+                                             : EditKind::kRelabel);
     e.step_id = step->id;
     if (e.kind == EditKind::kRelabel) {
-      if (Status s = ParseAction(answer, &e.action); !s.ok()) return Failed(ReviewCode::kRefused, s.message());
+      if (Status s = ParseAction(answer, &e.action); !s.ok())
+        return Failed(ReviewCode::kRefused, s.message());
     }
     edits.push_back(e);
   }
@@ -465,7 +473,8 @@ ReviewResult ReviewSession::ApplyRecognition(const std::vector<RecognizedAction>
 
 ReviewResult ReviewSession::Redecide() {
   if (!reviewing_) return NotReviewing();
-  if (!recognizer_) return Failed(ReviewCode::kNotRedecided, "no recorded demonstration to decide the task from");
+  if (!recognizer_)
+    return Failed(ReviewCode::kNotRedecided, "no recorded demonstration to decide the task from");
   std::vector<int> removed;
   std::vector<RegistrationEvent> added;
   draft_.RegistrationCorrections(&removed, &added);
@@ -545,8 +554,8 @@ ReviewResult ReviewSession::ConfirmRemaining() {
     }
     return Failed(ReviewCode::kNeedsAttention,
                   std::to_string(attention.size()) + (attention.size() == 1 ? " step needs" : " steps need") +
-                      " a look first" + (row >= 0 ? ": step " + std::to_string(row + 1) : std::string()) + " (" +
-                      AttentionReasonName(first.reason) + ", " + first.why + ")");
+                      " a look first" + (row >= 0 ? ": step " + std::to_string(row + 1) : std::string()) +
+                      " (" + AttentionReasonName(first.reason) + ", " + first.why + ")");
   }
   std::vector<TaskEdit> edits;
   for (const TaskStep& s : draft_.steps()) {
@@ -556,8 +565,9 @@ ReviewResult ReviewSession::ConfirmRemaining() {
     edits.push_back(e);
   }
   if (edits.empty()) return Failed(ReviewCode::kNothingPending, "no step is pending");
-  return Apply("Confirm the remaining " + std::to_string(edits.size()) + (edits.size() == 1 ? " step" : " steps"),
-               edits, false);
+  return Apply(
+      "Confirm the remaining " + std::to_string(edits.size()) + (edits.size() == 1 ? " step" : " steps"),
+      edits, false);
 }
 
 }  // namespace heed

@@ -20,17 +20,17 @@ namespace heed {
 // code comes with a message a person can act on, saying what and where.
 enum class ReviewCode {
   kOk,
-  kNotReviewing,     // no review has begun (the demonstration is not recognised yet)
-  kRefused,          // the edit does not apply to the draft (unknown step, bad action, ...)
+  kNotReviewing,  // no review has begun (the demonstration is not recognised yet)
+  kRefused,       // the edit does not apply to the draft (unknown step, bad action, ...)
   kNothingToUndo,
   kNothingToRedo,
-  kNotKept,          // a sink could not keep the edit: nothing changed anywhere
-  kNotRedecided,     // the recogniser could not decide the task again (see Apply)
-  kNoSuchQuestion,   // a question or reading index out of range
-  kAnswered,         // the question is answered already
-  kNeedsAttention,   // ConfirmRemaining while a step still needs a look
-  kNothingPending,   // ConfirmRemaining with no pending step
-  kNotOpened,        // a review folder or a session's review that cannot be read or made
+  kNotKept,         // a sink could not keep the edit: nothing changed anywhere
+  kNotRedecided,    // the recogniser could not decide the task again (see Apply)
+  kNoSuchQuestion,  // a question or reading index out of range
+  kAnswered,        // the question is answered already
+  kNeedsAttention,  // ConfirmRemaining while a step still needs a look
+  kNothingPending,  // ConfirmRemaining with no pending step
+  kNotOpened,       // a review folder or a session's review that cannot be read or made
 };
 
 // "ok", "not-reviewing", "refused", ... for logs and tests.
@@ -123,9 +123,9 @@ class ReviewSession {
   // parameters and these registration corrections
   // (TaskDraft::RegistrationCorrections): the new reading, or a status
   // saying why not.
-  using Recognizer = std::function<Status(const std::vector<int>& removed,
-                                          const std::vector<RegistrationEvent>& added,
-                                          std::vector<RecognizedAction>* actions)>;
+  using Recognizer =
+      std::function<Status(const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+                           std::vector<RecognizedAction>* actions)>;
   // Called after every operation that changed something, with what it
   // changed (a view redraws from it).
   using Observer = std::function<void(const ReviewChange&)>;
@@ -242,7 +242,8 @@ class ReviewSession {
   };
   void BeginWith(TaskDraft draft, std::unique_ptr<ReviewFolder> folder);
   // Apply, the step answering question `question` (-1: none).
-  ReviewResult ApplyStep(const std::string& text, const std::vector<TaskEdit>& edits, bool redecide, int question);
+  ReviewResult ApplyStep(const std::string& text, const std::vector<TaskEdit>& edits, bool redecide,
+                         int question);
   // Writes `edits` to the folder and every sink, all or none (ReviewSink).
   ReviewStatus Keep(const std::vector<TaskEdit>& edits);
   ReviewResult Walk(EditKind kind);

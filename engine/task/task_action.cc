@@ -25,8 +25,8 @@ Status ValidateAction(const TaskAction& action) {
     if (id < 0) return Status::Error("block id " + std::to_string(id) + " is negative");
   }
   if (arity == 2 && action.args[0] == action.args[1]) {
-    return Status::Error(action.name + " needs two different blocks, got " +
-                         std::to_string(action.args[0]) + " twice");
+    return Status::Error(action.name + " needs two different blocks, got " + std::to_string(action.args[0]) +
+                         " twice");
   }
   return Status::Ok();
 }
@@ -50,8 +50,7 @@ Status ParseAction(const std::string& text, TaskAction* action) {
     if (i < text.size() && text[i] == '-') ++i;
     while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
     if (i == start || (i == start + 1 && text[start] == '-')) {
-      return Status::Error("\"" + text + "\": expected a block id at character " +
-                           std::to_string(start + 1));
+      return Status::Error("\"" + text + "\": expected a block id at character " + std::to_string(start + 1));
     }
     if (i - start > 9) {
       return Status::Error("\"" + text + "\": block id at character " + std::to_string(start + 1) +
@@ -67,8 +66,7 @@ Status ParseAction(const std::string& text, TaskAction* action) {
       ++i;
       break;
     }
-    return Status::Error("\"" + text + "\": expected ',' or ')' at character " +
-                         std::to_string(i + 1));
+    return Status::Error("\"" + text + "\": expected ',' or ')' at character " + std::to_string(i + 1));
   }
   skip_space();
   if (i != text.size()) {

@@ -15,9 +15,7 @@ struct TaskAction {
 
   // "moveUp(1)", "placeRightOf(1,4)".
   std::string ToString() const;
-  bool operator==(const TaskAction& other) const {
-    return name == other.name && args == other.args;
-  }
+  bool operator==(const TaskAction& other) const { return name == other.name && args == other.args; }
   bool operator!=(const TaskAction& other) const { return !(*this == other); }
 };
 

@@ -160,7 +160,8 @@ Status TaskDraft::ApplyToState(const TaskEdit& edit, State* state) const {
       return Status::Ok();
     }
     case EditKind::kRegister: {
-      if (edit.block < 0) return Status::Error(what + "block id " + std::to_string(edit.block) + " is negative");
+      if (edit.block < 0)
+        return Status::Error(what + "block id " + std::to_string(edit.block) + " is negative");
       for (const Registration& r : state->registrations) {
         if (r.block == edit.block && !r.undone) {
           return Status::Error(what + "block " + std::to_string(edit.block) + " is already registered");
@@ -506,8 +507,8 @@ Status TaskDraft::Approve(ApprovedTask* task) const {
   for (size_t i = 0; i < current_.steps.size(); ++i) {
     const TaskStep& s = current_.steps[i];
     if (s.review == ReviewState::kPending) {
-      return Status::Error("step " + std::to_string(i + 1) + " (" + s.action.ToString() +
-                           ", id " + std::to_string(s.id) + ") is still pending review");
+      return Status::Error("step " + std::to_string(i + 1) + " (" + s.action.ToString() + ", id " +
+                           std::to_string(s.id) + ") is still pending review");
     }
     if (s.review == ReviewState::kRejected) continue;
     approved.steps.push_back(s.action);

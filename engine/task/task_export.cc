@@ -20,7 +20,9 @@ RecognitionRead Refuse(const std::string& source, const std::string& where, cons
   return r;
 }
 
-bool IsInt(const Json& j) { return j.is_number_integer() && j.get<long long>() >= -1 && j.get<long long>() < 1000000000; }
+bool IsInt(const Json& j) {
+  return j.is_number_integer() && j.get<long long>() >= -1 && j.get<long long>() < 1000000000;
+}
 
 }  // namespace
 
@@ -103,7 +105,8 @@ Status ExportDraft(const TaskDraft& draft, const TaskDesk& desk, const Approval&
     // A registration names a block the robot must find on its desk, as a
     // step does ("registered: [99]" was exported for a desk without 99).
     for (int b : approved.registered) {
-      if (!desk.FindBlock(b)) return Status::Error("registered: block " + std::to_string(b) + " is not on the desk");
+      if (!desk.FindBlock(b))
+        return Status::Error("registered: block " + std::to_string(b) + " is not on the desk");
     }
     for (size_t i = 0; i < approved.registrations.size(); ++i) {
       const int b = approved.registrations[i].block;
@@ -130,9 +133,11 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
   } catch (const nlohmann::json::exception& e) {
     return Refuse(source, "", std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object()) return Refuse(source, "(top level)", "expected the object `heed recognize --json` writes");
+  if (!j.is_object())
+    return Refuse(source, "(top level)", "expected the object `heed recognize --json` writes");
   if (!j.contains("actions") || !j["actions"].is_array()) {
-    return Refuse(source, "actions", "expected an array of recognised actions (the output of `heed recognize --json`)");
+    return Refuse(source, "actions",
+                  "expected an array of recognised actions (the output of `heed recognize --json`)");
   }
   RecognitionRead out;
   const Json& actions = j["actions"];
@@ -140,8 +145,10 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
     const std::string at = At("actions", i);
     const Json& a = actions[i];
     if (!a.is_object()) return Refuse(source, at, std::string("expected an object, got ") + a.type_name());
-    if (!a.contains("name") || !a["name"].is_string()) return Refuse(source, at + ".name", "expected an action name (string)");
-    if (!a.contains("args") || !a["args"].is_array()) return Refuse(source, at + ".args", "expected an array of block ids");
+    if (!a.contains("name") || !a["name"].is_string())
+      return Refuse(source, at + ".name", "expected an action name (string)");
+    if (!a.contains("args") || !a["args"].is_array())
+      return Refuse(source, at + ".args", "expected an array of block ids");
     RecognizedAction ra;
     ra.name = a["name"].get<std::string>();
     for (size_t k = 0; k < a["args"].size(); ++k) {
@@ -156,7 +163,8 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
     }
     for (const char* key : {"begin", "end", "lead"}) {
       if (!a.contains(key)) continue;
-      if (!IsInt(a[key])) return Refuse(source, at + "." + key, "expected a frame number, got " + a[key].dump());
+      if (!IsInt(a[key]))
+        return Refuse(source, at + "." + key, "expected a frame number, got " + a[key].dump());
     }
     ra.begin_frame = a.value("begin", 0);
     ra.end_frame = a.value("end", 0);
@@ -169,7 +177,8 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
     ra.peak_confidence = a.value("confidence", 0.0);
     ra.conf_ratio = a.value("conf_ratio", 0.0);
     if (a.contains("implied")) {
-      if (!a["implied"].is_boolean()) return Refuse(source, at + ".implied", "expected true or false, got " + a["implied"].dump());
+      if (!a["implied"].is_boolean())
+        return Refuse(source, at + ".implied", "expected true or false, got " + a["implied"].dump());
       ra.implied = a["implied"].get<bool>();
     }
     out.actions.push_back(ra);
@@ -188,7 +197,8 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
       RegistrationEvent e;
       e.block = r["block"].get<int>();
       if (r.contains("frame")) {
-        if (!IsInt(r["frame"])) return Refuse(source, at + ".frame", "expected a frame number, got " + r["frame"].dump());
+        if (!IsInt(r["frame"]))
+          return Refuse(source, at + ".frame", "expected a frame number, got " + r["frame"].dump());
         e.frame = r["frame"].get<int>();
       }
       if (r.contains("t")) {
@@ -202,8 +212,10 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
     const Json& reg = j["registered"];
     if (!reg.is_array()) return Refuse(source, "registered", "expected an array of block ids");
     for (size_t i = 0; i < reg.size(); ++i) {
-      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0 || reg[i].get<long long>() > 1000000000) {
-        return Refuse(source, At("registered", i), "expected a block id (integer >= 0), got " + reg[i].dump());
+      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0 ||
+          reg[i].get<long long>() > 1000000000) {
+        return Refuse(source, At("registered", i),
+                      "expected a block id (integer >= 0), got " + reg[i].dump());
       }
       RegistrationEvent e;
       e.block = reg[i].get<int>();
@@ -216,7 +228,8 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
     if (!desks.is_object()) return Refuse(source, "desks", "expected {\"start\": [...], \"end\": [...]}");
     std::string error;
     for (auto [key, desk] : {std::pair{"start", &out.start_desk}, std::pair{"end", &out.end_desk}}) {
-      if (desks.contains(key) && !PerceivedDeskFromJson(desks[key], std::string("desks.") + key, desk, &error)) {
+      if (desks.contains(key) &&
+          !PerceivedDeskFromJson(desks[key], std::string("desks.") + key, desk, &error)) {
         return Refuse(source, "", error);
       }
     }

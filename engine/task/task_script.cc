@@ -79,10 +79,12 @@ class Reader {
   }
   bool Object(const Json& j, const std::string& where) {
     if (j.is_object()) return true;
-    return Fail(where.empty() ? "(top level)" : where, std::string("expected an object, got ") + j.type_name());
+    return Fail(where.empty() ? "(top level)" : where,
+                std::string("expected an object, got ") + j.type_name());
   }
   // A required member; fails naming it when absent.
-  const Json* Member(const Json& j, const std::string& key, const std::string& path, const std::string& expected) {
+  const Json* Member(const Json& j, const std::string& key, const std::string& path,
+                     const std::string& expected) {
     if (!j.contains(key)) {
       Fail(Join(path, key), "missing; expected " + expected);
       return nullptr;
@@ -213,7 +215,8 @@ bool ReadDesk(const Json& j, const std::string& path, Reader* r, TaskDesk* desk)
         }
         int tag = -1;
         if (!r->Int(it.value(), fp, &tag, 0)) return false;
-        if (!tags.insert(tag).second) return r->Fail(fp, "tag " + std::to_string(tag) + " is used twice on the desk");
+        if (!tags.insert(tag).second)
+          return r->Fail(fp, "tag " + std::to_string(tag) + " is used twice on the desk");
         block.tags[it.key()] = tag;
       }
     }
@@ -250,7 +253,8 @@ const char* StepOriginName(StepOrigin origin) {
 }
 
 bool ParseStepOrigin(const std::string& name, StepOrigin* origin) {
-  for (StepOrigin o : {StepOrigin::kConfirmed, StepOrigin::kCorrected, StepOrigin::kInserted, StepOrigin::kImplied}) {
+  for (StepOrigin o :
+       {StepOrigin::kConfirmed, StepOrigin::kCorrected, StepOrigin::kInserted, StepOrigin::kImplied}) {
     if (name == StepOriginName(o)) {
       *origin = o;
       return true;
@@ -354,8 +358,10 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
   } catch (const nlohmann::json::exception& e) {  // parse_error or out_of_range.406 (1e400)
     return Fail(source, "", std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object()) return Fail(source, "(top level)", std::string("expected an object, got ") + j.type_name());
-  if (!j.contains("format")) return Fail(source, "format", std::string("missing; expected \"") + kTaskScriptFormat + "\"");
+  if (!j.is_object())
+    return Fail(source, "(top level)", std::string("expected an object, got ") + j.type_name());
+  if (!j.contains("format"))
+    return Fail(source, "format", std::string("missing; expected \"") + kTaskScriptFormat + "\"");
   if (!j["format"].is_string() || j["format"].get<std::string>() != kTaskScriptFormat) {
     return Fail(source, "format",
                 std::string("expected \"") + kTaskScriptFormat + "\", got " + j["format"].dump());
@@ -369,21 +375,28 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
   if (j.contains("approved")) {
     const Json& a = j["approved"];
     if (!r.Object(a, "approved")) return {r.status(), {}};
-    if (a.contains("by") && !r.String(a["by"], "approved.by", &result.task.approved_by)) return {r.status(), {}};
-    if (a.contains("at") && !r.String(a["at"], "approved.at", &result.task.approved_at)) return {r.status(), {}};
+    if (a.contains("by") && !r.String(a["by"], "approved.by", &result.task.approved_by))
+      return {r.status(), {}};
+    if (a.contains("at") && !r.String(a["at"], "approved.at", &result.task.approved_at))
+      return {r.status(), {}};
   }
   if (j.contains("desk") && !ReadDesk(j["desk"], "desk", &r, &result.task.desk)) return {r.status(), {}};
   if (j.contains("registered")) {
     const Json& reg = j["registered"];
-    if (!reg.is_array()) return Fail(source, "registered", std::string("expected an array of block ids, got ") + reg.type_name());
+    if (!reg.is_array())
+      return Fail(source, "registered",
+                  std::string("expected an array of block ids, got ") + reg.type_name());
     std::set<int> ids;
     for (size_t i = 0; i < reg.size(); ++i) {
-      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0 || reg[i].get<long long>() > 1000000000) {
-        return Fail(source, Index("registered", i), "expected a block id (integer >= 0), got " + reg[i].dump());
+      if (!reg[i].is_number_integer() || reg[i].get<long long>() < 0 ||
+          reg[i].get<long long>() > 1000000000) {
+        return Fail(source, Index("registered", i),
+                    "expected a block id (integer >= 0), got " + reg[i].dump());
       }
       const int id = reg[i].get<int>();
       if (!result.task.desk.empty() && !result.task.desk.FindBlock(id)) {
-        return Fail(source, Index("registered", i), "block " + std::to_string(id) + " is not on the task's desk");
+        return Fail(source, Index("registered", i),
+                    "block " + std::to_string(id) + " is not on the task's desk");
       }
       ids.insert(id);
     }
@@ -402,7 +415,8 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
         return {r.status(), {}};
       }
       if (!result.task.desk.empty() && !result.task.desk.FindBlock(reg.block)) {
-        return Fail(source, Join(at, "block"), "block " + std::to_string(reg.block) + " is not on the task's desk");
+        return Fail(source, Join(at, "block"),
+                    "block " + std::to_string(reg.block) + " is not on the task's desk");
       }
       result.task.registrations.push_back(reg);
     }
@@ -448,8 +462,9 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
       std::string name;
       if (!r.String(s["provenance"], at + ".provenance", &name)) return {r.status(), {}};
       if (!ParseStepOrigin(name, &rec.origin)) {
-        return Fail(source, at + ".provenance",
-                    "expected \"confirmed\", \"corrected\", \"inserted\" or \"implied\", got \"" + name + "\"");
+        return Fail(
+            source, at + ".provenance",
+            "expected \"confirmed\", \"corrected\", \"inserted\" or \"implied\", got \"" + name + "\"");
       }
     }
     if (s.contains("frames")) {
@@ -486,7 +501,8 @@ TaskScriptResult ParseTaskScriptJson(const std::string& text, const std::string&
       }
       if (rec.agreement > rec.agreement_of) {
         return Fail(source, gp + ".agree",
-                    "expected at most " + std::to_string(rec.agreement_of) + " (of), got " + std::to_string(rec.agreement));
+                    "expected at most " + std::to_string(rec.agreement_of) + " (of), got " +
+                        std::to_string(rec.agreement));
       }
     }
     result.task.steps.push_back(action);
@@ -558,8 +574,7 @@ TaskScriptResult ReadTaskScriptFile(const std::string& path) {
 }
 
 Status WriteTaskScriptFile(const std::string& path, const ApprovedTask& task) {
-  return WriteFileAtomically(path, EndsWith(path, ".json") ? TaskScriptToJson(task)
-                                                           : TaskScriptToText(task));
+  return WriteFileAtomically(path, EndsWith(path, ".json") ? TaskScriptToJson(task) : TaskScriptToText(task));
 }
 
 }  // namespace heed

@@ -59,8 +59,8 @@ struct TaskDesk {
   const DeskBlock* FindBlock(int id) const;
   DeskBlock* FindBlock(int id);
   bool operator==(const TaskDesk& o) const {
-    return table_width_m == o.table_width_m && table_depth_m == o.table_depth_m &&
-           gap_m == o.gap_m && markers == o.markers && blocks == o.blocks;
+    return table_width_m == o.table_width_m && table_depth_m == o.table_depth_m && gap_m == o.gap_m &&
+           markers == o.markers && blocks == o.blocks;
   }
 };
 
@@ -94,9 +94,8 @@ struct StepRecord {
   int agreement_of = 0;
   bool operator==(const StepRecord& o) const {
     return origin == o.origin && begin_frame == o.begin_frame && end_frame == o.end_frame &&
-           lead_frame == o.lead_frame && confidence == o.confidence &&
-           conf_ratio == o.conf_ratio && recognized == o.recognized && agreement == o.agreement &&
-           agreement_of == o.agreement_of;
+           lead_frame == o.lead_frame && confidence == o.confidence && conf_ratio == o.conf_ratio &&
+           recognized == o.recognized && agreement == o.agreement && agreement_of == o.agreement_of;
   }
 };
 

@@ -60,8 +60,7 @@ std::vector<SetDown> SetDowns(const Truth& truth) {
       const Eigen::Vector3d end = truth.frames[last].blocks[b].position_in_world;
       if ((end - start).norm() < 0.04) continue;  // a shake or a nudge, not a carry
       size_t rest = last;
-      while (rest > from &&
-             (truth.frames[rest - 1].blocks[b].position_in_world - end).norm() < 0.001) {
+      while (rest > from && (truth.frames[rest - 1].blocks[b].position_in_world - end).norm() < 0.001) {
         --rest;
       }
       out.push_back({truth.frames[from].blocks[b].id, static_cast<int>(from), static_cast<int>(rest),
@@ -155,8 +154,8 @@ int Run(const std::string& path, const std::string& trace_path) {
 
   std::printf("%s (%d frames at %.0f fps%s): %zu set-downs\n", scenario.name.c_str(), frames, fps,
               trace_path.empty() ? ", from pixels" : ", replayed from a trace", set_downs.size());
-  std::printf("  %-6s %-9s %-20s %-8s %22s %22s\n", "block", "set-down", "action", "hidden", "provisional after",
-              "confirmed after");
+  std::printf("  %-6s %-9s %-20s %-8s %22s %22s\n", "block", "set-down", "action", "hidden",
+              "provisional after", "confirmed after");
   const auto row = [&](const SetDown& s, const Seen& seen, bool was_hidden) {
     char p[64] = "never", c[64] = "at the end";
     if (seen.provisional) {

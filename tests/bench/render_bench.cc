@@ -52,8 +52,8 @@ void BM_RenderFrame(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(renderer.RenderFrame(0, first + (i++ % span), demonstrator).data);
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["static_layer_renders"] = renderer.static_layer_renders();
   state.SetLabel(renderer.gl_renderer());
 }
@@ -75,8 +75,8 @@ BENCHMARK(BM_RenderFrame)
 // first call no GL work is left, only the composite of the cached static
 // layer and the sensor noise.
 void BM_RenderStillFrame(benchmark::State& state) {
-  const Scenario scenario = BenchScenario(static_cast<int>(state.range(0)),
-                                          static_cast<int>(state.range(1)), true);
+  const Scenario scenario =
+      BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), true);
   const Demonstrator demonstrator(scenario);
   DeskRenderer renderer(scenario);
   for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderFrame(0, 0, demonstrator).data);
@@ -95,8 +95,8 @@ BENCHMARK(BM_RenderStillFrame)
 // the CPU time of the process (llvmpipe's threads included) and the wall
 // time per camera frame, and how many frames were rendered.
 void BM_RenderDemonstration(benchmark::State& state) {
-  const Scenario scenario = BenchScenario(static_cast<int>(state.range(0)),
-                                          static_cast<int>(state.range(1)), true);
+  const Scenario scenario =
+      BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), true);
   const Demonstrator demonstrator(scenario);
   DeskRenderer renderer(scenario);
   const int frames = demonstrator.frame_count();
@@ -108,8 +108,8 @@ void BM_RenderDemonstration(benchmark::State& state) {
     }
   }
   state.counters["camera_frames"] = 2.0 * frames;
-  state.counters["frames_per_s"] = benchmark::Counter(2.0 * frames * static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(2.0 * frames * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(renderer.gl_renderer());
 }
 BENCHMARK(BM_RenderDemonstration)
@@ -122,14 +122,14 @@ BENCHMARK(BM_RenderDemonstration)
 
 // A single clean render (no blur, no noise) of a moving desk state.
 void BM_RenderState(benchmark::State& state) {
-  const Scenario scenario = BenchScenario(static_cast<int>(state.range(0)),
-                                          static_cast<int>(state.range(1)), false);
+  const Scenario scenario =
+      BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), false);
   const Demonstrator demonstrator(scenario);
   DeskRenderer renderer(scenario);
   const DeskState desk = demonstrator.StateAt(0.5 * demonstrator.duration_s());
   for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderState(0, desk).data);
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderState)
     ->ArgNames({"width", "height"})
@@ -172,7 +172,8 @@ CornerErrors MeasureCornerErrors(const Scenario& scenario, int msaa_samples) {
     for (int camera = 0; camera < 2; ++camera) {
       const cv::Mat image = renderer.RenderFrame(camera, frame, demonstrator);
       const std::vector<TagView> views = renderer.TagViews(camera, demonstrator.StateAt(t_s));
-      const std::vector<TagView> start = renderer.TagViews(camera, demonstrator.StateAt(t_s - half_exposure_s));
+      const std::vector<TagView> start =
+          renderer.TagViews(camera, demonstrator.StateAt(t_s - half_exposure_s));
       const std::vector<TagView> end = renderer.TagViews(camera, demonstrator.StateAt(t_s + half_exposure_s));
       cv::Mat gray;
       cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
@@ -226,8 +227,8 @@ void BM_RenderFrameMsaa(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(renderer.RenderFrame(0, first + (i++ % span), demonstrator).data);
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["corner_err_mean_px"] = errors.mean_px;
   state.counters["corner_err_p95_px"] = errors.p95_px;
   state.counters["corner_err_max_px"] = errors.max_px;

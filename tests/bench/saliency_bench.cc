@@ -32,8 +32,8 @@ std::vector<cv::Mat> Sequence(cv::Size size, int frames, double speed_px) {
   cv::RNG rng(5);
   std::vector<cv::Mat> out;
   for (int f = 0; f < frames; ++f) {
-    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, size.width / 4 + speed_px * f, 0, 1,
-                           size.height / 3);
+    const cv::Mat shift =
+        (cv::Mat_<double>(2, 3) << 1, 0, size.width / 4 + speed_px * f, 0, 1, size.height / 3);
     cv::Mat warped, mask;
     cv::warpAffine(square, warped, shift, size, cv::INTER_LINEAR);
     cv::warpAffine(square_mask, mask, shift, size, cv::INTER_NEAREST);
@@ -57,8 +57,8 @@ void BM_MotionSaliency(benchmark::State& state) {
     SaliencyResult result = saliency.Process(frames[i++ % frames.size()]);
     benchmark::DoNotOptimize(result.saliency.data);
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 // Arguments: width, height, FlowMethod (0 DIS ultrafast, 1 DIS fast, 2 Farneback).
 BENCHMARK(BM_MotionSaliency)
@@ -128,10 +128,7 @@ void BM_Flow(benchmark::State& state) {
   state.counters["plain_desk_max_px"] = still_max;
 }
 // Arguments: method (0 DIS ultrafast, 1 DIS fast, 2 Farneback), 2 * speed (px/frame).
-BENCHMARK(BM_Flow)
-    ->ArgsProduct({{0, 1, 2}, {3, 8, 16}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_Flow)->ArgsProduct({{0, 1, 2}, {3, 8, 16}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace heed

@@ -69,8 +69,16 @@ void Track(benchmark::State& state, bool parallel) {
 void BM_TrackFramePairSerial(benchmark::State& state) { Track(state, false); }
 void BM_TrackFramePairParallel(benchmark::State& state) { Track(state, true); }
 
-BENCHMARK(BM_TrackFramePairSerial)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TrackFramePairParallel)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TrackFramePairSerial)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_TrackFramePairParallel)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace heed

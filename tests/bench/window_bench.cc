@@ -92,10 +92,10 @@ int main(int argc, char** argv) {
   const int frames = window.runner()->frame_count();
   std::printf("scenario %s, window %dx%d\n", scenario.c_str(), width, height);
   std::printf("frames processed %d in %.1f s (%.1f frames/s)\n", frames, wall_s, frames / wall_s);
-  std::printf("UI updates %zu: median %.1f ms, p95 %.1f ms, max %.1f ms\n", update_ms.size(), at(0.5), at(0.95),
-              at(1.0));
-  std::printf("UI thread CPU per update: median %.1f ms, p95 %.1f ms, max %.1f ms\n", pick(update_cpu_ms, 0.5),
-              pick(update_cpu_ms, 0.95), pick(update_cpu_ms, 1.0));
+  std::printf("UI updates %zu: median %.1f ms, p95 %.1f ms, max %.1f ms\n", update_ms.size(), at(0.5),
+              at(0.95), at(1.0));
+  std::printf("UI thread CPU per update: median %.1f ms, p95 %.1f ms, max %.1f ms\n",
+              pick(update_cpu_ms, 0.5), pick(update_cpu_ms, 0.95), pick(update_cpu_ms, 1.0));
   std::printf("kept frames take %.1f MB (%.1f KB per frame)\n", window.runner()->memory_bytes() / 1048576.0,
               window.runner()->memory_bytes() / 1024.0 / std::max(frames, 1));
   return 0;

@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (g.kind == heed::GoalReply::Kind::kResult && g.has_desk) (void)heed::TaskDeskToJson(g.desk);
   // What the link shows of it goes out as JSON (the teaching station's log,
   // a test's report): never throws, whatever bytes the robot sent.
-  (void)heed::WriteRosbridgeMessage(nlohmann::json{{"why", g.text}, {"message", g.message}, {"action", g.progress.action}});
+  (void)heed::WriteRosbridgeMessage(
+      nlohmann::json{{"why", g.text}, {"message", g.message}, {"action", g.progress.action}});
   const heed::ServiceReply s = heed::ReadServiceReply(text, "s1");
   if (s.kind == heed::ServiceReply::Kind::kMalformed && s.text.empty()) {
     std::fprintf(stderr, "ReadServiceReply: a malformed reply without a reason\n");

@@ -18,14 +18,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Round trip: what was accepted, written out, must be read back (a task the
   // station approved must load on the robot side).
   if (j.status.ok()) {
-    const heed::TaskScriptResult again = heed::ParseTaskScriptJson(heed::TaskScriptToJson(j.task), "again.json");
+    const heed::TaskScriptResult again =
+        heed::ParseTaskScriptJson(heed::TaskScriptToJson(j.task), "again.json");
     if (!again.status.ok()) {
       std::fprintf(stderr, "accepted JSON script does not read back: %s\n", again.status.message().c_str());
       std::abort();
     }
   }
   if (t.status.ok()) {
-    const heed::TaskScriptResult again = heed::ParseTaskScriptText(heed::TaskScriptToText(t.task), "again.txt");
+    const heed::TaskScriptResult again =
+        heed::ParseTaskScriptText(heed::TaskScriptToText(t.task), "again.txt");
     if (!again.status.ok()) {
       std::fprintf(stderr, "accepted text script does not read back: %s\n", again.status.message().c_str());
       std::abort();

@@ -16,8 +16,8 @@ namespace heed::testing {
 inline ApprovedTask Task1Approved() {
   ApprovedTask t;
   t.name = "task1";
-  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
-                        "moveDown(4)", "placeRightOf(4,1)"}) {
+  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)",
+                        "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"}) {
     TaskAction a;
     EXPECT_TRUE(ParseAction(s, &a).ok()) << s;
     t.steps.push_back(a);

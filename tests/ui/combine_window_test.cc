@@ -11,11 +11,11 @@
 #include <memory>
 #include <string>
 
-#include <QSignalSpy>
+#include <gtest/gtest.h>
 #include <QPushButton>
+#include <QSignalSpy>
 #include <QTest>
 #include <QTreeWidget>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "engine/consensus/consensus.h"
@@ -157,7 +157,8 @@ TEST(CombineWindow, ATaskDemonstratedAgainIsCombinedWithItsAgreementAndExported)
   // Both demonstrations' readings of the first step, each leading to its frames.
   QTreeWidgetItem* step = list->topLevelItem(0);
   ASSERT_EQ(step->childCount(), 2);
-  EXPECT_TRUE(step->child(1)->text(1).startsWith("demonstration 2: step 1")) << step->child(1)->text(1).toStdString();
+  EXPECT_TRUE(step->child(1)->text(1).startsWith("demonstration 2: step 1"))
+      << step->child(1)->text(1).toStdString();
   EXPECT_TRUE(step->child(0)->text(1).contains("read " + QString::fromStdString(first.ToString())) ||
               step->child(1)->text(1).contains("read moveLeft(1)"));
   ended.clear();
@@ -169,7 +170,8 @@ TEST(CombineWindow, ATaskDemonstratedAgainIsCombinedWithItsAgreementAndExported)
   EXPECT_EQ(window.runner()->name(), fs::path(window.demonstrations()[1].session_dir).filename().string());
   int source_frame = -1;
   for (const auto* readings : {&consensus->steps.front().sources, &consensus->steps.front().others}) {
-    for (const ConsensusSource& s : *readings) source_frame = s.demonstration == 1 ? s.begin_frame : source_frame;
+    for (const ConsensusSource& s : *readings)
+      source_frame = s.demonstration == 1 ? s.begin_frame : source_frame;
   }
   ASSERT_GE(source_frame, 0);
   EXPECT_EQ(window.frame_on_screen(), source_frame);

@@ -170,7 +170,6 @@ TEST(ConfidencePlot, ClearForgetsEverything) {
   EXPECT_THROW(ConfidencePlot(nullptr, ConfidencePlotOptions{10, 20}), std::invalid_argument);
 }
 
-
 // Two models of one task as eq. (2) gives them: a lift peaking at 45 and a
 // carry peaking at 3741 (the second shared example's moveUp and moveLeft).
 FrameResult TwoModels(int frame) {
@@ -301,7 +300,8 @@ TEST(ConfidencePlot, PeakLabelsAvoidEachOtherAndTheMarkers) {
   for (size_t i = 0; i < boxes.size(); ++i) {
     ASSERT_FALSE(boxes[i].isEmpty()) << i;
     EXPECT_TRUE(area.contains(boxes[i])) << i;
-    for (size_t j = 0; j < i; ++j) EXPECT_FALSE(boxes[i].intersects(boxes[j])) << plot.marks()[i].label << " on " << plot.marks()[j].label;
+    for (size_t j = 0; j < i; ++j)
+      EXPECT_FALSE(boxes[i].intersects(boxes[j])) << plot.marks()[i].label << " on " << plot.marks()[j].label;
     for (const auto& mark : plot.marks()) {
       const QPointF p(cp->xAxis->coordToPixel(mark.frame), cp->yAxis->coordToPixel(mark.confidence));
       EXPECT_FALSE(boxes[i].contains(p)) << plot.marks()[i].label << " covers the marker of " << mark.label;
@@ -316,7 +316,8 @@ TEST(ConfidencePlot, HoverShowsEveryModelsValueAtThatFrame) {
   plot.Flush();
   plot.grab();
   QCustomPlot* cp = plot.custom_plot();
-  const QPoint at(static_cast<int>(std::lround(cp->xAxis->coordToPixel(80))), cp->axisRect()->rect().center().y());
+  const QPoint at(static_cast<int>(std::lround(cp->xAxis->coordToPixel(80))),
+                  cp->axisRect()->rect().center().y());
   QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
   QApplication::sendEvent(cp, &move);
   EXPECT_EQ(plot.hover_frame(), 80);

@@ -163,7 +163,8 @@ FrameResult FinalDesk(const Scenario& scenario) {
                                      (k & 4 ? 0.5 : -0.5) * spec->size_m);
         const Eigen::Vector3d corner = b.center_in_world + b.world_from_block_rotation * offset;
         Eigen::Vector2d px;
-        if (ProjectToPixel(scenario.cameras[c].intrinsics, scenario.cameras[c].CameraFromWorld() * corner, &px))
+        if (ProjectToPixel(scenario.cameras[c].intrinsics, scenario.cameras[c].CameraFromWorld() * corner,
+                           &px))
           corners.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()));
       }
       cv::convexHull(corners, block.image_hull[c]);
@@ -187,7 +188,8 @@ void ExpectReadable(const std::string& name, QSize size) {
   for (int c = 0; c < 2; ++c) {
     SCOPED_TRACE(name + " camera " + std::to_string(c) + " at " + std::to_string(size.width()) + "x" +
                  std::to_string(size.height()));
-    const ViewLayout layout = LayoutCameraView(QRect(QPoint(0, 0), size), frame, c, style, QApplication::font());
+    const ViewLayout layout =
+        LayoutCameraView(QRect(QPoint(0, 0), size), frame, c, style, QApplication::font());
     int blocks_in_view = 0;
     for (const TrackedBlock& b : frame.world.blocks) blocks_in_view += b.image_hull[c].size() >= 3;
     ASSERT_GT(frame.detections[c].size(), 4u) << "the cameras see the tags";
@@ -207,7 +209,8 @@ void ExpectReadable(const std::string& name, QSize size) {
       for (const TagDetection& tag : frame.detections[c]) {
         for (const auto& corner : tag.corners_px) {
           const QPointF p(layout.fit.left() + corner.x() * sx, layout.fit.top() + corner.y() * sy);
-          EXPECT_FALSE(label.box.contains(p)) << label.text.toStdString() << " covers a corner of tag " << tag.id;
+          EXPECT_FALSE(label.box.contains(p))
+              << label.text.toStdString() << " covers a corner of tag " << tag.id;
         }
       }
     }
@@ -217,11 +220,13 @@ void ExpectReadable(const std::string& name, QSize size) {
 // The camera view's own size (640x480), its size in the window at 1600x900
 // (about 480x360) and at 1280x800 (about 370x280).
 TEST(LayoutCameraView, FinalDeskOfTask1HasLabelsApartAndOffTheTags) {
-  for (QSize size : {QSize(640, 480), QSize(480, 360), QSize(370, 278)}) ExpectReadable("task1-example.json", size);
+  for (QSize size : {QSize(640, 480), QSize(480, 360), QSize(370, 278)})
+    ExpectReadable("task1-example.json", size);
 }
 
 TEST(LayoutCameraView, FinalDeskOfTask2HasLabelsApartAndOffTheTags) {
-  for (QSize size : {QSize(640, 480), QSize(480, 360), QSize(370, 278)}) ExpectReadable("task2-example.json", size);
+  for (QSize size : {QSize(640, 480), QSize(480, 360), QSize(370, 278)})
+    ExpectReadable("task2-example.json", size);
 }
 
 // What is painted is what the layout said: the label's box is drawn dark

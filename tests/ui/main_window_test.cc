@@ -14,9 +14,9 @@
 #include <filesystem>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <QImage>
 #include <QTest>
-#include <gtest/gtest.h>
 
 #include "engine/pipeline/recognition_json.h"
 #include "engine/task/review_folder.h"
@@ -41,7 +41,7 @@ QImage Half(const QImage& image) {
 }
 
 struct Difference {
-  double mean_abs = 0;      // mean over pixels and channels, 0..255
+  double mean_abs = 0;       // mean over pixels and channels, 0..255
   double over_fraction = 0;  // pixels with a channel off by more than the threshold
 };
 
@@ -162,14 +162,14 @@ int Shell(const std::string& command) {
 // same views as the offscreen render: the same golden, a looser tolerance
 // for the platform's own differences.
 TEST(MainWindowXvfb, TheRealWindowShowsTheSameViews) {
-  if (Shell("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run is not installed (scripts/setup.sh)";
+  if (Shell("command -v xvfb-run > /dev/null") != 0)
+    GTEST_SKIP() << "xvfb-run is not installed (scripts/setup.sh)";
   fs::create_directories(kOut);
   const std::string shot = kOut + "/xvfb-task2-frame150.png";
   fs::remove(shot);
-  const std::string command = "env -u QT_QPA_PLATFORM xvfb-run -a -s '-screen 0 1920x1080x24' " +
-                              std::string(HEED_BINARY) + " gui " + kScenarios +
-                              "task2-example.json --reviews-root " + kOut +
-                              "/reviews --screenshot-after 150 " + shot;
+  const std::string command =
+      "env -u QT_QPA_PLATFORM xvfb-run -a -s '-screen 0 1920x1080x24' " + std::string(HEED_BINARY) + " gui " +
+      kScenarios + "task2-example.json --reviews-root " + kOut + "/reviews --screenshot-after 150 " + shot;
   ASSERT_EQ(Shell(command), 0) << command;
   const QImage image(QString::fromStdString(shot));
   ASSERT_FALSE(image.isNull()) << shot;
@@ -195,7 +195,8 @@ void ConfirmTwoAndKill(const std::string& dir, const std::string& png) {
   std::string said;
   char buffer[256];
   ssize_t n;
-  while (said.find("confirmed 2 steps") == std::string::npos && (n = read(out[0], buffer, sizeof buffer)) > 0) {
+  while (said.find("confirmed 2 steps") == std::string::npos &&
+         (n = read(out[0], buffer, sizeof buffer)) > 0) {
     said.append(buffer, n);
   }
   close(out[0]);
@@ -225,8 +226,8 @@ TEST(MainWindowReview, AKilledReviewReopensWithEveryEdit) {
   {
     ReviewFolder folder;
     TaskDraft draft;
-    const Status created = ReviewFolder::Create(dir, info, RecognitionSummaryToJson(SummarizeRecognition(actions, {}, 200)),
-                                                &folder, &draft);
+    const Status created = ReviewFolder::Create(
+        dir, info, RecognitionSummaryToJson(SummarizeRecognition(actions, {}, 200)), &folder, &draft);
     ASSERT_TRUE(created.ok()) << created.message();
   }
   ConfirmTwoAndKill(dir, kOut + "/killed-review.png");
@@ -250,7 +251,8 @@ TEST(MainWindowReview, AKilledReviewReopensWithEveryEdit) {
   int shown_after_seek = -1;
   request.before_grab = [&](MainWindow* window) {
     confirmed = 0;
-    for (const auto& step : window->review_panel()->draft().steps()) confirmed += step.review == ReviewState::kConfirmed;
+    for (const auto& step : window->review_panel()->draft().steps())
+      confirmed += step.review == ReviewState::kConfirmed;
     // A selection in the review seeks the views to its frame.
     emit window->review_panel()->SeekRequested(1);
     shown_after_seek = window->frame_on_screen();
@@ -261,7 +263,6 @@ TEST(MainWindowReview, AKilledReviewReopensWithEveryEdit) {
   EXPECT_EQ(confirmed, 2);
   EXPECT_EQ(shown_after_seek, 1);
 }
-
 
 // Export says that steps are pending before it asks where to write (issue
 // 26), and what it said belongs to that state: once the review changes and
@@ -282,7 +283,8 @@ TEST(MainWindowReview, ExportSaysPendingStepsBeforeAskingAndTheMessageGoesWithTh
   {
     ReviewFolder folder;
     TaskDraft draft;
-    ASSERT_TRUE(ReviewFolder::Create(dir, info, RecognitionSummaryToJson(SummarizeRecognition(actions, {}, 200)),
+    ASSERT_TRUE(ReviewFolder::Create(dir, info,
+                                     RecognitionSummaryToJson(SummarizeRecognition(actions, {}, 200)),
                                      &folder, &draft)
                     .ok());
   }

@@ -1,7 +1,7 @@
 #include "ui/pipeline_runner.h"
 
-#include <QSignalSpy>
 #include <gtest/gtest.h>
+#include <QSignalSpy>
 
 namespace heed::ui {
 namespace {

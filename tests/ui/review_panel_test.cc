@@ -233,7 +233,8 @@ TEST_F(ReviewPanelTest, RemovingARegistrationReDecidesThePlace) {
   // LIVE's RecognizeAgain in miniature: with block 4 registered the
   // eq. (3) tie-break reads placeRightOf(1,4), without it placeLeftOf(1,3).
   int calls = 0;
-  session_.SetRecognizer([&calls](const std::vector<int>& removed, const std::vector<RegistrationEvent>& added,
+  session_.SetRecognizer([&calls](const std::vector<int>& removed,
+                                  const std::vector<RegistrationEvent>& added,
                                   std::vector<RecognizedAction>* actions) {
     ++calls;
     bool four = std::find(removed.begin(), removed.end(), 4) == removed.end();
@@ -430,7 +431,6 @@ TEST(ReviewPanelTooltips, EveryControlHasOne) {
   }
 }
 
-
 // Review navigation (issue 26, "Eleven Enters"): F8 goes to the steps that
 // need a look, questions first, then small margins and a place tie a rule
 // settled; Ctrl+Enter confirms the rest as one undo step, but only once
@@ -446,7 +446,8 @@ TEST(ReviewPanelNavigation, F8GoesToWhatNeedsALookAndCtrlEnterConfirmsTheRest) {
   session.Begin(TaskDraft::FromRecognition(
       "task2",
       {with(Rec("moveUp", {1}, 10), "moveRight(1)", 50), with(Rec("moveRight", {1}, 40), "moveUp(1)", 12),
-       with(Rec("moveDown", {1}, 80), "moveLeft(1)", 50), with(Rec("placeRightOf", {1, 4}, 100), "placeLeftOf(1,3)", 0)},
+       with(Rec("moveDown", {1}, 80), "moveLeft(1)", 50),
+       with(Rec("placeRightOf", {1, 4}, 100), "placeLeftOf(1,3)", 0)},
       {RegistrationEvent{4, 30, 1.0}}));
   ReviewPanel panel;
   panel.SetSession(&session);
@@ -519,8 +520,11 @@ TEST_F(ReviewPanelTest, ACombinedReviewShowsEachStepsAgreementAndLeadsToItsSourc
   EXPECT_TRUE(steps_->isColumnHidden(kAgreementColumn)) << "a review of one demonstration has no agreement";
   const std::vector<TaskStep>& steps = panel_.draft().steps();
   std::map<int, StepAgreement> agreement;
-  agreement[steps[0].id] = {3, 3, {{0, "demonstration 1: step 1", 10}, {1, "demonstration 2: step 1", 14},
-                                   {2, "demonstration 3: step 1", 9}}};
+  agreement[steps[0].id] = {3,
+                            3,
+                            {{0, "demonstration 1: step 1", 10},
+                             {1, "demonstration 2: step 1", 14},
+                             {2, "demonstration 3: step 1", 9}}};
   agreement[steps[1].id] = {2, 3, {{0, "demonstration 1: step 2", 40}, {2, "demonstration 3: step 2", 38}}};
   agreement[steps[2].id] = {1, 3, {{1, "demonstration 2: step 3", 85}}};
   panel_.SetAgreement(agreement);
@@ -646,7 +650,6 @@ TEST_F(ReviewPanelTest, AReversalQuestionsNoneRejectsTheMove) {
   panel_.undo_action()->trigger();
   EXPECT_NE(panel_.draft().steps()[1].review, ReviewState::kRejected);
 }
-
 
 }  // namespace
 }  // namespace heed::ui

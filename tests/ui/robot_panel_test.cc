@@ -25,10 +25,10 @@
 #include <QTest>
 
 #include "engine/robot/simon_server.h"
-#include "tests/support/task1_approved.h"
 #include "engine/task/task_export.h"
-#include "ui/review_panel.h"
+#include "tests/support/task1_approved.h"
 #include "ui/main_window.h"
+#include "ui/review_panel.h"
 
 namespace heed::ui {
 namespace {
@@ -72,7 +72,9 @@ std::vector<std::string> Rows(const QListWidget* list) {
   return rows;
 }
 
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 class RobotPanelTest : public ::testing::Test {
  protected:
@@ -88,7 +90,9 @@ class RobotPanelTest : public ::testing::Test {
     panel_->show();
   }
 
-  void UseRobot(const SimonServer& simon) { panel_->url_edit()->setText(QString::fromStdString(simon.url())); }
+  void UseRobot(const SimonServer& simon) {
+    panel_->url_edit()->setText(QString::fromStdString(simon.url()));
+  }
 
   void Approve() {
     panel_->approve_box()->setChecked(true);
@@ -125,7 +129,8 @@ TEST_F(RobotPanelTest, ConnectsAndDryRunsShowingTheVerdictStepByStep) {
   EXPECT_TRUE(Contains(rows[1], "can do")) << rows[1];
   EXPECT_TRUE(Contains(rows[2], "cannot: block 3 is not held")) << rows[2];
   EXPECT_TRUE(Contains(rows[3], "not checked")) << rows[3];
-  EXPECT_TRUE(Contains(panel_->message().toStdString(), "step 3 (moveDown(3))")) << panel_->message().toStdString();
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "step 3 (moveDown(3))"))
+      << panel_->message().toStdString();
 }
 
 TEST_F(RobotPanelTest, SendIsEnabledOnlyAfterApprovalAndAReviewChangeWithdrawsIt) {
@@ -164,7 +169,8 @@ TEST_F(RobotPanelTest, SendsAndShowsEveryStepDoneAndTheFinalDesk) {
   for (const auto& row : rows) EXPECT_TRUE(Contains(row, "done")) << row;
   EXPECT_EQ(panel_->progress_bar()->value(), 8);
   EXPECT_EQ(panel_->progress_bar()->maximum(), 8);
-  EXPECT_TRUE(Contains(panel_->message().toStdString(), "carried out all 8 steps")) << panel_->message().toStdString();
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "carried out all 8 steps"))
+      << panel_->message().toStdString();
   // The robot's final desk is the one it reported: 1 set right of 4, then 4
   // right of 1 (the link test's figures for this desk).
   ASSERT_TRUE(panel_->desk_view()->has_robot());
@@ -209,7 +215,8 @@ TEST_F(RobotPanelTest, NoServerShowsUnreachableWithoutHanging) {
   panel_->url_edit()->setText(QString("ws://127.0.0.1:%1").arg(port));
   QTest::mouseClick(panel_->connect_button(), Qt::LeftButton);
   EXPECT_EQ(panel_->last_status(), LinkStatus::kUnreachable);
-  EXPECT_TRUE(Contains(panel_->message().toStdString(), "Robot unreachable")) << panel_->message().toStdString();
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "Robot unreachable"))
+      << panel_->message().toStdString();
   Approve();
   QTest::mouseClick(panel_->send_button(), Qt::LeftButton);
   EXPECT_EQ(panel_->last_status(), LinkStatus::kUnreachable);
@@ -221,7 +228,8 @@ TEST_F(RobotPanelTest, ABadUrlIsNamed) {
   panel_->url_edit()->setText("http://127.0.0.1:9090");
   QTest::mouseClick(panel_->connect_button(), Qt::LeftButton);
   EXPECT_EQ(panel_->last_status(), LinkStatus::kBadRequest);
-  EXPECT_TRUE(Contains(panel_->message().toStdString(), "http://127.0.0.1:9090")) << panel_->message().toStdString();
+  EXPECT_TRUE(Contains(panel_->message().toStdString(), "http://127.0.0.1:9090"))
+      << panel_->message().toStdString();
 }
 
 TEST_F(RobotPanelTest, CancelStopsTheTaskBetweenSteps) {
@@ -230,9 +238,11 @@ TEST_F(RobotPanelTest, CancelStopsTheTaskBetweenSteps) {
   Approve();
   // The teacher presses Cancel while step 2 runs (the send's local event
   // loop keeps the button live).
-  QObject::connect(panel_.get(), &RobotPanel::StepProgressed, panel_.get(), [this](int step, const QString& state) {
-    if (step == 2 && state == "started") QTest::mouseClick(panel_->cancel_button(), Qt::LeftButton);
-  });
+  QObject::connect(panel_.get(), &RobotPanel::StepProgressed, panel_.get(),
+                   [this](int step, const QString& state) {
+                     if (step == 2 && state == "started")
+                       QTest::mouseClick(panel_->cancel_button(), Qt::LeftButton);
+                   });
   QTest::mouseClick(panel_->send_button(), Qt::LeftButton);
   EXPECT_EQ(panel_->last_status(), LinkStatus::kCanceled) << panel_->message().toStdString();
   const auto rows = Rows(panel_->step_list());
@@ -333,8 +343,11 @@ TEST(RobotPanelInWindow, ExportAndThePanelTakeTheReviewThroughExportDraft) {
   options.message_boxes = false;
   MainWindow window(options);
   RecognitionRead recognition;
-  for (auto [name, args, begin] : std::vector<std::tuple<std::string, std::vector<int>, int>>{
-           {"moveUp", {1}, 10}, {"moveRight", {1}, 40}, {"moveDown", {1}, 80}, {"placeRightOf", {1, 4}, 100}}) {
+  for (auto [name, args, begin] :
+       std::vector<std::tuple<std::string, std::vector<int>, int>>{{"moveUp", {1}, 10},
+                                                                   {"moveRight", {1}, 40},
+                                                                   {"moveDown", {1}, 80},
+                                                                   {"placeRightOf", {1, 4}, 100}}) {
     RecognizedAction a;
     a.name = name;
     a.args = args;
@@ -378,7 +391,6 @@ TEST(RobotPanelInWindow, ExportAndThePanelTakeTheReviewThroughExportDraft) {
   EXPECT_FALSE(panel->send_button()->isEnabled());
 }
 
-
 // The panel's place in the window (issue 26): a tab beside the review with
 // the review's height, never scrolled, every control and the step list on
 // screen at 1600x900 and 1280x800; an outcome appearing after Connect moves
@@ -402,7 +414,8 @@ void ExpectRobotPanelFits(QSize size) {
   EXPECT_TRUE(beside.contains(review));
   EXPECT_FALSE(beside.contains(window.findChild<QDockWidget*>("ParametersDock")));
   EXPECT_EQ(dock->widget(), panel) << "the panel sits in its dock unscrolled";
-  for (QWidget* w = panel; w != nullptr; w = w->parentWidget()) EXPECT_EQ(qobject_cast<QScrollArea*>(w), nullptr);
+  for (QWidget* w = panel; w != nullptr; w = w->parentWidget())
+    EXPECT_EQ(qobject_cast<QScrollArea*>(w), nullptr);
   dock->raise();
   QApplication::processEvents();
   ASSERT_TRUE(panel->isVisible());

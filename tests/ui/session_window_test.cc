@@ -15,9 +15,9 @@
 #include <string>
 #include <thread>
 
+#include <gtest/gtest.h>
 #include <QAction>
 #include <QSignalSpy>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <QApplication>
@@ -55,7 +55,9 @@ constexpr int kPatienceMs = 20 * 60 * 1000;
 class FirstFrames : public FrameSource {
  public:
   FirstFrames(std::unique_ptr<FrameSource> source, int limit) : source_(std::move(source)), limit_(limit) {}
-  bool Next(StereoFrame* frame) override { return delivered_ < limit_ && source_->Next(frame) && ++delivered_; }
+  bool Next(StereoFrame* frame) override {
+    return delivered_ < limit_ && source_->Next(frame) && ++delivered_;
+  }
   SourceStatus status() const override {
     return delivered_ >= limit_ ? SourceStatus{SourceState::kEndOfStream, "cut"} : source_->status();
   }
@@ -81,8 +83,7 @@ SpecOpener FirstFramesOpener(int frames) {
 // A fresh folder for one test, removed again at its end.
 class TempRoot {
  public:
-  explicit TempRoot(const std::string& name)
-      : path_(testing::FreshTempDir("session_window_" + name)) {}
+  explicit TempRoot(const std::string& name) : path_(testing::FreshTempDir("session_window_" + name)) {}
   ~TempRoot() { fs::remove_all(path_); }
   std::string operator/(const std::string& sub) const { return (path_ / sub).string(); }
 
@@ -177,7 +178,8 @@ TEST(SessionWindow, RecordsEachDemonstrationAndReopensItWithItsTaskAndEdits) {
   EXPECT_EQ(review->draft().steps().size(), steps);
   // Reopening records nothing new.
   int sessions = 0;
-  for (const auto& entry : fs::directory_iterator(root / "sessions")) sessions += entry.is_directory() ? 1 : 0;
+  for (const auto& entry : fs::directory_iterator(root / "sessions"))
+    sessions += entry.is_directory() ? 1 : 0;
   EXPECT_EQ(sessions, 1);
   // The restored edits are not written twice; a new one is appended.
   EXPECT_EQ(static_cast<int>(EditsOf(session).size()), journal_lines);
@@ -200,7 +202,8 @@ TEST(SessionWindow, AFolderThatIsNotASessionIsAMessage) {
   TempRoot root("notasession");
   MainWindow window(Options(root));
   EXPECT_FALSE(window.OpenSession(root / "reviews"));
-  EXPECT_TRUE(window.last_error().contains(QString::fromStdString(root / "reviews"))) << window.last_error().toStdString();
+  EXPECT_TRUE(window.last_error().contains(QString::fromStdString(root / "reviews")))
+      << window.last_error().toStdString();
 }
 
 // A live pair whose right camera stops at frame 5 and does not come back:
@@ -220,7 +223,8 @@ TEST(SessionWindow, ACameraThatStopsIsReportedAndRecordedAsAGap) {
       out->layout = DeskLayoutFromScenario(loaded.scenario);
       out->name = "live";
       out->source = std::make_unique<testing::FakeCapturePair>(
-          [simulator](int i, StereoFrame* f) { return i < kGapClipFrames && simulator->Next(f); }, kGapStop, 1000);
+          [simulator](int i, StereoFrame* f) { return i < kGapClipFrames && simulator->Next(f); }, kGapStop,
+          1000);
       return Status::Ok();
     };
   });
@@ -297,7 +301,8 @@ TEST(SessionWindow, ProcessingBehindLiveCamerasShowsTheLagAndLosesNoFrame) {
   bool grabbed = false;
   ASSERT_TRUE(QTest::qWaitFor(
       [&] {
-        if (shown.isEmpty() && window.lag_status().contains("behind the cameras")) shown = window.lag_status();
+        if (shown.isEmpty() && window.lag_status().contains("behind the cameras"))
+          shown = window.lag_status();
         // A few frames on screen first, so the picture shows the views too.
         if (screenshots && !grabbed && window.lag_status().contains("behind") &&
             window.runner()->frame_count() >= 8) {
@@ -346,7 +351,8 @@ TEST(SessionWindow, AtTheLagBoundTheDemonstrationEndsWithEveryFrameReadProcessed
   ASSERT_TRUE(ended.wait(kPatienceMs));
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   ASSERT_EQ(bound.count(), 1);
-  EXPECT_TRUE(bound.front().front().toString().startsWith("processing fell 0.3 s (9 frames) behind the cameras"))
+  EXPECT_TRUE(
+      bound.front().front().toString().startsWith("processing fell 0.3 s (9 frames) behind the cameras"))
       << bound.front().front().toString().toStdString();
   EXPECT_TRUE(window.runner()->ended_behind());
   EXPECT_TRUE(window.runner()->finished());
@@ -467,13 +473,13 @@ TEST(SessionWindow, TwoLiveDemonstrationsAreEachReviewedExportedAndDryRun) {
       if (needing.empty()) break;
       ASSERT_LT(looked_at, 50) << "the steps needing attention never run out in demonstration " << n;
       const Attention& at = needing.front();
-      const ReviewResult r = at.question >= 0 ? review->Answer(at.question, 0)
-                                              : review->Apply("Confirm", {[&] {
-                                                  TaskEdit e;
-                                                  e.kind = EditKind::kConfirm;
-                                                  e.step_id = at.step_id;
-                                                  return e;
-                                                }()});
+      const ReviewResult r =
+          at.question >= 0 ? review->Answer(at.question, 0) : review->Apply("Confirm", {[&] {
+                                                                              TaskEdit e;
+                                                                              e.kind = EditKind::kConfirm;
+                                                                              e.step_id = at.step_id;
+                                                                              return e;
+                                                                            }()});
       ASSERT_TRUE(r.ok()) << r.status.message;
     }
     const ReviewResult rest = review->ConfirmRemaining();
@@ -494,7 +500,8 @@ TEST(SessionWindow, TwoLiveDemonstrationsAreEachReviewedExportedAndDryRun) {
   QSignalSpy ended(&window, &MainWindow::RunEnded);
   ASSERT_TRUE(window.OpenSource(kTask1));
   QPushButton* button = window.transport()->demonstration_button();
-  ASSERT_TRUE(QTest::qWaitFor([&] { return window.runner()->frame_count() >= demo_frames + 10; }, kPatienceMs));
+  ASSERT_TRUE(
+      QTest::qWaitFor([&] { return window.runner()->frame_count() >= demo_frames + 10; }, kPatienceMs));
   ASSERT_TRUE(button->isVisible());
   EXPECT_EQ(button->text(), "End demonstration");
   QTest::mouseClick(button, Qt::LeftButton);
@@ -539,7 +546,8 @@ TEST(SessionWindow, TwoLiveDemonstrationsAreEachReviewedExportedAndDryRun) {
   ASSERT_TRUE(ended.wait(kPatienceMs));
   ASSERT_TRUE(window.last_error().isEmpty()) << window.last_error().toStdString();
   ASSERT_EQ(window.review_session()->draft().steps().size(), first_steps.size());
-  for (const TaskStep& s : window.review_session()->draft().steps()) EXPECT_EQ(s.review, ReviewState::kConfirmed);
+  for (const TaskStep& s : window.review_session()->draft().steps())
+    EXPECT_EQ(s.review, ReviewState::kConfirmed);
   EXPECT_EQ(openings, 2) << "reopening reads the session, not the cameras";
 }
 

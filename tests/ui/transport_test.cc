@@ -1,8 +1,8 @@
 #include "ui/transport.h"
 
+#include <gtest/gtest.h>
 #include <QSignalSpy>
 #include <QTest>
-#include <gtest/gtest.h>
 
 namespace heed::ui {
 namespace {

@@ -3,9 +3,9 @@
 // the screenshots do not depend on the machine.
 #include <cstdlib>
 
+#include <gtest/gtest.h>
 #include <QApplication>
 #include <QFont>
-#include <gtest/gtest.h>
 
 int main(int argc, char** argv) {
   setenv("QT_QPA_PLATFORM", "offscreen", 1);

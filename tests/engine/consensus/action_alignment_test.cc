@@ -35,7 +35,8 @@ TEST(SubstitutionCost, KnowsThePrimitives) {
   // Symmetric.
   EXPECT_EQ(SubstitutionCost(A("placeLeftOf(1,3)"), A("placeRightOf(1,4)"), c), c.other_reference);
   // Every related pair is cheaper than two gaps, an unrelated one is not.
-  for (double cost : {c.other_block, c.other_reference, c.other_side, c.opposite_direction, c.other_direction}) {
+  for (double cost :
+       {c.other_block, c.other_reference, c.other_side, c.opposite_direction, c.other_direction}) {
     EXPECT_LT(cost, 2 * c.gap);
   }
   EXPECT_GT(c.unrelated, 2 * c.gap);

@@ -20,7 +20,9 @@
 namespace heed {
 namespace {
 
-std::string Devset(const std::string& name) { return std::string(HEED_SOURCE_DIR) + "/resources/devset/" + name; }
+std::string Devset(const std::string& name) {
+  return std::string(HEED_SOURCE_DIR) + "/resources/devset/" + name;
+}
 
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
@@ -61,7 +63,8 @@ Demonstration FromPixels(const Scenario& scenario, std::vector<std::string>* scr
   *script = summary.script;
   Demonstration d;
   // Through the same path as `heed recognize --json` + `heed consensus`.
-  const Status s = DemonstrationFromRecognitionJson(RecognitionSummaryToJson(summary).dump(), scenario.name, &d);
+  const Status s =
+      DemonstrationFromRecognitionJson(RecognitionSummaryToJson(summary).dump(), scenario.name, &d);
   EXPECT_TRUE(s.ok()) << s.message();
   return d;
 }
@@ -80,7 +83,8 @@ TEST(ConsensusEndToEnd, ThreeRepetitionsFromPixelsOneWrongGiveTheIntendedTask) {
     demos.push_back(FromPixels(loaded.scenario, &scripts[i]));
   }
   // The turned-back carry is wrong on its own: recognised with more moves.
-  ASSERT_NE(scripts[2], expected) << "the third repetition was recognised as the task; it no longer tests a vote";
+  ASSERT_NE(scripts[2], expected)
+      << "the third repetition was recognised as the task; it no longer tests a vote";
   ASSERT_GT(scripts[2].size(), expected.size());
   Consensus c;
   const Status s = BuildConsensus(demos, ConsensusOptions{}, &c);

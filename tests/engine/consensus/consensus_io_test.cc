@@ -29,21 +29,38 @@ nlohmann::json Recognition(const std::string& place) {
       {"moveUp", {1}}, {"moveLeft", {1}}, {"moveDown", {1}}};
   int frame = 10;
   for (const auto& [name, args] : steps) {
-    j["actions"].push_back({{"name", name}, {"args", args}, {"begin", frame}, {"end", frame + 20},
-                            {"lead", frame + 5}, {"confidence", 60}, {"conf_ratio", 1.5},
-                            {"runner_up", "moveUp(4)"}, {"margin", 40}, {"implied", false}});
+    j["actions"].push_back({{"name", name},
+                            {"args", args},
+                            {"begin", frame},
+                            {"end", frame + 20},
+                            {"lead", frame + 5},
+                            {"confidence", 60},
+                            {"conf_ratio", 1.5},
+                            {"runner_up", "moveUp(4)"},
+                            {"margin", 40},
+                            {"implied", false}});
     frame += 30;
   }
   TaskAction p;
   EXPECT_TRUE(ParseAction(place, &p).ok());
-  j["actions"].push_back({{"name", p.name}, {"args", p.args}, {"begin", 100}, {"end", 130}, {"lead", 110},
-                          {"confidence", 40}, {"conf_ratio", 1.1}, {"runner_up", "placeLeftOf(1,3)"},
-                          {"margin", 2}, {"implied", false}});
+  j["actions"].push_back({{"name", p.name},
+                          {"args", p.args},
+                          {"begin", 100},
+                          {"end", 130},
+                          {"lead", 110},
+                          {"confidence", 40},
+                          {"conf_ratio", 1.1},
+                          {"runner_up", "placeLeftOf(1,3)"},
+                          {"margin", 2},
+                          {"implied", false}});
   j["registered"] = {4};
   j["registrations"] = {{{"block", 4}, {"frame", 30}, {"t", 1.0}}};
   j["frames"] = 200;
-  j["questions"] = {{{"kind", "place"}, {"frames", {100, 130}}, {"step", 3},
-                     {"readings", {place, "placeLeftOf(1,3)"}}, {"why", "close"}}};
+  j["questions"] = {{{"kind", "place"},
+                     {"frames", {100, 130}},
+                     {"step", 3},
+                     {"readings", {place, "placeLeftOf(1,3)"}},
+                     {"why", "close"}}};
   // A key a later writer adds (warnings) is ignored.
   j["warnings"] = {"camera right: 3 frames missing"};
   return j;
@@ -154,10 +171,12 @@ TEST(ConsensusJson, RefusesAMalformedFileNamingThePath) {
   j["steps"][2]["agreement"] = 5;
   Status s = ParseConsensusJson(j.dump(), "c.json", &c);
   EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("c.json: steps[2].agreement: expected an integer 1..3, got 5"), std::string::npos)
+  EXPECT_NE(s.message().find("c.json: steps[2].agreement: expected an integer 1..3, got 5"),
+            std::string::npos)
       << s.message();
   s = ParseConsensusJson("{\"format\":\"heed-task/1\"}", "t.json", &c);
-  EXPECT_NE(s.message().find("t.json: format: expected \"heed-consensus/1\""), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("t.json: format: expected \"heed-consensus/1\""), std::string::npos)
+      << s.message();
 }
 
 TEST(ConsensusExport, TheTaskScriptCarriesEachStepsAgreement) {

@@ -182,11 +182,13 @@ TEST(Consensus, AStepOneOfTwoHasIsAPresenceQuestion) {
 TEST(Consensus, TwoDemonstrationsThatDisagreeEverywhereAskAtEveryStep) {
   // The same blocks, not one action in common.
   const Consensus c =
-      Build({Demo("a", kTask1), Demo("b", {"moveRight(1)", "placeLeftOf(1,4)", "moveLeft(4)", "placeLeftOf(4,1)"})});
+      Build({Demo("a", kTask1),
+             Demo("b", {"moveRight(1)", "placeLeftOf(1,4)", "moveLeft(4)", "placeLeftOf(4,1)"})});
   ASSERT_FALSE(c.steps.empty());
   for (size_t i = 0; i < c.steps.size(); ++i) {
     EXPECT_EQ(c.steps[i].agreement, 1) << i;
-    EXPECT_GE(c.steps[i].question, 0) << "step " << i << " " << c.steps[i].action.ToString() << " has no question";
+    EXPECT_GE(c.steps[i].question, 0)
+        << "step " << i << " " << c.steps[i].action.ToString() << " has no question";
   }
   EXPECT_EQ(c.questions.size(), c.steps.size());
 }

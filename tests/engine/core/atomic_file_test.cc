@@ -51,7 +51,8 @@ TEST(AtomicFile, TwoThreadsWritingOnePathNeverCollide) {
   tb.join();
   EXPECT_EQ(failures.load(), 0) << first_failure;
   const std::string final_contents = ReadAll(path);
-  EXPECT_TRUE(final_contents == a || final_contents == b) << "a mixed file of " << final_contents.size() << " bytes";
+  EXPECT_TRUE(final_contents == a || final_contents == b)
+      << "a mixed file of " << final_contents.size() << " bytes";
   // No temporary file left behind.
   int entries = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {

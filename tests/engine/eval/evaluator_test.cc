@@ -14,7 +14,7 @@ std::string Example(const char* name) { return std::string(HEED_RESOURCE_DIR) + 
 // with a runner that answers from a table; the recognizer itself is tested
 // end to end in tests/engine/pipeline.
 TEST(Evaluator, ScoresGroupsAndReportsFailures) {
-  const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
+  const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
                                           "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
   const ScenarioRunner runner = [&](const std::string& file) {
     if (file.find("task1") != std::string::npos) return RecognitionRun{task1, {}, 10, {}};
@@ -69,7 +69,7 @@ TEST(Evaluator, StartsTheCostliestFirstAndReportsInTheGivenOrder) {
 // Issue 14: the questions a run asked are kept per scenario, and each task
 // counts the demonstrations asked about among the wrong and the right ones.
 TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
-  const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
+  const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
                                           "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
   int call = 0;
   const ScenarioRunner runner = [&](const std::string&) {
@@ -132,9 +132,12 @@ TEST(Evaluator, AnExceptionOutsideTheRunnerReachesTheCaller) {
   const ScenarioRunner runner = [](const std::string&) { return RecognitionRun{}; };
   EvaluatorOptions options;
   options.jobs = 2;
-  const auto progress = [](const ScenarioOutcome&, int, int) { throw std::runtime_error("terminal went away"); };
-  EXPECT_THROW(Evaluate({Example("task1-example.json"), Example("task2-example.json")}, runner, options, progress),
-               std::runtime_error);
+  const auto progress = [](const ScenarioOutcome&, int, int) {
+    throw std::runtime_error("terminal went away");
+  };
+  EXPECT_THROW(
+      Evaluate({Example("task1-example.json"), Example("task2-example.json")}, runner, options, progress),
+      std::runtime_error);
 }
 
 TEST(Evaluator, RefusesBadOptions) {
@@ -177,7 +180,8 @@ TEST(Evaluator, MergedShardReportsGiveTheWholeTable) {
   for (int k = 0; k < 2; ++k) {
     // Through JSON, as the shards' --json files are merged.
     EvalReport part;
-    const Status st = EvalReportFromJson(Evaluate(SelectShard(files, k, 2), runner, {}).ToJson(), "shard", &part);
+    const Status st =
+        EvalReportFromJson(Evaluate(SelectShard(files, k, 2), runner, {}).ToJson(), "shard", &part);
     ASSERT_TRUE(st.ok()) << st.message();
     parts.push_back(part);
   }

@@ -104,9 +104,15 @@ TEST(NovelDevset, CoversTheFormatsKindsOfTaskAndMotion) {
     int manipulations = 0;
     for (const auto& step : sc.script) {
       switch (step.kind) {
-        case StepSpec::Kind::kSlide: seen["slide"]++; break;
-        case StepSpec::Kind::kNudge: seen["nudge"]++; break;
-        case StepSpec::Kind::kBump: seen["bump"]++; break;
+        case StepSpec::Kind::kSlide:
+          seen["slide"]++;
+          break;
+        case StepSpec::Kind::kNudge:
+          seen["nudge"]++;
+          break;
+        case StepSpec::Kind::kBump:
+          seen["bump"]++;
+          break;
         case StepSpec::Kind::kCarry:
           seen[step.target.kind == TargetSpec::Kind::kTo ? "carry to a spot" : "carry beside"]++;
           break;
@@ -115,7 +121,8 @@ TEST(NovelDevset, CoversTheFormatsKindsOfTaskAndMotion) {
           grasped.insert(step.block);
           ++manipulations;
           break;
-        default: break;
+        default:
+          break;
       }
     }
     seen["manipulations " + std::to_string(manipulations)]++;
@@ -136,9 +143,9 @@ TEST(NovelDevset, CoversTheFormatsKindsOfTaskAndMotion) {
   }
   EXPECT_EQ(parts["noveltune"], 20);
   EXPECT_EQ(parts["novelcheck"], 20);
-  for (const char* kind : {"720p", "mirrored", "bystander", "bump", "registered", "slide", "nudge", "moved again",
-                           "carry to a spot", "carry beside", "placeLeftOf", "placeRightOf", "blocks 4", "blocks 5",
-                           "blocks 6", "manipulations 2", "manipulations 5"}) {
+  for (const char* kind : {"720p", "mirrored", "bystander", "bump", "registered", "slide", "nudge",
+                           "moved again", "carry to a spot", "carry beside", "placeLeftOf", "placeRightOf",
+                           "blocks 4", "blocks 5", "blocks 6", "manipulations 2", "manipulations 5"}) {
     EXPECT_GT(seen[kind], 0) << kind;
   }
 }

@@ -81,8 +81,8 @@ TEST(ForwardModels, CarryAlongYIsNotLateral) {
 TEST(ForwardModels, StillBlockIsNoMove) {
   Track t;
   t.Feed(Line(kOnTable, {0, 0, 0}, 20));
-  for (Primitive p : {Primitive::kMoveUp, Primitive::kMoveDown, Primitive::kMoveLeft,
-                      Primitive::kMoveRight}) {
+  for (Primitive p :
+       {Primitive::kMoveUp, Primitive::kMoveDown, Primitive::kMoveLeft, Primitive::kMoveRight}) {
     EXPECT_FALSE(Move(p, t).correct) << PrimitiveName(p);
   }
 }
@@ -134,7 +134,7 @@ TEST(ForwardModels, PlaceCorrectWhileApproachingAndResting) {
   const Eigen::Vector3d spot(-0.22, 0.05, 0.03);
   Track t;
   t.Feed(Line(spot + Eigen::Vector3d(0, 0, 0.15), {0, 0, -0.2}, 12));  // 7.7 cm above
-  EXPECT_FALSE(Place(Primitive::kPlaceRightOf, t, ref).correct);      // far: outside the band
+  EXPECT_FALSE(Place(Primitive::kPlaceRightOf, t, ref).correct);       // far: outside the band
   t.Feed(Line(spot + Eigen::Vector3d(0, 0, 0.02), {0, 0, -0.2}, 3));   // 1 cm above, coming down
   EXPECT_TRUE(Place(Primitive::kPlaceRightOf, t, ref).correct);
   t.Feed(Line(spot, {0, 0, 0}, 15));  // resting at the spot

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <stdexcept>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,7 +19,7 @@ using synthetic::SyntheticDemo;
 using synthetic::Task2Desk;
 
 std::vector<std::string> Recognize(const SyntheticDemo& demo, unsigned seed, double noise_m = 0.002,
-                             const HammerOptions& options = HammerOptions()) {
+                                   const HammerOptions& options = HammerOptions()) {
   Hammer hammer(options);
   for (const auto& frame : demo.Render(seed, noise_m)) hammer.Update(frame.world, frame.relevance);
   hammer.Finish();
@@ -47,9 +47,8 @@ std::string Join(const std::vector<std::string>& names) {
   return s;
 }
 
-const std::vector<std::string> kTask1 = {"moveUp(1)",   "moveLeft(1)",  "moveDown(1)",
-                                         "placeRightOf(1,4)", "moveUp(4)", "moveRight(4)",
-                                         "moveDown(4)", "placeRightOf(4,1)"};
+const std::vector<std::string> kTask1 = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
+                                         "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
 
 // The desk of the paper's task 1 (resources/scenarios/task1-example.json).
 SyntheticDemo Task1Desk() {
@@ -118,8 +117,7 @@ TEST(Hammer, HesitationMidCarryAddsNoAction) {
       style.hesitate_s = hesitate_s;
       ScriptTask1(demo, style);
       const auto got = Recognize(demo, seed);
-      EXPECT_EQ(got, kTask1) << "hesitation " << hesitate_s << " s, seed " << seed << ": "
-                             << Join(got);
+      EXPECT_EQ(got, kTask1) << "hesitation " << hesitate_s << " s, seed " << seed << ": " << Join(got);
     }
   }
 }
@@ -170,7 +168,7 @@ TEST(Hammer, OvershootTakenBackAfterTheLoweringBeganIsNotAMoveBack) {
 }
 
 std::vector<std::string> RecognizeFrames(const std::vector<synthetic::DemoFrame>& frames,
-                                        const HammerOptions& options = HammerOptions()) {
+                                         const HammerOptions& options = HammerOptions()) {
   Hammer hammer(options);
   for (const auto& frame : frames) hammer.Update(frame.world, frame.relevance);
   hammer.Finish();
@@ -251,7 +249,8 @@ TEST(Hammer, SlowLiftNextToNeighbourIsNotAPlace) {
   }
 }
 
-const std::vector<std::string> kOneCarryRightOf4 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)"};
+const std::vector<std::string> kOneCarryRightOf4 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)",
+                                                    "placeRightOf(1,4)"};
 
 enum class HiddenStep { kLift, kLowering };
 
@@ -329,8 +328,8 @@ TEST(Hammer, ACarryInTheAirEndingOnTheTableImpliesTheLowering) {
     demo.Still(1.0);
     const std::vector<RecognizedAction> actions = RecognizeActions(demo, seed);
     const std::vector<std::string> got = Names(actions);
-    ASSERT_EQ(got, (std::vector<std::string>{"moveUp(3)", "moveLeft(3)", "moveDown(3)"})) << "seed " << seed << ": "
-                                                                                        << Join(got);
+    ASSERT_EQ(got, (std::vector<std::string>{"moveUp(3)", "moveLeft(3)", "moveDown(3)"}))
+        << "seed " << seed << ": " << Join(got);
     EXPECT_TRUE(actions[2].implied);
     EXPECT_GE(actions[2].begin_frame, actions[1].end_frame);
   }
@@ -396,9 +395,9 @@ TEST(Hammer, Task1WithoutRelevanceFilter) {
   EXPECT_EQ(got, kTask1) << Join(got);
 }
 
-const std::vector<std::string> kTask2 = {
-    "moveUp(3)",   "moveLeft(3)",       "moveDown(3)", "moveUp(1)",    "moveLeft(1)", "moveDown(1)",
-    "placeLeftOf(1,4)", "moveUp(1)", "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
+const std::vector<std::string> kTask2 = {"moveUp(3)",    "moveLeft(3)", "moveDown(3)",      "moveUp(1)",
+                                         "moveLeft(1)",  "moveDown(1)", "placeLeftOf(1,4)", "moveUp(1)",
+                                         "moveRight(1)", "moveDown(1)", "placeRightOf(1,4)"};
 
 TEST(Hammer, Task2RegisteredBlockWinsTheTieBetweenTwoNeighbours) {
   for (unsigned seed : {13u, 14u, 15u}) {
@@ -484,7 +483,10 @@ TEST(Hammer, Task1UnderRandomPersonas) {
     demo.persona().speed_mps = 0.15 + 0.35 * u(rng);
     demo.persona().pause_s = 0.4 * u(rng);
     Task1Style style;
-    if (u(rng) < 0.5) { style.hesitate_at = 0.2 + 0.6 * u(rng); style.hesitate_s = 0.2 + 0.6 * u(rng); }
+    if (u(rng) < 0.5) {
+      style.hesitate_at = 0.2 + 0.6 * u(rng);
+      style.hesitate_s = 0.2 + 0.6 * u(rng);
+    }
     if (u(rng) < 0.5) style.overshoot_m = 0.015 * u(rng);
     if (u(rng) < 0.5) style.linger_s = 1.5 * u(rng);
     if (u(rng) < 0.5) style.nudges = {{0.008 * (u(rng) - 0.5), 0.008 * (u(rng) - 0.5)}};
@@ -810,7 +812,7 @@ TEST(Hammer, PlaceWhoseReferenceNeverBecomesRelevantIsDropped) {
   hammer.Finish();
   std::vector<std::string> got;
   for (const auto& a : hammer.actions()) got.push_back(a.ToString());
-  const std::vector<std::string> expected = {"moveUp(1)", "moveLeft(1)", "moveDown(1)",
+  const std::vector<std::string> expected = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)",
                                              "moveUp(3)", "moveRight(3)", "moveDown(3)"};
   EXPECT_EQ(got, expected) << Join(got);
 }

@@ -32,7 +32,8 @@ struct Recogniser {
       if (!episodes.at(1).manipulated) continue;
       HammerFrame out;
       const ActorLead lead = bank.Update(1, episodes, &out);
-      if (lead.leader && bank.Reported(*lead.leader) > 0) candidates.Follow(1, episodes.at(1), lead, bank, true);
+      if (lead.leader && bank.Reported(*lead.leader) > 0)
+        candidates.Follow(1, episodes.at(1), lead, bank, true);
       each(w);
     }
   }

@@ -50,7 +50,7 @@ struct Desk {
 
 TEST(PlaceResolver, BestIsThePreferredRelevantReference) {
   Desk d;
-  EXPECT_EQ(d.places.Best(d.tied, 100, false, d.episodes), nullptr);  // none relevant yet
+  EXPECT_EQ(d.places.Best(d.tied, 100, false, d.episodes), nullptr);       // none relevant yet
   EXPECT_EQ(d.places.Best(d.tied, 100, true, d.episodes)->key, kLeftOf3);  // its spot is nearer
   d.episodes.UpdateRelevance({4}, 150, 5.0);
   EXPECT_EQ(d.places.Best(d.tied, 100, false, d.episodes)->key, kRightOf4);
@@ -101,7 +101,7 @@ TEST(PlaceResolver, DeadlineIsTheNextManipulationOfTheTask) {
   b4.episodes.push_back(episode(150, 7.0, false));  // never travelled
   b4.episodes.push_back(episode(300, 12.0, true));
   BlockTrack& b3 = d.episodes.Track(3);
-  b3.episodes.push_back(episode(200, 9.0, true));   // 3 never relevant: a knock
+  b3.episodes.push_back(episode(200, 9.0, true));  // 3 never relevant: a knock
   Episode shaken = episode(250, 10.0, true);
   shaken.shaken = true;
   b4.episodes.insert(b4.episodes.begin() + 2, shaken);

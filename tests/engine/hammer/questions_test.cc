@@ -63,8 +63,10 @@ TEST(Questions, TiedPlaceIsAskedOnlyWhenNoRuleWithAReasonSettledIt) {
   EXPECT_TRUE(AskQuestions(tied(PlaceRule::kRegistered, 0), {}, kHighTrv, {4}).empty());
   EXPECT_TRUE(AskQuestions(tied(PlaceRule::kRelevance, 0), {}, kHighTrv, {}).empty());
   EXPECT_TRUE(AskQuestions(tied(PlaceRule::kCloser, 0.03), {}, kHighTrv, {}).empty());
-  for (const auto& [choice, gap_m] : std::vector<std::pair<PlaceRule, double>>{
-           {PlaceRule::kCloser, 0.004}, {PlaceRule::kCloser, -0.006}, {PlaceRule::kTrv, 0}, {PlaceRule::kId, 0}}) {
+  for (const auto& [choice, gap_m] : std::vector<std::pair<PlaceRule, double>>{{PlaceRule::kCloser, 0.004},
+                                                                               {PlaceRule::kCloser, -0.006},
+                                                                               {PlaceRule::kTrv, 0},
+                                                                               {PlaceRule::kId, 0}}) {
     const auto q = AskQuestions(tied(choice, gap_m), {}, kHighTrv, {});
     ASSERT_EQ(q.size(), 1u) << PlaceRuleName(choice) << " " << gap_m;
     EXPECT_EQ(q[0].kind, "place");
@@ -230,9 +232,9 @@ Desk RowOfThree() {
 // few seconds later in its carry, is not, nor one the hand hid (the bridge
 // filled in its path). Before, nothing was asked.
 TEST(Questions, ALiftOnlyOneCameraSawIsAskedAboutPerception) {
-  const std::vector<RecognizedAction> actions = {
-      Action("moveUp", {1}, 300, "", 300, 10, 40), Action("moveLeft", {1}, 900, "", 900, 45, 90),
-      Action("moveDown", {1}, 400, "", 400, 95, 120)};
+  const std::vector<RecognizedAction> actions = {Action("moveUp", {1}, 300, "", 300, 10, 40),
+                                                 Action("moveLeft", {1}, 900, "", 900, 45, 90),
+                                                 Action("moveDown", {1}, 400, "", 400, 95, 120)};
   for (int seen_by : {0, 1, 2}) {
     for (bool later_by_two : {false, true}) {
       Desk d = RowOfThree();
@@ -261,8 +263,8 @@ TEST(Questions, ALiftWithNothingAfterItAndALoweringWithNoLiftAreAsked) {
   Desk d = RowOfThree();
   d.Frames(0, 400);
   const std::vector<RecognizedAction> hanging = {
-      Action("moveUp", {3}, 300, "", 300, 10, 40),       Action("moveRight", {3}, 900, "", 900, 45, 90),
-      Action("moveDown", {3}, 400, "", 400, 95, 120),    Action("placeRightOf", {3, 1}, 400, "", 400, 110, 130),
+      Action("moveUp", {3}, 300, "", 300, 10, 40), Action("moveRight", {3}, 900, "", 900, 45, 90),
+      Action("moveDown", {3}, 400, "", 400, 95, 120), Action("placeRightOf", {3, 1}, 400, "", 400, 110, 130),
       Action("moveUp", {3}, 200, "", 200, 200, 220)};
   const auto q = AskQuestions(hanging, {}, kHighTrv, {}, {}, &d.evidence);
   ASSERT_EQ(q.size(), 1u);
@@ -288,8 +290,10 @@ TEST(Questions, ALiftStraightAfterItsLoweringIsAsked) {
   d.Frames(0, 600);
   auto script = [](int lift_begin) {
     return std::vector<RecognizedAction>{
-        Action("moveUp", {3}, 300, "", 300, 10, 40),  Action("moveLeft", {3}, 900, "", 900, 45, 90),
-        Action("moveDown", {3}, 400, "", 400, 95, 120), Action("moveUp", {3}, 300, "", 300, lift_begin, lift_begin + 20),
+        Action("moveUp", {3}, 300, "", 300, 10, 40),
+        Action("moveLeft", {3}, 900, "", 900, 45, 90),
+        Action("moveDown", {3}, 400, "", 400, 95, 120),
+        Action("moveUp", {3}, 300, "", 300, lift_begin, lift_begin + 20),
         Action("moveLeft", {3}, 900, "", 900, lift_begin + 25, lift_begin + 60),
         Action("moveDown", {3}, 400, "", 400, lift_begin + 65, lift_begin + 90)};
   };
@@ -308,9 +312,9 @@ TEST(Questions, ASetDownBesideABlockWithNoPlaceIsAsked) {
     Desk d = RowOfThree();
     d.at[1] = {0.0 + 0.08 + off, 0.05, 0.03};  // right of block 3 (0.06 blocks, 2 cm gap)
     d.Frames(0, 300);
-    const std::vector<RecognizedAction> actions = {
-        Action("moveUp", {1}, 300, "", 300, 10, 40), Action("moveLeft", {1}, 900, "", 900, 45, 90),
-        Action("moveDown", {1}, 400, "", 400, 95, 120)};
+    const std::vector<RecognizedAction> actions = {Action("moveUp", {1}, 300, "", 300, 10, 40),
+                                                   Action("moveLeft", {1}, 900, "", 900, 45, 90),
+                                                   Action("moveDown", {1}, 400, "", 400, 95, 120)};
     const auto q = AskQuestions(actions, {}, kHighTrv, {}, {}, &d.evidence);
     if (off > 0.05) {
       EXPECT_TRUE(q.empty()) << q.front().why;

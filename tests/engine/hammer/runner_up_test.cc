@@ -90,7 +90,8 @@ TEST(HammerLeading, EveryRecordedActionWasShownLeadingFirst) {
       first_leading.emplace(std::make_pair(a.ToString(), a.lead_frame), h.frame);
     }
     for (const auto* list : {&h.pending, &h.recorded}) {
-      for (const RecognizedAction& a : *list) first_known.emplace(std::make_pair(a.ToString(), a.lead_frame), h.frame);
+      for (const RecognizedAction& a : *list)
+        first_known.emplace(std::make_pair(a.ToString(), a.lead_frame), h.frame);
     }
   }
   hammer.Finish();

@@ -34,14 +34,13 @@ struct DemoFrame {
 class SyntheticDemo {
  public:
   struct Persona {
-    double speed_mps = 0.25;     // peak speed of a loaded (minimum-jerk) move
+    double speed_mps = 0.25;      // peak speed of a loaded (minimum-jerk) move
     double min_segment_s = 0.25;  // shortest move
-    double pause_s = 0.3;        // still time after each step
+    double pause_s = 0.3;         // still time after each step
     double fps = 30;
   };
 
-  SyntheticDemo(const std::map<int, Eigen::Vector2d>& blocks_xy, double size_m = 0.06)
-      : size_m_(size_m) {
+  SyntheticDemo(const std::map<int, Eigen::Vector2d>& blocks_xy, double size_m = 0.06) : size_m_(size_m) {
     for (const auto& [id, xy] : blocks_xy) {
       truth_[id] = Eigen::Vector3d(xy.x(), xy.y(), 0.5 * size_m);
       order_.push_back(id);
@@ -113,8 +112,8 @@ class SyntheticDemo {
   // Carries the held block horizontally to (x, y) at its height. With
   // `hesitate_at` in (0, 1) it stops there for `hesitate_s`; with
   // `overshoot_m` it goes that far past the target and settles back.
-  void Carry(double x, double y, double hesitate_at = 0, double hesitate_s = 0,
-             double overshoot_m = 0, double wobble_m = 0) {
+  void Carry(double x, double y, double hesitate_at = 0, double hesitate_s = 0, double overshoot_m = 0,
+             double wobble_m = 0) {
     const Eigen::Vector3d from = Held();
     Eigen::Vector3d to(x, y, from.z());
     const Eigen::Vector3d dir = (to - from).normalized();
@@ -179,8 +178,8 @@ class SyntheticDemo {
       const double t = i / persona_.fps;
       const double envelope = std::min({1.0, t / 0.25, (seconds - t) / 0.25});
       const double phase = std::sin(2 * M_PI * hz * t);
-      truth_[id] = centre + Eigen::Vector3d(amp_m * envelope * phase, 0,
-                                            0.3 * amp_m * envelope * std::abs(phase));
+      truth_[id] =
+          centre + Eigen::Vector3d(amp_m * envelope * phase, 0, 0.3 * amp_m * envelope * std::abs(phase));
       if (i >= delay) {
         shaking_now_.insert(id);
         registered_.insert(id);
@@ -235,8 +234,7 @@ class SyntheticDemo {
           b.stale = true;
           b.seen_by = 0;
         } else {
-          b.position_in_world =
-              raw.truth.at(id) + Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+          b.position_in_world = raw.truth.at(id) + Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
           b.seen_by = 2;
           last_seen[id] = b.position_in_world;
         }
@@ -252,8 +250,7 @@ class SyntheticDemo {
       std::set<int> relevant;
       for (int id : raw.touched) {
         auto delay = relevance_delay_s_.find(id);
-        if (delay == relevance_delay_s_.end() ||
-            f >= first_touched.at(id) + delay->second * persona_.fps) {
+        if (delay == relevance_delay_s_.end() || f >= first_touched.at(id) + delay->second * persona_.fps) {
           relevant.insert(id);
         }
       }
@@ -263,7 +260,8 @@ class SyntheticDemo {
         for (int id : order_) {
           if (id == raw.held) continue;
           const Eigen::Vector3d d = raw.truth.at(raw.held) - raw.truth.at(id);
-          if (std::hypot(d.x(), d.y()) < spill_radius_m_) spill_until[id] = f + spill_memory_s_ * persona_.fps;
+          if (std::hypot(d.x(), d.y()) < spill_radius_m_)
+            spill_until[id] = f + spill_memory_s_ * persona_.fps;
         }
       }
       std::set<int> spilled;

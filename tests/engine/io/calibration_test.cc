@@ -13,7 +13,8 @@ namespace {
 std::string Temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
 
 TEST(Calibration, ReadsTheFileOpenCvsCalibrationToolsWrite) {
-  const CalibrationLoadResult r = LoadCalibrationFile(std::string(HEED_TEST_DATA_DIR) + "/perception/left_calibration.yaml");
+  const CalibrationLoadResult r =
+      LoadCalibrationFile(std::string(HEED_TEST_DATA_DIR) + "/perception/left_calibration.yaml");
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   EXPECT_EQ(r.intrinsics.width_px, 640);
   EXPECT_EQ(r.intrinsics.height_px, 480);
@@ -83,7 +84,9 @@ TEST(Calibration, MissingOrMalformedFieldsAreNamed) {
 // be refused with a message naming the field, not cast or accepted.
 // The file is removed when the test ends.
 struct TempYaml {
-  TempYaml(const std::string& name, const std::string& text) : path(Temp(name)) { std::ofstream(path) << text; }
+  TempYaml(const std::string& name, const std::string& text) : path(Temp(name)) {
+    std::ofstream(path) << text;
+  }
   ~TempYaml() { std::remove(path.c_str()); }
   operator const std::string&() const { return path; }
   std::string path;
@@ -120,8 +123,9 @@ TEST(Calibration, AMatrixHeaderClaimingHugeSizeIsRefusedBeforeAllocating) {
   CalibrationLoadResult r;
   ASSERT_NO_THROW(r = LoadCalibrationFile(path));
   ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("'camera_matrix' is not an OpenCV matrix (!!opencv-matrix) of 1 to 16 rows"),
-            std::string::npos)
+  EXPECT_NE(
+      r.status.message().find("'camera_matrix' is not an OpenCV matrix (!!opencv-matrix) of 1 to 16 rows"),
+      std::string::npos)
       << r.status.message();
 }
 
@@ -132,8 +136,9 @@ TEST(Calibration, AMatrixHeaderClaimingHugeSizeIsRefusedBeforeAllocating) {
 // and another on the 14 bytes `<?xml version=`).
 TEST(Calibration, TheFuzzersCrashInputsAreRefused) {
   const std::string dir = std::string(HEED_SOURCE_DIR) + "/tests/fuzz/corpus/calibration/";
-  for (const char* name : {"crash-length-error.yaml", "crash-top-level-not-a-map.yaml", "crash-huge-matrix-header.xml",
-                           "crash-nul-in-xml-prolog.xml", "crash-xml-truncated-prolog.xml"}) {
+  for (const char* name :
+       {"crash-length-error.yaml", "crash-top-level-not-a-map.yaml", "crash-huge-matrix-header.xml",
+        "crash-nul-in-xml-prolog.xml", "crash-xml-truncated-prolog.xml"}) {
     // The reader tells the format by content; copy without the extension
     // the way the fuzzer wrote it.
     std::ifstream in(dir + name, std::ios::binary);
@@ -149,12 +154,14 @@ TEST(Calibration, TheFuzzersCrashInputsAreRefused) {
 }
 
 TEST(Calibration, AnImageSizeBeyondAnIntIsRefusedNotCast) {
-  const TempYaml path("huge.yaml", std::string("%YAML:1.0\n---\nimage_width: 1.0e+30\nimage_height: 480\n") + kMatrices);
+  const TempYaml path("huge.yaml",
+                      std::string("%YAML:1.0\n---\nimage_width: 1.0e+30\nimage_height: 480\n") + kMatrices);
   const CalibrationLoadResult r = LoadCalibrationFile(path);
   ASSERT_FALSE(r.status.ok());
   EXPECT_NE(r.status.message().find("'image_width' must be a whole pixel count"), std::string::npos)
       << r.status.message();
-  const TempYaml frac("frac.yaml", std::string("%YAML:1.0\n---\nimage_width: 640\nimage_height: 479.5\n") + kMatrices);
+  const TempYaml frac("frac.yaml",
+                      std::string("%YAML:1.0\n---\nimage_width: 640\nimage_height: 479.5\n") + kMatrices);
   const CalibrationLoadResult f = LoadCalibrationFile(frac);
   ASSERT_FALSE(f.status.ok());
   EXPECT_NE(f.status.message().find("'image_height' must be a whole pixel count"), std::string::npos)
@@ -162,13 +169,12 @@ TEST(Calibration, AnImageSizeBeyondAnIntIsRefusedNotCast) {
 }
 
 TEST(Calibration, AnInfiniteFocalLengthIsRefused) {
-  const TempYaml path(
-      "inf.yaml",
-      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
-      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
-      "   data: [ .Inf, 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
-      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
-      "   data: [ 0., 0., 0., 0., 0. ]\n");
+  const TempYaml path("inf.yaml",
+                      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                      "   data: [ .Inf, 0., 320., 0., 480., 240., 0., 0., 1. ]\n"
+                      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+                      "   data: [ 0., 0., 0., 0., 0. ]\n");
   const CalibrationLoadResult r = LoadCalibrationFile(path);
   ASSERT_FALSE(r.status.ok()) << "accepted fx = " << r.intrinsics.fx;
   EXPECT_NE(r.status.message().find("camera_matrix"), std::string::npos) << r.status.message();
@@ -196,7 +202,8 @@ std::string XmlCalibration() {
          "<image_width>640</image_width>\n<image_height>480</image_height>\n"
          "<camera_matrix type_id=\"opencv-matrix\">\n  <rows>3</rows>\n  <cols>3</cols>\n  <dt>d</dt>\n"
          "  <data>\n    480. 0. 320. 0. 481. 240. 0. 0. 1.</data></camera_matrix>\n"
-         "<distortion_coefficients type_id=\"opencv-matrix\">\n  <rows>1</rows>\n  <cols>5</cols>\n  <dt>d</dt>\n"
+         "<distortion_coefficients type_id=\"opencv-matrix\">\n  <rows>1</rows>\n  <cols>5</cols>\n  "
+         "<dt>d</dt>\n"
          "  <data>\n    0.1 -0.2 0. 0. 0.</data></distortion_coefficients>\n"
          "</opencv_storage>\n";
 }
@@ -230,21 +237,26 @@ TEST(Calibration, AnIncompleteXmlFileSaysWhatIsMissingAndWhere) {
     EXPECT_FALSE(r.status.ok()) << text;
     return r.status.message();
   };
-  EXPECT_NE(refusal("<?xml version=").find("not a complete OpenCV XML file: the declaration <?xml ... ?> is not closed"),
+  EXPECT_NE(refusal("<?xml version=")
+                .find("not a complete OpenCV XML file: the declaration <?xml ... ?> is not closed"),
             std::string::npos);
   const std::string head = "<?xml version=\"1.0\"?>\n<opencv_storage>\n";
-  EXPECT_NE(refusal(head + "<camera_matrix type_id=").find("the file ends inside the tag <camera_matrix> (line 3)"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(head + "<camera_matrix type_id=").find("the file ends inside the tag <camera_matrix> (line 3)"),
+      std::string::npos);
   EXPECT_NE(refusal(head + "<image_width>640</image_width>\n")
                 .find("the file ends inside <opencv_storage>, opened (line 2), which is not closed"),
             std::string::npos);
-  EXPECT_NE(refusal(head + "<!-- a comment\n</opencv_storage>\n").find("a comment is not closed by --> (line 3)"),
+  EXPECT_NE(
+      refusal(head + "<!-- a comment\n</opencv_storage>\n").find("a comment is not closed by --> (line 3)"),
+      std::string::npos);
+  EXPECT_NE(refusal(head + "<a>1</b>\n</opencv_storage>\n").find("</b> closes <a> (line 3)"),
             std::string::npos);
-  EXPECT_NE(refusal(head + "<a>1</b>\n</opencv_storage>\n").find("</b> closes <a> (line 3)"), std::string::npos);
   EXPECT_NE(refusal("<?xml version=\"1.0\"?>\n<calibration></calibration>\n")
                 .find("the root element is <calibration>, not <opencv_storage>"),
             std::string::npos);
-  EXPECT_NE(refusal(head + "<!DOCTYPE x>\n</opencv_storage>\n").find("a <!...> directive"), std::string::npos);
+  EXPECT_NE(refusal(head + "<!DOCTYPE x>\n</opencv_storage>\n").find("a <!...> directive"),
+            std::string::npos);
 }
 
 // OpenCV is handed the bytes that were checked, not the path: given a path
@@ -258,17 +270,17 @@ TEST(Calibration, OpenCvParsesTheCheckedBytesNotThePathAgain) {
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   EXPECT_DOUBLE_EQ(r.intrinsics.fx, 480);
 
-  const unsigned char gz[] = {0x1f, 0x8b, 0x08, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x03, 0xb3, 0xb1, 0xaf, 0xc8,
-                              0xcd, 0x51, 0x28, 0x4b, 0x2d, 0x2a, 0xce, 0xcc, 0xcf, 0xb3, 0x05, 0x00, 0x00, 0x2d,
-                              0x27, 0x6d, 0x0e, 0x00, 0x00, 0x00};
+  const unsigned char gz[] = {0x1f, 0x8b, 0x08, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x03, 0xb3, 0xb1,
+                              0xaf, 0xc8, 0xcd, 0x51, 0x28, 0x4b, 0x2d, 0x2a, 0xce, 0xcc, 0xcf, 0xb3,
+                              0x05, 0x00, 0x00, 0x2d, 0x27, 0x6d, 0x0e, 0x00, 0x00, 0x00};
   const TempYaml packed("prolog.xml.gz", std::string(reinterpret_cast<const char*>(gz), sizeof(gz)));
   CalibrationLoadResult z;
   ASSERT_NO_THROW(z = LoadCalibrationFile(packed));
   ASSERT_FALSE(z.status.ok());
-  EXPECT_NE(z.status.message().find(packed.path + ": a gzip-compressed file; decompress it first"), std::string::npos)
+  EXPECT_NE(z.status.message().find(packed.path + ": a gzip-compressed file; decompress it first"),
+            std::string::npos)
       << z.status.message();
 }
-
 
 // OpenCV's YAML/JSON/XML readers recurse once per level of nesting: 50,000
 // levels overflowed the stack (SIGSEGV) before the depth was bounded.
@@ -287,13 +299,14 @@ void ExpectTooDeep(const std::string& path) {
 
 TEST(Calibration, AYamlFileNestedFiftyThousandFlowLevelsIsRefusedNotParsed) {
   const int n = 50000;
-  ExpectTooDeep(WriteText("deep-flow.yaml", "%YAML:1.0\n---\nimage_width: " + std::string(n, '[') +
-                                                std::string(n, ']') + "\n"));
-  ExpectTooDeep(WriteText("deep-map.yaml", "%YAML:1.0\n---\na: " + [&] {
-    std::string t;
-    for (int i = 0; i < n; ++i) t += "{b: ";
-    return t + "1" + std::string(n, '}') + "\n";
-  }()));
+  ExpectTooDeep(WriteText(
+      "deep-flow.yaml", "%YAML:1.0\n---\nimage_width: " + std::string(n, '[') + std::string(n, ']') + "\n"));
+  ExpectTooDeep(WriteText(
+      "deep-map.yaml", "%YAML:1.0\n---\na: " + [&] {
+        std::string t;
+        for (int i = 0; i < n; ++i) t += "{b: ";
+        return t + "1" + std::string(n, '}') + "\n";
+      }()));
 }
 
 TEST(Calibration, AYamlFileNestedByCompactSequencesOrIndentationIsRefused) {
@@ -307,7 +320,8 @@ TEST(Calibration, AYamlFileNestedByCompactSequencesOrIndentationIsRefused) {
 
 TEST(Calibration, JsonAndXmlNestedFiftyThousandLevelsAreRefused) {
   const int n = 50000;
-  ExpectTooDeep(WriteText("deep.json", "{\"image_width\": " + std::string(n, '[') + std::string(n, ']') + "}"));
+  ExpectTooDeep(
+      WriteText("deep.json", "{\"image_width\": " + std::string(n, '[') + std::string(n, ']') + "}"));
   std::string xml = "<?xml version=\"1.0\"?>\n<opencv_storage>";
   for (int i = 0; i < n; ++i) xml += "<a>";
   for (int i = 0; i < n; ++i) xml += "</a>";
@@ -318,7 +332,8 @@ TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
   // Found by tests/fuzz/calibration_yaml_fuzzer: OpenCV reads a key up to
   // its ':' with a quote in it, so `{"image_width*: [[[...` nests 49,920
   // levels; a count that skipped quoted text missed them (stack overflow).
-  ExpectTooDeep(WriteText("quoted-key.yaml", "%YAML:1.0\n---\n{\"image_width*: " + std::string(49920, '[') + "1]}\n"));
+  ExpectTooDeep(
+      WriteText("quoted-key.yaml", "%YAML:1.0\n---\n{\"image_width*: " + std::string(49920, '[') + "1]}\n"));
   // Closing brackets in a quoted scalar or a comment do not close a level.
   std::string lowered = "%YAML:1.0\n---\na: ";
   for (int i = 0; i < 200; ++i) lowered += "[ \"]\", ";
@@ -331,9 +346,11 @@ TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
   // Dashes without spaces: OpenCV nests "a: ---...1" a sequence per '-'.
   ExpectTooDeep(WriteText("dashes.yaml", "%YAML:1.0\n---\na: " + std::string(49920, '-') + "1\n"));
   // Tabs in indentation (forbidden in YAML; their depth is a guess).
-  const CalibrationLoadResult tabs = LoadCalibrationFile(WriteText("tabs.yaml", "%YAML:1.0\n---\na:\n\tb: 1\n"));
+  const CalibrationLoadResult tabs =
+      LoadCalibrationFile(WriteText("tabs.yaml", "%YAML:1.0\n---\na:\n\tb: 1\n"));
   ASSERT_FALSE(tabs.status.ok());
-  EXPECT_NE(tabs.status.message().find("a tab in the indentation (line 4)"), std::string::npos) << tabs.status.message();
+  EXPECT_NE(tabs.status.message().find("a tab in the indentation (line 4)"), std::string::npos)
+      << tabs.status.message();
 }
 
 TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {

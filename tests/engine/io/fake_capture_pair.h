@@ -20,7 +20,10 @@ class FakeCapturePair : public CapturePairSource {
 
   FakeCapturePair(Provider provider, int stop_at, int resume_at, double fps = 30, int lag_from = -1,
                   double lag_s = 0)
-      : provider_(std::move(provider)), stop_at_(stop_at), resume_at_(resume_at), lag_from_(lag_from),
+      : provider_(std::move(provider)),
+        stop_at_(stop_at),
+        resume_at_(resume_at),
+        lag_from_(lag_from),
         lag_s_(lag_s) {
     label_ = {"left camera fake0", "right camera fake1"};
     description_ = "fake cameras fake0, fake1";

@@ -224,8 +224,10 @@ TEST(ImageFolderSource, DefaultsTo30FpsAndOneSideEndingEarlyIsAnError) {
   while (source.Next(&frame)) ++n;
   EXPECT_EQ(n, 2);
   ASSERT_TRUE(source.status().failed()) << SourceStateName(source.status().state);
-  EXPECT_NE(source.status().message.find("image folder " + dir), std::string::npos) << source.status().message;
-  EXPECT_NE(source.status().message.find("right side ends at frame 2"), std::string::npos) << source.status().message;
+  EXPECT_NE(source.status().message.find("image folder " + dir), std::string::npos)
+      << source.status().message;
+  EXPECT_NE(source.status().message.find("right side ends at frame 2"), std::string::npos)
+      << source.status().message;
   // The left side ending early is the same error.
   const std::string left_short = TempPath("left_short_folder");
   WriteFolder(left_short, 1, 2, "");
@@ -233,7 +235,8 @@ TEST(ImageFolderSource, DefaultsTo30FpsAndOneSideEndingEarlyIsAnError) {
   while (other.Next(&frame)) {
   }
   ASSERT_TRUE(other.status().failed());
-  EXPECT_NE(other.status().message.find("left side ends at frame 1"), std::string::npos) << other.status().message;
+  EXPECT_NE(other.status().message.find("left side ends at frame 1"), std::string::npos)
+      << other.status().message;
 }
 
 // heed simulate's times.csv: each camera's capture time, and a frame a
@@ -264,7 +267,8 @@ TEST(ImageFolderSource, TimesCsvGivesCaptureTimesAndDroppedFramesAreGaps) {
   fs::remove(ImageFolderFramePath(dir, "left", 3));
   ImageFolderSource broken(dir);
   ASSERT_TRUE(broken.status().failed());
-  EXPECT_NE(broken.status().message.find("frame 3 is not marked dropped"), std::string::npos) << broken.status().message;
+  EXPECT_NE(broken.status().message.find("frame 3 is not marked dropped"), std::string::npos)
+      << broken.status().message;
 }
 
 TEST(ImageFolderSource, AFolderWithoutFramesIsAnError) {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "engine/perception/block_estimator.h"
 
@@ -67,8 +67,8 @@ std::vector<TagDetection> Project(const DeskLayout& layout, const Rigid3d& camer
 class BlockEstimatorWarmStart : public ::testing::Test {
  protected:
   DeskLayout layout_ = OneBlockLayout();
-  Rigid3d camera_from_world_ =
-      CameraFromWorldLookAt(Eigen::Vector3d(0.3, -0.6, 0.9), Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::UnitZ());
+  Rigid3d camera_from_world_ = CameraFromWorldLookAt(Eigen::Vector3d(0.3, -0.6, 0.9),
+                                                     Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::UnitZ());
 };
 
 TEST_F(BlockEstimatorWarmStart, GivesTheSameCentreAsTheSearchFromEveryStart) {

@@ -140,16 +140,18 @@ TEST(DeskLayout, TwoMarkersOnOneSpotAreRefused) {
   text.replace(text.find("[0.45, -0.28]"), 13, "[-0.45, -0.28]");
   const DeskLayoutLoadResult r = ParseDeskLayout(text, "desk.json", SomeIntrinsics());
   ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("desk.json: desk layout: markers[0] and markers[1] overlap"), std::string::npos)
+  EXPECT_NE(r.status.message().find("desk.json: desk layout: markers[0] and markers[1] overlap"),
+            std::string::npos)
       << r.status.message();
 }
 
 TEST(DeskLayout, NestingDeeperThanAnyLayoutIsRefusedBeforeParsing) {
   const DeskLayoutLoadResult r =
-      ParseDeskLayout("{\"markers\": " + std::string(100000, '[') + std::string(100000, ']') + "}", "desk.json",
-                      SomeIntrinsics());
+      ParseDeskLayout("{\"markers\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+                      "desk.json", SomeIntrinsics());
   ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("desk.json: not a desk layout: nested deeper than 64 levels"), std::string::npos)
+  EXPECT_NE(r.status.message().find("desk.json: not a desk layout: nested deeper than 64 levels"),
+            std::string::npos)
       << r.status.message();
 }
 

@@ -37,9 +37,9 @@ struct PoseError {
 
 PoseError ComparePose(const Rigid3d& estimated_camera_from_world, const Rigid3d& truth_camera_from_world) {
   PoseError e;
-  e.position_m = (estimated_camera_from_world.inverse().translation() -
-                  truth_camera_from_world.inverse().translation())
-                     .norm();
+  e.position_m =
+      (estimated_camera_from_world.inverse().translation() - truth_camera_from_world.inverse().translation())
+          .norm();
   const Eigen::AngleAxisd delta(estimated_camera_from_world.linear() *
                                 truth_camera_from_world.linear().transpose());
   e.rotation_deg = std::abs(delta.angle()) * 180 / kPi;
@@ -69,7 +69,8 @@ void CheckTrackingOnExample(const std::string& name) {
     ASSERT_EQ(state.blocks.size(), scenario.blocks.size());
     for (int c = 0; c < 2; ++c) {
       ASSERT_TRUE(state.camera_pose_valid[c]) << name << " frame " << frame.index << " camera " << c;
-      const PoseError e = ComparePose(*perception.camera_from_world(c), scenario.cameras[c].CameraFromWorld());
+      const PoseError e =
+          ComparePose(*perception.camera_from_world(c), scenario.cameras[c].CameraFromWorld());
       worst_pose.position_m = std::max(worst_pose.position_m, e.position_m);
       worst_pose.rotation_deg = std::max(worst_pose.rotation_deg, e.rotation_deg);
     }
@@ -98,8 +99,8 @@ void CheckTrackingOnExample(const std::string& name) {
       // any other block's centre.
       for (const auto& other : desk.blocks) {
         if (other.id != b.id && (b.position_in_world - other.center_in_world).norm() < error) {
-          id_failures.push_back("frame " + std::to_string(frame.index) + ": block " +
-                                std::to_string(b.id) + " is nearer block " + std::to_string(other.id));
+          id_failures.push_back("frame " + std::to_string(frame.index) + ": block " + std::to_string(b.id) +
+                                " is nearer block " + std::to_string(other.id));
         }
       }
     }

@@ -87,11 +87,12 @@ TEST(PerceptionWindowed, FollowsAFastLiftAndLoweringAsTheWholeFrameSearchDoes) {
     ++frames;
   }
   EXPECT_TRUE(source.status().ended()) << source.status().message;
-  std::printf("[ windowed ] %d frames, %d whole-frame searches of %d camera-frames (%d after a loss); "
-              "block-frames seen by the whole-frame search %d, missed by the windowed %d; "
-              "largest fused position difference %.2f mm; block %d highest %.1f / %.1f mm\n",
-              frames, full_passes, 2 * frames, rechecks, whole_seen, missed_by_windowed, worst_gap_m * 1e3,
-              kMovedBlock, whole_top_z * 1e3, windowed_top_z * 1e3);
+  std::printf(
+      "[ windowed ] %d frames, %d whole-frame searches of %d camera-frames (%d after a loss); "
+      "block-frames seen by the whole-frame search %d, missed by the windowed %d; "
+      "largest fused position difference %.2f mm; block %d highest %.1f / %.1f mm\n",
+      frames, full_passes, 2 * frames, rechecks, whole_seen, missed_by_windowed, worst_gap_m * 1e3,
+      kMovedBlock, whole_top_z * 1e3, windowed_top_z * 1e3);
   ASSERT_GT(frames, 30);
   // It is windowed: most camera-frames search only the windows.
   EXPECT_LT(full_passes, frames);

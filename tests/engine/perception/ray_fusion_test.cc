@@ -24,8 +24,7 @@ TEST(RayFusion, TwoSkewRaysMeetAtTheMidpointOfTheirCommonPerpendicular) {
 TEST(RayFusion, IntersectingRaysFromTwoCamerasGiveTheCommonPoint) {
   const Eigen::Vector3d target(0.12, 0.05, 0.03);
   const Eigen::Vector3d left(-0.35, -0.6, 0.95), right(0.35, -0.6, 0.95);
-  const RayFusionResult r =
-      ClosestPointOfTwoRays({left, target - left}, {right, (target - right) * 3.0});
+  const RayFusionResult r = ClosestPointOfTwoRays({left, target - left}, {right, (target - right) * 3.0});
   ASSERT_TRUE(r.status.ok());
   EXPECT_LT((r.point - target).norm(), 1e-12);
   EXPECT_LT(r.rms_distance_m, 1e-12);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace heed {
 namespace {
@@ -212,7 +212,8 @@ TEST(StaleGapBridge, SpreadsTheOneCameraDepthErrorBackWhenBothCamerasSeeTheBlock
   std::vector<WorldState> in;
   for (int i = 0; i < 20; ++i) {
     const bool one_camera = i >= 5 && i < 15;
-    in.push_back(one_camera ? Sighting(i, truth - 0.03 * line, line) : Sighting(i, truth, Eigen::Vector3d::Zero()));
+    in.push_back(one_camera ? Sighting(i, truth - 0.03 * line, line)
+                            : Sighting(i, truth, Eigen::Vector3d::Zero()));
   }
   StaleGapBridgeOptions options;
   options.lag_frames = 16;
@@ -241,12 +242,14 @@ TEST(StaleGapBridge, PutsTheOneCameraDepthCorrectionWhereTheBlockMoved) {
   // their share of the motion.
   const Eigen::Vector3d line = Eigen::Vector3d(0.0, 0.6, -0.8);
   const Eigen::Vector3d start(0.1, 0.05, 0.03);
-  auto at = [&](int i) -> Eigen::Vector3d { return start + Eigen::Vector3d(0.01 * std::clamp(i - 4, 0, 4), 0, 0); };
+  auto at = [&](int i) -> Eigen::Vector3d {
+    return start + Eigen::Vector3d(0.01 * std::clamp(i - 4, 0, 4), 0, 0);
+  };
   std::vector<WorldState> in;
   for (int i = 0; i < 22; ++i) {
     const bool one_camera = i >= 5 && i < 20;
-    in.push_back(one_camera ? Sighting(i, at(i), line) : Sighting(i, at(i) + (i >= 20 ? 0.03 : 0.0) * line,
-                                                                  Eigen::Vector3d::Zero()));
+    in.push_back(one_camera ? Sighting(i, at(i), line)
+                            : Sighting(i, at(i) + (i >= 20 ? 0.03 : 0.0) * line, Eigen::Vector3d::Zero()));
   }
   StaleGapBridgeOptions options;
   options.lag_frames = 24;
@@ -285,7 +288,8 @@ TEST(StaleGapBridge, LiftsAOneCameraPositionOutOfTheTableAlongItsLine) {
   // that camera's line until it rests on the table.
   const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
   std::vector<WorldState> in;
-  for (int i = 0; i < 5; ++i) in.push_back(Sighting(i, Eigen::Vector3d(0.1, 0.05, i == 2 ? 0.015 : 0.03), line));
+  for (int i = 0; i < 5; ++i)
+    in.push_back(Sighting(i, Eigen::Vector3d(0.1, 0.05, i == 2 ? 0.015 : 0.03), line));
   StaleGapBridgeOptions options;
   options.lag_frames = 3;
   StaleGapBridge bridge(options);

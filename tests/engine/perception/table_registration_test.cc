@@ -28,7 +28,8 @@ CameraIntrinsics Intrinsics() {
 }
 
 std::vector<TableMarker> Markers() {
-  return {{0, {-0.45, -0.28}, 0.06}, {1, {0.45, -0.28}, 0.06}, {2, {0.45, 0.28}, 0.06}, {3, {-0.45, 0.28}, 0.06}};
+  return {
+      {0, {-0.45, -0.28}, 0.06}, {1, {0.45, -0.28}, 0.06}, {2, {0.45, 0.28}, 0.06}, {3, {-0.45, 0.28}, 0.06}};
 }
 
 // Detections made by projecting the markers' corners with a known pose, with
@@ -152,7 +153,8 @@ TEST(TableRegistration, MarkerNoiseOfACompressedStreamIsNotAMove) {
 // of where they are outside that second (the truth is read here only to
 // score).
 TEST(TableRegistration, AKnockedCameraInARenderedDemonstrationIsReRegistered) {
-  ScenarioLoadResult loaded = LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
+  ScenarioLoadResult loaded =
+      LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
   ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   Scenario scenario = loaded.scenario;
   EventSpec bump;
@@ -220,16 +222,18 @@ TEST(TableRegistration, AKnockedCameraInARenderedDemonstrationIsReRegistered) {
   EXPECT_LE(moved_at_s, bump_end_s + 0.4);
   EXPECT_LE(reregistered_s, bump_end_s + 1.0);
   EXPECT_LT(worst_outside_m, 0.010);
-  std::printf("[ knocked left camera ] bump %.2f-%.2f s, moved seen at %.2f s, re-registered at %.2f s, "
-              "untouched blocks worst %.1f mm outside that second (block %d at %.2f s)\n",
-              bump_begin_s, bump_end_s, moved_at_s, reregistered_s, worst_outside_m * 1e3, worst_block, worst_at_s);
+  std::printf(
+      "[ knocked left camera ] bump %.2f-%.2f s, moved seen at %.2f s, re-registered at %.2f s, "
+      "untouched blocks worst %.1f mm outside that second (block %d at %.2f s)\n",
+      bump_begin_s, bump_end_s, moved_at_s, reregistered_s, worst_outside_m * 1e3, worst_block, worst_at_s);
 }
 
 // On the rendered example scenarios the pose from the table markers of the
 // first frame is within 5 mm and 0.5 degree of the scenario's camera (the
 // scenario's pose is read here only to score it).
 void CheckPoseOnExample(const std::string& name) {
-  ScenarioLoadResult loaded = LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/" + name + ".json");
+  ScenarioLoadResult loaded =
+      LoadScenarioFile(std::string(HEED_RESOURCE_DIR) + "/scenarios/" + name + ".json");
   ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   const Scenario& scenario = loaded.scenario;
   SimulatorSource source(scenario);

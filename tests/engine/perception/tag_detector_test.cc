@@ -94,11 +94,14 @@ TEST(TagDetector, AWindowAtAnyOffsetThresholdsAsTheWholeImage) {
   ASSERT_EQ(whole.size(), 1u);
   for (int dy = 0; dy < 8; ++dy) {
     for (int dx = 0; dx < 8; ++dx) {
-      const std::vector<TagDetection> found = detector.DetectInRegions(noisy, {cv::Rect(270 + dx, 195 + dy, 95, 95)});
+      const std::vector<TagDetection> found =
+          detector.DetectInRegions(noisy, {cv::Rect(270 + dx, 195 + dy, 95, 95)});
       ASSERT_EQ(found.size(), 1u) << "offset " << dx << "," << dy;
       for (int k = 0; k < 4; ++k) {
-        EXPECT_NEAR(found[0].corners_px[k].x(), whole[0].corners_px[k].x(), 1e-3) << dx << "," << dy << " corner " << k;
-        EXPECT_NEAR(found[0].corners_px[k].y(), whole[0].corners_px[k].y(), 1e-3) << dx << "," << dy << " corner " << k;
+        EXPECT_NEAR(found[0].corners_px[k].x(), whole[0].corners_px[k].x(), 1e-3)
+            << dx << "," << dy << " corner " << k;
+        EXPECT_NEAR(found[0].corners_px[k].y(), whole[0].corners_px[k].y(), 1e-3)
+            << dx << "," << dy << " corner " << k;
       }
     }
   }

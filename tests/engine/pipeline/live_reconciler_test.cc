@@ -33,7 +33,8 @@ HammerFrame LiveFrame(int frame, std::vector<RecognizedAction> pending = {}) {
 std::vector<std::string> Shown(const LiveRecognitionFrame& f) {
   std::vector<std::string> out;
   for (const LiveAction& a : f.actions) {
-    out.push_back(a.action.ToString() + (a.status == LiveActionStatus::kConfirmed ? " confirmed" : " provisional") +
+    out.push_back(a.action.ToString() +
+                  (a.status == LiveActionStatus::kConfirmed ? " confirmed" : " provisional") +
                   (a.pending ? " pending" : ""));
   }
   return out;
@@ -89,7 +90,8 @@ TEST(LiveReconciler, LeadingCandidatesAreShownPendingInTaskOrder) {
   HammerFrame h = LiveFrame(300, {Action("placeRightOf", {1, 4}, 280, 290, 299)});
   h.leading = {Action("moveUp", {2}, 260, 270, 299)};
   const LiveRecognitionFrame f = reconciler.Update(h, {}, -1, {});
-  EXPECT_EQ(Shown(f), (std::vector<std::string>{"moveUp(2) provisional pending", "placeRightOf(1,4) provisional pending"}));
+  EXPECT_EQ(Shown(f), (std::vector<std::string>{"moveUp(2) provisional pending",
+                                                "placeRightOf(1,4) provisional pending"}));
 }
 
 TEST(LiveReconciler, OnlyTheSameActionOverTheSameFramesMatches) {
@@ -101,7 +103,8 @@ TEST(LiveReconciler, OnlyTheSameActionOverTheSameFramesMatches) {
   const std::vector<RecognizedAction> confirmed = {Action("moveUp", {1}, 12, 20, 41),
                                                    Action("moveUp", {2}, 405, 415, 430)};
   const LiveRecognitionFrame f = reconciler.Update(LiveFrame(440), live, 140, confirmed);
-  EXPECT_EQ(Shown(f), (std::vector<std::string>{"moveUp(1) confirmed", "moveUp(1) provisional", "moveUp(2) confirmed"}));
+  EXPECT_EQ(Shown(f), (std::vector<std::string>{"moveUp(1) confirmed", "moveUp(1) provisional",
+                                                "moveUp(2) confirmed"}));
   EXPECT_FALSE(SameLiveAction(live[1], confirmed[0], 15));
   EXPECT_TRUE(SameLiveAction(live[0], Action("moveUp", {1}, 50, 52, 60), 15));   // 10 frames apart
   EXPECT_FALSE(SameLiveAction(live[0], Action("moveUp", {1}, 80, 82, 90), 15));  // 40 apart
@@ -110,12 +113,14 @@ TEST(LiveReconciler, OnlyTheSameActionOverTheSameFramesMatches) {
 TEST(LiveReconciler, ListIsInTaskOrder) {
   LiveReconciler reconciler;
   const std::vector<RecognizedAction> confirmed = {Action("moveUp", {1}, 10, 20, 40)};
-  const std::vector<RecognizedAction> live = {Action("moveUp", {1}, 10, 20, 40), Action("moveLeft", {1}, 45, 60, 90),
+  const std::vector<RecognizedAction> live = {Action("moveUp", {1}, 10, 20, 40),
+                                              Action("moveLeft", {1}, 45, 60, 90),
                                               Action("moveDown", {1}, 90, 100, 120)};
   const LiveRecognitionFrame f =
       reconciler.Update(LiveFrame(130, {Action("placeRightOf", {1, 4}, 115, 125, 129)}), live, 50, confirmed);
-  EXPECT_EQ(Shown(f), (std::vector<std::string>{"moveUp(1) confirmed", "moveLeft(1) provisional",
-                                                "moveDown(1) provisional", "placeRightOf(1,4) provisional pending"}));
+  EXPECT_EQ(Shown(f),
+            (std::vector<std::string>{"moveUp(1) confirmed", "moveLeft(1) provisional",
+                                      "moveDown(1) provisional", "placeRightOf(1,4) provisional pending"}));
 }
 
 TEST(LiveReconciler, OptionsCheckNamesTheField) {
@@ -144,7 +149,8 @@ TEST(LiveReconciler, Task2IsKnownLiveAndConfirmedLater) {
   for (const auto& f : frames) {
     const HammerFrame lagged_frame = lagged.Push(f.world, f.relevance);
     const HammerFrame now = live.Update(f.world, f.relevance);
-    const LiveRecognitionFrame shown = reconciler.Update(now, live.actions(), lagged_frame.frame, lagged.actions());
+    const LiveRecognitionFrame shown =
+        reconciler.Update(now, live.actions(), lagged_frame.frame, lagged.actions());
     EXPECT_EQ(shown.frame, f.world.frame);
     EXPECT_EQ(shown.confidence, now.confidence);
     for (size_t i = 0; i < shown.actions.size(); ++i) {

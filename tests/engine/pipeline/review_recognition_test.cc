@@ -42,7 +42,8 @@ std::vector<RecordedFrame> WithRealTrv(const std::vector<synthetic::DemoFrame>& 
     for (TrackedBlock& b : r.world.blocks) {
       for (int c = 0; c < 2; ++c) {
         const float u = 160 + 200 * static_cast<float>(b.position_in_world.x()) + 10 * c;
-        const float v = 120 - 200 * static_cast<float>(b.position_in_world.y()) - 100 * static_cast<float>(b.position_in_world.z());
+        const float v = 120 - 200 * static_cast<float>(b.position_in_world.y()) -
+                        100 * static_cast<float>(b.position_in_world.z());
         b.image_hull[c] = {{u - 6, v - 6}, {u + 6, v - 6}, {u + 6, v + 6}, {u - 6, v + 6}};
         std::vector<cv::Point> poly;
         for (const auto& p : b.image_hull[c]) poly.emplace_back(cvRound(p.x), cvRound(p.y));

@@ -9,7 +9,8 @@ namespace {
 
 DeskLayout Layout() {
   DeskLayout layout;
-  for (int i = 0; i < 4; ++i) layout.markers.push_back({i, Eigen::Vector2d(0.4 * (i % 2) - 0.2, 0.3 * (i / 2)), 0.05});
+  for (int i = 0; i < 4; ++i)
+    layout.markers.push_back({i, Eigen::Vector2d(0.4 * (i % 2) - 0.2, 0.3 * (i / 2)), 0.05});
   BlockLayout block;
   block.id = 1;
   block.size_m = 0.05;
@@ -62,7 +63,8 @@ TEST(SightMonitor, NeitherCameraSeeingTheTableIsNothingTracked) {
   EXPECT_TRUE(AnyHas(during, "no table pose since frame 0 (2.0 s): neither camera sees the table markers"))
       << (during.empty() ? "no warning" : during[0]);
   const std::vector<std::string> end = sight.Finish();
-  EXPECT_TRUE(AnyHas(end, "nothing could be tracked: neither camera saw the table markers in any of the 90 frames"));
+  EXPECT_TRUE(
+      AnyHas(end, "nothing could be tracked: neither camera saw the table markers in any of the 90 frames"));
   EXPECT_TRUE(sight.nothing_tracked());
   EXPECT_EQ(sight.warnings().size(), 2u);
 }
@@ -96,7 +98,8 @@ TEST(SightMonitor, ACalibrationForAnotherImageSizeIsSaidOnce) {
   SightMonitor sight(Layout());
   const std::vector<std::string> first = sight.Update(Frame(0, 640, 480), World(0, true, true, 2));
   ASSERT_EQ(first.size(), 2u);
-  EXPECT_NE(first[0].find("left camera: its frames are 640x480 but its calibration is for 64x48"), std::string::npos)
+  EXPECT_NE(first[0].find("left camera: its frames are 640x480 but its calibration is for 64x48"),
+            std::string::npos)
       << first[0];
   EXPECT_TRUE(sight.Update(Frame(1, 640, 480), World(1, true, true, 2)).empty());
 }

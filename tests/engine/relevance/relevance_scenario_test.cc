@@ -113,18 +113,16 @@ RunSummary RunScenario(const std::string& name) {
           if (s.id == b.id) own = &s;
         }
         trace << frame.index << ',' << b.id << ',' << out.trv.at(b.id) << ','
-              << relevance.last_mean_saliency().at(b.id) << ',' << (own && own->held) << ','
-              << b.seen_by << ',' << b.stale << ',' << b.position_in_world.x() << ','
-              << b.position_in_world.y() << ',' << b.position_in_world.z() << ','
-              << std::count(out.shaking.begin(), out.shaking.end(), b.id) << '\n';
+              << relevance.last_mean_saliency().at(b.id) << ',' << (own && own->held) << ',' << b.seen_by
+              << ',' << b.stale << ',' << b.position_in_world.x() << ',' << b.position_in_world.y() << ','
+              << b.position_in_world.z() << ',' << std::count(out.shaking.begin(), out.shaking.end(), b.id)
+              << '\n';
       }
     }
   }
   summary.peak_trv = relevance.peak_trv();
   for (const auto& [id, peak] : summary.peak_trv) {
-    const auto frame_or = [](const std::map<int, int>& m, int key) {
-      return m.count(key) ? m.at(key) : -1;
-    };
+    const auto frame_or = [](const std::map<int, int>& m, int key) { return m.count(key) ? m.at(key) : -1; };
     std::printf("[ %s ] block %d: peak TRV %.1f, first held %d, first moved %d, first relevant %d\n",
                 name.c_str(), id, peak, frame_or(summary.first_held_frame, id),
                 frame_or(summary.first_moved_frame, id), frame_or(summary.first_relevant_frame, id));

@@ -30,8 +30,8 @@ inline TrackedBlock BlockAt(int id, float x, float y, float side_px = 20) {
   block.ever_seen = true;
   for (int c = 0; c < 2; ++c) {
     block.image_hull[c] = SquareHull(x, y, side_px);
-    block.image_rect[c] = cv::Rect(static_cast<int>(x), static_cast<int>(y),
-                                   static_cast<int>(side_px), static_cast<int>(side_px));
+    block.image_rect[c] = cv::Rect(static_cast<int>(x), static_cast<int>(y), static_cast<int>(side_px),
+                                   static_cast<int>(side_px));
   }
   return block;
 }

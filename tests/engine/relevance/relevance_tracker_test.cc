@@ -85,13 +85,11 @@ TEST(RelevanceTracker, UsesTheMeanSaliencyOverTheHull) {
 TEST(RelevanceTracker, CombinesCamerasByMeanOrMax) {
   const std::array<cv::Mat, 2> one_camera{Map(1.0f), Map(0.0f)};
   RelevanceTracker mean_tracker(Eq1Options());
-  EXPECT_NEAR(mean_tracker.Update(World(0, {BlockAt(1, 100, 100)}), one_camera).trv.at(1),
-              5.0 - 0.02, 1e-6);
+  EXPECT_NEAR(mean_tracker.Update(World(0, {BlockAt(1, 100, 100)}), one_camera).trv.at(1), 5.0 - 0.02, 1e-6);
   RelevanceOptions options = Eq1Options();
   options.camera_combination = CameraCombination::kMax;
   RelevanceTracker max_tracker(options);
-  EXPECT_NEAR(max_tracker.Update(World(0, {BlockAt(1, 100, 100)}), one_camera).trv.at(1),
-              10.0 - 0.02, 1e-6);
+  EXPECT_NEAR(max_tracker.Update(World(0, {BlockAt(1, 100, 100)}), one_camera).trv.at(1), 10.0 - 0.02, 1e-6);
   // A camera whose hull is empty (pose unknown) or whose map is missing is
   // left out of the mean, not counted as zero.
   TrackedBlock block = BlockAt(1, 100, 100);
@@ -99,8 +97,8 @@ TEST(RelevanceTracker, CombinesCamerasByMeanOrMax) {
   RelevanceTracker tracker(Eq1Options());
   EXPECT_NEAR(tracker.Update(World(0, {block}), Maps(1.0f)).trv.at(1), 10.0 - 0.02, 1e-6);
   RelevanceTracker no_map(Eq1Options());
-  EXPECT_NEAR(no_map.Update(World(0, {BlockAt(1, 100, 100)}), {Map(1.0f), cv::Mat()}).trv.at(1),
-              10.0 - 0.02, 1e-6);
+  EXPECT_NEAR(no_map.Update(World(0, {BlockAt(1, 100, 100)}), {Map(1.0f), cv::Mat()}).trv.at(1), 10.0 - 0.02,
+              1e-6);
 }
 
 TEST(RelevanceTracker, RegionMostlyOutsideTheImageIsIgnored) {
@@ -170,8 +168,8 @@ TEST(RelevanceTracker, RelevantWhileAboveThreshold) {
 // amplitude `amplitude_m` for `duration_s` after `start_s`, with tracker noise
 // and every fourth frame stale (the hand hides it), every third seen by one
 // camera only.
-WorldState ShakeFrame(int frame, double start_s, double duration_s, double hz,
-                      double amplitude_m, std::mt19937* rng) {
+WorldState ShakeFrame(int frame, double start_s, double duration_s, double hz, double amplitude_m,
+                      std::mt19937* rng) {
   constexpr double kPi = 3.14159265358979323846;
   const double t_s = frame / 30.0;
   std::normal_distribution<double> noise(0.0, 0.002);
@@ -262,8 +260,10 @@ WorldState OneCameraFrame(int frame, const Eigen::Vector3d& line, const Eigen::V
   TrackedBlock block = BlockAt(6, 100, 100);
   block.seen_by = 1;
   block.single_camera_line = line;
-  block.position_in_world = Eigen::Vector3d(-0.4, 0.17, 0.03) + ((frame / 3) % 2 == 0 ? 0.015 : -0.015) * line;
-  if (frame >= 30 && frame <= 75) block.position_in_world += shake_m * std::sin(2 * kPi * 4.0 * t_s) * shake_direction;
+  block.position_in_world =
+      Eigen::Vector3d(-0.4, 0.17, 0.03) + ((frame / 3) % 2 == 0 ? 0.015 : -0.015) * line;
+  if (frame >= 30 && frame <= 75)
+    block.position_in_world += shake_m * std::sin(2 * kPi * 4.0 * t_s) * shake_direction;
   return World(frame, {block});
 }
 
@@ -271,7 +271,8 @@ TEST(RelevanceTracker, OneCameraDepthFlipsAreNotAShakeButMotionAcrossTheLineIs) 
   const Eigen::Vector3d line = Eigen::Vector3d(0.0, -0.6, -0.8);
   RelevanceTracker still;
   for (int frame = 0; frame < 120; ++frame) {
-    const RelevanceFrame out = still.Update(OneCameraFrame(frame, line, Eigen::Vector3d::UnitX(), 0.0), Maps(0.0f));
+    const RelevanceFrame out =
+        still.Update(OneCameraFrame(frame, line, Eigen::Vector3d::UnitX(), 0.0), Maps(0.0f));
     EXPECT_TRUE(out.shaking.empty()) << "frame " << frame;
   }
   EXPECT_TRUE(still.registrations().empty());
@@ -288,8 +289,7 @@ TEST(RelevanceTracker, TrvAblationMakesEveryBlockRelevant) {
   RelevanceOptions options;
   options.use_trv = false;
   RelevanceTracker tracker(options);
-  const RelevanceFrame out =
-      tracker.Update(World(0, {BlockAt(1, 10, 10), BlockAt(2, 100, 100)}), Maps(0.0f));
+  const RelevanceFrame out = tracker.Update(World(0, {BlockAt(1, 10, 10), BlockAt(2, 100, 100)}), Maps(0.0f));
   EXPECT_EQ(out.relevant, std::vector<int>({1, 2}));
   EXPECT_EQ(out.trv.at(1), 0.0);  // TRVs are still computed
 }
@@ -301,8 +301,7 @@ TEST(RelevanceTracker, RegistrationAblationNeverRegisters) {
   std::mt19937 rng(42);
   bool shaking_seen = false;
   for (int frame = 0; frame < 150; ++frame) {
-    const RelevanceFrame out =
-        tracker.Update(ShakeFrame(frame, 1.0, 1.5, 4.0, 0.03, &rng), Maps(0.0f));
+    const RelevanceFrame out = tracker.Update(ShakeFrame(frame, 1.0, 1.5, 4.0, 0.03, &rng), Maps(0.0f));
     EXPECT_TRUE(out.new_registrations.empty());
     EXPECT_TRUE(out.registered.empty());
     EXPECT_TRUE(out.relevant.empty());
@@ -329,8 +328,7 @@ TEST(RelevanceTracker, UnregisterUndoesARegistration) {
   // A new shake registers it again.
   std::vector<RegistrationEvent> events;
   for (int frame = 151; frame < 300; ++frame) {
-    const RelevanceFrame f =
-        tracker.Update(ShakeFrame(frame, 6.0, 1.5, 4.0, 0.03, &rng), Maps(0.0f));
+    const RelevanceFrame f = tracker.Update(ShakeFrame(frame, 6.0, 1.5, 4.0, 0.03, &rng), Maps(0.0f));
     events.insert(events.end(), f.new_registrations.begin(), f.new_registrations.end());
   }
   ASSERT_EQ(events.size(), 1u);
@@ -359,7 +357,8 @@ TEST(RelevanceTracker, ShakeHiddenByTheHandRegistersFromTheFlow) {
     block.seen_by = block.stale ? 0 : 2;
     const bool on = t_s >= 1.0 && t_s <= 2.5;
     // Velocity of x = 12 sin(2 pi 4 t): 12 * 2 pi 4 cos(...) px/s.
-    const float vx = on ? static_cast<float>(12 * 2 * kPi * 4 * std::cos(2 * kPi * 4 * (t_s - 1.0)) / 30.0) : 0.0f;
+    const float vx =
+        on ? static_cast<float>(12 * 2 * kPi * 4 * std::cos(2 * kPi * 4 * (t_s - 1.0)) / 30.0) : 0.0f;
     const std::array<cv::Mat, 2> flow{FlowWith({vx, 0}, cv::Rect(90, 90, 40, 40)), cv::Mat()};
     const RelevanceFrame out = tracker.Update(World(frame, {block}), Maps(0.0f), flow);
     events.insert(events.end(), out.new_registrations.begin(), out.new_registrations.end());

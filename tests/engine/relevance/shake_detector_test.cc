@@ -36,10 +36,13 @@ int FirstRecognition(int frames, PositionAt position, uint32_t seed, int* shakin
 TEST(ShakeDetector, RecognisesADiagonalShake) {
   // 6 Hz, 2 cm, along the table's diagonal, from 1 s to 2.5 s.
   const Eigen::Vector3d axis = Eigen::Vector3d(1, 1, 0).normalized();
-  const int first = FirstRecognition(120, [&](double t) -> Eigen::Vector3d {
-    const double a = (t > 1.0 && t < 2.5) ? 0.02 * std::sin(2 * kPi * 6 * (t - 1.0)) : 0.0;
-    return Eigen::Vector3d(0.1, 0.0, 0.03) + a * axis;
-  }, 1);
+  const int first = FirstRecognition(
+      120,
+      [&](double t) -> Eigen::Vector3d {
+        const double a = (t > 1.0 && t < 2.5) ? 0.02 * std::sin(2 * kPi * 6 * (t - 1.0)) : 0.0;
+        return Eigen::Vector3d(0.1, 0.0, 0.03) + a * axis;
+      },
+      1);
   EXPECT_GE(first, 30);
   EXPECT_LE(first, 75);
 }
@@ -47,18 +50,17 @@ TEST(ShakeDetector, RecognisesADiagonalShake) {
 TEST(ShakeDetector, SlowBackAndForthIsNotAShake) {
   // 1 Hz (half period 0.5 s): a deliberate back-and-forth, not a shake.
   int shaking = 0;
-  const int first = FirstRecognition(150, [](double t) {
-    return Eigen::Vector3d(0.05 * std::sin(2 * kPi * 1.0 * t), 0.0, 0.03);
-  }, 2, &shaking);
+  const int first = FirstRecognition(
+      150, [](double t) { return Eigen::Vector3d(0.05 * std::sin(2 * kPi * 1.0 * t), 0.0, 0.03); }, 2,
+      &shaking);
   EXPECT_EQ(first, -1);
   EXPECT_EQ(shaking, 0);
 }
 
 TEST(ShakeDetector, SmallJitterIsNotAShake) {
   // 4 Hz but 5 mm: under the swing threshold (tracker noise, hand tremor).
-  const int first = FirstRecognition(120, [](double t) {
-    return Eigen::Vector3d(0.0, 0.0, 0.03 + 0.005 * std::sin(2 * kPi * 4.0 * t));
-  }, 3);
+  const int first = FirstRecognition(
+      120, [](double t) { return Eigen::Vector3d(0.0, 0.0, 0.03 + 0.005 * std::sin(2 * kPi * 4.0 * t)); }, 3);
   EXPECT_EQ(first, -1);
 }
 
@@ -68,11 +70,14 @@ TEST(ShakeDetector, SingleFrameGlitchesAreNotAShake) {
   // shake), then every other frame.
   for (int period : {4, 2}) {
     int shaking = 0;
-    const int first = FirstRecognition(90, [period](double t) {
-      const int frame = static_cast<int>(std::lround(t * kFps));
-      const bool glitch = frame > 20 && frame < 60 && frame % period == 0;
-      return Eigen::Vector3d(0.0, 0.0, glitch ? 0.06 : 0.03);
-    }, 4, &shaking, true);
+    const int first = FirstRecognition(
+        90,
+        [period](double t) {
+          const int frame = static_cast<int>(std::lround(t * kFps));
+          const bool glitch = frame > 20 && frame < 60 && frame % period == 0;
+          return Eigen::Vector3d(0.0, 0.0, glitch ? 0.06 : 0.03);
+        },
+        4, &shaking, true);
     EXPECT_EQ(first, -1) << "period " << period;
     EXPECT_EQ(shaking, 0) << "period " << period;
   }

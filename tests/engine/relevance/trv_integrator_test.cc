@@ -166,8 +166,8 @@ double AfterHesitantManipulation(const RelevanceOptions& options) {
   Feed(&integrator, &f, 15, SeenAt(from), 0);
   Eigen::Vector3d p = from;
   double v = 0;
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 0.06), Eigen::Vector3d(0.10, 0, 0),
-                                   Eigen::Vector3d(0, 0, -0.06)}) {
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0, 0, 0.06), Eigen::Vector3d(0.10, 0, 0), Eigen::Vector3d(0, 0, -0.06)}) {
     const Eigen::Vector3d start = p;
     for (int i = 1; i <= 15; ++i, ++f) integrator.Update(SeenAt(start + d * (i / 15.0)), 0.5, f / kFps);
     p = start + d;
@@ -196,7 +196,8 @@ double AfterSlide(double dx, int slide_frames, int stop_frames = 0, int seen_by 
   int f = 0;
   Feed(&integrator, &f, 45, SeenAt(from, seen_by), 0);
   auto slide = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, int frames) {
-    for (int i = 1; i <= frames; ++i, ++f) integrator.Update(SeenAt(a + (b - a) * (i / double(frames)), seen_by), 0.4, f / kFps);
+    for (int i = 1; i <= frames; ++i, ++f)
+      integrator.Update(SeenAt(a + (b - a) * (i / double(frames)), seen_by), 0.4, f / kFps);
     Feed(&integrator, &f, 9, SeenAt(b, seen_by), 0.4);
   };
   const Eigen::Vector3d to = from + Eigen::Vector3d(dx, 0, 0);

@@ -57,11 +57,13 @@ class ScriptedBridge {
     EXPECT_TRUE(server_.listen(QHostAddress::LocalHost, 0));
     QObject::connect(&server_, &QWebSocketServer::newConnection, &server_, [this] {
       while (QWebSocket* socket = server_.nextPendingConnection()) {
-        QObject::connect(socket, &QWebSocket::textMessageReceived, socket, [this, socket](const QString& text) {
-          const Json m = Json::parse(text.toStdString());
-          received.push_back(m);
-          for (const std::string& r : respond_(m)) socket->sendTextMessage(QString::fromStdString(r));
-        });
+        QObject::connect(socket, &QWebSocket::textMessageReceived, socket,
+                         [this, socket](const QString& text) {
+                           const Json m = Json::parse(text.toStdString());
+                           received.push_back(m);
+                           for (const std::string& r : respond_(m))
+                             socket->sendTextMessage(QString::fromStdString(r));
+                         });
         QObject::connect(socket, &QWebSocket::disconnected, socket, &QObject::deleteLater);
       }
     });
@@ -75,8 +77,8 @@ class ScriptedBridge {
 };
 
 std::string Failure(const Json& m, const std::string& reason) {
-  return Json{{"op", "action_result"}, {"id", m["id"]}, {"action", m["action"]}, {"values", reason}, {"status", 0},
-              {"result", false}}
+  return Json{{"op", "action_result"}, {"id", m["id"]}, {"action", m["action"]},
+              {"values", reason},      {"status", 0},   {"result", false}}
       .dump();
 }
 
@@ -90,8 +92,8 @@ std::string Feedback(const Json& id, int step, const char* state) {
 
 // Before: "malformed reply: malformed result: expected status and values ..." (exit 6).
 TEST(BridgeFaults, AGoalTheBridgeCannotRunShowsItsReasonNotMalformed) {
-  for (const std::string reason : {"Action goal was rejected", "No module named 'heed_interfaces'",
-                                   "No action server available"}) {
+  for (const std::string reason :
+       {"Action goal was rejected", "No module named 'heed_interfaces'", "No action server available"}) {
     ScriptedBridge bridge([&](const Json& m) {
       if (m["op"] == "send_action_goal") return std::vector<std::string>{Failure(m, reason)};
       return std::vector<std::string>{};
@@ -99,7 +101,8 @@ TEST(BridgeFaults, AGoalTheBridgeCannotRunShowsItsReasonNotMalformed) {
     RobotLink link(Options(bridge.url()));
     const SendResult r = link.Send(Task1());
     EXPECT_EQ(r.status, LinkStatus::kBridgeFailure) << r.message;
-    EXPECT_EQ(r.message.rfind("the robot's rosbridge server could not run the goal: " + reason, 0), 0u) << r.message;
+    EXPECT_EQ(r.message.rfind("the robot's rosbridge server could not run the goal: " + reason, 0), 0u)
+        << r.message;
     EXPECT_EQ(r.message.find("malformed"), std::string::npos) << r.message;
     EXPECT_TRUE(link.connected());  // nothing untrusted about the stream
   }
@@ -107,16 +110,20 @@ TEST(BridgeFaults, AGoalTheBridgeCannotRunShowsItsReasonNotMalformed) {
 
 TEST(BridgeFaults, ADryRunTheBridgeCannotRunShowsItsReason) {
   ScriptedBridge bridge([](const Json& m) {
-    return std::vector<std::string>{Json{{"op", "service_response"}, {"id", m["id"]}, {"service", m["service"]},
-                                         {"values", "Service /simon/check_task does not exist"}, {"result", false}}
-                                        .dump()};
+    return std::vector<std::string>{Json{
+        {"op", "service_response"},
+        {"id", m["id"]},
+        {"service", m["service"]},
+        {"values", "Service /simon/check_task does not exist"},
+        {"result", false}}.dump()};
   });
   RobotLink link(Options(bridge.url()));
   const CheckResult c = link.Check(Task1());
   EXPECT_EQ(c.status, LinkStatus::kBridgeFailure);
-  EXPECT_EQ(c.message.rfind("the robot's rosbridge server could not run the dry run: Service /simon/check_task does not "
-                            "exist (is the robot's service /simon/check_task up?",
-                            0),
+  EXPECT_EQ(c.message.rfind(
+                "the robot's rosbridge server could not run the dry run: Service /simon/check_task does not "
+                "exist (is the robot's service /simon/check_task up?",
+                0),
             0u)
       << c.message;
 }
@@ -133,19 +140,34 @@ TEST(BridgeFaults, LateMessagesOfAnEarlierGoalAreIgnored) {
     }
     if (m["op"] == "call_service") {
       return {Feedback(first_goal, 1, "done"),
-              Json{{"op", "action_result"}, {"id", first_goal}, {"action", rosbridge::kExecuteTaskAction},
+              Json{{"op", "action_result"},
+                   {"id", first_goal},
+                   {"action", rosbridge::kExecuteTaskAction},
                    {"values", {{"success", true}, {"message", ""}, {"failed_step", 0}, {"desk_json", ""}}},
-                   {"status", 4}, {"result", true}}.dump(),
-              Json{{"op", "service_response"}, {"id", m["id"]}, {"service", m["service"]},
-                   {"values", {{"ok", true}, {"step", 0}, {"reason", ""}}}, {"result", true}}.dump()};
+                   {"status", 4},
+                   {"result", true}}
+                  .dump(),
+              Json{{"op", "service_response"},
+                   {"id", m["id"]},
+                   {"service", m["service"]},
+                   {"values", {{"ok", true}, {"step", 0}, {"reason", ""}}},
+                   {"result", true}}
+                  .dump()};
     }
     if (m["op"] == "send_action_goal") {
-      return {Json{{"op", "service_response"}, {"id", "call_service:earlier"}, {"values", {{"ok", true}}},
-                   {"result", true}}.dump(),
+      return {Json{{"op", "service_response"},
+                   {"id", "call_service:earlier"},
+                   {"values", {{"ok", true}}},
+                   {"result", true}}
+                  .dump(),
               Feedback(first_goal, 2, "started"),
-              Json{{"op", "action_result"}, {"id", m["id"]}, {"action", rosbridge::kExecuteTaskAction},
+              Json{{"op", "action_result"},
+                   {"id", m["id"]},
+                   {"action", rosbridge::kExecuteTaskAction},
                    {"values", {{"success", true}, {"message", "ok"}, {"failed_step", 0}, {"desk_json", ""}}},
-                   {"status", 4}, {"result", true}}.dump()};
+                   {"status", 4},
+                   {"result", true}}
+                  .dump()};
     }
     return {};
   });
@@ -170,11 +192,13 @@ TEST(BridgeFaults, AGoalNeverAnsweredTimesOutNamingTheCausesAndIsCanceledBeforeC
   RobotLink link(Options(bridge.url(), 0.3, 0.3));
   const SendResult r = link.Send(Task1());
   EXPECT_EQ(r.status, LinkStatus::kTimeout);
-  EXPECT_EQ(r.message,
-            "no reply from the robot within 0.3 s before the first step (no message at all for the goal: is the action "
-            "server /simon/execute_task up? an older rosbridge server does not answer a goal the action server "
-            "rejected, as a busy robot does); asked it to cancel: no answer within 0.3 s (the robot may still be "
-            "moving); closed the link");
+  EXPECT_EQ(
+      r.message,
+      "no reply from the robot within 0.3 s before the first step (no message at all for the goal: is the "
+      "action "
+      "server /simon/execute_task up? an older rosbridge server does not answer a goal the action server "
+      "rejected, as a busy robot does); asked it to cancel: no answer within 0.3 s (the robot may still be "
+      "moving); closed the link");
   ASSERT_EQ(bridge.received.size(), 2u);
   EXPECT_EQ(bridge.received[1]["op"], "cancel_action_goal");
   EXPECT_EQ(bridge.received[1]["id"], bridge.received[0]["id"]);
@@ -185,19 +209,28 @@ TEST(BridgeFaults, OnItsOwnTimeoutTheLinkReportsTheConfirmedCancel) {
   ScriptedBridge bridge([](const Json& m) -> std::vector<std::string> {
     if (m["op"] == "send_action_goal") return {Feedback(m["id"], 1, "started")};
     if (m["op"] == "cancel_action_goal") {
-      return {Json{{"op", "action_result"}, {"id", m["id"]}, {"action", rosbridge::kExecuteTaskAction},
-                   {"values", {{"success", false}, {"message", "canceled after 0 of 8 step(s)"}, {"failed_step", 0},
-                               {"desk_json", ""}}},
-                   {"status", 5}, {"result", true}}.dump()};
+      return {Json{
+          {"op", "action_result"},
+          {"id", m["id"]},
+          {"action", rosbridge::kExecuteTaskAction},
+          {"values",
+           {{"success", false},
+            {"message", "canceled after 0 of 8 step(s)"},
+            {"failed_step", 0},
+            {"desk_json", ""}}},
+          {"status", 5},
+          {"result",
+           true}}.dump()};
     }
     return {};
   });
   RobotLink link(Options(bridge.url(), 0.3, 2.0));
   const SendResult r = link.Send(Task1());
   EXPECT_EQ(r.status, LinkStatus::kTimeout);
-  EXPECT_EQ(r.message,
-            "no reply from the robot within 0.3 s during step 1 of 8 (moveUp(1)), started; asked it to cancel: "
-            "canceled after 0 of 8 step(s); closed the link");
+  EXPECT_EQ(
+      r.message,
+      "no reply from the robot within 0.3 s during step 1 of 8 (moveUp(1)), started; asked it to cancel: "
+      "canceled after 0 of 8 step(s); closed the link");
 }
 
 // Against simon-sim as rosbridge is by default (one reader per client): the
@@ -218,7 +251,8 @@ TEST(BridgeFaults, CancelInRosbridgesDefaultThreadingIsReportedTooLate) {
   EXPECT_EQ(r.steps_done, 8);
   EXPECT_EQ(r.cancel_after_step, 2);
   EXPECT_EQ(r.message,
-            "the cancel came too late: the robot carried out all 8 steps (the cancel went out after step 2; a rosbridge "
+            "the cancel came too late: the robot carried out all 8 steps (the cancel went out after step 2; "
+            "a rosbridge "
             "server with send_action_goals_in_new_thread:=false reads it only after the goal ends)");
 }
 
@@ -273,8 +307,11 @@ struct LocalSimon {
 };
 
 std::string Goal(const std::string& task_json, const Json& id = "g") {
-  return Json{{"op", "send_action_goal"}, {"id", id}, {"action", rosbridge::kExecuteTaskAction},
-              {"action_type", rosbridge::kExecuteTaskType}, {"args", {{"task_json", task_json}}}}
+  return Json{{"op", "send_action_goal"},
+              {"id", id},
+              {"action", rosbridge::kExecuteTaskAction},
+              {"action_type", rosbridge::kExecuteTaskType},
+              {"args", {{"task_json", task_json}}}}
       .dump();
 }
 
@@ -284,7 +321,8 @@ TEST(SimonAsABridge, NonStringIdsServicesAndActionsDoNotKillIt) {
   LocalSimon simon(LocalSimon::Fast());
   simon.Send(R"({"op":"call_service","id":5,"service":"/simon/check_task","args":{"task_json":"{}"}})");
   simon.Send(R"({"op":"call_service","id":"c","service":7,"args":{"task_json":"{}"}})");
-  simon.Send(R"({"op":"send_action_goal","id":"g","action":5,"action_type":"heed_interfaces/action/ExecuteTask","args":{}})");
+  simon.Send(
+      R"({"op":"send_action_goal","id":"g","action":5,"action_type":"heed_interfaces/action/ExecuteTask","args":{}})");
   simon.Send(R"({"op":"cancel_action_goal","id":7,"action":"/simon/execute_task"})");
   simon.RunUntilIdle();
   const std::vector<Json> r = simon.Parsed();
@@ -308,8 +346,11 @@ TEST(SimonAsABridge, NonStringIdsServicesAndActionsDoNotKillIt) {
 TEST(SimonAsABridge, ATaskThatFailsToParseAtANonAsciiByteGetsAValidReply) {
   LocalSimon simon(LocalSimon::Fast());
   simon.Send(Goal("{\"format\":\"heed-task/1\",\"name\":\xc3\xa9}"));
-  simon.Send(Json{{"op", "call_service"}, {"id", "c"}, {"service", rosbridge::kCheckTaskService},
-                  {"args", {{"task_json", "{\"format\":\"heed-task/1\",\"name\":\xc3\xa9}"}}}}.dump());
+  simon.Send(Json{{"op", "call_service"},
+                  {"id", "c"},
+                  {"service", rosbridge::kCheckTaskService},
+                  {"args", {{"task_json", "{\"format\":\"heed-task/1\",\"name\":\xc3\xa9}"}}}}
+                 .dump());
   simon.RunUntilIdle();
   const std::vector<Json> r = simon.Parsed();
   ASSERT_EQ(r.size(), 2u);
@@ -404,10 +445,12 @@ TEST(SimonAsABridge, AGoalOnAnImpossibleDeskIsAbortedWithTheReason) {
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(r[0]["status"], rosbridge::kStatusAborted);
   EXPECT_EQ(r[0]["values"]["message"],
-            "the task script's desk is not one Simon can start from: block 2 at (-0.290, 0.050) m overlaps block 4 at "
+            "the task script's desk is not one Simon can start from: block 2 at (-0.290, 0.050) m overlaps "
+            "block 4 at "
             "(-0.300, 0.050) m: two blocks cannot stand in one place");
   EXPECT_EQ(r[1]["values"]["message"],
-            "the task script's desk is not one Simon can start from: block 1 at (0.700, 0.050) m stands off the table "
+            "the task script's desk is not one Simon can start from: block 1 at (0.700, 0.050) m stands off "
+            "the table "
             "(1.200 x 0.800 m)");
   SimonServerOptions o;
   o.use_start_desk = true;
@@ -434,9 +477,12 @@ TEST(SimonAsABridge, ABinaryFrameIsAnsweredAndAMessageOverTheLimitIsRefused) {
   std::vector<Json> received;
   QEventLoop loop;
   QObject::connect(&raw, &QWebSocket::connected, &loop, [&] {
-    raw.sendBinaryMessage(QByteArray::fromStdString(
-        Json{{"op", "call_service"}, {"id", "b"}, {"service", rosbridge::kCheckTaskService},
-             {"args", {{"task_json", TaskScriptToJson(Task1())}}}}.dump()));
+    raw.sendBinaryMessage(QByteArray::fromStdString(Json{
+        {"op", "call_service"},
+        {"id", "b"},
+        {"service", rosbridge::kCheckTaskService},
+        {"args",
+         {{"task_json", TaskScriptToJson(Task1())}}}}.dump()));
   });
   QObject::connect(&raw, &QWebSocket::textMessageReceived, &loop, [&](const QString& text) {
     received.push_back(Json::parse(text.toStdString()));
@@ -471,7 +517,8 @@ TEST(BridgeFaults, ATaskOverTheMessageLimitIsNotSent) {
   t.name = std::string(static_cast<size_t>(rosbridge::kMaxMessageBytes), 'n');
   const SendResult r = link.Send(t);
   EXPECT_EQ(r.status, LinkStatus::kBadRequest);
-  EXPECT_NE(r.message.find("over the 10485760 a rosbridge message may carry (max_message_size)"), std::string::npos)
+  EXPECT_NE(r.message.find("over the 10485760 a rosbridge message may carry (max_message_size)"),
+            std::string::npos)
       << r.message;
   EXPECT_EQ(link.Check(t).status, LinkStatus::kBadRequest);
   EXPECT_TRUE(bridge.received.empty());

@@ -71,7 +71,8 @@ ApprovedTask Task1FromPixels(const Scenario& scenario) {
     EXPECT_NEAR(seen->y_m, b.y_m, 0.01) << "block " << b.id;
   }
   ApprovedTask task;
-  Status s = ExportDraft(DraftApprovedAsRecognized(scenario.name, read), desk, Approval{"end_to_end_test", ""}, &task);
+  Status s = ExportDraft(DraftApprovedAsRecognized(scenario.name, read), desk,
+                         Approval{"end_to_end_test", ""}, &task);
   EXPECT_TRUE(s.ok()) << s.message();
   const TaskScriptResult file = ParseTaskScriptJson(TaskScriptToJson(task), "task.json");
   EXPECT_TRUE(file.status.ok()) << file.status.message();
@@ -80,7 +81,8 @@ ApprovedTask Task1FromPixels(const Scenario& scenario) {
 
 TEST(RobotEndToEnd, FirstExampleFromPixelsIsCarriedOutBySimon) {
   App();
-  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json");
+  const Scenario scenario =
+      testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json");
   const ApprovedTask task = Task1FromPixels(scenario);
   std::vector<TaskAction> places;
   for (const TaskAction& a : task.steps) {
@@ -119,7 +121,9 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   const ApprovedTask task = [] {
     ApprovedTask t;
     t.name = "task1";
-    for (const std::string& s : testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json").expected.actions) {
+    for (const std::string& s :
+         testing::LoadScenarioOrThrow(std::string(HEED_EXAMPLES_DIR) + "/task1-example.json")
+             .expected.actions) {
       TaskAction a;
       EXPECT_TRUE(ParseAction(s, &a).ok());
       t.steps.push_back(a);
@@ -130,7 +134,8 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   o.port = 0;
   o.step_time_s = 0.0;
   o.use_start_desk = true;
-  o.start_desk = SimonDeskFromScenario(testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-shifted.json"), false);
+  o.start_desk = SimonDeskFromScenario(
+      testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-shifted.json"), false);
   SimonServer shifted(o);
   ASSERT_TRUE(shifted.Listen().ok());
   RobotLinkOptions lo;
@@ -145,7 +150,8 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   EXPECT_NEAR(r.desk.FindBlock(4)->y_m, 0.10, 1e-9);
   EXPECT_TRUE(PlaceHolds(r.desk, task.steps.back()));
 
-  o.start_desk = SimonDeskFromScenario(testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-blocked.json"), false);
+  o.start_desk = SimonDeskFromScenario(
+      testing::LoadScenarioOrThrow(std::string(HEED_TEST_DATA_DIR) + "/robot/task1-blocked.json"), false);
   SimonServer blocked(o);
   ASSERT_TRUE(blocked.Listen().ok());
   lo.url = blocked.url();
@@ -153,8 +159,9 @@ TEST(RobotGeneralisation, PlacesLandAtTheNewPositionsOfAnotherLayout) {
   const CheckResult c = link2.Check(task);
   EXPECT_EQ(c.status, LinkStatus::kRefused);
   EXPECT_EQ(c.step, 3);
-  EXPECT_EQ(c.message, "dry run: the robot cannot do step 3 (moveDown(1)): the spot under block 1 at (-0.220, 0.050) m "
-                       "is occupied by block 3");
+  EXPECT_EQ(c.message,
+            "dry run: the robot cannot do step 3 (moveDown(1)): the spot under block 1 at (-0.220, 0.050) m "
+            "is occupied by block 3");
 }
 
 }  // namespace

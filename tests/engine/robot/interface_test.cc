@@ -83,7 +83,8 @@ std::string Dir() { return std::string(HEED_SOURCE_DIR) + "/heed_interfaces/"; }
 // Whether a JSON value is what rosbridge makes of a ROS field of `type`.
 bool Fits(const Json& v, const std::string& type) {
   if (type == "bool") return v.is_boolean();
-  if (type == "int32") return v.is_number_integer() && v.get<long long>() >= -2147483648LL && v.get<long long>() <= 2147483647LL;
+  if (type == "int32")
+    return v.is_number_integer() && v.get<long long>() >= -2147483648LL && v.get<long long>() <= 2147483647LL;
   if (type == "string") return v.is_string();
   return false;
 }
@@ -92,10 +93,12 @@ void ExpectMatches(const Json& values, const Fields& fields, const std::string& 
   ASSERT_TRUE(values.is_object()) << what << ": " << values.dump();
   for (const auto& [name, type] : fields) {
     ASSERT_TRUE(values.contains(name)) << what << " lacks " << name << ": " << values.dump();
-    EXPECT_TRUE(Fits(values[name], type)) << what << "." << name << " is not a " << type << ": " << values.dump();
+    EXPECT_TRUE(Fits(values[name], type))
+        << what << "." << name << " is not a " << type << ": " << values.dump();
   }
   for (const auto& [name, v] : values.items()) {
-    EXPECT_EQ(fields.count(name), 1u) << what << " has " << name << ", which heed_interfaces does not declare";
+    EXPECT_EQ(fields.count(name), 1u)
+        << what << " has " << name << ", which heed_interfaces does not declare";
   }
 }
 
@@ -168,11 +171,19 @@ TEST(HeedInterfaces, SimonSendsExactlyTheDeclaredFields) {
   std::vector<Json> replies;
   const int client = simon.OpenLocalClient([&](const std::string& r) { replies.push_back(Json::parse(r)); });
   const std::string task_json = TaskScriptToJson(Task());
-  simon.Receive(client, Json{{"op", "send_action_goal"}, {"id", "g"}, {"action", rosbridge::kExecuteTaskAction},
-                             {"action_type", rosbridge::kExecuteTaskType}, {"args", {{"task_json", task_json}}},
-                             {"feedback", true}}.dump());
-  simon.Receive(client, Json{{"op", "call_service"}, {"id", "c"}, {"service", rosbridge::kCheckTaskService},
-                             {"type", rosbridge::kCheckTaskType}, {"args", {{"task_json", task_json}}}}.dump());
+  simon.Receive(client, Json{{"op", "send_action_goal"},
+                             {"id", "g"},
+                             {"action", rosbridge::kExecuteTaskAction},
+                             {"action_type", rosbridge::kExecuteTaskType},
+                             {"args", {{"task_json", task_json}}},
+                             {"feedback", true}}
+                            .dump());
+  simon.Receive(client, Json{{"op", "call_service"},
+                             {"id", "c"},
+                             {"service", rosbridge::kCheckTaskService},
+                             {"type", rosbridge::kCheckTaskType},
+                             {"args", {{"task_json", task_json}}}}
+                            .dump());
   QElapsedTimer guard;
   guard.start();
   while (!simon.idle() && guard.elapsed() < 10000) QCoreApplication::processEvents();
@@ -211,9 +222,11 @@ TEST(HeedInterfaces, TheClientSendsExactlyTheDeclaredFields) {
         Json m = Json::parse(t.toStdString());
         received.push_back(m);
         const bool goal = m["op"] == "send_action_goal";
-        s->sendTextMessage(QString::fromStdString(
-            Json{{"op", goal ? "action_result" : "service_response"}, {"id", m["id"]}, {"values", "recorded"},
-                 {"result", false}}.dump()));
+        s->sendTextMessage(QString::fromStdString(Json{
+            {"op", goal ? "action_result" : "service_response"},
+            {"id", m["id"]},
+            {"values", "recorded"},
+            {"result", false}}.dump()));
       });
       QObject::connect(s, &QWebSocket::disconnected, s, &QObject::deleteLater);
     }

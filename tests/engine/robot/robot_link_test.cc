@@ -33,7 +33,8 @@ ApprovedTask Task1() { return testing::Task1Approved(); }
 // A Simon on a free loopback port (port 0: the system picks one).
 std::unique_ptr<SimonServer> StartSimon(
     SimonFault fault = {}, double step_time_s = 0.01,
-    SimonServerOptions::BridgeThreads threads = SimonServerOptions::BridgeThreads::kShared, bool lenient = false) {
+    SimonServerOptions::BridgeThreads threads = SimonServerOptions::BridgeThreads::kShared,
+    bool lenient = false) {
   App();
   SimonServerOptions o;
   o.port = 0;
@@ -99,7 +100,9 @@ TEST(RobotLink, DryRunSaysOkOrNamesTheStepAndReason) {
   const CheckResult refused = link.Check(bad);
   EXPECT_EQ(refused.status, LinkStatus::kRefused);
   EXPECT_EQ(refused.step, 3);
-  EXPECT_EQ(refused.message, "dry run: the robot cannot do step 3 (moveDown(3)): block 3 is not held (the hand holds block 1)");
+  EXPECT_EQ(
+      refused.message,
+      "dry run: the robot cannot do step 3 (moveDown(3)): block 3 is not held (the hand holds block 1)");
 }
 
 TEST(RobotLink, NoServerIsUnreachable) {
@@ -112,8 +115,9 @@ TEST(RobotLink, NoServerIsUnreachable) {
   RobotLink link(Options("ws://127.0.0.1:" + std::to_string(port)));
   const SendResult r = link.Send(Task1());
   EXPECT_EQ(r.status, LinkStatus::kUnreachable);
-  EXPECT_NE(r.message.find("robot unreachable at ws://127.0.0.1:" + std::to_string(port) + " after 2 attempt(s)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.message.find("robot unreachable at ws://127.0.0.1:" + std::to_string(port) + " after 2 attempt(s)"),
+      std::string::npos)
       << r.message;
   EXPECT_EQ(link.Check(Task1()).status, LinkStatus::kUnreachable);
   // A robot started later on that port is reached by the same link.
@@ -131,7 +135,8 @@ TEST(RobotLink, DropMidTaskIsConnectionLostAndTheLinkReconnects) {
   const SendResult r = link.Send(Task1());
   EXPECT_EQ(r.status, LinkStatus::kConnectionLost);
   EXPECT_EQ(r.steps_done, 3);
-  EXPECT_NE(r.message.find("lost during step 3 of 8 (moveDown(1)), done; 3 step(s) reported done"), std::string::npos)
+  EXPECT_NE(r.message.find("lost during step 3 of 8 (moveDown(1)), done; 3 step(s) reported done"),
+            std::string::npos)
       << r.message;
   EXPECT_FALSE(link.connected());
   // The same server, the same link: the next send reconnects (and is
@@ -149,8 +154,7 @@ TEST(RobotLink, RefusedStepCarriesTheRobotsReason) {
   EXPECT_EQ(r.status, LinkStatus::kRefused);
   EXPECT_EQ(r.failed_step, 5);
   EXPECT_EQ(r.steps_done, 4);
-  EXPECT_EQ(r.message,
-            "the robot refused step 5 (moveUp(4)): injected fault: Simon refuses step 5");
+  EXPECT_EQ(r.message, "the robot refused step 5 (moveUp(4)): injected fault: Simon refuses step 5");
   ASSERT_TRUE(r.has_desk);  // the desk as the robot left it
   EXPECT_NEAR(r.desk.FindBlock(1)->x_m, -0.22, 1e-9);
   ExpectSendWorksAgain(&link, simon.get());
@@ -164,7 +168,8 @@ TEST(RobotLink, ARealRefusalNamesTheStep) {
   const SendResult r = link.Send(t);
   EXPECT_EQ(r.status, LinkStatus::kRefused);
   EXPECT_EQ(r.failed_step, 7);
-  EXPECT_EQ(r.message, "the robot refused step 7 (moveDown(2)): block 2 is not held (the hand holds block 4)");
+  EXPECT_EQ(r.message,
+            "the robot refused step 7 (moveDown(2)): block 2 is not held (the hand holds block 4)");
   EXPECT_EQ(link.Send(Task1()).status, LinkStatus::kOk);
 }
 
@@ -188,8 +193,9 @@ class FixedReplyRobot {
     EXPECT_TRUE(server_.listen(QHostAddress::LocalHost, 0));
     QObject::connect(&server_, &QWebSocketServer::newConnection, &server_, [this] {
       while (QWebSocket* socket = server_.nextPendingConnection()) {
-        QObject::connect(socket, &QWebSocket::textMessageReceived, socket,
-                         [this, socket](const QString&) { socket->sendTextMessage(QString::fromStdString(reply_)); });
+        QObject::connect(socket, &QWebSocket::textMessageReceived, socket, [this, socket](const QString&) {
+          socket->sendTextMessage(QString::fromStdString(reply_));
+        });
         QObject::connect(socket, &QWebSocket::disconnected, socket, &QObject::deleteLater);
       }
     });
@@ -226,12 +232,16 @@ TEST(RobotLink, ReplyPastTheTimeoutIsATimeout) {
   // It asked the robot to cancel and waited for its answer before closing:
   // the (late) answer is that the goal had run to its end.
   EXPECT_TRUE(r.cancel_sent);
-  EXPECT_EQ(r.message.rfind("no reply from the robot within 0.4 s before the first step (no message at all for the goal:", 0),
-            0u)
+  EXPECT_EQ(
+      r.message.rfind(
+          "no reply from the robot within 0.4 s before the first step (no message at all for the goal:", 0),
+      0u)
       << r.message;
-  EXPECT_NE(r.message.find("; asked it to cancel; it then answered: the cancel came too late: the robot carried out all 8 "
-                           "steps"),
-            std::string::npos)
+  EXPECT_NE(
+      r.message.find(
+          "; asked it to cancel; it then answered: the cancel came too late: the robot carried out all 8 "
+          "steps"),
+      std::string::npos)
       << r.message;
   EXPECT_NE(r.message.find("; closed the link"), std::string::npos) << r.message;
   const CheckResult c = link.Check(Task1());
@@ -269,7 +279,8 @@ TEST(RobotLink, BusyRobotRefusesASecondGoalUntilTheFirstEnds) {
   // failure shape.
   EXPECT_EQ(inner.status, LinkStatus::kBridgeFailure);
   EXPECT_EQ(inner.message,
-            "the robot's rosbridge server could not run the goal: Action goal was rejected (the robot's action server "
+            "the robot's rosbridge server could not run the goal: Action goal was rejected (the robot's "
+            "action server "
             "rejected the goal, as one busy with another goal does)");
 }
 

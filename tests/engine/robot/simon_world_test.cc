@@ -34,7 +34,7 @@ std::vector<TaskAction> Parse(std::vector<std::string> texts) {
   return steps;
 }
 
-const std::vector<std::string> kTask1 = {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)",
+const std::vector<std::string> kTask1 = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
                                          "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
 
 Status RunAll(SimonWorld* w, const std::vector<TaskAction>& steps) {
@@ -85,7 +85,8 @@ TEST(SimonWorld, RefusalsSayWhyAndChangeNothing) {
   EXPECT_EQ(refuse({"moveUp(7)"}, 0), "unknown block 7 (the desk has blocks 1, 4, 2)");
   EXPECT_EQ(refuse({"moveLeft(1)"}, 0), "block 1 is not held (the hand is empty)");
   EXPECT_EQ(refuse({"moveUp(4)", "placeRightOf(1,2)"}, 1), "block 1 is not held (the hand holds block 4)");
-  EXPECT_EQ(refuse({"moveUp(1)", "moveUp(4)"}, 1), "the hand holds block 1 in the air; it cannot grasp block 4");
+  EXPECT_EQ(refuse({"moveUp(1)", "moveUp(4)"}, 1),
+            "the hand holds block 1 in the air; it cannot grasp block 4");
   // 4 goes right of 2 (x = 0.08); the spot left of 4 is then 2's own.
   EXPECT_NE(refuse({"moveUp(4)", "placeRightOf(4,2)", "moveUp(1)", "placeLeftOf(1,4)"}, 3)
                 .find("the spot left of block 4 at (0.000, 0.050) m is occupied by block 2"),
@@ -104,8 +105,9 @@ TEST(SimonWorld, CarryTowardsAPlaceMustGoItsWay) {
   ASSERT_TRUE(w.Step(steps, 0).ok());
   Status s = w.Step(steps, 1);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("moveRight(1) carries block 1 away from where placeRightOf(1,4) (step 4) puts it"),
-            std::string::npos)
+  EXPECT_NE(
+      s.message().find("moveRight(1) carries block 1 away from where placeRightOf(1,4) (step 4) puts it"),
+      std::string::npos)
       << s.message();
 }
 
@@ -159,7 +161,8 @@ TEST(SimonWorld, AnImpossibleDeskIsRefusedNamingTheBlocks) {
   // Set down a centimetre into a neighbour, as a teacher's hand does: allowed.
   EXPECT_TRUE(CheckSimonDesk(Row({{1, 0.0}, {2, 0.05}}), o).ok());
   EXPECT_EQ(CheckSimonDesk(Row({{1, 0.0}, {2, 0.02}}), o).message(),
-            "block 2 at (0.020, 0.050) m overlaps block 1 at (0.000, 0.050) m: two blocks cannot stand in one place");
+            "block 2 at (0.020, 0.050) m overlaps block 1 at (0.000, 0.050) m: two blocks cannot stand in "
+            "one place");
   EXPECT_EQ(CheckSimonDesk(Row({{1, 0.0}, {2, 0.59}}), o).message(),
             "block 2 at (0.590, 0.050) m stands off the table (1.200 x 0.800 m)");
   EXPECT_EQ(CheckSimonDesk(Row({{1, 0.0}, {1, 0.3}}), o).message(), "block 1 is on the desk twice");

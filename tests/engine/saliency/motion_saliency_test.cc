@@ -77,8 +77,9 @@ TEST(MotionSaliency, FlowAtACoarserLevelFindsTheSameMotionInInputPixels) {
   cv::minMaxLoc(at1.saliency, nullptr, nullptr, nullptr, &peak1);
   EXPECT_LT(cv::norm(peak0 - peak1), 16.0) << peak0 << " vs " << peak1;
   const cv::Rect last(top_left.x - 4 + 8, top_left.y + 8, 24, 24);  // inside the last square
-  EXPECT_GT(MeanIn(at1.saliency, last), 0.5) << "level 0: " << MeanIn(at0.saliency, last)
-      << " flow0 " << cv::mean(fine.flow()(last)) << " flow1 " << cv::mean(coarse.flow()(last));
+  EXPECT_GT(MeanIn(at1.saliency, last), 0.5)
+      << "level 0: " << MeanIn(at0.saliency, last) << " flow0 " << cv::mean(fine.flow()(last)) << " flow1 "
+      << cv::mean(coarse.flow()(last));
   EXPECT_LT(MeanIn(at1.saliency, cv::Rect(0, 0, 60, 60)), 0.05);
   ASSERT_EQ(coarse.flow().size(), size);
   const cv::Scalar flow_in_square = cv::mean(coarse.flow()(last));
@@ -121,8 +122,7 @@ TEST(MotionSaliency, StillNoisySceneIsFlatAndNearZero) {
   const cv::Size size(320, 240);
   for (int kind = 0; kind < 2; ++kind) {
     // kind 0: textured desk; kind 1: a plain desk (no texture, noise only).
-    const cv::Mat background =
-        kind == 0 ? Texture(size, 3, 2.0) : cv::Mat(size, CV_8U, cv::Scalar(180));
+    const cv::Mat background = kind == 0 ? Texture(size, 3, 2.0) : cv::Mat(size, CV_8U, cv::Scalar(180));
     cv::RNG rng(11);
     MotionSaliency saliency;
     double worst = 0;
@@ -142,8 +142,8 @@ TEST(MotionSaliency, StillNoisySceneIsFlatAndNearZero) {
 cv::Mat Brightened(const cv::Mat& gray, double gain, double flicker_depth, double phase) {
   cv::Mat out(gray.size(), CV_8U);
   for (int r = 0; r < gray.rows; ++r) {
-    const double row_gain =
-        gain * (1 - flicker_depth / 2 + flicker_depth / 2 * std::cos(2 * 3.14159265358979 * (r / 160.0) + phase));
+    const double row_gain = gain * (1 - flicker_depth / 2 +
+                                    flicker_depth / 2 * std::cos(2 * 3.14159265358979 * (r / 160.0) + phase));
     gray.row(r).convertTo(out.row(r), -1, row_gain);
   }
   return out;
@@ -185,7 +185,8 @@ TEST(MotionSaliency, AMovingSquareUnderFlickerStillPeaksInTheSquare) {
   cv::Point top_left(240, 200);
   for (int frame = 0; frame < 6; ++frame) {
     const cv::Mat scene = SceneWithSquare(background, square, top_left);
-    result = saliency.Process(AddNoise(Brightened(scene, frame % 2 ? 1.1 : 1.0, 0.2, 1.3 * frame), 2.0, &rng));
+    result =
+        saliency.Process(AddNoise(Brightened(scene, frame % 2 ? 1.1 : 1.0, 0.2, 1.3 * frame), 2.0, &rng));
     ASSERT_TRUE(result.status.ok());
     top_left.x += 6;
   }
@@ -364,7 +365,7 @@ TEST(MotionSaliency, FlowIsMadeAtTheInputSizeWhenAskedAndMatchesTheLevelFlow) {
   EXPECT_EQ(cv::norm(flow, expected, cv::NORM_INF), 0.0);
   EXPECT_EQ(saliency.flow().data, flow.data);  // made once per frame
   const cv::Rect inside(top_left.x - 6 + 16, top_left.y + 16, 32, 32);
-  EXPECT_NEAR(cv::mean(flow(inside))[0], 6.0, 1.5);  // input px/frame
+  EXPECT_NEAR(cv::mean(flow(inside))[0], 6.0, 1.5);                        // input px/frame
   EXPECT_EQ(cv::norm(flow(cv::Rect(0, 0, 100, 100)), cv::NORM_INF), 0.0);  // outside the gate
   // The square stops: nothing changed, so the flow is zero everywhere.
   top_left.x -= 6;

@@ -34,7 +34,8 @@ TEST(LayoutJson, AnIdOrSizeThatIsNotAnIntIsRefused) {
     const char* expected;
   };
   const Case cases[] = {
-      {"float tag", [](nlohmann::json& j) { j["markers"][0]["tag"] = 1e30; }, "markers[0]: tag: expected an integer"},
+      {"float tag", [](nlohmann::json& j) { j["markers"][0]["tag"] = 1e30; },
+       "markers[0]: tag: expected an integer"},
       {"wrapped tag", [](nlohmann::json& j) { j["blocks"][0]["tags"][0]["tag"] = 4294967306LL; },
        "blocks[0]: tag: expected an integer"},
       {"huge id", [](nlohmann::json& j) { j["blocks"][0]["id"] = 18446744073709551615ULL; },

@@ -91,8 +91,8 @@ TEST(SessionReplay, ACameraGapIsStoredAsAGapAndReplaysExactly) {
   const Scenario scenario = testing::ShortScenario();
   const std::string dir = testing::FreshTempDir("session_gap");
   SimulatorSource simulator(scenario);
-  testing::FakeCapturePair source(
-      [&](int i, StereoFrame* f) { return i < kFrames && simulator.Next(f); }, kStop, kResume, 30, kLagFrom, 0.05);
+  testing::FakeCapturePair source([&](int i, StereoFrame* f) { return i < kFrames && simulator.Next(f); },
+                                  kStop, kResume, 30, kLagFrom, 0.05);
   const SessionMetadata metadata = MetadataOf(scenario, simulator);
   SessionWriter writer;
   ASSERT_TRUE(writer.Create(dir, metadata).ok());
@@ -235,8 +235,8 @@ TEST(SessionReplay, SurvivesSigkillMidRecording) {
     ::close(fds[0]);
     ::setenv("HEED_SIGKILL_CHILD_DIR", dir.c_str(), 1);
     ::setenv("HEED_SIGKILL_CHILD_FD", std::to_string(fds[1]).c_str(), 1);
-    ::execl("/proc/self/exe", "session_replay_test", "--gtest_filter=SessionReplay.SurvivesSigkillMidRecording",
-            static_cast<char*>(nullptr));
+    ::execl("/proc/self/exe", "session_replay_test",
+            "--gtest_filter=SessionReplay.SurvivesSigkillMidRecording", static_cast<char*>(nullptr));
     ::_exit(4);
   }
   ::close(fds[1]);
@@ -254,7 +254,8 @@ TEST(SessionReplay, SurvivesSigkillMidRecording) {
   const Status opened = reader.Open(dir);
   ASSERT_TRUE(opened.ok()) << opened.message();
   EXPECT_TRUE(reader.recovered());
-  EXPECT_NE(reader.message().find(std::to_string(reader.frames().size()) + " frames recovered"), std::string::npos)
+  EXPECT_NE(reader.message().find(std::to_string(reader.frames().size()) + " frames recovered"),
+            std::string::npos)
       << reader.message();
   const int recovered = static_cast<int>(reader.frames().size());
   // At most one second (30 frames at 30 fps) of what was processed is lost.

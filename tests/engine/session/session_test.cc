@@ -9,8 +9,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -27,15 +27,18 @@ namespace heed {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::MakeFrame;
 using testing::FreshTempDir;
+using testing::MakeFrame;
 using testing::WriteTinySession;
 
 bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 void ExpectFramesBitExact(const std::string& dir, int n) {
   SessionReader reader;
-  { const Status opened = reader.Open(dir); ASSERT_TRUE(opened.ok()) << opened.message(); }
+  {
+    const Status opened = reader.Open(dir);
+    ASSERT_TRUE(opened.ok()) << opened.message();
+  }
   ASSERT_EQ(reader.frames().size(), static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     StereoFrame want, got;
@@ -88,7 +91,10 @@ TEST(Session, CommitsInBatchesOfAtMostOneSecond) {
   }
   // Not finished: a reader sees the committed batches only, as after a crash.
   SessionReader reader;
-  { const Status opened = reader.Open(dir); ASSERT_TRUE(opened.ok()) << opened.message(); }
+  {
+    const Status opened = reader.Open(dir);
+    ASSERT_TRUE(opened.ok()) << opened.message();
+  }
   EXPECT_EQ(reader.frames().size(), 60u);
   EXPECT_TRUE(reader.recovered());
   EXPECT_TRUE(Has(reader.message(), "60 frames recovered")) << reader.message();
@@ -103,7 +109,8 @@ TEST(Session, StoresPerFrameSeries) {
   ASSERT_TRUE(st.Step());
   EXPECT_EQ(st.Double(0), 2.0);
   EXPECT_EQ(st.Double(1), 0.25);
-  SqliteStatement conf(reader.db(), "SELECT confidence FROM confidence WHERE frame = 3 AND model = 'placeRightOf(1,4)'");
+  SqliteStatement conf(reader.db(),
+                       "SELECT confidence FROM confidence WHERE frame = 3 AND model = 'placeRightOf(1,4)'");
   ASSERT_TRUE(conf.Step());
   EXPECT_EQ(conf.Double(0), 6.0);
   SqliteStatement times(reader.db(), "SELECT t_left_s, t_right_s FROM frames WHERE frame = 2");
@@ -421,7 +428,6 @@ TEST(SessionBadInput, TruncatedVideoNamesFileAndFrame) {
   EXPECT_TRUE(Has(failure.message(), chunk)) << failure.message();
   EXPECT_TRUE(Has(failure.message(), "(frame ")) << failure.message();
 }
-
 
 // A full disk while recording, made with a file-size limit in a child
 // process (writes then fail with EFBIG, as with ENOSPC): recording stops

@@ -24,7 +24,8 @@ inline Scenario ShortScenario() {
   std::ifstream in(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
   nlohmann::json j = nlohmann::json::parse(in);
   j["name"] = "task1-cut";
-  j["script"] = nlohmann::json::parse(R"([{"grasp": 1}, {"lift": 0.06}, {"lower": true}, {"release": true}])");
+  j["script"] =
+      nlohmann::json::parse(R"([{"grasp": 1}, {"lift": 0.06}, {"lower": true}, {"release": true}])");
   j["expected"] = nlohmann::json::parse(R"j({"actions": ["moveUp(1)", "moveDown(1)"], "registered": []})j");
   ScenarioLoadResult loaded = ParseScenario(j.dump(), "task1-cut");
   if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());

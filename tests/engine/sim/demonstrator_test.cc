@@ -86,8 +86,8 @@ Scenario MakeScenario(const std::vector<StepSpec>& script, const DemonstratorSpe
 
 std::vector<StepSpec> Task1Script() {
   using K = StepSpec::Kind;
-  return {Grasp(1), Valued(K::kLift, 0.1), Beside(K::kCarry, TargetSpec::Kind::kRightOf, 4), Simple(K::kLower),
-          Simple(K::kRelease)};
+  return {Grasp(1), Valued(K::kLift, 0.1), Beside(K::kCarry, TargetSpec::Kind::kRightOf, 4),
+          Simple(K::kLower), Simple(K::kRelease)};
 }
 
 const BlockState& BlockOf(const DeskState& state, int id) {
@@ -133,7 +133,8 @@ void ExpectPhysical(const Scenario& scenario) {
       max_step_m = std::max(max_step_m, step.norm());
       max_step_change_m = std::max(max_step_change_m, (step - previous_block_steps[i]).norm());
       previous_block_steps[i] = step;
-      ASSERT_GE(b.center_in_world.z(), scenario.blocks[i].size_m / 2.0 - 1e-9) << "block " << b.id << " t=" << t;
+      ASSERT_GE(b.center_in_world.z(), scenario.blocks[i].size_m / 2.0 - 1e-9)
+          << "block " << b.id << " t=" << t;
       if (!b.held && !previous.blocks[i].held) {
         ASSERT_EQ(step.norm(), 0.0) << "block " << b.id << " moved while not held, t=" << t;
       }
@@ -189,8 +190,9 @@ TEST(Demonstrator, CarryEndsBesideTheTargetAtTheGap) {
 
 TEST(Demonstrator, CarryLeftOfUsesTheTargetsPositionAtTheTimeOfTheStep) {
   using K = StepSpec::Kind;
-  const Demonstrator demo(MakeScenario({Grasp(4), To(K::kSlide, 0.0, -0.1), Simple(K::kRelease), Grasp(1),
-                                        Valued(K::kLift, 0.08), Beside(K::kCarry, TargetSpec::Kind::kLeftOf, 4)}));
+  const Demonstrator demo(
+      MakeScenario({Grasp(4), To(K::kSlide, 0.0, -0.1), Simple(K::kRelease), Grasp(1), Valued(K::kLift, 0.08),
+                    Beside(K::kCarry, TargetSpec::Kind::kLeftOf, 4)}));
   const Eigen::Vector3d end = CenterAt(demo, 1, Timing(demo, 5).end_s);
   EXPECT_NEAR(end.x(), 0.0 - kSize - 0.02, 1e-9);
   EXPECT_NEAR(end.y(), -0.1, 1e-9);
@@ -214,8 +216,8 @@ TEST(Demonstrator, SlideKeepsTheBlockOnTheTable) {
 
 TEST(Demonstrator, LowerEndsOnTheTable) {
   using K = StepSpec::Kind;
-  const Demonstrator demo(MakeScenario({Grasp(3), Valued(K::kLift, 0.12), To(K::kCarry, -0.1, -0.15),
-                                        Simple(K::kLower)}));
+  const Demonstrator demo(
+      MakeScenario({Grasp(3), Valued(K::kLift, 0.12), To(K::kCarry, -0.1, -0.15), Simple(K::kLower)}));
   const auto& lower = Timing(demo, 3);
   EXPECT_NEAR(CenterAt(demo, 3, lower.begin_s).z(), kSize / 2 + 0.12, 1e-9);
   const Eigen::Vector3d end = CenterAt(demo, 3, lower.end_s);
@@ -315,7 +317,8 @@ TEST(Demonstrator, ReleaseWithdrawsTheHandToTheTeachersEdge) {
 }
 
 TEST(Demonstrator, SameSeedGivesIdenticalMotionAndOtherSeedsDiffer) {
-  const Scenario a = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
+  const Scenario a =
+      testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
   Scenario b = a;
   b.seed = a.seed + 1;
   const Demonstrator one(a), two(a), other(b);
@@ -389,7 +392,8 @@ TEST(Demonstrator, HesitationStopsMidWayThroughACarry) {
 
   const Demonstrator steady(MakeScenario(Task1Script(), TidyPersona()));
   const auto steady_middle = MiddleOfCarry(steady, 1, 2);
-  EXPECT_EQ(LongestStillInterval(steady, steady_middle.first, steady_middle.second, 0.02, &still_begin_s), 0.0);
+  EXPECT_EQ(LongestStillInterval(steady, steady_middle.first, steady_middle.second, 0.02, &still_begin_s),
+            0.0);
 }
 
 TEST(Demonstrator, OvershootPassesTheTargetAndSettlesBack) {
@@ -504,8 +508,10 @@ TEST(Demonstrator, MotionIsContinuousOnHandBuiltScenarios) {
 }
 
 TEST(Demonstrator, ExampleScenariosRunPhysicallyAndEndWhereTheScriptSays) {
-  const Scenario task1 = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
-  const Scenario task2 = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
+  const Scenario task1 =
+      testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json");
+  const Scenario task2 =
+      testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
   ExpectPhysical(task1);
   ExpectPhysical(task2);
 
@@ -561,7 +567,8 @@ TEST(DemonstratorOptions, CheckNamesTheOffendingField) {
 }
 
 TEST(TruthJson, RoundTripsEveryFrame) {
-  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
+  const Scenario scenario =
+      testing::LoadScenarioOrThrow(std::string(HEED_RESOURCE_DIR) + "/scenarios/task2-example.json");
   const Demonstrator demo(scenario);
   const std::string path = ::testing::TempDir() + "/heed_truth_roundtrip.json";
   const Status written = WriteTruthJson(scenario, demo, path);
@@ -684,7 +691,7 @@ std::pair<double, double> MovingSpan(const Demonstrator& demo, int id) {
 
 TEST(Demonstrator, BumpSlidesTheBlockByTheOffsetWithoutTurningOrBeingHeld) {
   for (const Eigen::Vector2d& by : {Eigen::Vector2d(0.03, 0.02), Eigen::Vector2d(-0.04, 0.0),
-                                   Eigen::Vector2d(0.0, -0.05), Eigen::Vector2d(0.0, 0.06)}) {
+                                    Eigen::Vector2d(0.0, -0.05), Eigen::Vector2d(0.0, 0.06)}) {
     SCOPED_TRACE(by.transpose());
     const Demonstrator demo(MakeScenario({Bump(3, by.x(), by.y())}));
     const Eigen::Vector3d start(0.05, 0.05, kSize / 2);
@@ -713,7 +720,8 @@ TEST(Demonstrator, BumpSlidesTheBlockByTheOffsetWithoutTurningOrBeingHeld) {
       ASSERT_TRUE(b.world_from_block_rotation.isApprox(Eigen::Quaterniond::Identity()));
       ASSERT_NEAR(b.center_in_world.z(), kSize / 2, 1e-12);
       const Eigen::Vector3d moved = b.center_in_world - start;
-      ASSERT_NEAR(moved.head<2>().norm() * by.norm(), moved.head<2>().dot(by), 1e-9) << "off the line, t=" << t;
+      ASSERT_NEAR(moved.head<2>().norm() * by.norm(), moved.head<2>().dot(by), 1e-9)
+          << "off the line, t=" << t;
       flagged = flagged || state.bumped_block == 3;
       // The other blocks stay put.
       ASSERT_EQ(BlockOf(state, 4).center_in_world, Eigen::Vector3d(-0.3, 0.05, kSize / 2));
@@ -815,7 +823,8 @@ TEST(Demonstrator, BystanderSweepsFromToAtTheHeightAndTouchesNothing) {
   EXPECT_FALSE(bystander(w.enter_s - 0.01).present);
   EXPECT_FALSE(bystander(w.leave_s + 0.01).present);
   EXPECT_EQ(demo.StateAt(w.leave_s + 0.01).bystander_index, -1);
-  EXPECT_NEAR((bystander(w.sweep_begin_s).palm_in_world - Eigen::Vector3d(-0.35, -0.05, 0.18)).norm(), 0, 1e-9);
+  EXPECT_NEAR((bystander(w.sweep_begin_s).palm_in_world - Eigen::Vector3d(-0.35, -0.05, 0.18)).norm(), 0,
+              1e-9);
   EXPECT_NEAR((bystander(w.sweep_end_s).palm_in_world - Eigen::Vector3d(0.2, 0.0, 0.18)).norm(), 0, 1e-9);
   double previous_progress = -1;
   for (double t : SampleTimes(w.sweep_begin_s, w.sweep_end_s)) {
@@ -848,7 +857,8 @@ TEST(Demonstrator, BystanderSweepsFromToAtTheHeightAndTouchesNothing) {
   for (double t : SampleTimes(0.0, alone.duration_s())) {
     const DeskState a = alone.StateAt(t), b = demo.StateAt(t);
     ASSERT_EQ(a.arm.palm_in_world, b.arm.palm_in_world) << t;
-    for (size_t i = 0; i < a.blocks.size(); ++i) ASSERT_EQ(a.blocks[i].center_in_world, b.blocks[i].center_in_world);
+    for (size_t i = 0; i < a.blocks.size(); ++i)
+      ASSERT_EQ(a.blocks[i].center_in_world, b.blocks[i].center_in_world);
   }
 }
 

@@ -91,8 +91,8 @@ class Detector {
 // each corner within `tolerance_px` of the true corner; `also_clear` (if
 // given) must agree the tag is unoccluded (views of the same camera at
 // other instants). Returns how many were checked.
-int ExpectVisibleTagsDetected(const std::vector<TagView>& views, const cv::Mat& image,
-                              Detector* detector, double tolerance_px, const std::string& where,
+int ExpectVisibleTagsDetected(const std::vector<TagView>& views, const cv::Mat& image, Detector* detector,
+                              double tolerance_px, const std::string& where,
                               const std::vector<std::vector<TagView>>& also_clear = {}) {
   const std::map<int, Detection> detections = detector->Detect(image);
   int checked = 0;
@@ -129,11 +129,13 @@ TEST(DeskRenderer, SameScenarioAndFrameRenderByteIdentical) {
   cv::Mat first[2], second[2];
   {
     DeskRenderer renderer(scenario);
-    for (int camera = 0; camera < 2; ++camera) first[camera] = renderer.RenderFrame(camera, frame, demonstrator);
+    for (int camera = 0; camera < 2; ++camera)
+      first[camera] = renderer.RenderFrame(camera, frame, demonstrator);
   }
   {
     DeskRenderer renderer(scenario);
-    for (int camera = 0; camera < 2; ++camera) second[camera] = renderer.RenderFrame(camera, frame, demonstrator);
+    for (int camera = 0; camera < 2; ++camera)
+      second[camera] = renderer.RenderFrame(camera, frame, demonstrator);
   }
   for (int camera = 0; camera < 2; ++camera) {
     ASSERT_EQ(first[camera].type(), CV_8UC3);
@@ -186,10 +188,10 @@ TEST(DeskRenderer, TagsInRecordedFramesAreDetectedAtTheirTrueCorners) {
         const std::vector<std::vector<TagView>> edges = {
             renderer.TagViews(camera, demonstrator.StateAt(t_s - half_exposure_s)),
             renderer.TagViews(camera, demonstrator.StateAt(t_s + half_exposure_s))};
-        checked += ExpectVisibleTagsDetected(views, image, &detector, 1.0,
-                                             std::string(name) + " frame " + std::to_string(frame) +
-                                                 " camera " + std::to_string(camera),
-                                             edges);
+        checked += ExpectVisibleTagsDetected(
+            views, image, &detector, 1.0,
+            std::string(name) + " frame " + std::to_string(frame) + " camera " + std::to_string(camera),
+            edges);
       }
     }
     EXPECT_GT(arm_frames, 2) << name << ": too few sampled frames show the arm";
@@ -223,7 +225,8 @@ TEST(DeskRenderer, ABystandersArmOccludesTheTagsItPassesOver) {
   for (int camera = 0; camera < 2; ++camera) {
     SCOPED_TRACE("camera " + std::to_string(camera));
     // Before the bystander reaches in the tag is in plain view.
-    EXPECT_TRUE(ViewOf(renderer.TagViews(camera, demonstrator.StateAt(w.enter_s - 0.05)), kTopOfBlock2).unoccluded);
+    EXPECT_TRUE(
+        ViewOf(renderer.TagViews(camera, demonstrator.StateAt(w.enter_s - 0.05)), kTopOfBlock2).unoccluded);
     // The cameras' lines of sight to the tag cross the sweep 40 % (left
     // camera) and 58 % (right) of the way along; sampled finely around
     // there, and at both ends, where the hand is far from the tag.
@@ -281,9 +284,10 @@ TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
       const double h = 0.5 * marker.size_m;
       // Detection order: tag (-1, 1), (1, 1), (1, -1), (-1, -1), tag x = +x
       // and tag y (down the image of the tag) = -y on the table.
-      const std::vector<cv::Point3d> corners_in_world = {
-          {marker.center.x() - h, marker.center.y() - h, 0}, {marker.center.x() + h, marker.center.y() - h, 0},
-          {marker.center.x() + h, marker.center.y() + h, 0}, {marker.center.x() - h, marker.center.y() + h, 0}};
+      const std::vector<cv::Point3d> corners_in_world = {{marker.center.x() - h, marker.center.y() - h, 0},
+                                                         {marker.center.x() + h, marker.center.y() - h, 0},
+                                                         {marker.center.x() + h, marker.center.y() + h, 0},
+                                                         {marker.center.x() - h, marker.center.y() + h, 0}};
       std::vector<cv::Point2d> projected;
       cv::projectPoints(corners_in_world, rvec, tvec, k, d, projected);
       const TagView* view = nullptr;
@@ -308,8 +312,8 @@ TEST(DeskRenderer, DistortedPixelsLandWhereProjectPointsPutsThem) {
     }
     EXPECT_GT(largest_shift_px, 2.0);
     // And the rendered pixels agree: the detector finds the tags there.
-    const int checked = ExpectVisibleTagsDetected(views, image, &detector, 1.0,
-                                                  "distorted camera " + std::to_string(camera));
+    const int checked =
+        ExpectVisibleTagsDetected(views, image, &detector, 1.0, "distorted camera " + std::to_string(camera));
     EXPECT_GE(checked, 4);
   }
 }
@@ -433,9 +437,9 @@ TEST(DeskRenderer, BlockSetDownIsDrawnAtItsNewPlaceWithTheCache) {
     int old_places = 0;
     for (const TagView& view : renderer.TagViews(camera, before)) {
       if (view.block != moved_block || !view.in_image) continue;
-      const cv::Rect patch = cv::Rect(static_cast<int>(view.center_px.x()) - 3,
-                                      static_cast<int>(view.center_px.y()) - 3, 7, 7) &
-                             cv::Rect(0, 0, image.cols, image.rows);
+      const cv::Rect patch =
+          cv::Rect(static_cast<int>(view.center_px.x()) - 3, static_cast<int>(view.center_px.y()) - 3, 7, 7) &
+          cv::Rect(0, 0, image.cols, image.rows);
       ASSERT_FALSE(patch.empty());
       cv::Mat diff;
       cv::absdiff(image(patch), clean(patch), diff);

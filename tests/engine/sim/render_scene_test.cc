@@ -15,7 +15,8 @@ namespace {
 
 bool SameVertex(const RenderVertex& a, const RenderVertex& b) {
   for (int k = 0; k < 3; ++k) {
-    if (a.position[k] != b.position[k] || a.normal[k] != b.normal[k] || a.color[k] != b.color[k]) return false;
+    if (a.position[k] != b.position[k] || a.normal[k] != b.normal[k] || a.color[k] != b.color[k])
+      return false;
   }
   return a.face_uv[0] == b.face_uv[0] && a.face_uv[1] == b.face_uv[1] && a.tag_layer == b.tag_layer &&
          a.cells == b.cells && a.object_id == b.object_id;
@@ -31,7 +32,8 @@ bool IsSubsequence(const std::vector<RenderVertex>& part, const std::vector<Rend
 }
 
 TEST(RenderScene, StaticAndMovingLayersSplitTheWholeDesk) {
-  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
+  const Scenario scenario =
+      testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
   const Demonstrator demonstrator(scenario);
   RenderScene scene(scenario);
   // A moment with the arm in view holding a block.
@@ -67,7 +69,8 @@ TEST(RenderScene, StaticAndMovingLayersSplitTheWholeDesk) {
 }
 
 TEST(RenderScene, LayerMaskOfTheWrongSizeIsAClearError) {
-  const Scenario scenario = testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
+  const Scenario scenario =
+      testing::LoadScenarioOrThrow(std::string(HEED_SOURCE_DIR) + "/resources/scenarios/task1-example.json");
   RenderScene scene(scenario);
   const Demonstrator demonstrator(scenario);
   std::vector<RenderVertex> out;

@@ -89,7 +89,8 @@ TEST(ScenarioLoader, ANumberBeyondADoubleIsRefusedNotThrown) {
   ScenarioLoadResult r;
   ASSERT_NO_THROW(r = ParseScenario("{\"format\": \"heed-scenario/1\", \"fps\": 9e8880}", "huge.json"));
   ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("huge.json: not valid JSON: number overflow parsing '9e8880'"), std::string::npos)
+  EXPECT_NE(r.status.message().find("huge.json: not valid JSON: number overflow parsing '9e8880'"),
+            std::string::npos)
       << r.status.message();
 }
 
@@ -138,12 +139,16 @@ TEST(ScenarioLoader, UnknownStepIsRefused) {
 
 TEST(ScenarioLoader, ScriptThatCannotBeCarriedOutIsRefused) {
   // Lifting before any grasp: nothing is held.
-  const std::string m = RefusalAfter([](json& d) { d["script"].erase(0); d["script"].erase(0); });
+  const std::string m = RefusalAfter([](json& d) {
+    d["script"].erase(0);
+    d["script"].erase(0);
+  });
   EXPECT_NE(m.find("script[0].release: no block is held"), std::string::npos) << m;
   const std::string m2 = RefusalAfter([](json& d) { d["script"][2] = {{"grasp", 3}}; });
   EXPECT_NE(m2.find("script[2].grasp: block 4 is still held"), std::string::npos) << m2;
   const std::string m3 = RefusalAfter([](json& d) { d["script"][10]["carry"]["leftOf"] = 1; });
-  EXPECT_NE(m3.find("script[10].carry.leftOf: a block cannot be placed beside itself"), std::string::npos) << m3;
+  EXPECT_NE(m3.find("script[10].carry.leftOf: a block cannot be placed beside itself"), std::string::npos)
+      << m3;
 }
 
 TEST(ScenarioLoader, WrongCountsAreRefused) {
@@ -155,7 +160,8 @@ TEST(ScenarioLoader, WrongCountsAreRefused) {
 
 TEST(ScenarioLoader, DuplicateIdsAreRefused) {
   const std::string m = RefusalAfter([](json& d) { d["blocks"][1]["tags"]["top"] = 40; });
-  EXPECT_NE(m.find("blocks[1].tags.top: tag id 40 is already used by blocks[0].tags.top"), std::string::npos) << m;
+  EXPECT_NE(m.find("blocks[1].tags.top: tag id 40 is already used by blocks[0].tags.top"), std::string::npos)
+      << m;
   const std::string m2 = RefusalAfter([](json& d) { d["blocks"][1]["tags"]["front"] = 2; });
   EXPECT_NE(m2.find("already used by table.markers[2].tag"), std::string::npos) << m2;
   const std::string m3 = RefusalAfter([](json& d) { d["blocks"][1]["id"] = 4; });
@@ -253,7 +259,8 @@ TEST(ScenarioLoader, BumpIntoABlockIsCheckedWhereTheBlocksAreAtThatStep) {
   EXPECT_NE(m.find("script[13].by: the bump would push block 4 into block 1"), std::string::npos) << m;
   // Block 3 rests in front of the gray wall after script[7].
   const std::string m2 = RefusalAfter(InsertStep(8, {{"bump", 3}, {"by", {0.0, 0.05}}}));
-  EXPECT_NE(m2.find("script[8].by: the bump would push block 3 into obstacle \"gray wall\""), std::string::npos)
+  EXPECT_NE(m2.find("script[8].by: the bump would push block 3 into obstacle \"gray wall\""),
+            std::string::npos)
       << m2;
 }
 
@@ -299,13 +306,18 @@ TEST(ScenarioLoader, BadBystandersAreRefusedNamingTheField) {
 }
 
 TEST(ScenarioLoader, BystanderWindowOutsideTheScriptIsRefused) {
-  const std::string m = RefusalAfter([](json& d) { d["bystanders"] = {Bystander(500.0, 2.0, {0, 0}, {0.1, 0}, 0.2)}; });
-  EXPECT_NE(m.find("bystanders[0].duration: the window 500.00..502.00 s ends after the script"), std::string::npos)
+  const std::string m = RefusalAfter([](json& d) {
+    d["bystanders"] = {Bystander(500.0, 2.0, {0, 0}, {0.1, 0}, 0.2)};
+  });
+  EXPECT_NE(m.find("bystanders[0].duration: the window 500.00..502.00 s ends after the script"),
+            std::string::npos)
       << m;
   const std::string m2 = RefusalAfter([](json& d) {
-    d["bystanders"] = {Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.2), Bystander(3.5, 1.0, {0, 0}, {0.1, 0}, 0.2)};
+    d["bystanders"] = {Bystander(1.0, 2.0, {0, 0}, {0.1, 0}, 0.2),
+                       Bystander(3.5, 1.0, {0, 0}, {0.1, 0}, 0.2)};
   });
-  EXPECT_NE(m2.find("bystanders[1].start: starts at 3.50 s, before bystander 0 has withdrawn"), std::string::npos)
+  EXPECT_NE(m2.find("bystanders[1].start: starts at 3.50 s, before bystander 0 has withdrawn"),
+            std::string::npos)
       << m2;
 }
 
@@ -344,7 +356,8 @@ TEST(ScenarioLoader, BystanderThatWouldTouchABlockIsRaisedWithAWarning) {
   const ScenarioLoadResult r = ParseScenario(doc.dump(), "touching.json");
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("bystanders[0].height: the hand at 0.100 m would touch block 1"), std::string::npos)
+  EXPECT_NE(r.warnings[0].find("bystanders[0].height: the hand at 0.100 m would touch block 1"),
+            std::string::npos)
       << r.warnings[0];
   const BystanderSpec& raised = r.scenario.bystanders.at(0);
   const double underside_m = raised.height_m - kBystanderHandDepthM;
@@ -381,9 +394,12 @@ TEST(ScenarioLoader, WebcamImagingCamerasAndEventsAreRead) {
   doc["cameras"][0]["time_offset_s"] = 0.0;
   doc["cameras"][1]["time_offset_s"] = 0.021;
   doc["cameras"][1]["drop_rate"] = 0.05;
-  doc["events"] = {{{"at", 3.0}, {"camera_bump", "left"}, {"rotate_deg", {1.0, -2.0, 0.5}},
-                    {"shift_m", {0.01, 0.0, -0.005}}},
-                   {{"at", 5.5}, {"light", {{"ambient", 0.6}, {"light_dir", {0.1, 0.2, 1.0}}}}, {"duration", 0.5}}};
+  doc["events"] = {
+      {{"at", 3.0},
+       {"camera_bump", "left"},
+       {"rotate_deg", {1.0, -2.0, 0.5}},
+       {"shift_m", {0.01, 0.0, -0.005}}},
+      {{"at", 5.5}, {"light", {{"ambient", 0.6}, {"light_dir", {0.1, 0.2, 1.0}}}}, {"duration", 0.5}}};
   const ScenarioLoadResult r = ParseScenario(doc.dump(), "webcam.json");
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
@@ -439,40 +455,64 @@ TEST(ScenarioLoader, WebcamValuesOutOfTheirRangesAreRefusedNamingThePath) {
   const std::vector<Case> cases = {
       {imaging("compression", {{"codec", "mjpeg"}, {"quality", 5}}),
        "imaging.compression.quality: expected a libjpeg quality from 10 to 95"},
-      {imaging("compression", {{"codec", "mjpeg"}, {"quality", 96}}), "imaging.compression.quality: expected"},
+      {imaging("compression", {{"codec", "mjpeg"}, {"quality", 96}}),
+       "imaging.compression.quality: expected"},
       {imaging("compression", {{"codec", "mjpeg"}}), "imaging.compression.quality: missing required key"},
       {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 100}}),
        "imaging.compression.bitrate_kbps: expected a bitrate in kbit/s from 200 to 20000"},
-      {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 20001}}), "imaging.compression.bitrate_kbps"},
+      {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 20001}}),
+       "imaging.compression.bitrate_kbps"},
       {imaging("compression", {{"codec", "h264"}, {"bitrate_kbps", 1000}, {"gop", 0}}),
        "imaging.compression.gop: expected frames between key frames from 1"},
       {imaging("compression", {{"codec", "vp9"}}), "imaging.compression.codec: expected \"mjpeg\", \"h264\""},
-      {imaging("rolling_shutter_s", 0.04), "imaging.rolling_shutter_s: expected seconds from 0 to one frame period"},
+      {imaging("rolling_shutter_s", 0.04),
+       "imaging.rolling_shutter_s: expected seconds from 0 to one frame period"},
       {imaging("rolling_shutter_s", -0.01), "imaging.rolling_shutter_s: expected seconds"},
       {imaging("auto_exposure", {{"target", 0.5}, {"rate", 0.5}}),
        "imaging.auto_exposure.rate: expected a fraction of the error corrected per frame from 0.02 to 0.3"},
       {imaging("auto_exposure", {{"target", 1.5}, {"rate", 0.1}}), "imaging.auto_exposure.target: expected"},
       {imaging("auto_exposure", {{"rate", 0.1}}), "imaging.auto_exposure.target: missing required key"},
       {imaging("flicker", {{"hz", 50}, {"depth", 0.1}}), "imaging.flicker.hz: expected 100 or 120"},
-      {imaging("flicker", {{"hz", 120}, {"depth", 0.4}}), "imaging.flicker.depth: expected a depth from 0 to 0.3"},
+      {imaging("flicker", {{"hz", 120}, {"depth", 0.4}}),
+       "imaging.flicker.depth: expected a depth from 0 to 0.3"},
       {imaging("defocus_px", -1), "imaging.defocus_px: expected a number >= 0"},
-      {imaging("vignetting", 0.7), "imaging.vignetting: expected a fraction of corner brightness lost from 0 to 0.6"},
+      {imaging("vignetting", 0.7),
+       "imaging.vignetting: expected a fraction of corner brightness lost from 0 to 0.6"},
       {[](json& d) { d["cameras"][1]["time_offset_s"] = 0.05; },
        "cameras[1].time_offset_s: expected seconds from 0 to one frame period"},
-      {[](json& d) { d["cameras"][0]["drop_rate"] = 0.3; }, "cameras[0].drop_rate: expected a fraction of frames from 0 to 0.2"},
-      {[](json& d) { d["events"] = {{{"at", 2.0}, {"camera_bump", "top"}}}; },
+      {[](json& d) { d["cameras"][0]["drop_rate"] = 0.3; },
+       "cameras[0].drop_rate: expected a fraction of frames from 0 to 0.2"},
+      {[](json& d) {
+         d["events"] = {{{"at", 2.0}, {"camera_bump", "top"}}};
+       },
        "events[0].camera_bump: expected \"left\" (cameras[0]) or \"right\""},
-      {[](json& d) { d["events"] = {{{"at", 2.0}, {"camera_bump", "left"}, {"rotate_deg", {0, 4, 0}}}}; },
+      {[](json& d) {
+         d["events"] = {{{"at", 2.0}, {"camera_bump", "left"}, {"rotate_deg", {0, 4, 0}}}};
+       },
        "events[0].rotate_deg: expected three angles [rx, ry, rz] of at most 3 degrees each"},
-      {[](json& d) { d["events"] = {{{"at", 2.0}, {"camera_bump", "right"}, {"shift_m", {0, 0, 0.03}}}}; },
+      {[](json& d) {
+         d["events"] = {{{"at", 2.0}, {"camera_bump", "right"}, {"shift_m", {0, 0, 0.03}}}};
+       },
        "events[0].shift_m: expected three shifts [dx, dy, dz] of at most 0.02 m each"},
-      {[](json& d) { d["events"] = {{{"at", -1.0}, {"camera_bump", "right"}}}; }, "events[0].at: expected a number >= 0"},
-      {[](json& d) { d["events"] = {{{"at", 1.0}}}; }, "events[0]: expected an event with one of \"camera_bump\" or \"light\""},
-      {[](json& d) { d["events"] = {{{"at", 1.0}, {"light", {{"ambient", 1.5}}}}}; },
+      {[](json& d) {
+         d["events"] = {{{"at", -1.0}, {"camera_bump", "right"}}};
+       },
+       "events[0].at: expected a number >= 0"},
+      {[](json& d) {
+         d["events"] = {{{"at", 1.0}}};
+       },
+       "events[0]: expected an event with one of \"camera_bump\" or \"light\""},
+      {[](json& d) {
+         d["events"] = {{{"at", 1.0}, {"light", {{"ambient", 1.5}}}}};
+       },
        "events[0].light.ambient: expected a number from 0 to 1"},
-      {[](json& d) { d["events"] = {{{"at", 1.0}, {"light", json::object()}}}; },
+      {[](json& d) {
+         d["events"] = {{{"at", 1.0}, {"light", json::object()}}};
+       },
        "events[0].light: expected an object with \"ambient\" and/or \"light_dir\""},
-      {[](json& d) { d["events"] = {{{"at", 1.0}, {"light", {{"ambient", 0.5}}}, {"duration", -2}}}; },
+      {[](json& d) {
+         d["events"] = {{{"at", 1.0}, {"light", {{"ambient", 0.5}}}, {"duration", -2}}};
+       },
        "events[0].duration: expected a number >= 0"},
   };
   for (const Case& c : cases) {
@@ -543,7 +583,8 @@ TEST(ScenarioLoader, NestingDeeperThanAnyScenarioIsRefusedBeforeParsing) {
   text.replace(text.find("\"task2-example\""), std::string("\"task2-example\"").size(), deep);
   const ScenarioLoadResult r = ParseScenario(text, "deep.json");
   ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("deep.json: not a scenario: nested deeper than 64 levels"), std::string::npos)
+  EXPECT_NE(r.status.message().find("deep.json: not a scenario: nested deeper than 64 levels"),
+            std::string::npos)
       << r.status.message();
 }
 
@@ -562,7 +603,8 @@ TEST(ScenarioLoader, AFileFarLargerThanAnyScenarioIsRefusedUnread) {
 }
 
 TEST(ScenarioLoader, OverlappingBlocksAreRefusedAsImpossible) {
-  const std::string m = RefusalAfter([](json& d) { d["blocks"][1]["position"] = d["blocks"][0]["position"]; });
+  const std::string m =
+      RefusalAfter([](json& d) { d["blocks"][1]["position"] = d["blocks"][0]["position"]; });
   EXPECT_NE(m.find("blocks[1].position"), std::string::npos) << m;
   EXPECT_NE(m.find("overlaps block"), std::string::npos) << m;
   // Touching is allowed: side by side at exactly one edge apart.
@@ -581,7 +623,8 @@ TEST(ScenarioLoader, ABlockOffTheTableIsRefusedAsImpossible) {
 }
 
 TEST(ScenarioLoader, TwoTableMarkersOnOneSpotAreRefused) {
-  const std::string m = RefusalAfter([](json& d) { d["table"]["markers"][1]["center"] = d["table"]["markers"][0]["center"]; });
+  const std::string m =
+      RefusalAfter([](json& d) { d["table"]["markers"][1]["center"] = d["table"]["markers"][0]["center"]; });
   EXPECT_NE(m.find("table.markers[1].center"), std::string::npos) << m;
   EXPECT_NE(m.find("overlaps table.markers[0]"), std::string::npos) << m;
 }

@@ -209,7 +209,8 @@ TEST(ReviewFolder, ANumberBeyondADoubleInItsJsonFilesIsRefusedNotThrown) {
   for (const char* file : {"review.json", "recognition.json"}) {
     const std::string path = dir + "/" + file;
     const std::string before = ReadFile(path);
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << R"({"format": "heed-review/1", "frames": 1e400})";
+    std::ofstream(path, std::ios::binary | std::ios::trunc)
+        << R"({"format": "heed-review/1", "frames": 1e400})";
     ReviewFolder folder;
     TaskDraft draft;
     Status s;
@@ -327,8 +328,9 @@ TEST(ReviewFolder, SigkilledWriterLosesNoAcknowledgedEdit) {
   // The reopened draft is what the child had after exactly those edits.
   TaskDraft expected;
   ReviewFolder unused;
-  ASSERT_TRUE(
-      ReviewFolder::Create(testing::FreshTempDir("review_sigkill_expected"), Info(), Recognition(), &unused, &expected).ok());
+  ASSERT_TRUE(ReviewFolder::Create(testing::FreshTempDir("review_sigkill_expected"), Info(), Recognition(),
+                                   &unused, &expected)
+                  .ok());
   for (int i = 0; i < folder.journal_lines(); ++i) ASSERT_TRUE(expected.Apply(ChildEdit(i)).ok());
   EXPECT_EQ(Describe(draft), Describe(expected));
   fs::remove_all(dir);

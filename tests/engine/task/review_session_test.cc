@@ -15,13 +15,14 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "heed_review_session_" + name + "_" + std::to_string(::getpid());
+  const std::string dir =
+      ::testing::TempDir() + "heed_review_session_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(dir);
   return dir;
 }
 
-RecognizedAction Rec(const std::string& name, std::vector<int> args, int begin, const std::string& runner_up = "",
-                     double margin = 0) {
+RecognizedAction Rec(const std::string& name, std::vector<int> args, int begin,
+                     const std::string& runner_up = "", double margin = 0) {
   RecognizedAction a;
   a.name = name;
   a.args = std::move(args);
@@ -45,7 +46,8 @@ std::vector<RecognizedAction> Task2(double carry_margin = 40, double place_margi
 }
 
 nlohmann::json Recognition(const std::vector<RecognizedAction>& actions) {
-  nlohmann::json j = RecognitionSummaryToJson(SummarizeRecognition(actions, {RegistrationEvent{4, 30, 1.0}}, 300));
+  nlohmann::json j =
+      RecognitionSummaryToJson(SummarizeRecognition(actions, {RegistrationEvent{4, 30, 1.0}}, 300));
   return j;
 }
 
@@ -121,8 +123,8 @@ class ReviewSessionTest : public ::testing::Test {
 
 TEST_F(ReviewSessionTest, AnUndoStepOfManyEditsIsUndoneAndRedoneAsOne) {
   Begin();
-  const ReviewResult r = review_.Apply("Reject block 1's first two", {Edit(EditKind::kReject, Id(0)),
-                                                                       Edit(EditKind::kReject, Id(1))});
+  const ReviewResult r = review_.Apply("Reject block 1's first two",
+                                       {Edit(EditKind::kReject, Id(0)), Edit(EditKind::kReject, Id(1))});
   ASSERT_TRUE(r.ok()) << r.status.message;
   EXPECT_EQ(r.change.edits, 2);
   EXPECT_EQ(r.change.step_ids, std::vector<int>({Id(0), Id(1)}));
@@ -157,7 +159,8 @@ TEST_F(ReviewSessionTest, AnUndoStepOfManyEditsIsUndoneAndRedoneAsOne) {
 TEST_F(ReviewSessionTest, ARefusedEditChangesNothingAndJournalsNothing) {
   Begin();
   const long long before = FileSize(Journal());
-  const ReviewResult r = review_.Apply("Confirm two", {Edit(EditKind::kConfirm, Id(0)), Edit(EditKind::kConfirm, 999)});
+  const ReviewResult r =
+      review_.Apply("Confirm two", {Edit(EditKind::kConfirm, Id(0)), Edit(EditKind::kConfirm, 999)});
   EXPECT_EQ(r.status.code, ReviewCode::kRefused);
   EXPECT_NE(r.status.message.find("999"), std::string::npos) << r.status.message;
   EXPECT_EQ(r.change.edits, 0);
@@ -340,7 +343,8 @@ TEST_F(ReviewSessionTest, AttentionGoesToQuestionsThenMarginsAndTiesAndThenTheRe
 
   ReviewResult r = review_.ConfirmRemaining();
   EXPECT_EQ(r.status.code, ReviewCode::kNeedsAttention);
-  EXPECT_NE(r.status.message.find("3 steps need a look first: step 3"), std::string::npos) << r.status.message;
+  EXPECT_NE(r.status.message.find("3 steps need a look first: step 3"), std::string::npos)
+      << r.status.message;
   EXPECT_FALSE(review_.CanUndo());
 
   // The question answered, the two others looked at and confirmed.
@@ -381,11 +385,11 @@ TEST_F(ReviewSessionTest, ConfirmingTheRestIsOneUndoStepOfEveryPendingStep) {
 // named.
 TEST_F(ReviewSessionTest, ARestoredReviewReplaysTheLogIntoANewFolder) {
   const std::string dir = FreshDir("restored");
-  std::vector<TaskEdit> log = {Edit(EditKind::kConfirm, 1), Edit(EditKind::kReject, 2), Edit(EditKind::kUndo)};
+  std::vector<TaskEdit> log = {Edit(EditKind::kConfirm, 1), Edit(EditKind::kReject, 2),
+                               Edit(EditKind::kUndo)};
   ReviewSession review;
-  ReviewResult r = review.Restore(dir, Info(), Recognition(Task2()), log, [](size_t i) {
-    return "session.sqlite: edit " + std::to_string(i + 1);
-  });
+  ReviewResult r = review.Restore(dir, Info(), Recognition(Task2()), log,
+                                  [](size_t i) { return "session.sqlite: edit " + std::to_string(i + 1); });
   ASSERT_TRUE(r.ok()) << r.status.message;
   EXPECT_EQ(review.draft().steps()[0].review, ReviewState::kConfirmed);
   EXPECT_EQ(review.draft().steps()[1].review, ReviewState::kPending);

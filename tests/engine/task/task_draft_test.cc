@@ -18,11 +18,10 @@ RecognizedAction Rec(const std::string& name, std::vector<int> args, int begin) 
 }
 
 TaskDraft Task1Draft() {
-  return TaskDraft::FromRecognition(
-      "task1",
-      {Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 30), Rec("moveDown", {1}, 60),
-       Rec("placeRightOf", {1, 3}, 80)},
-      {RegistrationEvent{4, 5, 0.2}});
+  return TaskDraft::FromRecognition("task1",
+                                    {Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 30),
+                                     Rec("moveDown", {1}, 60), Rec("placeRightOf", {1, 3}, 80)},
+                                    {RegistrationEvent{4, 5, 0.2}});
 }
 
 TEST(TaskDraft, FromRecognitionKeepsProvenance) {
@@ -38,8 +37,7 @@ TEST(TaskDraft, FromRecognitionKeepsProvenance) {
 
 TEST(TaskDraft, EditsChangeStepsAndAreLogged) {
   TaskDraft d = Task1Draft();
-  const int up = d.steps()[0].id, left = d.steps()[1].id, down = d.steps()[2].id,
-            place = d.steps()[3].id;
+  const int up = d.steps()[0].id, left = d.steps()[1].id, down = d.steps()[2].id, place = d.steps()[3].id;
   ASSERT_TRUE(d.Confirm(up).ok());
   ASSERT_TRUE(d.Confirm(left).ok());
   ASSERT_TRUE(d.Relabel(place, TaskAction{"placeRightOf", {1, 4}}).ok());
@@ -431,8 +429,8 @@ TEST(TaskDraft, RecognitionUpdateDoesNotBringBackADeletedStep) {
   ASSERT_TRUE(d.Delete(left).ok());
   // The same reading again, the deleted moveLeft(1) with it (frames moved
   // a little), and the place re-decided.
-  ASSERT_TRUE(d.UpdateRecognition({Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 32),
-                                   Rec("moveDown", {1}, 60), Rec("placeLeftOf", {1, 3}, 80)})
+  ASSERT_TRUE(d.UpdateRecognition({Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 32), Rec("moveDown", {1}, 60),
+                                   Rec("placeLeftOf", {1, 3}, 80)})
                   .ok());
   EXPECT_EQ(d.steps().size(), 3u) << Describe(d);
   EXPECT_EQ(d.Find(left), nullptr);

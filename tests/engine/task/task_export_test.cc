@@ -47,8 +47,9 @@ TaskDesk Desk() {
 // A reviewed draft with one step of every provenance and one rejected step.
 TaskDraft ReviewedDraft() {
   TaskDraft d = TaskDraft::FromRecognition(
-      "task1", {Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 30), Rec("moveDown", {1}, 60, true),
-                Rec("placeLeftOf", {1, 4}, 80), Rec("moveUp", {2}, 100)},
+      "task1",
+      {Rec("moveUp", {1}, 10), Rec("moveLeft", {1}, 30), Rec("moveDown", {1}, 60, true),
+       Rec("placeLeftOf", {1, 4}, 80), Rec("moveUp", {2}, 100)},
       {RegistrationEvent{4, 5, 0.2}});
   const std::vector<TaskStep> steps = d.steps();
   EXPECT_TRUE(d.Confirm(steps[0].id).ok());
@@ -63,7 +64,8 @@ TaskDraft ReviewedDraft() {
 
 ApprovedTask Exported() {
   ApprovedTask task;
-  EXPECT_TRUE(ExportDraft(ReviewedDraft(), Desk(), Approval{"Ana Teacher", "2026-12-15T01:00:00Z"}, &task).ok());
+  EXPECT_TRUE(
+      ExportDraft(ReviewedDraft(), Desk(), Approval{"Ana Teacher", "2026-12-15T01:00:00Z"}, &task).ok());
   return task;
 }
 
@@ -95,7 +97,8 @@ TEST(TaskExport, RefusesPendingStepsMissingApproverAndUnknownBlocks) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("step 1 (moveUp(1)"), std::string::npos) << s.message();
   EXPECT_FALSE(ExportDraft(ReviewedDraft(), Desk(), Approval{"", ""}, &task).ok());
-  TaskDraft unknown = DraftApprovedAsRecognized("t", RecognitionRead{Status::Ok(), {Rec("moveUp", {9}, 1)}, {}});
+  TaskDraft unknown =
+      DraftApprovedAsRecognized("t", RecognitionRead{Status::Ok(), {Rec("moveUp", {9}, 1)}, {}});
   s = ExportDraft(unknown, Desk(), Approval{"x", ""}, &task);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("block 9 is not on the desk"), std::string::npos) << s.message();
@@ -141,7 +144,8 @@ TEST(TaskScriptV1, TextIsThePapersNotationWithRegistrationAndApproval) {
 
 TEST(TaskScriptV1, ScriptsWithoutDeskOrProvenanceStillRead) {
   const TaskScriptResult r = ParseTaskScriptJson(
-      "{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[7]}]}", "old.json");
+      "{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[7]}]}",
+      "old.json");
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   EXPECT_TRUE(r.task.desk.empty());
   ASSERT_EQ(r.task.records.size(), 1u);
@@ -157,25 +161,33 @@ std::string Refusal(const std::string& json) {
 TEST(TaskScriptV1, RefusalsNameFileJsonPathAndExpectation) {
   const std::string head = "{\"format\":\"heed-task/1\",\"name\":\"t\",";
   const std::string desk = "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06,\"position\":[0,0]}]},";
-  EXPECT_EQ(Refusal(head + "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06},{\"id\":2,\"size\":-1}]},\"steps\":[]}"),
-            "task.json: desk.blocks[1].size: expected a positive number, got -1");
-  EXPECT_EQ(Refusal(head + "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06},{\"id\":1,\"size\":0.06}]},\"steps\":[]}"),
-            "task.json: desk.blocks[1].id: block 1 is named twice");
-  EXPECT_EQ(Refusal(head + "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06,\"tags\":{\"bottom\":3}}]},\"steps\":[]}"),
+  EXPECT_EQ(
+      Refusal(head + "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06},{\"id\":2,\"size\":-1}]},\"steps\":[]}"),
+      "task.json: desk.blocks[1].size: expected a positive number, got -1");
+  EXPECT_EQ(
+      Refusal(head +
+              "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06},{\"id\":1,\"size\":0.06}]},\"steps\":[]}"),
+      "task.json: desk.blocks[1].id: block 1 is named twice");
+  EXPECT_EQ(Refusal(head +
+                    "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06,\"tags\":{\"bottom\":3}}]},\"steps\":[]}"),
             "task.json: desk.blocks[0].tags.bottom: expected a face: top, front, right, back or left");
   EXPECT_EQ(Refusal(head + "\"desk\":{\"blocks\":[{\"id\":1,\"size\":0.06,\"position\":[0]}]},\"steps\":[]}"),
             "task.json: desk.blocks[0].position: expected [x, y] in metres, got [0]");
   EXPECT_EQ(Refusal(head + "\"desk\":{\"table\":{\"size\":[1.2]},\"blocks\":[]},\"steps\":[]}"),
             "task.json: desk.table.size: expected [width, depth] in metres, both positive, got [1.2]");
-  EXPECT_EQ(Refusal(head + "\"desk\":{},\"steps\":[]}"), "task.json: desk.blocks: missing; expected an array of blocks");
+  EXPECT_EQ(Refusal(head + "\"desk\":{},\"steps\":[]}"),
+            "task.json: desk.blocks: missing; expected an array of blocks");
   EXPECT_EQ(Refusal(head + desk + "\"steps\":[{\"action\":\"moveUp\",\"args\":[2]}]}"),
             "task.json: steps[0].args[0]: block 2 is not on the task's desk");
-  EXPECT_EQ(Refusal(head + desk + "\"steps\":[{\"action\":\"moveUp\",\"args\":[1],\"provenance\":\"guessed\"}]}"),
-            "task.json: steps[0].provenance: expected \"confirmed\", \"corrected\", \"inserted\" or \"implied\", got "
-            "\"guessed\"");
+  EXPECT_EQ(
+      Refusal(head + desk + "\"steps\":[{\"action\":\"moveUp\",\"args\":[1],\"provenance\":\"guessed\"}]}"),
+      "task.json: steps[0].provenance: expected \"confirmed\", \"corrected\", \"inserted\" or \"implied\", "
+      "got "
+      "\"guessed\"");
   EXPECT_EQ(Refusal(head + "\"steps\":[{\"action\":\"moveUp\",\"args\":[1],\"frames\":{\"begin\":\"x\"}}]}"),
             "task.json: steps[0].frames.begin: expected an integer >= -1, got \"x\"");
-  EXPECT_EQ(Refusal(head + "\"approved\":{\"by\":3},\"steps\":[]}"), "task.json: approved.by: expected a string, got number");
+  EXPECT_EQ(Refusal(head + "\"approved\":{\"by\":3},\"steps\":[]}"),
+            "task.json: approved.by: expected a string, got number");
   EXPECT_EQ(Refusal(head + "\"registrations\":[{\"frame\":3}],\"steps\":[]}"),
             "task.json: registrations[0].block: missing; expected a block id");
 }
@@ -207,8 +219,9 @@ TEST(TaskExport, RecognitionJsonRefusalsNamePath) {
     EXPECT_FALSE(r.status.ok()) << json;
     return r.status.message();
   };
-  EXPECT_EQ(refusal("{\"script\":[]}"),
-            "rec.json: actions: expected an array of recognised actions (the output of `heed recognize --json`)");
+  EXPECT_EQ(
+      refusal("{\"script\":[]}"),
+      "rec.json: actions: expected an array of recognised actions (the output of `heed recognize --json`)");
   EXPECT_EQ(refusal("{\"actions\":[{\"name\":\"moveUp\",\"args\":[1]},{\"name\":\"hop\",\"args\":[1]}]}")
                 .rfind("rec.json: actions[1]: unknown action \"hop\"", 0),
             0u);
@@ -266,10 +279,11 @@ TEST(TaskExport, ExportingManyActionsTakesTimeLinearInTheirNumber) {
 }
 
 TEST(TaskExport, NestingDeeperThanAnyRecognitionIsRefusedBeforeParsing) {
-  const RecognitionRead r =
-      ParseRecognitionJson("{\"actions\": " + std::string(100000, '[') + std::string(100000, ']') + "}", "rec.json");
+  const RecognitionRead r = ParseRecognitionJson(
+      "{\"actions\": " + std::string(100000, '[') + std::string(100000, ']') + "}", "rec.json");
   ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("rec.json: not a recognition: nested deeper than 64 levels"), std::string::npos)
+  EXPECT_NE(r.status.message().find("rec.json: not a recognition: nested deeper than 64 levels"),
+            std::string::npos)
       << r.status.message();
 }
 
@@ -296,8 +310,10 @@ TEST(TaskExport, PerceivedDeskPlacesTheBlocksWhereTheyWereSeen) {
 
 TEST(TaskExport, RecognitionJsonCarriesThePerceivedDesks) {
   RecognitionSummary summary = SummarizeRecognition({Rec("moveUp", {1}, 10)}, {}, 90);
-  summary.start_desk.blocks = {{1, Eigen::Vector3d(0.1, 0.2, 0.03), 0}, {4, Eigen::Vector3d(-0.1, 0.2, 0.03), 2}};
-  summary.end_desk.blocks = {{1, Eigen::Vector3d(0.1, 0.25, 0.03), 89}, {4, Eigen::Vector3d(-0.1, 0.2, 0.03), 89}};
+  summary.start_desk.blocks = {{1, Eigen::Vector3d(0.1, 0.2, 0.03), 0},
+                               {4, Eigen::Vector3d(-0.1, 0.2, 0.03), 2}};
+  summary.end_desk.blocks = {{1, Eigen::Vector3d(0.1, 0.25, 0.03), 89},
+                             {4, Eigen::Vector3d(-0.1, 0.2, 0.03), 89}};
   const RecognitionRead read = ParseRecognitionJson(RecognitionSummaryToJson(summary).dump(), "rec.json");
   ASSERT_TRUE(read.status.ok()) << read.status.message();
   EXPECT_EQ(read.start_desk, summary.start_desk);
@@ -315,7 +331,8 @@ TEST(TaskExport, PerceivedDeskRefusalsNamePath) {
     return r.status.message();
   };
   EXPECT_EQ(refusal("[]"), "rec.json: desks: expected {\"start\": [...], \"end\": [...]}");
-  EXPECT_EQ(refusal("{\"start\":{}}"), "rec.json: desks.start: expected an array of {block, frame, position}");
+  EXPECT_EQ(refusal("{\"start\":{}}"),
+            "rec.json: desks.start: expected an array of {block, frame, position}");
   EXPECT_EQ(refusal("{\"end\":[{\"block\":1,\"frame\":3,\"position\":[0,1]}]}"),
             "rec.json: desks.end[0].position: expected [x, y, z] in metres");
   EXPECT_EQ(refusal("{\"start\":[{\"block\":-1,\"frame\":3,\"position\":[0,1,2]}]}"),

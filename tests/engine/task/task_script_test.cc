@@ -67,21 +67,27 @@ std::string JsonError(const std::string& json) {
 }
 
 TEST(TaskScript, JsonErrorsNameFilePathAndReason) {
-  EXPECT_EQ(JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[1]},"
-                      "{\"action\":\"placeRightOf\",\"args\":[1]}]}"),
-            "task.json: steps[1].args: placeRightOf takes 2 block ids, got 1");
-  EXPECT_NE(JsonError("{\"format\":\"heed-task/2\",\"name\":\"t\",\"steps\":[]}").find("task.json: format: expected \"heed-task/1\""),
+  EXPECT_EQ(
+      JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[1]},"
+                "{\"action\":\"placeRightOf\",\"args\":[1]}]}"),
+      "task.json: steps[1].args: placeRightOf takes 2 block ids, got 1");
+  EXPECT_NE(JsonError("{\"format\":\"heed-task/2\",\"name\":\"t\",\"steps\":[]}")
+                .find("task.json: format: expected \"heed-task/1\""),
             std::string::npos);
-  EXPECT_NE(JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"jump\",\"args\":[1]}]}")
-                .find("task.json: steps[0].action: unknown action \"jump\""),
-            std::string::npos);
-  EXPECT_NE(JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[\"a\"]}]}")
-                .find("task.json: steps[0].args[0]: expected a block id"),
-            std::string::npos);
+  EXPECT_NE(
+      JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"jump\",\"args\":[1]}]}")
+          .find("task.json: steps[0].action: unknown action \"jump\""),
+      std::string::npos);
+  EXPECT_NE(
+      JsonError(
+          "{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[\"a\"]}]}")
+          .find("task.json: steps[0].args[0]: expected a block id"),
+      std::string::npos);
   EXPECT_NE(JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\",\"registered\":[-1],\"steps\":[]}")
                 .find("task.json: registered[0]"),
             std::string::npos);
-  EXPECT_NE(JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\"}").find("task.json: steps:"), std::string::npos);
+  EXPECT_NE(JsonError("{\"format\":\"heed-task/1\",\"name\":\"t\"}").find("task.json: steps:"),
+            std::string::npos);
   EXPECT_NE(JsonError("{\"format\": ").find("task.json: not valid JSON"), std::string::npos);
 }
 
@@ -89,9 +95,10 @@ TEST(TaskScript, JsonErrorsNameFilePathAndReason) {
 // nlohmann_json's out_of_range, which escaped both JSON readers.
 TEST(TaskScript, ANumberBeyondADoubleIsRefusedNotThrown) {
   TaskScriptResult r;
-  ASSERT_NO_THROW(r = ParseTaskScriptJson(
-                      "{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[1e400]}]}",
-                      "task.json"));
+  ASSERT_NO_THROW(
+      r = ParseTaskScriptJson(
+          "{\"format\":\"heed-task/1\",\"name\":\"t\",\"steps\":[{\"action\":\"moveUp\",\"args\":[1e400]}]}",
+          "task.json"));
   ASSERT_FALSE(r.status.ok());
   EXPECT_NE(r.status.message().find("task.json: not valid JSON"), std::string::npos) << r.status.message();
   EXPECT_NE(r.status.message().find("number overflow"), std::string::npos) << r.status.message();
@@ -109,12 +116,14 @@ TEST(TaskScript, TextThatIsNotUtf8IsRefusedWithItsLine) {
   ASSERT_FALSE(r.status.ok()) << "accepted; saving it as JSON would throw";
   EXPECT_EQ(r.status.message(), "task.txt: line 1: not UTF-8 text (save the script as UTF-8)");
   // Well-formed UTF-8 (2-, 3- and 4-byte forms) is read and saved as JSON.
-  const TaskScriptResult ok = ParseTaskScriptText("# task: caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa7\xb1\nmoveUp(1)\n", "task.txt");
+  const TaskScriptResult ok =
+      ParseTaskScriptText("# task: caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa7\xb1\nmoveUp(1)\n", "task.txt");
   ASSERT_TRUE(ok.status.ok()) << ok.status.message();
   EXPECT_EQ(ok.task.name, "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa7\xb1");
   EXPECT_NO_THROW(TaskScriptToJson(ok.task));
   // Truncated, overlong and surrogate forms are refused too.
-  for (const char* bad : {"# task: \xc3\n", "# task: \xc0\xaf\n", "# task: \xed\xa0\x80\n", "# task: \xf4\x90\x80\x80\n"}) {
+  for (const char* bad :
+       {"# task: \xc3\n", "# task: \xc0\xaf\n", "# task: \xed\xa0\x80\n", "# task: \xf4\x90\x80\x80\n"}) {
     EXPECT_FALSE(ParseTaskScriptText(bad, "task.txt").status.ok()) << bad;
   }
 }
