@@ -6,8 +6,8 @@
 #   bash scripts/format.sh --check --changed [BASE]
 #                                              only the C++ files changed since BASE
 #                                              (default main), committed or not
-# The routine before a commit: `bash scripts/format.sh --check --changed`.
-# Not part of scripts/test.sh.
+# The routine before a commit: `bash scripts/format.sh --fix --changed`.
+# scripts/test.sh (CI) runs `--check` over every file.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
