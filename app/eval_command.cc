@@ -73,8 +73,18 @@ void PrintEvalHelp() {
 }
 
 // What the evaluator scores of a recognition, questions included.
+// A run that failed with `status`.
+RecognitionRun FailedRun(Status status) {
+  RecognitionRun run;
+  run.status = std::move(status);
+  return run;
+}
+
 RecognitionRun RunOf(const RecognitionSummary& summary) {
-  RecognitionRun run{summary.script, summary.registered, summary.frames, {}};
+  RecognitionRun run;
+  run.script = summary.script;
+  run.registered = summary.registered;
+  run.frames = summary.frames;
   for (const Question& q : summary.questions) run.questions.push_back(DescribeQuestion(q));
   run.actions = nlohmann::json::array();
   for (const RecognizedAction& a : summary.actions) run.actions.push_back(RecognizedActionToJson(a));
@@ -312,7 +322,7 @@ int RunEval(const std::vector<std::string>& args) {
   }
   const ScenarioRunner runner = [&](const std::string& file) {
     const ScenarioLoadResult loaded = LoadScenarioFile(file);
-    if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
+    if (!loaded.status.ok()) return FailedRun(loaded.status);
     if (!replay_dir.empty()) {
       std::vector<RecordedFrame> recorded;
       // A trace first (what --trace-dir writes), else a session folder.
@@ -321,7 +331,7 @@ int RunEval(const std::vector<std::string>& args) {
           std::ifstream(trace).good()
               ? ReadSessionTrace(trace, &recorded)
               : ReadSessionRecordedFrames(SessionPath(replay_dir, loaded.scenario.name), &recorded);
-      if (!st.ok()) throw std::runtime_error(st.message());
+      if (!st.ok()) return FailedRun(st);
       // RecognizeAgain recomputes the TRVs from the recorded stimulus with
       // this build's form of eq. (1) (so --ablate trv-persist replays too);
       // with the recording's options it is the recorded recognition.
@@ -330,22 +340,24 @@ int RunEval(const std::vector<std::string>& args) {
     }
     // Streamed frame by frame: a trace is never held whole in memory.
     SessionTraceWriter trace;
+    Status trace_status;
     FrameCallback on_frame;
     if (!trace_dir.empty()) {
-      if (Status st = trace.Open(TracePath(trace_dir, loaded.scenario.name)); !st.ok()) {
-        throw std::runtime_error(st.message());
-      }
-      on_frame = [&trace](const FrameResult& r) {
-        if (Status st = trace.Append(FrameResultToTraceJson(r)); !st.ok())
-          throw std::runtime_error(st.message());
-        return true;
+      if (Status st = trace.Open(TracePath(trace_dir, loaded.scenario.name)); !st.ok()) return FailedRun(st);
+      // A frame that cannot be written ends the run: a trace with a hole
+      // would replay as a different demonstration.
+      on_frame = [&trace, &trace_status](const FrameResult& r) {
+        trace_status = trace.Append(FrameResultToTraceJson(r));
+        return trace_status.ok();
       };
     }
-    const RecognitionSummary summary = RecognizeScenario(loaded.scenario, pipeline_options, on_frame);
+    const SourceRecognition recognition = RecognizeScenario(loaded.scenario, pipeline_options, on_frame);
+    if (!recognition.status.ok()) return FailedRun(recognition.status);
+    if (!trace_status.ok()) return FailedRun(trace_status);
     if (!trace_dir.empty()) {
-      if (Status st = trace.Close(); !st.ok()) throw std::runtime_error(st.message());
+      if (Status st = trace.Close(); !st.ok()) return FailedRun(st);
     }
-    return RunOf(summary);
+    return RunOf(recognition.summary);
   };
   const bool terminal = ::isatty(::fileno(stderr)) == 1;
   const auto start = std::chrono::steady_clock::now();

@@ -34,7 +34,10 @@ void PrintRecognizeHelp() {
       "no model led, added because the block was carried in the air after or\n"
       "before it; its confidence is 0), and \"tracked\" and \"warnings\": what it could\n"
       "not see (no table pose for 2 s, a calibration that does not fit the frames,\n"
-      "a camera dropped from fusion), also printed on stderr as it happens\n\n"
+      "a camera dropped from fusion, a video file without timestamps or shorter\n"
+      "than the other), also printed on stderr as it happens; a source that fails\n"
+      "mid-way (a file cut short, a camera gone) leaves what was recognised up to\n"
+      "there, with \"ended_early\": the reason\n\n"
       "%s\n"
       "options:\n"
       "  --json OUT             output file (required)\n"
@@ -44,8 +47,8 @@ void PrintRecognizeHelp() {
       "                         trv-persist, trv-knock, gate or impulse (heed eval --help)\n"
       "  --quiet                no progress on stderr (warnings still)\n\n"
       "Exit status: 0 recognised, 4 nothing could be tracked (no table pose or no\n"
-      "block seen in any frame; OUT is written with \"tracked\": false), 1 error,\n"
-      "2 usage.\n",
+      "block seen in any frame; OUT is written with \"tracked\": false), 1 error\n"
+      "(OUT is written only with \"ended_early\", over the frames read), 2 usage.\n",
       kSourceHelp);
 }
 
@@ -100,12 +103,18 @@ int RunRecognize(const std::vector<std::string>& args) {
   const int total = opened.source->frame_count();
   SightMonitor sight(opened.layout);
   size_t warned = 0;
+  size_t source_warned = 0;
   const auto print_warnings = [&] {
+    const std::vector<std::string> from_source = opened.source->warnings();
+    for (; source_warned < from_source.size(); ++source_warned) {
+      std::fprintf(stderr, "heed recognize: warning: %s\n", from_source[source_warned].c_str());
+    }
     for (; warned < sight.warnings().size(); ++warned) {
       std::fprintf(stderr, "heed recognize: warning: %s\n", sight.warnings()[warned].c_str());
     }
   };
-  const RecognitionSummary summary = RecognizeSource(
+  print_warnings();
+  const SourceRecognition recognition = RecognizeSource(
       opened.source.get(), opened.layout, options,
       [&](const FrameResult& r) {
         print_warnings();
@@ -122,8 +131,20 @@ int RunRecognize(const std::vector<std::string>& args) {
       },
       &sight);
   print_warnings();
+  const RecognitionSummary& summary = recognition.summary;
   nlohmann::json document = RecognitionSummaryToJson(summary);
   AddSightToJson(sight, &document);
+  for (const std::string& w : opened.source->warnings()) document["warnings"].push_back(w);
+  // A source that failed mid-way (a file cut short, a camera gone) keeps
+  // what was recognised up to there, marked so that nobody takes it for the
+  // whole demonstration; the run still fails.
+  const bool ended_early = !recognition.status.ok();
+  if (ended_early && summary.frames == 0) {
+    std::fprintf(stderr, "heed recognize: %s (no frame read; nothing written)\n",
+                 recognition.status.message().c_str());
+    return 1;
+  }
+  if (ended_early) document["ended_early"] = recognition.status.message();
   if (Status s = WriteJsonFileAtomically(document, json_path); !s.ok()) {
     std::fprintf(stderr, "heed recognize: %s\n", s.message().c_str());
     return 1;
@@ -143,6 +164,13 @@ int RunRecognize(const std::vector<std::string>& args) {
     for (const Question& q : summary.questions) {
       std::fprintf(stderr, "heed recognize: asks: %s\n", DescribeQuestion(q).c_str());
     }
+  }
+  if (ended_early) {
+    std::fprintf(stderr,
+                 "heed recognize: %s; what was recognised in the %d frames before it is in %s, marked "
+                 "\"ended_early\"\n",
+                 recognition.status.message().c_str(), summary.frames, json_path.c_str());
+    return 1;
   }
   return sight.nothing_tracked() ? 4 : 0;
 }

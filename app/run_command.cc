@@ -63,7 +63,7 @@ int RunRun(const std::vector<std::string>& args) {
   // knows it, provisional, and the final list, as the lagged recogniser
   // confirmed it, at the end; every action labelled with its own frames.
   std::set<std::pair<std::string, int>> announced;
-  const RecognitionSummary summary = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
+  const SourceRecognition recognition = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
     for (const auto& e : r.relevance.new_registrations) {
       std::printf("  frame %5d  registered block %d (shaken)\n", e.frame, e.block);
     }
@@ -75,6 +75,11 @@ int RunRun(const std::vector<std::string>& args) {
     }
     return true;
   });
+  if (!recognition.status.ok()) {
+    std::fprintf(stderr, "heed run: %s\n", recognition.status.message().c_str());
+    return 1;
+  }
+  const RecognitionSummary& summary = recognition.summary;
   std::printf("\nconfirmed actions, in task order:\n");
   for (const auto& a : summary.actions)
     std::printf("  %-20s %s\n", a.ToString().c_str(), DescribeAction(a).c_str());

@@ -85,6 +85,7 @@ ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {
   const auto start = std::chrono::steady_clock::now();
   try {
     const RecognitionRun run = runner(file);
+    if (!run.status.ok()) o.failure = run.status.message();
     o.recognized = run.script;
     o.registered = run.registered;
     o.frames = run.frames;

@@ -6,12 +6,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/status.h"
 #include "engine/eval/report.h"
 
 namespace heed {
 
 // What one run of the recognizer on a scenario file produced.
 struct RecognitionRun {
+  // Not ok when the run failed (the renderer, a trace that cannot be
+  // written): the scenario is reported as failed with this message.
+  Status status;
   std::vector<std::string> script;
   std::vector<int> registered;
   int frames = 0;
@@ -23,7 +27,9 @@ struct RecognitionRun {
   nlohmann::json actions = nullptr;
 };
 
-// Runs a scenario file from pixels to task; throws with a message on failure.
+// Runs a scenario file from pixels to task; a failure is the run's status
+// (an exception escaping the runner is reported as the scenario's failure
+// too, but is kept for programmer errors).
 using ScenarioRunner = std::function<RecognitionRun(const std::string& scenario_file)>;
 
 struct EvaluatorOptions {

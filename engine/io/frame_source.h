@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "engine/io/stereo_frame.h"
 
@@ -44,6 +45,10 @@ class FrameSource {
   virtual double fps() const = 0;
   // Number of frame pairs when known in advance, else -1.
   virtual int frame_count() const { return -1; }
+  // What the source noticed that a run should tell the person (a file
+  // without timestamps, two recordings of different lengths), each naming
+  // the file or camera; grows as frames are read. Empty by default.
+  virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 }  // namespace heed

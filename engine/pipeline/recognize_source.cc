@@ -1,14 +1,22 @@
 #include "engine/pipeline/recognize_source.h"
 
-#include <stdexcept>
-
 namespace heed {
 
-RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout,
-                                   const PipelineOptions& options, const FrameCallback& on_frame,
-                                   SightMonitor* sight) {
+namespace {
+
+Status SourceFailure(const FrameSource& source) {
+  return Status::Error(source.description() + ": " + source.status().message);
+}
+
+}  // namespace
+
+SourceRecognition RecognizeSource(FrameSource* source, const DeskLayout& layout,
+                                  const PipelineOptions& options, const FrameCallback& on_frame,
+                                  SightMonitor* sight) {
+  SourceRecognition out;
   if (source->status().failed()) {
-    throw std::runtime_error(source->description() + ": " + source->status().message);
+    out.status = SourceFailure(*source);
+    return out;
   }
   Pipeline pipeline(layout, options);
   StereoFrame frame;
@@ -17,11 +25,10 @@ RecognitionSummary RecognizeSource(FrameSource* source, const DeskLayout& layout
     if (sight != nullptr) sight->Update(frame, result.world);
     if (on_frame && !on_frame(result)) break;
   }
-  if (source->status().failed()) {
-    throw std::runtime_error(source->description() + ": " + source->status().message);
-  }
+  if (source->status().failed()) out.status = SourceFailure(*source);
   if (sight != nullptr) sight->Finish();
-  return pipeline.Finish();
+  out.summary = pipeline.Finish();
+  return out;
 }
 
 }  // namespace heed

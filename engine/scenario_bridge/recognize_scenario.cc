@@ -5,8 +5,8 @@
 
 namespace heed {
 
-RecognitionSummary RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
-                                     const FrameCallback& on_frame) {
+SourceRecognition RecognizeScenario(const Scenario& scenario, const PipelineOptions& options,
+                                    const FrameCallback& on_frame) {
   SimulatorSource source(scenario);
   return RecognizeSource(&source, DeskLayoutFromScenario(scenario), options, on_frame);
 }

@@ -128,11 +128,15 @@ int Run(const std::string& path, const std::string& trace_path) {
   };
   std::vector<std::string> script;
   if (trace_path.empty()) {
-    const RecognitionSummary summary = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
+    const SourceRecognition recognition = RecognizeScenario(scenario, options, [&](const FrameResult& r) {
       note(r.frame, r.world, r.live);
       return true;
     });
-    script = summary.script;
+    if (!recognition.status.ok()) {
+      std::fprintf(stderr, "live_delay_bench: %s\n", recognition.status.message().c_str());
+      return 1;
+    }
+    script = recognition.summary.script;
   } else {
     std::vector<RecordedFrame> recorded;
     if (Status st = ReadSessionTrace(trace_path, &recorded); !st.ok()) {

@@ -59,7 +59,9 @@ nlohmann::json WithCarryTurningBack(nlohmann::json scenario) {
 Demonstration FromPixels(const Scenario& scenario, std::vector<std::string>* script) {
   PipelineOptions options;
   options.keep_saliency = false;
-  const RecognitionSummary summary = RecognizeScenario(scenario, options);
+  const SourceRecognition recognition = RecognizeScenario(scenario, options);
+  EXPECT_TRUE(recognition.status.ok()) << recognition.status.message();
+  const RecognitionSummary& summary = recognition.summary;
   *script = summary.script;
   Demonstration d;
   // Through the same path as `heed recognize --json` + `heed consensus`.

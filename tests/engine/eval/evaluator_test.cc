@@ -17,8 +17,9 @@ TEST(Evaluator, ScoresGroupsAndReportsFailures) {
   const std::vector<std::string> task1 = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
                                           "moveUp(4)", "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"};
   const ScenarioRunner runner = [&](const std::string& file) {
-    if (file.find("task1") != std::string::npos) return RecognitionRun{task1, {}, 10, {}};
-    if (file.find("task2") != std::string::npos) return RecognitionRun{{"moveUp(3)"}, {4, 3}, 10, {}};
+    if (file.find("task1") != std::string::npos) return RecognitionRun{Status::Ok(), task1, {}, 10, {}};
+    if (file.find("task2") != std::string::npos)
+      return RecognitionRun{Status::Ok(), {"moveUp(3)"}, {4, 3}, 10, {}};
     throw std::runtime_error("camera 1 gave no frames");
   };
   EvaluatorOptions options;
@@ -51,7 +52,7 @@ TEST(Evaluator, StartsTheCostliestFirstAndReportsInTheGivenOrder) {
   std::vector<std::string> started;
   const ScenarioRunner runner = [&](const std::string& file) {
     started.push_back(file);
-    return RecognitionRun{{}, {}, 10, {}};
+    return RecognitionRun{Status::Ok(), {}, {}, 10, {}};
   };
   EvaluatorOptions options;
   options.cost = {1, 3, 2};
@@ -75,9 +76,9 @@ TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
   const ScenarioRunner runner = [&](const std::string&) {
     // Run 1 right and asked twice, run 2 wrong and asked, run 3 wrong, not asked.
     const int n = ++call;
-    if (n == 1) return RecognitionRun{task1, {}, 10, {"place question a", "action question b"}};
-    if (n == 2) return RecognitionRun{{"moveUp(1)"}, {}, 10, {"bump question"}};
-    return RecognitionRun{{"moveUp(4)"}, {}, 10, {}};
+    if (n == 1) return RecognitionRun{Status::Ok(), task1, {}, 10, {"place question a", "action question b"}};
+    if (n == 2) return RecognitionRun{Status::Ok(), {"moveUp(1)"}, {}, 10, {"bump question"}};
+    return RecognitionRun{Status::Ok(), {"moveUp(4)"}, {}, 10, {}};
   };
   const std::string file = Example("task1-example.json");
   const EvalReport report = Evaluate({file, file, file}, runner, {});
@@ -113,6 +114,20 @@ TEST(Evaluator, AcceptsKnownAblationsAlsoCombined) {
     options.ablation = name;
     EXPECT_FALSE(options.Check(&error)) << name;
   }
+}
+
+TEST(Evaluator, ARunThatFailedIsAFailedScenarioWithItsMessage) {
+  const ScenarioRunner runner = [](const std::string&) {
+    RecognitionRun failed;
+    failed.status = Status::Error("simulator for task2-example.json: EGL: no display");
+    failed.script = {"moveUp(3)"};  // what it saw before failing is not scored
+    return failed;
+  };
+  const EvalReport report = Evaluate({Example("task2-example.json")}, runner, {});
+  ASSERT_EQ(report.scenarios.size(), 1u);
+  EXPECT_FALSE(report.scenarios[0].correct);
+  EXPECT_EQ(report.scenarios[0].failure, "simulator for task2-example.json: EGL: no display");
+  EXPECT_EQ(report.Summary().at("task2").failed_runs, 1);
 }
 
 TEST(Evaluator, RunnerExceptionBecomesAFailedScenario) {
@@ -171,8 +186,9 @@ TEST(Evaluator, ShardsCoverEveryFileOnce) {
 
 TEST(Evaluator, MergedShardReportsGiveTheWholeTable) {
   const ScenarioRunner runner = [&](const std::string& file) {
-    if (file.find("task1") != std::string::npos) return RecognitionRun{{"moveUp(1)"}, {}, 10, {}};
-    return RecognitionRun{{"moveUp(3)"}, {4}, 10, {}};
+    if (file.find("task1") != std::string::npos)
+      return RecognitionRun{Status::Ok(), {"moveUp(1)"}, {}, 10, {}};
+    return RecognitionRun{Status::Ok(), {"moveUp(3)"}, {4}, 10, {}};
   };
   const std::vector<std::string> files = {Example("task1-example.json"), Example("task2-example.json")};
   const EvalReport whole = Evaluate(files, runner, {});

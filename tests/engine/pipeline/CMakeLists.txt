@@ -1,5 +1,7 @@
 # Session traces and the replay of a recorded session (no rendering).
 heed_add_test(session_trace_test SOURCES session_trace_test.cc LIBS heed_pipeline)
+# A whole run over a frame source, and a source that fails (hand-made frames).
+heed_add_test(recognize_source_test SOURCES recognize_source_test.cc LIBS heed_pipeline)
 # What recognition says when it cannot see (issue 23; hand-made frames).
 heed_add_test(sight_monitor_test SOURCES sight_monitor_test.cc LIBS heed_pipeline)
 # Live recognition (zero-lag HAMMER reconciled with the lagged one) and

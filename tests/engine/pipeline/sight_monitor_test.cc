@@ -4,35 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/tiny_desk.h"
+
 namespace heed {
 namespace {
 
-DeskLayout Layout() {
-  DeskLayout layout;
-  for (int i = 0; i < 4; ++i)
-    layout.markers.push_back({i, Eigen::Vector2d(0.4 * (i % 2) - 0.2, 0.3 * (i / 2)), 0.05});
-  BlockLayout block;
-  block.id = 1;
-  block.size_m = 0.05;
-  block.tags.push_back({10, BlockFace::kTop, 0.04});
-  layout.blocks.push_back(block);
-  for (auto& k : layout.intrinsics) {
-    k.width_px = 64;
-    k.height_px = 48;
-    k.fx = k.fy = 50;
-    k.cx = 32;
-    k.cy = 24;
-  }
-  return layout;
-}
+using testing::BlackFrame;
 
-StereoFrame Frame(int i, int width = 64, int height = 48) {
-  StereoFrame f;
-  f.index = i;
-  f.t_s = {i / 30.0, i / 30.0};
-  for (auto& image : f.image) image = cv::Mat(height, width, CV_8UC3, cv::Scalar(0, 0, 0));
-  return f;
-}
+DeskLayout Layout() { return testing::TinyDeskLayout(); }
 
 WorldState World(int i, bool left_pose, bool right_pose, int seen_by) {
   WorldState w;
@@ -58,7 +37,7 @@ TEST(SightMonitor, NeitherCameraSeeingTheTableIsNothingTracked) {
   SightMonitor sight(Layout());
   std::vector<std::string> during;
   for (int i = 0; i < 90; ++i) {
-    for (const auto& l : sight.Update(Frame(i), World(i, false, false, 0))) during.push_back(l);
+    for (const auto& l : sight.Update(BlackFrame(i), World(i, false, false, 0))) during.push_back(l);
   }
   EXPECT_TRUE(AnyHas(during, "no table pose since frame 0 (2.0 s): neither camera sees the table markers"))
       << (during.empty() ? "no warning" : during[0]);
@@ -74,7 +53,7 @@ TEST(SightMonitor, ACameraWithoutTablePoseIsSaidToBeDroppedFromFusion) {
   std::vector<std::string> lines;
   for (int i = 0; i < 120; ++i) {
     const bool left = i < 10 || i >= 100;
-    for (const auto& l : sight.Update(Frame(i), World(i, left, true, 1))) lines.push_back(l);
+    for (const auto& l : sight.Update(BlackFrame(i), World(i, left, true, 1))) lines.push_back(l);
   }
   EXPECT_TRUE(AnyHas(lines, "left camera: no table pose since frame 10 (2.0 s)")) << lines.size();
   EXPECT_TRUE(AnyHas(lines, "tracked from the right camera alone"));
@@ -88,7 +67,7 @@ TEST(SightMonitor, ShortLossesAreAHandOverTheMarkersNotAWarning) {
   SightMonitor sight(Layout());
   for (int i = 0; i < 300; ++i) {
     const bool hidden = i % 50 < 40 && i % 50 >= 10;  // 1 s out of every 1.7 s
-    EXPECT_TRUE(sight.Update(Frame(i), World(i, !hidden, true, 2)).empty()) << "frame " << i;
+    EXPECT_TRUE(sight.Update(BlackFrame(i), World(i, !hidden, true, 2)).empty()) << "frame " << i;
   }
   EXPECT_TRUE(sight.Finish().empty());
   EXPECT_FALSE(sight.nothing_tracked());
@@ -96,17 +75,17 @@ TEST(SightMonitor, ShortLossesAreAHandOverTheMarkersNotAWarning) {
 
 TEST(SightMonitor, ACalibrationForAnotherImageSizeIsSaidOnce) {
   SightMonitor sight(Layout());
-  const std::vector<std::string> first = sight.Update(Frame(0, 640, 480), World(0, true, true, 2));
+  const std::vector<std::string> first = sight.Update(BlackFrame(0, 640, 480), World(0, true, true, 2));
   ASSERT_EQ(first.size(), 2u);
   EXPECT_NE(first[0].find("left camera: its frames are 640x480 but its calibration is for 64x48"),
             std::string::npos)
       << first[0];
-  EXPECT_TRUE(sight.Update(Frame(1, 640, 480), World(1, true, true, 2)).empty());
+  EXPECT_TRUE(sight.Update(BlackFrame(1, 640, 480), World(1, true, true, 2)).empty());
 }
 
 TEST(SightMonitor, PosesButNoBlockEverSeenIsNothingTracked) {
   SightMonitor sight(Layout());
-  for (int i = 0; i < 30; ++i) sight.Update(Frame(i), World(i, true, true, 0));
+  for (int i = 0; i < 30; ++i) sight.Update(BlackFrame(i), World(i, true, true, 0));
   EXPECT_TRUE(AnyHas(sight.Finish(), "no block's tag was seen in any of the 30 frames"));
   EXPECT_TRUE(sight.nothing_tracked());
   SightMonitor none(Layout());

@@ -53,7 +53,9 @@ std::string Where(const TaskDesk& desk) {
 ApprovedTask Task1FromPixels(const Scenario& scenario) {
   PipelineOptions options;
   options.keep_saliency = false;
-  const RecognitionSummary summary = RecognizeScenario(scenario, options);
+  const SourceRecognition recognition = RecognizeScenario(scenario, options);
+  EXPECT_TRUE(recognition.status.ok()) << recognition.status.message();
+  const RecognitionSummary& summary = recognition.summary;
   // Through the same path as `heed recognize --json` + `heed export`.
   const RecognitionRead read = ParseRecognitionJson(RecognitionSummaryToJson(summary).dump(), "recognition");
   EXPECT_TRUE(read.status.ok()) << read.status.message();

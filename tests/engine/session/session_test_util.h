@@ -15,6 +15,7 @@
 #include "engine/session/session.h"
 #include "engine/sim/scenario.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/tiny_desk.h"
 
 namespace heed::testing {
 
@@ -55,26 +56,6 @@ class FramesOf : public FrameSource {
   int delivered_ = 0;
 };
 
-// A layout that validates, for sessions written from hand-made frames
-// (no rendering): three table markers and one block with a top tag.
-inline DeskLayout TinyLayout() {
-  DeskLayout layout;
-  for (int i = 0; i < 3; ++i) layout.markers.push_back({i, Eigen::Vector2d(0.1 * i, 0.2), 0.05});
-  BlockLayout block;
-  block.id = 1;
-  block.size_m = 0.05;
-  block.tags.push_back({10, BlockFace::kTop, 0.04});
-  layout.blocks.push_back(block);
-  for (auto& k : layout.intrinsics) {
-    k.width_px = 64;
-    k.height_px = 48;
-    k.fx = k.fy = 50;
-    k.cx = 32;
-    k.cy = 24;
-  }
-  return layout;
-}
-
 // Hand-made frame `i`: noise images (so a lossy store would show) and a
 // FrameResult with a TRV and a confidence that depend on i.
 inline void MakeFrame(int i, StereoFrame* frame, FrameResult* result) {
@@ -111,7 +92,7 @@ inline SessionMetadata TinyMetadata() {
   SessionMetadata m;
   m.source = "hand-made frames";
   m.fps = 30;
-  m.layout = TinyLayout();
+  m.layout = TinyDeskLayout();
   return m;
 }
 
