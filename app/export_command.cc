@@ -191,6 +191,12 @@ int RunExport(const std::vector<std::string>& args) {
     std::fprintf(stderr, "heed export: %s\n", recognition.status.message().c_str());
     return 1;
   }
+  if (!consensus_task && !recognition.ended_early.empty()) {
+    std::fprintf(stderr,
+                 "warning: %s covers the demonstration only up to where its source failed (%s): the "
+                 "task may lack its last steps\n",
+                 input.c_str(), recognition.ended_early.c_str());
+  }
   if (!consensus_task && recognition.start_desk.empty()) {
     std::fprintf(stderr,
                  "warning: %s does not say where Heed saw the blocks (no \"desks\": written by an older "

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "app/command.h"
 #include "app/command_list.h"
@@ -30,10 +32,13 @@ namespace fs = std::filesystem;
 // names them, so readers need no scenario to find the streams.
 constexpr const char* kCameraFolders[2] = {"left", "right"};
 constexpr int kProgressEveryFrames = 100;
+// Motion JPEG quality of --video: high enough that the recording adds little
+// to what the scenario's own imaging (compression included) put in the frame.
+constexpr int kVideoQuality = 95;
 
 void PrintUsage(FILE* out) {
   std::fprintf(out,
-               "usage: heed simulate [SCENARIO] --out DIR [--frames N] [--overwrite]\n\n"
+               "usage: heed simulate [SCENARIO] --out DIR [--frames N] [--video] [--overwrite]\n\n"
                "Renders the scenario's demonstration as its two cameras record it:\n"
                "  DIR/left/000000.png ...   camera 0\n"
                "  DIR/right/000000.png ...  camera 1\n"
@@ -45,9 +50,14 @@ void PrintUsage(FILE* out) {
                "               when complete\n"
                "  --frames N   render only the first N frames (default: the whole\n"
                "               demonstration)\n"
+               "  --video      write each camera as one video instead, DIR/left.avi and\n"
+               "               DIR/right.avi (Motion JPEG at quality %d, the scenario's\n"
+               "               frame rate; a dropped frame repeats the one before, as a\n"
+               "               constant-rate recording does, and times.csv marks it), for\n"
+               "               `heed recognize video:DIR/left.avi,DIR/right.avi`\n"
                "  --overwrite  replace DIR if it exists and is not empty\n"
                "  --help       this text\n",
-               DefaultScenarioPath().c_str());
+               DefaultScenarioPath().c_str(), kVideoQuality);
 }
 
 struct SimulateArgs {
@@ -55,6 +65,7 @@ struct SimulateArgs {
   std::string out_dir;
   int frames = -1;  // -1: all
   bool overwrite = false;
+  bool video = false;
   bool help = false;
 };
 
@@ -82,6 +93,8 @@ std::string ParseArgs(const std::vector<std::string>& args, SimulateArgs* out) {
       }
     } else if (a == "--overwrite") {
       out->overwrite = true;
+    } else if (a == "--video") {
+      out->video = true;
     } else if (!a.empty() && a[0] == '-') {
       return "unknown option '" + a + "'";
     } else if (out->scenario_path.empty()) {
@@ -146,7 +159,9 @@ int RunSimulate(const std::vector<std::string>& argv) {
   // DIR never holds a half-written demonstration.
   const fs::path partial = fs::path(out_dir.string() + ".partial-" + std::to_string(::getpid()));
   fs::remove_all(partial, ec);
+  fs::create_directories(partial, ec);
   for (const char* folder : kCameraFolders) {
+    if (args.video) break;
     fs::create_directories(partial / folder, ec);
     if (ec) {
       std::fprintf(stderr, "heed simulate: cannot create %s: %s\n", (partial / folder).c_str(),
@@ -175,10 +190,28 @@ int RunSimulate(const std::vector<std::string>& argv) {
     if (times == nullptr) return fail("cannot write " + times_path.string());
     std::fprintf(times, "frame,t_left_s,t_right_s,left_dropped,right_dropped\n");
     int dropped = 0;
+    std::array<cv::VideoWriter, 2> video;
+    std::array<cv::Mat, 2> last_image;
     for (int frame = 0; frame < frames; ++frame) {
       const WebcamFrame taken = rig.Render(frame);
       for (int camera = 0; camera < 2; ++camera) {
-        if (taken.dropped[static_cast<size_t>(camera)]) {
+        const size_t c = static_cast<size_t>(camera);
+        if (args.video) {
+          const cv::Mat& image = taken.dropped[c] && !last_image[c].empty() ? last_image[c] : taken.image[c];
+          if (taken.dropped[c]) ++dropped;
+          if (!image.empty()) last_image[c] = image;
+          if (image.empty()) continue;
+          const std::string path = (partial / (std::string(kCameraFolders[camera]) + ".avi")).string();
+          if (!video[c].isOpened() &&
+              !video[c].open(path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                             scenario.fps, image.size(), {cv::VIDEOWRITER_PROP_QUALITY, kVideoQuality})) {
+            std::fclose(times);
+            return fail("cannot write " + path + " (OpenCV's Motion JPEG writer)");
+          }
+          video[c].write(image);
+          continue;
+        }
+        if (taken.dropped[c]) {
           ++dropped;
           continue;
         }
@@ -194,6 +227,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "heed simulate: frame %d / %d\n", frame + 1, frames);
       }
     }
+    for (auto& v : video) v.release();
     if (std::fclose(times) != 0) return fail("cannot write " + times_path.string());
     if (dropped > 0) std::fprintf(stderr, "heed simulate: %d camera frames dropped (drop_rate)\n", dropped);
     // The truth covers exactly the frames written.

@@ -1,6 +1,8 @@
 #include "engine/io/capture_source.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "engine/core/options_check.h"
@@ -106,18 +108,60 @@ VideoFileSource::VideoFileSource(const std::string& left_path, const std::string
     status_.message += " (not a video the installed OpenCV backends can decode)";
     return;
   }
+  std::array<double, 2> rate{};
+  for (int c = 0; c < 2; ++c) {
+    rate[c] = capture_[c].get(cv::CAP_PROP_FPS);
+    if (!(rate[c] > 0) || !std::isfinite(rate[c])) rate[c] = 0;
+  }
+  // One file at another rate is another recording, not the same desk seen
+  // twice: frame i of one is not frame i of the other. 1 % allows the
+  // 29.97 of a camera beside the 30 of its container's rounding.
+  if (rate[0] > 0 && rate[1] > 0 && std::abs(rate[0] - rate[1]) > 0.01 * std::max(rate[0], rate[1])) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": %.3g frames/s while %s is at %.3g frames/s", rate[1],
+                  label_[0].c_str(), rate[0]);
+    status_ = {SourceState::kError, label_[1] + text + " (both must be recorded at one rate)"};
+    return;
+  }
   const double n0 = capture_[0].get(cv::CAP_PROP_FRAME_COUNT);
   const double n1 = capture_[1].get(cv::CAP_PROP_FRAME_COUNT);
-  if (n0 > 0 && n1 > 0) frame_count_ = static_cast<int>(std::min(n0, n1));
+  if (n0 > 0 && n1 > 0) {
+    frame_count_ = static_cast<int>(std::min(n0, n1));
+    if (n0 != n1) {
+      const int shorter = n0 < n1 ? 0 : 1;
+      warnings_.push_back(label_[shorter] + " has " + std::to_string(static_cast<long>(std::min(n0, n1))) +
+                          " frames and " + label_[1 - shorter] + " " +
+                          std::to_string(static_cast<long>(std::max(n0, n1))) +
+                          ": the demonstration is read up to the shorter one's end");
+    }
+  }
   if (fps_ <= 0) fps_ = 30;
 }
 
+double RecordedFrameTime(double pos_ms, int index, double fps, double previous_s, bool* fell_back) {
+  const double t = pos_ms / 1000.0;
+  if (index > 0 && (!(t > previous_s) || !std::isfinite(t))) {
+    *fell_back = true;
+    return index / fps;
+  }
+  return index == 0 && !std::isfinite(t) ? 0.0 : t;
+}
+
 double VideoFileSource::GrabTime(int c) {
-  // POS_MSEC is the time of the frame just grabbed; a file without
-  // timestamps reports 0 for every frame, so fall back to the nominal rate.
-  const double ms = capture_[c].get(cv::CAP_PROP_POS_MSEC);
-  if (next_index_ > 0 && !(ms > 0)) return next_index_ / fps_;
-  return ms / 1000.0;
+  // POS_MSEC is the time of the frame just grabbed.
+  bool fell_back = untimed_[c];
+  const double t = untimed_[c] ? next_index_ / fps_
+                               : RecordedFrameTime(capture_[c].get(cv::CAP_PROP_POS_MSEC), next_index_, fps_,
+                                                   last_time_s_[c], &fell_back);
+  if (fell_back && !untimed_[c]) {
+    untimed_[c] = true;
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.3g", fps_);
+    warnings_.push_back(label_[c] + ": no timestamp for frame " + std::to_string(next_index_) +
+                        "; its frames are taken at the nominal " + rate + " frames/s from there on");
+  }
+  last_time_s_[c] = t;
+  return t;
 }
 
 SourceStatus VideoFileSource::SideStopped(int c, const std::string& what) const {

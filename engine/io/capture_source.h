@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include <opencv2/videoio.hpp>
 
@@ -53,20 +54,34 @@ class CapturePairSource : public FrameSource {
   std::array<int, 2> missing_frames_{0, 0};
 };
 
+// The capture time of frame `index` of a recorded file from the time its
+// container gives (`pos_ms`, CAP_PROP_POS_MSEC): a file without timestamps
+// gives 0 (or no later time than the frame before, `previous_s`) for every
+// frame after the first, and then the frame is taken at index / fps and
+// *fell_back is set.
+double RecordedFrameTime(double pos_ms, int index, double fps, double previous_s, bool* fell_back);
+
 // Two recorded video files (any container/codec the installed OpenCV
 // backends decode). Capture times come from each file's own timestamps
-// (CAP_PROP_POS_MSEC) and fall back to index / fps when a file has none.
-// One file ending before the other is an error naming that file and the
-// frame it lacks (the recordings disagree), not a clean end.
+// (CAP_PROP_POS_MSEC) and fall back to index / fps when a file has none,
+// with a warning naming the file. Two files at different frame rates are
+// refused when opened (a pair read in lock step would drift apart); two of
+// different lengths are warned about when opened, and the shorter one ending
+// is an error naming that file and the frame it lacks (the recordings
+// disagree), not a clean end.
 class VideoFileSource : public CapturePairSource {
  public:
   VideoFileSource(const std::string& left_path, const std::string& right_path);
   int frame_count() const override { return frame_count_; }
+  std::vector<std::string> warnings() const override { return warnings_; }
 
  private:
   double GrabTime(int c) override;
   SourceStatus SideStopped(int c, const std::string& what) const override;
   int frame_count_ = -1;
+  std::array<double, 2> last_time_s_{0, 0};
+  std::array<bool, 2> untimed_{false, false};
+  std::vector<std::string> warnings_;
 };
 
 struct CameraSourceOptions {

@@ -140,6 +140,11 @@ RecognitionRead ParseRecognitionJson(const std::string& text, const std::string&
                   "expected an array of recognised actions (the output of `heed recognize --json`)");
   }
   RecognitionRead out;
+  if (j.contains("ended_early")) {
+    if (!j["ended_early"].is_string())
+      return Refuse(source, "ended_early", "expected the reason the source failed (a string)");
+    out.ended_early = j["ended_early"].get<std::string>();
+  }
   const Json& actions = j["actions"];
   for (size_t i = 0; i < actions.size(); ++i) {
     const std::string at = At("actions", i);

@@ -58,6 +58,9 @@ struct RecognitionRead {
   // "desks"; empty in a recognition written without them).
   PerceivedDesk start_desk = {};
   PerceivedDesk end_desk = {};
+  // Why the source failed before the demonstration's end ("ended_early",
+  // `heed recognize` over a file cut short); empty for a whole one.
+  std::string ended_early = {};
 };
 RecognitionRead ParseRecognitionJson(const std::string& text, const std::string& source);
 

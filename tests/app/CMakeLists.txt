@@ -30,3 +30,10 @@ set_tests_properties(heed_eval_merge_refuses_number_beyond_double PROPERTIES
 add_test(NAME heed_consensus_cli
   COMMAND ${CMAKE_COMMAND} -DHEED=$<TARGET_FILE:heed> -DDATA=${CMAKE_SOURCE_DIR}/tests/data/robot
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consensus_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/consensus_cli.cmake)
+# `heed simulate --video` and `heed recognize video:L,R`, with one file cut
+# short (issue 25: a video that ends early is named, what was recognised
+# up to there is kept).
+add_test(NAME heed_video_source_cli
+  COMMAND ${CMAKE_COMMAND} -DHEED=$<TARGET_FILE:heed> -DSCENARIO=${CMAKE_SOURCE_DIR}/resources/scenarios/task1-example.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/video_source_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/video_source_cli.cmake)
+set_tests_properties(heed_video_source_cli PROPERTIES TIMEOUT 900)

@@ -31,9 +31,9 @@ cv::Mat Numbered(int i) {
 }
 
 // A tiny MJPG .avi of `frames` frames (Debian's OpenCV writes this).
-std::string WriteVideo(const std::string& name, int frames) {
+std::string WriteVideo(const std::string& name, int frames, double fps = 30) {
   const std::string path = TempPath(name);
-  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(128, 96));
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(128, 96));
   EXPECT_TRUE(writer.isOpened()) << "cannot write " << path;
   for (int i = 0; i < frames; ++i) writer.write(Numbered(i));
   return path;
@@ -55,6 +55,7 @@ TEST(VideoFileSource, ReadsPairsWithTimestampsUntilACleanEnd) {
   }
   EXPECT_EQ(n, 5);
   EXPECT_TRUE(source.status().ended()) << source.status().message;
+  EXPECT_TRUE(source.warnings().empty()) << source.warnings()[0];
 }
 
 TEST(VideoFileSource, OneSideEndingEarlyIsAnErrorNamingTheFileAndTheFrame) {
@@ -80,6 +81,47 @@ TEST(VideoFileSource, OneSideEndingEarlyIsAnErrorNamingTheFileAndTheFrame) {
             std::string::npos)
       << other.status().message;
   for (const char* name : {"short.avi", "long.avi", "short2.avi", "long2.avi"}) fs::remove(TempPath(name));
+}
+
+TEST(VideoFileSource, TwoFilesAtDifferentFrameRatesAreRefusedNamingBoth) {
+  const std::string left = WriteVideo("rate30.avi", 4, 30);
+  const std::string right = WriteVideo("rate15.avi", 4, 15);
+  VideoFileSource source(left, right);
+  ASSERT_TRUE(source.status().failed());
+  EXPECT_EQ(source.status().message, "right video " + right + ": 15 frames/s while left video " + left +
+                                         " is at 30 frames/s (both must be recorded at one rate)");
+  StereoFrame frame;
+  EXPECT_FALSE(source.Next(&frame));
+  for (const char* name : {"rate30.avi", "rate15.avi"}) fs::remove(TempPath(name));
+}
+
+TEST(VideoFileSource, TwoFilesOfDifferentLengthsAreNamedWhenOpened) {
+  const std::string left = WriteVideo("len6.avi", 6);
+  const std::string right = WriteVideo("len4.avi", 4);
+  VideoFileSource source(left, right);
+  ASSERT_TRUE(source.status().streaming()) << source.status().message;
+  ASSERT_EQ(source.warnings().size(), 1u);
+  EXPECT_EQ(source.warnings()[0], "right video " + right + " has 4 frames and left video " + left +
+                                      " 6: the demonstration is read up to the shorter one's end");
+  EXPECT_EQ(source.frame_count(), 4);
+  // Equal lengths say nothing.
+  VideoFileSource same(WriteVideo("len4b.avi", 4), right);
+  EXPECT_TRUE(same.warnings().empty());
+  for (const char* name : {"len6.avi", "len4.avi", "len4b.avi"}) fs::remove(TempPath(name));
+}
+
+TEST(RecordedFrameTime, AFileWithoutTimestampsIsTakenAtTheNominalRate) {
+  bool fell_back = false;
+  // Timed frames keep the container's time.
+  EXPECT_DOUBLE_EQ(RecordedFrameTime(0, 0, 30, 0, &fell_back), 0.0);
+  EXPECT_DOUBLE_EQ(RecordedFrameTime(40, 1, 25, 0, &fell_back), 0.04);
+  EXPECT_FALSE(fell_back);
+  // No time after the first frame (0, or no later than the one before).
+  EXPECT_DOUBLE_EQ(RecordedFrameTime(0, 3, 30, 0, &fell_back), 0.1);
+  EXPECT_TRUE(fell_back);
+  fell_back = false;
+  EXPECT_DOUBLE_EQ(RecordedFrameTime(40, 2, 25, 0.04, &fell_back), 0.08);
+  EXPECT_TRUE(fell_back);
 }
 
 TEST(VideoFileSource, BothSidesEndingTogetherIsACleanEnd) {
