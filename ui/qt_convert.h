@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <QImage>
 #include <QPointF>
+#include <QRect>
 #include <opencv2/core.hpp>
 
 namespace heed::ui {
@@ -26,6 +27,16 @@ QImage MatToQImage(const cv::Mat& image, std::string* error = nullptr);
 // image untouched. Premultiplied ARGB. A null QImage (and `error`) for an
 // empty or non-float map.
 QImage SaliencyToOverlay(const cv::Mat& saliency, double opacity, std::string* error = nullptr);
+
+// The part of SaliencyToOverlay's overlay that shows anything: the same
+// pixels over the bounding box of the map's non-zero values, two pixels
+// wider on each side where the map allows (transparent, so the part drawn
+// scaled blends at its edges as the whole overlay does), and in `*region`
+// where that box lies in the map. Motion covers a small part of the view,
+// so this is what a view draws. A still scene: a null QImage and an empty
+// region; a bad map: the same, and `error` as SaliencyToOverlay says it.
+QImage SaliencyOverlayPart(const cv::Mat& saliency, double opacity, QRect* region,
+                           std::string* error = nullptr);
 
 // A QImage as an 8-bit BGR cv::Mat (deep copy): for headless output and
 // tests that read back what was painted. Empty for a null image.

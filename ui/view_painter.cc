@@ -393,8 +393,16 @@ void PaintCameraView(QPainter* painter, const QRect& target, const FrameResult& 
                                     : QString::fromStdString(error));
   }
   if (style.show_saliency && !frame.saliency[camera].empty()) {
-    const QImage overlay = SaliencyToOverlay(frame.saliency[camera], style.saliency_opacity);
-    if (!overlay.isNull()) painter->drawImage(fit, overlay);
+    // Only the part with motion: the rest of the overlay is transparent.
+    const cv::Mat& saliency = frame.saliency[camera];
+    QRect part;
+    const QImage overlay = SaliencyOverlayPart(saliency, style.saliency_opacity, &part);
+    if (!overlay.isNull()) {
+      const double sx = fit.width() / saliency.cols, sy = fit.height() / saliency.rows;
+      painter->drawImage(QRectF(fit.left() + part.x() * sx, fit.top() + part.y() * sy, part.width() * sx,
+                                part.height() * sy),
+                         overlay);
+    }
   }
   std::vector<BlockLook> blocks;
   if (style.show_blocks) {

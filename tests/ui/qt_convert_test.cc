@@ -52,6 +52,53 @@ TEST(SaliencyToOverlay, AlphaFollowsSaliencyUpToOpacity) {
   EXPECT_NE(error.find("CV_32F"), std::string::npos) << error;
 }
 
+// A camera image comes out as 32-bit RGB, the format Qt scales on its fast
+// paths (the views draw every image scaled).
+TEST(MatToQImage, ColourImagesAre32BitRgb) {
+  const QImage q = MatToQImage(cv::Mat(3, 5, CV_8UC3, cv::Scalar(1, 2, 3)));
+#if Q_BYTE_ORDER == Q_LITTLE_ENDIAN
+  EXPECT_EQ(q.format(), QImage::Format_RGB32);
+#endif
+  EXPECT_EQ(QColor(q.pixel(4, 2)), QColor(3, 2, 1));
+}
+
+// The part of the overlay with motion is the whole overlay's pixels there,
+// with two transparent pixels around the motion where the map has them.
+TEST(SaliencyOverlayPart, IsTheWholeOverlayWhereThereIsMotion) {
+  cv::Mat saliency(40, 60, CV_32F, cv::Scalar(0));
+  saliency(cv::Rect(20, 10, 6, 4)).setTo(0.7f);
+  saliency.at<float>(15, 30) = 0.2f;
+  const QImage whole = SaliencyToOverlay(saliency, 0.6);
+  QRect region;
+  const QImage part = SaliencyOverlayPart(saliency, 0.6, &region);
+  ASSERT_FALSE(part.isNull());
+  EXPECT_EQ(region, QRect(18, 8, 15, 10));  // x 20..30, y 10..15, and 2 px around
+  ASSERT_EQ(part.size(), region.size());
+  EXPECT_EQ(part, whole.copy(region));
+  // Nothing outside it shows.
+  for (int y = 0; y < whole.height(); ++y) {
+    for (int x = 0; x < whole.width(); ++x) {
+      if (!region.contains(x, y)) {
+        ASSERT_EQ(qAlpha(whole.pixel(x, y)), 0) << x << "," << y;
+      }
+    }
+  }
+  // At the map's edge the margin stops there.
+  saliency.setTo(0);
+  saliency.at<float>(0, 59) = 1.0f;
+  ASSERT_FALSE(SaliencyOverlayPart(saliency, 0.6, &region).isNull());
+  EXPECT_EQ(region, QRect(57, 0, 3, 3));
+}
+
+TEST(SaliencyOverlayPart, AStillSceneHasNoneAndABadMapSaysWhy) {
+  QRect region(1, 2, 3, 4);
+  EXPECT_TRUE(SaliencyOverlayPart(cv::Mat(8, 8, CV_32F, cv::Scalar(0)), 0.6, &region).isNull());
+  EXPECT_TRUE(region.isEmpty());
+  std::string error;
+  EXPECT_TRUE(SaliencyOverlayPart(cv::Mat(2, 2, CV_8U, cv::Scalar(1)), 0.5, &region, &error).isNull());
+  EXPECT_NE(error.find("CV_32F"), std::string::npos) << error;
+}
+
 TEST(QImageToBgrMat, RoundTrip) {
   cv::Mat image(3, 5, CV_8UC3, cv::Scalar(1, 2, 3));
   image.at<cv::Vec3b>(2, 4) = cv::Vec3b(200, 100, 50);
