@@ -13,6 +13,10 @@ namespace {
 double Distance(const QRectF& a, const QRectF& b) {
   const double dx = std::max({0.0, b.left() - a.right(), a.left() - b.right()});
   const double dy = std::max({0.0, b.top() - a.bottom(), a.top() - b.bottom()});
+  // hypot is exact but slow; side by side or one over the other (most
+  // candidates) the gap is the other one alone, as hypot gives it.
+  if (dx == 0) return dy;
+  if (dy == 0) return dx;
   return std::hypot(dx, dy);
 }
 
@@ -38,12 +42,42 @@ bool SegmentCrosses(const QLineF& segment, const QRectF& r) {
 struct Candidate {
   QRectF box;
   double cost = 0;
+  int index = 0;  // generation order: equal costs are tried in it
 };
 
-// Every box of `size` on a step grid within `reach` of `target`, the
-// cheapest first: touching the target beats a leader line, above it beats
-// its sides, which beat below it (the label reads like a caption over the
-// block, as the camera views always drew it).
+// The candidates of Around, handed out cheapest first as they are asked
+// for: most labels take the first or one of the first few, so the whole
+// list is ordered (a heap, not a sort) only for a label that fits nowhere
+// near its block. The order is that of a stable sort by cost.
+class CandidateOrder {
+ public:
+  explicit CandidateOrder(std::vector<Candidate> candidates) : heap_(std::move(candidates)) {
+    std::make_heap(heap_.begin(), heap_.end(), Later);
+  }
+  // The i-th cheapest (i counts from 0, asked in any order); null past the end.
+  const Candidate* At(size_t i) {
+    while (sorted_.size() <= i && !heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), Later);
+      sorted_.push_back(heap_.back());
+      heap_.pop_back();
+    }
+    return i < sorted_.size() ? &sorted_[i] : nullptr;
+  }
+
+ private:
+  // The heap's order: the top is the cheapest, the earliest among equals.
+  static bool Later(const Candidate& a, const Candidate& b) {
+    return a.cost != b.cost ? a.cost > b.cost : a.index > b.index;
+  }
+  std::vector<Candidate> heap_;
+  std::vector<Candidate> sorted_;
+};
+
+// Every box of `size` on a step grid within `reach` of `target`, in
+// generation order (CandidateOrder hands them out cheapest first):
+// touching the target beats a leader line, above it beats its sides, which
+// beat below it (the label reads like a caption over the block, as the
+// camera views always drew it).
 std::vector<Candidate> Around(const QRectF& target, const QSizeF& size, double reach, double step) {
   std::vector<Candidate> out;
   const double w = size.width(), h = size.height();
@@ -71,11 +105,9 @@ std::vector<Candidate> Around(const QRectF& target, const QSizeF& size, double r
         side = step;
       }
       const double off_centre = std::abs(box.center().x() - target.center().x());
-      out.push_back({box, d + side + 0.05 * off_centre});
+      out.push_back({box, d + side + 0.05 * off_centre, static_cast<int>(out.size())});
     }
   }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
   return out;
 }
 
@@ -156,13 +188,23 @@ std::vector<PlacedLabel> LayoutLabels(const std::vector<LabelRequest>& labels,
 
     bool done = false;
     for (int t = 0; t < static_cast<int>(label.sizes.size()) && !done; ++t) {
-      const std::vector<Candidate> candidates =
-          Around(target, label.sizes[t], options.reach_px, options.step_px);
+      // Around's cheapest candidate, centred just above the block, is where
+      // most labels go: tried before the others are made.
+      const QSizeF& size = label.sizes[t];
+      const QRectF above(target.center().x() - size.width() / 2, target.top() - size.height(), size.width(),
+                         size.height());
+      QLineF above_leader;
+      if (fits(above, true, &above_leader)) {
+        take(t, above, above_leader);
+        done = true;
+        break;
+      }
+      CandidateOrder candidates(Around(target, size, options.reach_px, options.step_px));
       for (bool clear_of_blocks : {true, false}) {
-        for (const Candidate& c : candidates) {
+        for (size_t k = 0; const Candidate* c = candidates.At(k); ++k) {
           QLineF leader;
-          if (fits(c.box, clear_of_blocks, &leader)) {
-            take(t, c.box, leader);
+          if (fits(c->box, clear_of_blocks, &leader)) {
+            take(t, c->box, leader);
             done = true;
             break;
           }
@@ -176,10 +218,11 @@ std::vector<PlacedLabel> LayoutLabels(const std::vector<LabelRequest>& labels,
     const int t = static_cast<int>(label.sizes.size()) - 1;
     const QSizeF size = label.sizes[t];
     const double reach = std::hypot(bounds.width(), bounds.height());
-    for (const Candidate& c : Around(target, size, reach, options.step_px)) {
+    CandidateOrder anywhere(Around(target, size, reach, options.step_px));
+    for (size_t k = 0; const Candidate* c = anywhere.At(k); ++k) {
       QLineF leader;
-      if (fits(c.box, false, &leader)) {
-        take(t, c.box, leader);
+      if (fits(c->box, false, &leader)) {
+        take(t, c->box, leader);
         break;
       }
     }
