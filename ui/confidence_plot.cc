@@ -1,7 +1,6 @@
 #include "ui/confidence_plot.h"
 
 #include <algorithm>
-#include <set>
 #include <stdexcept>
 
 #include <qcustomplot.h>
@@ -223,9 +222,8 @@ int ConfidencePlot::last_frame() const {
 
 double ConfidencePlot::ValueAt(const std::string& model, int frame) const {
   if (frames_.empty() || frame < first_ || frame > last_frame()) return 0;
-  const auto& values = frames_[frame - first_].confidence;
-  const auto it = values.find(model);
-  return it == values.end() ? 0 : it->second;
+  const auto it = series_.find(model);
+  return it == series_.end() ? 0 : it->second.values[frame - first_];
 }
 
 std::vector<std::string> ConfidencePlot::LegendModels() const {
@@ -238,17 +236,35 @@ void ConfidencePlot::Put(int frame, const std::map<std::string, double>& confide
   if (frame < 0) return;
   if (frames_.empty()) first_ = frame;
   if (frame < first_) return;  // older than the history kept
-  while (first_ + static_cast<int>(frames_.size()) <= frame) frames_.emplace_back();
-  FrameValues& values = frames_[frame - first_];
+  while (first_ + static_cast<int>(frames_.size()) <= frame) {
+    frames_.emplace_back();
+    for (auto& [name, series] : series_) series.values.push_back(0);
+  }
+  const size_t index = static_cast<size_t>(frame - first_);
+  FrameValues& values = frames_[index];
   if (values.confirmed && !confirmed) return;  // the lagged decision stands
+  for (const auto& [name, value] : values.confidence) {
+    Series& series = series_[name];
+    series.values[index] = 0;
+    --series.nonzero;
+  }
   values.confidence.clear();
   for (const auto& [name, value] : confidence) {
-    if (value != 0) values.confidence.emplace(name, value);
+    if (value == 0) continue;
+    values.confidence.emplace(name, value);
+    Series& series = series_[name];
+    if (series.values.empty()) series.values.assign(frames_.size(), 0.0);
+    series.values[index] = value;
+    ++series.nonzero;
   }
   values.confirmed = confirmed;
   if (confirmed) last_confirmed_ = std::max(last_confirmed_, frame);
   while (static_cast<int>(frames_.size()) > options_.history_frames) {
     frames_.pop_front();
+    for (auto& [name, series] : series_) {
+      if (series.values.front() != 0) --series.nonzero;
+      series.values.pop_front();
+    }
     ++first_;
   }
 }
@@ -279,7 +295,7 @@ void ConfidencePlot::SetCursorFrame(int frame) {
       plot_->xAxis->setRange(frame - range.size() / 2, frame + range.size() / 2);
     }
   }
-  plot_->replot(QCustomPlot::rpQueuedReplot);
+  ScheduleReplot();
 }
 
 void ConfidencePlot::Follow() {
@@ -289,9 +305,17 @@ void ConfidencePlot::Follow() {
 
 void ConfidencePlot::Clear() {
   frames_.clear();
+  series_.clear();
   first_ = 0;
   last_confirmed_ = -1;
   actions_.clear();
+  for (QCPAbstractItem* item : labels_) plot_->removeItem(item);
+  labels_.clear();
+  peak_labels_.clear();
+  label_boxes_.clear();
+  marks_.clear();
+  for (QCPGraph* g : {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_})
+    g->data()->clear();
   for (const auto& [name, graph] : graphs_) plot_->removeGraph(graph);
   graphs_.clear();
   colors_.clear();
@@ -374,7 +398,7 @@ void ConfidencePlot::SetHover(int frame) {
     hover_line_->point2->setCoords(frame, 1);
   }
   UpdateReadout();
-  plot_->replot(QCustomPlot::rpQueuedReplot);
+  ScheduleReplot();
 }
 
 QString ConfidencePlot::readout() const {
@@ -409,9 +433,15 @@ void ConfidencePlot::UpdateReadout() {
 
 void ConfidencePlot::ScheduleFlush() {
   dirty_ = true;
+  ScheduleReplot();
+}
+
+void ConfidencePlot::ScheduleReplot() {
+  replot_pending_ = true;
   if (flush_scheduled_) return;
   flush_scheduled_ = true;
-  // One redraw per event loop turn, however many frames arrived in it.
+  // One redraw per event loop turn, however many frames, actions and
+  // cursor moves arrived in it.
   QTimer::singleShot(0, this, [this] {
     if (flush_scheduled_) Flush();
   });
@@ -419,16 +449,21 @@ void ConfidencePlot::ScheduleFlush() {
 
 void ConfidencePlot::Flush() {
   flush_scheduled_ = false;
+  replot_pending_ = false;
   if (dirty_) Rebuild();
   plot_->replot();
 }
 
 bool ConfidencePlot::eventFilter(QObject* watched, QEvent* event) {
-  // A grab() or render() (headless screenshots) paints without an event
-  // loop turn: bring the buffers up to date first. replot's queued refresh
-  // only redraws the buffers here; this paint then shows them.
-  if (watched == plot_ && event->type() == QEvent::Paint && dirty_) {
-    Rebuild();
+  // A paint before the event loop's turn (a window repainted at once, a
+  // grab() or render() for headless screenshots): the pending changes are
+  // drawn into the buffers first and the scheduled flush has nothing left
+  // to do. replot's queued refresh only redraws the buffers here; this
+  // paint then shows them.
+  if (watched == plot_ && event->type() == QEvent::Paint && (dirty_ || replot_pending_)) {
+    flush_scheduled_ = false;
+    replot_pending_ = false;
+    if (dirty_) Rebuild();
     plot_->replot(QCustomPlot::rpQueuedRefresh);
   }
   return QWidget::eventFilter(watched, event);
@@ -447,24 +482,20 @@ void ConfidencePlot::Rebuild() {
   dirty_ = false;
   // The models with a non-zero confidence somewhere in the history: only
   // they get a line and a legend entry.
-  std::set<std::string> models;
-  double top = 0;
-  for (const auto& values : frames_) {
-    for (const auto& [name, value] : values.confidence) {
-      models.insert(name);
-      top = std::max(top, value);
-    }
+  for (auto it = series_.begin(); it != series_.end();) {
+    it = it->second.nonzero > 0 ? std::next(it) : series_.erase(it);
   }
   for (auto it = graphs_.begin(); it != graphs_.end();) {
-    if (models.count(it->first) == 0) {
+    if (series_.count(it->first) == 0) {
       plot_->removeGraph(it->second);
       it = graphs_.erase(it);
     } else {
       ++it;
     }
   }
+  double top = 0;
   const int n = static_cast<int>(frames_.size());
-  for (const std::string& name : models) {
+  for (const auto& [name, series] : series_) {
     QCPGraph*& graph = graphs_[name];
     if (graph == nullptr) {
       graph = plot_->addGraph();
@@ -474,15 +505,16 @@ void ConfidencePlot::Rebuild() {
     // Zeros only where a run of zeros starts or ends: the line is the same
     // and the long flat stretches between actions cost nothing to draw.
     QVector<double> keys, values;
-    auto value = [&](int i) { return ValueAt(name, first_ + i); };
+    const std::deque<double>& value = series.values;
     double previous = 0;
     for (int i = 0; i < n; ++i) {
-      const double v = value(i);
-      const double next = i + 1 < n ? value(i + 1) : 0;
+      const double v = value[i];
+      const double next = i + 1 < n ? value[i + 1] : 0;
       if (v != 0 || previous != 0 || next != 0 || i == 0 || i == n - 1) {
         keys.push_back(first_ + i);
         values.push_back(Drawn(v));
       }
+      top = std::max(top, v);
       previous = v;
     }
     graph->setData(keys, values, true);
@@ -514,17 +546,9 @@ void ConfidencePlot::Rebuild() {
 }
 
 void ConfidencePlot::RebuildMarks() {
-  for (QCPAbstractItem* item : labels_) plot_->removeItem(item);
-  labels_.clear();
-  peak_labels_.clear();
-  label_boxes_.clear();
-  marks_.clear();
-  if (frames_.empty()) {
-    for (QCPGraph* g : {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_})
-      g->data()->clear();
-    return;
-  }
+  std::vector<ActionMark> marks;
   for (const LiveAction& live : actions_) {
+    if (frames_.empty()) break;
     const RecognizedAction& a = live.action;
     ActionMark mark;
     mark.label = a.ToString();
@@ -556,8 +580,24 @@ void ConfidencePlot::RebuildMarks() {
       }
     }
     if (mark.frame < first_ || mark.frame > last_frame()) continue;  // outside the history kept
-    marks_.push_back(mark);
+    marks.push_back(mark);
   }
+  // The same marks as drawn now (most frames move no peak): their items and
+  // markers stay; LayoutPeakLabels places them again at the replot.
+  const auto same = [](const ActionMark& a, const ActionMark& b) {
+    return a.label == b.label && a.frame == b.frame && a.confidence == b.confidence && a.status == b.status &&
+           a.implied == b.implied && a.pending == b.pending;
+  };
+  if (marks_log_scale_ == log_scale_ && marks.size() == marks_.size() &&
+      std::equal(marks.begin(), marks.end(), marks_.begin(), same)) {
+    return;
+  }
+  for (QCPAbstractItem* item : labels_) plot_->removeItem(item);
+  labels_.clear();
+  peak_labels_.clear();
+  label_boxes_.clear();
+  marks_ = std::move(marks);
+  marks_log_scale_ = log_scale_;
 
   QVector<double> xs[4], ys[4];
   QCPGraph* graphs[4] = {confirmed_marks_, provisional_marks_, implied_marks_, pending_marks_};
@@ -588,6 +628,8 @@ void ConfidencePlot::RebuildMarks() {
     label->setClipToAxisRect(true);
     label->setText(text);
     label->setFont(PlotFont(10, kind == 0));
+    const QFontMetricsF metrics(label->font());
+    peak.size = QSizeF(metrics.horizontalAdvance(text) + 4, metrics.height());
     const QColor color = mark.implied ? QColor(106, 27, 154)
                          : kind == 3  ? QColor(140, 140, 140)
                                       : ColorOf(mark.label).darker(130);
@@ -644,8 +686,7 @@ void ConfidencePlot::LayoutPeakLabels() {
       peak.leader->setVisible(false);
       continue;  // out of view: clipped anyway
     }
-    const QFontMetricsF metrics(peak.text->font());
-    const double w = metrics.horizontalAdvance(peak.text->text()) + 4, h = metrics.height();
+    const double w = peak.size.width(), h = peak.size.height();
     // (dx, dy): the label's bottom centre from the marker.
     std::vector<QPointF> offsets;
     for (int line = 0; line < 6; ++line) {

@@ -143,7 +143,12 @@ class ConfidencePlot : public QWidget {
     bool confirmed = false;
   };
   void Put(int frame, const std::map<std::string, double>& confidence, bool confirmed);
+  // The data changed: rebuild the curves and marks, and replot, once at
+  // the next event loop turn (or at the next paint, if that comes first).
   void ScheduleFlush();
+  // Only what is drawn over the curves changed (the cursor, the hover
+  // line): replot once, as ScheduleFlush does, without a rebuild.
+  void ScheduleReplot();
   void Rebuild();
   void RebuildMarks();
   // Places the peak labels in pixels, once the plot's layout is known
@@ -159,6 +164,14 @@ class ConfidencePlot : public QWidget {
   ConfidencePlotOptions options_;
   QCustomPlot* plot_ = nullptr;
   std::deque<FrameValues> frames_;  // frames_[i] is frame first_ + i
+  // Each model's values over the frames held, frame by frame (zeros
+  // included), kept with frames_ by Put: the curves are rebuilt from these
+  // without a look-up per model and frame.
+  struct Series {
+    std::deque<double> values;  // values[i] is frame first_ + i
+    int nonzero = 0;            // frames with a non-zero value
+  };
+  std::map<std::string, Series> series_;
   int first_ = 0;
   int last_confirmed_ = -1;
   std::vector<LiveAction> actions_;
@@ -176,7 +189,10 @@ class ConfidencePlot : public QWidget {
     QCPAbstractItem* anchor = nullptr;  // at the mark, in plot coordinates
     QCPItemText* text = nullptr;
     QCPItemLine* leader = nullptr;
+    QSizeF size;  // the text's box in pixels (its font's metrics)
   };
+  // The marks drawn by the items above were made on the log axis (or not).
+  bool marks_log_scale_ = true;
   std::vector<PeakLabel> peak_labels_;  // one per mark
   std::vector<QRectF> label_boxes_;
   QCPItemStraightLine* cursor_ = nullptr;
@@ -190,6 +206,7 @@ class ConfidencePlot : public QWidget {
   QLabel* readout_ = nullptr;
   bool following_ = true;
   bool dirty_ = false;
+  bool replot_pending_ = false;
   bool flush_scheduled_ = false;
 };
 

@@ -8,7 +8,9 @@
 #include <QDir>
 #include <QImage>
 #include <QMouseEvent>
+#include <QPointer>
 #include <QSettings>
+#include <QTest>
 
 namespace heed::ui {
 namespace {
@@ -330,6 +332,98 @@ TEST(ConfidencePlot, HoverShowsEveryModelsValueAtThatFrame) {
   EXPECT_EQ(plot.hover_frame(), -1);
   EXPECT_TRUE(plot.readout().contains("frame 30")) << plot.readout().toStdString();
   EXPECT_TRUE(plot.readout().contains("moveUp(3) 45.0")) << plot.readout().toStdString();
+}
+
+// However many frames, actions and cursor moves come in one event loop
+// turn, the plot is drawn again once; a paint before the turn (the plot
+// repainted at once, a grab) draws the changes, and the turn then draws
+// nothing more.
+TEST(ConfidencePlot, DrawsOncePerEventLoopTurn) {
+  ConfidencePlot plot;
+  plot.resize(800, 300);
+  plot.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&plot));
+  QTest::qWait(30);  // laid out and drawn (a resize draws the plot again)
+  int replots = 0;
+  QObject::connect(plot.custom_plot(), &QCustomPlot::afterReplot, [&] { ++replots; });
+  for (int f = 0; f < 60; ++f) {
+    plot.AddFrame(LiveFrame(f, Rise(f)));
+    plot.SetCursorFrame(f);
+  }
+  plot.SetActions({MoveUp(10, 70, LiveActionStatus::kProvisional)});
+  QTest::qWait(30);
+  EXPECT_EQ(replots, 1);
+  replots = 0;
+  plot.AddFrame(LiveFrame(60, 0));
+  plot.SetCursorFrame(60);
+  plot.custom_plot()->repaint();
+  EXPECT_EQ(replots, 1);
+  QTest::qWait(30);
+  EXPECT_EQ(replots, 1);
+  EXPECT_EQ(plot.last_frame(), 60);
+}
+
+QPointer<QCPItemText> LabelItem(ConfidencePlot& plot, const QString& text) {
+  QCustomPlot* cp = plot.custom_plot();
+  for (int i = 0; i < cp->itemCount(); ++i) {
+    if (auto* item = qobject_cast<QCPItemText*>(cp->item(i)); item && item->text() == text) return item;
+  }
+  return nullptr;
+}
+
+// A new frame that moves no peak keeps the marks' items (only their
+// places are laid out again); a moved peak makes them again, at the peak.
+TEST(ConfidencePlot, MarksAreMadeAgainOnlyWhenAPeakMoves) {
+  ConfidencePlot plot;
+  plot.resize(800, 300);
+  for (int f = 0; f < 80; ++f) plot.AddFrame(LiveFrame(f, Rise(f)));
+  plot.SetActions({MoveUp(10, 70, LiveActionStatus::kConfirmed)});
+  plot.Flush();
+  const QPointer<QCPItemText> label = LabelItem(plot, "moveUp(1)");
+  ASSERT_FALSE(label.isNull());
+  for (int f = 80; f < 90; ++f) plot.AddFrame(LiveFrame(f, 0));
+  plot.Flush();
+  EXPECT_FALSE(label.isNull());
+  EXPECT_EQ(LabelItem(plot, "moveUp(1)"), label);
+  // The lagged recogniser confirms a higher value inside the action.
+  FrameResult late = LiveFrame(90, 0);
+  late.hammer.frame = 50;
+  late.hammer.confidence = {{"moveUp(1)", 75.0}};
+  plot.AddFrame(late);
+  plot.Flush();
+  EXPECT_TRUE(label.isNull());
+  EXPECT_FALSE(LabelItem(plot, "moveUp(1)").isNull());
+  ASSERT_EQ(plot.marks().size(), 1u);
+  EXPECT_DOUBLE_EQ(plot.marks()[0].frame, 50);
+  EXPECT_DOUBLE_EQ(plot.marks()[0].confidence, 75);
+}
+
+// The curves follow every change of the values: a model whose values
+// leave the history (or are all replaced by zeros) leaves the legend.
+TEST(ConfidencePlot, ACurveGoesWhenItsValuesDo) {
+  ConfidencePlotOptions options;
+  options.history_frames = 40;
+  options.view_frames = 20;
+  ConfidencePlot plot(nullptr, options);
+  for (int f = 0; f < 30; ++f) plot.AddFrame(LiveFrame(f, f == 5 ? 9.0 : 0.0));
+  FrameResult other = LiveFrame(30, 0);
+  other.hammer.frame = 12;
+  other.hammer.confidence = {{"moveLeft(2)", 4.0}};
+  plot.AddFrame(other);
+  plot.Flush();
+  EXPECT_EQ(plot.LegendModels(), (std::vector<std::string>{"moveLeft(2)", "moveUp(1)"}));
+  EXPECT_DOUBLE_EQ(plot.ValueAt("moveUp(1)", 5), 9.0);
+  // Frame 12 confirmed again without moveLeft(2); frame 5 leaves the history.
+  FrameResult again = LiveFrame(45, 0);
+  again.hammer.frame = 12;
+  again.hammer.confidence = {{"moveUp(1)", 0.0}};
+  plot.AddFrame(again);
+  plot.Flush();
+  EXPECT_EQ(plot.first_frame(), 6);
+  EXPECT_DOUBLE_EQ(plot.ValueAt("moveUp(1)", 5), 0.0);
+  EXPECT_DOUBLE_EQ(plot.ValueAt("moveLeft(2)", 12), 0.0);
+  EXPECT_TRUE(plot.LegendModels().empty());
+  EXPECT_EQ(plot.custom_plot()->legend->itemCount(), 0);
 }
 
 }  // namespace
