@@ -153,7 +153,12 @@ void Transport::Tick() {
 }
 
 void Transport::UpdateWidgets() {
-  play_->setIcon(style()->standardIcon(playing_ ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+  // Only when it changes: the style makes the icon afresh (its pixmaps
+  // loaded) at each call, and this runs for every batch of new frames.
+  if (icon_playing_ != static_cast<int>(playing_)) {
+    play_->setIcon(style()->standardIcon(playing_ ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+    icon_playing_ = playing_;
+  }
   {
     const QSignalBlocker block(slider_);
     slider_->setValue(std::max(frame_, first_));

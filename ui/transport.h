@@ -91,6 +91,8 @@ class Transport : public QWidget {
   // Fractional frames accumulated by the playback clock.
   double play_position_ = 0;
   bool playing_ = true;
+  // What the play button's icon shows: 1 playing, 0 paused, -1 none yet.
+  int icon_playing_ = -1;
   double speed_ = 1.0;
   double fps_ = 30.0;
 };
