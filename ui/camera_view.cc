@@ -22,6 +22,7 @@ QSize CameraView::sizeHint() const { return QSize(640, 480); }
 QSize CameraView::minimumSizeHint() const { return QSize(240, 180); }
 
 void CameraView::SetFrame(std::shared_ptr<const FrameResult> frame) {
+  if (frame == frame_) return;  // the frame on screen: nothing to draw again
   frame_ = std::move(frame);
   update();
 }

@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <memory>
 
 #include <QAction>
@@ -22,6 +23,7 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -234,6 +236,16 @@ void MainWindow::BuildWidgets() {
   statusBar()->addPermanentWidget(lag_label_);
   statusBar()->addPermanentWidget(session_label_);
   statusBar()->addPermanentWidget(rate_label_);
+  // The window's parts fill their own background (the window's colour,
+  // what showed behind them before), so they are opaque to Qt: a repaint of
+  // the window draws again only the widgets that changed (a view with a new
+  // frame, the bars, a label with new text), not every button, list and
+  // frame of the docks at every frame (docs/teaching-station.md,
+  // "Measurements").
+  for (QWidget* part : std::initializer_list<QWidget*>{central, review_dock_, parameters_dock_, robot_dock_,
+                                                       menuBar(), statusBar()}) {
+    part->setAutoFillBackground(true);
+  }
   status_timer_ = new QTimer(this);
   status_timer_->setInterval(500);
   connect(status_timer_, &QTimer::timeout, this, &MainWindow::UpdateStatus);
@@ -943,6 +955,13 @@ void MainWindow::ShowFrame(int frame) {
   std::shared_ptr<const FrameResult> result = runner_->At(frame);
   if (!result) return;
   shown_ = result;
+  // The transport says the frame on screen however it was chosen, and its
+  // playback goes on from it: otherwise its clock, still at an older frame,
+  // would show that one at its next tick (decoded again) in place of this.
+  if (transport_->frame() != frame) {
+    const QSignalBlocker block(transport_);
+    transport_->Seek(frame);
+  }
   // Following live cameras while processing is behind: the views (their
   // images and the saliency overlay, the UI thread's dearest drawing) at
   // most four times a second, the bars, plot and lists on every frame.
@@ -1277,7 +1296,9 @@ void MainWindow::UpdateStatus() {
     // Hidden while empty, so a window that records nothing (heed render,
     // the golden screenshots) lays its status bar out as before.
     session_label_->setVisible(!text.isEmpty());
-    session_label_->setStyleSheet(cameras.empty() && recording_problem_.isEmpty() ? "" : "color: #b00020;");
+    // Only when it changes: a style sheet set again polishes the label again.
+    const QString sheet = cameras.empty() && recording_problem_.isEmpty() ? "" : "color: #b00020;";
+    if (session_label_->styleSheet() != sheet) session_label_->setStyleSheet(sheet);
   }
   const double rate = runner_->processing_rate();
   const double mb = runner_->memory_bytes() / (1024.0 * 1024.0);

@@ -60,6 +60,8 @@ TrvBars::TrvBars(QWidget* parent, TrvBarsOptions options) : QWidget(parent), opt
   std::string error;
   if (!options_.Check(&error)) throw std::invalid_argument(error);
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
+  // paintEvent fills every pixel: nothing behind needs drawing first.
+  setAttribute(Qt::WA_OpaquePaintEvent);
 }
 
 double TrvBars::axis_max() const { return options_.axis_threshold_multiple * threshold_; }

@@ -21,7 +21,10 @@
 #include "engine/pipeline/recognition_json.h"
 #include "engine/task/review_folder.h"
 #include "engine/task/review_session.h"
+#include "ui/confidence_plot.h"
+#include "ui/parameters_panel.h"
 #include "ui/review_panel.h"
+#include "ui/transport.h"
 
 namespace heed::ui {
 namespace {
@@ -150,6 +153,64 @@ TEST(MainWindowScreenshot, ANegativeFrameOtherThanMinusOneIsRefused) {
   const Status st = RenderMainWindow(request, &image);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("frame"), std::string::npos) << st.message();
+}
+
+// A frame shown by the window's own call (not through the transport) is
+// the transport's frame too: its position says it, and its playback goes
+// on from there instead of bringing back the older frame it was at.
+TEST(MainWindowFrame, TheTransportFollowsAFrameShownDirectly) {
+  RenderRequest request;
+  request.spec = kScenarios + "task1-example.json";
+  request.frame = 30;
+  request.reviews_root = kOut + "/reviews";
+  int transport_frame = -1, on_screen = -1, cursor = -1;
+  request.before_grab = [&](MainWindow* window) {
+    window->ShowFrame(12);
+    transport_frame = window->transport()->frame();
+    on_screen = window->frame_on_screen();
+    cursor = window->findChild<ConfidencePlot*>()->cursor_frame();
+  };
+  QImage image;
+  const Status st = RenderMainWindow(request, &image);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(on_screen, 12);
+  EXPECT_EQ(cursor, 12);
+  EXPECT_EQ(transport_frame, 12);
+}
+
+// Counts the paint events a widget gets.
+struct PaintCounter : QObject {
+  int paints = 0;
+  bool eventFilter(QObject*, QEvent* event) override {
+    if (event->type() == QEvent::Paint) ++paints;
+    return false;
+  }
+};
+
+// A repaint of the window draws again what changed, not every panel: the
+// docks, the views and the rest fill their own background, so Qt keeps
+// what they showed until one of their widgets changes.
+TEST(MainWindowFrame, ARepaintDrawsOnlyWhatChanged) {
+  MainWindowOptions options;
+  options.use_settings = false;
+  options.message_boxes = false;
+  MainWindow window(options);
+  window.resize(1600, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  QTest::qWait(50);
+  PaintCounter review, parameters, transport;
+  window.review_panel()->installEventFilter(&review);
+  window.parameters_panel()->installEventFilter(&parameters);
+  window.transport()->installEventFilter(&transport);
+  for (int i = 0; i < 3; ++i) window.repaint();
+  EXPECT_EQ(review.paints, 0);
+  EXPECT_EQ(parameters.paints, 0);
+  EXPECT_EQ(transport.paints, 0);
+  window.review_panel()->update();
+  window.repaint();
+  EXPECT_EQ(review.paints, 1);
+  EXPECT_EQ(parameters.paints, 0);
 }
 
 // Runs `command` through the shell; its exit status.
