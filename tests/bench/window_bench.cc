@@ -39,8 +39,8 @@ double ThreadCpuMs() {
 }
 
 // One UI update: the new frames taken, the newest shown in every view and
-// the whole window repainted now (what a display would cost). False before
-// the first frame.
+// the whole window repainted now (what a display would cost: Qt draws
+// again every widget that changed since). False before the first frame.
 [[gnu::noinline]] bool UiUpdate(heed::ui::MainWindow* window) {
   window->PullFrames();
   const int newest = window->transport()->newest();
