@@ -24,6 +24,7 @@ bool HammerOptions::Check(std::string* error) const {
     return fail("HammerOptions.place_tie_fraction must be in (0, 1]");
   }
   if (!(place_distance_tie_m >= 0)) return fail("HammerOptions.place_distance_tie_m must be >= 0 m");
+  if (!(place_set_down_credit_m >= 0)) return fail("HammerOptions.place_set_down_credit_m must be >= 0 m");
   if (!(shake_grace_s >= 0)) return fail("HammerOptions.shake_grace_s must be >= 0 s");
   if (!(relevance_grace_s >= 0)) return fail("HammerOptions.relevance_grace_s must be >= 0 s");
   if (!(impulse_max_s >= 0)) return fail("HammerOptions.impulse_max_s must be >= 0 s");

@@ -60,6 +60,21 @@ struct HammerOptions {
   // Spot distances closer than this are equal for the tie-break
   // (m, default 0.005).
   double place_distance_tie_m = 0.005;
+  // A place's reference is credited by the set-down itself when the actor
+  // came to rest on the table (not moving, centre within elevated_margin_m
+  // of its resting height) with its centre this close to the spot beside
+  // it (the spot is at the reference's y, place_gap_m from its face):
+  // placed there, the block was aligned with the reference, which is the
+  // physical evidence of a place whether or not the reference was ever
+  // moved (the spec's rule: a block set down beside another gets a place).
+  // The credit is used only when none of the set-down's tied references
+  // was relevant by the place's deadline; it does not make the reference
+  // relevant for anything else. A carry to a free spot ends at least two
+  // block widths from every block, far outside it; on the novel
+  // development traces the intended places came to rest 1-7 mm from their
+  // spot (the format's gap is 1.5-2.5 cm, the model's 2 cm) (m, default
+  // 0.015; 0 turns the credit off).
+  double place_set_down_credit_m = 0.015;
   // A recognised action waits this long after its model took the lead
   // before it is recorded (unless its block's episode has ended), so a
   // shake that the relevance stage recognises a little late still cancels

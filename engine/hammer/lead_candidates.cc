@@ -90,6 +90,9 @@ void CandidateQueue::Follow(int actor, const BlockTrack& track, const ActorLead&
       // Near-ties with other place models of the same block (Fig. 5(d)):
       // every tied reference is kept; the preferred one among those that
       // turn out relevant is chosen when the action is settled.
+      // Set down on the table: not moving, not held above it.
+      const bool on_table =
+          !now.moving && now.position_m.z() - 0.5 * now.size_m <= options_.elevated_margin_m;
       for (const ModelState* m : lead.group) {
         if (!IsPlace(m->key.primitive) || !m->correct || bank.Reported(*m) <= 0) continue;
         if (m != &model && bank.Reported(*m) < options_.place_tie_fraction * bank.Reported(model)) continue;
@@ -97,6 +100,8 @@ void CandidateQueue::Follow(int actor, const BlockTrack& track, const ActorLead&
         alt.key = m->key;
         alt.spot_distance_m = m->spot_distance_m;
         alt.peak = std::max(alt.peak, m->confidence.running());
+        if (on_table)
+          alt.set_down_m = std::min(alt.set_down_m, (now.position_m - m->spot_m).head<2>().norm());
       }
     }
     if (bank.Reported(model) <= 0) Finish(actor);

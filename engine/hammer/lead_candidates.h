@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -20,6 +21,11 @@ struct PlaceAlternative {
   ModelKey key;
   double spot_distance_m = 0;  // at the last frame it tied
   double peak = 0;             // eq. (2), running value
+  // The smallest horizontal distance from the actor's centre to this
+  // reference's spot at a frame the model was correct and the actor was
+  // still on the table (HammerOptions::place_set_down_credit_m); +inf
+  // while it never was (m).
+  double set_down_m = std::numeric_limits<double>::infinity();
 };
 
 // A model that took the lead (eq. 3), followed until its episode of lead

@@ -54,6 +54,7 @@ ActorLead ModelBank::Update(int actor, const BlockEpisodes& episodes, HammerFram
     model.correct = verdict.correct;
     model.last_update_frame = now.frame;
     model.spot_distance_m = verdict.spot_distance_m;
+    model.spot_m = verdict.spot_m;
     if (Reported(model) <= 0) model.armed = true;
     const std::string name = key.ToString();
     out->updated.push_back(name);

@@ -30,6 +30,8 @@ struct ModelState {
   // Place models: the actor's distance to the spot beside the reference at
   // the last update (m).
   double spot_distance_m = 0;
+  // ... and where that spot was (m).
+  Eigen::Vector3d spot_m = Eigen::Vector3d::Zero();
 };
 
 // Eq. (3) over one actor's models in one frame.

@@ -25,6 +25,9 @@ void PendingResolver::Resolve(bool force, double t_s, const BlockEpisodes& episo
           force || t_s - places_.Deadline(e.actor, e.set_down_frame, episodes) >= options_.relevance_grace_s;
       if (!all_relevant && !expired) continue;
       const PlaceAlternative* best = places_.Best(e.alternatives, start, false, episodes);
+      // No tied reference relevant by the deadline: the set-down beside
+      // one credits it (a reference nobody moves never becomes relevant).
+      const bool by_set_down = !best && (best = places_.BestSetDown(e.alternatives)) != nullptr;
       if (!best) {
         e.dropped = true;
         continue;
@@ -33,7 +36,7 @@ void PendingResolver::Resolve(bool force, double t_s, const BlockEpisodes& episo
       e.action.name = PrimitiveName(best->key.primitive);
       e.action.peak_confidence = best->peak;
       SetRunnerUp(e.peak_readings, &e.action);
-      places_.SetChoice(e.alternatives, start, *best, episodes, &e.action);
+      places_.SetChoice(e.alternatives, start, *best, episodes, &e.action, by_set_down);
     }
     e.recorded = true;
     script->Insert(slot, e.action);
@@ -47,6 +50,7 @@ void PendingResolver::Resolve(bool force, double t_s, const BlockEpisodes& episo
     if (e.place) {
       const int start = episodes.at(e.actor).EpisodeStart(e.episode);
       const PlaceAlternative* best = places_.Best(e.alternatives, start, false, episodes);
+      if (!best) best = places_.BestSetDown(e.alternatives);
       if (!best) best = places_.Best(e.alternatives, start, true, episodes);
       shown.name = PrimitiveName(best->key.primitive);
       shown.args = best->key.Args();

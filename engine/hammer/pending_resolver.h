@@ -14,7 +14,8 @@ namespace heed {
 // recorded once its block has been relevant in the manipulation episode it
 // belongs to (up to relevance_grace_s after it ended), and dropped once that
 // episode ended relevance_grace_s ago without it; a place also needs its
-// reference, settled by the PlaceResolver.
+// reference, settled by the PlaceResolver: relevant by the place's
+// deadline, or else credited by the set-down beside it.
 class PendingResolver {
  public:
   PendingResolver(const HammerOptions& options, const PlaceResolver& places)

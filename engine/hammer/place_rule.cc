@@ -16,6 +16,8 @@ const char* PlaceRuleName(PlaceRule rule) {
       return "id";
     case PlaceRule::kRelevance:
       return "relevance";
+    case PlaceRule::kSetDown:
+      return "set-down";
   }
   return "";
 }

@@ -21,9 +21,13 @@ enum class PlaceRule {
   kId,
   // The other tied readings' references were never relevant.
   kRelevance,
+  // No tied reference was relevant: the set-down itself credited this one
+  // (the actor came to rest on the table at its spot,
+  // HammerOptions::place_set_down_credit_m), and no other it credited.
+  kSetDown,
 };
 
-// "registered", "closer", "trv", "id", "relevance"; "" for kNone. The names
+// "registered", "closer", "trv", "id", "relevance", "set-down"; "" for kNone. The names
 // `heed recognize --json` and the review journal write as "place_choice".
 const char* PlaceRuleName(PlaceRule rule);
 

@@ -343,7 +343,13 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
   std::map<int, int> first_step;
   for (int i = 0; i < static_cast<int>(actions.size()); ++i) {
     const RecognizedAction& a = actions[i];
-    for (int b : a.args) first_step.emplace(b, i);
+    for (size_t k = 0; k < a.args.size(); ++k) {
+      // A reference the set-down credited (PlaceRule::kSetDown) was named
+      // for where the block came to rest, not for its TRV: a block nobody
+      // moves has none, so asking about it would ask on every such place.
+      if (k > 0 && a.place_choice == PlaceRule::kSetDown) continue;
+      first_step.emplace(a.args[k], i);
+    }
     if (a.implied || a.peak_confidence <= 0) continue;
     const std::string name = a.ToString();
     const bool place = IsPlaceName(a.name);
@@ -355,7 +361,9 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       if (a.runner_up.empty() || !IsPlaceName(a.runner_up) || ActorOf(a.runner_up) != a.args.front())
         continue;
       if (a.margin >= options.place_margin_fraction * own) continue;
-      if (a.place_choice == PlaceRule::kRegistered || a.place_choice == PlaceRule::kRelevance) continue;
+      if (a.place_choice == PlaceRule::kRegistered || a.place_choice == PlaceRule::kRelevance ||
+          a.place_choice == PlaceRule::kSetDown)
+        continue;
       if (a.place_choice == PlaceRule::kCloser && std::abs(a.place_gap_m) >= options.place_doubt_gap_m)
         continue;
       Question q;

@@ -27,7 +27,8 @@ struct QuestionOptions {
   double place_margin_fraction = 0.25;
   // ... unless the reading was chosen over the other by a rule the paper
   // gives a reason for (RecognizedAction::place_choice): a registered
-  // reference, the other reference not relevant, or a spot nearer by at
+  // reference, the other reference not relevant, the set-down aligned
+  // beside this reference only (PlaceRule::kSetDown), or a spot nearer by at
   // least this much (m, default 0.01: a fifth of a block, beyond where a
   // careless set-down lands). Closer than that, by TRV or by id, it is asked.
   double place_doubt_gap_m = 0.01;
@@ -36,7 +37,9 @@ struct QuestionOptions {
   double relevance_threshold = 10.0;
   // A block an action names (as actor or reference), not registered, whose
   // TRV never reached this multiple of the threshold was relevant only
-  // just: asked whether it belongs to the task (default 3).
+  // just: asked whether it belongs to the task (default 3). A reference the
+  // set-down credited (PlaceRule::kSetDown) is not asked about: its TRV is
+  // not what named it.
   double relevance_band = 3.0;
   // Ask about an impulse (a bump's slide, HammerOptions::impulse_max_s) of
   // a block that would otherwise have made an action (default true) ...

@@ -783,38 +783,68 @@ TEST(Hammer, QuickSlideOfAHandledBlockFartherThanAKnockIsAMove) {
   EXPECT_EQ(knocked, (std::vector<std::string>{"moveUp(1)", "moveLeft(1)", "moveDown(1)"})) << Join(knocked);
 }
 
-// Block 1 is set down right of block 4, which nobody touches (no spill);
-// then block 3 is moved. The demonstrator's next move settles it: block 2
-// did not matter, the place is dropped (before the end of the stream).
-TEST(Hammer, PlaceWhoseReferenceNeverBecomesRelevantIsDropped) {
+// Block 1 is set down right of block 4, which nobody touches (no spill,
+// so block 4 is never relevant); then block 3 is moved. Block 1 came to
+// rest on the table at the spot beside block 4: the set-down credits block
+// 4 as the place's reference (HammerOptions::place_set_down_credit_m), and
+// the place is settled at its deadline, the end of block 3's move, before
+// the end of the stream. Set down 2 cm beside the spot (the place model's
+// band is 2.5 cm), it is not aligned with block 4 and is dropped; with the
+// credit off, so is the aligned one.
+std::vector<std::string> SetDownBesideAnUntouchedBlock(double gap_m, const HammerOptions& options,
+                                                       std::vector<std::string>* last_pending,
+                                                       bool* place_was_pending) {
   SyntheticDemo demo = Task1Desk();
   demo.SetSpill(0, 0);
-  Block1RightOf4(demo);
+  demo.Grasp(1);
+  demo.Lift(0.1);
+  demo.CarryRightOf(4, gap_m);
+  demo.Lower();
+  demo.Release();
   demo.Grasp(3);
   demo.Lift(0.08);
   demo.Carry(0.3, 0.05);
   demo.Lower();
   demo.Release();
   demo.Still(2.0);
-  Hammer hammer;
-  bool place_was_pending = false;
-  std::vector<std::string> last_pending;
+  Hammer hammer(options);
   for (const auto& frame : demo.Render(44)) {
     const HammerFrame h = hammer.Update(frame.world, frame.relevance);
-    last_pending.clear();
+    last_pending->clear();
     for (const auto& a : h.pending) {
-      place_was_pending |= a.ToString() == "placeRightOf(1,4)";
-      last_pending.push_back(a.ToString());
+      *place_was_pending |= a.ToString() == "placeRightOf(1,4)";
+      last_pending->push_back(a.ToString());
     }
   }
+  hammer.Finish();
+  return Names(hammer.actions());
+}
+
+TEST(Hammer, PlaceBesideABlockNobodyTouchesIsCreditedByTheSetDown) {
+  std::vector<std::string> last_pending;
+  bool place_was_pending = false;
+  const std::vector<std::string> got =
+      SetDownBesideAnUntouchedBlock(0.02, HammerOptions(), &last_pending, &place_was_pending);
   EXPECT_TRUE(place_was_pending);
   EXPECT_TRUE(last_pending.empty()) << Join(last_pending);
-  hammer.Finish();
-  std::vector<std::string> got;
-  for (const auto& a : hammer.actions()) got.push_back(a.ToString());
-  const std::vector<std::string> expected = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)",
-                                             "moveUp(3)", "moveRight(3)", "moveDown(3)"};
-  EXPECT_EQ(got, expected) << Join(got);
+  const std::vector<std::string> placed = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)", "placeRightOf(1,4)",
+                                           "moveUp(3)", "moveRight(3)", "moveDown(3)"};
+  EXPECT_EQ(got, placed) << Join(got);
+
+  const std::vector<std::string> not_placed = {"moveUp(1)", "moveLeft(1)",  "moveDown(1)",
+                                               "moveUp(3)", "moveRight(3)", "moveDown(3)"};
+  place_was_pending = false;
+  const std::vector<std::string> off_spot =
+      SetDownBesideAnUntouchedBlock(0.04, HammerOptions(), &last_pending, &place_was_pending);
+  EXPECT_TRUE(place_was_pending);  // its model was right: within the band
+  EXPECT_TRUE(last_pending.empty()) << Join(last_pending);
+  EXPECT_EQ(off_spot, not_placed) << Join(off_spot);
+
+  HammerOptions no_credit;
+  no_credit.place_set_down_credit_m = 0;
+  const std::vector<std::string> uncredited =
+      SetDownBesideAnUntouchedBlock(0.02, no_credit, &last_pending, &place_was_pending);
+  EXPECT_EQ(uncredited, not_placed) << Join(uncredited);
 }
 
 // Task 1's last set-down, made ambiguous: block 2 stands so that block 4

@@ -1,6 +1,7 @@
 #include "engine/hammer/lead_candidates.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -96,6 +97,34 @@ TEST(CandidateQueue, AShakeOrABumpDropsTheEpisodesCandidates) {
     EXPECT_TRUE(c.dropped);
     EXPECT_TRUE(c.finished);
   }
+}
+
+// Block 1 carried to 4 mm right of the spot beside block 4 and lowered
+// onto the table: its place candidate keeps how near the spot it came to
+// rest (PlaceAlternative::set_down_m, what the set-down credit reads).
+// Held still 1.8 cm above the spot (inside the place model's band), it
+// never came to rest on the table there: nothing is kept.
+double SetDownDistance(double end_height_m) {
+  const ModelKey right_of_4{Primitive::kPlaceRightOf, 1, 4};
+  Recogniser r;
+  Desk desk({{1, {0, 0, kRestZ}}, {4, {-0.2, 0, kRestZ}}});
+  desk.Still(15);
+  desk.Move(1, {0, 0, 0.10}, 30);
+  desk.Move(1, {-0.126, 0, 0}, 45);
+  desk.Move(1, {0, 0, end_height_m - 0.10}, 30);
+  desk.Still(40);
+  r.Run(desk, [](const WorldState&) {});
+  for (const LeadCandidate& c : r.candidates.queue()) {
+    const auto it = c.alternatives.find(right_of_4);
+    if (it != c.alternatives.end()) return it->second.set_down_m;
+  }
+  ADD_FAILURE() << "no place candidate beside block 4";
+  return -1;
+}
+
+TEST(CandidateQueue, APlaceKeepsHowNearItsSpotTheBlockCameToRestOnTheTable) {
+  EXPECT_NEAR(SetDownDistance(0), 0.004, 0.001);
+  EXPECT_TRUE(std::isinf(SetDownDistance(0.018)));
 }
 
 TEST(CandidateQueue, FinishClosesTheOpenCandidate) {

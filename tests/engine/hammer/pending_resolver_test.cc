@@ -129,6 +129,38 @@ TEST(PendingResolver, APlaceIsSettledAtItsDeadline) {
   EXPECT_EQ(out.recorded[0].place_choice, PlaceRule::kRelevance);
 }
 
+// A reference nobody touched is never relevant; block 1 came to rest on
+// the table 4 mm from the spot beside block 4 (PlaceAlternative::set_down_m):
+// at the end the set-down credits block 4, the place is recorded and says
+// so (PlaceRule::kSetDown). Block 3's spot, 2 cm off, is not credited.
+TEST(PendingResolver, APlaceWithNoRelevantReferenceIsCreditedByItsSetDown) {
+  Desk d;
+  AcceptedAction& p = d.AcceptPlace();
+  p.alternatives.at(kRightOf4).set_down_m = 0.004;
+  p.alternatives.at(kLeftOf3).set_down_m = 0.02;
+  d.Relevant(1, 20);
+  EXPECT_EQ(d.Resolve(7.0).pending.size(), 1u);
+  const HammerFrame out = d.Resolve(7.0, true);
+  ASSERT_EQ(out.recorded.size(), 1u);
+  EXPECT_EQ(out.recorded[0].ToString(), "placeRightOf(1,4)");
+  EXPECT_EQ(out.recorded[0].place_choice, PlaceRule::kSetDown);
+  ASSERT_EQ(d.script.actions().size(), 1u);
+}
+
+// The credit is only for a set-down none of whose references was relevant:
+// a relevant tied reference is still preferred to a credited one.
+TEST(PendingResolver, ARelevantReferenceIsPreferredToOneTheSetDownCredits) {
+  Desk d;
+  AcceptedAction& p = d.AcceptPlace();
+  p.alternatives.at(kRightOf4).set_down_m = 0.004;
+  d.Relevant(1, 20);
+  d.Relevant(3, 150);
+  const HammerFrame out = d.Resolve(7.0, true);
+  ASSERT_EQ(out.recorded.size(), 1u);
+  EXPECT_EQ(out.recorded[0].ToString(), "placeLeftOf(1,3)");
+  EXPECT_EQ(out.recorded[0].place_choice, PlaceRule::kRelevance);
+}
+
 TEST(PendingResolver, APlaceWithNoRelevantReferenceIsDroppedAtTheEnd) {
   Desk d;
   d.AcceptPlace();

@@ -104,6 +104,21 @@ TEST(Questions, BlockJustOverTheThresholdIsAskedUnlessRegistered) {
   EXPECT_TRUE(AskQuestions(actions, {}, trv, {4}, options).empty());
 }
 
+// A reference the set-down credited (PlaceRule::kSetDown) was never moved,
+// so its TRV is about 0: that is not a doubt about the place, and it is not
+// asked about. The same reference named by a place settled by its TRV is.
+TEST(Questions, AReferenceTheSetDownCreditedIsNotAskedAboutItsTrv) {
+  RecognizedAction place = Action("placeLeftOf", {2, 5}, 60, "", 60);
+  place.place_choice = PlaceRule::kSetDown;
+  const std::map<int, double> trv = {{2, 120}};
+  EXPECT_TRUE(AskQuestions({Action("moveRight", {2}, 60, "", 60), place}, {}, trv, {}).empty());
+  place.place_choice = PlaceRule::kNone;
+  const auto q = AskQuestions({Action("moveRight", {2}, 60, "", 60), place}, {}, trv, {});
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_EQ(q[0].kind, "relevance");
+  EXPECT_EQ(q[0].block, 5);
+}
+
 TEST(Questions, BumpThatWouldHaveMadeAnActionIsAsked) {
   ImpulseEvent quiet;
   quiet.block = 2;
