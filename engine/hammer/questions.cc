@@ -25,6 +25,7 @@ bool QuestionOptions::Check(std::string* error) const {
   if (!(one_camera_lift_m > 0)) return fail("QuestionOptions.one_camera_lift_m must be > 0 m");
   if (!(two_camera_confirm_s >= 0)) return fail("QuestionOptions.two_camera_confirm_s must be >= 0 s");
   if (!(depth_jump_m > 0)) return fail("QuestionOptions.depth_jump_m must be > 0 m");
+  if (!(lift_path_margin_m >= 0)) return fail("QuestionOptions.lift_path_margin_m must be >= 0 m");
   if (!(late_relevance_s >= 0)) return fail("QuestionOptions.late_relevance_s must be >= 0 s");
   if (!(epsilon_band >= 0 && epsilon >= 0))
     return fail("QuestionOptions.epsilon_band and epsilon must be >= 0");
@@ -51,6 +52,7 @@ void QuestionEvidence::Add(const WorldState& world, const RelevanceFrame& releva
     s.interpolated = b.interpolated;
     s.relevant = relevant.count(b.id) > 0;
     s.position = b.position_in_world;
+    if (b.seen_by == 1) s.line = b.single_camera_line;
     sightings_[b.id].push_back(s);
     size_m_[b.id] = b.size_m;
   }
@@ -136,6 +138,59 @@ Question StepQuestion(const std::string& kind, int step, const RecognizedAction&
   return q;
 }
 
+// Horizontal distance from p to the segment a-b.
+double DistanceToPath(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector2d ab = (b - a).head<2>();
+  const Eigen::Vector2d ap = (p - a).head<2>();
+  const double length2 = ab.squaredNorm();
+  const double f = length2 > 0 ? std::clamp(ap.dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (ap - f * ab).norm();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Whether the one-camera sightings of `block` above the table during
+// frames [b, e] show a lift rather than a slide (QuestionOptions::
+// lift_path_margin_m): the path runs from its last two-camera sighting at
+// rest on the table before b to its first after e; the positions lie nearer
+// it than the points where the camera's lines meet the table. False when
+// that cannot be told (no such sightings, no lines). `path_m` and `table_m`
+// get the two medians.
+bool OneCameraLiftOnItsPath(const QuestionEvidence& evidence, int block, int b, int e, double lift_m,
+                            double margin_m, double* path_m, double* table_m) {
+  const std::vector<Sighting>& all = evidence.Of(block);
+  const double table_z = 0.5 * evidence.SizeOf(block);
+  auto on_table_by_two = [&](const Sighting& s) {
+    return Fresh(s) && s.seen_by >= 2 && s.position.z() < table_z + 0.015;
+  };
+  const Sighting* start = nullptr;
+  const Sighting* end = nullptr;
+  for (const Sighting& s : all) {
+    if (s.frame <= b && on_table_by_two(s)) start = &s;
+    if (s.frame >= e && on_table_by_two(s)) {
+      end = &s;
+      break;
+    }
+  }
+  if (!start || !end) return false;
+  std::vector<double> off_path, off_table;
+  for (const Sighting& s : all) {
+    if (s.frame <= start->frame || s.frame >= end->frame) continue;
+    if (!Fresh(s) || s.seen_by != 1 || s.position.z() <= table_z + lift_m) continue;
+    if (s.line.z() > -0.2 && s.line.z() < 0.2) continue;  // too flat to meet the table near it
+    const Eigen::Vector3d on_table = s.position + (table_z - s.position.z()) / s.line.z() * s.line;
+    off_path.push_back(DistanceToPath(s.position, start->position, end->position));
+    off_table.push_back(DistanceToPath(on_table, start->position, end->position));
+  }
+  if (off_path.empty()) return false;
+  *path_m = Median(off_path);
+  *table_m = Median(off_table);
+  return *path_m + margin_m <= *table_m;
+}
+
 // Perception: a lift or lowering that only one camera saw. A single
 // camera's depth comes from the tags' apparent size and is off by 2-5 cm
 // while the hand covers part of them, along that camera's line of sight,
@@ -162,6 +217,13 @@ bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence
        Span(evidence, block, a.begin_frame - confirm_frames, a.end_frame + confirm_frames)) {
     if (Fresh(*s) && s->seen_by >= 2 && s->position.z() > table_z + options.one_camera_lift_m)
       two_cameras_up = true;
+  }
+  double path_m = 0, table_m = 0;
+  if (one_camera_up && !two_cameras_up &&
+      OneCameraLiftOnItsPath(evidence, block, a.begin_frame, a.end_frame, options.one_camera_lift_m,
+                             options.lift_path_margin_m, &path_m, &table_m)) {
+    // Its camera saw it over the path, not on the table: lifted.
+    one_camera_up = false;
   }
   if (one_camera_up && !two_cameras_up) {
     *why = Format(

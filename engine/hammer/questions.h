@@ -67,6 +67,21 @@ struct QuestionOptions {
   // depth, which a slide under the hand also gives ...
   double one_camera_lift_m = 0.02;
   double two_camera_confirm_s = 10.0;
+  // ... unless that camera's lines tell which it was. Both cameras saw the
+  // block at rest on the table before the manipulation and after it, and
+  // the teacher's path between runs straight (a lift, a carry and a
+  // lowering, or a slide). A block lifted stays over that path, and its
+  // camera's line meets the table beyond it, away from the camera; a block
+  // slid is on the table, where its line meets it, on the path, while its
+  // one-camera position hangs off it towards the camera. When the one-camera
+  // positions lie nearer the path than the lines' table points, by this
+  // much (median over the sightings above the table), the lift is what the
+  // camera saw, and nothing is asked (m, default 0.01; on the recorded
+  // tracks two one-camera slides had their table points a median 0-0.8 cm
+  // from the path and their positions 2.5-2.7 cm, four one-camera lifts
+  // and lowerings their positions 0.2-3 cm and their table points
+  // 3.9-10.5 cm). Without lines it is asked as above.
+  double lift_path_margin_m = 0.01;
   // ... or whose one-camera position jumped by more than this from one
   // frame to the next while the action lasted: a tag-pose flip, not motion
   // (m, default 0.03; a hand moves a block < 2 cm a frame at 0.5 m/s).
@@ -109,6 +124,9 @@ class QuestionEvidence {
     bool interpolated = false;
     bool relevant = false;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    // Seen by one camera: that camera's line through it (unit; zero
+    // otherwise, TrackedBlock::single_camera_line).
+    Eigen::Vector3d line = Eigen::Vector3d::Zero();
   };
   void Add(const WorldState& world, const RelevanceFrame& relevance);
   // The block's sightings in frame order (empty when never listed).

@@ -271,6 +271,53 @@ TEST(Questions, ALiftOnlyOneCameraSawIsAskedAboutPerception) {
   }
 }
 
+// The camera's line tells a lift from a slide. Block 1 goes from x 0.2 to
+// x 0 along y 0.05, seen by both cameras at rest before and after, by one
+// camera (its line running down and away, towards +x +y) at 5 cm above the
+// table in between. Lifted, it is over its path and the line meets the
+// table 2.8 cm off it: the lift is what the camera saw, nothing is asked.
+// Slid, the line meets the table on the path and the one-camera position
+// hangs 2.8 cm off it towards the camera: asked. Before, both were asked.
+TEST(Questions, AOneCameraLiftOverItsPathIsNotAskedASlideIs) {
+  const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.45, -0.8).normalized();
+  auto ask = [&](bool slid) {
+    QuestionEvidence evidence;
+    for (int f = 0; f <= 80; ++f) {
+      WorldState w;
+      w.frame = f;
+      w.t_s = f / 30.0;
+      TrackedBlock b;
+      b.id = 1;
+      b.size_m = 0.06;
+      b.seen_by = 2;
+      b.position_in_world = {f <= 9 ? 0.2 : 0.0, 0.05, 0.03};
+      if (f >= 10 && f <= 60) {
+        const double x = 0.2 - 0.2 * (f - 10) / 50.0;
+        const Eigen::Vector3d on_path(x, 0.05, 0.08);  // lifted 5 cm over the path
+        const Eigen::Vector3d on_table(x, 0.05, 0.03);
+        b.seen_by = 1;
+        b.single_camera_line = line;
+        // Slid: on the table, seen 5 cm up along the camera's line.
+        b.position_in_world = slid ? Eigen::Vector3d(on_table + 0.05 / line.z() * line) : on_path;
+      }
+      w.blocks.push_back(b);
+      RelevanceFrame r;
+      r.relevant = {1};
+      evidence.Add(w, r);
+    }
+    const std::vector<RecognizedAction> actions = {Action("moveUp", {1}, 300, "", 300, 10, 20),
+                                                   Action("moveLeft", {1}, 900, "", 900, 21, 50),
+                                                   Action("moveDown", {1}, 400, "", 400, 51, 60)};
+    return AskQuestions(actions, {}, kHighTrv, {}, {}, &evidence);
+  };
+  EXPECT_TRUE(ask(false).empty()) << ask(false).front().why;
+  const auto slid = ask(true);
+  ASSERT_EQ(slid.size(), 2u);  // the lift and the lowering
+  EXPECT_EQ(slid[0].kind, "perception");
+  EXPECT_EQ(slid[0].readings, (std::vector<std::string>{"moveUp(1)", "none"}));
+  EXPECT_EQ(slid[1].readings, (std::vector<std::string>{"moveDown(1)", "none"}));
+}
+
 // Sequence: a lift of block 3 with nothing after it (the hand letting go
 // after a set-down beside block 1), and a lowering with no lift before it
 // (a lost first lift). Both asked, with the readings to choose from.
