@@ -60,6 +60,14 @@ std::vector<RecordedFrame> WithRealTrv(const std::vector<synthetic::DemoFrame>& 
   return out;
 }
 
+// True when an action of the script moves `block` (names it first).
+bool Moves(const RecognitionSummary& s, int block) {
+  for (const RecognizedAction& a : s.actions) {
+    if (!a.args.empty() && a.args.front() == block) return true;
+  }
+  return false;
+}
+
 bool Mentions(const RecognitionSummary& s, int block) {
   for (const RecognizedAction& a : s.actions) {
     if (std::find(a.args.begin(), a.args.end(), block) != a.args.end()) return true;
@@ -129,10 +137,12 @@ TEST(RecognizeAgain, AThresholdOverABlocksPeakTrvDropsItsActions) {
   ASSERT_GT(peak[high], peak[low] * 1.01) << "no threshold separates the blocks";
   PipelineOptions options;
   const RecognitionSummary before = RecognizeAgain(frames, options, {});
-  ASSERT_TRUE(Mentions(before, low));
+  ASSERT_TRUE(Moves(before, low));
   options.relevance.threshold = 0.5 * (peak[low] + peak[high]);
   const RecognitionSummary after = RecognizeAgain(frames, options, {});
-  EXPECT_FALSE(Mentions(after, low)) << testing::PrintToString(after.script);
+  // Its own moves go; a place of the other block set down beside it may
+  // stay (the set-down credits a reference that is not relevant).
+  EXPECT_FALSE(Moves(after, low)) << testing::PrintToString(after.script);
   bool high_moves = false;
   for (const RecognizedAction& a : after.actions) high_moves |= a.args.size() == 1 && a.args[0] == high;
   EXPECT_TRUE(high_moves) << testing::PrintToString(after.script);
@@ -196,12 +206,13 @@ TEST(RecognizeAgain, RemovingARegistrationDecidesATiedPlaceAgain) {
 
 TEST(RecognizeAgain, AnAddedRegistrationMakesANeverRelevantBlockCount) {
   // Block 4 is never touched: without a registration, block 1's place
-  // beside it is dropped (its reference never relevant).
+  // beside it is dropped (its reference never relevant, and block 1 came
+  // to rest 2 cm off the spot, too far for the set-down to credit it).
   SyntheticDemo demo({{4, {-0.3, 0.05}}, {1, {0.15, 0.05}}});
   demo.SetSpill(0, 0);
   demo.Grasp(1);
   demo.Lift(0.1);
-  demo.CarryRightOf(4);
+  demo.CarryRightOf(4, 0.04);
   demo.Lower();
   demo.Release();
   demo.Still(2.0);
