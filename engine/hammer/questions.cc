@@ -218,7 +218,7 @@ bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence
     if (Fresh(*s) && s->seen_by >= 2 && s->position.z() > table_z + options.one_camera_lift_m)
       two_cameras_up = true;
   }
-  double path_m = 0, table_m = 0;
+  double path_m = -1, table_m = -1;  // set when the lines could be read
   if (one_camera_up && !two_cameras_up &&
       OneCameraLiftOnItsPath(evidence, block, a.begin_frame, a.end_frame, options.one_camera_lift_m,
                              options.lift_path_margin_m, &path_m, &table_m)) {
@@ -230,6 +230,11 @@ bool PerceptionDoubt(const RecognizedAction& a, const QuestionEvidence& evidence
         "block %.0f was seen above the table by one camera only (its depth is unsure by centimetres), "
         "never by both within %.0f s: it may have slid along the table",
         block, confirm_frames / evidence.fps());
+    if (path_m >= 0) {
+      *why +=
+          Format(" (its camera's line meets the table %.1f cm from its path, its position is %.1f cm off it)",
+                 100 * table_m, 100 * path_m);
+    }
     return true;
   }
   for (size_t i = 1; i < span.size(); ++i) {

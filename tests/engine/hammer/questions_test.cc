@@ -316,6 +316,7 @@ TEST(Questions, AOneCameraLiftOverItsPathIsNotAskedASlideIs) {
   EXPECT_EQ(slid[0].kind, "perception");
   EXPECT_EQ(slid[0].readings, (std::vector<std::string>{"moveUp(1)", "none"}));
   EXPECT_EQ(slid[1].readings, (std::vector<std::string>{"moveDown(1)", "none"}));
+  EXPECT_NE(slid[0].why.find("meets the table 0.0 cm from its path"), std::string::npos) << slid[0].why;
 }
 
 // Sequence: a lift of block 3 with nothing after it (the hand letting go
