@@ -21,8 +21,11 @@ add_custom_target(heed_fuzzers DEPENDS
 
 # What comes over the network (issue 23): simon-sim's message handler and
 # RobotLink's reply reader, one WebSocket text message per input.
-heed_add_fuzzer(simon_message LIBS heed_robot)
-heed_add_fuzzer(robot_reply LIBS heed_robot)
+# heed_robot links Qt and nlohmann_json privately; the targets use both
+# themselves (simon_message runs Simon's Qt event loop, both write replies
+# as JSON).
+heed_add_fuzzer(simon_message LIBS heed_robot Qt5::Core nlohmann_json::nlohmann_json)
+heed_add_fuzzer(robot_reply LIBS heed_robot nlohmann_json::nlohmann_json)
 add_dependencies(heed_fuzzers simon_message_fuzzer robot_reply_fuzzer)
 
 # The calibration reader on YAML/JSON with nesting (issue 23): built from
