@@ -200,10 +200,15 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
 // levels (the top map, a matrix, its data), so the depth is bounded before
 // OpenCV sees the text. The count never falls below what OpenCV's parser
 // reaches, whatever it makes of quotes and comments:
-//   - block levels: each line indented deeper than the enclosing ones;
-//   - on one line, every '-' but a number's sign and every ": " (compact
-//     sequences, "- - x" and "---x", and maps OpenCV nests on one line,
-//     "a: b: c: 1");
+//   - block levels: a line is one level deeper than the line enclosing it
+//     (the last one indented less), plus what it opens itself: OpenCV
+//     hands a line's innermost collection the lines indented past it, so
+//     the levels a line opens count for every line inside it;
+//   - on one line, every '-' but a number's sign and every ':' (compact
+//     sequences, "- - x" and "---x", and maps OpenCV nests on one line:
+//     its block parser ends a plain scalar at its first ':', whatever
+//     follows, and makes it a key, so "a: b: c: 1" and "a s:x s:x 1" nest
+//     a map per colon);
 //   - flow levels: every '[' and '{' opens one, even inside what looks like
 //     a quoted scalar or a comment (OpenCV reads a key up to its ':' with
 //     quotes in it, so `{"key: [[[...` nests: found by
@@ -215,8 +220,14 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
 // scalar or comment is refused too; a calibration file has about six.
 // Returns why the text nests too deep, or "" when it does not.
 std::string YamlNestingProblem(const std::string& text, int max_depth) {
-  std::vector<size_t> indents;  // the enclosing block levels' indentation
-  int block_depth = 0;          // block levels (and dashes) of the last line with content
+  // The lines enclosing the current one, innermost last: each one's
+  // indentation and the depth reached at its end.
+  struct Enclosing {
+    size_t indent;
+    int depth;
+  };
+  std::vector<Enclosing> enclosing;
+  int block_depth = 0;  // the depth reached at the end of the last line with content
   int flow = 0;
   char quote = 0;  // the quote of a scalar that may be open (across lines)
   size_t i = 0;
@@ -247,24 +258,25 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
       const size_t indent = p - i;
       const bool content = p < end && text[p] != '#' && text[p] != '\r';
       if (content) {
-        while (!indents.empty() && indents.back() > indent) indents.pop_back();
-        if (indents.empty() || indents.back() < indent) indents.push_back(indent);
-        int depth = static_cast<int>(indents.size());
+        while (!enclosing.empty() && enclosing.back().indent >= indent) enclosing.pop_back();
+        int depth = (enclosing.empty() ? 0 : enclosing.back().depth) + 1;
         // On one line OpenCV opens a level for every '-' of a sequence
-        // ("- - - x", and "a: ---...1" without spaces) and every ": " ("a:
-        // b: c: 1" nests maps, though YAML forbids it); both found by
+        // ("- - - x", and "a: ---...1" without spaces) and every ':' of a
+        // plain scalar ("a: b: c: 1", "a:b:c:1", "a s:x s:x 1" nest maps,
+        // though YAML forbids it); all found by
         // tests/fuzz/calibration_yaml_fuzzer. Counted anywhere on the line,
-        // quoted or not (at worst an over-count); a '-' before a digit or
-        // '.' is a number's sign, so a matrix's data does not count.
+        // quoted or not (at worst an over-count: a calibration file has at
+        // most a few on a line, a time in a quoted date); a '-' before a
+        // digit or '.' is a number's sign, so a matrix's data does not count.
         for (size_t q = p; q < end; ++q) {
-          const bool ends = q + 1 == end || text[q + 1] == ' ' || text[q + 1] == '\r';
-          if (text[q] == ':' && ends) ++depth;
+          if (text[q] == ':') ++depth;
           if (text[q] == '-' && !(q + 1 < end && (std::isdigit(static_cast<unsigned char>(text[q + 1])) ||
                                                   text[q + 1] == '.'))) {
             ++depth;
           }
         }
         if (depth + flow > max_depth) return too_deep();
+        enclosing.push_back({indent, depth});
         block_depth = depth;
       }
     }

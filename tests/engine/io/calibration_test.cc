@@ -353,6 +353,35 @@ TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
       << tabs.status.message();
 }
 
+TEST(Calibration, EveryColonOfAPlainKeyIsALevel) {
+  // OpenCV's block parser ends a plain scalar at its first ':', whatever
+  // follows, and makes it a map's key: "a s:x s:x ..." nests a map per
+  // colon. Found by tests/fuzz/calibration_yaml_fuzzer ("a s:" then "\xa0/b:s:"
+  // 49,920 times: stack overflow); a count of ": " alone missed them.
+  std::string fuzzed = "%YAML:1.0\n---\na s:";
+  for (int i = 0; i < 49920; ++i) fuzzed += "\xa0/b:s:";
+  ExpectTooDeep(WriteText("colon-nbsp.yaml", fuzzed + "0\n"));
+  std::string tight = "%YAML:1.0\n---\na ";
+  for (int i = 0; i < 49920; ++i) tight += "s:x ";
+  ExpectTooDeep(WriteText("colon-no-space.yaml", tight + "1\n"));
+}
+
+TEST(Calibration, LevelsOpenedOnALineCountForTheLinesInsideIt) {
+  // Thirty lines of thirty keys "k:k:...k:", each line indented past the
+  // innermost key of the line above (so its map holds the next line): 30 x
+  // 30 levels. A count that took each line's own keys plus the number of
+  // indentation levels saw at most 60.
+  std::string stacked = "%YAML:1.0\n---\n";
+  size_t column = 0;
+  for (int line = 0; line < 30; ++line) {
+    stacked += std::string(column, ' ');
+    for (int k = 0; k < 30; ++k) stacked += "k:";
+    stacked += "\n";
+    column += 2 * 30;
+  }
+  ExpectTooDeep(WriteText("stacked-keys.yaml", stacked + std::string(column, ' ') + "v: 1\n"));
+}
+
 TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {
   const std::string path = WriteText("quoted.yaml",
                                      "%YAML:1.0\n---\n# it's [the] left camera [[\n"
