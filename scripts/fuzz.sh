@@ -68,15 +68,20 @@ for t in "${targets[@]}"; do
   # HEED_FUZZ_RUNS=N: stop after N executions (or SECONDS, whichever first).
   runs=()
   [ -n "${HEED_FUZZ_RUNS:-}" ] && runs=(-runs="$HEED_FUZZ_RUNS")
+  started=$SECONDS
   nice -n 10 "$build/tests/fuzz/${t}_fuzzer" "${dict[@]}" "${runs[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
     "$found" "$corpus" > "$log" 2>&1
   rc=$?
   set -e
+  # The time the run took: SECONDS, or less when HEED_FUZZ_RUNS or a
+  # finding ended it.
+  elapsed=$((SECONDS - started))
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
+  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1 | grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+/[0-9]+[a-zA-Z]*' || true)
   if [ $rc -eq 0 ]; then result=ok; else result="FINDING (exit $rc, see $artifacts)"; status=1; fi
-  line="$t: ${execs:-?} executions in ${seconds} s, ${last:-no coverage line}, $result"
+  line="$t: ${execs:-?} executions in ${elapsed} s (${rate:-?}/s), ${last:-no coverage line}, $result"
   echo "fuzz: $line"
   echo "$line" >> "$summary"
   if [ "${HEED_FUZZ_MERGE:-0}" = 1 ] && [ $rc -eq 0 ]; then
