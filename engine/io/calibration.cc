@@ -307,6 +307,61 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
   return "";
 }
 
+// Debian's OpenCV 4.6 YAML reader never returns on text after its first
+// document: after the top-level collection (a flow one, or a block one that
+// a "..." line ends) it steps three bytes on, expecting "---" or "...", and
+// on a '-' that starts neither it loops without moving ("[]:ab-", "a: 1" then
+// "...-"; found by tests/fuzz/calibration_yaml_fuzzer). A calibration file
+// is one document whose top level is a block map of fields, so a top level
+// in flow style and any text after a "..." line are refused before OpenCV
+// sees them. Returns why, or "" when neither is there.
+std::string YamlDocumentProblem(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] == '{') return "";  // empty, or JSON
+  bool started = false;                                             // the top level's first line seen
+  int ended_at = 0;                                                 // the line of a "..." document end
+  size_t i = 0;
+  int line = 0;
+  const size_t n = text.size();
+  auto blank_from = [&](size_t p, size_t end) {
+    while (p < end && (text[p] == ' ' || text[p] == '\t' || text[p] == '\r')) ++p;
+    return p == end || text[p] == '#';
+  };
+  while (i < n) {
+    ++line;
+    const size_t end = std::min(text.find('\n', i), n);
+    const size_t from = i;
+    i = end + 1;
+    if (blank_from(from, end)) continue;
+    if (ended_at != 0) {
+      return "text after the end of the document ('...' on line " + std::to_string(ended_at) + ") on line " +
+             std::to_string(line) + "; a calibration file is one document";
+    }
+    if (!started && text[from] == '%') continue;  // a directive
+    if (text.compare(from, 3, "...") == 0) {
+      ended_at = line;
+      if (!blank_from(from + 3, end)) {
+        return "text after the end of the document ('...' on line " + std::to_string(line) +
+               "); a calibration file is one document";
+      }
+      continue;
+    }
+    if (started) continue;
+    size_t p = from;
+    if (text.compare(from, 3, "---") == 0) {
+      p = from + 3;
+      if (blank_from(p, end)) continue;
+    }
+    while (p < end && (text[p] == ' ' || text[p] == '\t')) ++p;
+    if (text[p] == '[' || text[p] == '{') {
+      return "not a calibration file: the top level is in flow style (line " + std::to_string(line) +
+             "); a calibration file's top level is a map of fields, one per line";
+    }
+    started = true;
+  }
+  return "";
+}
+
 }  // namespace
 
 CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
@@ -363,6 +418,10 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   if (xml_depth == 0) {
     if (const std::string why = YamlNestingProblem(text, kMaxJsonNestingDepth); !why.empty()) {
       result.status = Status::Error(path + ": " + why + "; a calibration file nests three");
+      return result;
+    }
+    if (const std::string why = YamlDocumentProblem(text); !why.empty()) {
+      result.status = Status::Error(path + ": " + why);
       return result;
     }
   }

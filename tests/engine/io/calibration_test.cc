@@ -382,6 +382,30 @@ TEST(Calibration, LevelsOpenedOnALineCountForTheLinesInsideIt) {
   ExpectTooDeep(WriteText("stacked-keys.yaml", stacked + std::string(column, ' ') + "v: 1\n"));
 }
 
+TEST(Calibration, TextAfterTheFirstDocumentIsRefusedNotParsed) {
+  // OpenCV 4.6's YAML reader loops for good on a '-' three bytes after its
+  // first document's end (found by tests/fuzz/calibration_yaml_fuzzer as a
+  // timeout; before the check this test never returned).
+  const std::string flow = WriteText("flow-top.yaml", "%YAML:1.0\n---\n[]:ab-\n");
+  const CalibrationLoadResult a = LoadCalibrationFile(flow);
+  ASSERT_FALSE(a.status.ok());
+  EXPECT_NE(
+      a.status.message().find(flow + ": not a calibration file: the top level is in flow style (line 3)"),
+      std::string::npos)
+      << a.status.message();
+  const std::string ended = WriteText("after-end.yaml", "%YAML:1.0\n---\na: 1\n...-\n");
+  const CalibrationLoadResult b = LoadCalibrationFile(ended);
+  ASSERT_FALSE(b.status.ok());
+  EXPECT_NE(b.status.message().find("text after the end of the document ('...' on line 4)"),
+            std::string::npos)
+      << b.status.message();
+  const CalibrationLoadResult c =
+      LoadCalibrationFile(WriteText("after-end-2.yaml", "%YAML:1.0\n---\na: 1\n...\n# note\n b-\n"));
+  ASSERT_FALSE(c.status.ok());
+  EXPECT_NE(c.status.message().find("on line 6; a calibration file is one document"), std::string::npos)
+      << c.status.message();
+}
+
 TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {
   const std::string path = WriteText("quoted.yaml",
                                      "%YAML:1.0\n---\n# it's [the] left camera [[\n"
