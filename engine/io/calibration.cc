@@ -200,10 +200,15 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
 // levels (the top map, a matrix, its data), so the depth is bounded before
 // OpenCV sees the text. The count never falls below what OpenCV's parser
 // reaches, whatever it makes of quotes and comments:
-//   - block levels: each line indented deeper than the enclosing ones;
-//   - on one line, every '-' but a number's sign and every ": " (compact
-//     sequences, "- - x" and "---x", and maps OpenCV nests on one line,
-//     "a: b: c: 1");
+//   - block levels: a line is one level deeper than the line enclosing it
+//     (the last one indented less), plus what it opens itself: OpenCV
+//     hands a line's innermost collection the lines indented past it, so
+//     the levels a line opens count for every line inside it;
+//   - on one line, every '-' but a number's sign and every ':' (compact
+//     sequences, "- - x" and "---x", and maps OpenCV nests on one line:
+//     its block parser ends a plain scalar at its first ':', whatever
+//     follows, and makes it a key, so "a: b: c: 1" and "a s:x s:x 1" nest
+//     a map per colon);
 //   - flow levels: every '[' and '{' opens one, even inside what looks like
 //     a quoted scalar or a comment (OpenCV reads a key up to its ':' with
 //     quotes in it, so `{"key: [[[...` nests: found by
@@ -215,8 +220,14 @@ std::string IncompleteXmlReason(const std::string& text, size_t* deepest) {
 // scalar or comment is refused too; a calibration file has about six.
 // Returns why the text nests too deep, or "" when it does not.
 std::string YamlNestingProblem(const std::string& text, int max_depth) {
-  std::vector<size_t> indents;  // the enclosing block levels' indentation
-  int block_depth = 0;          // block levels (and dashes) of the last line with content
+  // The lines enclosing the current one, innermost last: each one's
+  // indentation and the depth reached at its end.
+  struct Enclosing {
+    size_t indent;
+    int depth;
+  };
+  std::vector<Enclosing> enclosing;
+  int block_depth = 0;  // the depth reached at the end of the last line with content
   int flow = 0;
   char quote = 0;  // the quote of a scalar that may be open (across lines)
   size_t i = 0;
@@ -247,24 +258,25 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
       const size_t indent = p - i;
       const bool content = p < end && text[p] != '#' && text[p] != '\r';
       if (content) {
-        while (!indents.empty() && indents.back() > indent) indents.pop_back();
-        if (indents.empty() || indents.back() < indent) indents.push_back(indent);
-        int depth = static_cast<int>(indents.size());
+        while (!enclosing.empty() && enclosing.back().indent >= indent) enclosing.pop_back();
+        int depth = (enclosing.empty() ? 0 : enclosing.back().depth) + 1;
         // On one line OpenCV opens a level for every '-' of a sequence
-        // ("- - - x", and "a: ---...1" without spaces) and every ": " ("a:
-        // b: c: 1" nests maps, though YAML forbids it); both found by
+        // ("- - - x", and "a: ---...1" without spaces) and every ':' of a
+        // plain scalar ("a: b: c: 1", "a:b:c:1", "a s:x s:x 1" nest maps,
+        // though YAML forbids it); all found by
         // tests/fuzz/calibration_yaml_fuzzer. Counted anywhere on the line,
-        // quoted or not (at worst an over-count); a '-' before a digit or
-        // '.' is a number's sign, so a matrix's data does not count.
+        // quoted or not (at worst an over-count: a calibration file has at
+        // most a few on a line, a time in a quoted date); a '-' before a
+        // digit or '.' is a number's sign, so a matrix's data does not count.
         for (size_t q = p; q < end; ++q) {
-          const bool ends = q + 1 == end || text[q + 1] == ' ' || text[q + 1] == '\r';
-          if (text[q] == ':' && ends) ++depth;
+          if (text[q] == ':') ++depth;
           if (text[q] == '-' && !(q + 1 < end && (std::isdigit(static_cast<unsigned char>(text[q + 1])) ||
                                                   text[q + 1] == '.'))) {
             ++depth;
           }
         }
         if (depth + flow > max_depth) return too_deep();
+        enclosing.push_back({indent, depth});
         block_depth = depth;
       }
     }
@@ -291,6 +303,61 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
       }
     }
     i = end + 1;
+  }
+  return "";
+}
+
+// Debian's OpenCV 4.6 YAML reader never returns on text after its first
+// document: after the top-level collection (a flow one, or a block one that
+// a "..." line ends) it steps three bytes on, expecting "---" or "...", and
+// on a '-' that starts neither it loops without moving ("[]:ab-", "a: 1" then
+// "...-"; found by tests/fuzz/calibration_yaml_fuzzer). A calibration file
+// is one document whose top level is a block map of fields, so a top level
+// in flow style and any text after a "..." line are refused before OpenCV
+// sees them. Returns why, or "" when neither is there.
+std::string YamlDocumentProblem(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] == '{') return "";  // empty, or JSON
+  bool started = false;                                             // the top level's first line seen
+  int ended_at = 0;                                                 // the line of a "..." document end
+  size_t i = 0;
+  int line = 0;
+  const size_t n = text.size();
+  auto blank_from = [&](size_t p, size_t end) {
+    while (p < end && (text[p] == ' ' || text[p] == '\t' || text[p] == '\r')) ++p;
+    return p == end || text[p] == '#';
+  };
+  while (i < n) {
+    ++line;
+    const size_t end = std::min(text.find('\n', i), n);
+    const size_t from = i;
+    i = end + 1;
+    if (blank_from(from, end)) continue;
+    if (ended_at != 0) {
+      return "text after the end of the document ('...' on line " + std::to_string(ended_at) + ") on line " +
+             std::to_string(line) + "; a calibration file is one document";
+    }
+    if (!started && text[from] == '%') continue;  // a directive
+    if (text.compare(from, 3, "...") == 0) {
+      ended_at = line;
+      if (!blank_from(from + 3, end)) {
+        return "text after the end of the document ('...' on line " + std::to_string(line) +
+               "); a calibration file is one document";
+      }
+      continue;
+    }
+    if (started) continue;
+    size_t p = from;
+    if (text.compare(from, 3, "---") == 0) {
+      p = from + 3;
+      if (blank_from(p, end)) continue;
+    }
+    while (p < end && (text[p] == ' ' || text[p] == '\t')) ++p;
+    if (text[p] == '[' || text[p] == '{') {
+      return "not a calibration file: the top level is in flow style (line " + std::to_string(line) +
+             "); a calibration file's top level is a map of fields, one per line";
+    }
+    started = true;
   }
   return "";
 }
@@ -351,6 +418,10 @@ CalibrationLoadResult LoadCalibrationFile(const std::string& path) {
   if (xml_depth == 0) {
     if (const std::string why = YamlNestingProblem(text, kMaxJsonNestingDepth); !why.empty()) {
       result.status = Status::Error(path + ": " + why + "; a calibration file nests three");
+      return result;
+    }
+    if (const std::string why = YamlDocumentProblem(text); !why.empty()) {
+      result.status = Status::Error(path + ": " + why);
       return result;
     }
   }

@@ -353,6 +353,59 @@ TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
       << tabs.status.message();
 }
 
+TEST(Calibration, EveryColonOfAPlainKeyIsALevel) {
+  // OpenCV's block parser ends a plain scalar at its first ':', whatever
+  // follows, and makes it a map's key: "a s:x s:x ..." nests a map per
+  // colon. Found by tests/fuzz/calibration_yaml_fuzzer ("a s:" then "\xa0/b:s:"
+  // 49,920 times: stack overflow); a count of ": " alone missed them.
+  std::string fuzzed = "%YAML:1.0\n---\na s:";
+  for (int i = 0; i < 49920; ++i) fuzzed += "\xa0/b:s:";
+  ExpectTooDeep(WriteText("colon-nbsp.yaml", fuzzed + "0\n"));
+  std::string tight = "%YAML:1.0\n---\na ";
+  for (int i = 0; i < 49920; ++i) tight += "s:x ";
+  ExpectTooDeep(WriteText("colon-no-space.yaml", tight + "1\n"));
+}
+
+TEST(Calibration, LevelsOpenedOnALineCountForTheLinesInsideIt) {
+  // Thirty lines of thirty keys "k:k:...k:", each line indented past the
+  // innermost key of the line above (so its map holds the next line): 30 x
+  // 30 levels. A count that took each line's own keys plus the number of
+  // indentation levels saw at most 60.
+  std::string stacked = "%YAML:1.0\n---\n";
+  size_t column = 0;
+  for (int line = 0; line < 30; ++line) {
+    stacked += std::string(column, ' ');
+    for (int k = 0; k < 30; ++k) stacked += "k:";
+    stacked += "\n";
+    column += 2 * 30;
+  }
+  ExpectTooDeep(WriteText("stacked-keys.yaml", stacked + std::string(column, ' ') + "v: 1\n"));
+}
+
+TEST(Calibration, TextAfterTheFirstDocumentIsRefusedNotParsed) {
+  // OpenCV 4.6's YAML reader loops for good on a '-' three bytes after its
+  // first document's end (found by tests/fuzz/calibration_yaml_fuzzer as a
+  // timeout; before the check this test never returned).
+  const std::string flow = WriteText("flow-top.yaml", "%YAML:1.0\n---\n[]:ab-\n");
+  const CalibrationLoadResult a = LoadCalibrationFile(flow);
+  ASSERT_FALSE(a.status.ok());
+  EXPECT_NE(
+      a.status.message().find(flow + ": not a calibration file: the top level is in flow style (line 3)"),
+      std::string::npos)
+      << a.status.message();
+  const std::string ended = WriteText("after-end.yaml", "%YAML:1.0\n---\na: 1\n...-\n");
+  const CalibrationLoadResult b = LoadCalibrationFile(ended);
+  ASSERT_FALSE(b.status.ok());
+  EXPECT_NE(b.status.message().find("text after the end of the document ('...' on line 4)"),
+            std::string::npos)
+      << b.status.message();
+  const CalibrationLoadResult c =
+      LoadCalibrationFile(WriteText("after-end-2.yaml", "%YAML:1.0\n---\na: 1\n...\n# note\n b-\n"));
+  ASSERT_FALSE(c.status.ok());
+  EXPECT_NE(c.status.message().find("on line 6; a calibration file is one document"), std::string::npos)
+      << c.status.message();
+}
+
 TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {
   const std::string path = WriteText("quoted.yaml",
                                      "%YAML:1.0\n---\n# it's [the] left camera [[\n"
