@@ -4,13 +4,7 @@
 # disagree give a question; a recognition of another desk's blocks, an
 # empty one and a file that is not a recognition are refused naming the
 # file; `heed export` of the consensus writes each step's agreement.
-function(run expected_rc)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "expected exit ${expected_rc}, got ${rc}: ${ARGN}\n${out}${err}")
-  endif()
-  set(last_output "${out}${err}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/cli_run.cmake)
 
 # One recognition in `heed recognize --json`'s form, from "name:args" items.
 function(recognition path)

@@ -1,13 +1,7 @@
 # `heed export` writes a task script that `heed send` reads, and `heed send`
 # exits with the failure class's own status (docs/robot-link.md): 3 for an
 # unreachable robot, 2 for a task file that does not read.
-function(run expected_rc)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "expected exit ${expected_rc}, got ${rc}: ${ARGN}\n${out}${err}")
-  endif()
-  set(last_output "${out}${err}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/cli_run.cmake)
 
 file(MAKE_DIRECTORY ${OUT})
 run(0 ${HEED} export ${DATA}/recognition-task1.json --out ${OUT}/task.json --text ${OUT}/task.txt
