@@ -1,9 +1,10 @@
 #pragma once
 
-// The paper's first task as an approved task script on the shared examples'
-// desk (blocks 4, 2, 3, 1 in a row at y = 0.05 m), for the tests that send a
-// task to Simon's stand-in or show it in the robot panel.
+// Approved task scripts for the tests that send a task to Simon's stand-in
+// or show it in the robot panel; among them the paper's first task on the
+// shared examples' desk (blocks 4, 2, 3, 1 in a row at y = 0.05 m).
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -13,16 +14,18 @@
 
 namespace heed::testing {
 
-inline ApprovedTask Task1Approved() {
+// An approved task named `name` of the given steps on a desk of 6 cm blocks
+// at y = 0.05 m, each (id, x in metres).
+inline ApprovedTask ApprovedTaskOf(const std::string& name, const std::vector<std::string>& steps,
+                                   const std::vector<std::pair<int, double>>& blocks_at_x) {
   ApprovedTask t;
-  t.name = "task1";
-  for (const char* s : {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)",
-                        "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"}) {
+  t.name = name;
+  for (const std::string& s : steps) {
     TaskAction a;
     EXPECT_TRUE(ParseAction(s, &a).ok()) << s;
     t.steps.push_back(a);
   }
-  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}}) {
+  for (auto [id, x] : blocks_at_x) {
     DeskBlock b;
     b.id = id;
     b.size_m = 0.06;
@@ -32,6 +35,13 @@ inline ApprovedTask Task1Approved() {
     t.desk.blocks.push_back(b);
   }
   return t;
+}
+
+inline ApprovedTask Task1Approved() {
+  return ApprovedTaskOf("task1",
+                        {"moveUp(1)", "moveLeft(1)", "moveDown(1)", "placeRightOf(1,4)", "moveUp(4)",
+                         "moveRight(4)", "moveDown(4)", "placeRightOf(4,1)"},
+                        {{4, -0.3}, {2, -0.09}, {3, 0.08}, {1, 0.15}});
 }
 
 }  // namespace heed::testing

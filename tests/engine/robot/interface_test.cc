@@ -18,6 +18,7 @@
 #include "engine/robot/robot_link.h"
 #include "engine/robot/rosbridge.h"
 #include "engine/robot/simon_server.h"
+#include "tests/support/task1_approved.h"
 
 namespace heed {
 namespace {
@@ -103,23 +104,8 @@ void ExpectMatches(const Json& values, const Fields& fields, const std::string& 
 }
 
 ApprovedTask Task() {
-  ApprovedTask t;
-  t.name = "t";
-  for (const char* s : {"moveUp(1)", "moveLeft(1)", "placeRightOf(1,4)"}) {
-    TaskAction a;
-    EXPECT_TRUE(ParseAction(s, &a).ok());
-    t.steps.push_back(a);
-  }
-  for (auto [id, x] : std::vector<std::pair<int, double>>{{4, -0.3}, {1, 0.15}}) {
-    DeskBlock b;
-    b.id = id;
-    b.size_m = 0.06;
-    b.has_position = true;
-    b.x_m = x;
-    b.y_m = 0.05;
-    t.desk.blocks.push_back(b);
-  }
-  return t;
+  return testing::ApprovedTaskOf("t", {"moveUp(1)", "moveLeft(1)", "placeRightOf(1,4)"},
+                                 {{4, -0.3}, {1, 0.15}});
 }
 
 TEST(HeedInterfaces, ThePackageIsThereAndDeclaresBothInterfaces) {
