@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/consensus/consensus.h"
+#include "tests/support/quick_lift.h"
 #include "tests/support/temp_dir.h"
 #include "ui/main_window.h"
 #include "ui/review_panel.h"
@@ -29,21 +30,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTask1 = std::string(HEED_RESOURCE_DIR) + "/scenarios/task1-example.json";
 constexpr int kPatienceMs = 20 * 60 * 1000;
 constexpr int kAgreementColumn = 7;
 
-// A lift and a set-down of block 1 of the first shared example, quick and
-// without hesitation: recognised from its pixels as moveUp(1) moveDown(1).
+// The quick lift of block 1 (tests/support/quick_lift.h), written to `dir`.
 std::string WriteQuickLift(const fs::path& dir) {
-  std::ifstream in(kTask1);
-  nlohmann::json j = nlohmann::json::parse(in);
-  j["name"] = "task1-lift";
-  j["script"] = nlohmann::json::parse(R"([{"grasp": 1}, {"lift": 0.1}, {"lower": true}, {"release": true}])");
-  j["demonstrator"]["speed"] = 0.7;
-  j["demonstrator"]["pause"] = 0.1;
-  j["demonstrator"]["hesitation"] = 0.0;
-  j["expected"] = nlohmann::json::parse(R"j({"actions": ["moveUp(1)", "moveDown(1)"], "registered": []})j");
+  const nlohmann::json j = testing::QuickLiftScenarioJson();
   const std::string path = (dir / "task1-lift.json").string();
   std::ofstream(path) << j.dump(2);
   return path;

@@ -34,6 +34,7 @@
 #include "engine/sim/scenario.h"
 #include "tests/engine/io/fake_capture_pair.h"
 #include "tests/engine/session/session_test_util.h"
+#include "tests/support/quick_lift.h"
 #include "tests/support/temp_dir.h"
 #include "ui/main_window.h"
 #include "ui/review_panel.h"
@@ -379,20 +380,9 @@ TEST(SessionWindow, AtTheLagBoundTheDemonstrationEndsWithEveryFrameReadProcessed
 namespace heed::ui {
 namespace {
 
-// A lift and a set-down of block 1 of the first shared example, quick and
-// without hesitation (226 frames at 30 frames/s; recognised from its
-// pixels as moveUp(1) moveDown(1), with a relevance question about block 1):
-// a real demonstration that a shared machine processes in well under a
-// minute.
+// The quick lift of block 1 (tests/support/quick_lift.h).
 Scenario QuickLiftScenario() {
-  std::ifstream in(kTask1);
-  nlohmann::json j = nlohmann::json::parse(in);
-  j["name"] = "task1-lift";
-  j["script"] = nlohmann::json::parse(R"([{"grasp": 1}, {"lift": 0.1}, {"lower": true}, {"release": true}])");
-  j["demonstrator"]["speed"] = 0.7;
-  j["demonstrator"]["pause"] = 0.1;
-  j["demonstrator"]["hesitation"] = 0.0;
-  j["expected"] = nlohmann::json::parse(R"j({"actions": ["moveUp(1)", "moveDown(1)"], "registered": []})j");
+  const nlohmann::json j = testing::QuickLiftScenarioJson();
   const ScenarioLoadResult loaded = ParseScenario(j.dump(), "task1-lift");
   if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
   return loaded.scenario;
