@@ -35,6 +35,13 @@ bool StaleGapBridgeOptions::Check(std::string* error) const {
     *error = "StaleGapBridgeOptions.across_line_noise_m must be >= 0";
     return false;
   }
+  if (!(slide_on_table_m >= 0) || !(slide_min_above_m >= 0) || !(slide_path_band_m >= 0) ||
+      !(slide_margin_m >= 0)) {
+    *error =
+        "StaleGapBridgeOptions.slide_on_table_m, slide_min_above_m, slide_path_band_m and slide_margin_m "
+        "must be >= 0";
+    return false;
+  }
   if (!(max_line_distance_m >= 0)) {
     *error = "StaleGapBridgeOptions.max_line_distance_m must be >= 0";
     return false;
@@ -86,19 +93,107 @@ void StaleGapBridge::BridgeGapsEndingAtNewest() {
     if (before == nullptr || !before->ever_seen || !Seen(*before)) continue;
     const Eigen::Vector3d from = before->position_in_world, to = now.position_in_world;
     if ((to - from).norm() < options_.min_gap_motion_m) continue;
-    const HiddenPath path = PathAcrossGap(from, to);
-    const double t0 = window_[k - 1].t_s, t1 = newest.t_s;
-    for (size_t i = k; i < last; ++i) {
-      TrackedBlock* b = FindBlock(window_[i], now.id);
-      const double a = t1 > t0 ? (window_[i].t_s - t0) / (t1 - t0) : 0.5;
-      const double a_next = t1 > t0 ? std::min(1.0, (window_[i + 1].t_s - t0) / (t1 - t0)) : 1.0;
-      b->position_in_world = path.At(a);
-      const double dt = window_[i + 1].t_s - window_[i].t_s;
-      b->velocity_mps =
-          dt > 0 ? Eigen::Vector3d((path.At(a_next) - b->position_in_world) / dt) : Eigen::Vector3d::Zero();
-      b->stale = false;
-      b->interpolated = true;
-      b->seen_by = 0;
+    FillGap(now.id, k - 1, last);
+  }
+}
+
+void StaleGapBridge::FillGap(int id, size_t before, size_t after) {
+  const Eigen::Vector3d from = FindBlock(window_[before], id)->position_in_world;
+  const Eigen::Vector3d to = FindBlock(window_[after], id)->position_in_world;
+  const HiddenPath path = PathAcrossGap(from, to);
+  const double t0 = window_[before].t_s, t1 = window_[after].t_s;
+  for (size_t i = before + 1; i < after; ++i) {
+    TrackedBlock* b = FindBlock(window_[i], id);
+    const double a = t1 > t0 ? (window_[i].t_s - t0) / (t1 - t0) : 0.5;
+    const double a_next = t1 > t0 ? std::min(1.0, (window_[i + 1].t_s - t0) / (t1 - t0)) : 1.0;
+    b->position_in_world = path.At(a);
+    const double dt = window_[i + 1].t_s - window_[i].t_s;
+    b->velocity_mps =
+        dt > 0 ? Eigen::Vector3d((path.At(a_next) - b->position_in_world) / dt) : Eigen::Vector3d::Zero();
+    b->stale = false;
+    b->interpolated = true;
+    b->seen_by = 0;
+  }
+}
+
+namespace {
+
+// Horizontal distance from p to the line through a and b (to a when they
+// are less than 1 cm apart).
+double DistanceToPathLine(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector2d ab = (b - a).head<2>();
+  const Eigen::Vector2d ap = (p - a).head<2>();
+  if (ab.norm() < 0.01) return ap.norm();
+  return std::abs(ab.x() * ap.y() - ab.y() * ap.x()) / ab.norm();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+void StaleGapBridge::PutOneCameraSlidesOnTheTableEndingAtNewest() {
+  if (window_.size() < 3) return;
+  const size_t last = window_.size() - 1;
+  for (const TrackedBlock& now : window_.back().blocks) {
+    const double table_z = 0.5 * now.size_m;
+    auto on_table_by_two = [&](const TrackedBlock& b) {
+      return Seen(b) && b.seen_by >= 2 && b.position_in_world.z() < table_z + options_.slide_on_table_m;
+    };
+    if (now.size_m <= 0 || !on_table_by_two(now)) continue;
+    // Back to the previous two-camera sighting; the block must have been on
+    // the table there too.
+    size_t first = last;
+    while (first > 0) {
+      const TrackedBlock* b = FindBlock(window_[first - 1], now.id);
+      if (b == nullptr || !b->ever_seen) break;
+      if (Seen(*b) && b->seen_by >= 2) break;
+      --first;
+    }
+    if (first == 0 || first == last) continue;
+    const size_t start = first - 1;
+    const TrackedBlock& from = *FindBlock(window_[start], now.id);
+    if (!on_table_by_two(from)) continue;
+    const Eigen::Vector3d a = from.position_in_world, b = now.position_in_world;
+    std::vector<double> off_path, off_table;
+    for (size_t i = first; i < last; ++i) {
+      const TrackedBlock& s = *FindBlock(window_[i], now.id);
+      if (!SeenOnALine(s) || s.position_in_world.z() <= table_z + options_.slide_min_above_m) continue;
+      const Eigen::Vector3d& line = s.single_camera_line;
+      if (std::abs(line.z()) < options_.min_line_slope) continue;
+      const Eigen::Vector3d on_table =
+          s.position_in_world + (table_z - s.position_in_world.z()) / line.z() * line;
+      off_path.push_back(DistanceToPathLine(s.position_in_world, a, b));
+      off_table.push_back(DistanceToPathLine(on_table, a, b));
+    }
+    if (off_path.empty()) continue;
+    const double path_m = Median(off_path), table_m = Median(off_table);
+    if (table_m > options_.slide_path_band_m || path_m < table_m + options_.slide_margin_m) continue;
+    // Every one-camera sighting between goes down its line onto the table,
+    // also those the depth correction above has already brought part of the
+    // way (under slide_min_above_m, they did not decide).
+    for (size_t i = first; i < last; ++i) {
+      TrackedBlock* s = FindBlock(window_[i], now.id);
+      const Eigen::Vector3d& line = s->single_camera_line;
+      if (!SeenOnALine(*s) || s->position_in_world.z() <= table_z ||
+          std::abs(line.z()) < options_.min_line_slope)
+        continue;
+      s->position_in_world += (table_z - s->position_in_world.z()) / line.z() * line;
+    }
+    // The hidden frames between were filled from the raised positions.
+    size_t seen_before = start;
+    bool all_filled = true;  // every frame since seen_before was filled in
+    for (size_t i = first; i <= last; ++i) {
+      const TrackedBlock* s = FindBlock(window_[i], now.id);
+      if (!Seen(*s)) {
+        all_filled = all_filled && s->interpolated;
+        continue;
+      }
+      if (i > seen_before + 1 && all_filled) FillGap(now.id, seen_before, i);
+      seen_before = i;
+      all_filled = true;
     }
   }
 }
@@ -227,6 +322,7 @@ std::optional<WorldState> StaleGapBridge::Push(const WorldState& state) {
   LiftOutOfTheTable(&window_.back());
   CorrectOneCameraDepthEndingAtNewest();
   BridgeGapsEndingAtNewest();
+  PutOneCameraSlidesOnTheTableEndingAtNewest();
   if (static_cast<int>(window_.size()) <= options_.lag_frames) return std::nullopt;
   WorldState oldest = std::move(window_.front());
   window_.pop_front();

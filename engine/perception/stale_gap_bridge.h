@@ -65,6 +65,32 @@ struct StaleGapBridgeOptions {
   // and taking only gaps that start or end on the table one more (a slow
   // lift hidden half-way up).
   double min_leg_m = 0.02;
+  // A block slid along the table while one camera sees it. That camera's
+  // depth is off by 2-5 cm while the hand covers part of the tags, along a
+  // line of sight that rises away from the table, so the block reads as
+  // lifted, carried and set down. The camera's line itself is sure, and a
+  // teacher's hand runs straight from where the block rested to where it
+  // rests next: a block slid on the table lies where its line meets the
+  // table, on that path, while a lifted one lies over the path and its line
+  // meets the table beyond it, away from the camera. So when both cameras
+  // see the block on the table (centre within slide_on_table_m of half its
+  // size, default 0.015 m) at the newest frame and at the previous
+  // two-camera sighting, and between them only one camera saw it, its
+  // one-camera positions more than slide_min_above_m (0.01 m) above the
+  // table are read together: when the points where their lines meet the
+  // table lie (median) within slide_path_band_m (0.015 m) of the straight
+  // path, across it, and the positions themselves lie at least
+  // slide_margin_m (0.01 m) farther from it, each is moved along its line
+  // down onto the table, and the hidden frames between are filled again.
+  // Measured on pixel traces: one-camera slides had their table points a
+  // median 0-0.4 cm across the path and their positions 1.4-2.7 cm; the
+  // lifts of two-camera-bounded one-camera runs (5 cm and more up) had
+  // their table points 3.1-10.3 cm across it (one of them with its
+  // positions 3.0 cm across, hence the margin, not only the band).
+  double slide_on_table_m = 0.015;
+  double slide_min_above_m = 0.01;
+  double slide_path_band_m = 0.015;
+  double slide_margin_m = 0.01;
   bool Check(std::string* error) const;
 };
 
@@ -92,7 +118,11 @@ class StaleGapBridge {
  private:
   void BridgeGapsEndingAtNewest();
   void CorrectOneCameraDepthEndingAtNewest();
+  void PutOneCameraSlidesOnTheTableEndingAtNewest();
   void LiftOutOfTheTable(WorldState* state) const;
+  // Fills the frames between `before` and `after` of block `id` with the
+  // path between its positions there (marked interpolated).
+  void FillGap(int id, size_t before, size_t after);
   // For the frames run_begin..line_end of block `id`, the fraction (0 to 1,
   // rising) of the depth correction each gets.
   std::vector<double> DepthCorrectionShares(int id, size_t run_begin, size_t line_end) const;

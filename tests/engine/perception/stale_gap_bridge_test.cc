@@ -217,6 +217,10 @@ TEST(StaleGapBridge, SpreadsTheOneCameraDepthErrorBackWhenBothCamerasSeeTheBlock
   }
   StaleGapBridgeOptions options;
   options.lag_frames = 16;
+  // The ramp alone: a block that rests where both cameras saw it on the
+  // table and whose line meets the table there would otherwise be put on
+  // the table outright (PutsABlockSlidUnderOneCameraBackOnTheTable).
+  options.slide_margin_m = 1.0;
   StaleGapBridge bridge(options);
   const auto out = RunThrough(&bridge, in);
   ASSERT_EQ(out.size(), 20u);
@@ -299,6 +303,64 @@ TEST(StaleGapBridge, LiftsAOneCameraPositionOutOfTheTableAlongItsLine) {
   const Eigen::Vector3d moved = p - Eigen::Vector3d(0.1, 0.05, 0.015);
   EXPECT_NEAR(moved.cross(line).norm(), 0.0, 1e-12);  // along the line
   EXPECT_TRUE(out[1].blocks[0].position_in_world.isApprox(Eigen::Vector3d(0.1, 0.05, 0.03)));
+}
+
+TEST(StaleGapBridge, PutsABlockSlidUnderOneCameraBackOnTheTable) {
+  // A 6 cm block rests on the table (both cameras) at x = 0.10, is slid
+  // 10 cm along +x while one camera sees it (hidden at frame 9), and rests
+  // at x = 0.20 seen by both. The one camera put it 3 cm too near along
+  // its line, which rises towards the camera: 2.3 cm up and 1.5 cm off the
+  // path, while the line meets the table on the path. It was slid, not
+  // lifted: every frame between lies on the table, on the path.
+  const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
+  auto truth = [](int i) { return Eigen::Vector3d(0.10 + 0.01 * std::clamp(i - 4, 0, 10), 0.05, 0.03); };
+  std::vector<WorldState> in;
+  for (int i = 0; i < 20; ++i) {
+    const bool one_camera = i >= 5 && i < 15;
+    WorldState w = one_camera ? Sighting(i, truth(i) - 0.03 * line, line)
+                              : Sighting(i, truth(i), Eigen::Vector3d::Zero());
+    if (i == 9) {  // hidden: the tracker holds frame 8's position
+      w.blocks[0] = in.back().blocks[0];
+      w.blocks[0].stale = true;
+      w.blocks[0].seen_by = 0;
+      w.blocks[0].single_camera_line.setZero();
+    }
+    in.push_back(w);
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 22;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  ASSERT_EQ(out.size(), 20u);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
+    EXPECT_NEAR((p - truth(i)).norm(), 0.0, 1e-9) << i << ": " << p.transpose();
+  }
+  EXPECT_TRUE(out[9].blocks[0].interpolated);
+}
+
+TEST(StaleGapBridge, LeavesABlockLiftedUnderOneCameraInTheAir) {
+  // The same camera sees a block lifted 7 cm and carried 10 cm: it is over
+  // the path and its line meets the table 4.6 cm across the path, beyond
+  // it: a lift, left as the camera saw it.
+  const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
+  auto truth = [](int i) {
+    const bool up = i >= 5 && i < 15;
+    return Eigen::Vector3d(0.10 + 0.01 * std::clamp(i - 4, 0, 10), 0.05, up ? 0.10 : 0.03);
+  };
+  std::vector<WorldState> in;
+  for (int i = 0; i < 20; ++i) {
+    const bool one_camera = i >= 5 && i < 15;
+    in.push_back(Sighting(i, truth(i), one_camera ? line : Eigen::Vector3d::Zero()));
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 22;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  ASSERT_EQ(out.size(), 20u);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_NEAR((out[i].blocks[0].position_in_world - truth(i)).norm(), 0.0, 1e-12) << i;
+  }
 }
 
 }  // namespace heed
