@@ -110,7 +110,7 @@ void ActionFilter::Accept(const LeadCandidate& c, BlockEpisodes* episodes, Actio
   }
   if (!place && SettlesBack(c)) return;
   if (!place) {
-    if (const AcceptedAction* found = MoveResumed(c)) {
+    if (const AcceptedAction* found = MoveResumed(c, *episodes)) {
       AcceptedAction& resumed = accepted_.at(found->slot);
       resumed.travel_m += c.max_along_m;
       RecognizedAction grown = resumed.action;
@@ -166,11 +166,41 @@ void ActionFilter::Accept(const LeadCandidate& c, BlockEpisodes* episodes, Actio
 // begun (up, across, up again, across again) is one lift and one carry:
 // the moves after a hesitation are one action (Table I), whether or not
 // another direction was also moving in between.
-const AcceptedAction* ActionFilter::MoveResumed(const LeadCandidate& c) const {
+const AcceptedAction* ActionFilter::MoveResumed(const LeadCandidate& c, const BlockEpisodes& episodes) const {
   const Eigen::Vector3d direction = MoveDirection(c.key.primitive);
-  for (const AcceptedAction* e : MovesSinceSetDown(c.key.actor, c.episode)) {
+  const std::vector<const AcceptedAction*> moves = MovesSinceSetDown(c.key.actor, c.episode);
+  for (const AcceptedAction* e : moves) {
     if (MoveDirection(e->primitive).dot(direction) < -0.5) return nullptr;
     if (e->action.name == PrimitiveName(c.key.primitive) && e->action.args == c.key.Args()) return e;
+  }
+  // Nothing of this episode was accepted before it, or nothing that moved
+  // the other way: a slide may be going on from the last episode.
+  return SlideResumed(c, episodes);
+}
+
+// A slide stopped long enough to end its episode and then pushed on the
+// same way (HammerOptions::slide_resume_gap_s): the block never left the
+// table in either episode, the new one started soon after the old one
+// ended, and the old one's last accepted action is the same move (a place
+// there, or a move back since, says the stop was meant).
+const AcceptedAction* ActionFilter::SlideResumed(const LeadCandidate& c,
+                                                 const BlockEpisodes& episodes) const {
+  if (options_.slide_resume_gap_s <= 0 || c.episode < 2 || IsVertical(c.key.primitive)) return nullptr;
+  const BlockTrack& track = episodes.at(c.key.actor);
+  const Episode* now = track.Find(c.episode);
+  const Episode* before = track.Find(c.episode - 1);
+  if (!now || !before || now->elevated || before->elevated || before->shaken || before->impulse)
+    return nullptr;
+  if (!(now->start_t_s - before->end_t_s <= options_.slide_resume_gap_s)) return nullptr;
+  for (auto it = accepted_.rbegin(); it != accepted_.rend(); ++it) {
+    const AcceptedAction& e = it->second;
+    if (e.actor != c.key.actor || e.dropped) continue;
+    if (e.episode == c.episode) {
+      if (MoveDirection(e.primitive).dot(MoveDirection(c.key.primitive)) < -0.5) return nullptr;
+      continue;
+    }
+    if (e.episode != c.episode - 1 || e.place) return nullptr;
+    return e.action.name == PrimitiveName(c.key.primitive) && e.action.args == c.key.Args() ? &e : nullptr;
   }
   return nullptr;
 }
@@ -247,7 +277,8 @@ void ActionFilter::AddImplied(ActionSlot slot, int actor, int episode, Primitive
   if (!a.last || *a.last < slot) a.last = slot;
 }
 
-void ActionFilter::ShowLeading(const CandidateQueue& candidates, HammerFrame* out) const {
+void ActionFilter::ShowLeading(const CandidateQueue& candidates, const BlockEpisodes& episodes,
+                               HammerFrame* out) const {
   for (const LeadCandidate& c : candidates.queue()) {
     if (c.dropped) continue;
     const bool place = IsPlace(c.key.primitive);
@@ -264,7 +295,7 @@ void ActionFilter::ShowLeading(const CandidateQueue& candidates, HammerFrame* ou
     } else {
       if (c.max_along_m < options_.min_move_m) continue;
       if (SettlesBack(c)) continue;
-      if (MoveResumed(c)) continue;
+      if (MoveResumed(c, episodes)) continue;
     }
     RecognizedAction a;
     a.name = PrimitiveName(shown_key.primitive);

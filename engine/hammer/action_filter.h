@@ -78,7 +78,7 @@ class ActionFilter {
   // HammerFrame::leading: the waiting candidates that pass the checks that
   // can already be judged, as they stand (a place with its preferred tied
   // reference). Changes no state.
-  void ShowLeading(const CandidateQueue& candidates, HammerFrame* out) const;
+  void ShowLeading(const CandidateQueue& candidates, const BlockEpisodes& episodes, HammerFrame* out) const;
 
   // Accepted actions by slot, pending or settled.
   std::map<ActionSlot, AcceptedAction>& accepted() { return accepted_; }
@@ -101,7 +101,10 @@ class ActionFilter {
   // place already accepted where its actor rests (one place per set-down).
   bool SameSetDown(const LeadCandidate& c) const;
   // The same move resumed after a hesitation, or nullptr.
-  const AcceptedAction* MoveResumed(const LeadCandidate& c) const;
+  const AcceptedAction* MoveResumed(const LeadCandidate& c, const BlockEpisodes& episodes) const;
+  // The same slide resumed in the next episode (slide_resume_gap_s), or
+  // nullptr.
+  const AcceptedAction* SlideResumed(const LeadCandidate& c, const BlockEpisodes& episodes) const;
   // Straight back a short way: settling, an adjustment.
   bool SettlesBack(const LeadCandidate& c) const;
   // The actor's moves in the episode since its last place, newest first

@@ -133,7 +133,7 @@ HammerFrame Hammer::Update(const WorldState& world, const RelevanceFrame& releva
   s.filter.Commit(false, s.t_s, &s.candidates, &s.episodes, &s.script, &out);
   s.resolver.Resolve(false, s.t_s, s.episodes, &s.filter, &s.script, &out);
   s.bank.Report(&out);
-  s.filter.ShowLeading(s.candidates, &out);
+  s.filter.ShowLeading(s.candidates, s.episodes, &out);
   return out;
 }
 

@@ -27,6 +27,7 @@ bool HammerOptions::Check(std::string* error) const {
   if (!(place_set_down_credit_m >= 0)) return fail("HammerOptions.place_set_down_credit_m must be >= 0 m");
   if (!(shake_grace_s >= 0)) return fail("HammerOptions.shake_grace_s must be >= 0 s");
   if (!(relevance_grace_s >= 0)) return fail("HammerOptions.relevance_grace_s must be >= 0 s");
+  if (!(slide_resume_gap_s >= 0)) return fail("HammerOptions.slide_resume_gap_s must be >= 0 s");
   if (!(impulse_max_s >= 0)) return fail("HammerOptions.impulse_max_s must be >= 0 s");
   if (!(impulse_max_travel_m > 0)) return fail("HammerOptions.impulse_max_travel_m must be > 0 m");
   return true;

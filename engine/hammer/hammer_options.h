@@ -28,6 +28,18 @@ struct HammerOptions {
   // 0.8). It must be long enough for a place model to take over from the
   // moveDown after a set-down.
   double rest_s = 0.8;
+  // A slide stopped mid-way and resumed: a block pushed along the table
+  // (never in the air) that a hesitant teacher stops for up to 0.8 s
+  // comes to rest long enough (rest_s, with the slowing before the stop)
+  // to end its episode, and the slide then goes on in a new one. When the
+  // same move of the same block goes on in an episode that starts less
+  // than this after the last one ended, neither in the air and no place
+  // between, it is the same move, extended (Table I's hesitation). Letting
+  // go and taking hold again withdraws the hand and reaches back, seconds
+  // of rest. Measured on the novel set's tune traces: hesitant and slow
+  // slides restarted 0.1-0.6 s after their episode ended (s, default 1.0;
+  // 0 turns the rule off).
+  double slide_resume_gap_s = 1.0;
   // Radius of "staying at one position" for rest_s (m, default 0.01).
   double rest_radius_m = 0.01;
   // A block whose centre is more than this above its resting height on the

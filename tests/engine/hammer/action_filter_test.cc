@@ -126,6 +126,39 @@ TEST(ActionFilter, TheSameMoveResumedExtendsTheEarlierOne) {
   EXPECT_EQ(g.Accepted(), (Names{"moveUp(1)", "moveDown(1)", "moveUp(1)"}));
 }
 
+// A slide along the table stopped mid-way long enough to end its episode
+// (HammerOptions::slide_resume_gap_s) and pushed on the same way within
+// 1 s is one move; pushed on after 3 s (let go and taken up again), or
+// lifted in either episode, it is a second one.
+TEST(ActionFilter, ASlideStoppedAndPushedOnSoonIsOneMove) {
+  auto run = [](double gap_s, bool lifted) {
+    Filter f;
+    f.Add(1, Primitive::kMoveRight, 0.06);
+    f.EndEpisode();  // at 6.67 s
+    f.Commit();
+    BlockTrack& track = f.episodes.Track(1);
+    track.episodes.back().elevated = lifted;
+    Episode next;
+    next.start_t_s = 200 / 30.0 + gap_s;
+    next.start_frame = 200 + static_cast<int>(30 * gap_s);
+    track.episodes.push_back(next);
+    track.episode = 2;
+    track.in_episode = true;
+    LeadCandidate& on = f.Add(2, Primitive::kMoveRight, 0.07);
+    on.episode = 2;
+    on.end_frame = 260;
+    f.Commit();
+    return f;
+  };
+  Filter resumed = run(0.4, false);
+  EXPECT_EQ(resumed.Accepted(), (Names{"moveRight(1)"}));
+  const AcceptedAction& slide = resumed.filter.accepted().at(ActionSlot::Led(1));
+  EXPECT_DOUBLE_EQ(slide.travel_m, 0.13);
+  EXPECT_EQ(slide.action.end_frame, 260);
+  EXPECT_EQ(run(3.0, false).Accepted(), (Names{"moveRight(1)", "moveRight(1)"}));
+  EXPECT_EQ(run(0.4, true).Accepted(), (Names{"moveRight(1)", "moveRight(1)"}));
+}
+
 // Table I: settling back after an overshoot (less than settle_fraction of
 // the move it takes back) is an adjustment; a real move back is not.
 TEST(ActionFilter, SettlingBackIsAnAdjustment) {
@@ -251,7 +284,7 @@ TEST(ActionFilter, LeadingShowsCandidatesThatPassSoFar) {
   Filter f;
   f.Add(1, Primitive::kMoveUp, 0.08).finished = false;
   f.Add(2, Primitive::kMoveRight, 0.01).finished = false;
-  f.filter.ShowLeading(f.candidates, &f.out);
+  f.filter.ShowLeading(f.candidates, f.episodes, &f.out);
   ASSERT_EQ(f.out.leading.size(), 1u);
   EXPECT_EQ(f.out.leading[0].ToString(), "moveUp(1)");
   EXPECT_TRUE(f.Accepted().empty());
