@@ -30,6 +30,7 @@ bool QuestionOptions::Check(std::string* error) const {
   if (!(epsilon_band >= 0 && epsilon >= 0))
     return fail("QuestionOptions.epsilon_band and epsilon must be >= 0");
   if (!(reversal_gap_s >= 0)) return fail("QuestionOptions.reversal_gap_s must be >= 0 s");
+  if (!(turn_back_gap_s >= 0)) return fail("QuestionOptions.turn_back_gap_s must be >= 0 s");
   if (!(missing_place_m >= 0 && place_gap_m >= 0)) {
     return fail("QuestionOptions.missing_place_m and place_gap_m must be >= 0 m");
   }
@@ -493,6 +494,8 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
       const bool turned_back =
           (a.name == "moveLeft" && b.name == "moveRight") || (a.name == "moveRight" && b.name == "moveLeft");
       if (!turned_back) continue;
+      const double fps = evidence != nullptr ? evidence->fps() : 30.0;
+      if (b.begin_frame - a.end_frame > options.turn_back_gap_s * fps) continue;  // let go between
       const int weaker = a.peak_confidence <= b.peak_confidence ? before : i;
       const int stronger = weaker == i ? before : i;
       if (asked.count(weaker)) continue;

@@ -55,6 +55,15 @@ struct QuestionOptions {
   // over the hidden frames, turns back and forth) than a step of the task.
   // Asked about the weaker one (default true).
   bool ask_reversals = true;
+  // ... when the opposite move began within this long of the first one's
+  // end. A carry turns back within its manipulation, while the hand holds
+  // the block; a block that then lay still for longer than a teacher's
+  // hesitation (0.2-0.8 s) and the rest that ends a manipulation (0.8 s,
+  // HammerOptions::rest_s) was let go and taken up again, and moving it
+  // back is a new step: a slide one way, a release and a slide back
+  // (measured on the novel set's tune traces: 11-12 s between such
+  // slides) (s, default 2.0).
+  double turn_back_gap_s = 2.0;
 
   // The doubts below read what the recogniser saw of each block over an
   // action (QuestionEvidence); without it they ask nothing.

@@ -204,6 +204,26 @@ TEST(Questions, ACarryThatTurnsBackIsAskedAboutItsWeakerMove) {
   EXPECT_TRUE(AskQuestions(actions, {}, kHighTrv, {4}, off).empty());
 }
 
+// A block slid one way, let go, and slid back seconds later (two steps,
+// with no lowering, as the spec writes a slide) is not a carry that turned
+// back (QuestionOptions::turn_back_gap_s); the same turn within a second
+// is asked.
+TEST(Questions, ASlideBackLongAfterASlideIsNotAReversal) {
+  const std::vector<RecognizedAction> apart = {
+      Action("moveRight", {1}, 190, "", 190, 1317, 1339),
+      Action("moveLeft", {1}, 222, "", 222, 1670, 1735),
+  };
+  EXPECT_TRUE(AskQuestions(apart, {}, kHighTrv, {}).empty());
+  const std::vector<RecognizedAction> turned = {
+      Action("moveRight", {1}, 190, "", 190, 1317, 1339),
+      Action("moveLeft", {1}, 222, "", 222, 1360, 1420),
+  };
+  const auto q = AskQuestions(turned, {}, kHighTrv, {});
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_EQ(q[0].kind, "reversal");
+  EXPECT_EQ(q[0].step, 0);
+}
+
 // Evidence of a desk where block `id` is seen as `seen_by` (0: stale) from
 // frame b to e, at rest elsewhere and in the frames around.
 struct Desk {
