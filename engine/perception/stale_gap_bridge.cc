@@ -172,8 +172,7 @@ void StaleGapBridge::PutOneCameraSlidesOnTheTableEndingAtNewest() {
     const double path_m = Median(off_path), table_m = Median(off_table);
     if (table_m > options_.slide_path_band_m || path_m < table_m + options_.slide_margin_m) continue;
     // Every one-camera sighting between goes down its line onto the table,
-    // also those the depth correction above has already brought part of the
-    // way (under slide_min_above_m, they did not decide).
+    // also those under slide_min_above_m (they did not decide).
     for (size_t i = first; i < last; ++i) {
       TrackedBlock* s = FindBlock(window_[i], now.id);
       const Eigen::Vector3d& line = s->single_camera_line;
@@ -320,9 +319,11 @@ void StaleGapBridge::LiftOutOfTheTable(WorldState* state) const {
 std::optional<WorldState> StaleGapBridge::Push(const WorldState& state) {
   window_.push_back(state);
   LiftOutOfTheTable(&window_.back());
+  // Slides first: the depth correction moves one-camera positions along
+  // their lines towards the path, which would hide what tells a slide.
+  PutOneCameraSlidesOnTheTableEndingAtNewest();
   CorrectOneCameraDepthEndingAtNewest();
   BridgeGapsEndingAtNewest();
-  PutOneCameraSlidesOnTheTableEndingAtNewest();
   if (static_cast<int>(window_.size()) <= options_.lag_frames) return std::nullopt;
   WorldState oldest = std::move(window_.front());
   window_.pop_front();

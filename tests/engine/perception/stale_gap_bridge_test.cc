@@ -363,4 +363,30 @@ TEST(StaleGapBridge, LeavesABlockLiftedUnderOneCameraInTheAir) {
   }
 }
 
+TEST(StaleGapBridge, PutsASlideThatComesToRestUnderOneCameraOnTheTable) {
+  // A slide as in PutsABlockSlidUnderOneCameraBackOnTheTable (the camera
+  // 2.5 cm too near: 1.9 cm up, 1.3 cm off the path) ends at frame 9, and
+  // the block lies there, seen by the one camera only, until both see it
+  // at frame 20. The depth correction alone would bring the resting
+  // frames down onto the path and leave the slide's frames part of the
+  // way up; read before it, every frame between lies on the table.
+  const Eigen::Vector3d line = Eigen::Vector3d(0.4, 0.5, -0.76).normalized();
+  auto truth = [](int i) { return Eigen::Vector3d(0.10 + 0.02 * std::clamp(i - 4, 0, 5), 0.05, 0.03); };
+  std::vector<WorldState> in;
+  for (int i = 0; i < 24; ++i) {
+    const bool one_camera = i >= 5 && i < 20;
+    in.push_back(one_camera ? Sighting(i, truth(i) - 0.025 * line, line)
+                            : Sighting(i, truth(i), Eigen::Vector3d::Zero()));
+  }
+  StaleGapBridgeOptions options;
+  options.lag_frames = 26;
+  StaleGapBridge bridge(options);
+  const auto out = RunThrough(&bridge, in);
+  ASSERT_EQ(out.size(), 24u);
+  for (int i = 0; i < 24; ++i) {
+    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
+    EXPECT_NEAR((p - truth(i)).norm(), 0.0, 1e-9) << i << ": " << p.transpose();
+  }
+}
+
 }  // namespace heed
