@@ -84,9 +84,9 @@ struct StaleGapBridgeOptions {
   // down onto the table, and the hidden frames between are filled again.
   // Measured on pixel traces: one-camera slides had their table points a
   // median 0-0.4 cm across the path and their positions 1.4-2.7 cm; the
-  // lifts of two-camera-bounded one-camera runs (5 cm and more up) had
-  // their table points 3.1-10.3 cm across it (one of them with its
-  // positions 3.0 cm across, hence the margin, not only the band).
+  // lifts and shakes of one-camera runs between two-camera rests (3.6-11.8
+  // cm up) had their table points 3.1-10.3 cm across it (one of them with
+  // its positions 3.0 cm across, hence the margin, not only the band).
   double slide_on_table_m = 0.015;
   double slide_min_above_m = 0.01;
   double slide_path_band_m = 0.015;
