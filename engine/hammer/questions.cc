@@ -30,6 +30,7 @@ bool QuestionOptions::Check(std::string* error) const {
   if (!(epsilon_band >= 0 && epsilon >= 0))
     return fail("QuestionOptions.epsilon_band and epsilon must be >= 0");
   if (!(reversal_gap_s >= 0)) return fail("QuestionOptions.reversal_gap_s must be >= 0 s");
+  if (!(knock_reach_m >= 0)) return fail("QuestionOptions.knock_reach_m must be >= 0 m");
   if (!(turn_back_gap_s >= 0)) return fail("QuestionOptions.turn_back_gap_s must be >= 0 s");
   if (!(missing_place_m >= 0 && place_gap_m >= 0)) {
     return fail("QuestionOptions.missing_place_m and place_gap_m must be >= 0 m");
@@ -281,6 +282,26 @@ bool PositionAt(const QuestionEvidence& evidence, int block, int f, Eigen::Vecto
   return found;
 }
 
+// Whether the block that actions[step] moves went farther along the table
+// over its manipulation (that step and the block's actions straight after
+// it) than a knock moves a block: from its last fresh sighting 1 s before
+// the step to where it was seen 1.5 s after the last of them.
+bool MovedFartherThanAKnock(const QuestionEvidence& evidence, const std::vector<RecognizedAction>& actions,
+                            int step, double reach_m) {
+  const RecognizedAction& a = actions[step];
+  if (a.args.empty()) return false;
+  int last = step;
+  for (int next = NextOfActor(actions, last); next == last + 1; next = NextOfActor(actions, last))
+    last = next;
+  const int before = a.begin_frame - static_cast<int>(std::lround(evidence.fps()));
+  const int after = actions[last].end_frame + static_cast<int>(std::lround(1.5 * evidence.fps()));
+  Eigen::Vector3d from, to;
+  if (!PositionAt(evidence, a.args.front(), before, &from) ||
+      !PositionAt(evidence, a.args.front(), after, &to))
+    return false;
+  return (to - from).head<2>().norm() > reach_m;
+}
+
 void AskFromEvidence(const std::vector<RecognizedAction>& actions, const std::set<int>& registered,
                      const QuestionOptions& options, const QuestionEvidence& evidence,
                      std::vector<Question>* questions) {
@@ -464,6 +485,12 @@ std::vector<Question> AskQuestions(const std::vector<RecognizedAction>& actions,
   }
   for (const auto& [block, step] : first_step) {
     if (registered_set.count(block)) continue;
+    // A block its own step carried farther than a knock moves one was moved
+    // on purpose: a TRV near the threshold is then the short credit a brief
+    // deliberate motion gets (a slide, a quick carry), not a doubt.
+    if (evidence != nullptr && actions[step].args.front() == block &&
+        MovedFartherThanAKnock(*evidence, actions, step, options.knock_reach_m))
+      continue;
     const auto peak = peak_trv.find(block);
     const double value = peak == peak_trv.end() ? 0.0 : peak->second;
     if (value >= options.relevance_band * options.relevance_threshold) continue;

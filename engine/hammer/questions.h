@@ -41,6 +41,14 @@ struct QuestionOptions {
   // set-down credited (PlaceRule::kSetDown) is not asked about: its TRV is
   // not what named it.
   double relevance_band = 3.0;
+  // ... unless the step moves the block and, over its manipulation, the
+  // block went farther along the table than a knock moves one (m, default
+  // 0.08, RelevanceOptions::knock_reach_m; the format's bump at most 6 cm).
+  // The TRV form credits a brief motion little (persist_s), so a slide of
+  // 10-13 cm or a quick lift and carry ends with its TRV at 2-3 times the
+  // threshold (measured on the novel set's tune traces: 20 and 28 against
+  // 10), though nothing but a deliberate hand moves a block that far.
+  double knock_reach_m = 0.08;
   // Ask about an impulse (a bump's slide, HammerOptions::impulse_max_s) of
   // a block that would otherwise have made an action (default true) ...
   bool ask_impulses = true;

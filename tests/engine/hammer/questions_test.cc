@@ -261,6 +261,32 @@ Desk RowOfThree() {
   return d;
 }
 
+// Relevance near the threshold (TRV 20 against 10) is asked about a block
+// slid 3 cm (a knock's reach), not about one slid 15 cm along the table
+// (QuestionOptions::knock_reach_m): nothing but a deliberate hand moves a
+// block that far. Before, both were asked.
+TEST(Questions, ABlockSlidFartherThanAKnockIsNotAskedAboutItsRelevance) {
+  const std::map<int, double> low_trv = {{1, 20}};
+  for (double slid_m : {0.03, 0.15}) {
+    const std::vector<RecognizedAction> actions = {Action("moveLeft", {1}, 300, "", 300, 40, 70)};
+    Desk d = RowOfThree();
+    d.Frames(0, 39);
+    for (int f = 40; f <= 70; ++f) {
+      d.Frames(f, f, {{1, {2, {0.2 - slid_m * (f - 40) / 30.0, 0.05, 0.03}}}});
+    }
+    d.at[1] = {0.2 - slid_m, 0.05, 0.03};
+    d.Frames(71, 200);
+    const auto q = AskQuestions(actions, {}, low_trv, {}, {}, &d.evidence);
+    if (slid_m > 0.08) {
+      EXPECT_TRUE(q.empty()) << q.front().why;
+      continue;
+    }
+    ASSERT_EQ(q.size(), 1u);
+    EXPECT_EQ(q[0].kind, "relevance");
+    EXPECT_EQ(q[0].block, 1);
+  }
+}
+
 // Perception: a lift whose block only one camera saw above the table,
 // never both cameras within 10 s (a slide under the hand reads so), is
 // asked about; the same lift seen in the air by both cameras, then or a
