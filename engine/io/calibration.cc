@@ -314,11 +314,16 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
 // "...-"; found by tests/fuzz/calibration_yaml_fuzzer). A calibration file
 // is one document whose top level is a block map of fields, so a top level
 // in flow style and any text after a "..." line are refused before OpenCV
-// sees them. Returns why, or "" when neither is there.
+// sees them. A block top level also ends where a line is indented less than
+// its first line (" a: 1" then "x y-z"; " - b" then "x --": the same loop,
+// found by the same fuzzer), so such a line is refused too. Returns why, or
+// "" when none is there.
 std::string YamlDocumentProblem(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos || text[first] == '{') return "";  // empty, or JSON
   bool started = false;                                             // the top level's first line seen
+  size_t top_indent = 0;                                            // the column the top level starts at
+  int top_line = 0;                                                 // the line it starts on
   int ended_at = 0;                                                 // the line of a "..." document end
   size_t i = 0;
   int line = 0;
@@ -346,12 +351,25 @@ std::string YamlDocumentProblem(const std::string& text) {
       }
       continue;
     }
-    if (started) continue;
+    if (started) {
+      const bool marker = text.compare(from, 3, "---") == 0;
+      size_t indent = 0;
+      while (from + indent < end && text[from + indent] == ' ') ++indent;
+      if (!marker && indent < top_indent) {
+        return "text after the end of the top-level map: line " + std::to_string(line) + " is indented " +
+               std::to_string(indent) + ", less than line " + std::to_string(top_line) +
+               " where the top level starts (indented " + std::to_string(top_indent) + ")";
+      }
+      continue;
+    }
     size_t p = from;
     if (text.compare(from, 3, "---") == 0) {
       p = from + 3;
       if (blank_from(p, end)) continue;
+    } else {
+      while (from + top_indent < end && text[from + top_indent] == ' ') ++top_indent;
     }
+    top_line = line;
     while (p < end && (text[p] == ' ' || text[p] == '\t')) ++p;
     if (text[p] == '[' || text[p] == '{') {
       return "not a calibration file: the top level is in flow style (line " + std::to_string(line) +

@@ -406,6 +406,28 @@ TEST(Calibration, TextAfterTheFirstDocumentIsRefusedNotParsed) {
       << c.status.message();
 }
 
+TEST(Calibration, ALineIndentedLessThanTheTopLevelIsRefusedNotParsed) {
+  // An indented top level ends at a line indented less than its first;
+  // OpenCV 4.6's YAML reader then loops for good on a '-' in that line, as
+  // after a "..." (found by tests/fuzz/calibration_yaml_fuzzer as a timeout,
+  // minimised to the first file; before the check this test never returned).
+  for (const char* body : {" -&\nx x-\n \n", " a: b\nx y-z\n\n", " - b\nx --\n", "  a: 1\n# note\n b-\n"}) {
+    const std::string path = WriteText("dedent.yaml", std::string("%YAML:1.0\n---\n") + body);
+    const CalibrationLoadResult r = LoadCalibrationFile(path);
+    ASSERT_FALSE(r.status.ok()) << body;
+    EXPECT_NE(r.status.message().find(path + ": text after the end of the top-level map: line "),
+              std::string::npos)
+        << r.status.message();
+  }
+  const CalibrationLoadResult r =
+      LoadCalibrationFile(WriteText("dedent-2.yaml", "%YAML:1.0\n---\n  a: 1\n  b: 2\n# note\n c-\n"));
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find(
+                "line 6 is indented 1, less than line 3 where the top level starts (indented 2)"),
+            std::string::npos)
+      << r.status.message();
+}
+
 TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {
   const std::string path = WriteText("quoted.yaml",
                                      "%YAML:1.0\n---\n# it's [the] left camera [[\n"
