@@ -315,15 +315,15 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
 // is one document whose top level is a block map of fields, so a top level
 // in flow style and any text after a "..." line are refused before OpenCV
 // sees them. A block top level also ends where a line is indented less than
-// its first line (" a: 1" then "x y-z"; " - b" then "x --": the same loop,
-// found by the same fuzzer), so such a line is refused too. Returns why, or
-// "" when none is there.
+// the collection (" a: 1" then "x y-z"; "!-", "  a: 1" then "x\t(-": the
+// same loop, found by the same fuzzer), so the top level must be a map whose
+// first field name starts at the first column of its own line: then no line
+// can be indented less. OpenCV writes calibrations that way, as do ROS's
+// camera_info files. Returns why, or "" when the document is such a map.
 std::string YamlDocumentProblem(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos || text[first] == '{') return "";  // empty, or JSON
   bool started = false;                                             // the top level's first line seen
-  size_t top_indent = 0;                                            // the column the top level starts at
-  int top_line = 0;                                                 // the line it starts on
   int ended_at = 0;                                                 // the line of a "..." document end
   size_t i = 0;
   int line = 0;
@@ -351,29 +351,26 @@ std::string YamlDocumentProblem(const std::string& text) {
       }
       continue;
     }
-    if (started) {
-      const bool marker = text.compare(from, 3, "---") == 0;
-      size_t indent = 0;
-      while (from + indent < end && text[from + indent] == ' ') ++indent;
-      if (!marker && indent < top_indent) {
-        return "text after the end of the top-level map: line " + std::to_string(line) + " is indented " +
-               std::to_string(indent) + ", less than line " + std::to_string(top_line) +
-               " where the top level starts (indented " + std::to_string(top_indent) + ")";
-      }
-      continue;
-    }
-    size_t p = from;
+    if (started) continue;
     if (text.compare(from, 3, "---") == 0) {
-      p = from + 3;
-      if (blank_from(p, end)) continue;
-    } else {
-      while (from + top_indent < end && text[from + top_indent] == ' ') ++top_indent;
+      if (blank_from(from + 3, end)) continue;
+      return "not a calibration file: text on the '---' line (line " + std::to_string(line) +
+             "); a calibration file's fields start on the lines after it";
     }
-    top_line = line;
-    while (p < end && (text[p] == ' ' || text[p] == '\t')) ++p;
-    if (text[p] == '[' || text[p] == '{') {
+    const char c = text[from];
+    if (static_cast<unsigned char>(c) <= ' ') {
+      return "not a calibration file: the top level starts indented (line " + std::to_string(line) +
+             "); a calibration file's field names start at the first column";
+    }
+    if (c == '[' || c == '{') {
       return "not a calibration file: the top level is in flow style (line " + std::to_string(line) +
              "); a calibration file's top level is a map of fields, one per line";
+    }
+    // YAML's indicators: a sequence, a tag, an anchor, an alias, a complex
+    // key, a block scalar, reserved characters. None starts a field name.
+    if (std::strchr("-!&*?|>@`", c) != nullptr) {
+      return std::string("not a calibration file: line ") + std::to_string(line) + " starts with '" + c +
+             "', not a field name; a calibration file's top level is a map of fields, one per line";
     }
     started = true;
   }

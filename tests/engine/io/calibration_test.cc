@@ -406,26 +406,30 @@ TEST(Calibration, TextAfterTheFirstDocumentIsRefusedNotParsed) {
       << c.status.message();
 }
 
-TEST(Calibration, ALineIndentedLessThanTheTopLevelIsRefusedNotParsed) {
-  // An indented top level ends at a line indented less than its first;
-  // OpenCV 4.6's YAML reader then loops for good on a '-' in that line, as
-  // after a "..." (found by tests/fuzz/calibration_yaml_fuzzer as a timeout,
-  // minimised to the first file; before the check this test never returned).
-  for (const char* body : {" -&\nx x-\n \n", " a: b\nx y-z\n\n", " - b\nx --\n", "  a: 1\n# note\n b-\n"}) {
-    const std::string path = WriteText("dedent.yaml", std::string("%YAML:1.0\n---\n") + body);
+TEST(Calibration, ATopLevelThatIsNotAMapAtTheFirstColumnIsRefusedNotParsed) {
+  // A top-level collection that starts indented, or after a tag, ends at a
+  // line indented less than it; OpenCV 4.6's YAML reader then loops for good
+  // on a '-' in that line, as after a "..." (found by
+  // tests/fuzz/calibration_yaml_fuzzer as two timeouts, minimised to the
+  // first and fifth files; before the check this test never returned).
+  struct Case {
+    const char* body;
+    const char* why;
+  };
+  for (const Case& k : {Case{" -&\nx x-\n \n", "the top level starts indented (line 3)"},
+                        Case{" a: b\nx y-z\n\n", "the top level starts indented (line 3)"},
+                        Case{"# note\n - b\nx --\n", "the top level starts indented (line 4)"},
+                        Case{"  a: 1\n# note\n b-\n", "the top level starts indented (line 3)"},
+                        Case{"!- -x\nx (-\nJ", "line 3 starts with '!', not a field name"},
+                        Case{"!-\n  a: 1\nx\t(-\nJ", "line 3 starts with '!', not a field name"},
+                        Case{"- a\n", "line 3 starts with '-', not a field name"},
+                        Case{"--- a: 1\n", "text on the '---' line (line 3)"}}) {
+    const std::string path = WriteText("top-level.yaml", std::string("%YAML:1.0\n---\n") + k.body);
     const CalibrationLoadResult r = LoadCalibrationFile(path);
-    ASSERT_FALSE(r.status.ok()) << body;
-    EXPECT_NE(r.status.message().find(path + ": text after the end of the top-level map: line "),
-              std::string::npos)
+    ASSERT_FALSE(r.status.ok()) << k.body;
+    EXPECT_NE(r.status.message().find(path + ": not a calibration file: " + k.why), std::string::npos)
         << r.status.message();
   }
-  const CalibrationLoadResult r =
-      LoadCalibrationFile(WriteText("dedent-2.yaml", "%YAML:1.0\n---\n  a: 1\n  b: 2\n# note\n c-\n"));
-  ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find(
-                "line 6 is indented 1, less than line 3 where the top level starts (indented 2)"),
-            std::string::npos)
-      << r.status.message();
 }
 
 TEST(Calibration, ACalibrationWithQuotesCommentsAndBracketsInThemStillLoads) {
