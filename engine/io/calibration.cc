@@ -314,7 +314,12 @@ std::string YamlNestingProblem(const std::string& text, int max_depth) {
 // "...-"; found by tests/fuzz/calibration_yaml_fuzzer). A calibration file
 // is one document whose top level is a block map of fields, so a top level
 // in flow style and any text after a "..." line are refused before OpenCV
-// sees them. Returns why, or "" when neither is there.
+// sees them. A block top level also ends where a line is indented less than
+// the collection (" a: 1" then "x y-z"; "!-", "  a: 1" then "x\t(-": the
+// same loop, found by the same fuzzer), so the top level must be a map whose
+// first field name starts at the first column of its own line: then no line
+// can be indented less. OpenCV writes calibrations that way, as do ROS's
+// camera_info files. Returns why, or "" when the document is such a map.
 std::string YamlDocumentProblem(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos || text[first] == '{') return "";  // empty, or JSON
@@ -347,15 +352,25 @@ std::string YamlDocumentProblem(const std::string& text) {
       continue;
     }
     if (started) continue;
-    size_t p = from;
     if (text.compare(from, 3, "---") == 0) {
-      p = from + 3;
-      if (blank_from(p, end)) continue;
+      if (blank_from(from + 3, end)) continue;
+      return "not a calibration file: text on the '---' line (line " + std::to_string(line) +
+             "); a calibration file's fields start on the lines after it";
     }
-    while (p < end && (text[p] == ' ' || text[p] == '\t')) ++p;
-    if (text[p] == '[' || text[p] == '{') {
+    const char c = text[from];
+    if (static_cast<unsigned char>(c) <= ' ') {
+      return "not a calibration file: the top level starts indented (line " + std::to_string(line) +
+             "); a calibration file's field names start at the first column";
+    }
+    if (c == '[' || c == '{') {
       return "not a calibration file: the top level is in flow style (line " + std::to_string(line) +
              "); a calibration file's top level is a map of fields, one per line";
+    }
+    // YAML's indicators: a sequence, a tag, an anchor, an alias, a complex
+    // key, a block scalar, reserved characters. None starts a field name.
+    if (std::strchr("-!&*?|>@`", c) != nullptr) {
+      return std::string("not a calibration file: line ") + std::to_string(line) + " starts with '" + c +
+             "', not a field name; a calibration file's top level is a map of fields, one per line";
     }
     started = true;
   }
