@@ -20,6 +20,7 @@
 #include "app/option_values.h"
 #include "app/scenario_args.h"
 #include "engine/eval/evaluator.h"
+#include "engine/eval/perception_error.h"
 #include "engine/hammer/recognized_action_json.h"
 #include "engine/perception/world_state_json.h"
 #include "engine/pipeline/recognition_json.h"
@@ -336,28 +337,39 @@ int RunEval(const std::vector<std::string>& args) {
       // this build's form of eq. (1) (so --ablate trv-persist replays too);
       // with the recording's options it is the recorded recognition.
       const RecognitionSummary summary = RecognizeAgain(recorded, pipeline_options, RegistrationOverride{});
-      return RunOf(summary);
+      RecognitionRun run = RunOf(summary);
+      PerceptionErrorMeter perception(loaded.scenario);
+      for (const RecordedFrame& f : recorded) perception.Add(f.world);
+      run.perception = PerceptionErrorToJson(perception.Result());
+      return run;
     }
     // Streamed frame by frame: a trace is never held whole in memory.
     SessionTraceWriter trace;
     Status trace_status;
-    FrameCallback on_frame;
-    if (!trace_dir.empty()) {
+    // Scored against the simulator's truth as the frames come; the
+    // recogniser never sees it.
+    PerceptionErrorMeter perception(loaded.scenario);
+    const bool tracing = !trace_dir.empty();
+    if (tracing) {
       if (Status st = trace.Open(TracePath(trace_dir, loaded.scenario.name)); !st.ok()) return FailedRun(st);
-      // A frame that cannot be written ends the run: a trace with a hole
-      // would replay as a different demonstration.
-      on_frame = [&trace, &trace_status](const FrameResult& r) {
-        trace_status = trace.Append(FrameResultToTraceJson(r));
-        return trace_status.ok();
-      };
     }
+    // A frame that cannot be written ends the run: a trace with a hole
+    // would replay as a different demonstration.
+    const FrameCallback on_frame = [&](const FrameResult& r) {
+      perception.Add(r.world);
+      if (!tracing) return true;
+      trace_status = trace.Append(FrameResultToTraceJson(r));
+      return trace_status.ok();
+    };
     const SourceRecognition recognition = RecognizeScenario(loaded.scenario, pipeline_options, on_frame);
     if (!recognition.status.ok()) return FailedRun(recognition.status);
     if (!trace_status.ok()) return FailedRun(trace_status);
-    if (!trace_dir.empty()) {
+    if (tracing) {
       if (Status st = trace.Close(); !st.ok()) return FailedRun(st);
     }
-    return RunOf(recognition.summary);
+    RecognitionRun run = RunOf(recognition.summary);
+    run.perception = PerceptionErrorToJson(perception.Result());
+    return run;
   };
   const bool terminal = ::isatty(::fileno(stderr)) == 1;
   const auto start = std::chrono::steady_clock::now();

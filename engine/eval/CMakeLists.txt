@@ -8,6 +8,7 @@ add_library(heed_eval
   score.cc
   report.cc
   evaluator.cc
+  perception_error.cc
   throughput_bench.cc
 )
 heed_module_headers(heed_eval engine/eval)

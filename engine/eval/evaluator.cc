@@ -91,6 +91,7 @@ ScenarioOutcome RunOne(const std::string& file, const ScenarioRunner& runner) {
     o.frames = run.frames;
     o.questions = run.questions;
     o.actions = run.actions;
+    o.perception = run.perception;
   } catch (const std::exception& e) {
     o.failure = e.what();
   } catch (...) {

@@ -25,6 +25,9 @@ struct RecognitionRun {
   // Each action with its frames and confidences (RecognizedActionToJson),
   // for looking into a wrong demonstration; null when the runner gives none.
   nlohmann::json actions = nullptr;
+  // Perception against the simulator's truth (PerceptionErrorToJson);
+  // null when the runner does not measure it.
+  nlohmann::json perception = nullptr;
 };
 
 // Runs a scenario file from pixels to task; a failure is the run's status

@@ -64,6 +64,7 @@ nlohmann::json EvalReport::ToJson() const {
                         {"wall_s", s.wall_s}};
     if (!s.failure.empty()) e["failure"] = s.failure;
     if (!s.actions.is_null()) e["actions"] = s.actions;
+    if (!s.perception.is_null()) e["perception"] = s.perception;
     j["scenarios"].push_back(e);
   }
   j["summary"] = nlohmann::json::object();
@@ -102,6 +103,7 @@ Status EvalReportFromJson(const nlohmann::json& j, const std::string& source, Ev
       o.wall_s = e.value("wall_s", 0.0);
       o.questions = e.value("questions", std::vector<std::string>());
       if (e.contains("actions")) o.actions = e["actions"];
+      if (e.contains("perception")) o.perception = e["perception"];
     } catch (const nlohmann::json::exception& ex) {
       return Status::Error(source + ": scenarios[" + std::to_string(i) + "]: " + ex.what());
     }

@@ -33,6 +33,8 @@ struct ScenarioOutcome {
   std::vector<std::string> questions;
   // RecognitionRun::actions (null when not given).
   nlohmann::json actions;
+  // RecognitionRun::perception (null when not measured).
+  nlohmann::json perception;
 };
 
 // Scores a finished run; fills errors, registration_errors and correct.

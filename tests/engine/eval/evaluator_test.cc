@@ -103,6 +103,21 @@ TEST(Evaluator, CountsQuestionsOnWrongAndRightDemonstrations) {
   EXPECT_EQ(back.Summary().at("task1").asked_wrong, 1);
 }
 
+// What a runner measured of perception is in the report, and read back.
+TEST(Evaluator, ARunsPerceptionErrorIsReportedAndReadBack) {
+  const nlohmann::json perception = {{"untouched", {{"median_mm", 0.4}}}};
+  const ScenarioRunner runner = [&](const std::string&) {
+    RecognitionRun run{Status::Ok(), {"moveUp(1)"}, {}, 10, {}};
+    run.perception = perception;
+    return run;
+  };
+  const EvalReport report = Evaluate({Example("task1-example.json")}, runner, {});
+  EXPECT_EQ(report.ToJson()["scenarios"][0]["perception"], perception);
+  EvalReport back;
+  ASSERT_TRUE(EvalReportFromJson(report.ToJson(), "report", &back).ok());
+  EXPECT_EQ(back.scenarios[0].perception, perception);
+}
+
 TEST(Evaluator, AcceptsKnownAblationsAlsoCombined) {
   EvaluatorOptions options;
   std::string error;
