@@ -5,6 +5,7 @@
 #include <set>
 
 #include "engine/sim/demonstrator.h"
+#include "engine/sim/scene_events.h"
 #include "engine/sim/truth_writer.h"
 
 namespace heed {
@@ -33,10 +34,16 @@ nlohmann::json GroupToJson(const PerceptionErrorGroup& g) {
 
 }  // namespace
 
+// The second after a knock ends in which a camera may still be settling and
+// re-registering; outside it a knocked camera must not move the blocks.
+constexpr double kAfterKnockS = 1.0;
+
 struct PerceptionErrorMeter::Impl {
   Truth truth;
   std::set<int> touched;  // held or bumped at some frame
+  std::vector<CameraKnockSeen> knocks;
   std::vector<double> untouched_mm;
+  std::vector<double> untouched_outside_knocks_mm;
   std::vector<double> moving_mm;
   std::vector<double> all_mm;
   long long known = 0;    // block-frames after the block was first seen
@@ -51,6 +58,18 @@ PerceptionErrorMeter::PerceptionErrorMeter(const Scenario& scenario) : impl_(std
       if (b.held || b.bumped) impl_->touched.insert(b.id);
     }
   }
+  // The events' "at" counts from the script's first motion, as the
+  // simulator's webcam rig places them.
+  const auto& steps = demonstrator.step_timings();
+  const SceneEvents events(scenario, steps.empty() ? 0.0 : steps.front().begin_s);
+  for (const SceneEvents::Window& w : events.windows()) {
+    if (w.kind != EventSpec::Kind::kCameraBump) continue;
+    CameraKnockSeen k;
+    k.camera = w.camera;
+    k.begin_s = w.begin_s;
+    k.end_s = w.end_s;
+    impl_->knocks.push_back(k);
+  }
 }
 
 PerceptionErrorMeter::~PerceptionErrorMeter() = default;
@@ -58,6 +77,14 @@ PerceptionErrorMeter::~PerceptionErrorMeter() = default;
 void PerceptionErrorMeter::Add(const WorldState& world) {
   if (world.frame < 0 || world.frame >= static_cast<int>(impl_->truth.frames.size())) return;
   const TruthFrame& truth = impl_->truth.frames[static_cast<size_t>(world.frame)];
+  bool near_knock = false;
+  for (CameraKnockSeen& k : impl_->knocks) {
+    if (truth.t_s < k.begin_s) continue;
+    near_knock = near_knock || truth.t_s <= k.end_s + kAfterKnockS;
+    const size_t c = static_cast<size_t>(k.camera);
+    if (k.seen_moving_s < 0 && world.camera_moving[c]) k.seen_moving_s = truth.t_s;
+    if (k.reregistered_s < 0 && world.camera_reregistered[c]) k.reregistered_s = truth.t_s;
+  }
   for (const TrackedBlock& b : world.blocks) {
     if (!b.ever_seen) continue;
     const auto it = std::find_if(truth.blocks.begin(), truth.blocks.end(),
@@ -68,7 +95,10 @@ void PerceptionErrorMeter::Add(const WorldState& world) {
     ++impl_->current;
     const double mm = (b.position_in_world - it->position_in_world).norm() * 1e3;
     impl_->all_mm.push_back(mm);
-    if (impl_->touched.count(b.id) == 0) impl_->untouched_mm.push_back(mm);
+    if (impl_->touched.count(b.id) == 0) {
+      impl_->untouched_mm.push_back(mm);
+      if (!near_knock) impl_->untouched_outside_knocks_mm.push_back(mm);
+    }
     if (it->held || it->bumped) impl_->moving_mm.push_back(mm);
   }
 }
@@ -76,18 +106,32 @@ void PerceptionErrorMeter::Add(const WorldState& world) {
 PerceptionError PerceptionErrorMeter::Result() const {
   PerceptionError e;
   e.untouched = GroupOf(impl_->untouched_mm);
+  e.untouched_outside_knocks = GroupOf(impl_->untouched_outside_knocks_mm);
   e.moving = GroupOf(impl_->moving_mm);
   e.all = GroupOf(impl_->all_mm);
   e.current_fraction =
       impl_->known == 0 ? 0.0 : static_cast<double>(impl_->current) / static_cast<double>(impl_->known);
+  e.knocks = impl_->knocks;
   return e;
 }
 
 nlohmann::json PerceptionErrorToJson(const PerceptionError& error) {
-  return {{"untouched", GroupToJson(error.untouched)},
-          {"moving", GroupToJson(error.moving)},
-          {"all", GroupToJson(error.all)},
-          {"current_fraction", error.current_fraction}};
+  nlohmann::json j = {{"untouched", GroupToJson(error.untouched)},
+                      {"moving", GroupToJson(error.moving)},
+                      {"all", GroupToJson(error.all)},
+                      {"current_fraction", error.current_fraction}};
+  if (!error.knocks.empty()) {
+    j["untouched_outside_knocks"] = GroupToJson(error.untouched_outside_knocks);
+    j["knocks"] = nlohmann::json::array();
+    for (const CameraKnockSeen& k : error.knocks) {
+      nlohmann::json e = {{"camera", k.camera}, {"begin_s", k.begin_s}, {"end_s", k.end_s}};
+      // null: perception never saw the camera move, or never re-registered it.
+      e["seen_moving_s"] = k.seen_moving_s < 0 ? nlohmann::json(nullptr) : nlohmann::json(k.seen_moving_s);
+      e["reregistered_s"] = k.reregistered_s < 0 ? nlohmann::json(nullptr) : nlohmann::json(k.reregistered_s);
+      j["knocks"].push_back(e);
+    }
+  }
+  return j;
 }
 
 }  // namespace heed

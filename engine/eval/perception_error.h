@@ -27,13 +27,29 @@ struct PerceptionErrorGroup {
   double max_mm = 0;
 };
 
+// A camera knocked by the scenario (its events' camera_bump) and when
+// perception saw it: the first frame it left the camera's observations out
+// as moving, and the frame it re-registered the camera at its new pose
+// (negative when it never did).
+struct CameraKnockSeen {
+  int camera = -1;
+  double begin_s = 0;  // the knock, on the demonstration's clock
+  double end_s = 0;
+  double seen_moving_s = -1;
+  double reregistered_s = -1;
+};
+
 struct PerceptionError {
   PerceptionErrorGroup untouched;
+  // Untouched blocks outside each knock and the second after it: what a
+  // knocked camera must leave where it was (issue: within 10 mm).
+  PerceptionErrorGroup untouched_outside_knocks;
   PerceptionErrorGroup moving;
   PerceptionErrorGroup all;
   // Block-frames with a current estimate, over every block-frame after the
   // block was first seen.
   double current_fraction = 0;
+  std::vector<CameraKnockSeen> knocks;
 };
 
 nlohmann::json PerceptionErrorToJson(const PerceptionError& error);

@@ -55,6 +55,15 @@ RecordedFrame FrameFromJson(const nlohmann::json& j) {
   f.world.t_s = At(j, "t").get<double>();
   const nlohmann::json& pose = At(j, "camera_pose_valid");
   for (int c = 0; c < 2; ++c) f.world.camera_pose_valid[c] = pose.at(c).get<bool>();
+  if (j.contains("camera_moving")) {
+    for (int c = 0; c < 2; ++c) f.world.camera_moving[c] = j["camera_moving"].at(c).get<bool>();
+  }
+  if (j.contains("camera_reregistered")) {
+    for (int c = 0; c < 2; ++c) {
+      f.world.camera_reregistered[c] = j["camera_reregistered"].at(c).get<bool>();
+      f.world.camera_moved_at_s[c] = At(j, "camera_moved_at").at(c).get<double>();
+    }
+  }
   for (const nlohmann::json& jb : At(j, "blocks")) {
     TrackedBlock b;
     b.id = At(jb, "id").get<int>();
@@ -137,6 +146,14 @@ nlohmann::json HammerFrameToJson(const HammerFrame& h) {
 nlohmann::json FrameResultToTraceJson(const FrameResult& result) {
   nlohmann::json f = WorldStateToJson(result.world);
   f["camera_pose_valid"] = {result.world.camera_pose_valid[0], result.world.camera_pose_valid[1]};
+  // A knocked camera (TableRegistration): only in the frames it touches,
+  // so the traces of a still rig stay as they were.
+  const WorldState& w = result.world;
+  if (w.camera_moving[0] || w.camera_moving[1]) f["camera_moving"] = {w.camera_moving[0], w.camera_moving[1]};
+  if (w.camera_reregistered[0] || w.camera_reregistered[1]) {
+    f["camera_reregistered"] = {w.camera_reregistered[0], w.camera_reregistered[1]};
+    f["camera_moved_at"] = {w.camera_moved_at_s[0], w.camera_moved_at_s[1]};
+  }
   nlohmann::json measurements = nlohmann::json::array();
   for (const BlockMeasurement& m : result.measurements) measurements.push_back(MeasurementToJson(m));
   f["measurements"] = measurements;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/sim/demonstrator.h"
+#include "engine/sim/scene_events.h"
 #include "engine/sim/truth_writer.h"
 #include "tests/support/scenario_file.h"
 
@@ -90,6 +91,54 @@ TEST(PerceptionError, ABlockNotYetSeenIsNotScoredAndALostOneLowersTheCurrentFrac
   EXPECT_EQ(e.all.samples, 2);
   EXPECT_NEAR(e.current_fraction, 2.0 / 3.0, 1e-9);
   EXPECT_EQ(PerceptionErrorMeter(scenario).Result().all.samples, 0);
+}
+
+// A knocked camera: when perception saw it move and re-registered it, and
+// the untouched blocks outside the knock and the second after it.
+TEST(PerceptionError, AKnockIsTimedAndTheSecondAfterItLeftOutOfTheSettledFigure) {
+  const Scenario scenario = testing::LoadScenarioOrThrow(
+      std::string(HEED_RESOURCE_DIR) + "/devset-webcam/task1-careful-r1-webcam-all-bump-left.json");
+  const Demonstrator demonstrator(scenario);
+  const Truth truth = MakeTruth(scenario, demonstrator);
+  const SceneEvents events(scenario, demonstrator.step_timings().front().begin_s);
+  ASSERT_EQ(events.windows().size(), 1u);
+  const SceneEvents::Window knock = events.windows()[0];
+  ASSERT_EQ(knock.camera, 0);
+  PerceptionErrorMeter meter(scenario);
+  bool reregistered = false;
+  for (const TruthFrame& f : truth.frames) {
+    WorldState w;
+    w.frame = f.frame;
+    w.t_s = f.t_s;
+    // Seen moving 0.2 s into the knock, re-registered 0.3 s after it; the
+    // blocks 30 mm off meanwhile, 2 mm otherwise.
+    const bool moving = f.t_s >= knock.begin_s + 0.2 && f.t_s < knock.end_s + 0.3;
+    w.camera_moving[0] = moving;
+    if (!moving && !reregistered && f.t_s >= knock.end_s + 0.3) {
+      w.camera_reregistered[0] = true;
+      reregistered = true;
+    }
+    for (const TruthBlock& b : f.blocks) {
+      TrackedBlock t;
+      t.id = b.id;
+      t.ever_seen = true;
+      t.position_in_world = b.position_in_world + Eigen::Vector3d(0, moving ? 0.030 : 0.002, 0);
+      w.blocks.push_back(t);
+    }
+    meter.Add(w);
+  }
+  const PerceptionError e = meter.Result();
+  ASSERT_EQ(e.knocks.size(), 1u);
+  const double frame_s = 1.0 / scenario.fps;
+  EXPECT_NEAR(e.knocks[0].seen_moving_s, knock.begin_s + 0.2, frame_s);
+  EXPECT_NEAR(e.knocks[0].reregistered_s, knock.end_s + 0.3, frame_s);
+  EXPECT_NEAR(e.untouched.max_mm, 30.0, 1e-6);
+  EXPECT_NEAR(e.untouched_outside_knocks.max_mm, 2.0, 1e-6);
+  EXPECT_LT(e.untouched_outside_knocks.samples, e.untouched.samples);
+  const nlohmann::json j = PerceptionErrorToJson(e);
+  EXPECT_NEAR(j["knocks"][0]["reregistered_s"].get<double>(), knock.end_s + 0.3, frame_s);
+  // Without a knock the JSON has neither.
+  EXPECT_FALSE(PerceptionErrorToJson(PerceptionError{}).contains("knocks"));
 }
 
 }  // namespace

@@ -110,6 +110,35 @@ TEST(SessionTrace, RoundTripKeepsEverythingRecognitionReads) {
   EXPECT_EQ(f.relevance.stimulus, r.relevance.stimulus);  // exactly
 }
 
+// A knocked camera's state (TableRegistration) goes through the trace, so a
+// replay can tell when perception saw it move and re-registered it.
+TEST(SessionTrace, AKnockedCamerasStateRoundTrips) {
+  FrameResult moving;
+  moving.world.frame = 3;
+  moving.world.camera_moving = {false, true};
+  FrameResult settled;
+  settled.world.frame = 4;
+  settled.world.camera_reregistered = {false, true};
+  settled.world.camera_moved_at_s = {0.0, 0.0667};
+  FrameResult still;
+  still.world.frame = 5;
+  const std::string path = TempPath("knock.trace.json");
+  ASSERT_TRUE(WriteSessionTrace({FrameResultToTraceJson(moving), FrameResultToTraceJson(settled),
+                                 FrameResultToTraceJson(still)},
+                                path)
+                  .ok());
+  EXPECT_FALSE(FrameResultToTraceJson(still).contains("camera_moving"));  // a still rig's trace as before
+  std::vector<RecordedFrame> frames;
+  ASSERT_TRUE(ReadSessionTrace(path, &frames).ok());
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_TRUE(frames[0].world.camera_moving[1]);
+  EXPECT_FALSE(frames[0].world.camera_moving[0]);
+  EXPECT_FALSE(frames[0].world.camera_reregistered[1]);
+  EXPECT_TRUE(frames[1].world.camera_reregistered[1]);
+  EXPECT_EQ(frames[1].world.camera_moved_at_s[1], 0.0667);
+  EXPECT_FALSE(frames[2].world.camera_moving[1]);
+}
+
 // Traces written before the per-block stimulus was recorded stay readable:
 // their stimulus is empty (RecognizeAgain then keeps their TRVs).
 TEST(SessionTrace, TracesWithoutTheStimulusStayReadable) {
