@@ -61,7 +61,31 @@ def main():
                      med("untouched", "median_mm"), worst("untouched", "p95_mm"),
                      med("moving", "median_mm"), worst("moving", "p95_mm"),
                      f"{statistics.median(current):.3f}" if current else "-"])
-    if args.markdown:
+    print_table(header, rows, args.markdown)
+    # Each knocked camera: when perception saw it move and re-registered it,
+    # and the untouched blocks outside the knock and the second after it.
+    knock_header = ["demonstration", "camera", "knock s", "seen moving after s", "re-registered after its end s",
+                    "untouched outside p95 mm", "right"]
+    knock_rows = []
+    for s in scenarios:
+        p = s.get("perception") or {}
+        for k in p.get("knocks", []):
+            seen = k["seen_moving_s"]
+            rereg = k["reregistered_s"]
+            outside = p.get("untouched_outside_knocks", {})
+            knock_rows.append([s["name"], "left" if k["camera"] == 0 else "right",
+                               f"{k['begin_s']:.2f}-{k['end_s']:.2f}",
+                               "never" if seen is None else f"{seen - k['begin_s']:.2f}",
+                               "never" if rereg is None else f"{rereg - k['end_s']:.2f}",
+                               f"{outside['p95_mm']:.1f}" if outside.get("samples") else "-",
+                               "yes" if s.get("correct") else "no"])
+    if knock_rows:
+        print()
+        print_table(knock_header, knock_rows, args.markdown)
+
+
+def print_table(header, rows, markdown):
+    if markdown:
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))
         for r in rows:

@@ -18,3 +18,11 @@ add_test(NAME eval_shared_examples
   COMMAND heed eval --require-correct --jobs 2 --json ${CMAKE_CURRENT_BINARY_DIR}/eval_shared_examples.json
           ${HEED_EXAMPLES_DIR}/task1-example.json ${HEED_EXAMPLES_DIR}/task2-example.json)
 set_tests_properties(eval_shared_examples PROPERTIES TIMEOUT 1800 PROCESSORS 2)
+# The same run's perception against truth: untouched blocks within 2 mm at
+# the median (they measure about 0.5-1 mm), a current estimate in 90 % of
+# the block-frames.
+set_tests_properties(eval_shared_examples PROPERTIES FIXTURES_SETUP eval_shared_report)
+add_test(NAME eval_shared_examples_perception
+  COMMAND ${CMAKE_COMMAND} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/eval_shared_examples.json
+          -DMAX_UNTOUCHED_MEDIAN_MM=2 -DMIN_CURRENT=0.9 -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_perception_check.cmake)
+set_tests_properties(eval_shared_examples_perception PROPERTIES FIXTURES_REQUIRED eval_shared_report)
