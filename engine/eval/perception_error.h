@@ -42,7 +42,7 @@ struct CameraKnockSeen {
 struct PerceptionError {
   PerceptionErrorGroup untouched;
   // Untouched blocks outside each knock and the second after it: what a
-  // knocked camera must leave where it was (issue: within 10 mm).
+  // knocked camera must leave where they were.
   PerceptionErrorGroup untouched_outside_knocks;
   PerceptionErrorGroup moving;
   PerceptionErrorGroup all;
