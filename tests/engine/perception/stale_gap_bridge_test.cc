@@ -40,6 +40,27 @@ std::vector<WorldState> RunThrough(StaleGapBridge* bridge, const std::vector<Wor
   return out;
 }
 
+// `in` through a bridge whose window is `lag_frames` (the other options
+// their defaults).
+std::vector<WorldState> RunWithLag(int lag_frames, const std::vector<WorldState>& in) {
+  StaleGapBridgeOptions options;
+  options.lag_frames = lag_frames;
+  StaleGapBridge bridge(options);
+  return RunThrough(&bridge, in);
+}
+
+// Every one of `frames` frames of `out` within `tolerance_m` of `truth(i)`
+// (a fatal failure when `out` has another number of frames).
+template <typename TruthAt>
+void ExpectEveryFrameAt(const std::vector<WorldState>& out, int frames, const TruthAt& truth,
+                        double tolerance_m) {
+  ASSERT_EQ(out.size(), static_cast<size_t>(frames));
+  for (int i = 0; i < frames; ++i) {
+    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
+    EXPECT_NEAR((p - truth(i)).norm(), 0.0, tolerance_m) << i << ": " << p.transpose();
+  }
+}
+
 // Frame i (t = i / 30 s) of one 6 cm block seen at `position`: by both
 // cameras, or with `line` non-zero by one camera along that line.
 WorldState Sighting(int i, const Eigen::Vector3d& position, const Eigen::Vector3d& line) {
@@ -64,10 +85,7 @@ TEST(StaleGapBridge, FillsALiftHiddenUnderTheHandWithAStraightLine) {
   std::vector<bool> seen(25, true);
   for (int i = 5; i < 15; ++i) seen[i] = false;
   for (int i = 15; i < 25; ++i) z[i] = 0.13;
-  StaleGapBridgeOptions options;
-  options.lag_frames = 12;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, Track(z, seen));
+  const auto out = RunWithLag(12, Track(z, seen));
   ASSERT_EQ(out.size(), 25u);
   for (int i = 0; i < 25; ++i) EXPECT_EQ(out[i].frame, i);
   for (int i = 5; i < 15; ++i) {
@@ -98,10 +116,7 @@ std::vector<WorldState> HiddenCarry(const Eigen::Vector3d& from, const Eigen::Ve
 
 // HiddenCarry(from, to) through a bridge whose window holds the whole gap.
 std::vector<WorldState> BridgedCarry(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
-  StaleGapBridgeOptions options;
-  options.lag_frames = 30;
-  StaleGapBridge bridge(options);
-  return RunThrough(&bridge, HiddenCarry(from, to));
+  return RunWithLag(30, HiddenCarry(from, to));
 }
 
 TEST(StaleGapBridge, ABlockHiddenFromTheTableIntoTheAirIsLiftedFirstThenCarried) {
@@ -157,10 +172,7 @@ TEST(StaleGapBridge, LeavesAGapLongerThanTheLagStale) {
   std::vector<bool> seen(40, true);
   for (int i = 5; i < 30; ++i) seen[i] = false;
   for (int i = 30; i < 40; ++i) z[i] = 0.13;
-  StaleGapBridgeOptions options;
-  options.lag_frames = 10;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, Track(z, seen));
+  const auto out = RunWithLag(10, Track(z, seen));
   ASSERT_EQ(out.size(), 40u);
   // The first frames of the gap left the window before the block was seen
   // again: they stay stale at the last position.
@@ -278,10 +290,7 @@ TEST(StaleGapBridge, LeavesOneCameraDepthAloneWhenTheBlockMovedAcrossTheLine) {
     in.push_back(Sighting(i, i < 11 ? Eigen::Vector3d(0.1, 0.05, 0.03) : Eigen::Vector3d(0.15, 0.08, 0.03),
                           one_camera ? line : Eigen::Vector3d::Zero()));
   }
-  StaleGapBridgeOptions options;
-  options.lag_frames = 14;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, in);
+  const auto out = RunWithLag(14, in);
   for (int i = 3; i < 11; ++i) {
     EXPECT_TRUE(out[i].blocks[0].position_in_world.isApprox(Eigen::Vector3d(0.1, 0.05, 0.03))) << i;
   }
@@ -294,10 +303,7 @@ TEST(StaleGapBridge, LiftsAOneCameraPositionOutOfTheTableAlongItsLine) {
   std::vector<WorldState> in;
   for (int i = 0; i < 5; ++i)
     in.push_back(Sighting(i, Eigen::Vector3d(0.1, 0.05, i == 2 ? 0.015 : 0.03), line));
-  StaleGapBridgeOptions options;
-  options.lag_frames = 3;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, in);
+  const auto out = RunWithLag(3, in);
   const Eigen::Vector3d p = out[2].blocks[0].position_in_world;
   EXPECT_NEAR(p.z(), 0.03, 1e-12);
   const Eigen::Vector3d moved = p - Eigen::Vector3d(0.1, 0.05, 0.015);
@@ -327,15 +333,8 @@ TEST(StaleGapBridge, PutsABlockSlidUnderOneCameraBackOnTheTable) {
     }
     in.push_back(w);
   }
-  StaleGapBridgeOptions options;
-  options.lag_frames = 22;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, in);
-  ASSERT_EQ(out.size(), 20u);
-  for (int i = 0; i < 20; ++i) {
-    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
-    EXPECT_NEAR((p - truth(i)).norm(), 0.0, 1e-9) << i << ": " << p.transpose();
-  }
+  const auto out = RunWithLag(22, in);
+  ASSERT_NO_FATAL_FAILURE(ExpectEveryFrameAt(out, 20, truth, 1e-9));
   EXPECT_TRUE(out[9].blocks[0].interpolated);
 }
 
@@ -353,14 +352,8 @@ TEST(StaleGapBridge, LeavesABlockLiftedUnderOneCameraInTheAir) {
     const bool one_camera = i >= 5 && i < 15;
     in.push_back(Sighting(i, truth(i), one_camera ? line : Eigen::Vector3d::Zero()));
   }
-  StaleGapBridgeOptions options;
-  options.lag_frames = 22;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, in);
-  ASSERT_EQ(out.size(), 20u);
-  for (int i = 0; i < 20; ++i) {
-    EXPECT_NEAR((out[i].blocks[0].position_in_world - truth(i)).norm(), 0.0, 1e-12) << i;
-  }
+  const auto out = RunWithLag(22, in);
+  ASSERT_NO_FATAL_FAILURE(ExpectEveryFrameAt(out, 20, truth, 1e-12));
 }
 
 TEST(StaleGapBridge, PutsASlideThatComesToRestUnderOneCameraOnTheTable) {
@@ -378,15 +371,8 @@ TEST(StaleGapBridge, PutsASlideThatComesToRestUnderOneCameraOnTheTable) {
     in.push_back(one_camera ? Sighting(i, truth(i) - 0.025 * line, line)
                             : Sighting(i, truth(i), Eigen::Vector3d::Zero()));
   }
-  StaleGapBridgeOptions options;
-  options.lag_frames = 26;
-  StaleGapBridge bridge(options);
-  const auto out = RunThrough(&bridge, in);
-  ASSERT_EQ(out.size(), 24u);
-  for (int i = 0; i < 24; ++i) {
-    const Eigen::Vector3d p = out[i].blocks[0].position_in_world;
-    EXPECT_NEAR((p - truth(i)).norm(), 0.0, 1e-9) << i << ": " << p.transpose();
-  }
+  const auto out = RunWithLag(26, in);
+  ASSERT_NO_FATAL_FAILURE(ExpectEveryFrameAt(out, 24, truth, 1e-9));
 }
 
 }  // namespace heed
