@@ -290,6 +290,13 @@ std::string WriteText(const std::string& name, const std::string& text) {
   return path;
 }
 
+// The file at `path` is refused with a message that says `says`.
+void ExpectRefused(const std::string& path, const std::string& says) {
+  const CalibrationLoadResult r = LoadCalibrationFile(path);
+  ASSERT_FALSE(r.status.ok()) << path;
+  EXPECT_NE(r.status.message().find(says), std::string::npos) << r.status.message();
+}
+
 void ExpectTooDeep(const std::string& path) {
   const CalibrationLoadResult r = LoadCalibrationFile(path);
   ASSERT_FALSE(r.status.ok());
@@ -346,11 +353,7 @@ TEST(Calibration, AQuoteOrCommentCannotHideNestingFromTheCount) {
   // Dashes without spaces: OpenCV nests "a: ---...1" a sequence per '-'.
   ExpectTooDeep(WriteText("dashes.yaml", "%YAML:1.0\n---\na: " + std::string(49920, '-') + "1\n"));
   // Tabs in indentation (forbidden in YAML; their depth is a guess).
-  const CalibrationLoadResult tabs =
-      LoadCalibrationFile(WriteText("tabs.yaml", "%YAML:1.0\n---\na:\n\tb: 1\n"));
-  ASSERT_FALSE(tabs.status.ok());
-  EXPECT_NE(tabs.status.message().find("a tab in the indentation (line 4)"), std::string::npos)
-      << tabs.status.message();
+  ExpectRefused(WriteText("tabs.yaml", "%YAML:1.0\n---\na:\n\tb: 1\n"), "a tab in the indentation (line 4)");
 }
 
 TEST(Calibration, EveryColonOfAPlainKeyIsALevel) {
@@ -387,23 +390,11 @@ TEST(Calibration, TextAfterTheFirstDocumentIsRefusedNotParsed) {
   // first document's end (found by tests/fuzz/calibration_yaml_fuzzer as a
   // timeout; before the check this test never returned).
   const std::string flow = WriteText("flow-top.yaml", "%YAML:1.0\n---\n[]:ab-\n");
-  const CalibrationLoadResult a = LoadCalibrationFile(flow);
-  ASSERT_FALSE(a.status.ok());
-  EXPECT_NE(
-      a.status.message().find(flow + ": not a calibration file: the top level is in flow style (line 3)"),
-      std::string::npos)
-      << a.status.message();
-  const std::string ended = WriteText("after-end.yaml", "%YAML:1.0\n---\na: 1\n...-\n");
-  const CalibrationLoadResult b = LoadCalibrationFile(ended);
-  ASSERT_FALSE(b.status.ok());
-  EXPECT_NE(b.status.message().find("text after the end of the document ('...' on line 4)"),
-            std::string::npos)
-      << b.status.message();
-  const CalibrationLoadResult c =
-      LoadCalibrationFile(WriteText("after-end-2.yaml", "%YAML:1.0\n---\na: 1\n...\n# note\n b-\n"));
-  ASSERT_FALSE(c.status.ok());
-  EXPECT_NE(c.status.message().find("on line 6; a calibration file is one document"), std::string::npos)
-      << c.status.message();
+  ExpectRefused(flow, flow + ": not a calibration file: the top level is in flow style (line 3)");
+  ExpectRefused(WriteText("after-end.yaml", "%YAML:1.0\n---\na: 1\n...-\n"),
+                "text after the end of the document ('...' on line 4)");
+  ExpectRefused(WriteText("after-end-2.yaml", "%YAML:1.0\n---\na: 1\n...\n# note\n b-\n"),
+                "on line 6; a calibration file is one document");
 }
 
 TEST(Calibration, ATopLevelThatIsNotAMapAtTheFirstColumnIsRefusedNotParsed) {
@@ -424,11 +415,9 @@ TEST(Calibration, ATopLevelThatIsNotAMapAtTheFirstColumnIsRefusedNotParsed) {
                         Case{"!-\n  a: 1\nx\t(-\nJ", "line 3 starts with '!', not a field name"},
                         Case{"- a\n", "line 3 starts with '-', not a field name"},
                         Case{"--- a: 1\n", "text on the '---' line (line 3)"}}) {
+    SCOPED_TRACE(k.body);
     const std::string path = WriteText("top-level.yaml", std::string("%YAML:1.0\n---\n") + k.body);
-    const CalibrationLoadResult r = LoadCalibrationFile(path);
-    ASSERT_FALSE(r.status.ok()) << k.body;
-    EXPECT_NE(r.status.message().find(path + ": not a calibration file: " + k.why), std::string::npos)
-        << r.status.message();
+    ExpectRefused(path, path + ": not a calibration file: " + k.why);
   }
 }
 
