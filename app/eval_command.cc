@@ -26,6 +26,7 @@
 #include "engine/pipeline/recognition_json.h"
 #include "engine/pipeline/recognize_source.h"
 #include "engine/pipeline/recorded_replay.h"
+#include "engine/pipeline/recorded_retrack.h"
 #include "engine/pipeline/review_recognition.h"
 #include "engine/pipeline/session_trace.h"
 #include "engine/scenario_bridge/recognize_scenario.h"
@@ -40,7 +41,7 @@ namespace {
 void PrintEvalHelp() {
   std::printf(
       "usage: heed eval SCENARIO... [--json REPORT] [--jobs N] [--ablate trv|registration]\n"
-      "                 [--trace-dir DIR | --replay-dir DIR] [--shard K/N]\n"
+      "                 [--trace-dir DIR | --replay-dir DIR [--retrack]] [--shard K/N]\n"
       "       heed eval --merge REPORT... [--json REPORT] [--require-correct]\n\n"
       "Runs each scenario from pixels (simulate, track, relevance, recognition)\n"
       "and scores it against its `expected`: a demonstration is correct when the\n"
@@ -64,6 +65,11 @@ void PrintEvalHelp() {
       "                  perception and relevance go through the stale-gap bridge\n"
       "                  and HAMMER of this build; --ablate applies to the recorded\n"
       "                  TRV and registrations\n"
+      "  --retrack       with --replay-dir: the recorded measurements (each block's\n"
+      "                  fused or one-camera estimate) go through this build's block\n"
+      "                  tracker too, so a tracker change is measured against truth\n"
+      "                  and recognition without rendering; tag detection, pose,\n"
+      "                  fusion and relevance stay as recorded\n"
       "  --shard K/N     run only every N-th scenario from the K-th (0 <= K < N) of the\n"
       "                  list, so N machines (a Slurm array, GNU parallel) share it\n"
       "  --merge REPORT... instead of running, print one Table I of the shards'\n"
@@ -187,6 +193,7 @@ int RunEval(const std::vector<std::string>& args) {
   std::string report_path, trace_dir, replay_dir;
   EvaluatorOptions options;
   bool require_correct = false;
+  bool retrack = false;
   bool merge = false;
   std::string shard;
   std::vector<std::string> merge_inputs;
@@ -209,6 +216,8 @@ int RunEval(const std::vector<std::string>& args) {
       trace_dir = value();
     } else if (a == "--replay-dir") {
       replay_dir = value();
+    } else if (a == "--retrack") {
+      retrack = true;
     } else if (a == "--ablate") {
       options.ablation = value();
     } else if (a == "--shard") {
@@ -225,7 +234,7 @@ int RunEval(const std::vector<std::string>& args) {
     }
   }
   if (merge) {
-    if (!files.empty() || !trace_dir.empty() || !replay_dir.empty() || !shard.empty() ||
+    if (!files.empty() || !trace_dir.empty() || !replay_dir.empty() || retrack || !shard.empty() ||
         !options.ablation.empty()) {
       std::fprintf(stderr, "heed eval --merge takes only reports (and --json, --require-correct)\n");
       return 2;
@@ -234,6 +243,10 @@ int RunEval(const std::vector<std::string>& args) {
   }
   if (!trace_dir.empty() && !replay_dir.empty()) {
     std::fprintf(stderr, "heed eval: --trace-dir and --replay-dir exclude each other\n");
+    return 2;
+  }
+  if (retrack && replay_dir.empty()) {
+    std::fprintf(stderr, "heed eval: --retrack tracks recorded measurements again: it needs --replay-dir\n");
     return 2;
   }
   if (files.empty()) {
@@ -333,6 +346,7 @@ int RunEval(const std::vector<std::string>& args) {
               ? ReadSessionTrace(trace, &recorded)
               : ReadSessionRecordedFrames(SessionPath(replay_dir, loaded.scenario.name), &recorded);
       if (!st.ok()) return FailedRun(st);
+      if (retrack) recorded = RetrackRecorded(recorded, pipeline_options.perception.tracker);
       // RecognizeAgain recomputes the TRVs from the recorded stimulus with
       // this build's form of eq. (1) (so --ablate trv-persist replays too);
       // with the recording's options it is the recorded recognition.

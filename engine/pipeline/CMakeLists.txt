@@ -6,6 +6,7 @@ add_library(heed_pipeline
   live_reconciler.cc
   pipeline.cc
   recorded_replay.cc
+  recorded_retrack.cc
   review_recognition.cc
   recognize_source.cc
   recognition_json.cc

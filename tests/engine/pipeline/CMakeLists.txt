@@ -26,3 +26,7 @@ add_test(NAME eval_shared_examples_perception
   COMMAND ${CMAKE_COMMAND} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/eval_shared_examples.json
           -DMAX_UNTOUCHED_MEDIAN_MM=2 -DMIN_CURRENT=0.9 -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_perception_check.cmake)
 set_tests_properties(eval_shared_examples_perception PROPERTIES FIXTURES_REQUIRED eval_shared_report)
+# Tracking a recording's measurements again (heed eval --retrack): the
+# first 240 frames of the shared task-1 example, rendered.
+heed_add_test(recorded_retrack_test SOURCES recorded_retrack_test.cc
+  LIBS heed_pipeline heed_scenario_bridge heed_sim)
