@@ -18,6 +18,7 @@ bool TableRegistrationOptions::Check(std::string* error) const {
   if (!(smoothing > 0 && smoothing <= 1)) return *error = "smoothing must be in (0, 1]", false;
   if (!(jump_m > 0)) return *error = "jump_m must be positive", false;
   if (relocate_frames < 1) return *error = "relocate_frames must be >= 1", false;
+  if (min_markers_moved < 1) return *error = "min_markers_moved must be >= 1", false;
   if (!(moved_px > 0)) return *error = "moved_px must be positive", false;
   return true;
 }
@@ -144,13 +145,36 @@ double MarkerReprojectionRms(const std::vector<TableMarker>& markers, const Came
   return std::sqrt(sum_sq / image.size());
 }
 
+int TableRegistration::CountMarkers(const std::vector<TagDetection>& detections) const {
+  int count = 0;
+  for (const TableMarker& m : markers_) {
+    for (const TagDetection& d : detections) count += d.id == m.tag ? 1 : 0;
+  }
+  return count;
+}
+
 Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
   relocated_ = false;
   Rigid3d pose;
   int used = 0;
   double rms = 0;
   Status s = Estimate(detections, &pose, &used, &rms);
-  if (!s.ok()) return s;
+  if (!s.ok()) {
+    if (valid_ && CountMarkers(detections) >= options_.min_markers_moved) {
+      const double held_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, detections);
+      if (held_rms > options_.moved_px) {
+        moving_ = true;
+        jumped_in_a_row_ = 0;
+        char buf[200];
+        std::snprintf(buf, sizeof(buf),
+                      "table registration: the markers in view moved against the held pose (%.1f px rms); "
+                      "held until enough markers re-register it (%s)",
+                      held_rms, s.message().c_str());
+        return Status::Error(buf);
+      }
+    }
+    return s;
+  }
   if (!valid_) {
     camera_from_world_ = pose;
     valid_ = true;

@@ -33,6 +33,16 @@ struct TableRegistrationOptions {
   // camera reprojects them within a fraction of a pixel (under 1 px through
   // MJPEG and H.264 at the webcam levels of docs/webcam.md). Default 2.5 px.
   double moved_px = 2.5;
+  // With fewer markers than min_markers in view (the demonstrator's body
+  // covers the rest) no new pose can be estimated, but the held pose can
+  // still be checked: when at least this many markers are seen and the held
+  // pose reprojects them beyond moved_px, the camera has moved (and stays
+  // so until enough markers re-register it). A knocked camera is then
+  // noticed at the knock instead of when the body uncovers a third marker,
+  // and nothing is measured meanwhile through the wrong pose. One marker
+  // alone is never taken as proof: its four corners fit many small turns.
+  // Default 2.
+  int min_markers_moved = 2;
   // Consecutive jumped estimates that agree with one another (centres
   // within jump_m / 2, the later reprojecting within moved_px of the
   // earlier) before the pose is replaced: the camera has settled after
@@ -77,6 +87,8 @@ class TableRegistration {
                   double* rms_px) const;
 
  private:
+  int CountMarkers(const std::vector<TagDetection>& detections) const;
+
   std::vector<TableMarker> markers_;
   CameraIntrinsics intrinsics_;
   TableRegistrationOptions options_;

@@ -138,6 +138,35 @@ TEST(TableRegistration, ATurnedCameraIsNoticedHeldAndReRegisteredOnceItSettles) 
   EXPECT_FALSE(registration.relocated());
 }
 
+// The body covers two markers as the camera is knocked: too few to
+// estimate a pose, enough to see that the held one no longer fits.
+TEST(TableRegistration, AKnockWhileTwoMarkersAreCoveredIsNoticedFromTheOtherTwo) {
+  TableRegistration registration(Markers(), Intrinsics());
+  ASSERT_TRUE(registration.Update(ProjectedMarkers(kTruth, 0.2, {0, 1, 2, 3})).ok());
+  const Rigid3d held = registration.camera_from_world();
+  // Still, with two markers covered: the held pose fits, nothing moved.
+  EXPECT_FALSE(registration.Update(ProjectedMarkers(kTruth, 0.2, {0, 1})).ok());
+  EXPECT_FALSE(registration.moving());
+  const Rigid3d moved = Turned(kTruth, 1.0);
+  // One marker is no proof; two are.
+  EXPECT_FALSE(registration.Update(ProjectedMarkers(moved, 0.2, {1})).ok());
+  EXPECT_FALSE(registration.moving());
+  const Status s = registration.Update(ProjectedMarkers(moved, 0.2, {0, 1}));
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("moved against the held pose"), std::string::npos) << s.message();
+  EXPECT_TRUE(registration.moving());
+  EXPECT_LT(RotationErrorDeg(registration.camera_from_world(), held), 1e-9);
+  // Still moving while the body covers them; re-registered once enough
+  // markers agree for relocate_frames frames.
+  EXPECT_FALSE(registration.Update(ProjectedMarkers(moved, 0.2, {0, 1})).ok());
+  EXPECT_TRUE(registration.moving());
+  for (int i = 0; i < 4; ++i)
+    EXPECT_FALSE(registration.Update(ProjectedMarkers(moved, 0.2, {0, 1, 2, 3})).ok());
+  EXPECT_TRUE(registration.Update(ProjectedMarkers(moved, 0.2, {0, 1, 2, 3})).ok());
+  EXPECT_TRUE(registration.relocated());
+  EXPECT_LT(RotationErrorDeg(registration.camera_from_world(), moved), 0.1);
+}
+
 TEST(TableRegistration, MarkerNoiseOfACompressedStreamIsNotAMove) {
   TableRegistration registration(Markers(), Intrinsics());
   ASSERT_TRUE(registration.Update(ProjectedMarkers(kTruth, 0.5, {0, 1, 2, 3})).ok());
