@@ -20,6 +20,9 @@ bool BlockTrackerOptions::Check(std::string* error) const {
   if (!(depth_prior_max_age_s >= 0)) return *error = "depth_prior_max_age_s must be >= 0", false;
   if (!(max_depth_jump_m >= 0)) return *error = "max_depth_jump_m must be >= 0", false;
   if (!(max_lift_prior_depth_gap_m >= 0)) return *error = "max_lift_prior_depth_gap_m must be >= 0", false;
+  if (!(rest_band_m >= 0)) return *error = "rest_band_m must be >= 0", false;
+  if (!(rest_max_speed_mps >= 0)) return *error = "rest_max_speed_mps must be >= 0", false;
+  if (!(rest_home_radius_m >= 0)) return *error = "rest_home_radius_m must be >= 0", false;
   if (!(single_camera_depth_weight >= 0 && single_camera_depth_weight <= 1)) {
     return *error = "single_camera_depth_weight must be in [0, 1]", false;
   }
@@ -68,6 +71,24 @@ bool OnVerticalThrough(const Ray3d& ray, const Eigen::Vector3d& point, double ma
   return true;
 }
 
+double DistanceToLine(const Ray3d& line, const Eigen::Vector3d& point) {
+  const Eigen::Vector3d d = line.direction.normalized();
+  const Eigen::Vector3d w = point - line.origin;
+  return (w - d * d.dot(w)).norm();
+}
+
+// Where the line through `estimate` along `direction` meets the height
+// `rest_z` (a resting block's centre), when the estimate lies within band_m
+// of that height. A line nearly parallel to the table (a camera looking
+// along it) is left alone: its depth would decide the point.
+bool OnRestHeight(const Eigen::Vector3d& estimate, const Eigen::Vector3d& direction, double rest_z,
+                  double band_m, Eigen::Vector3d* out) {
+  const Eigen::Vector3d d = direction.normalized();
+  if (std::abs(estimate.z() - rest_z) > band_m || std::abs(d.z()) < 0.2) return false;
+  *out = estimate + d * ((rest_z - estimate.z()) / d.z());
+  return true;
+}
+
 }  // namespace
 
 void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measurements) {
@@ -79,7 +100,30 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
       if (candidate.id == b.id && candidate.seen_by > 0) m = &candidate;
     }
     bool accept = m != nullptr;
-    Eigen::Vector3d measured = accept ? m->position_in_world : Eigen::Vector3d::Zero();
+    // One camera's estimate, its depth fixed by the resting height where
+    // the block rests (see rest_band_m).
+    Eigen::Vector3d camera_estimate = accept ? m->position_in_world : Eigen::Vector3d::Zero();
+    // Still: slow by its smoothed velocity and by how far this camera's
+    // line passes from where it was last frame (the velocity lags a block
+    // that starts to move); after a gap, seen again on the line through
+    // where it was last and slow when it was last seen (a hidden block's
+    // velocity is zeroed); or new.
+    bool still = !b.ever_seen;
+    if (accept && b.ever_seen && m->ray_in_world) {
+      const double off_line_m = DistanceToLine(*m->ray_in_world, b.position_in_world);
+      const double dt = std::max(t_s - track.last_seen_t_s, 1e-3);
+      still = b.stale ? off_line_m <= options_.gate_margin_m &&
+                            track.speed_when_seen_mps <= options_.rest_max_speed_mps
+                      : b.velocity_mps.norm() <= options_.rest_max_speed_mps &&
+                            off_line_m / dt <= options_.rest_max_speed_mps;
+    }
+    const bool home =
+        !b.ever_seen || (b.position_in_world - track.first_position).norm() <= options_.rest_home_radius_m;
+    if (accept && m->seen_by == 1 && m->ray_in_world && options_.rest_band_m > 0 && still && home) {
+      OnRestHeight(m->position_in_world, m->ray_in_world->direction, b.size_m / 2, options_.rest_band_m,
+                   &camera_estimate);
+    }
+    Eigen::Vector3d measured = camera_estimate;
     const double elapsed = b.ever_seen ? std::max(0.0, t_s - track.last_seen_t_s) : 0.0;
     const bool fresh = b.ever_seen && elapsed <= options_.depth_prior_max_age_s;
     if (accept && b.ever_seen && m->seen_by == 1) {
@@ -93,10 +137,12 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
       }
       const double allowed = options_.gate_margin_m + (fresh ? options_.max_speed_mps * elapsed : 0.0);
       if ((on_line - b.position_in_world).norm() <= allowed) {
-        const bool depth_jump = (m->position_in_world - on_line).norm() > options_.max_depth_jump_m;
-        measured = depth_jump
-                       ? on_line + options_.single_camera_depth_weight * (m->position_in_world - on_line)
-                       : m->position_in_world;
+        // A jump is in the camera's own depth; where it is steady, the
+        // resting height (when it applies) places the block on its line.
+        const Eigen::Vector3d& raw = m->position_in_world;
+        const bool depth_jump = (raw - on_line).norm() > options_.max_depth_jump_m;
+        measured =
+            depth_jump ? on_line + options_.single_camera_depth_weight * (raw - on_line) : camera_estimate;
       } else if (fresh && track.rejections_in_a_row < options_.max_rejections) {
         // Seen a moment ago somewhere else: an implausible jump.
         accept = false;
@@ -128,7 +174,9 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
         b.velocity_mps = (1 - w) * b.velocity_mps + w * sample;
       }
     }
+    if (!b.ever_seen) track.first_position = measured;
     b.position_in_world = measured;
+    track.speed_when_seen_mps = b.velocity_mps.norm();
     b.seen_by = m->seen_by;
     b.single_camera_line = m->seen_by == 1 && m->ray_in_world ? m->ray_in_world->direction.normalized()
                                                               : Eigen::Vector3d::Zero();

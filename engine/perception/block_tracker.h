@@ -69,6 +69,27 @@ struct BlockTrackerOptions {
   // the lift (a sloppy and a slow teacher's grasp), which cut the carry short
   // or reversed it. Default 0.12 m; 0 = off.
   double max_lift_prior_depth_gap_m = 0.12;
+  // Blocks rest on the table most of the time, and a resting block's centre
+  // is half its edge above the table top. A one-camera estimate whose
+  // centre lies within rest_band_m of that height is taken where the
+  // camera's line meets it: the line's direction is good to a fraction of a
+  // pixel while its depth is not (section II-B), so the height the block
+  // rests at fixes the depth. On the development set's webcam
+  // demonstrations (blurred, compressed) one-camera centres of resting
+  // blocks lay within +-14 mm of that height (their depth up to 2 cm off);
+  // blocks in the hand were above it. Only a block that is still is taken
+  // at that height: its smoothed speed, and the distance this camera's line
+  // passes from its last position over the time since, at most
+  // rest_max_speed_mps; after a gap, this camera's line passing within
+  // gate_margin_m of where it was last, slow when it was last seen; or not
+  // yet tracked. A block
+  // starting a lift or being lowered within the band would otherwise slide
+  // along the camera's line as it rises or sinks, which HAMMER reads as a
+  // carry. Defaults 0.015 m (0 = off) and 0.05 m/s (a resting block's
+  // estimates scatter by well under 2 mm a frame at 30 fps).
+  double rest_band_m = 0.015;
+  double rest_max_speed_mps = 0.05;
+  double rest_home_radius_m = 0.03;
   bool Check(std::string* error) const;
 };
 
@@ -99,6 +120,8 @@ class BlockTracker {
   struct Track {
     double last_seen_t_s = 0;
     int rejections_in_a_row = 0;
+    double speed_when_seen_mps = 0;                            // smoothed speed at the last sighting
+    Eigen::Vector3d first_position = Eigen::Vector3d::Zero();  // where it was first seen
   };
   BlockTrackerOptions options_;
   std::vector<TrackedBlock> blocks_;

@@ -1,5 +1,6 @@
 #include "engine/perception/block_tracker.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -115,6 +116,66 @@ TEST(BlockTracker, ABlockCarriedWhileHiddenKeepsTheCamerasOwnEstimate) {
   BlockTracker tracker(TwoBlocks());
   tracker.Update(0.0, {M(1, rest, 2)});
   tracker.Update(1.0, {BlockMeasurement{1, seen, 1, Ray3d{seen, (seen - camera).normalized()}}});
+  EXPECT_LT((Block(tracker, 1).position_in_world - seen).norm(), 1e-9);
+}
+
+// A block resting on the table, seen by one camera for 3 s whose depth
+// wanders 12 mm along its line (a blurred, compressed webcam): its centre is
+// half its edge above the table, so the camera's line fixes where it is.
+TEST(BlockTracker, ARestingBlockSeenByOneCameraIsPutWhereTheCamerasLineMeetsItsRestingHeight) {
+  const Eigen::Vector3d rest(0.2, 0.03, 0.03);  // edge 0.06 m
+  const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
+  const Eigen::Vector3d view = (rest - camera).normalized();
+  auto run = [&](const BlockTrackerOptions& options) {
+    BlockTracker tracker(TwoBlocks(), options);
+    double worst_m = 0;
+    for (int i = 0; i < 90; ++i) {
+      const Eigen::Vector3d seen = rest + 0.012 * std::sin(i * 0.3) * view;
+      tracker.Update(i / 30.0, {BlockMeasurement{1, seen, 1, Ray3d{seen, view}}});
+      worst_m = std::max(worst_m, (Block(tracker, 1).position_in_world - rest).norm());
+    }
+    return worst_m;
+  };
+  EXPECT_LT(run({}), 1e-9);
+  BlockTrackerOptions off;
+  off.rest_band_m = 0;
+  EXPECT_GT(run(off), 0.01);  // the camera's own depth
+}
+
+// The same block lifted by the hand at 0.3 m/s from its rest, seen by the
+// same camera with its depth right: it rises from the first frame it moves
+// and is never pulled back to the table along the camera's line (which
+// HAMMER would read as a carry towards or away from the camera).
+TEST(BlockTracker, ABlockThatStartsToRiseIsNotHeldAtItsRestingHeight) {
+  const Eigen::Vector3d rest(0.2, 0.03, 0.03);
+  const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
+  BlockTracker tracker(TwoBlocks());
+  for (int i = 0; i < 10; ++i) {
+    const Ray3d line{rest, (rest - camera).normalized()};
+    tracker.Update(i / 30.0, {BlockMeasurement{1, rest, 1, line}});
+  }
+  for (int i = 1; i <= 10; ++i) {
+    const Eigen::Vector3d lifted = rest + Eigen::Vector3d(0, 0, 0.01 * i);
+    const Ray3d line{lifted, (lifted - camera).normalized()};
+    tracker.Update((9 + i) / 30.0, {BlockMeasurement{1, lifted, 1, line}});
+    EXPECT_LT((Block(tracker, 1).position_in_world - lifted).norm(), 1e-9) << i << " cm up";
+  }
+}
+
+// Carried 20 cm to a new spot and set down there: no longer the block that
+// rests where it was first seen, so the camera's depth is kept (a block
+// just set down settles, and its next lift starts there).
+TEST(BlockTracker, ABlockCarriedAwayFromWhereItWasFirstSeenKeepsTheCamerasDepth) {
+  const Eigen::Vector3d first(0.2, 0.03, 0.03);
+  const Eigen::Vector3d placed(0.0, 0.03, 0.03);
+  const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
+  BlockTracker tracker(TwoBlocks());
+  tracker.Update(0.0, {M(1, first, 2)});
+  tracker.Update(1.0, {M(1, placed, 2)});
+  const Eigen::Vector3d view = (placed - camera).normalized();
+  const Eigen::Vector3d seen = placed + 0.01 * view;
+  for (int i = 1; i <= 5; ++i)
+    tracker.Update(1.0 + i / 30.0, {BlockMeasurement{1, seen, 1, Ray3d{seen, view}}});
   EXPECT_LT((Block(tracker, 1).position_in_world - seen).norm(), 1e-9);
 }
 
