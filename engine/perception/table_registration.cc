@@ -161,8 +161,18 @@ Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
   Status s = Estimate(detections, &pose, &used, &rms);
   if (!s.ok()) {
     if (valid_ && CountMarkers(detections) >= options_.min_markers_moved) {
-      const double held_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, detections);
-      if (held_rms > options_.moved_px) {
+      // Every marker in view must disagree: a knock moves them all, while
+      // a marker half covered by the hand has its own bad corners.
+      double held_rms = -1;
+      bool every_marker_moved = true;
+      for (const TagDetection& d : detections) {
+        const double rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, {d});
+        if (rms < 0) continue;  // not a table marker
+        every_marker_moved = every_marker_moved && rms > options_.moved_px;
+      }
+      if (every_marker_moved)
+        held_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, detections);
+      if (every_marker_moved && held_rms > options_.moved_px) {
         moving_ = true;
         jumped_in_a_row_ = 0;
         char buf[200];

@@ -36,8 +36,10 @@ struct TableRegistrationOptions {
   // With fewer markers than min_markers in view (the demonstrator's body
   // covers the rest) no new pose can be estimated, but the held pose can
   // still be checked: when at least this many markers are seen and the held
-  // pose reprojects them beyond moved_px, the camera has moved (and stays
-  // so until enough markers re-register it). A knocked camera is then
+  // pose reprojects each of them beyond moved_px (a knock moves them
+  // all, while a marker half covered by the hand has bad corners of its
+  // own and the others still fit), the camera has moved (and stays so
+  // until enough markers re-register it). A knocked camera is then
   // noticed at the knock instead of when the body uncovers a third marker,
   // and nothing is measured meanwhile through the wrong pose. One marker
   // alone is never taken as proof: its four corners fit many small turns.

@@ -151,6 +151,11 @@ TEST(TableRegistration, AKnockWhileTwoMarkersAreCoveredIsNoticedFromTheOtherTwo)
   // One marker is no proof; two are.
   EXPECT_FALSE(registration.Update(ProjectedMarkers(moved, 0.2, {1})).ok());
   EXPECT_FALSE(registration.moving());
+  // One of two seen with bad corners (half covered by the hand): no move.
+  std::vector<TagDetection> covered = ProjectedMarkers(kTruth, 0.2, {0, 1});
+  covered[1].corners_px[2] += Eigen::Vector2d(9, -7);
+  EXPECT_FALSE(registration.Update(covered).ok());
+  EXPECT_FALSE(registration.moving());
   const Status s = registration.Update(ProjectedMarkers(moved, 0.2, {0, 1}));
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("moved against the held pose"), std::string::npos) << s.message();
