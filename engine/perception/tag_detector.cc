@@ -17,6 +17,8 @@ bool TagDetectorOptions::Check(std::string* error) const {
   if (error == nullptr) error = &unused;  // may be null: docs/errors.md
   if (!(quad_decimate >= 1.0)) return *error = "quad_decimate must be >= 1", false;
   if (!(quad_sigma > -10 && quad_sigma < 10)) return *error = "quad_sigma must be in (-10, 10)", false;
+  if (!(decode_sharpening >= 0 && decode_sharpening <= 10))
+    return *error = "decode_sharpening must be in [0, 10]", false;
   if (nthreads < 1) return *error = "nthreads must be >= 1", false;
   if (!(min_decision_margin >= 0)) return *error = "min_decision_margin must be >= 0", false;
   if (max_hamming < 0 || max_hamming > 3) return *error = "max_hamming must be in 0..3", false;
@@ -37,6 +39,7 @@ TagDetector::TagDetector(TagDetectorOptions options) : options_(options) {
   detector_->quad_sigma = static_cast<float>(options_.quad_sigma);
   detector_->nthreads = options_.nthreads;
   detector_->refine_edges = options_.refine_edges;
+  detector_->decode_sharpening = options_.decode_sharpening;
 }
 
 TagDetector::~TagDetector() {
@@ -46,7 +49,13 @@ TagDetector::~TagDetector() {
 
 void TagDetector::ToGray(const cv::Mat& image) {
   if (image.type() == CV_8UC1) {
-    gray_ = image;
+    // The library blurs or sharpens the image in place (apriltag.c, with no
+    // decimation): it must not be the caller's frame.
+    if (options_.quad_sigma != 0) {
+      image.copyTo(gray_);
+    } else {
+      gray_ = image;
+    }
   } else if (image.type() == CV_8UC3) {
     cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
   } else if (image.type() == CV_8UC4) {

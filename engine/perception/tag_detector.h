@@ -18,8 +18,22 @@ struct TagDetectorOptions {
   // block tags are 20-40 px wide at 640x480 and are lost at 2.
   double quad_decimate = 1.0;
   // Gaussian blur sigma in pixels applied before quad detection (0 = none,
-  // negative = sharpen). Default 0.
+  // negative = sharpen: the image minus a blur of that sigma, added to
+  // itself). The library blurs or sharpens the image it is given in place,
+  // and decodes and refines the corners on it; the detector hands it its
+  // own copy. Sharpening (-1) found 6-8 tags on defocused webcam frames
+  // where 0 found 2-4, but lost a large tag on a clean frame of the
+  // development set, so it is off. Default 0.
   double quad_sigma = 0.0;
+  // How much the sampled bit values are sharpened before they are decoded
+  // (the library's decode_sharpening). Defocus smears each bit into its
+  // neighbours: on defocused frames of the webcam set 1.0 read a table
+  // marker that 0.25 read with 3 bit errors (so not at all), and 1-3 more
+  // tags in a frame of three; on clean frames the same tags with 2-2.5
+  // times the decision margin. From pixels, though, 1.0 made a slow task-2
+  // development demonstration register the block about to be grasped by a
+  // shake nobody made, so the library's value stays. Default 0.25.
+  double decode_sharpening = 0.25;
   // Worker threads inside the AprilTag library. Default 1: its own
   // multi-threading has open race reports (architecture.md, Threads);
   // Perception runs one detector per camera instead.

@@ -107,6 +107,51 @@ TEST(TagDetector, AWindowAtAnyOffsetThresholdsAsTheWholeImage) {
   }
 }
 
+// A small tag (22 px) through a defocused webcam: Gaussian blur of 1.4 px,
+// low contrast, noise. The library's decode sharpening (0.25, the default)
+// reads its bits wrong; 1.0 reads it, with its corners.
+TEST(TagDetector, DecodeSharpeningReadsASmallDefocusedTagTheDefaultMisses) {
+  const std::array<cv::Point2f, 4> corners = {cv::Point2f(300.4, 262.2), cv::Point2f(322.1, 259.3),
+                                              cv::Point2f(320.6, 238.0), cv::Point2f(299.2, 240.9)};
+  cv::Mat view = SyntheticTagView(91, corners);
+  cv::GaussianBlur(view, view, cv::Size(0, 0), 1.4);
+  const double contrast = 0.3;
+  view.convertTo(view, CV_8U, contrast, 200 * (1 - contrast) + 10);
+  cv::Mat noise(view.size(), CV_8U);
+  cv::RNG rng(1);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
+  cv::Mat noisy;
+  cv::add(view, noise, noisy, cv::noArray(), CV_8U);
+  EXPECT_TRUE(TagDetector().Detect(noisy).empty());
+  TagDetectorOptions sharpening;
+  sharpening.decode_sharpening = 1.0;
+  TagDetector detector(sharpening);
+  const std::vector<TagDetection> found = detector.Detect(noisy);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, 91);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(found[0].corners_px[k].x(), corners[k].x, 1.0) << "corner " << k;
+    EXPECT_NEAR(found[0].corners_px[k].y(), corners[k].y, 1.0) << "corner " << k;
+  }
+}
+
+// With quad_sigma set, the library blurs or sharpens the image it searches
+// in place; the caller's frame (flow and the views read it after) must come
+// back as it was.
+TEST(TagDetector, BlursItsOwnCopyAndLeavesTheCallersFrameAlone) {
+  const std::array<cv::Point2f, 4> corners = {cv::Point2f(100, 200), cv::Point2f(200, 200),
+                                              cv::Point2f(200, 100), cv::Point2f(100, 100)};
+  cv::Mat view = SyntheticTagView(7, corners);
+  cv::GaussianBlur(view, view, cv::Size(0, 0), 1.0);
+  const cv::Mat before = view.clone();
+  TagDetectorOptions sharpening;
+  sharpening.quad_sigma = -1.0;
+  TagDetector detector(sharpening);
+  ASSERT_EQ(detector.Detect(view).size(), 1u);
+  ASSERT_EQ(detector.DetectInRegions(view, {cv::Rect(60, 60, 180, 180)}).size(), 1u);
+  EXPECT_EQ(cv::countNonZero(view != before), 0);
+}
+
 TEST(TagDetector, AcceptsBgrAndReturnsNothingForAnEmptyImage) {
   const std::array<cv::Point2f, 4> corners = {cv::Point2f(100, 200), cv::Point2f(200, 200),
                                               cv::Point2f(200, 100), cv::Point2f(100, 100)};
