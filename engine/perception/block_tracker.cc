@@ -23,6 +23,8 @@ bool BlockTrackerOptions::Check(std::string* error) const {
   if (!(rest_band_m >= 0)) return *error = "rest_band_m must be >= 0", false;
   if (!(rest_max_speed_mps >= 0)) return *error = "rest_max_speed_mps must be >= 0", false;
   if (!(rest_home_radius_m >= 0)) return *error = "rest_home_radius_m must be >= 0", false;
+  if (!(rest_settle_s >= 0)) return *error = "rest_settle_s must be >= 0", false;
+  if (!(rest_max_step_speed_mps >= 0)) return *error = "rest_max_step_speed_mps must be >= 0", false;
   if (!(single_camera_depth_weight >= 0 && single_camera_depth_weight <= 1)) {
     return *error = "single_camera_depth_weight must be in [0, 1]", false;
   }
@@ -103,25 +105,44 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
     // One camera's estimate, its depth fixed by the resting height where
     // the block rests (see rest_band_m).
     Eigen::Vector3d camera_estimate = accept ? m->position_in_world : Eigen::Vector3d::Zero();
-    // Still: slow by its smoothed velocity and by how far this camera's
-    // line passes from where it was last frame (the velocity lags a block
-    // that starts to move); after a gap, seen again on the line through
-    // where it was last and slow when it was last seen (a hidden block's
-    // velocity is zeroed); or new.
-    bool still = !b.ever_seen;
-    if (accept && b.ever_seen && m->ray_in_world) {
-      const double off_line_m = DistanceToLine(*m->ray_in_world, b.position_in_world);
-      const double dt = std::max(t_s - track.last_seen_t_s, 1e-3);
-      still = b.stale ? off_line_m <= options_.gate_margin_m &&
-                            track.speed_when_seen_mps <= options_.rest_max_speed_mps
-                      : b.velocity_mps.norm() <= options_.rest_max_speed_mps &&
-                            off_line_m / dt <= options_.rest_max_speed_mps;
-    }
-    const bool home =
-        !b.ever_seen || (b.position_in_world - track.first_position).norm() <= options_.rest_home_radius_m;
-    if (accept && m->seen_by == 1 && m->ray_in_world && options_.rest_band_m > 0 && still && home) {
-      OnRestHeight(m->position_in_world, m->ray_in_world->direction, b.size_m / 2, options_.rest_band_m,
-                   &camera_estimate);
+    // Still (see rest_band_m): slow by its smoothed velocity and by how far
+    // this frame's estimate (for one camera, its line) lies from where the
+    // block was last (the velocity lags a block that starts to move); after
+    // a gap, near where it was last and slow when it was last seen (a
+    // hidden block's velocity is zeroed); and last seen at its resting
+    // height. The resting height is applied only after the block has been
+    // still for rest_settle_s: a block under a grasping hand is still one
+    // moment and not the next, and switching between its resting height
+    // and the camera's depth every few frames reads as a shake.
+    if (accept) {
+      bool still = true;
+      if (b.ever_seen) {
+        const double off_m = m->ray_in_world ? DistanceToLine(*m->ray_in_world, b.position_in_world)
+                                             : (m->position_in_world - b.position_in_world).norm();
+        const double dt = std::max(t_s - track.last_seen_t_s, 1e-3);
+        // One camera's depth wanders along its line (and the resting
+        // height moves the block along it): only the motion across the
+        // line tells it moves.
+        Eigen::Vector3d v = b.velocity_mps;
+        if (m->ray_in_world) {
+          const Eigen::Vector3d d = m->ray_in_world->direction.normalized();
+          v -= d * d.dot(v);
+        }
+        still =
+            b.stale
+                ? off_m <= options_.gate_margin_m && track.speed_when_seen_mps <= options_.rest_max_speed_mps
+                : v.norm() <= options_.rest_max_speed_mps && off_m / dt <= options_.rest_max_step_speed_mps;
+      }
+      const double z = b.ever_seen ? b.position_in_world.z() : m->position_in_world.z();
+      still = still && std::abs(z - b.size_m / 2) <= options_.rest_band_m;
+      if (!still || !b.ever_seen) track.still_since_t_s = t_s;
+      const bool settled = still && t_s - track.still_since_t_s >= options_.rest_settle_s;
+      const bool home =
+          b.ever_seen && (b.position_in_world - track.first_position).norm() <= options_.rest_home_radius_m;
+      if (m->seen_by == 1 && m->ray_in_world && options_.rest_band_m > 0 && settled && home) {
+        OnRestHeight(m->position_in_world, m->ray_in_world->direction, b.size_m / 2, options_.rest_band_m,
+                     &camera_estimate);
+      }
     }
     Eigen::Vector3d measured = camera_estimate;
     const double elapsed = b.ever_seen ? std::max(0.0, t_s - track.last_seen_t_s) : 0.0;

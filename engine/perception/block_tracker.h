@@ -70,26 +70,37 @@ struct BlockTrackerOptions {
   // or reversed it. Default 0.12 m; 0 = off.
   double max_lift_prior_depth_gap_m = 0.12;
   // Blocks rest on the table most of the time, and a resting block's centre
-  // is half its edge above the table top. A one-camera estimate whose
-  // centre lies within rest_band_m of that height is taken where the
-  // camera's line meets it: the line's direction is good to a fraction of a
-  // pixel while its depth is not (section II-B), so the height the block
-  // rests at fixes the depth. On the development set's webcam
-  // demonstrations (blurred, compressed) one-camera centres of resting
-  // blocks lay within +-14 mm of that height (their depth up to 2 cm off);
-  // blocks in the hand were above it. Only a block that is still is taken
-  // at that height: its smoothed speed, and the distance this camera's line
-  // passes from its last position over the time since, at most
-  // rest_max_speed_mps; after a gap, this camera's line passing within
-  // gate_margin_m of where it was last, slow when it was last seen; or not
-  // yet tracked. A block
-  // starting a lift or being lowered within the band would otherwise slide
-  // along the camera's line as it rises or sinks, which HAMMER reads as a
-  // carry. Defaults 0.015 m (0 = off) and 0.05 m/s (a resting block's
-  // estimates scatter by well under 2 mm a frame at 30 fps).
-  double rest_band_m = 0.015;
+  // is half its edge above the table top. With rest_band_m > 0, a
+  // one-camera estimate whose centre lies within rest_band_m of that height
+  // is taken where the camera's line meets it: the line's direction is good
+  // to a fraction of a pixel while its depth is not (section II-B). On the
+  // webcam development set (blurred, compressed) one-camera centres of
+  // resting blocks lay within +-14 mm of that height; blocks in the hand
+  // were above it. Only a block that has been still for rest_settle_s is
+  // taken at that height, and only within rest_home_radius_m of where it
+  // was first seen. Still: its smoothed speed across the camera's line at
+  // most rest_max_speed_mps; this frame's estimate (for one camera, its
+  // line) off its last position by at most rest_max_step_speed_mps over the
+  // time since (one frame's step is noisier than the smoothed speed; a lift
+  // starting under one camera stepped 0.23 m/s off the line); after a gap,
+  // within gate_margin_m of where it was last and slow when last seen; and
+  // its last position within rest_band_m of the resting height. Otherwise a
+  // block starting a lift or being lowered slides along the camera's line
+  // as the rule switches on or off (read as a carry); a block under a
+  // grasping hand, still one moment and not the next, jumps between the
+  // two depths (read as a shake); and a block set down at a new spot is
+  // about to be lifted again. Off by default (rest_band_m 0): tracking the
+  // webcam set's recorded measurements again with 0.015 m (`heed eval
+  // --replay-dir --retrack`) cut the untouched blocks' p95 error from a
+  // median of 7.1 mm to 1.5 mm with no result changed, but from pixels a
+  // slow task-2 development demonstration registered the block the teacher
+  // was about to grasp by a shake nobody made. Other defaults 0.05 m/s,
+  // 0.15 m/s, 3 cm and 1 s.
+  double rest_band_m = 0.0;
   double rest_max_speed_mps = 0.05;
   double rest_home_radius_m = 0.03;
+  double rest_settle_s = 1.0;
+  double rest_max_step_speed_mps = 0.15;
   bool Check(std::string* error) const;
 };
 
@@ -121,6 +132,7 @@ class BlockTracker {
     double last_seen_t_s = 0;
     int rejections_in_a_row = 0;
     double speed_when_seen_mps = 0;                            // smoothed speed at the last sighting
+    double still_since_t_s = 0;                                // start of its current stillness
     Eigen::Vector3d first_position = Eigen::Vector3d::Zero();  // where it was first seen
   };
   BlockTrackerOptions options_;

@@ -24,6 +24,14 @@ BlockMeasurement M(int id, const Eigen::Vector3d& position, int seen_by) {
   return m;
 }
 
+// The resting-height rule (BlockTrackerOptions::rest_band_m) at the value
+// it was measured with; it is off by default.
+BlockTrackerOptions RestingHeightOn() {
+  BlockTrackerOptions options;
+  options.rest_band_m = 0.015;
+  return options;
+}
+
 const TrackedBlock& Block(const BlockTracker& t, int id) {
   for (const auto& b : t.blocks()) {
     if (b.id == id) return b;
@@ -132,14 +140,14 @@ TEST(BlockTracker, ARestingBlockSeenByOneCameraIsPutWhereTheCamerasLineMeetsItsR
     for (int i = 0; i < 90; ++i) {
       const Eigen::Vector3d seen = rest + 0.012 * std::sin(i * 0.3) * view;
       tracker.Update(i / 30.0, {BlockMeasurement{1, seen, 1, Ray3d{seen, view}}});
-      worst_m = std::max(worst_m, (Block(tracker, 1).position_in_world - rest).norm());
+      // After the first second (rest_settle_s): a block seen for a moment
+      // may be in a hand.
+      if (i >= 30) worst_m = std::max(worst_m, (Block(tracker, 1).position_in_world - rest).norm());
     }
     return worst_m;
   };
-  EXPECT_LT(run({}), 1e-9);
-  BlockTrackerOptions off;
-  off.rest_band_m = 0;
-  EXPECT_GT(run(off), 0.01);  // the camera's own depth
+  EXPECT_LT(run(RestingHeightOn()), 1e-9);
+  EXPECT_GT(run({}), 0.01);  // off by default: the camera's own depth
 }
 
 // The same block lifted by the hand at 0.3 m/s from its rest, seen by the
@@ -149,32 +157,33 @@ TEST(BlockTracker, ARestingBlockSeenByOneCameraIsPutWhereTheCamerasLineMeetsItsR
 TEST(BlockTracker, ABlockThatStartsToRiseIsNotHeldAtItsRestingHeight) {
   const Eigen::Vector3d rest(0.2, 0.03, 0.03);
   const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
-  BlockTracker tracker(TwoBlocks());
-  for (int i = 0; i < 10; ++i) {
-    const Ray3d line{rest, (rest - camera).normalized()};
-    tracker.Update(i / 30.0, {BlockMeasurement{1, rest, 1, line}});
-  }
+  BlockTracker tracker(TwoBlocks(), RestingHeightOn());
+  // Resting for 2 s, seen 8 mm too near the camera: put at its height.
+  const Eigen::Vector3d view = (rest - camera).normalized();
+  const Eigen::Vector3d near = rest - 0.008 * view;
+  for (int i = 0; i < 60; ++i) tracker.Update(i / 30.0, {BlockMeasurement{1, near, 1, Ray3d{near, view}}});
+  ASSERT_LT((Block(tracker, 1).position_in_world - rest).norm(), 1e-9);
   for (int i = 1; i <= 10; ++i) {
     const Eigen::Vector3d lifted = rest + Eigen::Vector3d(0, 0, 0.01 * i);
     const Ray3d line{lifted, (lifted - camera).normalized()};
-    tracker.Update((9 + i) / 30.0, {BlockMeasurement{1, lifted, 1, line}});
+    tracker.Update((59 + i) / 30.0, {BlockMeasurement{1, lifted, 1, line}});
     EXPECT_LT((Block(tracker, 1).position_in_world - lifted).norm(), 1e-9) << i << " cm up";
   }
 }
 
-// Carried 20 cm to a new spot and set down there: no longer the block that
-// rests where it was first seen, so the camera's depth is kept (a block
+// Carried 20 cm to a new spot and set down there for 2 s: no longer the
+// block that rests where it was first seen, so the camera's depth is kept (a block
 // just set down settles, and its next lift starts there).
 TEST(BlockTracker, ABlockCarriedAwayFromWhereItWasFirstSeenKeepsTheCamerasDepth) {
   const Eigen::Vector3d first(0.2, 0.03, 0.03);
   const Eigen::Vector3d placed(0.0, 0.03, 0.03);
   const Eigen::Vector3d camera(-0.38, -0.56, 0.96);
-  BlockTracker tracker(TwoBlocks());
+  BlockTracker tracker(TwoBlocks(), RestingHeightOn());
   tracker.Update(0.0, {M(1, first, 2)});
   tracker.Update(1.0, {M(1, placed, 2)});
   const Eigen::Vector3d view = (placed - camera).normalized();
   const Eigen::Vector3d seen = placed + 0.01 * view;
-  for (int i = 1; i <= 5; ++i)
+  for (int i = 1; i <= 60; ++i)
     tracker.Update(1.0 + i / 30.0, {BlockMeasurement{1, seen, 1, Ray3d{seen, view}}});
   EXPECT_LT((Block(tracker, 1).position_in_world - seen).norm(), 1e-9);
 }
