@@ -114,7 +114,7 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
     // still for rest_settle_s: a block under a grasping hand is still one
     // moment and not the next, and switching between its resting height
     // and the camera's depth every few frames reads as a shake.
-    if (accept) {
+    if (accept && options_.rest_band_m > 0) {
       bool still = true;
       if (b.ever_seen) {
         const double off_m = m->ray_in_world ? DistanceToLine(*m->ray_in_world, b.position_in_world)
@@ -139,7 +139,7 @@ void BlockTracker::Update(double t_s, const std::vector<BlockMeasurement>& measu
       const bool settled = still && t_s - track.still_since_t_s >= options_.rest_settle_s;
       const bool home =
           b.ever_seen && (b.position_in_world - track.first_position).norm() <= options_.rest_home_radius_m;
-      if (m->seen_by == 1 && m->ray_in_world && options_.rest_band_m > 0 && settled && home) {
+      if (m->seen_by == 1 && m->ray_in_world && settled && home) {
         OnRestHeight(m->position_in_world, m->ray_in_world->direction, b.size_m / 2, options_.rest_band_m,
                      &camera_estimate);
       }

@@ -145,14 +145,6 @@ double MarkerReprojectionRms(const std::vector<TableMarker>& markers, const Came
   return std::sqrt(sum_sq / image.size());
 }
 
-int TableRegistration::CountMarkers(const std::vector<TagDetection>& detections) const {
-  int count = 0;
-  for (const TableMarker& m : markers_) {
-    for (const TagDetection& d : detections) count += d.id == m.tag ? 1 : 0;
-  }
-  return count;
-}
-
 Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
   relocated_ = false;
   Rigid3d pose;
@@ -160,19 +152,20 @@ Status TableRegistration::Update(const std::vector<TagDetection>& detections) {
   double rms = 0;
   Status s = Estimate(detections, &pose, &used, &rms);
   if (!s.ok()) {
-    if (valid_ && CountMarkers(detections) >= options_.min_markers_moved) {
+    if (valid_) {
       // Every marker in view must disagree: a knock moves them all, while
-      // a marker half covered by the hand has its own bad corners.
-      double held_rms = -1;
+      // a marker half covered by the hand has its own bad corners. (Then
+      // their rms together is beyond moved_px too.)
+      int in_view = 0;
       bool every_marker_moved = true;
       for (const TagDetection& d : detections) {
-        const double rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, {d});
-        if (rms < 0) continue;  // not a table marker
-        every_marker_moved = every_marker_moved && rms > options_.moved_px;
+        const double marker_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, {d});
+        if (marker_rms < 0) continue;  // not a table marker
+        ++in_view;
+        every_marker_moved = every_marker_moved && marker_rms > options_.moved_px;
       }
-      if (every_marker_moved)
-        held_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, detections);
-      if (every_marker_moved && held_rms > options_.moved_px) {
+      if (in_view >= options_.min_markers_moved && every_marker_moved) {
+        const double held_rms = MarkerReprojectionRms(markers_, intrinsics_, camera_from_world_, detections);
         moving_ = true;
         jumped_in_a_row_ = 0;
         char buf[200];

@@ -89,8 +89,6 @@ class TableRegistration {
                   double* rms_px) const;
 
  private:
-  int CountMarkers(const std::vector<TagDetection>& detections) const;
-
   std::vector<TableMarker> markers_;
   CameraIntrinsics intrinsics_;
   TableRegistrationOptions options_;
